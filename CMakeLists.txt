@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(oanet_vk LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(OANET_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(OANET_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Vulkan REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
+find_package(GTest REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+
+include(cmake/shaders.cmake)
+
+# One library per folder; dependencies run one way (see docs/architecture.md).
+add_subdirectory(shaders)
+add_subdirectory(runtime)
+add_subdirectory(host)
+add_subdirectory(layers)
+add_subdirectory(tools)
+
+enable_testing()
+add_subdirectory(tests)

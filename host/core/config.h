@@ -1,0 +1,37 @@
+// Model and loss configuration with the published defaults (core/config.py of the reference).
+#pragma once
+#include <string>
+
+namespace oanet {
+
+// Topology. K (clusters) is baked into the weights (BN(K), K×K conv); N is free.
+struct ModelConfig {
+  int net_channels = 128;  // C
+  int clusters = 500;      // K
+  int net_depth = 12;      // split evenly over the iter_num + 1 stages
+  int iter_num = 1;        // refinement stages after the first
+  int side_channels = 0;   // s: 0, 1 ([ratio] or [mutual]) or 2 ([ratio, mutual])
+
+  int stages() const { return iter_num + 1; }
+  int depth_per_stage() const { return net_depth / (iter_num + 1); }
+  // PointCN / OAFilter blocks in each of l1_1, l2, l1_2.
+  int blocks_per_part() const { return depth_per_stage() / 2; }
+  // Stage 0 sees [x1 y1 x2 y2 sides]; later stages add [residual, weight] of the previous one.
+  int stage_input_channels(int stage) const { return 4 + side_channels + (stage > 0 ? 2 : 0); }
+  // "weights_init" for stage 0, "weights_iter.<i-1>" after.
+  std::string stage_prefix(int stage) const {
+    return stage == 0 ? "weights_init" : "weights_iter." + std::to_string(stage - 1);
+  }
+  // Throws oanet::Error naming the field if the configuration cannot describe a network.
+  void validate() const;
+};
+
+struct LossConfig {
+  double obj_geod_th = 1e-4;          // inlier if ground-truth episym < this
+  double geo_loss_margin = 0.1;       // clamp of the per-point geometry loss
+  double loss_classif = 1.0;          // weight of the balanced classification loss
+  double loss_essential = 0.5;        // weight of the geometry loss once active
+  int loss_essential_init_iter = 20000;  // step (0-based) from which the geometry term is on
+};
+
+}  // namespace oanet

@@ -1,0 +1,30 @@
+// Host-side errors. The library throws oanet::Error with a message that names the input that was
+// wrong and what to do; only the CLI catches, prints it, and exits non-zero.
+#pragma once
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace oanet {
+
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+namespace detail {
+template <class... Args>
+std::string concat(const Args&... args) {
+  std::ostringstream out;
+  (out << ... << args);
+  return out.str();
+}
+}  // namespace detail
+
+}  // namespace oanet
+
+// OANET_CHECK(cond, parts...): throws oanet::Error("<parts...>") when |cond| is false.
+#define OANET_CHECK(cond, ...)                                            \
+  do {                                                                    \
+    if (!(cond)) throw ::oanet::Error(::oanet::detail::concat(__VA_ARGS__)); \
+  } while (0)

@@ -1,0 +1,63 @@
+// A small RAII wrapper over the HDF5 C API: the fixtures, the OANet data dumps and the checkpoints
+// all go through it. Every error names the file and the object.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace oanet {
+
+template <class T>
+struct HostArray {
+  std::vector<T> data;
+  std::vector<std::int64_t> shape;  // empty for a scalar
+  std::size_t size() const { return data.size(); }
+};
+
+class Hdf5File {
+ public:
+  enum class Mode { kRead, kReadWrite, kTruncate };
+  Hdf5File(const std::string& path, Mode mode);
+  ~Hdf5File();
+  Hdf5File(const Hdf5File&) = delete;
+  Hdf5File& operator=(const Hdf5File&) = delete;
+  Hdf5File(Hdf5File&& other) noexcept;
+  Hdf5File& operator=(Hdf5File&&) = delete;
+
+  const std::string& path() const { return path_; }
+  bool exists(const std::string& object) const;
+  // Names of the members of |group| ("/" for the root), sorted as HDF5 stores them.
+  std::vector<std::string> list(const std::string& group) const;
+  std::vector<std::int64_t> shape(const std::string& dataset) const;
+
+  // Reads |dataset| converting its stored type to T (float, double or int64).
+  template <class T>
+  HostArray<T> read(const std::string& dataset) const;
+  // Reads and checks the shape; the error names both shapes.
+  template <class T>
+  HostArray<T> read(const std::string& dataset, const std::vector<std::int64_t>& expected) const;
+  // Creates intermediate groups; replaces an existing dataset. T: float, double or int64.
+  template <class T>
+  void write(const std::string& dataset, const T* data, const std::vector<std::int64_t>& shape);
+
+  // Scalar attributes of |object| ("/" for the file). Missing attribute: oanet::Error.
+  bool has_attribute(const std::string& object, const std::string& name) const;
+  std::vector<std::string> attribute_names(const std::string& object) const;
+  double read_attribute_double(const std::string& object, const std::string& name) const;
+  std::int64_t read_attribute_int(const std::string& object, const std::string& name) const;
+  std::string read_attribute_string(const std::string& object, const std::string& name) const;
+  void write_attribute(const std::string& object, const std::string& name, double value);
+  void write_attribute(const std::string& object, const std::string& name, std::int64_t value);
+  void write_attribute(const std::string& object, const std::string& name,
+                       const std::string& value);
+  // Flushes everything written so far to disk (for atomic checkpoint writes).
+  void flush();
+
+ private:
+  std::string path_;
+  std::int64_t file_ = -1;  // hid_t
+};
+
+std::string shape_to_string(const std::vector<std::int64_t>& shape);
+
+}  // namespace oanet

@@ -1,0 +1,36 @@
+include(GoogleTest)
+
+# Shared test helpers (seeded random data, relative-error comparison, fixture paths).
+file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(oanet_test_support STATIC ${support_sources})
+target_include_directories(oanet_test_support PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(oanet_test_support PUBLIC oanet_core GTest::gtest)
+target_compile_definitions(oanet_test_support PUBLIC
+  OANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  OANET_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+  OANET_CLI_PATH="$<TARGET_FILE:oanet>")
+
+# oanet_test_suite(<folder> LABEL cpu|vulkan LIBS ...): tests/<folder>/test_*.cpp -> one binary.
+function(oanet_test_suite folder)
+  cmake_parse_arguments(ARG "" "LABEL" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/test_*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  set(target test_${folder})
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE oanet_test_support ${ARG_LIBS} GTest::gtest_main)
+  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS ${ARG_LABEL})
+endfunction()
+
+oanet_test_suite(core      LABEL cpu    LIBS oanet_core)
+oanet_test_suite(geometry  LABEL cpu    LIBS oanet_geometry)
+oanet_test_suite(reference LABEL cpu    LIBS oanet_reference)
+oanet_test_suite(dataset   LABEL cpu    LIBS oanet_data oanet_eval)
+oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
+oanet_test_suite(gpu       LABEL vulkan LIBS oanet_layers oanet_reference)
+oanet_test_suite(cli       LABEL cpu    LIBS oanet_core)
+if(TARGET test_cli)
+  add_dependencies(test_cli oanet)
+endif()

@@ -1,0 +1,58 @@
+// oanet: the command-line tool. The only place that catches errors and chooses exit codes.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "host/core/error.h"
+#include "tools/cli/args.h"
+#include "tools/cli/commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)(const oanet::cli::Args&);
+  const char* summary;
+};
+
+const std::vector<Command> kCommands = {
+};
+
+void print_usage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: oanet <command> [options]    (oanet <command> --help for its options)\n\n"
+               "OANet two-view correspondence network on any Vulkan device, with a CPU reference.\n"
+               "\ncommands:\n");
+  for (const Command& c : kCommands) std::fprintf(out, "  %-14s %s\n", c.name, c.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace oanet::cli;
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    print_usage(argc < 2 ? stderr : stdout);
+    return argc < 2 ? kExitUsage : kExitOk;
+  }
+  const Args args(argv + 2, argv + argc);
+  for (const Command& c : kCommands) {
+    if (std::strcmp(argv[1], c.name) != 0) continue;
+    try {
+      return c.run(args);
+    } catch (const UsageError& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return kExitUsage;
+    } catch (const oanet::Error& e) {
+      std::fprintf(stderr, "oanet %s: error: %s\n", c.name, e.what());
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "oanet %s: internal error: %s\n", c.name, e.what());
+      return kExitFailed;
+    }
+  }
+  std::fprintf(stderr, "oanet: unknown command '%s'\n\n", argv[1]);
+  print_usage(stderr);
+  return kExitUsage;
+}
