@@ -1,0 +1,129 @@
+#include "host/eval/eval_report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "host/core/error.h"
+
+namespace oanet {
+namespace {
+
+std::string fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+// JSON has no NaN/Inf: write null for them.
+std::string number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
+
+std::string error_json(const PoseError& e) {
+  return "{\"rotation_deg\": " + number(degrees(e.rotation)) +
+         ", \"translation_deg\": " + number(degrees(e.translation)) + "}";
+}
+
+std::string method_json(const MethodSummary& m) {
+  std::ostringstream o;
+  o << "{\"name\": " << quoted(m.name) << ", \"map5\": " << number(m.accuracy.map5)
+    << ", \"map10\": " << number(m.accuracy.map10) << ", \"map20\": " << number(m.accuracy.map20)
+    << ", \"accuracy_below_deg\": {";
+  for (std::size_t b = 0; b < m.accuracy.cumulative.size(); ++b)
+    o << (b ? ", " : "") << "\"" << kAccuracyEdgesDeg[b + 1] << "\": "
+      << number(m.accuracy.cumulative[b]);
+  o << "}, \"median_pose_error_deg\": " << number(m.accuracy.median_deg)
+    << ", \"median_rotation_error_deg\": " << number(m.median_rotation_deg)
+    << ", \"median_translation_error_deg\": " << number(m.median_translation_deg) << "}";
+  return o.str();
+}
+
+std::string pair_json(const PairResult& r) {
+  std::ostringstream o;
+  o << "{\"index\": " << r.index << ", \"points\": " << r.points
+    << ", \"ransac\": " << error_json(r.ransac);
+  if (r.has_network) {
+    o << ", \"network\": " << error_json(r.network)
+      << ", \"network_ransac\": " << error_json(r.network_ransac)
+      << ", \"precision\": " << number(r.classification.precision)
+      << ", \"recall\": " << number(r.classification.recall)
+      << ", \"f_score\": " << number(r.classification.f_score);
+  }
+  return o.str() + "}";
+}
+
+}  // namespace
+
+std::string format_eval_table(const EvalReport& rep) {
+  std::ostringstream o;
+  char line[256];
+  o << "Pose estimation on " << rep.data_path << " (" << rep.pairs << " pairs)\n";
+  std::snprintf(line, sizeof line, "%-16s %8s %8s %8s %10s %10s\n", "method", "mAP@5", "mAP@10",
+                "mAP@20", "med.R(°)", "med.t(°)");
+  o << line;
+  for (const MethodSummary& m : rep.methods) {
+    std::snprintf(line, sizeof line, "%-16s %8s %8s %8s %10s %10s\n", m.name.c_str(),
+                  fixed(100 * m.accuracy.map5, 2).c_str(), fixed(100 * m.accuracy.map10, 2).c_str(),
+                  fixed(100 * m.accuracy.map20, 2).c_str(), fixed(m.median_rotation_deg, 2).c_str(),
+                  fixed(m.median_translation_deg, 2).c_str());
+    o << line;
+  }
+  if (rep.has_network) {
+    o << "Inlier classification (logit > 0): precision " << fixed(100 * rep.precision, 2)
+      << "%, recall " << fixed(100 * rep.recall, 2) << "%, F " << fixed(100 * rep.f_score, 2)
+      << "%\n";
+    if (rep.pairs_without_predictions || rep.pairs_without_inliers)
+      o << "  (" << rep.pairs_without_predictions << " pairs with no predicted inlier and "
+        << rep.pairs_without_inliers << " with no true inlier count as precision/recall 0)\n";
+  }
+  return o.str();
+}
+
+std::string eval_report_json(const EvalReport& rep) {
+  std::ostringstream o;
+  o << "{\n  \"data\": " << quoted(rep.data_path) << ",\n  \"pairs\": " << rep.pairs
+    << ",\n  \"protocol\": {\"ransac_threshold\": 0.001, \"ransac_probability\": 0.999, "
+       "\"top_fraction_without_ransac\": 0.1, \"inlier_threshold_episym\": 1e-4},\n"
+    << "  \"methods\": [";
+  for (std::size_t i = 0; i < rep.methods.size(); ++i)
+    o << (i ? ",\n    " : "\n    ") << method_json(rep.methods[i]);
+  o << "\n  ]";
+  if (rep.has_network) {
+    o << ",\n  \"classification\": {\"precision\": " << number(rep.precision)
+      << ", \"recall\": " << number(rep.recall) << ", \"f_score\": " << number(rep.f_score)
+      << ", \"pairs_without_predictions\": " << rep.pairs_without_predictions
+      << ", \"pairs_without_inliers\": " << rep.pairs_without_inliers << "}";
+  }
+  o << ",\n  \"per_pair\": [";
+  for (std::size_t i = 0; i < rep.per_pair.size(); ++i)
+    o << (i ? ",\n    " : "\n    ") << pair_json(rep.per_pair[i]);
+  o << "\n  ]\n}\n";
+  return o.str();
+}
+
+void write_eval_report_json(const EvalReport& report, const std::string& path) {
+  std::ofstream out(path);
+  OANET_CHECK(out.good(), "cannot write the JSON report '", path,
+              "': check that the folder exists and is writable");
+  out << eval_report_json(report);
+  OANET_CHECK(out.good(), "writing the JSON report '", path, "' failed (disk full?)");
+}
+
+}  // namespace oanet

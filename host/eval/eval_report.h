@@ -1,0 +1,19 @@
+// Presenting an EvalReport: a table laid out like the paper's (mAP in percent), and a JSON
+// document with every summary figure and the per-pair errors.
+#pragma once
+#include <string>
+
+#include "host/eval/evaluator.h"
+
+namespace oanet {
+
+// Columns: method, mAP@5°, mAP@10°, mAP@20° (percent), median rotation and translation error
+// (degrees); then precision/recall/F of the network's inlier classification when evaluated.
+std::string format_eval_table(const EvalReport& report);
+
+std::string eval_report_json(const EvalReport& report);
+
+// Writes eval_report_json to |path|; throws oanet::Error naming the path if it cannot.
+void write_eval_report_json(const EvalReport& report, const std::string& path);
+
+}  // namespace oanet

@@ -1,0 +1,75 @@
+// The published test protocol (§4) over a data set, independent of the model: it takes each
+// pair's last-stage logits and E (from any backend) and accumulates pose errors without RANSAC,
+// with RANSAC and for the RANSAC-only baseline on the same pairs, plus precision/recall/F.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "host/data/dataset.h"
+#include "host/eval/metrics.h"
+#include "host/eval/pose_error.h"
+
+namespace oanet {
+
+// The network's output for one pair (batch size 1, so no crop): last stage.
+struct PairPrediction {
+  std::vector<double> logits;  // N
+  std::array<double, 9> e{};   // row-major E, any scale and sign
+};
+
+struct PairResult {
+  std::int64_t index = 0;   // pair index in the data file
+  std::int64_t points = 0;  // N
+  bool has_network = false;
+  PoseError network;          // network E, top 10% by logit, recoverPose
+  PoseError network_ransac;   // logit ≥ 0, findEssentialMat RANSAC, recoverPose
+  PoseError ransac;           // all correspondences, RANSAC (the baseline)
+  Classification classification;  // only with has_network
+};
+
+struct MethodSummary {
+  std::string name;
+  PoseAccuracy accuracy;  // over max(err_R, err_t) in degrees
+  double median_rotation_deg = 0;
+  double median_translation_deg = 0;
+};
+
+struct EvalReport {
+  std::string data_path;
+  std::int64_t pairs = 0;
+  std::vector<MethodSummary> methods;  // network methods first (when evaluated), then RANSAC
+  bool has_network = false;
+  double precision = 0, recall = 0, f_score = 0;  // means over pairs
+  std::int64_t pairs_without_predictions = 0;     // precision defined as 0 there
+  std::int64_t pairs_without_inliers = 0;         // recall defined as 0 there
+  std::vector<PairResult> per_pair;
+};
+
+inline constexpr const char* kMethodNetwork = "OANet";
+inline constexpr const char* kMethodNetworkRansac = "OANet + RANSAC";
+inline constexpr const char* kMethodRansac = "RANSAC";
+
+class Evaluator {
+ public:
+  explicit Evaluator(std::string data_path, double geod_th = 1e-4);
+
+  // Evaluates |pair| with the network's output, and the RANSAC baseline on the same pair.
+  const PairResult& add(const Sample& pair, const PairPrediction& prediction);
+  // Evaluates only the RANSAC baseline (no model).
+  const PairResult& add_baseline(const Sample& pair);
+
+  // Throws oanet::Error if pairs were added both with and without a network output.
+  EvalReport report() const;
+
+ private:
+  std::string data_path_;
+  double geod_th_;
+  std::vector<PairResult> results_;
+};
+
+// Evaluation of one pair (what Evaluator::add stores). |prediction| may be null (baseline only).
+PairResult evaluate_pair(const Sample& pair, const PairPrediction* prediction, double geod_th);
+
+}  // namespace oanet

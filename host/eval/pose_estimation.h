@@ -1,0 +1,41 @@
+// The three pose estimators of the published evaluation (core/evaluation.py, §4.2), on
+// K-normalized correspondences (focal 1, principal point (0, 0)).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace oanet {
+
+inline constexpr double kRansacThreshold = 0.001;  // normalized-image units
+inline constexpr double kRansacProbability = 0.999;
+inline constexpr int kMinPosePoints = 5;
+
+struct PoseEstimate {
+  bool ok = false;            // false: the protocol counts the pair as failed (π, π/2)
+  std::array<double, 9> R{};  // row-major
+  std::array<double, 3> t{};  // unit
+  std::int64_t inliers = 0;   // cheirality inliers of the returned pose
+  std::int64_t used = 0;      // correspondences that entered the estimator
+};
+
+// Without RANSAC (eval_nondecompose): the network's E, decomposed by recoverPose on the top 10%
+// by logit: num_top = max(1, N / 10), threshold = the (num_top + 1)-th largest logit, every point
+// with logit ≥ threshold (ties included). Fewer than 5 such points: not ok.
+// |xs|: N×4 (x1, y1, x2, y2); |logits|: N; |E|: row-major, any scale.
+PoseEstimate pose_from_network_essential(const std::vector<double>& xs,
+                                         const std::vector<double>& logits,
+                                         const std::array<double, 9>& E);
+
+// With RANSAC (eval_decompose): points with logit ≥ max(0, min logit) — logit ≥ 0, or all when
+// every logit is positive — then findEssentialMat (RANSAC, threshold 0.001, prob 0.999), every
+// stacked 3×3 candidate through recoverPose with the RANSAC inlier mask, keeping the candidate
+// with strictly more cheirality inliers than the best so far (starting from 0).
+PoseEstimate pose_from_ransac_on_inliers(const std::vector<double>& xs,
+                                         const std::vector<double>& logits);
+
+// The RANSAC-only baseline: the same estimator on all correspondences, no network.
+// |mask| (N, may be empty = all) selects the correspondences.
+PoseEstimate pose_from_ransac(const std::vector<double>& xs, const std::vector<bool>& mask);
+
+}  // namespace oanet
