@@ -1,0 +1,149 @@
+#include "runtime/device_info.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstring>
+
+#include "runtime/errors.h"
+#include "runtime/instance.h"
+
+namespace oanet::rt {
+namespace {
+
+int type_rank(VkPhysicalDeviceType type) {
+  switch (type) {
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 3;
+    default: return 4;
+  }
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool has_extension(VkPhysicalDevice device, const char* name) {
+  std::uint32_t count = 0;
+  vkEnumerateDeviceExtensionProperties(device, nullptr, &count, nullptr);
+  std::vector<VkExtensionProperties> extensions(count);
+  vkEnumerateDeviceExtensionProperties(device, nullptr, &count, extensions.data());
+  return std::any_of(extensions.begin(), extensions.end(), [&](const VkExtensionProperties& e) {
+    return std::strcmp(e.extensionName, name) == 0;
+  });
+}
+
+bool compute_queue_has_timestamps(VkPhysicalDevice device) {
+  std::uint32_t count = 0;
+  vkGetPhysicalDeviceQueueFamilyProperties(device, &count, nullptr);
+  std::vector<VkQueueFamilyProperties> families(count);
+  vkGetPhysicalDeviceQueueFamilyProperties(device, &count, families.data());
+  for (const auto& f : families)
+    if (f.queueFlags & VK_QUEUE_COMPUTE_BIT) return f.timestampValidBits > 0;
+  return false;
+}
+
+}  // namespace
+
+const char* device_type_name(VkPhysicalDeviceType type) {
+  switch (type) {
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual GPU";
+    case VK_PHYSICAL_DEVICE_TYPE_CPU: return "CPU";
+    default: return "other";
+  }
+}
+
+std::string api_version_string(std::uint32_t v) {
+  return detail::concat(VK_API_VERSION_MAJOR(v), ".", VK_API_VERSION_MINOR(v), ".",
+                        VK_API_VERSION_PATCH(v));
+}
+
+DeviceInfo query_device_info(VkPhysicalDevice device, std::uint32_t index) {
+  VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+  VkPhysicalDeviceMaintenance3Properties maintenance3{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
+  VkPhysicalDeviceSubgroupProperties subgroup{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SUBGROUP_PROPERTIES,
+                                              &maintenance3};
+  VkPhysicalDeviceProperties basic{};
+  vkGetPhysicalDeviceProperties(device, &basic);
+  // Vulkan 1.1 devices have subgroup and maintenance3 properties; the driver name needs 1.2.
+  const bool has_driver_properties = basic.apiVersion >= VK_API_VERSION_1_2;
+  maintenance3.pNext = has_driver_properties ? &driver : nullptr;
+  VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &subgroup};
+  vkGetPhysicalDeviceProperties2(device, &props);
+  const VkPhysicalDeviceLimits& limits = props.properties.limits;
+
+  DeviceInfo info;
+  info.index = index;
+  info.name = props.properties.deviceName;
+  info.type = props.properties.deviceType;
+  info.driver_name = has_driver_properties ? driver.driverName : "unknown";
+  info.driver_info = has_driver_properties ? driver.driverInfo : "";
+  info.api_version = props.properties.apiVersion;
+  info.subgroup_size = subgroup.subgroupSize;
+  info.max_shared_memory_bytes = limits.maxComputeSharedMemorySize;
+  for (int i = 0; i < 3; ++i) {
+    info.max_workgroup_size[i] = limits.maxComputeWorkGroupSize[i];
+    info.max_workgroup_count[i] = limits.maxComputeWorkGroupCount[i];
+  }
+  info.max_workgroup_invocations = limits.maxComputeWorkGroupInvocations;
+  info.max_push_constants_bytes = limits.maxPushConstantsSize;
+  info.max_storage_buffer_range = limits.maxStorageBufferRange;
+  info.max_memory_allocation_bytes = maintenance3.maxMemoryAllocationSize;
+  info.min_storage_buffer_offset_alignment = limits.minStorageBufferOffsetAlignment;
+  info.non_coherent_atom_size = limits.nonCoherentAtomSize;
+  const bool timestamps =
+      limits.timestampComputeAndGraphics || compute_queue_has_timestamps(device);
+  info.timestamp_period_ns = timestamps ? limits.timestampPeriod : 0.0f;
+  info.push_descriptors = has_extension(device, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
+
+  VkPhysicalDeviceMemoryProperties memory{};
+  vkGetPhysicalDeviceMemoryProperties(device, &memory);
+  for (std::uint32_t h = 0; h < memory.memoryHeapCount; ++h)
+    info.heaps.push_back({memory.memoryHeaps[h].size,
+                          (memory.memoryHeaps[h].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) != 0});
+  return info;
+}
+
+std::vector<DeviceInfo> list_devices() {
+  Instance instance(/*validation=*/false);
+  std::vector<DeviceInfo> devices;
+  const auto handles = instance.physical_devices();
+  for (std::uint32_t i = 0; i < handles.size(); ++i)
+    devices.push_back(query_device_info(handles[i], i));
+  return devices;
+}
+
+std::size_t select_device(const std::vector<DeviceInfo>& devices, const std::string& selector) {
+  if (devices.empty())
+    throw DeviceUnavailable(
+        "no Vulkan device found; install a driver (Debian package mesa-vulkan-drivers provides "
+        "the lavapipe CPU device)");
+  if (selector.empty()) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < devices.size(); ++i)
+      if (type_rank(devices[i].type) < type_rank(devices[best].type)) best = i;
+    return best;
+  }
+  const bool numeric = std::all_of(selector.begin(), selector.end(),
+                                   [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+  if (numeric) {
+    const std::size_t index = std::stoul(selector);
+    if (index < devices.size()) return index;
+  } else {
+    for (std::size_t i = 0; i < devices.size(); ++i)
+      if (lower(devices[i].name).find(lower(selector)) != std::string::npos) return i;
+  }
+  std::string names;
+  for (const auto& d : devices) names += detail::concat("\n  ", d.index, ": ", d.name);
+  throw DeviceUnavailable(detail::concat("OANET_DEVICE=", selector,
+                                         " matches no Vulkan device; use an index or a part of "
+                                         "a name from this list (oanet devices):",
+                                         names));
+}
+
+}  // namespace oanet::rt

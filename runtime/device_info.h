@@ -1,0 +1,57 @@
+// What the runtime knows about one Vulkan physical device: identity, the limits kernels are sized
+// by, and memory heaps. Filled once from the driver; never assumed (lavapipe: 32 KiB shared memory,
+// subgroup 8, 128-byte push constants, 128 MiB per storage binding).
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "runtime/vulkan_api.h"
+
+namespace oanet::rt {
+
+struct MemoryHeapInfo {
+  std::uint64_t size_bytes = 0;
+  bool device_local = false;
+};
+
+struct DeviceInfo {
+  std::uint32_t index = 0;  // position in vkEnumeratePhysicalDevices
+  std::string name;
+  VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
+  std::string driver_name, driver_info;
+  std::uint32_t api_version = 0;
+  std::uint32_t subgroup_size = 0;
+  std::uint32_t max_shared_memory_bytes = 0;
+  std::uint32_t max_workgroup_size[3] = {0, 0, 0};
+  std::uint32_t max_workgroup_invocations = 0;
+  std::uint32_t max_workgroup_count[3] = {0, 0, 0};
+  std::uint32_t max_push_constants_bytes = 0;
+  std::uint32_t max_storage_buffer_range = 0;
+  std::uint64_t max_memory_allocation_bytes = 0;
+  std::uint64_t min_storage_buffer_offset_alignment = 1;
+  std::uint64_t non_coherent_atom_size = 1;
+  float timestamp_period_ns = 0.0f;  // 0: no compute timestamps
+  bool push_descriptors = false;     // VK_KHR_push_descriptor
+  std::vector<MemoryHeapInfo> heaps;
+};
+
+// "discrete GPU", "integrated GPU", "virtual GPU", "CPU", "other".
+const char* device_type_name(VkPhysicalDeviceType type);
+// "1.3.230".
+std::string api_version_string(std::uint32_t version);
+
+// Reads every field of DeviceInfo from |device|.
+DeviceInfo query_device_info(VkPhysicalDevice device, std::uint32_t index);
+
+// Lists every physical device (creates and destroys a bare instance). Throws DeviceUnavailable when
+// there is no loader or no driver.
+std::vector<DeviceInfo> list_devices();
+
+// The device to use: |selector| (OANET_DEVICE) is a decimal index or a case-insensitive substring of
+// the name; empty means the best type (discrete > integrated > virtual > CPU > other, first on
+// ties). Throws DeviceUnavailable when |devices| is empty or |selector| matches nothing.
+std::size_t select_device(const std::vector<DeviceInfo>& devices, const std::string& selector);
+
+}  // namespace oanet::rt

@@ -1,0 +1,36 @@
+// Errors thrown by the runtime. All derive from oanet::Error (host/core/error.h, header only), so a
+// caller that does not care catches one type; the CLI catches DeviceUnavailable first and exits
+// with kExitNoDevice.
+#pragma once
+#include <string>
+
+#include "host/core/error.h"
+#include "runtime/vulkan_api.h"
+
+namespace oanet::rt {
+
+// A Vulkan call failed (the message names the call and the VkResult).
+class VulkanError : public oanet::Error {
+ public:
+  using oanet::Error::Error;
+};
+
+// No usable Vulkan: no loader, no driver, no device, or OANET_DEVICE matched nothing. The message
+// says what is missing and which Debian package provides it.
+class DeviceUnavailable : public VulkanError {
+ public:
+  using VulkanError::VulkanError;
+};
+
+// A device memory allocation failed; the message names the size and the heap.
+class OutOfDeviceMemory : public VulkanError {
+ public:
+  using VulkanError::VulkanError;
+};
+
+const char* vk_result_name(VkResult result);
+
+// Throws VulkanError("<what>: <VkResult>") unless |result| is VK_SUCCESS.
+void vk_check(VkResult result, const char* what);
+
+}  // namespace oanet::rt

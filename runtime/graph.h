@@ -1,0 +1,143 @@
+// A command graph: dispatches, copies, fills and host steps recorded once and replayed many times.
+//
+// Every node declares the buffer ranges it reads and writes; the graph inserts a pipeline barrier
+// only where a node conflicts with an earlier one (read-after-write, write-after-read,
+// write-after-write on overlapping bytes), so independent dispatches run back to back.
+//
+//   rt::Graph g(ctx);
+//   g.dispatch({ShaderId::fill_constant, {64, 1, 1}},            // kernel + local size
+//              {rt::writes(y)},                                   // bindings, in binding order
+//              FillPush{n, 1.0f}, {rt::groups_for(n, 64)});       // push constants, group counts
+//   g.host_step([&] { solve(host_buffer.mapped()); },            // ends segment 1
+//               {rt::reads(host_buffer), rt::writes(host_out)});  // HostShared buffers only
+//   g.dispatch(...);                                              // segment 2
+//   for (...) { ctx.upload(x, fresh_input); g.run(); }            // replay with new data
+//
+// Segments: host_step() splits the graph. run() submits segment 1, waits for it, runs the host step
+// (device writes are visible to it through the mapped HostShared buffers), then submits segment 2,
+// and so on; it returns when the last segment finished, with every device write visible to
+// Context::download. Buffers named in a graph must outlive it and keep their addresses: the graph
+// records their handles once. Push-constant values are copied at record time; to change a value
+// per replay, put it in a buffer.
+//
+// Recording happens on the first run(); nodes cannot be added after it.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "runtime/buffer.h"
+#include "runtime/context.h"
+#include "runtime/descriptor_arena.h"
+#include "runtime/hazard_tracker.h"
+#include "runtime/kernel.h"
+
+namespace oanet::rt {
+
+enum class Access { Read, Write, ReadWrite };
+
+// One storage-buffer binding (binding = its position in the list) or host-step access.
+struct Binding {
+  BufferRange range;
+  Access access = Access::Read;
+};
+
+inline Binding reads(const Buffer& b) { return {whole(b), Access::Read}; }
+inline Binding writes(const Buffer& b) { return {whole(b), Access::Write}; }
+inline Binding read_writes(const Buffer& b) { return {whole(b), Access::ReadWrite}; }
+inline Binding reads(BufferRange r) { return {r, Access::Read}; }
+inline Binding writes(BufferRange r) { return {r, Access::Write}; }
+inline Binding read_writes(BufferRange r) { return {r, Access::ReadWrite}; }
+
+struct GraphOptions {
+  // Per-node GPU timestamps (ignored where the device has none; see Graph::profiling()).
+  bool profile = false;
+  // Tests only: false records no hazard barriers, so synchronization validation must complain.
+  bool emit_barriers = true;
+};
+
+struct NodeTiming {
+  std::string label;
+  double milliseconds = 0.0;
+};
+
+class Graph {
+ public:
+  explicit Graph(Context& context, GraphOptions options = {});
+  ~Graph();
+  Graph(const Graph&) = delete;
+  Graph& operator=(const Graph&) = delete;
+
+  // Records a dispatch of |kernel| with |bindings| (binding i = bindings[i]; their count must match
+  // the shader's) and |push| (a trivially copyable struct laid out like the shader's push-constant
+  // block, at most 128 bytes). Checks binding alignment and size, push size and group counts
+  // against the device limits now, and creates (or reuses) the pipeline now.
+  template <class Push>
+  void dispatch(const KernelSpec& kernel, std::vector<Binding> bindings, const Push& push,
+                Groups groups, std::string label = {}) {
+    static_assert(std::is_trivially_copyable_v<Push>, "push constants must be a plain struct");
+    dispatch_bytes(kernel, std::move(bindings), &push, sizeof(Push), groups, std::move(label));
+  }
+  void dispatch_bytes(const KernelSpec& kernel, std::vector<Binding> bindings, const void* push,
+                      std::size_t push_bytes, Groups groups, std::string label = {});
+  // dst = src (equal sizes).
+  void copy(BufferRange src, BufferRange dst, std::string label = {});
+  // Every 32-bit word of |dst| = |word| (0 gives float 0.0f). Offset and size multiples of 4.
+  void fill(BufferRange dst, std::uint32_t word, std::string label = {});
+  // Ends the current segment; run() calls |step| after it completed and before the next segment.
+  // |host_access| lists what the step reads and writes; each must be a HostShared buffer.
+  void host_step(std::function<void()> step, std::vector<Binding> host_access,
+                 std::string label = {});
+
+  // Submits every segment in order, running the host steps in between; blocks until done.
+  void run();
+
+  std::size_t node_count() const { return nodes_.size(); }
+  std::size_t segment_count() const;
+  // Barriers inserted for hazards inside segments (fixed once recorded).
+  std::size_t hazard_barrier_count() const { return hazard_barriers_; }
+  bool profiling() const { return query_pool_ != VK_NULL_HANDLE; }
+  // GPU time of each dispatch/copy/fill of the last run(), in node order (empty unless profiling).
+  std::vector<NodeTiming> timings() const;
+
+ private:
+  enum class Kind { Dispatch, Copy, Fill, HostStep };
+  struct Node {
+    Kind kind = Kind::Dispatch;
+    std::string label;
+    const Pipeline* pipeline = nullptr;
+    std::vector<Binding> bindings;
+    std::vector<std::uint8_t> push;
+    Groups groups;
+    std::uint32_t fill_word = 0;
+    std::function<void()> step;
+  };
+  struct Segment {
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    std::function<void()> host_step;  // after this segment; empty for the last
+    std::uint32_t first_query = 0, query_count = 0;
+  };
+
+  void check_binding(const Binding& b, const char* what) const;
+  void record();
+  void record_node(VkCommandBuffer cmd, const Node& node, std::uint32_t* query);
+  void record_barrier_if_needed(VkCommandBuffer cmd, const Node& node);
+  void bind_descriptors(VkCommandBuffer cmd, const Node& node);
+  static std::vector<RangeAccess> accesses_of(const Node& node);
+
+  Context& context_;
+  GraphOptions options_;
+  std::vector<Node> nodes_;
+  std::vector<Segment> segments_;
+  bool recorded_ = false;
+  std::size_t hazard_barriers_ = 0;
+  HazardTracker hazards_;
+  std::unique_ptr<DescriptorArena> descriptors_;
+  VkQueryPool query_pool_ = VK_NULL_HANDLE;
+  std::vector<std::string> timed_labels_;
+};
+
+}  // namespace oanet::rt

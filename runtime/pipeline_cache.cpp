@@ -1,0 +1,118 @@
+#include "runtime/pipeline_cache.h"
+
+#include <algorithm>
+#include <tuple>
+
+#include "runtime/errors.h"
+
+namespace oanet::rt {
+namespace {
+
+// SPIR-V: OpDecorate = 71, decoration Binding = 33. Bindings are dense from 0 in our shaders.
+std::uint32_t count_bindings(const std::uint32_t* words, std::size_t count) {
+  std::uint32_t bindings = 0;
+  for (std::size_t i = 5; i < count;) {
+    const std::uint32_t op = words[i] & 0xffffu, length = words[i] >> 16;
+    if (length == 0) break;
+    if (op == 71 && length >= 4 && words[i + 2] == 33) bindings = std::max(bindings, words[i + 3] + 1);
+    i += length;
+  }
+  return bindings;
+}
+
+}  // namespace
+
+bool PipelineCache::KeyLess::operator()(const KernelSpec& a, const KernelSpec& b) const {
+  return std::tie(a.shader, a.local_size, a.constants) < std::tie(b.shader, b.local_size, b.constants);
+}
+
+std::uint32_t PipelineCache::binding_count(ShaderId shader) {
+  const auto& binary = shaders::shader_binary(shader);
+  return count_bindings(binary.words, binary.size_bytes / 4);
+}
+
+PipelineCache::PipelineCache(VkDevice device, const DeviceInfo& info, bool push_descriptors)
+    : device_(device),
+      info_(info),
+      push_descriptors_(push_descriptors),
+      push_bytes_(std::min<std::uint32_t>(info.max_push_constants_bytes, 128)) {}
+
+PipelineCache::~PipelineCache() {
+  for (auto& [spec, p] : pipelines_) vkDestroyPipeline(device_, p.pipeline, nullptr);
+  for (auto& [n, l] : layouts_) {
+    vkDestroyPipelineLayout(device_, l.layout, nullptr);
+    vkDestroyDescriptorSetLayout(device_, l.set_layout, nullptr);
+  }
+}
+
+const PipelineCache::Layout& PipelineCache::layout_for(std::uint32_t bindings) {
+  auto found = layouts_.find(bindings);
+  if (found != layouts_.end()) return found->second;
+  std::vector<VkDescriptorSetLayoutBinding> entries(bindings);
+  for (std::uint32_t b = 0; b < bindings; ++b)
+    entries[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+  VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  set_info.flags = push_descriptors_ ? VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR : 0;
+  set_info.bindingCount = bindings;
+  set_info.pBindings = entries.data();
+  Layout layout;
+  vk_check(vkCreateDescriptorSetLayout(device_, &set_info, nullptr, &layout.set_layout),
+           "vkCreateDescriptorSetLayout");
+  VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, push_bytes_};
+  VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  info.setLayoutCount = 1;
+  info.pSetLayouts = &layout.set_layout;
+  info.pushConstantRangeCount = 1;
+  info.pPushConstantRanges = &push;
+  vk_check(vkCreatePipelineLayout(device_, &info, nullptr, &layout.layout), "vkCreatePipelineLayout");
+  return layouts_.emplace(bindings, layout).first->second;
+}
+
+const Pipeline& PipelineCache::get(const KernelSpec& spec) {
+  auto found = pipelines_.find(spec);
+  if (found != pipelines_.end()) return found->second;
+  const shaders::ShaderBinary& binary = shaders::shader_binary(spec.shader);
+  const auto& ls = spec.local_size;
+  const std::uint64_t invocations = std::uint64_t{ls[0]} * ls[1] * ls[2];
+  for (int i = 0; i < 3; ++i)
+    OANET_CHECK(ls[i] >= 1 && ls[i] <= info_.max_workgroup_size[i], "kernel ", binary.name,
+                ": local size ", ls[0], "x", ls[1], "x", ls[2], " exceeds maxComputeWorkGroupSize[",
+                i, "] = ", info_.max_workgroup_size[i], " of ", info_.name);
+  OANET_CHECK(invocations <= info_.max_workgroup_invocations, "kernel ", binary.name, ": local size ",
+              ls[0], "x", ls[1], "x", ls[2], " exceeds maxComputeWorkGroupInvocations = ",
+              info_.max_workgroup_invocations, " of ", info_.name);
+
+  Pipeline p;
+  p.name = binary.name;
+  p.binding_count = count_bindings(binary.words, binary.size_bytes / 4);
+  const Layout& layout = layout_for(p.binding_count);
+  p.layout = layout.layout;
+  p.set_layout = layout.set_layout;
+
+  std::vector<std::uint32_t> values = {ls[0], ls[1], ls[2]};
+  values.insert(values.end(), spec.constants.begin(), spec.constants.end());
+  std::vector<VkSpecializationMapEntry> entries(values.size());
+  for (std::uint32_t i = 0; i < values.size(); ++i) entries[i] = {i, i * 4, 4};
+  VkSpecializationInfo special{static_cast<std::uint32_t>(entries.size()), entries.data(),
+                               values.size() * 4, values.data()};
+
+  VkShaderModuleCreateInfo module_info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  module_info.codeSize = binary.size_bytes;
+  module_info.pCode = binary.words;
+  VkShaderModule module = VK_NULL_HANDLE;
+  vk_check(vkCreateShaderModule(device_, &module_info, nullptr, &module), "vkCreateShaderModule");
+  VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  info.stage.module = module;
+  info.stage.pName = "main";
+  info.stage.pSpecializationInfo = &special;
+  info.layout = p.layout;
+  const VkResult result =
+      vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &p.pipeline);
+  vkDestroyShaderModule(device_, module, nullptr);
+  vk_check(result, "vkCreateComputePipelines");
+  return pipelines_.emplace(spec, p).first->second;
+}
+
+}  // namespace oanet::rt

@@ -1,0 +1,59 @@
+// One VkPipeline per KernelSpec (shader + specialization constants), created on first use and kept
+// for the context's lifetime. All pipelines with the same number of storage-buffer bindings share
+// one descriptor-set layout and pipeline layout; the layout's push-constant range is the device's
+// maxPushConstantsSize capped at 128 bytes (the portable minimum), and a shader's bindings are read
+// from its SPIR-V, so a dispatch with the wrong number of bindings is an error, not a crash.
+#pragma once
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "runtime/device_info.h"
+#include "runtime/kernel.h"
+#include "runtime/vulkan_api.h"
+
+namespace oanet::rt {
+
+struct Pipeline {
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+  std::uint32_t binding_count = 0;
+  const char* name = "";
+};
+
+class PipelineCache {
+ public:
+  PipelineCache(VkDevice device, const DeviceInfo& info, bool push_descriptors);
+  ~PipelineCache();
+  PipelineCache(const PipelineCache&) = delete;
+  PipelineCache& operator=(const PipelineCache&) = delete;
+
+  // The pipeline of |spec|, created on first use. Throws when the local size exceeds the device's
+  // workgroup limits (the message names the shader and the limit).
+  const Pipeline& get(const KernelSpec& spec);
+  std::uint32_t push_constant_bytes() const { return push_bytes_; }
+  std::size_t size() const { return pipelines_.size(); }
+  // Storage-buffer bindings the shader declares (from its SPIR-V).
+  static std::uint32_t binding_count(ShaderId shader);
+
+ private:
+  struct Layout {
+    VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+    VkPipelineLayout layout = VK_NULL_HANDLE;
+  };
+  const Layout& layout_for(std::uint32_t bindings);
+  struct KeyLess {
+    bool operator()(const KernelSpec& a, const KernelSpec& b) const;
+  };
+
+  VkDevice device_;
+  DeviceInfo info_;
+  bool push_descriptors_;
+  std::uint32_t push_bytes_;
+  std::map<std::uint32_t, Layout> layouts_;
+  std::map<KernelSpec, Pipeline, KeyLess> pipelines_;
+};
+
+}  // namespace oanet::rt
