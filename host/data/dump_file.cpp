@@ -84,13 +84,13 @@ std::array<float, K> to_array(const std::vector<float>& v) {
   return a;
 }
 
-void check_record(const PairRecord& p) {
+void check_record(const PairRecord& p, const std::string& where) {
   const auto n = static_cast<std::size_t>(p.points);
-  OANET_CHECK(p.points >= kMinCorrespondences, "pair has ", p.points,
+  OANET_CHECK(p.points >= kMinCorrespondences, where, ": the pair has ", p.points,
               " correspondences, at least ", kMinCorrespondences, " are needed");
   OANET_CHECK(p.xs.size() == 4 * n && p.ys.size() == n && p.ratios.size() == n &&
                   p.mutuals.size() == n,
-              "pair fields disagree with its ", p.points, " points: xs ", p.xs.size(), ", ys ",
+              where, ": the fields disagree with its ", p.points, " points: xs ", p.xs.size(), ", ys ",
               p.ys.size(), ", ratios ", p.ratios.size(), ", mutuals ", p.mutuals.size());
 }
 
@@ -99,7 +99,7 @@ void check_record(const PairRecord& p) {
 DumpWriter::DumpWriter(const std::string& path) : file_(path, Hdf5File::Mode::kTruncate) {}
 
 void DumpWriter::append(const PairRecord& p) {
-  check_record(p);
+  check_record(p, file_.path() + ": pair " + std::to_string(count_));
   const std::int64_t n = p.points, i = count_;
   file_.write(dataset_path("xs", i), p.xs.data(), {1, n, 4});
   file_.write(dataset_path("ys", i), p.ys.data(), {n, 1});

@@ -1,0 +1,88 @@
+#include "host/data/pairs_file.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "host/core/error.h"
+
+namespace oanet {
+namespace {
+
+double parse_number(const std::string& token, const std::string& where, int index) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(token, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  OANET_CHECK(used == token.size() && std::isfinite(v), where, ": field ", index, " '", token,
+              "' is not a finite number");
+  return v;
+}
+
+template <std::size_t K>
+std::array<double, K> numbers(const std::vector<std::string>& tok, int first,
+                              const std::string& where) {
+  std::array<double, K> a{};
+  for (std::size_t i = 0; i < K; ++i)
+    a[i] = parse_number(tok[first + i], where, first + static_cast<int>(i));
+  return a;
+}
+
+void check_intrinsics(const std::array<double, 9>& K, const char* name, const std::string& where) {
+  OANET_CHECK(K[0] != 0 && K[4] != 0 && K[3] == 0 && K[6] == 0 && K[7] == 0 && K[8] == 1, where,
+              ": ", name, " is not an intrinsics matrix [fx s cx; 0 fy cy; 0 0 1] with fx, fy != 0");
+}
+
+PairEntry parse_line(const std::vector<std::string>& tok, const std::string& where, int line) {
+  PairEntry e;
+  e.line = line;
+  e.image0 = tok[0];
+  e.image1 = tok[1];
+  for (int i = 2; i < 4; ++i)
+    OANET_CHECK(parse_number(tok[i], where, i) == 0, where, ": field ", i, " (EXIF rotation) is ",
+                tok[i], "; only 0 is supported: rotate the image and its K first");
+  e.K0 = numbers<9>(tok, 4, where);
+  e.K1 = numbers<9>(tok, 13, where);
+  check_intrinsics(e.K0, "K0 (fields 4-12)", where);
+  check_intrinsics(e.K1, "K1 (fields 13-21)", where);
+  const std::array<double, 16> T = numbers<16>(tok, 22, where);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) e.R[r * 3 + c] = T[r * 4 + c];
+    e.t[r] = T[r * 4 + 3];
+  }
+  return e;
+}
+
+}  // namespace
+
+std::vector<PairEntry> parse_pairs(const std::string& text, const std::string& path) {
+  std::vector<PairEntry> pairs;
+  std::istringstream in(text);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    std::istringstream fields(line);
+    std::vector<std::string> tok;
+    for (std::string s; fields >> s;) tok.push_back(s);
+    if (tok.empty() || tok[0][0] == '#') continue;
+    const std::string where = path + ", line " + std::to_string(number);
+    OANET_CHECK(static_cast<int>(tok.size()) == kPairsFileTokens, where, ": ", tok.size(),
+                " fields, expected ", kPairsFileTokens,
+                " (name0 name1 rot0 rot1, K0 and K1 as 9 numbers each, T_0to1 as 16 numbers)");
+    pairs.push_back(parse_line(tok, where, number));
+  }
+  OANET_CHECK(!pairs.empty(), path, ": no pairs in the file");
+  return pairs;
+}
+
+std::vector<PairEntry> read_pairs_file(const std::string& path) {
+  std::ifstream in(path);
+  OANET_CHECK(in.good(), "cannot read the pairs file '", path, "': check the path");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_pairs(text.str(), path);
+}
+
+}  // namespace oanet

@@ -1,0 +1,61 @@
+#include "host/data/sift_matching.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "host/core/error.h"
+
+namespace oanet {
+
+cv::Mat load_image(const std::string& path) {
+  OANET_CHECK(std::filesystem::is_regular_file(path), "image '", path,
+              "' does not exist: check the images folder and the names in the pairs file");
+  cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
+  OANET_CHECK(!image.empty(), "image '", path,
+              "' cannot be decoded (corrupt, truncated or not an image format OpenCV reads)");
+  return image;
+}
+
+ImageFeatures extract_sift(const cv::Mat& image, const SiftOptions& options,
+                           const std::string& name) {
+  cv::Ptr<cv::SIFT> sift =
+      cv::SIFT::create(options.features, options.octave_layers, options.contrast_threshold);
+  std::vector<cv::KeyPoint> keypoints;
+  ImageFeatures f;
+  sift->detectAndCompute(image, cv::noArray(), keypoints, f.descriptors);
+  OANET_CHECK(keypoints.size() >= 2, "image '", name, "': SIFT found ", keypoints.size(),
+              " keypoints, at least 2 are needed to match (is the image blank?)");
+  f.points.reserve(keypoints.size());
+  for (const cv::KeyPoint& k : keypoints) f.points.push_back(k.pt);
+  return f;
+}
+
+NearestMatches match_nearest(const ImageFeatures& image1, const ImageFeatures& image2) {
+  OANET_CHECK(image2.descriptors.rows >= 2, "matching needs at least 2 keypoints in image 2, got ",
+              image2.descriptors.rows);
+  cv::BFMatcher matcher(cv::NORM_L2);
+  std::vector<std::vector<cv::DMatch>> forward;  // N1 × 2
+  matcher.knnMatch(image1.descriptors, image2.descriptors, forward, 2);
+  std::vector<cv::DMatch> backward;  // N2
+  matcher.match(image2.descriptors, image1.descriptors, backward);
+  std::vector<int> back(static_cast<std::size_t>(image2.descriptors.rows), -1);
+  for (const cv::DMatch& m : backward) back[static_cast<std::size_t>(m.queryIdx)] = m.trainIdx;
+
+  NearestMatches out;
+  const std::size_t n = forward.size();
+  out.nearest.resize(n);
+  out.ratio.resize(n);
+  out.mutual.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const cv::DMatch& first = forward[i][0];
+    const cv::DMatch& second = forward[i][1];
+    out.nearest[i] = first.trainIdx;
+    out.ratio[i] = first.distance / std::max(second.distance, 1e-10f);
+    out.mutual[i] = back[static_cast<std::size_t>(first.trainIdx)] == static_cast<int>(i) ? 1.f : 0.f;
+  }
+  return out;
+}
+
+}  // namespace oanet

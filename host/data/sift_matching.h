@@ -1,0 +1,41 @@
+// Features and matches as the published dump makes them (dump_match/extract_feature.py and
+// feature_match.py, §5.1): OpenCV SIFT with 2000 features and contrast threshold 1e-5 on the
+// image as read by imread (colour; SIFT converts to grey), every keypoint of image 1 matched to
+// its nearest neighbour in image 2 by L2 descriptor distance, ratio = d1/d2 and the mutual check,
+// with no filtering.
+#pragma once
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace oanet {
+
+struct SiftOptions {
+  int features = 2000;
+  int octave_layers = 3;             // OpenCV default
+  double contrast_threshold = 1e-5;  // published: so low that ~2000 keypoints are always found
+};
+
+struct ImageFeatures {
+  std::vector<cv::Point2f> points;  // N keypoint positions, pixels (pixel centres at integers)
+  cv::Mat descriptors;              // N×128 CV_32F, plain SIFT
+};
+
+// cv::imread in colour. Errors name the path: a missing file, or one OpenCV cannot decode.
+cv::Mat load_image(const std::string& path);
+
+// |name| is used in errors (an image with too few keypoints to match).
+ImageFeatures extract_sift(const cv::Mat& image, const SiftOptions& options,
+                           const std::string& name);
+
+struct NearestMatches {
+  std::vector<int> nearest;    // N1: index into image 2's keypoints
+  std::vector<float> ratio;    // N1: d(1st) / max(d(2nd), 1e-10)
+  std::vector<float> mutual;   // N1: 1 if image 2's nearest neighbour in image 1 is this point
+};
+
+// Brute-force L2 matching from image 1 to image 2 (and back, for the mutual check). Image 2 needs
+// at least 2 keypoints (for the ratio).
+NearestMatches match_nearest(const ImageFeatures& image1, const ImageFeatures& image2);
+
+}  // namespace oanet
