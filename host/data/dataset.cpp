@@ -9,7 +9,8 @@ namespace oanet {
 namespace {
 
 bool keep(const PairRecord& r, const DataOptions& o, std::int64_t i) {
-  if (o.use_ratio == 1 && !(r.ratios[i] < o.ratio_threshold)) return false;
+  // numpy compares the float32 ratios with 0.8 in float32: so do we.
+  if (o.use_ratio == 1 && !(r.ratios[i] < static_cast<float>(o.ratio_threshold))) return false;
   if (o.use_mutual == 1 && !(r.mutuals[i] > 0.5f)) return false;
   return true;
 }
