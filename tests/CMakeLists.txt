@@ -25,7 +25,7 @@ function(oanet_test_suite folder)
 endfunction()
 
 oanet_test_suite(core      LABEL cpu    LIBS oanet_core)
-oanet_test_suite(geometry  LABEL cpu    LIBS oanet_geometry)
+oanet_test_suite(geometry  LABEL cpu    LIBS oanet_geometry oanet_reference)  # + losses, Adam
 oanet_test_suite(reference LABEL cpu    LIBS oanet_reference)
 oanet_test_suite(dataset   LABEL cpu    LIBS oanet_data oanet_eval)
 oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)

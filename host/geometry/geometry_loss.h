@@ -4,6 +4,7 @@
 // and E_gt = [t]× R, unit Frobenius norm, row-major.
 #pragma once
 #include <cstdint>
+#include <type_traits>
 
 namespace oanet {
 
@@ -12,10 +13,11 @@ template <class T>
 void essential_from_pose(const T* R, const T* t, T* e);
 
 // |virt|: B×V×4, |e_hat|: B×9. Returns L_geo (unweighted). If |d_e_hat| is non-null, writes
-// dL_geo/de_hat (B×9, overwrite).
+// dL_geo/de_hat (B×9, overwrite); its type does not take part in deduction, so nullptr works.
+// The gradient flows where episym < margin and is zero where it is clamped.
 template <class T>
 T geometry_loss(const T* virt, const T* e_hat, std::int64_t batch, std::int64_t n_virtual,
-                double margin, T* d_e_hat);
+                double margin, std::type_identity_t<T>* d_e_hat);
 
 // |e_gt|, |e_hat|: B×9. Returns L_2.
 template <class T>
