@@ -95,6 +95,7 @@ class Graph {
   // Submits every segment in order, running the host steps in between; blocks until done.
   void run();
 
+  Context& context() const { return context_; }
   std::size_t node_count() const { return nodes_.size(); }
   std::size_t segment_count() const;
   // Barriers inserted for hazards inside segments (fixed once recorded).

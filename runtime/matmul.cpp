@@ -1,0 +1,96 @@
+#include "runtime/matmul.h"
+
+#include <algorithm>
+
+#include "runtime/errors.h"
+
+namespace oanet::rt {
+namespace {
+
+std::uint64_t shared_bytes(const MatmulConfig& c) {
+  return c.bk == 0 ? 8 : 4ull * (c.bk * c.wg_y * c.tm + 1 + c.bk * c.wg_x * c.tn + 1);
+}
+
+// Highest element index + 1 that a row-major stored operand touches, per batch entry.
+std::uint64_t extent(std::uint64_t rows, std::uint64_t cols, std::uint64_t ld) {
+  return (rows - 1) * ld + cols;
+}
+
+void check_fits(const char* name, std::uint64_t offset, std::uint64_t stride, std::uint32_t batch,
+                std::uint64_t per_entry, const BufferRange& range) {
+  const std::uint64_t needed = offset + std::uint64_t{batch - 1} * stride + per_entry;
+  OANET_CHECK(needed * sizeof(float) <= range.size, "matmul: operand ", name, " needs ",
+              needed, " floats but its range holds ", range.size / sizeof(float));
+}
+
+}  // namespace
+
+std::string MatmulConfig::describe() const {
+  return detail::concat(bk == 0 ? "register-blocked" : "shared-memory tiled", ", workgroup ", wg_x,
+                        "x", wg_y, ", ", tm, "x", tn, " outputs per invocation",
+                        bk == 0 ? "" : detail::concat(", K tile ", bk));
+}
+
+void check_matmul_config(const MatmulConfig& c, const DeviceInfo& d) {
+  OANET_CHECK(c.wg_x >= 1 && c.wg_y >= 1 && c.tm >= 1 && c.tn >= 1, "matmul config ", c.describe(),
+              ": every size must be at least 1");
+  OANET_CHECK(c.wg_x * c.wg_y <= d.max_workgroup_invocations && c.wg_x <= d.max_workgroup_size[0] &&
+                  c.wg_y <= d.max_workgroup_size[1],
+              "matmul config ", c.describe(), " exceeds the workgroup limits of ", d.name);
+  OANET_CHECK(shared_bytes(c) <= d.max_shared_memory_bytes, "matmul config ", c.describe(),
+              " needs ", shared_bytes(c), " bytes of shared memory; ", d.name, " has ",
+              d.max_shared_memory_bytes);
+}
+
+MatmulConfig matmul_config_for(const DeviceInfo& d) {
+  MatmulConfig c;
+  if (d.type == VK_PHYSICAL_DEVICE_TYPE_CPU) {
+    c = {16, 8, 4, 4, 0};
+  } else {
+    c = {16, 16, 4, 4, 16};
+  }
+  // Shrink to the device: halve the workgroup, then the K tile, until it fits.
+  while (c.wg_x * c.wg_y > d.max_workgroup_invocations && c.wg_y > 1) c.wg_y /= 2;
+  while (c.wg_x * c.wg_y > d.max_workgroup_invocations && c.wg_x > 1) c.wg_x /= 2;
+  while (shared_bytes(c) > d.max_shared_memory_bytes && c.bk > 1) c.bk /= 2;
+  check_matmul_config(c, d);
+  return c;
+}
+
+double matmul_flops(const MatmulOp& op) {
+  return 2.0 * op.m * op.n * double(op.k) * op.batch;
+}
+
+void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange b, BufferRange c,
+                   const BufferRange* bias, const MatmulConfig* config) {
+  OANET_CHECK(op.m > 0 && op.n > 0 && op.k > 0 && op.batch > 0, "matmul: M=", op.m, " N=", op.n,
+              " K=", op.k, " batch=", op.batch, " must all be positive");
+  const std::uint32_t lda = op.lda ? op.lda : (op.transpose_a ? op.m : op.k);
+  const std::uint32_t ldb = op.ldb ? op.ldb : (op.transpose_b ? op.k : op.n);
+  const std::uint32_t ldc = op.ldc ? op.ldc : op.n;
+  const std::uint32_t stride_c = op.batch_stride_c ? op.batch_stride_c : op.m * ldc;
+  const std::uint64_t a_rows = op.transpose_a ? op.k : op.m, a_cols = op.transpose_a ? op.m : op.k;
+  const std::uint64_t b_rows = op.transpose_b ? op.n : op.k, b_cols = op.transpose_b ? op.k : op.n;
+  OANET_CHECK(lda >= a_cols && ldb >= b_cols && ldc >= op.n, "matmul: leading dimensions lda=", lda,
+              " ldb=", ldb, " ldc=", ldc, " are shorter than the stored rows");
+  check_fits("A", op.offset_a, op.batch_stride_a, op.batch, extent(a_rows, a_cols, lda), a);
+  check_fits("B", op.offset_b, op.batch_stride_b, op.batch, extent(b_rows, b_cols, ldb), b);
+  check_fits("C", op.offset_c, stride_c, op.batch, extent(op.m, op.n, ldc), c);
+  if (bias) check_fits("bias", op.offset_bias, 0, 1, op.m, *bias);
+
+  const MatmulConfig cfg = config ? *config : matmul_config_for(graph.context().device());
+  check_matmul_config(cfg, graph.context().device());
+  const MatmulPush push{op.m,       op.n,       op.k,        lda,         ldb,
+                        ldc,        op.batch_stride_a, op.batch_stride_b, stride_c,
+                        op.offset_a, op.offset_b, op.offset_c, op.offset_bias, op.beta};
+  KernelSpec kernel(bias ? ShaderId::matmul_bias : ShaderId::matmul, {cfg.wg_x, cfg.wg_y, 1},
+                    {cfg.tm, cfg.tn, op.transpose_a ? 1u : 0u, op.transpose_b ? 1u : 0u, cfg.bk});
+  std::vector<Binding> bindings = {reads(a), reads(b),
+                                   op.beta != 0.0f ? read_writes(c) : writes(c)};
+  if (bias) bindings.push_back(reads(*bias));
+  const Groups groups{groups_for(op.n, cfg.wg_x * cfg.tn), groups_for(op.m, cfg.wg_y * cfg.tm),
+                      op.batch};
+  graph.dispatch(kernel, std::move(bindings), push, groups);
+}
+
+}  // namespace oanet::rt

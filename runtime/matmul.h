@@ -1,0 +1,63 @@
+// Recording the batched matmul kernel (shaders/matmul.comp, matmul_bias with a bias):
+//   C[b] = op(A[b]) · op(B[b]) + beta · C[b]  (+ bias[m]),   b < batch
+// with op(A) M×K, op(B) K×N, C M×N, row-major, float32. A 1×1 convolution of a batch of samples is
+// one call: A = W (C_out×C_in, batch_stride_a = 0), B = X (C_in×N per sample), C = Y.
+// Backward: dX = Wᵀ·dY (transpose_a), dW_b = dY_b·X_bᵀ (transpose_b; then sum over b).
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "runtime/device_info.h"
+#include "runtime/graph.h"
+
+namespace oanet::rt {
+
+struct MatmulOp {
+  std::uint32_t m = 0, n = 0, k = 0;
+  std::uint32_t batch = 1;
+  bool transpose_a = false;  // A is stored K×M
+  bool transpose_b = false;  // B is stored N×K
+  // Elements between consecutive stored rows; 0 means packed (the stored row length).
+  std::uint32_t lda = 0, ldb = 0, ldc = 0;
+  // Elements between batch entries. 0 for A or B means the same matrix for every b (shared
+  // weights); 0 for C means packed (M·ldc), since batch entries must not share outputs.
+  std::uint32_t batch_stride_a = 0, batch_stride_b = 0, batch_stride_c = 0;
+  // Element offsets of batch entry 0 inside the bound ranges (no alignment requirement).
+  std::uint32_t offset_a = 0, offset_b = 0, offset_c = 0, offset_bias = 0;
+  // C is read (and declared read-write) only when beta != 0.
+  float beta = 0.0f;
+};
+
+// The tile configuration; see shaders/matmul.comp. bk = 0 is register-blocked.
+struct MatmulConfig {
+  std::uint32_t wg_x = 16, wg_y = 8;  // invocations per workgroup
+  std::uint32_t tm = 4, tn = 4;       // outputs per invocation
+  std::uint32_t bk = 0;               // K depth of the shared-memory tiles, 0 = none
+  std::string describe() const;       // "register-blocked 16x8 wg, 4x4 per thread"
+};
+
+// The configuration for |device|: register-blocked on CPU devices (lavapipe, where shared-memory
+// barriers are expensive; measured in docs/PERFORMANCE.md), shared-memory tiles on GPUs; shrunk to
+// the device's workgroup and shared-memory limits.
+MatmulConfig matmul_config_for(const DeviceInfo& device);
+// Throws unless |config| fits |device| (invocations, workgroup size, shared memory).
+void check_matmul_config(const MatmulConfig& config, const DeviceInfo& device);
+
+// The push-constant block of shaders/matmul.comp, in its declaration order.
+struct MatmulPush {
+  std::uint32_t m, n, k;
+  std::uint32_t lda, ldb, ldc;
+  std::uint32_t stride_a, stride_b, stride_c;
+  std::uint32_t offset_a, offset_b, offset_c, offset_bias;
+  float beta;
+};
+
+// Records |op| into |graph|. |bias| (M floats, optional) selects matmul_bias. Checks that every
+// operand fits its range. |config| defaults to matmul_config_for(the graph's device).
+void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange b, BufferRange c,
+                   const BufferRange* bias = nullptr, const MatmulConfig* config = nullptr);
+
+// 2·M·N·K·batch.
+double matmul_flops(const MatmulOp& op);
+
+}  // namespace oanet::rt

@@ -1,0 +1,121 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Batched matrix multiply, the core of every 1×1 convolution and of its backward passes:
+//   C[b] = op(A[b]) · op(B[b]) + beta · C[b]  (+ bias[m] with HAS_BIAS),   b < batch
+// op(A) is M×K, op(B) is K×N, C is M×N; all row-major with leading dimensions. Conv forward:
+// A = W (C_out×C_in, batch stride 0), B = X_b (C_in×N); dX = Wᵀ·dY (TRANS_A); dW_b = dY_b·X_bᵀ
+// (TRANS_B). C is read only when beta != 0. Accumulation is float32, in k order.
+// Bindings:
+//   0 a     op(A) storage, batch × (M×K or K×M)
+//   1 b     op(B) storage, batch × (K×N or N×K)
+//   2 c     batch × M×N   output (overwritten, or beta-accumulated)
+//   3 bias  M             (matmul_bias only)
+// Workgroup: WG_X × WG_Y invocations, each computing TM×TN outputs strided by the workgroup
+// (rows m0 + ty + i·WG_Y, cols n0 + tx + j·WG_X), so a workgroup covers (WG_Y·TM)×(WG_X·TN).
+// BK = 0: register-blocked, operands read straight from the buffers (fastest where shared-memory
+// barriers are expensive, e.g. lavapipe). BK > 0: operands staged through shared memory in K tiles
+// of BK. The host picks per device (runtime/matmul.cpp); nothing assumes a subgroup size.
+layout(local_size_x_id = 0, local_size_y_id = 1, local_size_z = 1) in;
+layout(constant_id = 0) const uint WG_X = 16;
+layout(constant_id = 1) const uint WG_Y = 8;
+layout(constant_id = 3) const uint TM = 4;
+layout(constant_id = 4) const uint TN = 4;
+layout(constant_id = 5) const uint TRANS_A = 0;
+layout(constant_id = 6) const uint TRANS_B = 0;
+layout(constant_id = 7) const uint BK = 0;
+
+#include "common/matmul_indexing.glsl"
+
+layout(set = 0, binding = 0) readonly buffer A { float a[]; };
+layout(set = 0, binding = 1) readonly buffer B { float b[]; };
+layout(set = 0, binding = 2) buffer C { float c[]; };
+#ifdef HAS_BIAS
+layout(set = 0, binding = 3) readonly buffer Bias { float bias[]; };
+#endif
+
+layout(push_constant) uniform Push {
+  uint M, N, K;
+  uint lda, ldb, ldc;
+  uint stride_a, stride_b, stride_c;  // elements between batch entries (0: shared operand)
+  uint offset_a, offset_b, offset_c, offset_bias;  // element offsets of batch entry 0
+  float beta;
+} pc;
+
+const uint BM = WG_Y * TM;
+const uint BN = WG_X * TN;
+// One element when BK = 0 (register-blocked): the arrays are then unused.
+shared float a_tile[BK * BM + 1];  // [k][m], BK×BM
+shared float b_tile[BK * BN + 1];  // [k][n], BK×BN
+
+float acc[TM][TN];
+
+void multiply_from_buffers(uint base_a, uint base_b, uint m0, uint n0) {
+  const uint tx = gl_LocalInvocationID.x, ty = gl_LocalInvocationID.y;
+  uint rows[TM], cols[TN];
+  // Out-of-range rows/cols read a valid clamped element; their results are never stored.
+  for (uint i = 0; i < TM; ++i) rows[i] = min(m0 + ty + i * WG_Y, pc.M - 1);
+  for (uint j = 0; j < TN; ++j) cols[j] = min(n0 + tx + j * WG_X, pc.N - 1);
+  for (uint k = 0; k < pc.K; ++k) {
+    float av[TM], bv[TN];
+    for (uint i = 0; i < TM; ++i) av[i] = a[a_index(base_a, rows[i], k, pc.lda)];
+    for (uint j = 0; j < TN; ++j) bv[j] = b[b_index(base_b, k, cols[j], pc.ldb)];
+    for (uint i = 0; i < TM; ++i)
+      for (uint j = 0; j < TN; ++j) acc[i][j] = fma(av[i], bv[j], acc[i][j]);
+  }
+}
+
+void multiply_through_shared(uint base_a, uint base_b, uint m0, uint n0) {
+  const uint tx = gl_LocalInvocationID.x, ty = gl_LocalInvocationID.y;
+  const uint lane = gl_LocalInvocationIndex, lanes = WG_X * WG_Y;
+  for (uint k0 = 0; k0 < pc.K; k0 += BK) {
+    for (uint e = lane; e < BK * BM; e += lanes) {
+      const uint kk = e / BM, mm = e % BM;
+      const uint m = m0 + mm, k = k0 + kk;
+      a_tile[e] = (m < pc.M && k < pc.K) ? a[a_index(base_a, m, k, pc.lda)] : 0.0;
+    }
+    for (uint e = lane; e < BK * BN; e += lanes) {
+      const uint kk = e / BN, nn = e % BN;
+      const uint n = n0 + nn, k = k0 + kk;
+      b_tile[e] = (n < pc.N && k < pc.K) ? b[b_index(base_b, k, n, pc.ldb)] : 0.0;
+    }
+    barrier();
+    for (uint kk = 0; kk < BK; ++kk) {
+      float av[TM], bv[TN];
+      for (uint i = 0; i < TM; ++i) av[i] = a_tile[kk * BM + ty + i * WG_Y];
+      for (uint j = 0; j < TN; ++j) bv[j] = b_tile[kk * BN + tx + j * WG_X];
+      for (uint i = 0; i < TM; ++i)
+        for (uint j = 0; j < TN; ++j) acc[i][j] = fma(av[i], bv[j], acc[i][j]);
+    }
+    barrier();
+  }
+}
+
+void main() {
+  const uint batch = gl_WorkGroupID.z;
+  const uint m0 = gl_WorkGroupID.y * BM, n0 = gl_WorkGroupID.x * BN;
+  const uint base_a = pc.offset_a + batch * pc.stride_a;
+  const uint base_b = pc.offset_b + batch * pc.stride_b;
+  const uint base_c = pc.offset_c + batch * pc.stride_c;
+  for (uint i = 0; i < TM; ++i)
+    for (uint j = 0; j < TN; ++j) acc[i][j] = 0.0;
+  if (BK == 0) {
+    multiply_from_buffers(base_a, base_b, m0, n0);
+  } else {
+    multiply_through_shared(base_a, base_b, m0, n0);
+  }
+  for (uint i = 0; i < TM; ++i) {
+    const uint m = m0 + gl_LocalInvocationID.y + i * WG_Y;
+    if (m >= pc.M) break;
+    for (uint j = 0; j < TN; ++j) {
+      const uint n = n0 + gl_LocalInvocationID.x + j * WG_X;
+      if (n >= pc.N) break;
+      const uint at = base_c + m * pc.ldc + n;
+      float value = acc[i][j];
+      if (pc.beta != 0.0) value = fma(pc.beta, c[at], value);
+#ifdef HAS_BIAS
+      value += bias[pc.offset_bias + m];
+#endif
+      c[at] = value;
+    }
+  }
+}

@@ -1,0 +1,2 @@
+# Shader variants: the same source compiled with other -D defines (one build rule each).
+oanet_add_shader(matmul_bias ${CMAKE_CURRENT_SOURCE_DIR}/matmul.comp DEFINES HAS_BIAS=1)

@@ -1,0 +1,190 @@
+// The matmul kernel against Eigen (double) on aligned and odd shapes, every transpose, both tile
+// variants, batching with a shared operand, bias, beta accumulation, leading dimensions and offsets.
+//
+// Tolerance: relative error max|gpu − ref| / max|ref| ≤ 1e-5. Float32 accumulation of K terms
+// errs by about √K·2⁻²⁴ relative to the largest output (≈ 3e-6 at K = 2000), so 1e-5 leaves a
+// margin of 3 while catching any indexing error (which gives errors of order 1).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "host/core/error.h"
+#include "runtime/matmul.h"
+#include "tests/runtime/vulkan_test_context.h"
+#include "tests/support/compare.h"
+
+namespace oanet::test {
+namespace {
+
+constexpr double kTolerance = 1e-5;
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// The stored (possibly transposed) operand as a row-major rows×cols matrix with leading dim ld.
+RowMatrix stored(const std::vector<float>& v, std::size_t base, std::size_t rows, std::size_t cols,
+                 std::size_t ld) {
+  RowMatrix m(rows, cols);
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t c = 0; c < cols; ++c) m(r, c) = v[base + r * ld + c];
+  return m;
+}
+
+struct Case {
+  rt::MatmulOp op;
+  bool with_bias = false;
+};
+
+// Runs |c| on the device and checks every output element (and that padding is untouched).
+void check_case(rt::Context& ctx, const Case& c, const rt::MatmulConfig* config, std::uint32_t seed) {
+  const rt::MatmulOp& op = c.op;
+  const std::size_t a_rows = op.transpose_a ? op.k : op.m, a_cols = op.transpose_a ? op.m : op.k;
+  const std::size_t b_rows = op.transpose_b ? op.n : op.k, b_cols = op.transpose_b ? op.k : op.n;
+  const std::size_t lda = op.lda ? op.lda : a_cols, ldb = op.ldb ? op.ldb : b_cols;
+  const std::size_t ldc = op.ldc ? op.ldc : op.n;
+  const std::size_t stride_c = op.batch_stride_c ? op.batch_stride_c : op.m * ldc;
+  const std::size_t a_size = op.offset_a + (op.batch - 1) * op.batch_stride_a + a_rows * lda;
+  const std::size_t b_size = op.offset_b + (op.batch - 1) * op.batch_stride_b + b_rows * ldb;
+  const std::size_t c_size = op.offset_c + (op.batch - 1) * stride_c + op.m * ldc;
+  const auto a = random_vector<float>(a_size, seed);
+  const auto b = random_vector<float>(b_size, seed + 1);
+  const auto c0 = random_vector<float>(c_size, seed + 2);
+  const auto bias = random_vector<float>(op.offset_bias + op.m, seed + 3);
+
+  rt::Buffer a_buf = ctx.allocate_array<float>(a_size), b_buf = ctx.allocate_array<float>(b_size);
+  rt::Buffer c_buf = ctx.allocate_array<float>(c_size);
+  rt::Buffer bias_buf = ctx.allocate_array<float>(bias.size());
+  ctx.upload(a_buf, a);
+  ctx.upload(b_buf, b);
+  ctx.upload(c_buf, c0);
+  ctx.upload(bias_buf, bias);
+  rt::Graph g(ctx);
+  const rt::BufferRange bias_range = rt::whole(bias_buf);
+  rt::record_matmul(g, op, rt::whole(a_buf), rt::whole(b_buf), rt::whole(c_buf),
+                    c.with_bias ? &bias_range : nullptr, config);
+  g.run();
+  const auto out = ctx.download<float>(c_buf);
+
+  std::vector<double> expected(c0.begin(), c0.end());  // untouched padding stays c0
+  for (std::uint32_t batch = 0; batch < op.batch; ++batch) {
+    RowMatrix A = stored(a, op.offset_a + batch * op.batch_stride_a, a_rows, a_cols, lda);
+    RowMatrix B = stored(b, op.offset_b + batch * op.batch_stride_b, b_rows, b_cols, ldb);
+    if (op.transpose_a) A.transposeInPlace();
+    if (op.transpose_b) B.transposeInPlace();
+    const RowMatrix C = A * B;
+    const std::size_t base = op.offset_c + batch * stride_c;
+    for (std::size_t m = 0; m < op.m; ++m)
+      for (std::size_t n = 0; n < op.n; ++n) {
+        double value = C(m, n) + op.beta * double(c0[base + m * ldc + n]);
+        if (c.with_bias) value += bias[op.offset_bias + m];
+        expected[base + m * ldc + n] = value;
+      }
+  }
+  EXPECT_LE(relative_error(out, expected), kTolerance)
+      << "M=" << op.m << " N=" << op.n << " K=" << op.k << " batch=" << op.batch
+      << " transA=" << op.transpose_a << " transB=" << op.transpose_b
+      << (config ? " config " + config->describe() : std::string());
+}
+
+rt::MatmulOp shape(std::uint32_t m, std::uint32_t k, std::uint32_t n, bool ta = false,
+                   bool tb = false) {
+  rt::MatmulOp op;
+  op.m = m;
+  op.n = n;
+  op.k = k;
+  op.transpose_a = ta;
+  op.transpose_b = tb;
+  return op;
+}
+
+const rt::MatmulConfig kRegisterBlocked{16, 8, 4, 4, 0};
+const rt::MatmulConfig kSharedTiled{16, 16, 4, 4, 16};
+const rt::MatmulConfig kOddTiles{8, 4, 3, 5, 7};  // nothing divides anything
+
+class MatmulTest : public VulkanTest {};
+
+TEST_F(MatmulTest, OneByOne) { check_case(ctx(), {shape(1, 1, 1)}, nullptr, 1); }
+
+TEST_F(MatmulTest, SmallOddShapeEveryTransposeEveryVariant) {
+  std::uint32_t seed = 10;
+  for (const rt::MatmulConfig* config : {&kRegisterBlocked, &kSharedTiled, &kOddTiles})
+    for (bool ta : {false, true})
+      for (bool tb : {false, true}) check_case(ctx(), {shape(7, 13, 5, ta, tb)}, config, seed++);
+}
+
+TEST_F(MatmulTest, ShapesThatAreNotMultiplesOfAnyTile) {
+  std::uint32_t seed = 30;
+  for (const rt::MatmulConfig* config : {&kRegisterBlocked, &kSharedTiled, &kOddTiles}) {
+    check_case(ctx(), {shape(33, 65, 17)}, config, seed++);
+    check_case(ctx(), {shape(129, 3, 257, true, false)}, config, seed++);
+    check_case(ctx(), {shape(61, 127, 67, false, true)}, config, seed++);
+  }
+}
+
+// The two benchmark shapes (M×K×N): W 128×128 times X 128×2000, and W 500×500 times X 500×128.
+TEST_F(MatmulTest, ConvShape128x128x2000) { check_case(ctx(), {shape(128, 128, 2000)}, nullptr, 50); }
+TEST_F(MatmulTest, ConvShape500x500x128) { check_case(ctx(), {shape(500, 500, 128)}, nullptr, 51); }
+TEST_F(MatmulTest, LargeShapesWithTheOtherVariant) {
+  check_case(ctx(), {shape(128, 128, 2000)}, &kSharedTiled, 52);
+  check_case(ctx(), {shape(500, 500, 128, true, false)}, &kSharedTiled, 53);
+}
+
+// Conv backward shapes: dX = Wᵀ·dY, dW_b = dY_b·X_bᵀ, over a batch.
+TEST_F(MatmulTest, ConvBackwardTransposesBatched) {
+  rt::MatmulOp d_x = shape(32, 16, 200, true, false);  // W stored 16×32 (C_out×C_in)
+  d_x.batch = 3;
+  d_x.batch_stride_a = 0;         // the same W for every sample
+  d_x.batch_stride_b = 16 * 200;  // dY_b: C_out×N
+  check_case(ctx(), {d_x}, nullptr, 60);
+  rt::MatmulOp d_w = shape(16, 200, 32, false, true);  // dY_b (16×200) · X_bᵀ (X_b 32×200)
+  d_w.batch = 3;
+  d_w.batch_stride_a = 16 * 200;
+  d_w.batch_stride_b = 32 * 200;
+  check_case(ctx(), {d_w}, nullptr, 61);
+}
+
+TEST_F(MatmulTest, BatchedConvForwardWithBias) {
+  rt::MatmulOp op = shape(24, 12, 101);
+  op.batch = 4;
+  op.batch_stride_b = 12 * 101;
+  check_case(ctx(), {op, true}, nullptr, 70);
+  check_case(ctx(), {op, true}, &kSharedTiled, 71);
+}
+
+TEST_F(MatmulTest, BetaAccumulatesLeadingDimensionsAndOffsets) {
+  rt::MatmulOp op = shape(9, 11, 13);
+  op.beta = 1.0f;  // gradient accumulation: C += A·B
+  op.lda = 15;
+  op.ldb = 14;
+  op.ldc = 16;
+  op.offset_a = 3;
+  op.offset_b = 5;
+  op.offset_c = 7;
+  op.offset_bias = 2;
+  op.batch = 2;
+  op.batch_stride_a = 9 * 15 + 1;
+  op.batch_stride_b = 11 * 14 + 2;
+  op.batch_stride_c = 9 * 16 + 3;
+  for (const rt::MatmulConfig* config : {&kRegisterBlocked, &kSharedTiled})
+    check_case(ctx(), {op, true}, config, 80);
+  op.beta = 0.5f;
+  check_case(ctx(), {op}, nullptr, 81);
+}
+
+TEST_F(MatmulTest, ConfigForThisDeviceFitsItsLimits) {
+  const rt::MatmulConfig config = rt::matmul_config_for(ctx().device());
+  EXPECT_NO_THROW(rt::check_matmul_config(config, ctx().device()));
+  rt::MatmulConfig too_big{32, 32, 4, 4, 64};  // 2 × 64·128 floats = 64 KiB of shared memory
+  rt::DeviceInfo small = ctx().device();
+  small.max_shared_memory_bytes = 32768;
+  EXPECT_THROW(rt::check_matmul_config(too_big, small), oanet::Error);
+}
+
+TEST_F(MatmulTest, OperandTooSmallForItsShapeIsAnError) {
+  rt::Buffer a = ctx().allocate_array<float>(10), b = ctx().allocate_array<float>(10);
+  rt::Buffer c = ctx().allocate_array<float>(10);
+  rt::Graph g(ctx());
+  EXPECT_THROW(rt::record_matmul(g, shape(4, 4, 4), rt::whole(a), rt::whole(b), rt::whole(c)), oanet::Error);
+}
+
+}  // namespace
+}  // namespace oanet::test
