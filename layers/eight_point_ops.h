@@ -1,0 +1,37 @@
+// Recording of the device side of the weighted eight-point step and of the losses on the logits:
+// w = relu(tanh(z)), XwX per sample (downloaded for the host eigensolver), its backward
+// dL/dz from the host's dL/dXwX, the episym residual under the host's E, the classification loss
+// sums and gradient.
+#pragma once
+#include "layers/feature_map.h"
+#include "layers/recorder.h"
+
+namespace oanet::layers {
+
+inline constexpr std::uint32_t kGramValues = 82;  // 81 entries of XwX + the non-zero weight count
+
+// |logits|, |weights|: B×N.
+void record_weights(const Recorder& rec, rt::BufferRange logits, std::uint64_t count,
+                    rt::BufferRange weights);
+// |gram|: B×82 (float or double per KernelTuning::gram_double), |xs|: B×N×4.
+void record_gram(const Recorder& rec, rt::BufferRange xs, rt::BufferRange weights,
+                 std::uint32_t batch, std::uint32_t points, rt::BufferRange gram);
+// dz = (X_i G X_iᵀ) · d relu(tanh(z))/dz, |d_gram| B×81 float (overwrites dz).
+void record_gram_backward(const Recorder& rec, rt::BufferRange xs, rt::BufferRange logits,
+                          rt::BufferRange d_gram, std::uint32_t batch, std::uint32_t points,
+                          rt::BufferRange dz);
+// residual (B×N) = episym(xs, e) with ε = 1e-15, |e| B×9.
+void record_episym(const Recorder& rec, rt::BufferRange xs, rt::BufferRange e,
+                   std::uint32_t batch, std::uint32_t points, rt::BufferRange residual);
+
+// stats (B×8): per-sample sums of the balanced classification loss (classification_loss_forward).
+void record_classification_loss(const Recorder& rec, rt::BufferRange logits, rt::BufferRange ys,
+                                std::uint32_t batch, std::uint32_t points, float geod_th,
+                                rt::BufferRange stats);
+// dz += d(weight · L_cls)/dz.
+void record_classification_loss_backward(const Recorder& rec, rt::BufferRange logits,
+                                         rt::BufferRange ys, rt::BufferRange stats,
+                                         std::uint32_t batch, std::uint32_t points,
+                                         float geod_th, float weight, rt::BufferRange dz);
+
+}  // namespace oanet::layers

@@ -1,0 +1,37 @@
+// Device feature maps of the Vulkan network. Legend as in the CPU reference: B (batch),
+// C (channels), N (points), K (clusters); a feature map is B×C×L row-major float32 (sample,
+// channel, position), L = N for point features and K for cluster features, so the GPU and the CPU
+// reference exchange tensors without re-layout.
+#pragma once
+#include <cstdint>
+
+#include "runtime/buffer.h"
+#include "runtime/context.h"
+
+namespace oanet::layers {
+
+// A B×C×L view of (part of) a device buffer.
+struct FeatureMap {
+  rt::BufferRange range;
+  std::uint32_t batch = 0;     // B
+  std::uint32_t channels = 0;  // C
+  std::uint32_t length = 0;    // L
+  std::uint64_t count() const { return std::uint64_t(batch) * channels * length; }
+};
+
+// A device buffer holding exactly one B×C×L map.
+struct FeatureBuffer {
+  rt::Buffer buffer;
+  std::uint32_t batch = 0, channels = 0, length = 0;
+  FeatureMap map() const { return {rt::whole(buffer), batch, channels, length}; }
+  bool valid() const { return buffer.valid(); }
+};
+
+FeatureBuffer allocate_feature(rt::Context& context, std::uint32_t batch, std::uint32_t channels,
+                               std::uint32_t length);
+
+// |count| floats of device memory.
+rt::Buffer allocate_floats(rt::Context& context, std::uint64_t count,
+                           rt::BufferUsage usage = rt::BufferUsage::Device);
+
+}  // namespace oanet::layers

@@ -1,0 +1,50 @@
+// Recording of the pre-activation chain [InstanceNorm →] BatchNorm → ReLU (shaders
+// channel_stats_forward, norm_relu_forward, norm_relu_backward_params, norm_relu_backward_input).
+// Only the statistics are kept for backward (B×G + G values per chain): the normalized and
+// activated maps are recomputed from the chain's input, which the previous layer keeps anyway.
+#pragma once
+#include "layers/feature_map.h"
+#include "layers/recorder.h"
+
+namespace oanet::layers {
+
+inline constexpr float kInstanceNormEps = 1e-3f;
+inline constexpr float kBatchNormEps = 1e-5f;
+inline constexpr float kBatchNormMomentum = 0.1f;
+
+// One BatchNorm's tensors: views of the parameter, gradient and running-statistics arenas.
+struct BatchNormViews {
+  rt::BufferRange gamma, beta;                // G, parameters
+  rt::BufferRange d_gamma, d_beta;            // G, gradients (overwritten by backward)
+  rt::BufferRange running_mean, running_var;  // G, buffers
+};
+
+// Statistics of one chain for one (B, L), owned by the layer.
+struct NormStats {
+  rt::Buffer in_mean, in_var;  // B×G (InstanceNorm), when the chain has one
+  rt::Buffer bn_mean, bn_var;  // G (batch statistics, training mode)
+};
+
+NormStats allocate_norm_stats(rt::Context& context, std::uint32_t batch, std::uint32_t channels,
+                              bool instance_norm);
+
+struct NormChain {
+  bool instance_norm = true;
+  BatchNormViews bn;
+};
+
+// Statistics (training: batch statistics + running update; eval: running statistics are used),
+// then y = relu(bn(in(x))). |y| has the shape of |x|.
+void record_norm_relu_forward(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
+                              NormStats& stats, bool training, const FeatureMap& y);
+// Only the elementwise apply (the statistics of an earlier forward are reused): backward's
+// recomputation of the activated map.
+void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
+                            const NormStats& stats, bool training, const FeatureMap& y);
+// Training-mode backward: dγ, dβ (overwritten) and dx (overwritten, or added when |accumulate|)
+// from dy, the gradient of y.
+void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
+                               const NormStats& stats, const FeatureMap& dy, const FeatureMap& dx,
+                               bool accumulate);
+
+}  // namespace oanet::layers

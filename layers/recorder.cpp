@@ -1,0 +1,44 @@
+#include "layers/recorder.h"
+
+#include <algorithm>
+
+namespace oanet::layers {
+
+namespace {
+
+std::uint32_t floor_power_of_two(std::uint32_t v) {
+  std::uint32_t p = 1;
+  while (p * 2 <= v) p *= 2;
+  return p;
+}
+
+}  // namespace
+
+KernelTuning tuning_for(const rt::DeviceInfo& device, bool shader_float64) {
+  KernelTuning t;
+  const std::uint32_t invocations = std::max<std::uint32_t>(device.max_workgroup_invocations, 64);
+  const std::uint32_t max_x = std::max<std::uint32_t>(device.max_workgroup_size[0], 64);
+  const std::uint32_t limit = floor_power_of_two(std::min(invocations, max_x));
+  // Reductions: 64 keeps two sums of a vec4 tree in 1 KiB of shared memory and gives enough
+  // parallel rows on wide GPUs; larger groups only help very long rows.
+  t.reduce_wg = std::min<std::uint32_t>(64, limit);
+  t.elementwise_wg = std::min<std::uint32_t>(256, limit);
+  t.transpose_tile = 16;
+  while (t.transpose_tile * t.transpose_tile > invocations) t.transpose_tile /= 2;
+  t.gram_double = shader_float64;
+  const std::uint32_t per_invocation = 45 * (shader_float64 ? 8 : 4) + 4;
+  t.gram_wg = std::min<std::uint32_t>(64, limit);
+  while (t.gram_wg > 1 && t.gram_wg * per_invocation > device.max_shared_memory_bytes) {
+    t.gram_wg /= 2;
+  }
+  return t;
+}
+
+rt::Groups Recorder::fold_groups(std::uint64_t n, std::uint32_t wg) {
+  const std::uint64_t groups = std::max<std::uint64_t>(1, (n + wg - 1) / wg);
+  const std::uint64_t x = std::min<std::uint64_t>(groups, 65535);
+  const std::uint64_t y = (groups + x - 1) / x;
+  return {static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y), 1};
+}
+
+}  // namespace oanet::layers
