@@ -4,8 +4,13 @@
 
 #include <vector>
 
+#include "host/core/error.h"
+#include "runtime/elementwise.h"
 #include "runtime/graph.h"
+#include "runtime/hazard_tracker.h"
+#include "runtime/matmul.h"
 #include "tests/runtime/vulkan_test_context.h"
+#include "tests/support/compare.h"
 
 namespace oanet::test {
 namespace {
@@ -69,6 +74,170 @@ TEST_F(GraphTest, MissingBarrierIsReportedBySynchronizationValidation) {
   bool hazard = false;
   for (const auto& m : messages) hazard = hazard || m.find("SYNC-HAZARD") != std::string::npos;
   EXPECT_TRUE(hazard) << messages.size() << " messages, none a SYNC-HAZARD";
+}
+
+// y = x + 1, applied |times| times in place: only correct if each dispatch waits for the last.
+void record_increments(rt::Graph& g, const rt::Buffer& x, const rt::Buffer& ones, std::uint32_t n,
+                       int times) {
+  for (int i = 0; i < times; ++i)
+    rt::record_elementwise(g, rt::ElementwiseOp::Axpby, n, rt::whole(x), rt::whole(ones),
+                           rt::whole(x), 1.0f, 1.0f);
+}
+
+TEST_F(GraphTest, DependentDispatchesRunInOrder) {
+  const std::uint32_t n = 4099;
+  rt::Buffer x = ctx().allocate_array<float>(n), ones = ctx().allocate_array<float>(n);
+  ctx().upload(ones, std::vector<float>(n, 1.0f));
+  ctx().upload(x, std::vector<float>(n, 0.0f));
+  rt::Graph g(ctx());
+  record_increments(g, x, ones, n, 20);
+  g.run();
+  EXPECT_EQ(g.hazard_barrier_count(), 19u);  // one before each dependent dispatch
+  EXPECT_EQ(ctx().download<float>(x), std::vector<float>(n, 20.0f));
+}
+
+TEST_F(GraphTest, ReplayWithFreshInputsGivesFreshResults) {
+  // y = W·x + bias, then z = relu(y): recorded once, replayed with three different inputs.
+  const std::uint32_t c_out = 19, c_in = 23, points = 157;
+  const auto w = random_vector<float>(c_out * c_in, 1), bias = random_vector<float>(c_out, 2);
+  rt::Buffer w_buf = ctx().allocate_array<float>(w.size()), b_buf = ctx().allocate_array<float>(c_out);
+  rt::Buffer x_buf = ctx().allocate_array<float>(c_in * points);
+  rt::Buffer y_buf = ctx().allocate_array<float>(c_out * points);
+  rt::Buffer z_buf = ctx().allocate_array<float>(c_out * points);
+  ctx().upload(w_buf, w);
+  ctx().upload(b_buf, bias);
+  rt::Graph g(ctx());
+  rt::MatmulOp op;
+  op.m = c_out;
+  op.k = c_in;
+  op.n = points;
+  const rt::BufferRange bias_range = rt::whole(b_buf);
+  rt::record_matmul(g, op, rt::whole(w_buf), rt::whole(x_buf), rt::whole(y_buf), &bias_range);
+  rt::record_elementwise(g, rt::ElementwiseOp::Relu, c_out * points, rt::whole(y_buf),
+                         rt::whole(y_buf), rt::whole(z_buf));
+  for (std::uint32_t replay = 0; replay < 3; ++replay) {
+    const auto x = random_vector<float>(c_in * points, 100 + replay);
+    ctx().upload(x_buf, x);
+    g.run();
+    std::vector<double> expected(c_out * points);
+    for (std::uint32_t m = 0; m < c_out; ++m)
+      for (std::uint32_t p = 0; p < points; ++p) {
+        double acc = bias[m];
+        for (std::uint32_t k = 0; k < c_in; ++k) acc += double(w[m * c_in + k]) * x[k * points + p];
+        expected[m * points + p] = std::max(acc, 0.0);
+      }
+    // float32 dot products of 23 terms: 1e-5 relative to max|z| (see test_matmul.cpp).
+    EXPECT_LE(relative_error(ctx().download<float>(z_buf), expected), 1e-5) << "replay " << replay;
+  }
+  EXPECT_EQ(g.segment_count(), 1u);
+}
+
+TEST_F(GraphTest, HostStepRunsBetweenSegmentsOnEveryReplay) {
+  // Segment 1 fills h with v; the host step writes h2 = 10·h; segment 2 copies h2 into out.
+  const std::uint32_t n = 64;
+  rt::Buffer h = ctx().allocate_array<float>(n, rt::BufferUsage::HostShared);
+  rt::Buffer h2 = ctx().allocate_array<float>(n, rt::BufferUsage::HostShared);
+  rt::Buffer out = ctx().allocate_array<float>(n);
+  rt::Buffer value = ctx().allocate_array<float>(n, rt::BufferUsage::HostShared);
+  rt::Buffer zeros = ctx().allocate_array<float>(n);
+  ctx().upload(zeros, std::vector<float>(n, 0.0f));
+  int steps = 0;
+  rt::Graph g(ctx());
+  // h = value + 0 (value changes per replay on the host, like a fresh input)
+  rt::record_elementwise(g, rt::ElementwiseOp::Axpby, n, rt::whole(value), rt::whole(zeros),
+                         rt::whole(h));
+  g.host_step(
+      [&] {
+        const float* in = static_cast<const float*>(h.mapped());
+        float* result = static_cast<float*>(h2.mapped());
+        for (std::uint32_t i = 0; i < n; ++i) result[i] = 10.0f * in[i];
+        ++steps;
+      },
+      {rt::reads(h), rt::writes(h2)}, "times ten");
+  g.copy(rt::whole(h2), rt::whole(out));
+  EXPECT_EQ(g.segment_count(), 2u);
+  for (int replay = 1; replay <= 3; ++replay) {
+    ctx().upload(value, std::vector<float>(n, float(replay)));
+    g.run();
+    EXPECT_EQ(ctx().download<float>(out), std::vector<float>(n, 10.0f * replay));
+  }
+  EXPECT_EQ(steps, 3);
+}
+
+TEST_F(GraphTest, HostStepOnADeviceBufferIsAnError) {
+  rt::Buffer device_only = ctx().allocate(64);
+  rt::Graph g(ctx());
+  EXPECT_THROW(g.host_step([] {}, {rt::reads(device_only)}), oanet::Error);
+}
+
+TEST_F(GraphTest, WrongBindingCountOrOversizedPushIsAnError) {
+  rt::Buffer y = ctx().allocate(64);
+  rt::Graph g(ctx());
+  EXPECT_THROW(g.dispatch({ShaderId::fill_constant, {kLocal, 1, 1}}, {rt::writes(y), rt::reads(y)},
+                          FillPush{16, 0.0f}, {1}),
+               oanet::Error);
+  struct Huge {
+    std::uint32_t words[40];
+  };
+  EXPECT_THROW(g.dispatch({ShaderId::fill_constant, {kLocal, 1, 1}}, {rt::writes(y)}, Huge{}, {1}),
+               oanet::Error);
+  EXPECT_THROW(g.dispatch({ShaderId::fill_constant, {100000, 1, 1}}, {rt::writes(y)},
+                          FillPush{16, 0.0f}, {1}),
+               oanet::Error);
+}
+
+TEST_F(GraphTest, ProfileGivesOneTimingPerNode) {
+  const std::uint32_t n = 1 << 16;
+  rt::Buffer a = ctx().allocate_array<float>(n), b = ctx().allocate_array<float>(n);
+  rt::GraphOptions options;
+  options.profile = true;
+  rt::Graph g(ctx(), options);
+  record_fill(g, a, n, 1.0f);
+  g.copy(rt::whole(a), rt::whole(b), "copy a to b");
+  g.run();
+  if (!g.profiling()) GTEST_SKIP() << "device has no compute timestamps";
+  const auto timings = g.timings();
+  ASSERT_EQ(timings.size(), 2u);
+  EXPECT_EQ(timings[0].label, "fill_constant");
+  EXPECT_EQ(timings[1].label, "copy a to b");
+  for (const auto& t : timings) EXPECT_GE(t.milliseconds, 0.0);
+}
+
+// Pooled descriptor sets instead of push descriptors, with more dispatches than one pool holds.
+TEST(GraphFallbackTest, PooledDescriptorSetsWhenPushDescriptorsAreOff) {
+  rt::ContextOptions options = rt::ContextOptions::from_environment();
+  options.validation = true;
+  options.disable_push_descriptors = true;
+  rt::Context pooled(options);
+  EXPECT_FALSE(pooled.uses_push_descriptors());
+  const std::uint32_t n = 300;
+  rt::Buffer x = pooled.allocate_array<float>(n), ones = pooled.allocate_array<float>(n);
+  pooled.upload(ones, std::vector<float>(n, 1.0f));
+  pooled.upload(x, std::vector<float>(n, 0.0f));
+  rt::Graph g(pooled);
+  record_increments(g, x, ones, n, 70);  // > 64 sets: a second pool is chained
+  g.run();
+  g.run();
+  EXPECT_EQ(pooled.download<float>(x), std::vector<float>(n, 140.0f));
+  expect_no_validation_messages(pooled);
+}
+
+TEST(HazardTrackerTest, BarrierOnlyForRawWarWawOnOverlappingBytes) {
+  const VkBuffer buffer = reinterpret_cast<VkBuffer>(std::uintptr_t{0x10});
+  const VkBuffer other = reinterpret_cast<VkBuffer>(std::uintptr_t{0x20});
+  auto access = [](VkBuffer b, std::uint64_t begin, std::uint64_t end, bool write) {
+    return rt::RangeAccess{b, begin, end, write};
+  };
+  rt::HazardTracker t;
+  t.record({access(buffer, 0, 100, true)});
+  EXPECT_TRUE(t.needs_barrier({access(buffer, 50, 60, false)}));    // RAW
+  EXPECT_TRUE(t.needs_barrier({access(buffer, 99, 200, true)}));    // WAW
+  EXPECT_FALSE(t.needs_barrier({access(buffer, 100, 200, true)}));  // disjoint bytes
+  EXPECT_FALSE(t.needs_barrier({access(other, 0, 100, true)}));     // another buffer
+  t.clear();
+  t.record({access(buffer, 0, 100, false)});
+  EXPECT_FALSE(t.needs_barrier({access(buffer, 0, 100, false)}));  // RAR
+  EXPECT_TRUE(t.needs_barrier({access(buffer, 10, 20, true)}));    // WAR
 }
 
 }  // namespace
