@@ -282,6 +282,11 @@ void Hdf5File::write_attribute(const std::string& object, const std::string& nam
               ": cannot write attribute '", name, "' of '", object, "'");
 }
 
+void Hdf5File::create_group(const std::string& group) {
+  if (exists(group)) return;
+  make_parent_groups(file_, group + "/");  // every prefix of "<group>/", i.e. up to |group|
+}
+
 void Hdf5File::flush() { H5Fflush(file_, H5F_SCOPE_GLOBAL); }
 
 template HostArray<float> Hdf5File::read<float>(const std::string&) const;

@@ -40,6 +40,9 @@ class Hdf5File {
   template <class T>
   void write(const std::string& dataset, const T* data, const std::vector<std::int64_t>& shape);
 
+  // Creates |group| and its parents where missing (a place for attributes without datasets).
+  void create_group(const std::string& group);
+
   // Scalar attributes of |object| ("/" for the file). Missing attribute: oanet::Error.
   bool has_attribute(const std::string& object, const std::string& name) const;
   std::vector<std::string> attribute_names(const std::string& object) const;
