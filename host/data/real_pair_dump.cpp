@@ -73,13 +73,15 @@ DumpSummary write_real_dataset(const std::vector<PairEntry>& pairs, const std::s
       summary.skipped.push_back(pairs_path + ", line " + std::to_string(e.line) + ": " +
                                 e.image0 + " " + e.image1 + " has no baseline");
     } else {
+      const ImageFeatures* f0 = nullptr;
+      const ImageFeatures* f1 = nullptr;
       try {
-        const ImageFeatures& f0 = features(e.image0);  // in order: errors name image 0 first
-        const ImageFeatures& f1 = features(e.image1);
-        writer.append(make_real_pair(e, f0, f1, pairs_path));
+        f0 = &features(e.image0);  // in order: errors name image 0 first
+        f1 = &features(e.image1);
       } catch (const Error& error) {
         throw Error(pairs_path + ", line " + std::to_string(e.line) + ": " + error.what());
       }
+      writer.append(make_real_pair(e, *f0, *f1, pairs_path));
       ++summary.written;
     }
     if (progress) progress(i + 1, total);
