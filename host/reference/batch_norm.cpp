@@ -21,7 +21,7 @@ template <class T>
 void batch_norm_forward(T* out, T* xhat, T* rstd, const T* in, const BatchNormTensors<T>& bn,
                         const FeatureShape& s, bool training) {
   const double n = static_cast<double>(s.batch * s.points);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (s.size() >= kParallelMinValues)
   for (std::int64_t c = 0; c < s.channels; ++c) {
     T mean, inv_std;
     if (training) {
@@ -57,7 +57,7 @@ template <class T>
 void batch_norm_backward(T* d_in, T* d_weight, T* d_bias, const T* d_out, const T* xhat,
                          const T* rstd, const T* weight, const FeatureShape& s, bool training) {
   const T n = T(s.batch * s.points);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (s.size() >= kParallelMinValues)
   for (std::int64_t c = 0; c < s.channels; ++c) {
     T sum_g = 0, sum_gx = 0;
     for (std::int64_t b = 0; b < s.batch; ++b) {

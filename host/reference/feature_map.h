@@ -10,6 +10,10 @@
 
 namespace oanet::reference {
 
+// Loops over fewer values than this run on one thread: a parallel region costs more than the work
+// (and far more on a loaded machine, where OpenMP's spinning threads compete with it).
+inline constexpr std::int64_t kParallelMinValues = std::int64_t{1} << 15;
+
 struct FeatureShape {
   std::int64_t batch = 0;     // B
   std::int64_t channels = 0;  // C

@@ -7,7 +7,7 @@ namespace oanet::reference {
 template <class T>
 void instance_norm_forward(T* out, T* rstd, const T* in, const FeatureShape& s) {
   const std::int64_t rows = s.batch * s.channels;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (s.size() >= kParallelMinValues)
   for (std::int64_t r = 0; r < rows; ++r) {
     Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>> x(in + r * s.points, s.points);  // P
     Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>> y(out + r * s.points, s.points);       // P
@@ -22,7 +22,7 @@ template <class T>
 void instance_norm_backward(T* d_in, const T* d_out, const T* out, const T* rstd,
                             const FeatureShape& s) {
   const std::int64_t rows = s.batch * s.channels;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (s.size() >= kParallelMinValues)
   for (std::int64_t r = 0; r < rows; ++r) {
     Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>> d_y(d_out + r * s.points, s.points);
     Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>> y(out + r * s.points, s.points);

@@ -6,19 +6,19 @@ namespace oanet::reference {
 
 template <class T>
 void relu_forward(T* out, const T* in, std::int64_t n) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinValues)
   for (std::int64_t i = 0; i < n; ++i) out[i] = std::max(in[i], T(0));
 }
 
 template <class T>
 void relu_backward(T* d_in, const T* d_out, const T* out, std::int64_t n) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinValues)
   for (std::int64_t i = 0; i < n; ++i) d_in[i] = out[i] > T(0) ? d_out[i] : T(0);
 }
 
 template <class T>
 void add_inplace(T* y, const T* x, std::int64_t n) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinValues)
   for (std::int64_t i = 0; i < n; ++i) y[i] += x[i];
 }
 
