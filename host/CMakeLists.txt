@@ -5,3 +5,4 @@ oanet_folder_library(oanet_reference host/reference DEPS oanet_geometry OpenMP::
 oanet_folder_library(oanet_data host/data DEPS oanet_geometry
   opencv_imgproc opencv_imgcodecs opencv_features2d)
 oanet_folder_library(oanet_eval host/eval DEPS oanet_geometry opencv_calib3d)
+oanet_folder_library(oanet_train host/train DEPS oanet_reference oanet_data oanet_eval)

@@ -1,0 +1,55 @@
+// `--compare-cpu`: one training step run by two backends from the same weights, batch and
+// optimizer state, and how far apart they land. Every error is a relative one:
+//   losses     max over stages and terms (classif, geo, total) of |a − b| / |b|
+//   logits     training-mode logits of every stage, max|a − b| / max|b| per stage
+//   gradients  per tensor max|a − b| / max(max|b|, 1e-3 · max over the model |b|), the rule of
+//              the parity fixtures: a tensor whose exact gradient is ~0 (a conv bias that feeds
+//              an InstanceNorm) is measured against the model's gradient scale, not its own noise
+//   weights    after the Adam update, max|a − b| / max|b| over the whole parameter arena, and per
+//              tensor for the BatchNorm running statistics. Over the arena, not per tensor,
+//              because Adam divides each element by its own gradient magnitude: an element whose
+//              gradient is at float32 noise level steps ±lr with an undetermined sign, so a
+//              per-tensor measure on a tensor that starts at 0 (a BatchNorm β) would read 200%
+//              where the weights differ by 2·lr absolute.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "host/core/error.h"
+#include "host/core/model_api.h"
+
+namespace oanet {
+
+struct ComparisonResult {
+  std::int64_t step = 0;
+  double losses = 0;
+  double logits = 0;
+  double gradients = 0;
+  double weights = 0;
+  std::string worst_gradient;  // the tensor with the largest gradient error
+  bool skipped = false;        // both backends' NaN guards skipped the step (weights compared only)
+  double max_error() const;
+};
+
+// Thrown when a comparison exceeds the tolerance or the backends disagree on skipping.
+class ComparisonFailure : public Error {
+ public:
+  using Error::Error;
+};
+
+// Runs the step on |primary| (whose state the step really advances) and on |reference| (set to
+// |primary|'s weights and Adam state first), both from |batch| at |step|. Training-mode logits
+// come from a forward of each backend whose effect on the running statistics is undone, so the
+// trajectory of |primary| is the same as without the comparison. |primary_report| receives the
+// primary's StepReport. Throws ComparisonFailure when one backend skipped the step and the other
+// did not.
+ComparisonResult compare_training_step(ModelBackend& primary, ModelBackend& reference,
+                                       const Batch& batch, std::int64_t step,
+                                       const LossConfig& loss, const AdamConfig& adam,
+                                       StepReport& primary_report);
+
+// One line for the console and the failure message.
+std::string describe_comparison(const ComparisonResult& result, const std::string& primary,
+                                const std::string& reference);
+
+}  // namespace oanet

@@ -1,0 +1,41 @@
+#include "host/train/compare_log.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "host/core/error.h"
+#include "host/train/atomic_file.h"
+
+namespace oanet {
+namespace {
+
+constexpr const char* kHeader = "step,losses,logits,gradients,weights,worst_gradient,tolerance";
+
+}  // namespace
+
+CompareLog::CompareLog(std::string path, std::int64_t resume_step) : path_(std::move(path)) {
+  std::string contents = std::string(kHeader) + "\n";
+  if (resume_step >= 0) {
+    std::ifstream in(path_);
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line))
+      if (!line.empty() && std::strtoll(line.c_str(), nullptr, 10) < resume_step)
+        contents += line + "\n";
+  }
+  write_file_atomically(path_, contents);
+  out_.open(path_, std::ios::app);
+  OANET_CHECK(out_.good(), "cannot append to the comparison log ", path_);
+}
+
+void CompareLog::append(const ComparisonResult& r, double tolerance) {
+  char line[512];
+  std::snprintf(line, sizeof line, "%lld,%.6e,%.6e,%.6e,%.6e,%s,%.3e\n",
+                static_cast<long long>(r.step), r.losses, r.logits, r.gradients, r.weights,
+                r.worst_gradient.c_str(), tolerance);
+  out_ << line;
+  out_.flush();
+  OANET_CHECK(out_.good(), "writing the comparison log ", path_, " failed (disk full?)");
+}
+
+}  // namespace oanet

@@ -1,0 +1,31 @@
+#include "host/train/train_options.h"
+
+#include "host/core/error.h"
+
+namespace oanet {
+
+void TrainOptions::validate() const {
+  OANET_CHECK(!train_path.empty(), "the training data path (--data) is empty");
+  OANET_CHECK(!val_path.empty(), "the validation data path (--val) is empty");
+  OANET_CHECK(!out_dir.empty(), "the output folder (--out) is empty");
+  model.validate();
+  data.validate();
+  OANET_CHECK(model.side_channels == data.side_channels(), "the model expects ",
+              model.side_channels, " side channels but use_ratio ", data.use_ratio,
+              " / use_mutual ", data.use_mutual, " give ", data.side_channels());
+  OANET_CHECK(batch_size >= 1, "train_batch_size must be at least 1, got ", batch_size);
+  OANET_CHECK(iterations >= 1, "train_iter must be at least 1, got ", iterations);
+  OANET_CHECK(val_interval >= 1, "val_intv must be at least 1, got ", val_interval);
+  OANET_CHECK(save_interval >= 1, "save_intv must be at least 1, got ", save_interval);
+  OANET_CHECK(val_max_pairs >= 0, "val_max_pairs must be >= 0 (0 = all), got ", val_max_pairs);
+  OANET_CHECK(compare_every >= 0, "--compare-cpu must be >= 0 (0 = off), got ", compare_every);
+  OANET_CHECK(compare_tolerance > 0, "--compare-tol must be positive, got ", compare_tolerance);
+  OANET_CHECK(adam.lr > 0, "train_lr must be positive, got ", adam.lr);
+  OANET_CHECK(loss.obj_geod_th > 0, "obj_geod_th must be positive, got ", loss.obj_geod_th);
+  OANET_CHECK(loss.geo_loss_margin > 0, "geo_loss_margin must be positive, got ",
+              loss.geo_loss_margin);
+  OANET_CHECK(loss.loss_essential_init_iter >= 0, "loss_essential_init_iter must be >= 0, got ",
+              loss.loss_essential_init_iter);
+}
+
+}  // namespace oanet

@@ -1,0 +1,38 @@
+// Everything `oanet train` is configured by: the model, the losses, Adam, the data options and the
+// schedule, with the published defaults (core/config.py; oanet-implementation.md §3.6).
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "host/core/config.h"
+#include "host/core/model_api.h"
+#include "host/data/dataset.h"
+
+namespace oanet {
+
+struct TrainOptions {
+  std::string train_path;  // dump layout (oanet synth / oanet dump / the published dumps)
+  std::string val_path;
+  std::string out_dir;     // checkpoints, training_log.csv, training_curves.png
+
+  ModelConfig model;
+  LossConfig loss;
+  AdamConfig adam;  // train_lr → adam.lr
+  DataOptions data;
+
+  std::int64_t batch_size = 32;        // train_batch_size
+  std::int64_t iterations = 500000;    // train_iter: steps 0 … iterations−1
+  std::int64_t val_interval = 10000;   // val_intv: validate after every this many steps
+  std::int64_t save_interval = 1000;   // save_intv: last checkpoint after every this many steps
+  std::int64_t val_max_pairs = 0;      // validate on the first this many pairs (0 = all)
+  std::uint64_t seed = 0;              // initial weights, data order and crops
+
+  std::int64_t compare_every = 0;      // --compare-cpu K (0 = off)
+  double compare_tolerance = 0.1;      // --compare-tol; see docs/training.md for why
+  bool resume = false;                 // continue from <out_dir>/checkpoint_last.h5
+
+  // Throws oanet::Error naming the option that is out of range.
+  void validate() const;
+};
+
+}  // namespace oanet

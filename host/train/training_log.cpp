@@ -1,0 +1,138 @@
+#include "host/train/training_log.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "host/core/error.h"
+#include "host/train/atomic_file.h"
+
+namespace oanet {
+namespace {
+
+constexpr const char* kStageColumns[] = {"classif", "geo", "l2", "precision", "recall"};
+constexpr const char* kValidationColumns[] = {"val_map20",     "val_map5",   "val_map10",
+                                              "val_precision", "val_recall", "val_f"};
+constexpr int kValidationFields = 6;
+
+std::string number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
+}
+
+std::string format_row(const LogRow& row) {
+  std::ostringstream out;
+  out << row.step << ',' << number(row.loss);
+  for (const StageLosses& s : row.stages)
+    out << ',' << number(s.classif) << ',' << number(s.geo) << ',' << number(s.l2) << ','
+        << number(s.precision) << ',' << number(s.recall);
+  out << ',' << row.skipped << ',' << row.degenerate << ',' << number(row.pairs_per_s);
+  if (const auto& v = row.validation) {
+    for (double x : {v->map20, v->map5, v->map10, v->precision, v->recall, v->f_score})
+      out << ',' << number(x);
+  } else {
+    for (int i = 0; i < kValidationFields; ++i) out << ',';
+  }
+  return out.str();
+}
+
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+double parse_number(const std::string& text, const std::string& where) {
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  OANET_CHECK(!text.empty() && end && *end == '\0', where, ": '", text, "' is not a number");
+  return value;
+}
+
+LogRow parse_row(const std::string& line, int stages, const std::string& where) {
+  const std::vector<std::string> f = split_fields(line);
+  const std::size_t expected = 2 + 5 * static_cast<std::size_t>(stages) + 3 + kValidationFields;
+  OANET_CHECK(f.size() == expected, where, ": ", f.size(), " fields, expected ", expected,
+              " (was the log written for a model with ", stages, " stages?)");
+  LogRow row;
+  std::size_t k = 0;
+  row.step = static_cast<std::int64_t>(parse_number(f[k++], where));
+  row.loss = parse_number(f[k++], where);
+  row.stages.resize(static_cast<std::size_t>(stages));
+  for (StageLosses& s : row.stages) {
+    s.classif = parse_number(f[k++], where);
+    s.geo = parse_number(f[k++], where);
+    s.l2 = parse_number(f[k++], where);
+    s.precision = parse_number(f[k++], where);
+    s.recall = parse_number(f[k++], where);
+    s.loss = s.classif + s.geo;
+  }
+  row.skipped = static_cast<std::int64_t>(parse_number(f[k++], where));
+  row.degenerate = static_cast<std::int64_t>(parse_number(f[k++], where));
+  row.pairs_per_s = parse_number(f[k++], where);
+  if (!f[k].empty()) {
+    ValidationResult v;
+    for (double* x : {&v.map20, &v.map5, &v.map10, &v.precision, &v.recall, &v.f_score})
+      *x = parse_number(f[k++], where);
+    row.validation = v;
+  }
+  return row;
+}
+
+}  // namespace
+
+std::string log_header(int stages) {
+  std::ostringstream header;
+  header << "step,loss";
+  for (int i = 0; i < stages; ++i)
+    for (const char* c : kStageColumns) header << ',' << c << '_' << i;
+  header << ",skipped,degenerate,pairs_per_s";
+  for (const char* c : kValidationColumns) header << ',' << c;
+  return header.str();
+}
+
+std::vector<LogRow> read_training_log(const std::string& path, int stages) {
+  std::ifstream in(path);
+  OANET_CHECK(in.good(), "cannot read the training log ", path,
+              " (--resume needs the log of the run it continues)");
+  std::string line;
+  std::getline(in, line);
+  OANET_CHECK(line == log_header(stages), path, ": the header does not match a ", stages,
+              "-stage model's log");
+  std::vector<LogRow> rows;
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    rows.push_back(parse_row(line, stages, path + " line " + std::to_string(number)));
+  }
+  return rows;
+}
+
+TrainingLog::TrainingLog(std::string path, int stages, std::int64_t resume_step)
+    : path_(std::move(path)), stages_(stages) {
+  if (resume_step >= 0) {
+    for (LogRow& row : read_training_log(path_, stages_))
+      if (row.step < resume_step) rows_.push_back(std::move(row));
+  }
+  // Rewritten atomically: a run killed here still has the log it resumes from.
+  std::string contents = log_header(stages_) + "\n";
+  for (const LogRow& row : rows_) contents += format_row(row) + "\n";
+  write_file_atomically(path_, contents);
+  out_.open(path_, std::ios::app);
+  OANET_CHECK(out_.good(), "cannot append to the training log ", path_);
+}
+
+void TrainingLog::append(const LogRow& row) {
+  OANET_CHECK(row.stages.size() == static_cast<std::size_t>(stages_), "log row of step ",
+              row.step, " has ", row.stages.size(), " stages, the log ", stages_);
+  out_ << format_row(row) << '\n';
+  out_.flush();
+  OANET_CHECK(out_.good(), "writing the training log ", path_, " failed (disk full?)");
+  rows_.push_back(row);
+}
+
+}  // namespace oanet

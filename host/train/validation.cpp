@@ -1,0 +1,65 @@
+#include "host/train/validation.h"
+
+#include <algorithm>
+#include <array>
+#include <numbers>
+#include <vector>
+
+#include "host/data/batching.h"
+#include "host/eval/metrics.h"
+#include "host/eval/pose_error.h"
+#include "host/eval/pose_estimation.h"
+
+namespace oanet {
+namespace {
+
+// max(err_R, err_t) in degrees of the network's E without RANSAC, as the protocol measures it.
+double network_pose_error_deg(const Sample& pair, const StageOutput& last) {
+  const std::vector<double> xs(pair.xs.begin(), pair.xs.end());  // N×4, float64 as published
+  std::array<double, 9> e{};
+  std::copy(last.e_hat.begin(), last.e_hat.begin() + 9, e.begin());
+  const PoseEstimate estimate = pose_from_network_essential(xs, last.logits, e);
+  PoseError error = failed_pose_error();
+  if (estimate.ok) {
+    std::array<double, 9> R_gt{};
+    std::array<double, 3> t_gt{};
+    std::copy(pair.R.begin(), pair.R.end(), R_gt.begin());
+    std::copy(pair.t.begin(), pair.t.end(), t_gt.begin());
+    error = pose_error(R_gt, t_gt, estimate.R, estimate.t);
+  }
+  return std::max(error.rotation, error.translation) * 180.0 / std::numbers::pi;
+}
+
+}  // namespace
+
+Batch single_pair_batch(const Sample& sample) { return make_batch({sample}, 0); }
+
+ValidationResult validate_model(ModelBackend& backend, const Dataset& data, double geod_th,
+                                std::int64_t max_pairs) {
+  const std::int64_t pairs = max_pairs > 0 ? std::min(max_pairs, data.size()) : data.size();
+  std::vector<double> errors_deg;
+  ValidationResult result;
+  for (std::int64_t i = 0; i < pairs; ++i) {
+    const Sample pair = data.pair(i);
+    const ForwardResult forward = backend.forward(single_pair_batch(pair), /*training=*/false);
+    const StageOutput& last = forward.stages.back();
+    errors_deg.push_back(network_pose_error_deg(pair, last));
+    const Classification c = classify_pair(last.logits, pair.ys, geod_th);
+    result.precision += c.precision;
+    result.recall += c.recall;
+    result.f_score += c.f_score;
+  }
+  const PoseAccuracy accuracy = pose_accuracy(errors_deg);
+  result.pairs = pairs;
+  result.map5 = accuracy.map5;
+  result.map10 = accuracy.map10;
+  result.map20 = accuracy.map20;
+  if (pairs > 0) {
+    result.precision /= static_cast<double>(pairs);
+    result.recall /= static_cast<double>(pairs);
+    result.f_score /= static_cast<double>(pairs);
+  }
+  return result;
+}
+
+}  // namespace oanet

@@ -1,0 +1,29 @@
+// The published validation score (core/test.py valid(), oanet-implementation.md §3.6, §4): each
+// pair at batch size 1 through the model in eval mode, the last stage's E decomposed without
+// RANSAC (top 10% by logit, recoverPose), and the mAP@20° proxy mean(qt_acc[:4]) over the pairs.
+#pragma once
+#include <cstdint>
+
+#include "host/core/model_api.h"
+#include "host/data/dataset.h"
+
+namespace oanet {
+
+struct ValidationResult {
+  double map20 = 0;  // the score: mean of the cumulative accuracies below 5, 10, 15, 20°
+  double map5 = 0;
+  double map10 = 0;
+  double precision = 0;  // of the inlier classification (logit > 0), mean over pairs
+  double recall = 0;
+  double f_score = 0;
+  std::int64_t pairs = 0;
+};
+
+// Validates on the first |max_pairs| pairs of |data| (0 = all). |geod_th| is obj_geod_th.
+ValidationResult validate_model(ModelBackend& backend, const Dataset& data, double geod_th,
+                                std::int64_t max_pairs);
+
+// The one-pair batch of |sample| (no crop: batch size 1).
+Batch single_pair_batch(const Sample& sample);
+
+}  // namespace oanet
