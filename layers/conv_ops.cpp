@@ -1,0 +1,61 @@
+#include "layers/conv_ops.h"
+
+#include "host/core/error.h"
+#include "layers/pointwise_ops.h"
+#include "runtime/matmul.h"
+
+namespace oanet::layers {
+
+void record_conv_forward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
+                         const FeatureMap& y, bool accumulate) {
+  OANET_CHECK(x.channels == conv.c_in && y.channels == conv.c_out && x.length == y.length &&
+                  x.batch == y.batch,
+              "conv ", conv.c_in, "→", conv.c_out, ": input has ", x.channels,
+              " channels, output ", y.channels);
+  rt::MatmulOp op;
+  op.m = conv.c_out;
+  op.n = x.length;
+  op.k = conv.c_in;
+  op.batch = x.batch;
+  op.batch_stride_a = 0;  // shared weights
+  op.batch_stride_b = conv.c_in * x.length;
+  op.beta = accumulate ? 1.0f : 0.0f;
+  rt::record_matmul(rec.graph(), op, conv.weight, x.range, y.range, &conv.bias);
+}
+
+void record_conv_backward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
+                          const FeatureMap& dy, const FeatureMap* dx, bool accumulate_dx,
+                          Workspace& workspace) {
+  // dW_b = dY_b (C_out×L) · X_bᵀ (L×C_in).
+  rt::MatmulOp w;
+  w.m = conv.c_out;
+  w.n = conv.c_in;
+  w.k = x.length;
+  w.batch = x.batch;
+  w.transpose_b = true;  // X_b is stored C_in×L = N×K
+  w.batch_stride_a = conv.c_out * x.length;
+  w.batch_stride_b = conv.c_in * x.length;
+  const std::uint64_t size = std::uint64_t(conv.c_out) * conv.c_in;
+  if (x.batch == 1) {
+    rt::record_matmul(rec.graph(), w, dy.range, x.range, conv.d_weight);
+  } else {
+    const rt::BufferRange scratch = rt::float_range(workspace.d_weight, 0, size * x.batch);
+    rt::record_matmul(rec.graph(), w, dy.range, x.range, scratch);
+    record_batch_sum(rec, scratch, x.batch, static_cast<std::uint32_t>(size), conv.d_weight);
+  }
+  record_conv_bias_gradient(rec, dy, conv.d_bias);
+  if (dx == nullptr) return;
+  // dX_b = Wᵀ (C_in×C_out) · dY_b (C_out×L).
+  rt::MatmulOp d;
+  d.m = conv.c_in;
+  d.n = x.length;
+  d.k = conv.c_out;
+  d.batch = x.batch;
+  d.transpose_a = true;  // W is stored C_out×C_in = K×M
+  d.batch_stride_a = 0;
+  d.batch_stride_b = conv.c_out * x.length;
+  d.beta = accumulate_dx ? 1.0f : 0.0f;
+  rt::record_matmul(rec.graph(), d, conv.weight, dy.range, dx->range);
+}
+
+}  // namespace oanet::layers

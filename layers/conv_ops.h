@@ -1,0 +1,21 @@
+// A 1×1 convolution on the runtime's batched matmul (runtime/matmul.h):
+//   forward:  Y[b] = W · X[b] + bias (+ Y[b] when accumulating: a residual added in place)
+//   backward: dW = Σ_b dY[b] · X[b]ᵀ (one batched A·Bᵀ into scratch, then a deterministic sum over
+//             b), d_bias = Σ_{b,l} dY (conv_backward_bias), dX = Wᵀ · dY (Aᵀ·B).
+#pragma once
+#include "layers/feature_map.h"
+#include "layers/model_arenas.h"
+#include "layers/recorder.h"
+#include "layers/workspace.h"
+
+namespace oanet::layers {
+
+void record_conv_forward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
+                         const FeatureMap& y, bool accumulate);
+// Weight and bias gradients (overwritten); dX (overwritten, or added when |accumulate_dx|) when
+// |dx| is non-null.
+void record_conv_backward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
+                          const FeatureMap& dy, const FeatureMap* dx, bool accumulate_dx,
+                          Workspace& workspace);
+
+}  // namespace oanet::layers

@@ -1,0 +1,61 @@
+#include "layers/diff_pool_layer.h"
+
+#include "layers/pointwise_ops.h"
+#include "runtime/matmul.h"
+
+namespace oanet::layers {
+
+DiffPoolLayer::DiffPoolLayer(rt::Context& context, const ModelArenas& arenas,
+                             const std::string& name, std::uint32_t batch, std::uint32_t points)
+    : embed_(context, arenas, name + ".conv.1", name + ".conv.3", true, batch) {
+  assignment_ = allocate_feature(context, batch, embed_.c_out(), points);
+}
+
+void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& x,
+                            bool training, const FeatureMap& out) {
+  const std::uint32_t k = clusters();
+  const FeatureMap embed = Workspace::view(ws.embed, x.batch, k, x.length);
+  embed_.forward(rec, ws, x, training, embed);
+  record_softmax_rows(rec, embed, assignment_.map());
+  // out_b (C×K) = x_b (C×N) · S_bᵀ (N×K).
+  rt::MatmulOp op;
+  op.m = x.channels;
+  op.n = k;
+  op.k = x.length;
+  op.batch = x.batch;
+  op.transpose_b = true;  // S_b stored K×N
+  op.batch_stride_a = x.channels * x.length;
+  op.batch_stride_b = k * x.length;
+  rt::record_matmul(rec.graph(), op, x.range, assignment_.map().range, out.range);
+}
+
+void DiffPoolLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& x,
+                             const FeatureMap& d_out, const FeatureMap& dx, bool accumulate_dx) {
+  const std::uint32_t k = clusters();
+  // dx_b (C×N) (+)= d_out_b (C×K) · S_b (K×N).
+  rt::MatmulOp dxo;
+  dxo.m = x.channels;
+  dxo.n = x.length;
+  dxo.k = k;
+  dxo.batch = x.batch;
+  dxo.batch_stride_a = x.channels * k;
+  dxo.batch_stride_b = k * x.length;
+  dxo.beta = accumulate_dx ? 1.0f : 0.0f;
+  rt::record_matmul(rec.graph(), dxo, d_out.range, assignment_.map().range, dx.range);
+  // dS_b (K×N) = d_out_bᵀ (K×C) · x_b (C×N).
+  const FeatureMap d_s = Workspace::view(ws.d_embed, x.batch, k, x.length);
+  rt::MatmulOp ds;
+  ds.m = k;
+  ds.n = x.length;
+  ds.k = x.channels;
+  ds.batch = x.batch;
+  ds.transpose_a = true;  // d_out_b stored C×K
+  ds.batch_stride_a = x.channels * k;
+  ds.batch_stride_b = x.channels * x.length;
+  rt::record_matmul(rec.graph(), ds, d_out.range, x.range, d_s.range);
+  const FeatureMap d_embed = Workspace::view(ws.embed, x.batch, k, x.length);
+  record_softmax_rows_backward(rec, assignment_.map(), d_s, d_embed);
+  embed_.backward(rec, ws, x, d_embed, dx, true);
+}
+
+}  // namespace oanet::layers

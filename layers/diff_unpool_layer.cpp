@@ -1,0 +1,68 @@
+#include "layers/diff_unpool_layer.h"
+
+#include "layers/pointwise_ops.h"
+#include "runtime/matmul.h"
+
+namespace oanet::layers {
+
+DiffUnpoolLayer::DiffUnpoolLayer(rt::Context& context, const ModelArenas& arenas,
+                                 const std::string& name, std::uint32_t batch,
+                                 std::uint32_t points)
+    : embed_(context, arenas, name + ".conv.1", name + ".conv.3", true, batch) {
+  assignment_ = allocate_feature(context, batch, embed_.c_out(), points);
+}
+
+void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& x_up,
+                              const FeatureMap& x_down, bool training, const FeatureMap& out,
+                              std::uint32_t out_offset) {
+  const std::uint32_t k = clusters(), c = x_down.channels, n = x_up.length;
+  const FeatureMap embed = Workspace::view(ws.embed, x_up.batch, k, n);
+  embed_.forward(rec, ws, x_up, training, embed);
+  record_softmax_columns(rec, embed, assignment_.map());
+  // out_b[offset:offset+C] (C×N) = x_down_b (C×K) · S_b (K×N).
+  rt::MatmulOp op;
+  op.m = c;
+  op.n = n;
+  op.k = k;
+  op.batch = x_up.batch;
+  op.batch_stride_a = c * k;
+  op.batch_stride_b = k * n;
+  op.batch_stride_c = out.channels * n;
+  op.offset_c = out_offset * n;
+  rt::record_matmul(rec.graph(), op, x_down.range, assignment_.map().range, out.range);
+}
+
+void DiffUnpoolLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& x_up,
+                               const FeatureMap& x_down, const FeatureMap& d_out,
+                               std::uint32_t offset, const FeatureMap& d_up,
+                               const FeatureMap& d_down) {
+  const std::uint32_t k = clusters(), c = x_down.channels, n = x_up.length;
+  // d_down_b (C×K) = d_out_b (C×N) · S_bᵀ (N×K).
+  rt::MatmulOp dd;
+  dd.m = c;
+  dd.n = k;
+  dd.k = n;
+  dd.batch = x_up.batch;
+  dd.transpose_b = true;  // S_b stored K×N
+  dd.batch_stride_a = d_out.channels * n;
+  dd.offset_a = offset * n;
+  dd.batch_stride_b = k * n;
+  rt::record_matmul(rec.graph(), dd, d_out.range, assignment_.map().range, d_down.range);
+  // dS_b (K×N) = x_down_bᵀ (K×C) · d_out_b (C×N).
+  const FeatureMap d_s = Workspace::view(ws.d_embed, x_up.batch, k, n);
+  rt::MatmulOp ds;
+  ds.m = k;
+  ds.n = n;
+  ds.k = c;
+  ds.batch = x_up.batch;
+  ds.transpose_a = true;  // x_down_b stored C×K
+  ds.batch_stride_a = c * k;
+  ds.batch_stride_b = d_out.channels * n;
+  ds.offset_b = offset * n;
+  rt::record_matmul(rec.graph(), ds, x_down.range, d_out.range, d_s.range);
+  const FeatureMap d_embed = Workspace::view(ws.embed, x_up.batch, k, n);
+  record_softmax_columns_backward(rec, assignment_.map(), d_s, d_embed);
+  embed_.backward(rec, ws, x_up, d_embed, d_up, true);
+}
+
+}  // namespace oanet::layers

@@ -1,0 +1,31 @@
+// Order-aware DiffUnpool on the device: embed = unit(x_up) (B×K×N, from the pre-pool point
+// features), S = softmax over the clusters, out[b] = x_down[b]·S[b] (B×C×N), written into a
+// channel range of a wider map (the l1_2 concatenation) so no copy is needed. Keeps S.
+#pragma once
+#include <string>
+
+#include "layers/norm_act_conv_layer.h"
+
+namespace oanet::layers {
+
+class DiffUnpoolLayer {
+ public:
+  DiffUnpoolLayer(rt::Context& context, const ModelArenas& arenas, const std::string& name,
+                  std::uint32_t batch, std::uint32_t points);
+
+  std::uint32_t clusters() const { return embed_.c_out(); }
+  // Writes channels [out_offset, out_offset + C) of |out| (B×C_total×N).
+  void forward(const Recorder& rec, Workspace& ws, const FeatureMap& x_up,
+               const FeatureMap& x_down, bool training, const FeatureMap& out,
+               std::uint32_t out_offset);
+  // From channels [offset, offset + C) of |d_out|: d_up added into, d_down overwritten.
+  void backward(const Recorder& rec, Workspace& ws, const FeatureMap& x_up,
+                const FeatureMap& x_down, const FeatureMap& d_out, std::uint32_t offset,
+                const FeatureMap& d_up, const FeatureMap& d_down);
+
+ private:
+  NormActConvLayer embed_;
+  FeatureBuffer assignment_;  // S, B×K×N
+};
+
+}  // namespace oanet::layers

@@ -1,0 +1,35 @@
+// The pre-activation unit [InstanceNorm →] BatchNorm → ReLU → 1×1 conv on the device, for one
+// (B, L). It keeps only its normalization statistics: backward recomputes the activated map from
+// the unit's input (which the caller keeps) into the shared workspace.
+#pragma once
+#include <string>
+
+#include "layers/conv_ops.h"
+#include "layers/model_arenas.h"
+#include "layers/norm_ops.h"
+
+namespace oanet::layers {
+
+class NormActConvLayer {
+ public:
+  NormActConvLayer(rt::Context& context, const ModelArenas& arenas, const std::string& bn_name,
+                   const std::string& conv_name, bool instance_norm, std::uint32_t batch);
+
+  std::uint32_t c_in() const { return conv_.c_in; }
+  std::uint32_t c_out() const { return conv_.c_out; }
+
+  // y = conv(relu(bn(in(x)))), y B×C_out×L (added into y when |accumulate|).
+  void forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,
+               const FeatureMap& y, bool accumulate = false);
+  // Parameter gradients, and dx (overwritten, or added when |accumulate_dx|) from dy.
+  void backward(const Recorder& rec, Workspace& ws, const FeatureMap& x, const FeatureMap& dy,
+                const FeatureMap& dx, bool accumulate_dx);
+
+ private:
+  NormChain chain_;
+  ConvViews conv_;
+  NormStats stats_;
+  bool training_ = false;
+};
+
+}  // namespace oanet::layers

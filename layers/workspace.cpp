@@ -1,0 +1,49 @@
+#include "layers/workspace.h"
+
+#include <algorithm>
+
+#include "host/core/error.h"
+
+namespace oanet::layers {
+
+WorkspaceSizes workspace_sizes(const ModelConfig& config, std::uint32_t batch,
+                               std::uint32_t points) {
+  const std::uint64_t b = batch, n = points, c = config.net_channels, k = config.clusters;
+  const std::uint64_t cin = static_cast<std::uint64_t>(config.stage_input_channels(config.iter_num));
+  WorkspaceSizes s;
+  s.activation = b * std::max(2 * c * n, c * k);
+  s.weight_grad = b * std::max({2 * c * c, k * k, k * c, c * cin});
+  s.embed = b * k * n;
+  s.point_grad = b * c * n;
+  s.cluster = b * c * k;
+  return s;
+}
+
+Workspace::Workspace(rt::Context& context, const WorkspaceSizes& sizes) {
+  activated = allocate_floats(context, sizes.activation);
+  d_activated = allocate_floats(context, sizes.activation);
+  d_weight = allocate_floats(context, sizes.weight_grad);
+  embed = allocate_floats(context, sizes.embed);
+  d_embed = allocate_floats(context, sizes.embed);
+  d_hidden = allocate_floats(context, sizes.point_grad);
+  for (rt::Buffer& b : cluster) b = allocate_floats(context, sizes.cluster);
+}
+
+FeatureMap Workspace::view(const rt::Buffer& buffer, std::uint32_t batch, std::uint32_t channels,
+                           std::uint32_t length) {
+  const std::uint64_t n = std::uint64_t(batch) * channels * length;
+  OANET_CHECK(n * sizeof(float) <= buffer.size_bytes(), "workspace: a ", batch, "×", channels,
+              "×", length, " map does not fit its scratch buffer of ", buffer.size_bytes(),
+              " bytes (workspace_sizes is too small for this layer)");
+  return {rt::float_range(buffer, 0, n), batch, channels, length};
+}
+
+std::uint64_t Workspace::bytes() const {
+  std::uint64_t total = activated.size_bytes() + d_activated.size_bytes() +
+                        d_weight.size_bytes() + embed.size_bytes() + d_embed.size_bytes() +
+                        d_hidden.size_bytes();
+  for (const rt::Buffer& b : cluster) total += b.size_bytes();
+  return total;
+}
+
+}  // namespace oanet::layers
