@@ -247,7 +247,10 @@ std::string Hdf5File::read_attribute_string(const std::string& object,
     char* value = nullptr;
     Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), H5T_VARIABLE);
-    H5Aread(a.get(), mem.get(), &value);
+    // h5py writes UTF-8; HDF5 has no conversion between character sets, so match the file's.
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
+    OANET_CHECK(H5Aread(a.get(), mem.get(), &value) >= 0, path_, ": cannot read string attribute '",
+                name, "' of '", object, "'");
     std::string out = value ? value : "";
     H5free_memory(value);
     return out;

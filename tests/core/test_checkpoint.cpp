@@ -205,6 +205,13 @@ TEST(Checkpoint, SavingIntoMissingFolderFailsClearly) {
                       {"absent/model.h5.tmp"});
 }
 
+TEST(FixtureParams, ReadsUtf8StringAttributesWrittenByH5py) {
+  // h5py (the fixtures, tools/import_pytorch_checkpoint.py) writes variable-length UTF-8.
+  Hdf5File file(test::test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), Hdf5File::Mode::kRead);
+  EXPECT_EQ(file.read_attribute_string("/config", "loss_step"),
+            "both loss terms active (step >= loss_essential_init_iter)");
+}
+
 TEST(FixtureParams, TinyFixtureLoadsByStateDictNames) {
   const std::string path = test::test_data_path("tiny_C32_K16_seed2_B2_N200.h5");
   const FixtureModel model = load_fixture_params(path);
