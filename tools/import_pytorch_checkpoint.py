@@ -1,0 +1,134 @@
+#!/usr/bin/env python3
+"""Convert an official OANet PyTorch checkpoint into an oanet-vk HDF5 checkpoint.
+
+Input: model_best.pth or checkpoint.pth as the published train.py saves them, a dict with
+'state_dict', 'epoch' (= steps done), 'best_acc' and 'optimizer' (torch.optim.Adam's
+state_dict); a bare state dict is accepted too. A 'module.' prefix (nn.DataParallel) is removed.
+The model configuration is inferred from the tensor shapes.
+
+Output layout (read by host/core/checkpoint.h): every tensor under /state_dict/<name> with its
+PyTorch shape, /config attributes, the Adam moments under /optimizer/exp_avg(_sq)/<name> with
+attribute step, global_step = epoch, and best_acc under /metadata/numbers.
+
+Needs torch and h5py (Debian: python3-torch python3-h5py). They are optional for the project:
+the C++ build never uses this script, and without torch it cannot run (only --help works).
+"""
+import argparse
+import os
+import re
+import sys
+
+BUFFER_SUFFIXES = (".running_mean", ".running_var", ".num_batches_tracked")
+
+
+def parse_args():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("pth", help="PyTorch checkpoint (model_best.pth, checkpoint.pth)")
+    parser.add_argument("output", help="HDF5 checkpoint to write (replaced atomically)")
+    return parser.parse_args()
+
+
+def infer_config(state):
+    """ModelConfig fields from the state dict's names and shapes."""
+    conv1 = state["weights_init.conv1.weight"]
+    iterations = {int(m.group(1)) for k in state for m in [re.match(r"weights_iter\.(\d+)\.", k)] if m}
+    blocks = {int(m.group(1)) for k in state for m in [re.match(r"weights_init\.l1_1\.(\d+)\.", k)] if m}
+    iter_num = len(iterations)
+    return {
+        "net_channels": int(conv1.shape[0]),
+        "side_channels": int(conv1.shape[1]) - 4,
+        "clusters": int(state["weights_init.down1.conv.3.weight"].shape[0]),
+        "iter_num": iter_num,
+        "net_depth": 2 * len(blocks) * (iter_num + 1),
+    }
+
+
+def adam_moments(checkpoint, parameter_names):
+    """(step, {name: exp_avg}, {name: exp_avg_sq}) from torch.optim.Adam's state_dict."""
+    optimizer = checkpoint.get("optimizer")
+    if not optimizer or not optimizer.get("state"):
+        return 0, {}, {}
+    ids = [i for group in optimizer["param_groups"] for i in group["params"]]
+    if len(ids) != len(parameter_names):
+        sys.exit(f"optimizer has {len(ids)} parameters but the state dict {len(parameter_names)}")
+    steps, exp_avg, exp_avg_sq = set(), {}, {}
+    # The optimizer's parameter order is model.parameters(), which is the state dict's order
+    # without the buffers.
+    for index, name in zip(ids, parameter_names):
+        entry = optimizer["state"].get(index)
+        if entry is None:
+            sys.exit(f"optimizer state has no entry for parameter {name}; it is incomplete")
+        steps.add(int(float(entry["step"])))
+        exp_avg[name] = entry["exp_avg"]
+        exp_avg_sq[name] = entry["exp_avg_sq"]
+    if len(steps) != 1:
+        sys.exit(f"parameters have different Adam steps {sorted(steps)}; cannot convert")
+    return steps.pop(), exp_avg, exp_avg_sq
+
+
+def write_tensor(group, name, tensor, np):
+    array = tensor.detach().cpu().numpy()
+    if name.endswith(".num_batches_tracked"):
+        group.create_dataset(name, data=np.int64(array))
+    else:
+        group.create_dataset(name, data=array.astype(np.float32))
+
+
+def main():
+    args = parse_args()
+    try:
+        import h5py
+        import numpy as np
+        import torch
+    except ImportError as error:
+        sys.exit(f"{error}: this tool needs torch and h5py (Debian: python3-torch python3-h5py)")
+
+    checkpoint = torch.load(args.pth, map_location="cpu")
+    wrapped = isinstance(checkpoint, dict) and "state_dict" in checkpoint
+    state = checkpoint["state_dict"] if wrapped else checkpoint
+    state = {k[len("module."):] if k.startswith("module.") else k: v for k, v in state.items()}
+    if "weights_init.conv1.weight" not in state:
+        sys.exit(f"{args.pth} holds no OANet state dict (no weights_init.conv1.weight)")
+    config = infer_config(state)
+    parameter_names = [k for k in state if not k.endswith(BUFFER_SUFFIXES)]
+    missing_counts = [k[: -len(".running_mean")] + ".num_batches_tracked"
+                      for k in state if k.endswith(".running_mean")]
+    step, exp_avg, exp_avg_sq = adam_moments(checkpoint if wrapped else {}, parameter_names)
+    epoch = int(checkpoint.get("epoch", 0)) if wrapped else 0
+
+    tmp = args.output + ".tmp"
+    with h5py.File(tmp, "w") as out:
+        out.attrs["format"] = "oanet-vk checkpoint"
+        out.attrs["format_version"] = np.int64(1)
+        out.attrs["global_step"] = np.int64(epoch)
+        group = out.create_group("config")
+        for key, value in config.items():
+            group.attrs[key] = np.int64(value)
+        state_group = out.create_group("state_dict")
+        for name, tensor in state.items():
+            write_tensor(state_group, name, tensor, np)
+        for name in missing_counts:  # checkpoints older than PyTorch 0.4.1 lack them
+            if name not in state:
+                state_group.create_dataset(name, data=np.int64(epoch))
+        optimizer = out.create_group("optimizer")
+        optimizer.attrs["step"] = np.int64(step)
+        for group_name, moments in (("exp_avg", exp_avg), ("exp_avg_sq", exp_avg_sq)):
+            if moments:
+                moment_group = optimizer.create_group(group_name)
+                for name, tensor in moments.items():
+                    write_tensor(moment_group, name, tensor, np)
+        numbers = out.create_group("metadata/numbers")
+        if wrapped and "best_acc" in checkpoint:
+            numbers.attrs["best_acc"] = np.float64(float(checkpoint["best_acc"]))
+        out.create_group("metadata/text").attrs["source"] = os.path.basename(args.pth)
+        out.flush()
+    with open(tmp, "rb") as handle:
+        os.fsync(handle.fileno())
+    os.replace(tmp, args.output)
+    print(f"{args.output}: {len(state)} tensors, config {config}, global_step {epoch}, "
+          f"Adam step {step}{'' if exp_avg else ' (no optimizer state)'}")
+
+
+if __name__ == "__main__":
+    main()
