@@ -16,6 +16,14 @@ double sigmoid(double z) {
   return z >= 0 ? 1.0 / (1.0 + std::exp(-z)) : std::exp(z) / (1.0 + std::exp(z));
 }
 
+// +1 inlier, −1 outlier, 0 for a NaN distance, which the published is_pos/is_neg masks both
+// exclude (it then counts in neither n_pos nor n_neg and has no loss or gradient).
+template <class T>
+double label(T ys, double obj_geod_th) {
+  if (ys < obj_geod_th) return 1.0;
+  return ys >= obj_geod_th ? -1.0 : 0.0;
+}
+
 void check_sizes(const char* what, std::int64_t batch, std::int64_t points) {
   OANET_CHECK(batch > 0 && points > 0, what, ": batch (", batch, ") and points (", points,
               ") must be positive");
@@ -42,21 +50,23 @@ T classification_loss(const T* logits, const T* ys, std::int64_t batch, std::int
   for (std::int64_t b = 0; b < batch; ++b) {
     const T* logit_b = logits + b * points;  // N
     const T* ys_b = ys + b * points;         // N
-    std::int64_t n_pos = 0;
-    for (std::int64_t i = 0; i < points; ++i) n_pos += ys_b[i] < obj_geod_th ? 1 : 0;
-    const double n_neg = static_cast<double>(std::max<std::int64_t>(points - n_pos, 1));
-    const double weight_pos = 0.5 / static_cast<double>(std::max<std::int64_t>(n_pos, 1));
-    const double weight_neg = 0.5 / n_neg;
+    std::int64_t n_pos = 0, n_neg = 0;
     for (std::int64_t i = 0; i < points; ++i) {
-      const bool positive = ys_b[i] < obj_geod_th;
-      const double c = positive ? 1.0 : -1.0;
-      const double weight = positive ? weight_pos : weight_neg;
-      const double z = c * static_cast<double>(logit_b[i]);
-      total += weight * neg_log_sigmoid_eps(z);
-      if (d_logits) {
-        d_logits[b * points + i] = static_cast<T>(
-            c * weight * neg_log_sigmoid_eps_derivative(z) / static_cast<double>(batch));
+      n_pos += ys_b[i] < obj_geod_th ? 1 : 0;
+      n_neg += ys_b[i] >= obj_geod_th ? 1 : 0;
+    }
+    const double weight_pos = 0.5 / static_cast<double>(std::max<std::int64_t>(n_pos, 1));
+    const double weight_neg = 0.5 / static_cast<double>(std::max<std::int64_t>(n_neg, 1));
+    for (std::int64_t i = 0; i < points; ++i) {
+      const double c = label(ys_b[i], obj_geod_th);
+      const double weight = c > 0 ? weight_pos : c < 0 ? weight_neg : 0.0;
+      double d_logit = 0.0;
+      if (weight != 0.0) {
+        const double z = c * static_cast<double>(logit_b[i]);
+        total += weight * neg_log_sigmoid_eps(z);
+        d_logit = c * weight * neg_log_sigmoid_eps_derivative(z) / static_cast<double>(batch);
       }
+      if (d_logits) d_logits[b * points + i] = static_cast<T>(d_logit);
     }
   }
   return static_cast<T>(total / static_cast<double>(batch));

@@ -1,7 +1,8 @@
 // The balanced classification loss of OANet (oanet-implementation.md §3.3) and precision/recall
 // (§4.4), on the logits of one stage. Derivation: docs/derivations/losses.md.
 //
-// Per point, with label c = +1 if ys < obj_geod_th else −1 and z = c · logit,
+// Per point, with label c = +1 if ys < obj_geod_th, −1 if ys ≥ obj_geod_th (a NaN ys is neither,
+// as in the published masks, and contributes nothing) and z = c · logit,
 //   ℓ(z) = −log(σ(z) + ε),  ε = 2.220446049250313e-16 (np.finfo(float).eps, as published),
 // evaluated as −logaddexp(log σ(z), log ε), which is the published function itself (so it keeps
 // the published cap ℓ ≤ −log ε ≈ 36.04 and its vanishing gradient far below it) but never

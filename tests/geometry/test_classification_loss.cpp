@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "host/reference/classification_loss.h"
@@ -60,6 +61,17 @@ TEST(ClassificationLoss, BalancesPositivesAndNegativesPerSample) {
   const double sample1 = 0.5 * (l(-0.3) + l(0.2) + l(-1.0) + l(0.0)) / 4;
   EXPECT_NEAR(classification_loss(logits.data(), ys.data(), 2, 4, 1e-4, nullptr),
               (sample0 + sample1) / 2, 1e-15);
+}
+
+TEST(ClassificationLoss, NanDistanceIsNeitherPositiveNorNegative) {
+  // The published masks ys < th and ys ≥ th are both false for NaN: no loss, no gradient, and
+  // the point does not count in n_neg.
+  const std::vector<double> logits = {1.0, -1.0, 0.5};
+  const std::vector<double> ys = {0.0, 1.0, std::numeric_limits<double>::quiet_NaN()};
+  std::vector<double> d_logits(3);
+  const double loss = classification_loss(logits.data(), ys.data(), 1, 3, 1e-4, d_logits.data());
+  EXPECT_NEAR(loss, 0.5 * neg_log_sigmoid_eps(1.0) + 0.5 * neg_log_sigmoid_eps(1.0), 1e-15);
+  EXPECT_EQ(d_logits[2], 0.0);
 }
 
 TEST(ClassificationLoss, GradientMatchesFiniteDifferences) {

@@ -72,6 +72,25 @@ TEST(EightPoint, FloatGramIsAccumulatedInDouble) {
             1e-13);
 }
 
+TEST(EightPoint, FloatInputsSolveExactlyLikeTheirDoubleValues) {
+  // The float path converts each input to double before any arithmetic: identical results.
+  const test::SyntheticPair pair = test::synthetic_pair(60, 7, 1e-2);
+  const std::vector<float> xs_f(pair.xs.begin(), pair.xs.end());
+  const std::vector<float> w_f = test::random_vector<float>(60, 8, 0.0, 1.0);
+  const std::vector<double> xs_d(xs_f.begin(), xs_f.end()), w_d(w_f.begin(), w_f.end());
+  const EightPointSolution s_f = weighted_eight_point(xs_f.data(), w_f.data(), 60);
+  const EightPointSolution s_d = weighted_eight_point(xs_d.data(), w_d.data(), 60);
+  EXPECT_EQ(s_f.e, s_d.e);
+  const std::vector<float> d_e_f = test::random_vector<float>(9, 9);
+  const std::vector<double> d_e_d(d_e_f.begin(), d_e_f.end());
+  std::vector<float> d_w_f(60);
+  std::vector<double> d_w_d(60);
+  weighted_eight_point_backward(xs_f.data(), s_f, d_e_f.data(), 60, d_w_f.data());
+  weighted_eight_point_backward(xs_d.data(), s_d, d_e_d.data(), 60, d_w_d.data());
+  // Only the final rounding of dL/dw to float differs.
+  EXPECT_LT(test::relative_error(d_w_f, d_w_d), 1e-7);
+}
+
 TEST(EightPoint, RecoversTrueEssentialFromNoiselessPoints) {
   const test::SyntheticPair pair = test::synthetic_pair(50, 4, 0.0);
   const std::vector<double> w(50, 0.7);
