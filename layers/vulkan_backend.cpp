@@ -1,0 +1,108 @@
+#include "layers/vulkan_backend.h"
+
+#include "host/core/error.h"
+
+namespace oanet::layers {
+
+namespace {
+// The runtime does not enable shaderFloat64 yet (rt::DeviceInfo has no such field), so the Gram
+// matrix is accumulated in float32 with a pairwise tree; gram_forward_f64 is ready for it.
+constexpr bool kGramInDouble = false;
+}  // namespace
+
+VulkanBackend::VulkanBackend(const ModelConfig& config, NetworkOptions options)
+    : owned_context_(std::make_unique<rt::Context>()), context_(owned_context_.get()),
+      options_(options) {
+  tuning_ = tuning_for(context_->device(), kGramInDouble);
+  const std::uint64_t before = context_->memory_stats().allocated_bytes;
+  arenas_ = std::make_unique<ModelArenas>(*context_, config);
+  arena_bytes_ = context_->memory_stats().allocated_bytes - before;
+}
+
+VulkanBackend::VulkanBackend(const ModelConfig& config, rt::Context& context,
+                             NetworkOptions options)
+    : context_(&context), options_(options) {
+  tuning_ = tuning_for(context_->device(), kGramInDouble);
+  const std::uint64_t before = context_->memory_stats().allocated_bytes;
+  arenas_ = std::make_unique<ModelArenas>(*context_, config);
+  arena_bytes_ = context_->memory_stats().allocated_bytes - before;
+}
+
+VulkanBackend::~VulkanBackend() {
+  networks_.clear();
+  arenas_.reset();
+}
+
+void VulkanBackend::set_state(const ModelState<float>& state) {
+  arenas_->upload_parameters(state.parameters);
+  arenas_->upload_running(state.buffers);
+  num_batches_tracked_ = state.num_batches_tracked;
+}
+
+ModelState<float> VulkanBackend::state() const {
+  ModelState<float> s;
+  s.parameters = arenas_->download_parameters();
+  s.buffers = arenas_->download_running();
+  s.num_batches_tracked = num_batches_tracked_;
+  return s;
+}
+
+void VulkanBackend::set_adam_state(const AdamState& adam) {
+  if (adam.m.empty() && adam.v.empty()) {
+    arenas_->zero_adam();
+  } else {
+    arenas_->upload_adam(adam.m, adam.v);
+  }
+  adam_step_ = adam.step;
+}
+
+AdamState VulkanBackend::adam_state() const {
+  AdamState a;
+  a.m = arenas_->download_adam_m();
+  a.v = arenas_->download_adam_v();
+  a.step = adam_step_;
+  return a;
+}
+
+VulkanNetwork& VulkanBackend::network(std::uint32_t batch, std::uint32_t points) {
+  for (auto it = networks_.begin(); it != networks_.end(); ++it) {
+    if ((*it)->batch() == batch && (*it)->points() == points) {
+      networks_.splice(networks_.begin(), networks_, it);
+      return *networks_.front();
+    }
+  }
+  if (networks_.size() >= kCachedShapes) networks_.pop_back();
+  networks_.push_front(
+      std::make_unique<VulkanNetwork>(*context_, *arenas_, tuning_, batch, points, options_));
+  return *networks_.front();
+}
+
+ForwardResult VulkanBackend::forward(const Batch& batch, bool training) {
+  OANET_CHECK(batch.batch > 0 && batch.points > 0, "forward: empty batch (", batch.batch, "×",
+              batch.points, ")");
+  ForwardResult r = network(static_cast<std::uint32_t>(batch.batch),
+                            static_cast<std::uint32_t>(batch.points))
+                        .forward(batch, training);
+  if (training) ++num_batches_tracked_;
+  return r;
+}
+
+StepReport VulkanBackend::train_step(const Batch& batch, std::int64_t step,
+                                     const LossConfig& loss, const AdamConfig& adam) {
+  OANET_CHECK(batch.batch > 0 && batch.points > 0, "train_step: empty batch (", batch.batch, "×",
+              batch.points, ")");
+  StepReport r = network(static_cast<std::uint32_t>(batch.batch),
+                         static_cast<std::uint32_t>(batch.points))
+                     .train_step(batch, step, loss, adam, adam_step_);
+  ++num_batches_tracked_;
+  if (!r.skipped) ++adam_step_;
+  return r;
+}
+
+std::uint64_t VulkanBackend::device_bytes() const {
+  std::uint64_t total = arena_bytes_;
+  for (const auto& n : networks_) total += n->device_bytes();
+  return total;
+}
+
+}  // namespace oanet::layers

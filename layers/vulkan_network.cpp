@@ -1,0 +1,304 @@
+#include "layers/vulkan_network.h"
+
+#include <cmath>
+
+#include "host/core/error.h"
+#include "host/geometry/geometry_loss.h"
+#include "layers/eight_point_ops.h"
+#include "layers/optimizer_ops.h"
+#include "layers/pointwise_ops.h"
+
+namespace oanet::layers {
+
+struct VulkanNetwork::Stage {
+  std::unique_ptr<OanBlockLayer> block;
+  FeatureBuffer input;    // B×C_in×N
+  rt::Buffer weights;     // B×N, relu(tanh(logits))
+  rt::Buffer gram;        // B×82 float or double, HostShared
+  rt::Buffer e;           // B×9 float, HostShared
+  rt::Buffer residual;    // B×N, episym under e (the next stage's input)
+  rt::Buffer d_gram;      // B×81 float, HostShared
+  rt::Buffer d_logits;    // B×N
+  rt::Buffer cls_stats;   // B×8
+  std::vector<EightPointSolution> solutions;  // B
+};
+
+VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
+                             const KernelTuning& tuning, std::uint32_t batch,
+                             std::uint32_t points, NetworkOptions options)
+    : context_(context),
+      arenas_(arenas),
+      tuning_(tuning),
+      batch_(batch),
+      points_(points),
+      options_(options) {
+  const std::uint64_t before = context.memory_stats().allocated_bytes;
+  const ModelConfig& config = arenas.config();
+  OANET_CHECK(batch > 0 && points > 0, "a Vulkan network needs at least one pair and one point");
+  placeholder_ = allocate_floats(context, 4);
+  workspace_ = std::make_unique<Workspace>(context, workspace_sizes(config, batch, points));
+  gradients_ = std::make_unique<BlockGradients>(context, config, batch, points);
+  const std::uint64_t bn = std::uint64_t(batch) * points;
+  xs_ = allocate_floats(context, bn * 4);
+  ys_ = allocate_floats(context, bn);
+  sides_ = allocate_floats(context, std::max<std::uint64_t>(bn * config.side_channels, 1));
+  const std::uint64_t gram_bytes = std::uint64_t(batch) * 82 * (tuning.gram_double ? 8 : 4);
+  for (int s = 0; s < config.stages(); ++s) {
+    auto st = std::make_unique<Stage>();
+    st->block = std::make_unique<OanBlockLayer>(context, arenas, s, batch, points);
+    st->input = allocate_feature(
+        context, batch, static_cast<std::uint32_t>(config.stage_input_channels(s)), points);
+    st->weights = allocate_floats(context, bn);
+    st->gram = context.allocate(gram_bytes, rt::BufferUsage::HostShared);
+    st->e = allocate_floats(context, std::uint64_t(batch) * 9, rt::BufferUsage::HostShared);
+    st->residual = allocate_floats(context, bn);
+    st->d_gram = allocate_floats(context, std::uint64_t(batch) * 81, rt::BufferUsage::HostShared);
+    st->d_logits = allocate_floats(context, bn);
+    st->cls_stats = allocate_floats(context, std::uint64_t(batch) * 8);
+    st->solutions.resize(batch);
+    stages_.push_back(std::move(st));
+  }
+  nan_flag_ = context.allocate(sizeof(std::uint32_t), rt::BufferUsage::HostShared);
+  adam_hyper_ = allocate_floats(context, 8, rt::BufferUsage::HostShared);
+  device_bytes_ = context.memory_stats().allocated_bytes - before;
+}
+
+VulkanNetwork::~VulkanNetwork() = default;
+
+std::unique_ptr<rt::Graph> VulkanNetwork::new_graph() {
+  rt::GraphOptions o;
+  o.profile = options_.profile;
+  return std::make_unique<rt::Graph>(context_, o);
+}
+
+void VulkanNetwork::upload_inputs(const Batch& batch) {
+  OANET_CHECK(batch.batch == batch_ && batch.points == points_, "a batch of ", batch.batch, "×",
+              batch.points, " given to the Vulkan network built for ", batch_, "×", points_);
+  const std::uint64_t bn = std::uint64_t(batch_) * points_;
+  const int s = arenas_.config().side_channels;
+  OANET_CHECK(batch.side_channels == s, "the batch has ", batch.side_channels,
+              " side channels; the model was configured with ", s);
+  OANET_CHECK(batch.xs.size() == bn * 4, "batch xs has ", batch.xs.size(), " values, expected B×N×4 = ",
+              bn * 4);
+  OANET_CHECK(batch.ys.size() == bn, "batch ys has ", batch.ys.size(), " values, expected B×N = ", bn);
+  context_.upload(xs_, batch.xs);
+  context_.upload(ys_, batch.ys);
+  if (s > 0) {
+    OANET_CHECK(batch.sides.size() == bn * s, "batch sides has ", batch.sides.size(),
+                " values, expected B×N×s = ", bn * s);
+    context_.upload(sides_, batch.sides);
+  }
+}
+
+void VulkanNetwork::record_forward(const Recorder& rec, bool training, bool solve_last_in_graph) {
+  const int stages = static_cast<int>(stages_.size());
+  const std::uint64_t bn = std::uint64_t(batch_) * points_;
+  for (int s = 0; s < stages; ++s) {
+    Stage& st = *stages_[s];
+    const Stage* prev = s > 0 ? stages_[s - 1].get() : nullptr;
+    record_stage_input(rec, rt::whole(xs_), rt::whole(sides_),
+                       static_cast<std::uint32_t>(arenas_.config().side_channels),
+                       prev ? rt::whole(prev->residual) : rt::whole(placeholder_),
+                       prev ? rt::whole(prev->weights) : rt::whole(placeholder_), prev != nullptr,
+                       st.input.map());
+    st.block->forward(rec, *workspace_, st.input.map(), training);
+    record_weights(rec, st.block->logits().map().range, bn, rt::whole(st.weights));
+    record_gram(rec, rt::whole(xs_), rt::whole(st.weights), batch_, points_, rt::whole(st.gram));
+    if (s + 1 < stages) {
+      rec.graph().host_step([this, s] { solve_stage(s); },
+                            {rt::reads(st.gram), rt::writes(st.e)}, "eight_point_solve");
+      record_episym(rec, rt::whole(xs_), rt::whole(st.e), batch_, points_, rt::whole(st.residual));
+    } else if (solve_last_in_graph) {
+      std::vector<rt::Binding> access{rt::reads(st.gram), rt::writes(st.e)};
+      for (const auto& other : stages_) access.push_back(rt::writes(other->d_gram));
+      rec.graph().host_step(
+          [this, s] {
+            solve_stage(s);
+            host_losses_backward();
+          },
+          std::move(access), "eight_point_solve_and_backward");
+    }
+  }
+}
+
+void VulkanNetwork::record_train_tail(const Recorder& rec, const LossConfig& loss) {
+  const float geod_th = static_cast<float>(loss.obj_geod_th);
+  for (auto& st : stages_) {
+    const rt::BufferRange logits = st->block->logits().map().range;
+    record_classification_loss(rec, logits, rt::whole(ys_), batch_, points_, geod_th,
+                               rt::whole(st->cls_stats));
+    record_gram_backward(rec, rt::whole(xs_), logits, rt::whole(st->d_gram), batch_, points_,
+                         rt::whole(st->d_logits));
+    record_classification_loss_backward(rec, logits, rt::whole(ys_), rt::whole(st->cls_stats),
+                                        batch_, points_, geod_th,
+                                        static_cast<float>(loss.loss_classif),
+                                        rt::whole(st->d_logits));
+    st->block->backward(rec, *workspace_, st->input.map(), rt::whole(st->d_logits), *gradients_);
+  }
+  const std::uint64_t n = arenas_.parameter_floats();
+  record_finite_check(rec, rt::whole(arenas_.gradients()), n, rt::whole(nan_flag_));
+  record_adam(rec, rt::whole(arenas_.parameters()), rt::whole(arenas_.gradients()),
+              rt::whole(arenas_.adam_m()), rt::whole(arenas_.adam_v()), rt::whole(adam_hyper_),
+              rt::whole(nan_flag_), n);
+}
+
+void VulkanNetwork::solve_stage(int stage) {
+  Stage& st = *stages_[stage];
+  float* e = static_cast<float*>(st.e.mapped());
+  for (std::uint32_t b = 0; b < batch_; ++b) {
+    Matrix9d gram;
+    std::int64_t nonzero = 0;
+    if (tuning_.gram_double) {
+      const double* v = static_cast<const double*>(st.gram.mapped()) + 82 * b;
+      for (int i = 0; i < 81; ++i) gram(i / 9, i % 9) = v[i];
+      nonzero = static_cast<std::int64_t>(v[81]);
+    } else {
+      const float* v = static_cast<const float*>(st.gram.mapped()) + 82 * b;
+      for (int i = 0; i < 81; ++i) gram(i / 9, i % 9) = v[i];
+      nonzero = static_cast<std::int64_t>(v[81]);
+    }
+    st.solutions[b] = eight_point_solve(gram, nonzero);
+    for (int k = 0; k < 9; ++k) e[9 * b + k] = static_cast<float>(st.solutions[b].e[k]);
+  }
+}
+
+void VulkanNetwork::host_losses_backward() {
+  geo_loss_.assign(stages_.size(), 0.0);
+  const std::vector<double> virt(virt_.begin(), virt_.end());
+  for (std::size_t s = 0; s < stages_.size(); ++s) {
+    Stage& st = *stages_[s];
+    std::vector<double> e_hat(std::size_t(batch_) * 9), d_e(std::size_t(batch_) * 9, 0.0);
+    for (std::uint32_t b = 0; b < batch_; ++b)
+      for (int k = 0; k < 9; ++k) e_hat[9 * b + k] = double(float(st.solutions[b].e[k]));
+    // The loss is always reported; its gradient enters only once the schedule has started.
+    geo_loss_[s] = geometry_loss(virt.data(), e_hat.data(), batch_, std::int64_t{kVirtualPoints},
+                                 loss_.geo_loss_margin, d_e.data());
+    float* d_gram = static_cast<float*>(st.d_gram.mapped());
+    for (std::uint32_t b = 0; b < batch_; ++b) {
+      Vector9d g = Vector9d::Zero();
+      if (geometry_active_)
+        for (int k = 0; k < 9; ++k) g[k] = loss_.loss_essential * d_e[9 * b + k];
+      const Matrix9d dg = eight_point_backward(st.solutions[b], g);
+      for (int i = 0; i < 81; ++i) d_gram[81 * b + i] = static_cast<float>(dg(i / 9, i % 9));
+    }
+  }
+}
+
+ForwardResult VulkanNetwork::collect_forward() {
+  ForwardResult result;
+  for (auto& st : stages_) {
+    StageOutput out;
+    const std::vector<float> logits = context_.download<float>(st->block->logits().buffer);
+    out.logits.assign(logits.begin(), logits.end());
+    for (const EightPointSolution& sol : st->solutions) {
+      for (int k = 0; k < 9; ++k) out.e_hat.push_back(sol.e[k]);
+      result.degenerate_samples += sol.status != EightPointStatus::kOk;
+    }
+    result.stages.push_back(std::move(out));
+  }
+  return result;
+}
+
+ForwardResult VulkanNetwork::forward(const Batch& batch, bool training) {
+  upload_inputs(batch);
+  std::unique_ptr<rt::Graph>& graph = training ? train_forward_graph_ : eval_graph_;
+  if (!graph) {
+    graph = new_graph();
+    const Recorder rec(*graph, tuning_, placeholder_);
+    record_forward(rec, training, false);
+  }
+  graph->run();
+  last_graph_ = graph.get();
+  solve_stage(static_cast<int>(stages_.size()) - 1);
+  return collect_forward();
+}
+
+StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,
+                                     const LossConfig& loss, const AdamConfig& adam,
+                                     std::int64_t adam_step) {
+  upload_inputs(batch);
+  OANET_CHECK(batch.virt.size() == std::size_t(batch_) * kVirtualPoints * 4, "batch virt has ",
+              batch.virt.size(), " values, expected B×400×4");
+  OANET_CHECK(batch.Rs.size() == std::size_t(batch_) * 9 && batch.ts.size() == std::size_t(batch_) * 3,
+              "batch Rs/ts must hold B×9 and B×3 values");
+  virt_ = batch.virt;
+  loss_ = loss;
+  geometry_active_ = step >= loss.loss_essential_init_iter;
+  const double t = double(adam_step + 1);
+  float* hyper = static_cast<float*>(adam_hyper_.mapped());
+  hyper[0] = static_cast<float>(adam.lr);
+  hyper[1] = static_cast<float>(adam.beta1);
+  hyper[2] = static_cast<float>(adam.beta2);
+  hyper[3] = static_cast<float>(adam.eps);
+  hyper[4] = static_cast<float>(1.0 - std::pow(adam.beta1, t));
+  hyper[5] = static_cast<float>(std::sqrt(1.0 - std::pow(adam.beta2, t)));
+  // Push constants bake obj_geod_th and loss_classif into the recording.
+  if (!train_graph_ || train_graph_loss_.obj_geod_th != loss.obj_geod_th ||
+      train_graph_loss_.loss_classif != loss.loss_classif) {
+    train_graph_ = new_graph();
+    const Recorder rec(*train_graph_, tuning_, placeholder_);
+    record_forward(rec, true, true);
+    record_train_tail(rec, loss);
+    train_graph_loss_ = loss;
+  }
+  train_graph_->run();
+  last_graph_ = train_graph_.get();
+
+  StepReport report;
+  const ForwardResult fwd = collect_forward();
+  report.degenerate_samples = fwd.degenerate_samples;
+  std::vector<double> e_gt(std::size_t(batch_) * 9);
+  for (std::uint32_t b = 0; b < batch_; ++b) {
+    const std::vector<double> R(batch.Rs.begin() + 9 * b, batch.Rs.begin() + 9 * b + 9);
+    const std::vector<double> tv(batch.ts.begin() + 3 * b, batch.ts.begin() + 3 * b + 3);
+    essential_from_pose(R.data(), tv.data(), e_gt.data() + 9 * b);
+  }
+  for (std::size_t s = 0; s < stages_.size(); ++s) {
+    const std::vector<float> stats = context_.download<float>(stages_[s]->cls_stats);
+    StageLosses l;
+    double cls = 0, precision = 0, recall = 0;
+    for (std::uint32_t b = 0; b < batch_; ++b) {
+      const float* v = stats.data() + 8 * b;
+      cls += 0.5 * v[0] / std::max(1.0, double(v[2])) + 0.5 * v[1] / std::max(1.0, double(v[3]));
+      precision += v[5] > 0 ? double(v[4]) / v[5] : 0.0;
+      recall += v[2] > 0 ? double(v[4]) / v[2] : 0.0;
+    }
+    l.classif = loss.loss_classif * cls / batch_;
+    l.precision = precision / batch_;
+    l.recall = recall / batch_;
+    l.geo = geometry_active_ ? loss.loss_essential * geo_loss_[s] : 0.0;
+    std::vector<double> e_hat(fwd.stages[s].e_hat.begin(), fwd.stages[s].e_hat.end());
+    for (double& v : e_hat) v = double(float(v));
+    l.l2 = essential_l2_loss(e_hat.data(), e_gt.data(), batch_);
+    l.loss = l.classif + l.geo;
+    report.loss_total += l.loss;
+    report.stages.push_back(l);
+  }
+  report.skipped = *static_cast<const std::uint32_t*>(nan_flag_.mapped()) != 0;
+  return report;
+}
+
+std::vector<rt::NodeTiming> VulkanNetwork::last_timings() const {
+  return last_graph_ ? last_graph_->timings() : std::vector<rt::NodeTiming>{};
+}
+
+std::vector<float> VulkanNetwork::activation(int stage, const std::string& module) const {
+  const OanBlockLayer& block = *stages_.at(static_cast<std::size_t>(stage))->block;
+  auto get = [&](const FeatureBuffer& f) { return context_.download<float>(f.buffer); };
+  if (module == "conv1") return get(block.conv1());
+  if (module == "l1_1") return get(block.x1_1());
+  if (module == "down1") return get(block.down1());
+  if (module == "l2") return get(block.l2());
+  if (module == "l1_2") return get(block.l1_2());
+  if (module == "output") return get(block.logits());
+  OANET_CHECK(module == "up1", "no module named '", module,
+              "' (conv1, l1_1, down1, l2, up1, l1_2, output)");
+  const std::vector<float> concat = get(block.concat());
+  const std::size_t half = concat.size() / (2 * batch_);
+  std::vector<float> up;
+  for (std::uint32_t b = 0; b < batch_; ++b)
+    up.insert(up.end(), concat.begin() + (2 * b + 1) * half, concat.begin() + (2 * b + 2) * half);
+  return up;
+}
+
+}  // namespace oanet::layers

@@ -1,0 +1,86 @@
+// The whole OANet on the device for one batch shape (B, N): the stages, their inputs, the host
+// step buffers, and the command graphs, recorded once for this shape and replayed with new data.
+//
+// Per stage the graph ends a segment after the Gram matrix: the host downloads B×82 values
+// (mapped memory: no copy on UMA devices), solves the eigenproblem with host/geometry's
+// eight_point_solve — the CPU reference's own code — and writes e (B×9) back, and the next segment
+// computes the residual and the next stage. A training step is one graph of stages + 1 segments:
+// the last host step also computes the geometry loss and dL/dXwX (eight_point_backward) of every
+// stage, and the final segment runs the classification loss, every stage's backward, the NaN
+// guard and Adam. Nothing is allocated or recorded again once a graph exists.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "host/core/model_api.h"
+#include "host/geometry/eight_point.h"
+#include "layers/model_arenas.h"
+#include "layers/oan_block_layer.h"
+#include "layers/recorder.h"
+#include "layers/workspace.h"
+
+namespace oanet::layers {
+
+struct NetworkOptions {
+  bool profile = false;  // per-node GPU timestamps (Graph::timings)
+};
+
+class VulkanNetwork {
+ public:
+  VulkanNetwork(rt::Context& context, ModelArenas& arenas, const KernelTuning& tuning,
+                std::uint32_t batch, std::uint32_t points, NetworkOptions options = {});
+  ~VulkanNetwork();
+
+  std::uint32_t batch() const { return batch_; }
+  std::uint32_t points() const { return points_; }
+
+  // Eval mode uses the running statistics; train mode the batch statistics, and updates them.
+  ForwardResult forward(const Batch& batch, bool training);
+  // Train-mode forward, losses, backward and (on the device, unless a gradient is not finite)
+  // Adam with step t = |adam_step| + 1. Sets |report|.skipped from the device's NaN guard.
+  StepReport train_step(const Batch& batch, std::int64_t step, const LossConfig& loss,
+                        const AdamConfig& adam, std::int64_t adam_step);
+
+  // GPU timings of the last run of the graph that ran last (empty unless profiling).
+  std::vector<rt::NodeTiming> last_timings() const;
+  // Device bytes this network holds (its stored maps, workspace and host-step buffers), without
+  // the model arenas.
+  std::uint64_t device_bytes() const { return device_bytes_; }
+  // Module outputs of stage |stage| after the last forward (B×C×N etc.), fixture names.
+  std::vector<float> activation(int stage, const std::string& module) const;
+
+ private:
+  struct Stage;
+  void upload_inputs(const Batch& batch);
+  void record_forward(const Recorder& rec, bool training, bool solve_last_in_graph);
+  void record_train_tail(const Recorder& rec, const LossConfig& loss);
+  void solve_stage(int stage);
+  void host_losses_backward();
+  ForwardResult collect_forward();
+  std::unique_ptr<rt::Graph> new_graph();
+
+  rt::Context& context_;
+  ModelArenas& arenas_;
+  const KernelTuning& tuning_;
+  std::uint32_t batch_, points_;
+  NetworkOptions options_;
+  rt::Buffer placeholder_;
+  std::unique_ptr<Workspace> workspace_;
+  std::unique_ptr<BlockGradients> gradients_;
+  rt::Buffer xs_, ys_, sides_;  // B×N×4, B×N, B×N×s
+  std::vector<std::unique_ptr<Stage>> stages_;
+  rt::Buffer nan_flag_, adam_hyper_;  // 1 uint, 6 floats (HostShared)
+
+  // Host-step state of the run in progress.
+  std::vector<float> virt_, e_gt_;  // B×400×4, B×9
+  LossConfig loss_;
+  bool geometry_active_ = false;
+  std::vector<double> geo_loss_;  // per stage, unweighted
+
+  std::unique_ptr<rt::Graph> eval_graph_, train_forward_graph_, train_graph_;
+  LossConfig train_graph_loss_;
+  rt::Graph* last_graph_ = nullptr;
+  std::uint64_t device_bytes_ = 0;
+};
+
+}  // namespace oanet::layers
