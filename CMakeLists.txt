@@ -14,6 +14,10 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(OANET_WERROR)
   add_compile_options(-Werror)
 endif()
+# GCC 12's -Wrestrict misfires inside libstdc++'s std::string at -O3 (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 find_package(Threads REQUIRED)
 find_package(Vulkan REQUIRED)

@@ -1,0 +1,96 @@
+// `oanet devices`: every Vulkan device with the limits the runtime sizes kernels by, and which one
+// OANET_DEVICE (or the type preference) selects.
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "runtime/device_info.h"
+#include "runtime/instance.h"
+#include "tools/cli/args.h"
+#include "tools/cli/commands.h"
+
+namespace oanet::cli {
+namespace {
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+void print_text(const std::vector<rt::DeviceInfo>& devices, std::size_t selected, bool validation) {
+  for (const rt::DeviceInfo& d : devices) {
+    std::printf("%s%u: %s\n", d.index == selected ? "* " : "  ", d.index, d.name.c_str());
+    std::printf("     type                %s\n", rt::device_type_name(d.type));
+    std::printf("     driver              %s (%s)\n", d.driver_name.c_str(), d.driver_info.c_str());
+    std::printf("     Vulkan API          %s\n", rt::api_version_string(d.api_version).c_str());
+    std::printf("     subgroup size       %u\n", d.subgroup_size);
+    std::printf("     shared memory       %u bytes\n", d.max_shared_memory_bytes);
+    std::printf("     workgroup size      %u x %u x %u, %u invocations\n", d.max_workgroup_size[0],
+                d.max_workgroup_size[1], d.max_workgroup_size[2], d.max_workgroup_invocations);
+    std::printf("     workgroup count     %u x %u x %u\n", d.max_workgroup_count[0],
+                d.max_workgroup_count[1], d.max_workgroup_count[2]);
+    std::printf("     push constants      %u bytes\n", d.max_push_constants_bytes);
+    std::printf("     storage binding     %u bytes max\n", d.max_storage_buffer_range);
+    std::printf("     push descriptors    %s\n", d.push_descriptors ? "yes" : "no");
+    std::printf("     timestamps          %s\n", d.timestamp_period_ns > 0 ? "yes" : "no");
+    for (std::size_t h = 0; h < d.heaps.size(); ++h)
+      std::printf("     memory heap %zu       %llu MiB%s\n", h,
+                  static_cast<unsigned long long>(d.heaps[h].size_bytes >> 20),
+                  d.heaps[h].device_local ? ", device-local" : "");
+  }
+  std::printf("\n* selected (OANET_DEVICE=<index|name> overrides); validation layer: %s\n",
+              validation ? "installed" : "not installed (Debian package vulkan-validationlayers)");
+}
+
+void print_json(const std::vector<rt::DeviceInfo>& devices, std::size_t selected, bool validation) {
+  std::printf("{\"selected\": %zu, \"validation_layer\": %s, \"devices\": [", selected,
+              validation ? "true" : "false");
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    const rt::DeviceInfo& d = devices[i];
+    std::printf("%s\n  {\"index\": %u, \"name\": %s, \"type\": %s, \"driver\": %s, "
+                "\"driver_info\": %s, \"api_version\": %s, \"subgroup_size\": %u, "
+                "\"max_shared_memory_bytes\": %u, \"max_workgroup_size\": [%u, %u, %u], "
+                "\"max_workgroup_invocations\": %u, \"max_workgroup_count\": [%u, %u, %u], "
+                "\"max_push_constants_bytes\": %u, \"max_storage_buffer_range\": %u, "
+                "\"push_descriptors\": %s, \"timestamps\": %s, \"heaps\": [",
+                i ? "," : "", d.index, json_string(d.name).c_str(),
+                json_string(rt::device_type_name(d.type)).c_str(),
+                json_string(d.driver_name).c_str(), json_string(d.driver_info).c_str(),
+                json_string(rt::api_version_string(d.api_version)).c_str(), d.subgroup_size,
+                d.max_shared_memory_bytes, d.max_workgroup_size[0], d.max_workgroup_size[1],
+                d.max_workgroup_size[2], d.max_workgroup_invocations, d.max_workgroup_count[0],
+                d.max_workgroup_count[1], d.max_workgroup_count[2], d.max_push_constants_bytes,
+                d.max_storage_buffer_range, d.push_descriptors ? "true" : "false",
+                d.timestamp_period_ns > 0 ? "true" : "false");
+    for (std::size_t h = 0; h < d.heaps.size(); ++h)
+      std::printf("%s{\"size_bytes\": %llu, \"device_local\": %s}", h ? ", " : "",
+                  static_cast<unsigned long long>(d.heaps[h].size_bytes),
+                  d.heaps[h].device_local ? "true" : "false");
+    std::printf("]}");
+  }
+  std::printf("\n]}\n");
+}
+
+}  // namespace
+
+int cmd_devices(const Args& args) {
+  ArgParser parser("devices", "List every Vulkan device with its limits and memory heaps.");
+  parser.flag("json", "print JSON instead of text");
+  if (!parser.parse(args)) return kExitOk;
+  const auto devices = rt::list_devices();  // throws DeviceUnavailable: exit code 4
+  const char* selector = std::getenv("OANET_DEVICE");
+  const std::size_t selected = rt::select_device(devices, selector ? selector : "");
+  const bool validation = rt::validation_layer_installed();
+  if (parser.get_flag("json")) {
+    print_json(devices, selected, validation);
+  } else {
+    print_text(devices, selected, validation);
+  }
+  return kExitOk;
+}
+
+}  // namespace oanet::cli
