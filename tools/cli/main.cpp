@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "host/core/error.h"
+#include "runtime/errors.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
 
@@ -18,6 +19,8 @@ struct Command {
 };
 
 const std::vector<Command> kCommands = {
+    {"devices", oanet::cli::cmd_devices, "list Vulkan devices with their limits (--json)"},
+    {"bench", oanet::cli::cmd_bench, "benchmarks: matmul (Vulkan vs Eigen, device ceiling)"},
 };
 
 void print_usage(std::FILE* out) {
@@ -44,6 +47,9 @@ int main(int argc, char** argv) {
     } catch (const UsageError& e) {
       std::fprintf(stderr, "%s\n", e.what());
       return kExitUsage;
+    } catch (const oanet::rt::DeviceUnavailable& e) {
+      std::fprintf(stderr, "oanet %s: no usable Vulkan device: %s\n", c.name, e.what());
+      return kExitNoDevice;
     } catch (const oanet::Error& e) {
       std::fprintf(stderr, "oanet %s: error: %s\n", c.name, e.what());
       return kExitBadInput;
