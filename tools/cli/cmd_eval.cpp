@@ -1,0 +1,92 @@
+// oanet eval DATA.h5 [--checkpoint CKPT.h5]: the published test protocol — the network without
+// and with RANSAC, and the RANSAC-only baseline on the same pairs — as a table and a JSON report.
+#include <cstdio>
+#include <memory>
+
+#include "host/core/checkpoint.h"
+#include "host/core/error.h"
+#include "host/data/batching.h"
+#include "host/data/dataset.h"
+#include "host/eval/eval_report.h"
+#include "host/eval/evaluator.h"
+#include "host/reference/cpu_backend.h"
+#include "tools/cli/args.h"
+#include "tools/cli/commands.h"
+#include "tools/cli/progress.h"
+
+namespace oanet::cli {
+namespace {
+
+std::unique_ptr<ModelBackend> open_backend(const std::string& device, const std::string& path,
+                                           const Dataset& data) {
+  const Checkpoint checkpoint = load_checkpoint(path);
+  OANET_CHECK(checkpoint.config.side_channels == data.side_channels(), path, ": the model takes ",
+              checkpoint.config.side_channels, " side channels but --use-ratio ",
+              data.options().use_ratio, " --use-mutual ", data.options().use_mutual, " give ",
+              data.side_channels(), ": pass the options the model was trained with");
+  if (device == "vulkan")
+    throw Error("--device vulkan: the Vulkan network is not available in this build yet; "
+                "use --device cpu");
+  auto backend = std::make_unique<reference::CpuBackend>(checkpoint.config);
+  backend->set_state(checkpoint.state);
+  return backend;
+}
+
+// Batch size 1 (no crop), eval mode, the last stage's logits and E.
+PairPrediction predict(ModelBackend& backend, const Sample& sample) {
+  const ForwardResult result = backend.forward(make_batch({sample}, 0), false);
+  OANET_CHECK(!result.stages.empty(), "the model returned no stage output");
+  const StageOutput& last = result.stages.back();
+  PairPrediction p;
+  p.logits = last.logits;
+  for (int i = 0; i < 9; ++i) p.e[static_cast<std::size_t>(i)] = last.e_hat[static_cast<std::size_t>(i)];
+  return p;
+}
+
+}  // namespace
+
+int cmd_eval(const Args& args) {
+  ArgParser p("eval",
+              "Evaluate on DATA (published OANet HDF5 layout) with the published protocol: "
+              "without RANSAC (network E, top 10% by logit, recoverPose), with RANSAC (logit >= 0, "
+              "findEssentialMat threshold 0.001, prob 0.999) and the RANSAC-only baseline; "
+              "mAP@5/10/20 and precision/recall/F. Without --checkpoint only the baseline runs.");
+  p.positional("DATA", "the .h5 data set")
+      .option("checkpoint", "", "model checkpoint (.h5); empty: RANSAC baseline only")
+      .option("device", "cpu", "cpu | vulkan")
+      .option("json", "", "also write the report as JSON to this path")
+      .option("use-ratio", "0", "0 ignore, 1 keep ratio < 0.8, 2 side channel")
+      .option("use-mutual", "0", "0 ignore, 1 keep mutual matches, 2 side channel")
+      .option("max-pairs", "0", "evaluate only the first N pairs (0: all)")
+      .option("geod-th", "1e-4", "ground-truth inlier threshold on episym (obj_geod_th)");
+  if (!p.parse(args)) return kExitOk;
+  const std::string device = p.get_choice("device", {"cpu", "vulkan"});
+  const Dataset data(p.get("DATA"), DataOptions{p.get_int("use-ratio"), p.get_int("use-mutual")});
+  const std::string checkpoint = p.get("checkpoint");
+  std::unique_ptr<ModelBackend> backend =
+      checkpoint.empty() ? nullptr : open_backend(device, checkpoint, data);
+  const long long max_pairs = p.get_int64("max-pairs");
+  const std::int64_t n = max_pairs > 0 ? std::min<std::int64_t>(max_pairs, data.size()) : data.size();
+
+  Evaluator evaluator(data.path(), p.get_double("geod-th"));
+  ProgressBar bar("eval", n, "pairs");
+  for (std::int64_t i = 0; i < n; ++i) {
+    const Sample sample = data.pair(i);
+    if (backend)
+      evaluator.add(sample, predict(*backend, sample));
+    else
+      evaluator.add_baseline(sample);
+    bar.update(i + 1);
+  }
+  bar.finish();
+  const EvalReport report = evaluator.report();
+  std::fputs(format_eval_table(report).c_str(), stdout);
+  if (!backend) std::puts("(RANSAC baseline only: pass --checkpoint to evaluate a model)");
+  if (const std::string json = p.get("json"); !json.empty()) {
+    write_eval_report_json(report, json);
+    std::printf("wrote %s\n", json.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace oanet::cli
