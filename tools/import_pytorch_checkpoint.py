@@ -32,8 +32,11 @@ def parse_args():
 def infer_config(state):
     """ModelConfig fields from the state dict's names and shapes."""
     conv1 = state["weights_init.conv1.weight"]
-    iterations = {int(m.group(1)) for k in state for m in [re.match(r"weights_iter\.(\d+)\.", k)] if m}
-    blocks = {int(m.group(1)) for k in state for m in [re.match(r"weights_init\.l1_1\.(\d+)\.", k)] if m}
+    def indices(pattern):
+        return {int(m.group(1)) for m in (re.match(pattern, k) for k in state) if m}
+
+    iterations = indices(r"weights_iter\.(\d+)\.")
+    blocks = indices(r"weights_init\.l1_1\.(\d+)\.")
     iter_num = len(iterations)
     return {
         "net_channels": int(conv1.shape[0]),

@@ -12,8 +12,8 @@ namespace oanet {
 // zero-initialized to n on the first step (empty), as PyTorch creates them lazily; any other size
 // is an error naming both sizes. state.step counts the updates applied (PyTorch's "step").
 // Per element, with t = state.step + 1, in float in PyTorch's order of operations:
-//   m ← m + (1 − β1)(g − m);  v ← β2 v + (1 − β2) g²;
-//   θ ← θ − (lr / (1 − β1ᵗ)) · m / (√v / √(1 − β2ᵗ) + eps).
+//   m ← β1 m + (1 − β1) g;  v ← β2 v + (1 − β2) g²;
+//   θ ← θ + (−lr / (1 − β1ᵗ)) · m / (√v / √(1 − β2ᵗ) + eps).
 void adam_update(const AdamConfig& config, const float* gradients, std::size_t n,
                  float* parameters, AdamState& state);
 
