@@ -1,5 +1,6 @@
 #include "runtime/context.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
@@ -29,11 +30,16 @@ std::uint32_t compute_queue_family(VkPhysicalDevice physical, const std::string&
 ContextOptions ContextOptions::from_environment() {
   ContextOptions options;
   options.validation = env("OANET_VALIDATION") == "1";
+  options.echo_validation = options.validation;
   options.device = env("OANET_DEVICE");
   return options;
 }
 
 Context::Context(ContextOptions options) : options_(std::move(options)), instance_(options_.validation) {
+  instance_.validation_log().set_echo(options_.echo_validation);
+  if (options_.validation && !instance_.validation_active())
+    std::fprintf(stderr, "note: validation asked but VK_LAYER_KHRONOS_validation is not installed "
+                         "(Debian package vulkan-validationlayers); running without it\n");
   const auto physical = instance_.physical_devices();
   std::vector<DeviceInfo> infos;
   for (std::uint32_t i = 0; i < physical.size(); ++i) infos.push_back(query_device_info(physical[i], i));

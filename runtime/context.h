@@ -29,12 +29,13 @@ namespace oanet::rt {
 
 struct ContextOptions {
   bool validation = false;     // VK_LAYER_KHRONOS_validation + synchronization validation
+  bool echo_validation = false;  // also print each validation message to stderr as it arrives
   std::string device;          // OANET_DEVICE syntax; empty: the best device type
   bool force_staging = false;  // never map Device buffers (tests the discrete-GPU upload path)
   bool disable_push_descriptors = false;  // use pooled descriptor sets (tests the fallback)
   std::uint64_t block_bytes = 64ull << 20;  // size of each memory block buffers come from
 
-  // validation from OANET_VALIDATION=1, device from OANET_DEVICE.
+  // validation (echoed to stderr) from OANET_VALIDATION=1, device from OANET_DEVICE.
   static ContextOptions from_environment();
 };
 

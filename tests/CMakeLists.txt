@@ -20,8 +20,14 @@ function(oanet_test_suite folder)
   set(target test_${folder})
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE oanet_test_support ${ARG_LIBS} GTest::gtest_main)
+  # Vulkan suites run under VK_LAYER_KHRONOS_validation with synchronization validation
+  # (runtime/context.h); tests/runtime/vulkan_test_context.h fails a test on any message.
+  set(environment "")
+  if(ARG_LABEL STREQUAL "vulkan")
+    set(environment ENVIRONMENT OANET_VALIDATION=1)
+  endif()
   gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS ${ARG_LABEL})
+    PROPERTIES LABELS ${ARG_LABEL} ${environment})
 endfunction()
 
 oanet_test_suite(core      LABEL cpu    LIBS oanet_core)

@@ -17,6 +17,7 @@ inline rt::Context& vulkan_context() {
   static rt::Context context([] {
     rt::ContextOptions options = rt::ContextOptions::from_environment();
     options.validation = true;
+    options.echo_validation = false;  // the fixture reports them as test failures
     return options;
   }());
   static const bool noted = [] {
