@@ -6,4 +6,9 @@ cd "$(dirname "$0")/.."
 bash tools/setup_debian.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOANET_WERROR=ON
 cmake --build build -j"$(nproc)"
+# The Vulkan side of the run, for the log: shader compiler, driver, validation layer, device limits.
+echo "glslangValidator: $(glslangValidator --version 2>/dev/null | head -n1)"
+echo "mesa-vulkan-drivers: $(dpkg-query -W -f='${Version}' mesa-vulkan-drivers 2>/dev/null || echo missing)"
+echo "vulkan-validationlayers: $(dpkg-query -W -f='${Version}' vulkan-validationlayers 2>/dev/null || echo missing)"
+build/oanet devices || echo "run_tests: no usable Vulkan device; the tests labelled vulkan will fail" >&2
 ctest --test-dir build --output-on-failure -j"$(nproc)"

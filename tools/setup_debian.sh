@@ -22,3 +22,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+# Vulkan: without a GPU driver, Mesa's lavapipe (mesa-vulkan-drivers) is the device; the suite runs
+# under VK_LAYER_KHRONOS_validation (vulkan-validationlayers). Say so when either is absent.
+[ -e /usr/share/vulkan/icd.d/lvp_icd.x86_64.json ] || ls /usr/share/vulkan/icd.d/*.json >/dev/null 2>&1 ||
+  echo "setup: no Vulkan driver found (install mesa-vulkan-drivers)" >&2
+[ -e /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json ] ||
+  echo "setup: VK_LAYER_KHRONOS_validation not found; tests will run without validation" >&2
