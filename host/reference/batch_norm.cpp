@@ -23,32 +23,39 @@ void batch_norm_forward(T* out, T* xhat, T* rstd, const T* in, const BatchNormTe
   const double n = static_cast<double>(s.batch * s.points);
 #pragma omp parallel for schedule(static) if (s.size() >= kParallelMinValues)
   for (std::int64_t c = 0; c < s.channels; ++c) {
-    T mean, inv_std;
+    // Statistics accumulated in double whatever T is (as PyTorch's CPU kernels do for float).
+    double mean, inv_std;
     if (training) {
-      T sum = 0;
+      double sum = 0;
       for (std::int64_t b = 0; b < s.batch; ++b)
-        sum += ConstArrayMap<T>(in + row_offset(s, b, c), s.points).sum();
-      mean = sum / T(n);
-      T sq = 0;
+        sum += ConstArrayMap<T>(in + row_offset(s, b, c), s.points).template cast<double>().sum();
+      const double mean_d = sum / n;
+      double sq = 0;
       for (std::int64_t b = 0; b < s.batch; ++b)
-        sq += (ConstArrayMap<T>(in + row_offset(s, b, c), s.points) - mean).square().sum();
-      const T var = sq / T(n);
-      inv_std = T(1) / std::sqrt(var + T(kBatchNormEpsilon));
-      const T unbiased = n > 1 ? T(sq / T(n - 1)) : var;
-      bn.running_mean[c] = T(1 - kBatchNormMomentum) * bn.running_mean[c] +
-                           T(kBatchNormMomentum) * mean;
-      bn.running_var[c] = T(1 - kBatchNormMomentum) * bn.running_var[c] +
-                          T(kBatchNormMomentum) * unbiased;
+        sq += (ConstArrayMap<T>(in + row_offset(s, b, c), s.points).template cast<double>() -
+               mean_d)
+                  .square()
+                  .sum();
+      const double var = sq / n;
+      mean = mean_d;
+      inv_std = 1.0 / std::sqrt(var + kBatchNormEpsilon);
+      const double unbiased = n > 1 ? sq / (n - 1) : var;
+      bn.running_mean[c] = T((1 - kBatchNormMomentum) * bn.running_mean[c] +
+                             kBatchNormMomentum * mean_d);
+      bn.running_var[c] = T((1 - kBatchNormMomentum) * bn.running_var[c] +
+                            kBatchNormMomentum * unbiased);
     } else {
       mean = bn.running_mean[c];
-      inv_std = T(1) / std::sqrt(bn.running_var[c] + T(kBatchNormEpsilon));
+      inv_std = 1.0 / std::sqrt(double(bn.running_var[c]) + kBatchNormEpsilon);
     }
-    rstd[c] = inv_std;
+    rstd[c] = T(inv_std);
+    // Each output rounded once to T.
+    const double gamma = bn.weight[c], beta = bn.bias[c];
     for (std::int64_t b = 0; b < s.batch; ++b) {
       const std::int64_t o = row_offset(s, b, c);
-      ArrayMap<T> xh(xhat + o, s.points);
-      xh = (ConstArrayMap<T>(in + o, s.points) - mean) * inv_std;
-      ArrayMap<T>(out + o, s.points) = bn.weight[c] * xh + bn.bias[c];
+      const auto xh = (ConstArrayMap<T>(in + o, s.points).template cast<double>() - mean) * inv_std;
+      ArrayMap<T>(xhat + o, s.points) = xh.template cast<T>();
+      ArrayMap<T>(out + o, s.points) = (gamma * xh + beta).template cast<T>();
     }
   }
 }
@@ -56,21 +63,21 @@ void batch_norm_forward(T* out, T* xhat, T* rstd, const T* in, const BatchNormTe
 template <class T>
 void batch_norm_backward(T* d_in, T* d_weight, T* d_bias, const T* d_out, const T* xhat,
                          const T* rstd, const T* weight, const FeatureShape& s, bool training) {
-  const T n = T(s.batch * s.points);
+  const double n = static_cast<double>(s.batch * s.points);
 #pragma omp parallel for schedule(static) if (s.size() >= kParallelMinValues)
   for (std::int64_t c = 0; c < s.channels; ++c) {
-    T sum_g = 0, sum_gx = 0;
+    double sum_g = 0, sum_gx = 0;
     for (std::int64_t b = 0; b < s.batch; ++b) {
       const std::int64_t o = row_offset(s, b, c);
-      ConstArrayMap<T> g(d_out + o, s.points);
+      const auto g = ConstArrayMap<T>(d_out + o, s.points).template cast<double>();
       sum_g += g.sum();
-      sum_gx += (g * ConstArrayMap<T>(xhat + o, s.points)).sum();
+      sum_gx += (g * ConstArrayMap<T>(xhat + o, s.points).template cast<double>()).sum();
     }
-    d_weight[c] += sum_gx;
-    d_bias[c] += sum_g;
+    d_weight[c] += T(sum_gx);
+    d_bias[c] += T(sum_g);
     const T scale = weight[c] * rstd[c];
-    const T mean_g = training ? sum_g / n : T(0);
-    const T mean_gx = training ? sum_gx / n : T(0);
+    const T mean_g = training ? T(sum_g / n) : T(0);
+    const T mean_gx = training ? T(sum_gx / n) : T(0);
     for (std::int64_t b = 0; b < s.batch; ++b) {
       const std::int64_t o = row_offset(s, b, c);
       ArrayMap<T>(d_in + o, s.points) =
