@@ -42,19 +42,25 @@ void check_matmul_config(const MatmulConfig& c, const DeviceInfo& d) {
               d.max_shared_memory_bytes);
 }
 
-MatmulConfig matmul_config_for(const DeviceInfo& d) {
-  MatmulConfig c;
-  if (d.type == VK_PHYSICAL_DEVICE_TYPE_CPU) {
-    c = {16, 8, 4, 4, 0};
-  } else {
-    c = {16, 16, 4, 4, 16};
-  }
-  // Shrink to the device: halve the workgroup, then the K tile, until it fits.
+namespace {
+
+// Shrinks |c| to the device: halve the workgroup, then the K tile, until it fits.
+MatmulConfig fitted(MatmulConfig c, const DeviceInfo& d) {
   while (c.wg_x * c.wg_y > d.max_workgroup_invocations && c.wg_y > 1) c.wg_y /= 2;
   while (c.wg_x * c.wg_y > d.max_workgroup_invocations && c.wg_x > 1) c.wg_x /= 2;
   while (shared_bytes(c) > d.max_shared_memory_bytes && c.bk > 1) c.bk /= 2;
   check_matmul_config(c, d);
   return c;
+}
+
+}  // namespace
+
+MatmulConfig register_blocked_config(const DeviceInfo& d) { return fitted({8, 8, 8, 8, 0}, d); }
+
+MatmulConfig shared_tiled_config(const DeviceInfo& d) { return fitted({16, 16, 4, 4, 16}, d); }
+
+MatmulConfig matmul_config_for(const DeviceInfo& d) {
+  return d.type == VK_PHYSICAL_DEVICE_TYPE_CPU ? register_blocked_config(d) : shared_tiled_config(d);
 }
 
 double matmul_flops(const MatmulOp& op) {

@@ -37,9 +37,12 @@ struct MatmulConfig {
 };
 
 // The configuration for |device|: register-blocked on CPU devices (lavapipe, where shared-memory
-// barriers are expensive; measured in docs/PERFORMANCE.md), shared-memory tiles on GPUs; shrunk to
-// the device's workgroup and shared-memory limits.
+// barriers are expensive: 2-3x slower there, measured in docs/PERFORMANCE.md), shared-memory tiles
+// on GPUs. Both are shrunk to the device's workgroup and shared-memory limits.
 MatmulConfig matmul_config_for(const DeviceInfo& device);
+// The two families, each fitted to |device|.
+MatmulConfig register_blocked_config(const DeviceInfo& device);  // 8x8 workgroup, 8x8 per thread
+MatmulConfig shared_tiled_config(const DeviceInfo& device);      // 16x16 workgroup, 4x4, K tile 16
 // Throws unless |config| fits |device| (invocations, workgroup size, shared memory).
 void check_matmul_config(const MatmulConfig& config, const DeviceInfo& device);
 

@@ -76,16 +76,9 @@ double device_ceiling_gflops(rt::Context& ctx, int repeats) {
   return flops / median_seconds(repeats, [&] { g.run(); }) * 1e-9;
 }
 
+// The other family than |chosen|, as this device would get it.
 rt::MatmulConfig other_variant(const rt::MatmulConfig& chosen, const rt::DeviceInfo& device) {
-  rt::MatmulConfig other = chosen;
-  other.bk = chosen.bk == 0 ? 16 : 0;
-  if (other.bk) {
-    other.wg_y = std::max<std::uint32_t>(1, std::min(16u, device.max_workgroup_invocations / other.wg_x));
-    while (4ull * other.bk * (other.wg_y * other.tm + other.wg_x * other.tn) + 8 >
-               device.max_shared_memory_bytes && other.bk > 1)
-      other.bk /= 2;
-  }
-  return other;
+  return chosen.bk == 0 ? rt::shared_tiled_config(device) : rt::register_blocked_config(device);
 }
 
 void print_json(const rt::Context& ctx, const rt::MatmulConfig& config, const rt::MatmulConfig& other,
