@@ -186,6 +186,30 @@ TEST_F(GraphTest, WrongBindingCountOrOversizedPushIsAnError) {
                oanet::Error);
 }
 
+TEST_F(GraphTest, PipelinesAreCreatedOncePerSpecialization) {
+  rt::Buffer y = ctx().allocate_array<float>(256);
+  rt::Graph first(ctx());
+  record_fill(first, y, 256, 1.0f);
+  const std::size_t pipelines = ctx().pipelines().size();
+  rt::Graph second(ctx());
+  record_fill(second, y, 256, 2.0f);  // same shader and constants, other push constants
+  record_fill(second, y, 128, 3.0f);
+  EXPECT_EQ(ctx().pipelines().size(), pipelines);
+  second.dispatch({ShaderId::fill_constant, {kLocal / 2, 1, 1}}, {rt::writes(y)},
+                  FillPush{256, 4.0f}, {rt::groups_for(256, kLocal / 2)});
+  EXPECT_EQ(ctx().pipelines().size(), pipelines + 1);  // another local size: another pipeline
+}
+
+TEST_F(GraphTest, BindingLargerThanMaxStorageBufferRangeIsRefused) {
+  const std::uint64_t limit = ctx().device().max_storage_buffer_range;
+  if (limit >= (std::uint64_t{1} << 31)) GTEST_SKIP() << "limit " << limit << " too large to test";
+  rt::Buffer big = ctx().allocate(limit + 16);  // never touched: no pages are committed
+  rt::Graph g(ctx());
+  EXPECT_THROW(record_fill(g, big, 16, 0.0f), oanet::Error);
+  EXPECT_NO_THROW(g.dispatch({ShaderId::fill_constant, {kLocal, 1, 1}},
+                             {rt::writes(rt::range(big, 0, limit))}, FillPush{16, 0.0f}, {1}));
+}
+
 TEST_F(GraphTest, ProfileGivesOneTimingPerNode) {
   const std::uint32_t n = 1 << 16;
   rt::Buffer a = ctx().allocate_array<float>(n), b = ctx().allocate_array<float>(n);
