@@ -40,3 +40,6 @@ oanet_test_suite(cli       LABEL cpu    LIBS oanet_core)
 if(TARGET test_cli)
   add_dependencies(test_cli oanet)
 endif()
+if(TARGET test_dataset)  # DataCommands runs oanet synth/dump/eval
+  add_dependencies(test_dataset oanet)
+endif()

@@ -44,8 +44,8 @@ Batch make_batch(const std::vector<Sample>& samples, std::uint64_t crop_seed) {
     OANET_CHECK(s.side_channels == b.side_channels, "make_batch: pair ", s.index, " has ",
                 s.side_channels, " side channels, pair ", samples.front().index, " has ",
                 b.side_channels);
-    OANET_CHECK(s.virt.size() == static_cast<std::size_t>(kVirtualPoints) * 4,
-                "make_batch: pair ", s.index, " has no virtual points");
+    OANET_CHECK(s.virt.size() == static_cast<std::size_t>(kVirtualPoints) * 4, "make_batch: pair ",
+                s.index, " has no virtual points");
     b.points = std::min(b.points, s.points);
   }
   std::mt19937_64 rng(crop_seed);

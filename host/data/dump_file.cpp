@@ -35,8 +35,8 @@ class PairReader {
   std::vector<float> read(const char* group, std::int64_t elements,
                           const std::string& expected) const {
     const std::vector<std::int64_t> found = shape(group);
-    OANET_CHECK(element_count(found) == elements, where(group), ": shape ",
-                shape_to_string(found), ", expected ", expected);
+    OANET_CHECK(element_count(found) == elements, where(group), ": shape ", shape_to_string(found),
+                ", expected ", expected);
     return file_.read<float>(dataset_path(group, index_)).data;
   }
 
@@ -88,10 +88,10 @@ void check_record(const PairRecord& p, const std::string& where) {
   const auto n = static_cast<std::size_t>(p.points);
   OANET_CHECK(p.points >= kMinCorrespondences, where, ": the pair has ", p.points,
               " correspondences, at least ", kMinCorrespondences, " are needed");
-  OANET_CHECK(p.xs.size() == 4 * n && p.ys.size() == n && p.ratios.size() == n &&
-                  p.mutuals.size() == n,
-              where, ": the fields disagree with its ", p.points, " points: xs ", p.xs.size(), ", ys ",
-              p.ys.size(), ", ratios ", p.ratios.size(), ", mutuals ", p.mutuals.size());
+  OANET_CHECK(
+      p.xs.size() == 4 * n && p.ys.size() == n && p.ratios.size() == n && p.mutuals.size() == n,
+      where, ": the fields disagree with its ", p.points, " points: xs ", p.xs.size(), ", ys ",
+      p.ys.size(), ", ratios ", p.ratios.size(), ", mutuals ", p.mutuals.size());
 }
 
 }  // namespace

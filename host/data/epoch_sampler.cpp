@@ -31,7 +31,8 @@ std::vector<std::int64_t> EpochSampler::epoch_order(std::int64_t epoch) const {
   std::mt19937_64 rng(mix(state_.seed ^ mix(static_cast<std::uint64_t>(epoch))));
   // Fisher–Yates written out: std::shuffle's algorithm is implementation-defined and the order
   // must be the same with every standard library.
-  for (std::int64_t i = size_ - 1; i > 0; --i) std::swap(order[i], order[uniform_index(rng, i + 1)]);
+  for (std::int64_t i = size_ - 1; i > 0; --i)
+    std::swap(order[i], order[uniform_index(rng, i + 1)]);
   return order;
 }
 
@@ -54,8 +55,8 @@ SampledBatch EpochSampler::next(std::int64_t batch_size) {
 
 void EpochSampler::restore(const SamplerState& state) {
   OANET_CHECK(state.epoch >= 0 && state.position >= 0 && state.position <= size_,
-              "cannot resume the data order at epoch ", state.epoch, ", position ",
-              state.position, ": the training set has ", size_,
+              "cannot resume the data order at epoch ", state.epoch, ", position ", state.position,
+              ": the training set has ", size_,
               " pairs (was the checkpoint made with another data file?)");
   state_ = state;
   order_ = epoch_order(state_.epoch);

@@ -33,7 +33,8 @@ std::array<double, K> numbers(const std::vector<std::string>& tok, int first,
 
 void check_intrinsics(const std::array<double, 9>& K, const char* name, const std::string& where) {
   OANET_CHECK(K[0] != 0 && K[4] != 0 && K[3] == 0 && K[6] == 0 && K[7] == 0 && K[8] == 1, where,
-              ": ", name, " is not an intrinsics matrix [fx s cx; 0 fy cy; 0 0 1] with fx, fy != 0");
+              ": ", name,
+              " is not an intrinsics matrix [fx s cx; 0 fy cy; 0 0 1] with fx, fy != 0");
 }
 
 PairEntry parse_line(const std::vector<std::string>& tok, const std::string& where, int line) {

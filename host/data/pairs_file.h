@@ -12,7 +12,7 @@ namespace oanet {
 inline constexpr int kPairsFileTokens = 38;
 
 struct PairEntry {
-  std::string image0, image1;  // relative to the images folder
+  std::string image0, image1;        // relative to the images folder
   std::array<double, 9> K0{}, K1{};  // absolute intrinsics (pixels), row-major
   std::array<double, 9> R{};         // rotation of T_0to1, row-major
   std::array<double, 3> t{};         // translation of T_0to1 (any unit)

@@ -15,7 +15,7 @@ std::array<double, 9> unit_essential(const std::array<double, 9>& R,
 }
 
 void episym_labels(const float* xs, std::int64_t n, const std::array<double, 9>& E, float* ys) {
-  const std::vector<double> x(xs, xs + 4 * n);  // n×4: the published labels are float64
+  const std::vector<double> x(xs, xs + 4 * n);         // n×4: the published labels are float64
   std::vector<double> d(static_cast<std::size_t>(n));  // n
   episym<double>(x.data(), E.data(), n, d.data(), 0.0);
   for (std::int64_t i = 0; i < n; ++i) ys[i] = static_cast<float>(d[i]);

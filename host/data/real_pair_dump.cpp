@@ -33,8 +33,8 @@ PairRecord make_real_pair(const PairEntry& e, const ImageFeatures& image0,
     double x1, y1, x2, y2;
     normalize_point(e.K0, p1.x, p1.y, x1, y1);
     normalize_point(e.K1, p2.x, p2.y, x2, y2);
-    r.xs.insert(r.xs.end(), {static_cast<float>(x1), static_cast<float>(y1),
-                             static_cast<float>(x2), static_cast<float>(y2)});
+    r.xs.insert(r.xs.end(), {static_cast<float>(x1), static_cast<float>(y1), static_cast<float>(x2),
+                             static_cast<float>(y2)});
   }
   r.ratios = m.ratio;
   r.mutuals = m.mutual;
@@ -70,8 +70,8 @@ DumpSummary write_real_dataset(const std::vector<PairEntry>& pairs, const std::s
     const PairEntry& e = pairs[static_cast<std::size_t>(i)];
     const double baseline = std::sqrt(e.t[0] * e.t[0] + e.t[1] * e.t[1] + e.t[2] * e.t[2]);
     if (baseline <= kMinBaseline) {
-      summary.skipped.push_back(pairs_path + ", line " + std::to_string(e.line) + ": " +
-                                e.image0 + " " + e.image1 + " has no baseline");
+      summary.skipped.push_back(pairs_path + ", line " + std::to_string(e.line) + ": " + e.image0 +
+                                " " + e.image1 + " has no baseline");
     } else {
       const ImageFeatures* f0 = nullptr;
       const ImageFeatures* f1 = nullptr;

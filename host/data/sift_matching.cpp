@@ -53,7 +53,8 @@ NearestMatches match_nearest(const ImageFeatures& image1, const ImageFeatures& i
     const cv::DMatch& second = forward[i][1];
     out.nearest[i] = first.trainIdx;
     out.ratio[i] = first.distance / std::max(second.distance, 1e-10f);
-    out.mutual[i] = back[static_cast<std::size_t>(first.trainIdx)] == static_cast<int>(i) ? 1.f : 0.f;
+    out.mutual[i] =
+        back[static_cast<std::size_t>(first.trainIdx)] == static_cast<int>(i) ? 1.f : 0.f;
   }
   return out;
 }

@@ -29,9 +29,9 @@ ImageFeatures extract_sift(const cv::Mat& image, const SiftOptions& options,
                            const std::string& name);
 
 struct NearestMatches {
-  std::vector<int> nearest;    // N1: index into image 2's keypoints
-  std::vector<float> ratio;    // N1: d(1st) / max(d(2nd), 1e-10)
-  std::vector<float> mutual;   // N1: 1 if image 2's nearest neighbour in image 1 is this point
+  std::vector<int> nearest;   // N1: index into image 2's keypoints
+  std::vector<float> ratio;   // N1: d(1st) / max(d(2nd), 1e-10)
+  std::vector<float> mutual;  // N1: 1 if image 2's nearest neighbour in image 1 is this point
 };
 
 // Brute-force L2 matching from image 1 to image 2 (and back, for the mutual check). Image 2 needs

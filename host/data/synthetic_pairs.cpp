@@ -22,7 +22,9 @@ using Eigen::Vector3d;
 struct Camera {
   double fx = 0, fy = 0, cx = 0, cy = 0;
   double width = 0, height = 0;
-  Vector2d project(const Vector3d& X) const { return {fx * X.x() / X.z() + cx, fy * X.y() / X.z() + cy}; }
+  Vector2d project(const Vector3d& X) const {
+    return {fx * X.x() / X.z() + cx, fy * X.y() / X.z() + cy};
+  }
   Vector3d ray(const Vector2d& p) const { return {(p.x() - cx) / fx, (p.y() - cy) / fy, 1.0}; }
   bool inside(const Vector2d& p) const {
     return p.x() >= 0 && p.y() >= 0 && p.x() <= width - 1 && p.y() <= height - 1;
@@ -131,7 +133,8 @@ Rig random_rig(std::mt19937_64& rng) {
 Vector3d scene_point(std::mt19937_64& rng, const Rig& rig, const Vector2d& p1) {
   const Vector3d ray = rig.cam1.ray(p1);
   if (bernoulli(rng, 0.6)) {
-    const Plane& plane = rig.planes[static_cast<std::size_t>(uniform_index(rng, rig.planes.size()))];
+    const Plane& plane =
+        rig.planes[static_cast<std::size_t>(uniform_index(rng, rig.planes.size()))];
     const double z = plane.d / plane.n.dot(ray);
     if (z > 0.3 * rig.depth && z < 4 * rig.depth) return ray * z;
   }
@@ -208,7 +211,8 @@ void add_patch_outlier(std::mt19937_64& rng, const Rig& rig, const WrongPatch& w
 // descriptors, so the ratio is close to 1.
 void add_repeated_outlier(std::mt19937_64& rng, const Rig& rig, double sigma, Correspondence& c) {
   for (int attempt = 0; attempt < 100; ++attempt) {
-    const Plane& plane = rig.planes[static_cast<std::size_t>(uniform_index(rng, rig.planes.size()))];
+    const Plane& plane =
+        rig.planes[static_cast<std::size_t>(uniform_index(rng, rig.planes.size()))];
     const Vector2d p1 = rig.cam1.random_pixel(rng);
     const Vector3d ray = rig.cam1.ray(p1);
     const double z = plane.d / plane.n.dot(ray);
@@ -238,7 +242,8 @@ std::vector<Correspondence> outliers(std::mt19937_64& rng, const Rig& rig, doubl
     if (u < wu) {
       add_uniform_outlier(rng, rig, c);
     } else if (u < wu + wp) {
-      add_patch_outlier(rng, rig, patches[static_cast<std::size_t>(uniform_index(rng, patches.size()))],
+      add_patch_outlier(rng, rig,
+                        patches[static_cast<std::size_t>(uniform_index(rng, patches.size()))],
                         sigma, c);
     } else {
       add_repeated_outlier(rng, rig, sigma, c);
@@ -288,8 +293,9 @@ void SynthOptions::validate() const {
   OANET_CHECK(pairs >= 1, "--pairs must be at least 1, got ", pairs);
   OANET_CHECK(points >= kMinCorrespondences, "--points must be at least ", kMinCorrespondences,
               ", got ", points);
-  OANET_CHECK(min_points >= kMinCorrespondences && min_points <= points, "--min-points must be in [",
-              kMinCorrespondences, ", --points = ", points, "], got ", min_points);
+  OANET_CHECK(min_points >= kMinCorrespondences && min_points <= points,
+              "--min-points must be in [", kMinCorrespondences, ", --points = ", points, "], got ",
+              min_points);
   OANET_CHECK(outlier_min >= 0 && outlier_min <= outlier_max && outlier_max < 1,
               "the outlier range must satisfy 0 <= --outlier-min <= --outlier-max < 1, got [",
               outlier_min, ", ", outlier_max, "]");
@@ -298,7 +304,8 @@ void SynthOptions::validate() const {
 PairRecord synthesize_pair(const SynthOptions& options, std::int64_t index) {
   std::mt19937_64 rng(pair_seed(options.seed, index));
   const Rig rig = random_rig(rng);
-  const std::int64_t n = options.min_points + uniform_index(rng, options.points - options.min_points + 1);
+  const std::int64_t n =
+      options.min_points + uniform_index(rng, options.points - options.min_points + 1);
   const double outlier_fraction = uniform(rng, options.outlier_min, options.outlier_max);
   // Keep at least 8 true matches so every pair has a defined pose.
   const std::int64_t n_out = std::min<std::int64_t>(

@@ -47,8 +47,8 @@ std::string method_json(const MethodSummary& m) {
     << ", \"map10\": " << number(m.accuracy.map10) << ", \"map20\": " << number(m.accuracy.map20)
     << ", \"accuracy_below_deg\": {";
   for (std::size_t b = 0; b < m.accuracy.cumulative.size(); ++b)
-    o << (b ? ", " : "") << "\"" << kAccuracyEdgesDeg[b + 1] << "\": "
-      << number(m.accuracy.cumulative[b]);
+    o << (b ? ", " : "") << "\"" << kAccuracyEdgesDeg[b + 1]
+      << "\": " << number(m.accuracy.cumulative[b]);
   o << "}, \"median_pose_error_deg\": " << number(m.accuracy.median_deg)
     << ", \"median_rotation_error_deg\": " << number(m.median_rotation_deg)
     << ", \"median_translation_error_deg\": " << number(m.median_translation_deg) << "}";

@@ -23,9 +23,9 @@ struct PairResult {
   std::int64_t index = 0;   // pair index in the data file
   std::int64_t points = 0;  // N
   bool has_network = false;
-  PoseError network;          // network E, top 10% by logit, recoverPose
-  PoseError network_ransac;   // logit ≥ 0, findEssentialMat RANSAC, recoverPose
-  PoseError ransac;           // all correspondences, RANSAC (the baseline)
+  PoseError network;              // network E, top 10% by logit, recoverPose
+  PoseError network_ransac;       // logit ≥ 0, findEssentialMat RANSAC, recoverPose
+  PoseError ransac;               // all correspondences, RANSAC (the baseline)
   Classification classification;  // only with has_network
 };
 

@@ -35,8 +35,8 @@ PoseEstimate to_estimate(const cv::Mat& R, const cv::Mat& t, int inliers, int us
 }
 
 void check_sizes(const std::vector<double>& xs, std::size_t n) {
-  OANET_CHECK(xs.size() == 4 * n, "pose estimation: ", xs.size() / 4,
-              " correspondences but ", n, " logits");
+  OANET_CHECK(xs.size() == 4 * n, "pose estimation: ", xs.size() / 4, " correspondences but ", n,
+              " logits");
 }
 
 }  // namespace
@@ -79,8 +79,8 @@ PoseEstimate pose_from_ransac(const std::vector<double>& xs, const std::vector<b
     // recoverPose overwrites its mask with the cheirality mask: each candidate gets its own copy
     // of the RANSAC mask, as in the published code.
     cv::Mat candidate_mask = ransac_mask.clone(), R, t;
-    const int inliers = cv::recoverPose(E.rowRange(k, k + 3), p1, p2, R, t, 1.0,
-                                        cv::Point2d(0, 0), candidate_mask);
+    const int inliers =
+        cv::recoverPose(E.rowRange(k, k + 3), p1, p2, R, t, 1.0, cv::Point2d(0, 0), candidate_mask);
     if (inliers > best.inliers) best = to_estimate(R, t, inliers, p1.rows);
   }
   return best;

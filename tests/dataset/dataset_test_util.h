@@ -2,12 +2,12 @@
 // oanet::Error names everything it should.
 #pragma once
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <functional>
 #include <initializer_list>
 #include <string>
-#include <unistd.h>
 
 #include "host/core/error.h"
 #include "host/data/pair_record.h"

@@ -32,7 +32,7 @@ TEST(DatasetOptions, FiltersAndSideChannelsFollowThePublishedLoader) {
   PairRecord r = small_pair(100);
   for (int i = 0; i < 100; ++i) {
     r.ratios[i] = i < 80 ? 0.5f : (i == 80 ? 0.8f : 0.95f);  // kept for i < 80 (0.8 is not)
-    r.mutuals[i] = (i % 2 == 0) ? 1.f : 0.f;  // even points are mutual
+    r.mutuals[i] = (i % 2 == 0) ? 1.f : 0.f;                 // even points are mutual
   }
   const Sample none = make_sample(r, {0, 0}, 0, "p");
   EXPECT_EQ(none.points, 100);
@@ -62,8 +62,11 @@ TEST(DatasetOptions, TooFewPointsAfterTheFilterAndBadOptionsAreErrors) {
   PairRecord r = small_pair(64);
   std::fill(r.ratios.begin(), r.ratios.end(), 0.9f);
   r.ratios[0] = 0.1f;
-  expect_error_naming([&] { make_sample(r, {1, 0}, 3, "f.h5: pair 3"); },
-                      {"f.h5: pair 3", "'xs'", "only 1 of 64", "ratio"});
+  expect_error_naming(
+      [&] {
+        make_sample(r, {1, 0}, 3, "f.h5: pair 3");
+      },
+      {"f.h5: pair 3", "'xs'", "only 1 of 64", "ratio"});
   expect_error_naming([&] { DataOptions{3, 0}.validate(); }, {"use_ratio", "3"});
   expect_error_naming([&] { DataOptions{0, -1}.validate(); }, {"use_mutual", "-1"});
 }
@@ -135,8 +138,8 @@ TEST(EpochSampler, EveryEpochIsAPermutationAndOrdersDiffer) {
   for (int k = 0; k < 4; ++k) {  // 4 + 4 + 2 (short last batch), then the next epoch
     const SampledBatch b = s.next(4);
     EXPECT_EQ(b.epoch, k < 3 ? 0 : 1);
-    (k < 3 ? first : second).insert((k < 3 ? first : second).end(), b.indices.begin(),
-                                    b.indices.end());
+    (k < 3 ? first : second)
+        .insert((k < 3 ? first : second).end(), b.indices.begin(), b.indices.end());
   }
   std::vector<std::int64_t> sorted = first;
   std::sort(sorted.begin(), sorted.end());

@@ -68,7 +68,8 @@ TEST(PairsFileBadInput, WrongFieldCountsNumbersAndRotationsNameFileAndLine) {
   rotated.replace(rotated.find(" 0 0 "), 5, " 1 0 ");
   expect_error_naming([&] { parse_pairs(rotated, "p.txt"); }, {"p.txt", "line 1", "EXIF"});
   expect_error_naming([&] { parse_pairs("\n# only comments\n", "p.txt"); }, {"p.txt", "no pairs"});
-  expect_error_naming([&] { read_pairs_file("/nonexistent/pairs.txt"); }, {"/nonexistent/pairs.txt"});
+  expect_error_naming([&] { read_pairs_file("/nonexistent/pairs.txt"); },
+                      {"/nonexistent/pairs.txt"});
 }
 
 TEST(RealDump, NormalizesByTheAbsoluteIntrinsics) {
@@ -117,12 +118,13 @@ TEST(RealDump, GeneratedPlanarPairGivesLabelsConsistentWithThePose) {
   TempPath dir("");
   std::filesystem::create_directories(dir.str() + "/images");
   const double depth = 4, angle = 4 * 3.14159265358979 / 180;
-  const std::array<double, 9> R = {std::cos(angle), 0, std::sin(angle), 0, 1, 0,
+  const std::array<double, 9> R = {std::cos(angle),  0, std::sin(angle), 0, 1, 0,
                                    -std::sin(angle), 0, std::cos(angle)};
   const std::array<double, 3> t = {-0.4, 0.05, 0.1};
   cv::Mat K(3, 3, CV_64F, const_cast<double*>(kK.data()));
   cv::Mat Rm(3, 3, CV_64F, const_cast<double*>(R.data()));
-  cv::Mat tn = (cv::Mat_<double>(3, 3) << 0, 0, t[0] / depth, 0, 0, t[1] / depth, 0, 0, t[2] / depth);
+  cv::Mat tn =
+      (cv::Mat_<double>(3, 3) << 0, 0, t[0] / depth, 0, 0, t[1] / depth, 0, 0, t[2] / depth);
   const cv::Mat H = K * (Rm + tn) * K.inv();
   const cv::Mat image0 = textured_image(5);
   cv::Mat image1;

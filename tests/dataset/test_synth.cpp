@@ -106,8 +106,13 @@ TEST(Synth, WritesAReadableDumpAndReportsProgress) {
     EXPECT_GE(s.points, 100);
     EXPECT_LE(s.points, 200);
   }
-  test::expect_error_naming([&] { SynthOptions bad = o; bad.outlier_max = 1.0; bad.validate(); },
-                            {"--outlier-max"});
+  test::expect_error_naming(
+      [&] {
+        SynthOptions bad = o;
+        bad.outlier_max = 1.0;
+        bad.validate();
+      },
+      {"--outlier-max"});
 }
 
 }  // namespace

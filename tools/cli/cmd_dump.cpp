@@ -33,9 +33,9 @@ int cmd_dump(const Args& args) {
   if (sift.features < 8) throw UsageError("oanet dump: --features must be at least 8");
   const std::vector<PairEntry> pairs = read_pairs_file(pairs_path);
   ProgressBar bar("dump", static_cast<std::int64_t>(pairs.size()), "pairs");
-  const DumpSummary summary = write_real_dataset(
-      pairs, pairs_path, images, output, sift,
-      [&](std::int64_t done, std::int64_t) { bar.update(done); });
+  const DumpSummary summary =
+      write_real_dataset(pairs, pairs_path, images, output, sift,
+                         [&](std::int64_t done, std::int64_t) { bar.update(done); });
   bar.finish();
   for (const std::string& s : summary.skipped) std::fprintf(stderr, "skipped %s\n", s.c_str());
   std::printf("wrote %lld pairs to %s (%zu skipped)\n", static_cast<long long>(summary.written),

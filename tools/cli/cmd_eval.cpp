@@ -25,8 +25,9 @@ std::unique_ptr<ModelBackend> open_backend(const std::string& device, const std:
               data.options().use_ratio, " --use-mutual ", data.options().use_mutual, " give ",
               data.side_channels(), ": pass the options the model was trained with");
   if (device == "vulkan")
-    throw Error("--device vulkan: the Vulkan network is not available in this build yet; "
-                "use --device cpu");
+    throw Error(
+        "--device vulkan: the Vulkan network is not available in this build yet; "
+        "use --device cpu");
   auto backend = std::make_unique<reference::CpuBackend>(checkpoint.config);
   backend->set_state(checkpoint.state);
   return backend;
@@ -39,7 +40,8 @@ PairPrediction predict(ModelBackend& backend, const Sample& sample) {
   const StageOutput& last = result.stages.back();
   PairPrediction p;
   p.logits = last.logits;
-  for (int i = 0; i < 9; ++i) p.e[static_cast<std::size_t>(i)] = last.e_hat[static_cast<std::size_t>(i)];
+  for (int i = 0; i < 9; ++i)
+    p.e[static_cast<std::size_t>(i)] = last.e_hat[static_cast<std::size_t>(i)];
   return p;
 }
 
@@ -66,7 +68,8 @@ int cmd_eval(const Args& args) {
   std::unique_ptr<ModelBackend> backend =
       checkpoint.empty() ? nullptr : open_backend(device, checkpoint, data);
   const long long max_pairs = p.get_int64("max-pairs");
-  const std::int64_t n = max_pairs > 0 ? std::min<std::int64_t>(max_pairs, data.size()) : data.size();
+  const std::int64_t n =
+      max_pairs > 0 ? std::min<std::int64_t>(max_pairs, data.size()) : data.size();
 
   Evaluator evaluator(data.path(), p.get_double("geod-th"));
   ProgressBar bar("eval", n, "pairs");

@@ -35,9 +35,9 @@ int cmd_synth(const Args& args) {
   write_synthetic_dataset(o, output, [&](std::int64_t done, std::int64_t) { bar.update(done); });
   bar.finish();
   std::printf("wrote %lld pairs to %s (%lld-%lld points, outliers %.0f%%-%.0f%%, seed %llu)\n",
-              static_cast<long long>(o.pairs), output.c_str(),
-              static_cast<long long>(o.min_points), static_cast<long long>(o.points),
-              100 * o.outlier_min, 100 * o.outlier_max, static_cast<unsigned long long>(o.seed));
+              static_cast<long long>(o.pairs), output.c_str(), static_cast<long long>(o.min_points),
+              static_cast<long long>(o.points), 100 * o.outlier_min, 100 * o.outlier_max,
+              static_cast<unsigned long long>(o.seed));
   return kExitOk;
 }
 

@@ -1,0 +1,84 @@
+// `oanet synth`, `oanet dump` and `oanet eval` as a user runs them: exit codes and messages.
+// Needs the oanet binary (built with the whole project; skipped when only this suite was built).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "host/data/dataset.h"
+#include "tests/dataset/dataset_test_util.h"
+
+namespace oanet {
+namespace {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CommandResult run_cli(const std::string& arguments) {
+  const std::string command = std::string(OANET_CLI_PATH) + " " + arguments + " 2>&1";
+  CommandResult r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer{};
+  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
+    r.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class DataCommands : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!std::filesystem::exists(OANET_CLI_PATH)) GTEST_SKIP() << "oanet binary not built";
+  }
+};
+
+TEST_F(DataCommands, SynthIsReproducibleAndEvalWritesTheBaselineReport) {
+  test::TempPath a(".h5"), b(".h5"), json(".json");
+  const std::string options = " --pairs 6 --points 300 --min-points 200 --seed 9";
+  CommandResult r = run_cli("synth " + a.str() + options);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("wrote 6 pairs"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("synth ["), std::string::npos) << "final progress line: " << r.output;
+  ASSERT_EQ(run_cli("synth " + b.str() + options).exit_code, 0);
+  const Dataset da(a.str()), db(b.str());
+  ASSERT_EQ(da.size(), 6);
+  for (std::int64_t i = 0; i < 6; ++i) EXPECT_EQ(da.record(i).xs, db.record(i).xs) << i;
+
+  r = run_cli("eval " + a.str() + " --json " + json.str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("mAP@5"), std::string::npos) << r.output;
+  std::ifstream in(json.str());
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("\"name\": \"RANSAC\""), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("\"pairs\": 6"), std::string::npos);
+}
+
+TEST_F(DataCommands, BadInputsGiveExitCode3WithTheFileNamedAndBadUsageExitCode2) {
+  test::TempPath dir("");
+  std::filesystem::create_directories(dir.str());
+  const std::string pairs = dir.str() + "/pairs.txt";
+  std::ofstream(pairs) << "a.png b.png 0 0 1 2 3\n";
+  CommandResult r = run_cli("dump " + pairs + " " + dir.str() + "/out.h5");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find(pairs + ", line 1: 7 fields"), std::string::npos) << r.output;
+
+  r = run_cli("eval " + dir.str() + "/missing.h5");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find(dir.str() + "/missing.h5"), std::string::npos) << r.output;
+
+  EXPECT_EQ(run_cli("synth " + dir.str() + "/x.h5 --outlier-max 1.5").exit_code, 3);
+  EXPECT_EQ(run_cli("synth " + dir.str() + "/x.h5 --pairs many").exit_code, 2);
+  EXPECT_EQ(run_cli("eval " + dir.str() + "/x.h5 --device tpu").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace oanet
