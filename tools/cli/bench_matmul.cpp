@@ -39,18 +39,36 @@ double median_seconds(int repeats, F&& run) {
 struct ShapeResult {
   std::uint32_t m, k, n;
   double vulkan_gflops, other_variant_gflops, eigen_gflops;
+  double gpu_gflops = 0.0;  // from GPU timestamps of the dispatch alone (--profile), 0 if off
 };
 
-double vulkan_gflops(rt::Context& ctx, const rt::MatmulOp& op, const rt::MatmulConfig& config,
-                     int repeats) {
+struct VulkanTiming {
+  double gflops = 0.0;      // wall clock around Graph::run
+  double gpu_gflops = 0.0;  // GPU timestamps of the dispatch (profile only)
+};
+
+VulkanTiming vulkan_timing(rt::Context& ctx, const rt::MatmulOp& op, const rt::MatmulConfig& config,
+                           int repeats, bool profile) {
   rt::Buffer a = ctx.allocate_array<float>(std::uint64_t{op.m} * op.k);  // M×K
   rt::Buffer b = ctx.allocate_array<float>(std::uint64_t{op.k} * op.n);  // K×N
   rt::Buffer c = ctx.allocate_array<float>(std::uint64_t{op.m} * op.n);  // M×N
   ctx.upload(a, std::vector<float>(std::uint64_t{op.m} * op.k, 0.5f));
   ctx.upload(b, std::vector<float>(std::uint64_t{op.k} * op.n, 0.25f));
-  rt::Graph g(ctx);
+  rt::GraphOptions options;
+  options.profile = profile;
+  rt::Graph g(ctx, options);
   rt::record_matmul(g, op, rt::whole(a), rt::whole(b), rt::whole(c), nullptr, &config);
-  return rt::matmul_flops(op) / median_seconds(repeats, [&] { g.run(); }) * 1e-9;
+  std::vector<double> gpu_seconds;
+  VulkanTiming timing;
+  timing.gflops = rt::matmul_flops(op) * 1e-9 / median_seconds(repeats, [&] {
+    g.run();
+    if (g.profiling()) gpu_seconds.push_back(g.timings().at(0).milliseconds * 1e-3);
+  });
+  if (!gpu_seconds.empty()) {
+    std::sort(gpu_seconds.begin(), gpu_seconds.end());
+    timing.gpu_gflops = rt::matmul_flops(op) * 1e-9 / gpu_seconds[gpu_seconds.size() / 2];
+  }
+  return timing;
 }
 
 double eigen_gflops(const rt::MatmulOp& op, int repeats) {
@@ -91,9 +109,11 @@ void print_json(const rt::Context& ctx, const rt::MatmulConfig& config, const rt
     const ShapeResult& r = results[i];
     std::printf("%s\n  {\"m\": %u, \"k\": %u, \"n\": %u, \"vulkan_gflops\": %.3f, "
                 "\"other_variant_gflops\": %.3f, \"eigen_gflops\": %.3f, "
-                "\"fraction_of_ceiling\": %.4f, \"vulkan_over_eigen\": %.4f}",
+                "\"fraction_of_ceiling\": %.4f, \"vulkan_over_eigen\": %.4f, "
+                "\"gpu_timestamp_gflops\": %.3f}",
                 i ? "," : "", r.m, r.k, r.n, r.vulkan_gflops, r.other_variant_gflops,
-                r.eigen_gflops, r.vulkan_gflops / ceiling, r.vulkan_gflops / r.eigen_gflops);
+                r.eigen_gflops, r.vulkan_gflops / ceiling, r.vulkan_gflops / r.eigen_gflops,
+                r.gpu_gflops);
   }
   std::printf("\n]}\n");
 }
@@ -113,6 +133,8 @@ void print_text(const rt::Context& ctx, const rt::MatmulConfig& config, const rt
     std::printf("%-18s %7.2f GF/s %9.1f%% %9.2f GF/s %7.2f GF/s %12.3f\n", shape.c_str(),
                 r.vulkan_gflops, 100.0 * r.vulkan_gflops / ceiling, r.other_variant_gflops,
                 r.eigen_gflops, r.vulkan_gflops / r.eigen_gflops);
+    if (r.gpu_gflops > 0)
+      std::printf("%-18s %7.2f GF/s from GPU timestamps of the dispatch alone\n", "", r.gpu_gflops);
   }
 }
 
@@ -133,8 +155,10 @@ int run_bench_matmul(const Args& args) {
   parser.option("repeats", "5", "timed runs per measurement (after one warm-up)");
   parser.option("tiles", "auto",
                 "matmul tile configuration wg_x,wg_y,tm,tn,bk (bk 0 = register-blocked), or auto");
+  parser.flag("profile", "also time the matmul dispatch alone with GPU timestamps");
   parser.flag("json", "print JSON instead of text");
   if (!parser.parse(args)) return kExitOk;
+  const bool profile = parser.get_flag("profile");
   const int repeats = parser.get_int("repeats");
   if (repeats < 1) throw UsageError("oanet bench matmul: --repeats must be at least 1");
 
@@ -151,8 +175,10 @@ int run_bench_matmul(const Args& args) {
     op.m = m;
     op.k = k;
     op.n = n;
-    results.push_back({m, k, n, vulkan_gflops(ctx, op, config, repeats),
-                       vulkan_gflops(ctx, op, other, repeats), eigen_gflops(op, repeats)});
+    const VulkanTiming chosen = vulkan_timing(ctx, op, config, repeats, profile);
+    const VulkanTiming alternative = vulkan_timing(ctx, op, other, repeats, false);
+    results.push_back({m, k, n, chosen.gflops, alternative.gflops, eigen_gflops(op, repeats),
+                       chosen.gpu_gflops});
   }
   if (parser.get_flag("json")) {
     print_json(ctx, config, other, ceiling, results, repeats);
