@@ -16,7 +16,8 @@ void record_weights(const Recorder& rec, rt::BufferRange logits, std::uint64_t c
 // |gram|: B×82 (float or double per KernelTuning::gram_double), |xs|: B×N×4.
 void record_gram(const Recorder& rec, rt::BufferRange xs, rt::BufferRange weights,
                  std::uint32_t batch, std::uint32_t points, rt::BufferRange gram);
-// dz = (X_i G X_iᵀ) · d relu(tanh(z))/dz, |d_gram| B×81 float (overwrites dz).
+// dz = (X_i G X_iᵀ) · d relu(tanh(z))/dz with G = dL/dXwX = sym(u eᵀ) given as |d_gram| B×18
+// floats (u, e) per sample (overwrites dz).
 void record_gram_backward(const Recorder& rec, rt::BufferRange xs, rt::BufferRange logits,
                           rt::BufferRange d_gram, std::uint32_t batch, std::uint32_t points,
                           rt::BufferRange dz);

@@ -17,7 +17,7 @@ struct VulkanNetwork::Stage {
   rt::Buffer gram;        // B×82 float or double, HostShared
   rt::Buffer e;           // B×9 float, HostShared
   rt::Buffer residual;    // B×N, episym under e (the next stage's input)
-  rt::Buffer d_gram;      // B×81 float, HostShared
+  rt::Buffer d_gram;      // B×18 float, HostShared: dL/dXwX = sym(u eᵀ) as (u, e)
   rt::Buffer d_logits;    // B×N
   rt::Buffer cls_stats;   // B×8
   std::vector<EightPointSolution> solutions;  // B
@@ -52,7 +52,7 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
     st->gram = context.allocate(gram_bytes, rt::BufferUsage::HostShared);
     st->e = allocate_floats(context, std::uint64_t(batch) * 9, rt::BufferUsage::HostShared);
     st->residual = allocate_floats(context, bn);
-    st->d_gram = allocate_floats(context, std::uint64_t(batch) * 81, rt::BufferUsage::HostShared);
+    st->d_gram = allocate_floats(context, std::uint64_t(batch) * 18, rt::BufferUsage::HostShared);
     st->d_logits = allocate_floats(context, bn);
     st->cls_stats = allocate_floats(context, std::uint64_t(batch) * 8);
     st->solutions.resize(batch);
@@ -178,8 +178,13 @@ void VulkanNetwork::host_losses_backward() {
       Vector9d g = Vector9d::Zero();
       if (geometry_active_)
         for (int k = 0; k < 9; ++k) g[k] = loss_.loss_essential * d_e[9 * b + k];
-      const Matrix9d dg = eight_point_backward(st.solutions[b], g);
-      for (int i = 0; i < 81; ++i) d_gram[81 * b + i] = static_cast<float>(dg(i / 9, i % 9));
+      // dL/dXwX = sym(u eᵀ) with u = 2 (dL/dXwX) e: uploaded as (u, e) (gram_backward_logits).
+      const Vector9d& e = st.solutions[b].e;
+      const Vector9d u = 2.0 * (eight_point_backward(st.solutions[b], g) * e);
+      for (int k = 0; k < 9; ++k) {
+        d_gram[18 * b + k] = static_cast<float>(u[k]);
+        d_gram[18 * b + 9 + k] = static_cast<float>(e[k]);
+      }
     }
   }
 }

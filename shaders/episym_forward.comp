@@ -1,8 +1,11 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // Symmetric epipolar distance of every correspondence under its sample's E (row-major 9-vector),
 // the residual fed to the next stage (unclamped, ε = 1e-15 as in the published torch code):
 //   d = (x2ᵀ E x1)² · [1/((E x1)₀² + (E x1)₁² + ε) + 1/((Eᵀ x2)₀² + (Eᵀ x2)₁² + ε)]
-// with x1 = (x1, y1, 1), x2 = (x2, y2, 1).
+// with x1 = (x1, y1, 1), x2 = (x2, y2, 1). x2ᵀ E x1 and the epipolar lines are compensated dot
+// products (net/compensated.glsl): for an inlier x2ᵀ E x1 ≈ 0, and plain float32 would lose most
+// of its digits to cancellation (the next stage sees this residual unnormalized).
 // Bindings:
 //   0 xs  B×N×4
 //   1 e   B×9
@@ -20,20 +23,20 @@ layout(push_constant) uniform Push {
   float eps;    // ε
 } pc;
 
+#include "net/compensated.glsl"
+
 void main() {
   const uint i = gl_GlobalInvocationID.x;
   if (i >= pc.batch * pc.points) return;
   const uint b = i / pc.points;
-  const vec3 p1 = vec3(xs[4u * i], xs[4u * i + 1u], 1.0);
-  const vec3 p2 = vec3(xs[4u * i + 2u], xs[4u * i + 3u], 1.0);
-  // GLSL matrices are column-major: mat3(r0, r1, r2) has the rows of E as columns, i.e. Eᵀ.
-  const mat3 et = mat3(e[9u * b], e[9u * b + 1u], e[9u * b + 2u],
-                       e[9u * b + 3u], e[9u * b + 4u], e[9u * b + 5u],
-                       e[9u * b + 6u], e[9u * b + 7u], e[9u * b + 8u]);
-  const vec3 e_p1 = p1 * et;   // E x1   (row vector times Eᵀ)
-  const vec3 et_p2 = et * p2;  // Eᵀ x2
-  const float x2_e_x1 = dot(p2, e_p1);
-  d[i] = x2_e_x1 * x2_e_x1 *
-         (1.0 / (e_p1.x * e_p1.x + e_p1.y * e_p1.y + pc.eps) +
-          1.0 / (et_p2.x * et_p2.x + et_p2.y * et_p2.y + pc.eps));
+  const vec4 p = vec4(xs[4u * i], xs[4u * i + 1u], xs[4u * i + 2u], xs[4u * i + 3u]);
+  float m[9];
+  for (uint k = 0u; k < 9u; ++k) m[k] = e[9u * b + k];
+  const float r = epipolar_constraint(p, m);
+  // (E x1)_k = E_k0 x1 + E_k1 y1 + E_k2;  (Eᵀ x2)_l = E_0l x2 + E_1l y2 + E_2l.
+  const float l0 = dot3_compensated(m[0], m[1], m[2], p.x, p.y);
+  const float l1 = dot3_compensated(m[3], m[4], m[5], p.x, p.y);
+  const float k0 = dot3_compensated(m[0], m[3], m[6], p.z, p.w);
+  const float k1 = dot3_compensated(m[1], m[4], m[7], p.z, p.w);
+  d[i] = r * r * (1.0 / (l0 * l0 + l1 * l1 + pc.eps) + 1.0 / (k0 * k0 + k1 * k1 + pc.eps));
 }

@@ -1,13 +1,18 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Backward of weights_forward followed by gram_forward, per point, for the gradient dL/dXwX
-// (9×9, row-major, from the host's eight_point_backward; need not be symmetric):
-//   dL/dw_i = X_i G X_iᵀ = Σ_{j,k} X_ij G_jk X_ik,    dL/dz_i = dL/dw_i · [z_i > 0] (1 − tanh² z_i)
-// Overwrites dz (the classification-loss gradient is added afterwards).
+// Backward of weights_forward followed by gram_forward, per point, for G = dL/dXwX:
+//   dL/dw_i = X_i G X_iᵀ,    dL/dz_i = dL/dw_i · [z_i > 0] (1 − tanh² z_i)
+// G arrives factored. The eigenvector backward gives G = sym(u eᵀ) = ½(u eᵀ + e uᵀ) exactly, with
+// e the unit solution and u = 2 G e ⟂ e (host/geometry/eight_point.h), so
+//   X_i G X_iᵀ = (X_i · u)(X_i · e):
+// two 9-term dots instead of an 81-term quadratic form, which cancels catastrophically in float32
+// for inliers (X_i · e ≈ 0 while |G| ~ 1/eigengap is large); X_i · e = x2ᵀ E x1 itself is a
+// compensated dot product (net/compensated.glsl). Overwrites dz (the classification-loss gradient
+// is added afterwards).
 // Bindings:
 //   0 xs      B×N×4
 //   1 logits  B×N
-//   2 d_gram  B×81
+//   2 d_gram  B×18: u (9), then e (9), per sample
 //   3 dz      B×N   output
 layout(constant_id = 0) const uint WG = 256;
 layout(local_size_x_id = 0) in;
@@ -23,6 +28,7 @@ layout(push_constant) uniform Push {
 } pc;
 
 #include "net/activations.glsl"
+#include "net/compensated.glsl"
 
 void main() {
   const uint i = gl_GlobalInvocationID.x;
@@ -30,11 +36,11 @@ void main() {
   const uint b = i / pc.points;
   const float x1 = xs[4u * i], y1 = xs[4u * i + 1u], x2 = xs[4u * i + 2u], y2 = xs[4u * i + 3u];
   const float row[9] = float[9](x2 * x1, x2 * y1, x2, y2 * x1, y2 * y1, y2, x1, y1, 1.0);
-  float dw = 0.0;
+  float xu = 0.0, e[9];
   for (uint j = 0u; j < 9u; ++j) {
-    float g_row = 0.0;
-    for (uint k = 0u; k < 9u; ++k) g_row += d_gram[81u * b + 9u * j + k] * row[k];
-    dw += row[j] * g_row;
+    xu += row[j] * d_gram[18u * b + j];
+    e[j] = d_gram[18u * b + 9u + j];
   }
-  dz[i] = dw * relu_tanh_derivative(logits[i]);
+  const float xe = epipolar_constraint(vec4(x1, y1, x2, y2), e);
+  dz[i] = xu * xe * relu_tanh_derivative(logits[i]);
 }
