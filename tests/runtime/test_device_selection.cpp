@@ -1,9 +1,11 @@
 // Device selection: type preference, OANET_DEVICE by index and by name, clear errors.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
+#include "runtime/context.h"
 #include "runtime/device_info.h"
 #include "runtime/errors.h"
 #include "tests/runtime/vulkan_test_context.h"
@@ -57,6 +59,42 @@ TEST(DeviceSelectionTest, NoDeviceNamesTheDebianPackage) {
     FAIL();
   } catch (const rt::DeviceUnavailable& e) {
     EXPECT_NE(std::string(e.what()).find("mesa-vulkan-drivers"), std::string::npos);
+  }
+}
+
+// Sets an environment variable for one scope and restores it after.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    const char* old = std::getenv(name);
+    had_ = old != nullptr;
+    if (had_) old_ = old;
+    setenv(name, value, 1);
+  }
+  ~ScopedEnv() {
+    if (had_) {
+      setenv(name_, old_.c_str(), 1);
+    } else {
+      unsetenv(name_);
+    }
+  }
+
+ private:
+  const char* name_;
+  bool had_ = false;
+  std::string old_;
+};
+
+// With no driver visible to the loader, creating a context is a DeviceUnavailable error that names
+// the Debian package (the CLI turns it into exit code 4).
+TEST(DeviceSelectionTest, NoDriverIsDeviceUnavailableNamingThePackage) {
+  const ScopedEnv icd("VK_ICD_FILENAMES", "/nonexistent/oanet_no_driver.json");
+  const ScopedEnv driver("VK_DRIVER_FILES", "/nonexistent/oanet_no_driver.json");
+  try {
+    rt::Context context(rt::ContextOptions{});
+    ADD_FAILURE() << "a context was created without any driver";
+  } catch (const rt::DeviceUnavailable& e) {
+    EXPECT_NE(std::string(e.what()).find("mesa-vulkan-drivers"), std::string::npos) << e.what();
   }
 }
 
