@@ -227,11 +227,9 @@ void Graph::record() {
     Segment& s = segments_.back();
     // Makes every device write visible to the host (host steps, Context::download).
     device_barrier(s.cmd, VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_HOST_READ_BIT | VK_ACCESS_HOST_WRITE_BIT);
-    s.query_count = query - s.first_query;
     vk_check(vkEndCommandBuffer(s.cmd), "vkEndCommandBuffer");
   };
   begin_segment();
-  // Query resets must precede the segment's timestamps; one reset per segment, filled in below.
   for (const Node& node : nodes_) {
     if (node.kind == Kind::HostStep) {
       end_segment();
@@ -239,6 +237,7 @@ void Graph::record() {
       begin_segment();
       continue;
     }
+    // Before a segment's first timestamp: reset the queries it and the later segments write.
     if (query_pool_ && query == segments_.back().first_query)
       vkCmdResetQueryPool(segments_.back().cmd, query_pool_, query,
                           static_cast<std::uint32_t>(2 * timed) - query);

@@ -119,7 +119,7 @@ class Graph {
   struct Segment {
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     std::function<void()> host_step;  // after this segment; empty for the last
-    std::uint32_t first_query = 0, query_count = 0;
+    std::uint32_t first_query = 0;  // its first timestamp query (profiling)
   };
 
   void check_binding(const Binding& b, const char* what) const;
