@@ -14,11 +14,9 @@ namespace oanet {
 namespace {
 
 // max(err_R, err_t) in degrees of the network's E without RANSAC, as the protocol measures it.
-double network_pose_error_deg(const Sample& pair, const StageOutput& last) {
+double network_pose_error_deg(const Sample& pair, const PairPrediction& prediction) {
   const std::vector<double> xs(pair.xs.begin(), pair.xs.end());  // N×4, float64 as published
-  std::array<double, 9> e{};
-  std::copy(last.e_hat.begin(), last.e_hat.begin() + 9, e.begin());
-  const PoseEstimate estimate = pose_from_network_essential(xs, last.logits, e);
+  const PoseEstimate estimate = pose_from_network_essential(xs, prediction.logits, prediction.e);
   PoseError error = failed_pose_error();
   if (estimate.ok) {
     std::array<double, 9> R_gt{};
@@ -34,6 +32,15 @@ double network_pose_error_deg(const Sample& pair, const StageOutput& last) {
 
 Batch single_pair_batch(const Sample& sample) { return make_batch({sample}, 0); }
 
+PairPrediction predict_pair(ModelBackend& backend, const Sample& pair) {
+  const ForwardResult forward = backend.forward(single_pair_batch(pair), /*training=*/false);
+  const StageOutput& last = forward.stages.back();
+  PairPrediction prediction;
+  prediction.logits = last.logits;
+  std::copy(last.e_hat.begin(), last.e_hat.begin() + 9, prediction.e.begin());
+  return prediction;
+}
+
 ValidationResult validate_model(ModelBackend& backend, const Dataset& data, double geod_th,
                                 std::int64_t max_pairs) {
   const std::int64_t pairs = max_pairs > 0 ? std::min(max_pairs, data.size()) : data.size();
@@ -41,10 +48,9 @@ ValidationResult validate_model(ModelBackend& backend, const Dataset& data, doub
   ValidationResult result;
   for (std::int64_t i = 0; i < pairs; ++i) {
     const Sample pair = data.pair(i);
-    const ForwardResult forward = backend.forward(single_pair_batch(pair), /*training=*/false);
-    const StageOutput& last = forward.stages.back();
-    errors_deg.push_back(network_pose_error_deg(pair, last));
-    const Classification c = classify_pair(last.logits, pair.ys, geod_th);
+    const PairPrediction prediction = predict_pair(backend, pair);
+    errors_deg.push_back(network_pose_error_deg(pair, prediction));
+    const Classification c = classify_pair(prediction.logits, pair.ys, geod_th);
     result.precision += c.precision;
     result.recall += c.recall;
     result.f_score += c.f_score;

@@ -6,6 +6,7 @@
 
 #include "host/core/model_api.h"
 #include "host/data/dataset.h"
+#include "host/eval/evaluator.h"
 
 namespace oanet {
 
@@ -25,5 +26,8 @@ ValidationResult validate_model(ModelBackend& backend, const Dataset& data, doub
 
 // The one-pair batch of |sample| (no crop: batch size 1).
 Batch single_pair_batch(const Sample& sample);
+
+// The last stage's prediction for |pair| (batch size 1, eval mode).
+PairPrediction predict_pair(ModelBackend& backend, const Sample& pair);
 
 }  // namespace oanet

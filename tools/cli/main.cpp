@@ -21,6 +21,8 @@ struct Command {
 const std::vector<Command> kCommands = {
     {"devices", oanet::cli::cmd_devices, "list Vulkan devices with their limits (--json)"},
     {"bench", oanet::cli::cmd_bench, "benchmarks: matmul (Vulkan vs Eigen, device ceiling)"},
+    {"check-parity", oanet::cli::cmd_check_parity,
+     "compare the model with a parity fixture of the published code (--precision double)"},
     {"synth", oanet::cli::cmd_synth, "write a synthetic data set in the OANet HDF5 layout"},
     {"dump", oanet::cli::cmd_dump, "SIFT matches of real image pairs with ground truth -> HDF5"},
     {"eval", oanet::cli::cmd_eval, "published evaluation: mAP@5/10/20, P/R/F, RANSAC baseline"},

@@ -1,0 +1,34 @@
+// What a training run stores beyond the model (host/core/checkpoint.h): the sampler position,
+// the NaN-guard count, the best validation score and the options a resumed run must share, kept
+// in the checkpoint's metadata so that --resume continues exactly.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "host/core/checkpoint.h"
+#include "host/data/epoch_sampler.h"
+#include "host/train/train_options.h"
+
+namespace oanet {
+
+struct TrainingState {
+  SamplerState sampler;       // sampler.seed is the run's seed
+  std::int64_t skipped = 0;   // NaN-guard skips so far
+  double best_score = -1;     // best validation mAP@20 proxy (-1: none yet)
+  std::int64_t best_step = -1;
+  std::int64_t batch_size = 0;
+  DataOptions data;
+};
+
+// Adds |state| to |checkpoint|'s metadata (published key "best_acc" for the best score).
+void put_training_state(const TrainingState& state, Checkpoint& checkpoint);
+// Reads it back; throws oanet::Error naming |path| and the key when a key is missing (a
+// checkpoint that was not written by `oanet train` cannot be resumed).
+TrainingState get_training_state(const Checkpoint& checkpoint, const std::string& path);
+
+// Throws oanet::Error naming the option when |options| cannot continue the run of |checkpoint|
+// (different model, seed, batch size or data options: the data order would not be the same).
+void check_resume_compatible(const TrainOptions& options, const Checkpoint& checkpoint,
+                             const TrainingState& state, const std::string& path);
+
+}  // namespace oanet

@@ -1,0 +1,86 @@
+// `oanet check-parity` end to end on the shipped tiny fixture: exit codes and output.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "host/core/hdf5_file.h"
+#include "tests/support/compare.h"
+
+namespace oanet {
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result run_cli(const std::string& arguments) {
+  const std::string command = std::string(OANET_CLI_PATH) + " " + arguments + " 2>&1";
+  Result result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return result;
+  std::array<char, 4096> buffer;
+  while (std::fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+const std::string kTiny = test::test_data_path("tiny_C32_K16_seed2_B2_N200.h5");
+
+TEST(CheckParity, TinyFixturePassesInFloat) {
+  const Result r = run_cli("check-parity " + kTiny);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("all 11 groups pass"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("train/grads/weights_iter.0:median"), std::string::npos);
+}
+
+TEST(CheckParity, TinyFixturePassesInDoubleWithJson) {
+  const Result r = run_cli("check-parity " + kTiny + " --precision double --json");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"passed\": true, \"groups\""), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("\"passed\": false"), std::string::npos) << r.output;
+}
+
+// One gradient of the fixture changed by 1%: the double check must fail that group (exit 1).
+TEST(CheckParity, PerturbedFixtureFails) {
+  const std::filesystem::path copy =
+      std::filesystem::temp_directory_path() / "oanet_check_parity_perturbed.h5";
+  std::filesystem::copy_file(kTiny, copy, std::filesystem::copy_options::overwrite_existing);
+  {
+    Hdf5File file(copy.string(), Hdf5File::Mode::kReadWrite);
+    const std::string name = "train/grads/weights_iter.0.output.weight";
+    HostArray<double> grad = file.read<double>(name);
+    grad.data[0] *= 1.01;
+    file.write(name, grad.data.data(), grad.shape);
+  }
+  const Result r = run_cli("check-parity " + copy.string() + " --precision double");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("1 of 11 groups fail"), std::string::npos) << r.output;
+  std::filesystem::remove(copy);
+}
+
+// Before the Vulkan network is wired in (or without a device) --device vulkan says so and exits 4;
+// after, it prints the same table as the CPU.
+TEST(CheckParity, VulkanEitherRunsOrSaysItIsUnavailable) {
+  const Result r = run_cli("check-parity " + kTiny + " --device vulkan");
+  if (r.exit_code == 4)
+    EXPECT_NE(r.output.find("not available"), std::string::npos) << r.output;
+  else
+    EXPECT_NE(r.output.find("train/running_after"), std::string::npos) << r.output;
+}
+
+TEST(CheckParity, ExitCodesForUsageAndInput) {
+  EXPECT_EQ(run_cli("check-parity " + kTiny + " --device vulkan --precision double").exit_code,
+            2);  // double is CPU only
+  EXPECT_EQ(run_cli("check-parity " + kTiny + " --precision half").exit_code, 2);
+  EXPECT_EQ(run_cli("check-parity").exit_code, 2);  // missing fixture
+  EXPECT_EQ(run_cli("check-parity /nonexistent/fixture.h5").exit_code, 3);
+}
+
+}  // namespace
+}  // namespace oanet

@@ -1,0 +1,118 @@
+// `oanet check-parity FIXTURE.h5`: runs the model a parity fixture describes (every size from its
+// /config) on its batch and compares each group with the fixture's float64 answers
+// (host/reference/parity.h). Exit status 0 only if every group passes.
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "host/reference/parity.h"
+#include "host/reference/reference_parity.h"
+#include "tools/cli/args.h"
+#include "tools/cli/commands.h"
+
+namespace oanet::cli {
+namespace {
+
+using reference::ParityGroup;
+
+std::string json_number(double x) {
+  if (!std::isfinite(x)) return "null";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6e", x);
+  return buffer;
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+const char* verdict(const ParityGroup& g) {
+  return !g.compared ? "n/a" : g.passed ? "pass" : "FAIL";
+}
+
+void print_table(const reference::ParityFixture& f, const std::string& device,
+                 const std::string& precision, const std::vector<ParityGroup>& groups) {
+  const ModelConfig& c = f.config;
+  std::printf("fixture   %s\n", f.path.c_str());
+  std::printf("model     net_depth %d, iter_num %d, channels %d, clusters %d, side channels %d; "
+              "batch %lld x %lld points\n",
+              c.net_depth, c.iter_num, c.net_channels, c.clusters, c.side_channels,
+              static_cast<long long>(f.batch.batch), static_cast<long long>(f.batch.points));
+  std::printf("run       device %s, precision %s; tolerance %s\n\n", device.c_str(),
+              precision.c_str(),
+              precision == "double" ? "1e-7 relative"
+                                    : "3 x the published code's float32 error, at least 1e-6");
+  std::printf("%-38s %12s %14s %12s  %s\n", "group", "error", "published f32", "tolerance",
+              "result");
+  int failed = 0;
+  for (const ParityGroup& g : groups) {
+    std::printf("%-38s %12.3e %14.3e %12.3e  %s\n", g.name.c_str(), g.error,
+                g.published_float32_error, g.tolerance, verdict(g));
+    failed += !g.passed;
+  }
+  if (failed == 0)
+    std::printf("\nall %zu groups pass\n", groups.size());
+  else
+    std::printf("\n%d of %zu groups fail\n", failed, groups.size());
+}
+
+void print_json(const reference::ParityFixture& f, const std::string& device,
+                const std::string& precision, const std::vector<ParityGroup>& groups) {
+  std::printf("{\"fixture\": %s, \"device\": %s, \"precision\": %s, \"passed\": %s, \"groups\": [",
+              json_string(f.path).c_str(), json_string(device).c_str(),
+              json_string(precision).c_str(), reference::all_passed(groups) ? "true" : "false");
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    const ParityGroup& g = groups[i];
+    std::printf("%s\n  {\"name\": %s, \"error\": %s, \"published_float32_error\": %s, "
+                "\"tolerance\": %s, \"compared\": %s, \"passed\": %s}",
+                i ? "," : "", json_string(g.name).c_str(), json_number(g.error).c_str(),
+                json_number(g.published_float32_error).c_str(), json_number(g.tolerance).c_str(),
+                g.compared ? "true" : "false", g.passed ? "true" : "false");
+  }
+  std::printf("\n]}\n");
+}
+
+}  // namespace
+
+int cmd_check_parity(const Args& args) {
+  ArgParser parser("check-parity",
+                   "Run the model a parity fixture describes and compare every group with its "
+                   "float64 answers.");
+  parser.positional("FIXTURE.h5", "a file of the ../shared/fixtures/oanet-parity layout")
+      .option("device", "cpu", "cpu | vulkan")
+      .option("precision", "float", "float | double (double: CPU only)")
+      .flag("json", "print the groups as JSON");
+  if (!parser.parse(args)) return kExitOk;
+  const std::string device = parser.get_choice("device", {"cpu", "vulkan"});
+  const std::string precision = parser.get_choice("precision", {"float", "double"});
+  if (device == "vulkan") {
+    if (precision == "double")
+      throw UsageError("oanet check-parity: --precision double runs on the CPU only");
+    // The comparison takes any ModelBackend (reference::run_backend_parity); the Vulkan network
+    // is not wired into this command yet.
+    std::fprintf(stderr,
+                 "oanet check-parity: the Vulkan path is not available yet; use --device cpu\n");
+    return kExitNoDevice;
+  }
+
+  const reference::ParityFixture fixture = reference::ParityFixture::load(parser.get("FIXTURE.h5"));
+  const reference::ParityRun run = precision == "double"
+                                       ? reference::run_reference_parity<double>(fixture)
+                                       : reference::run_reference_parity<float>(fixture);
+  const std::vector<ParityGroup> groups = reference::compare_parity(
+      fixture, run,
+      precision == "double" ? reference::ParityPrecision::kDouble
+                            : reference::ParityPrecision::kFloat);
+  if (parser.get_flag("json"))
+    print_json(fixture, device, precision, groups);
+  else
+    print_table(fixture, device, precision, groups);
+  return reference::all_passed(groups) ? kExitOk : kExitFailed;
+}
+
+}  // namespace oanet::cli
