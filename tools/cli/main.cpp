@@ -26,6 +26,8 @@ const std::vector<Command> kCommands = {
     {"synth", oanet::cli::cmd_synth, "write a synthetic data set in the OANet HDF5 layout"},
     {"dump", oanet::cli::cmd_dump, "SIFT matches of real image pairs with ground truth -> HDF5"},
     {"eval", oanet::cli::cmd_eval, "published evaluation: mAP@5/10/20, P/R/F, RANSAC baseline"},
+    {"train", oanet::cli::cmd_train, "train OANet (published defaults, --resume, --compare-cpu)"},
+    {"demo", oanet::cli::cmd_demo, "the main job: synthesize, train, evaluate vs RANSAC, plot"},
 };
 
 void print_usage(std::FILE* out) {
