@@ -9,8 +9,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "host/core/checkpoint.h"
 #include "host/data/dataset.h"
 #include "tests/dataset/dataset_test_util.h"
+#include "tests/support/compare.h"
 
 namespace oanet {
 namespace {
@@ -60,6 +62,34 @@ TEST_F(DataCommands, SynthIsReproducibleAndEvalWritesTheBaselineReport) {
   text << in.rdbuf();
   EXPECT_NE(text.str().find("\"name\": \"RANSAC\""), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("\"pairs\": 6"), std::string::npos);
+}
+
+// A small model with random weights: the wiring of checkpoint → CPU backend → evaluator.
+TEST_F(DataCommands, EvalRunsACheckpointThroughTheProtocol) {
+  test::TempPath data(".h5"), model(".h5"), json(".json");
+  ASSERT_EQ(run_cli("synth " + data.str() + " --pairs 3 --points 200 --seed 2").exit_code, 0);
+  Checkpoint c;
+  c.config.net_channels = 8;
+  c.config.clusters = 4;
+  c.config.net_depth = 4;
+  const ModelTables tables = build_model_tables(c.config);
+  c.state.parameters = test::random_vector<float>(tables.parameters.total_size(), 1, -0.3, 0.3);
+  c.state.buffers = test::random_vector<float>(tables.buffers.total_size(), 2, 0.5, 1.5);
+  save_checkpoint(model.str(), c);
+  CommandResult r = run_cli("eval " + data.str() + " --checkpoint " + model.str() +
+                            " --device cpu --json " + json.str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* row : {"OANet ", "OANet + RANSAC", "RANSAC ", "precision"})
+    EXPECT_NE(r.output.find(row), std::string::npos) << row << " in " << r.output;
+  std::ifstream in(json.str());
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("\"network_ransac\""), std::string::npos);
+  EXPECT_NE(text.str().find("\"classification\""), std::string::npos);
+  // The model takes no side channel: --use-ratio 2 would feed one.
+  r = run_cli("eval " + data.str() + " --checkpoint " + model.str() + " --use-ratio 2");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("side channels"), std::string::npos) << r.output;
 }
 
 TEST_F(DataCommands, BadInputsGiveExitCode3WithTheFileNamedAndBadUsageExitCode2) {

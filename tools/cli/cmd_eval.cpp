@@ -9,14 +9,16 @@
 #include "host/data/dataset.h"
 #include "host/eval/eval_report.h"
 #include "host/eval/evaluator.h"
-#include "host/reference/cpu_backend.h"
 #include "tools/cli/args.h"
+#include "tools/cli/backend_factory.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/progress.h"
 
 namespace oanet::cli {
 namespace {
 
+// The model of |path| on |device| (tools/cli/backend_factory.h); its side channels must be the
+// ones the data options give.
 std::unique_ptr<ModelBackend> open_backend(const std::string& device, const std::string& path,
                                            const Dataset& data) {
   const Checkpoint checkpoint = load_checkpoint(path);
@@ -24,13 +26,11 @@ std::unique_ptr<ModelBackend> open_backend(const std::string& device, const std:
               checkpoint.config.side_channels, " side channels but --use-ratio ",
               data.options().use_ratio, " --use-mutual ", data.options().use_mutual, " give ",
               data.side_channels(), ": pass the options the model was trained with");
-  if (device == "vulkan")
-    throw Error(
-        "--device vulkan: the Vulkan network is not available in this build yet; "
-        "use --device cpu");
-  auto backend = std::make_unique<reference::CpuBackend>(checkpoint.config);
-  backend->set_state(checkpoint.state);
-  return backend;
+  BackendSelection selection = make_backend(device, checkpoint.config);
+  std::fprintf(stderr, "model %s (step %lld) on %s\n", path.c_str(),
+               static_cast<long long>(checkpoint.global_step), selection.note.c_str());
+  selection.backend->set_state(checkpoint.state);
+  return std::move(selection.backend);
 }
 
 // Batch size 1 (no crop), eval mode, the last stage's logits and E.
@@ -55,14 +55,14 @@ int cmd_eval(const Args& args) {
               "mAP@5/10/20 and precision/recall/F. Without --checkpoint only the baseline runs.");
   p.positional("DATA", "the .h5 data set")
       .option("checkpoint", "", "model checkpoint (.h5); empty: RANSAC baseline only")
-      .option("device", "cpu", "cpu | vulkan")
+      .option("device", "auto", "auto | vulkan | cpu (auto: Vulkan when usable, else CPU)")
       .option("json", "", "also write the report as JSON to this path")
       .option("use-ratio", "0", "0 ignore, 1 keep ratio < 0.8, 2 side channel")
       .option("use-mutual", "0", "0 ignore, 1 keep mutual matches, 2 side channel")
       .option("max-pairs", "0", "evaluate only the first N pairs (0: all)")
       .option("geod-th", "1e-4", "ground-truth inlier threshold on episym (obj_geod_th)");
   if (!p.parse(args)) return kExitOk;
-  const std::string device = p.get_choice("device", {"cpu", "vulkan"});
+  const std::string device = p.get_choice("device", {"auto", "vulkan", "cpu"});
   const Dataset data(p.get("DATA"), DataOptions{p.get_int("use-ratio"), p.get_int("use-mutual")});
   const std::string checkpoint = p.get("checkpoint");
   std::unique_ptr<ModelBackend> backend =
