@@ -44,3 +44,11 @@ endif()
 if(TARGET test_dataset)  # DataCommands runs oanet synth/dump/eval
   add_dependencies(test_dataset oanet)
 endif()
+
+# The runtime suite once more with lavapipe's 128-bit vectors, i.e. subgroup size 4 instead of 8:
+# kernels must not assume a subgroup size (other drivers ignore the variable).
+if(TARGET test_runtime)
+  add_test(NAME runtime_suite_subgroup_4 COMMAND test_runtime)
+  set_tests_properties(runtime_suite_subgroup_4 PROPERTIES LABELS vulkan
+    ENVIRONMENT "LP_NATIVE_VECTOR_WIDTH=128;OANET_VALIDATION=1")
+endif()
