@@ -9,8 +9,9 @@ namespace oanet::cli {
 
 int cmd_bench(const Args& args) {
   const std::string usage =
-      "usage: oanet bench matmul [options]   (oanet bench matmul --help)\n"
-      "  matmul   Vulkan matmul vs Eigen on the CPU, and the device's FMA ceiling";
+      "usage: oanet bench matmul|model [options]   (oanet bench <what> --help)\n"
+      "  matmul   Vulkan matmul vs Eigen on the CPU, and the device's FMA ceiling\n"
+      "  model    the whole model's forward and forward+backward time (--device cpu)";
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
     if (args.empty()) throw UsageError(usage);
     std::puts(usage.c_str());
@@ -18,6 +19,7 @@ int cmd_bench(const Args& args) {
   }
   const Args rest(args.begin() + 1, args.end());
   if (args[0] == "matmul") return run_bench_matmul(rest);
+  if (args[0] == "model") return run_bench_model(rest);
   throw UsageError("oanet bench: unknown benchmark '" + args[0] + "'\n" + usage);
 }
 
