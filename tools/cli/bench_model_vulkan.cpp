@@ -1,0 +1,189 @@
+#include "tools/cli/bench_model_vulkan.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+
+#include "host/reference/flop_count.h"
+#include "layers/vulkan_backend.h"
+#include "runtime/matmul.h"
+#include "tools/cli/args.h"
+
+namespace oanet::cli {
+namespace {
+
+template <class F>
+double median_seconds(int repeats, F&& run) {
+  run();  // warm-up: pipelines, recording, first touch
+  std::vector<double> seconds;
+  for (int i = 0; i < repeats; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    run();
+    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(seconds.begin(), seconds.end());
+  return seconds[seconds.size() / 2];
+}
+
+// Parameters U(±1/√fan_in), BatchNorm γ = 1, β = 0, running statistics (0, 1); the numbers do not
+// change the work, only keep it finite.
+ModelState<float> bench_state(const ModelConfig& config) {
+  const ModelTables tables = build_model_tables(config);
+  std::mt19937 rng(0);
+  ModelState<float> s;
+  s.parameters.resize(tables.parameters.total_size());
+  for (const TensorSpec& spec : tables.parameters.specs()) {
+    const double fan_in = spec.shape.size() > 1 ? double(spec.shape[1]) : 128.0;
+    std::uniform_real_distribution<float> u(-1.0f / float(std::sqrt(fan_in)), 1.0f / float(std::sqrt(fan_in)));
+    for (std::size_t i = 0; i < spec.size; ++i)
+      s.parameters[spec.offset + i] = spec.role == TensorRole::kBnWeight ? 1.0f
+                                      : spec.role == TensorRole::kBnBias ? 0.0f
+                                                                         : u(rng);
+  }
+  s.buffers.resize(tables.buffers.total_size());
+  for (const TensorSpec& spec : tables.buffers.specs())
+    std::fill_n(s.buffers.begin() + spec.offset, spec.size,
+                spec.role == TensorRole::kRunningVar ? 1.0f : 0.0f);
+  return s;
+}
+
+Batch bench_batch(std::int64_t b, std::int64_t n) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(-1, 1), label(0, 2e-4f);
+  Batch batch;
+  batch.batch = b;
+  batch.points = n;
+  batch.xs.resize(b * n * 4);
+  for (float& x : batch.xs) x = u(rng);
+  batch.ys.resize(b * n);
+  for (float& y : batch.ys) y = label(rng);
+  batch.virt.resize(b * kVirtualPoints * 4);
+  for (float& v : batch.virt) v = u(rng);
+  for (std::int64_t s = 0; s < b; ++s) {
+    batch.Rs.insert(batch.Rs.end(), {1, 0, 0, 0, 1, 0, 0, 0, 1});
+    batch.ts.insert(batch.ts.end(), {0.6f, 0.0f, 0.8f});
+  }
+  return batch;
+}
+
+// GFLOP/s of the runtime's matmul on the model's dominant shape: a 128 → 128 1×1 conv over N
+// points of B samples (the ceiling the network's convolutions can reach on this device).
+double matmul_rate(rt::Context& ctx, std::uint32_t batch, std::uint32_t points, int repeats) {
+  rt::MatmulOp op;
+  op.m = 128;
+  op.k = 128;
+  op.n = points;
+  op.batch = batch;
+  op.batch_stride_b = 128 * points;
+  rt::Buffer a = ctx.allocate_array<float>(128 * 128);
+  rt::Buffer b = ctx.allocate_array<float>(std::uint64_t(batch) * 128 * points);
+  rt::Buffer c = ctx.allocate_array<float>(std::uint64_t(batch) * 128 * points);
+  ctx.upload(a, std::vector<float>(128 * 128, 0.01f));
+  ctx.upload(b, std::vector<float>(std::size_t(batch) * 128 * points, 0.5f));
+  rt::Graph g(ctx);
+  rt::record_matmul(g, op, rt::whole(a), rt::whole(b), rt::whole(c));
+  const double s = median_seconds(repeats, [&] { g.run(); });
+  return rt::matmul_flops(op) * 1e-9 / s;
+}
+
+struct Row {
+  std::int64_t batch = 0, points = 0;
+  double forward_s = 0, train_s = 0;
+  reference::ModelFlops flops;
+  double matmul_gflops = 0;
+  double device_mib = 0;
+  std::map<std::string, double> kernel_ms;  // --profile: GPU time per kernel label, one step
+  double profiled_ms = 0;
+};
+
+}  // namespace
+
+int run_bench_model_vulkan(const VulkanModelBenchOptions& options) {
+  const ModelConfig config;  // the published defaults
+  layers::NetworkOptions net_options;
+  net_options.profile = options.profile;
+  layers::VulkanBackend backend(config, net_options);
+  const ModelState<float> state = bench_state(config);
+  const LossConfig loss;
+  const AdamConfig adam;
+  std::vector<Row> rows;
+  for (std::int64_t b : options.batches) {
+    Row r;
+    r.batch = b;
+    r.points = options.points;
+    const Batch batch = bench_batch(b, options.points);
+    backend.set_state(state);
+    r.forward_s = median_seconds(options.repeats, [&] { backend.forward(batch, false); });
+    r.train_s = median_seconds(options.repeats, [&] {
+      backend.train_step(batch, loss.loss_essential_init_iter, loss, adam);
+    });
+    r.flops = reference::count_model_flops(config, b, options.points);
+    r.device_mib = double(backend.device_bytes()) / (1 << 20);
+    if (options.profile) {
+      for (const rt::NodeTiming& t :
+           backend.network(std::uint32_t(b), std::uint32_t(options.points)).last_timings()) {
+        r.kernel_ms[t.label] += t.milliseconds;
+        r.profiled_ms += t.milliseconds;
+      }
+    }
+    r.matmul_gflops = matmul_rate(backend.context(), std::uint32_t(b),
+                                  std::uint32_t(options.points), options.repeats);
+    rows.push_back(std::move(r));
+  }
+  const std::string device = backend.name();
+  if (options.json) {
+    std::printf("{\"device\": \"%s\", \"precision\": \"float\", \"repeats\": %d, \"runs\": [",
+                device.c_str(), options.repeats);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const Row& r = rows[i];
+      const double train = r.flops.forward + r.flops.backward;
+      std::printf("%s\n  {\"batch\": %lld, \"points\": %lld, \"forward_s\": %.6f, "
+                  "\"forward_gflops\": %.3f, \"train_step_s\": %.6f, \"train_step_gflops\": %.3f, "
+                  "\"matmul_gflops\": %.3f, \"device_mib\": %.1f}",
+                  i ? "," : "", static_cast<long long>(r.batch), static_cast<long long>(r.points),
+                  r.forward_s, r.flops.forward * 1e-9 / r.forward_s, r.train_s,
+                  train * 1e-9 / r.train_s, r.matmul_gflops, r.device_mib);
+    }
+    std::printf("\n]}\n");
+    return kExitOk;
+  }
+  std::printf("Vulkan network (float) on %s, default model (C %d, K %d, depth %d, iter_num %d); "
+              "median of %d after a warm-up\n\n",
+              device.c_str(), config.net_channels, config.clusters, config.net_depth,
+              config.iter_num, options.repeats);
+  std::printf("%5s %6s  %-17s %10s %10s %9s %12s %12s\n", "B", "N", "pass", "time (s)", "GFLOP",
+              "GFLOP/s", "of matmul", "device MiB");
+  for (const Row& r : rows) {
+    const double train = r.flops.forward + r.flops.backward;
+    const double fwd_rate = r.flops.forward * 1e-9 / r.forward_s;
+    const double train_rate = train * 1e-9 / r.train_s;
+    std::printf("%5lld %6lld  %-17s %10.3f %10.2f %9.2f %11.0f%% %12.1f\n",
+                static_cast<long long>(r.batch), static_cast<long long>(r.points),
+                "forward (eval)", r.forward_s, r.flops.forward * 1e-9, fwd_rate,
+                100.0 * fwd_rate / r.matmul_gflops, r.device_mib);
+    std::printf("%5s %6s  %-17s %10.3f %10.2f %9.2f %11.0f%%\n", "", "", "train step", r.train_s,
+                train * 1e-9, train_rate, 100.0 * train_rate / r.matmul_gflops);
+  }
+  std::printf("\nmatmul: the runtime's kernel on a 128→128 conv over N points, measured in this run "
+              "(%s); train step = forward + losses + backward + Adam, stages + 1 submits; device "
+              "MiB: every buffer the backend holds (model arenas, stored maps, workspace)\n",
+              rows.empty() ? "" : (std::to_string(rows.back().matmul_gflops) + " GFLOP/s").c_str());
+  if (options.profile) {
+    for (const Row& r : rows) {
+      std::printf("\nGPU time per kernel, one train step, B %lld N %lld (%.1f ms on the GPU):\n",
+                  static_cast<long long>(r.batch), static_cast<long long>(r.points), r.profiled_ms);
+      std::vector<std::pair<double, std::string>> sorted;
+      for (const auto& [label, ms] : r.kernel_ms) sorted.push_back({ms, label});
+      std::sort(sorted.rbegin(), sorted.rend());
+      for (const auto& [ms, label] : sorted)
+        std::printf("  %-32s %10.2f ms %6.1f%%\n", label.c_str(), ms, 100.0 * ms / r.profiled_ms);
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace oanet::cli
