@@ -9,6 +9,7 @@
 #include "host/reference/reference_parity.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/vulkan_parity.h"
 
 namespace oanet::cli {
 namespace {
@@ -90,20 +91,13 @@ int cmd_check_parity(const Args& args) {
   if (!parser.parse(args)) return kExitOk;
   const std::string device = parser.get_choice("device", {"cpu", "vulkan"});
   const std::string precision = parser.get_choice("precision", {"float", "double"});
-  if (device == "vulkan") {
-    if (precision == "double")
-      throw UsageError("oanet check-parity: --precision double runs on the CPU only");
-    // The comparison takes any ModelBackend (reference::run_backend_parity); the Vulkan network
-    // is not wired into this command yet.
-    std::fprintf(stderr,
-                 "oanet check-parity: the Vulkan path is not available yet; use --device cpu\n");
-    return kExitNoDevice;
-  }
+  if (device == "vulkan" && precision == "double")
+    throw UsageError("oanet check-parity: --precision double runs on the CPU only");
 
   const reference::ParityFixture fixture = reference::ParityFixture::load(parser.get("FIXTURE.h5"));
-  const reference::ParityRun run = precision == "double"
-                                       ? reference::run_reference_parity<double>(fixture)
-                                       : reference::run_reference_parity<float>(fixture);
+  const reference::ParityRun run = device == "vulkan"      ? run_vulkan_parity(fixture)
+                                   : precision == "double" ? reference::run_reference_parity<double>(fixture)
+                                                           : reference::run_reference_parity<float>(fixture);
   const std::vector<ParityGroup> groups = reference::compare_parity(
       fixture, run,
       precision == "double" ? reference::ParityPrecision::kDouble
