@@ -39,7 +39,8 @@ inline void expect_no_validation_messages(rt::Context& context) {
 class VulkanTest : public ::testing::Test {
  protected:
   rt::Context& ctx() { return vulkan_context(); }
-  void SetUp() override { vulkan_context().validation_log().take(); }
+  // Messages of context creation count against the first test: nothing is discarded.
+  void SetUp() override { vulkan_context(); }
   void TearDown() override { expect_no_validation_messages(vulkan_context()); }
 };
 
