@@ -52,3 +52,11 @@ if(TARGET test_runtime)
   set_tests_properties(runtime_suite_subgroup_4 PROPERTIES LABELS vulkan
     ENVIRONMENT "LP_NATIVE_VECTOR_WIDTH=128;OANET_VALIDATION=1")
 endif()
+
+# `oanet check-parity --device vulkan` on the shipped tiny fixture (the Vulkan network vs the
+# published model's float64 answers, tolerances as the fixture README states).
+add_test(NAME cli.check_parity_vulkan_tiny
+         COMMAND oanet check-parity ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_C32_K16_seed2_B2_N200.h5
+                 --device vulkan)
+set_tests_properties(cli.check_parity_vulkan_tiny PROPERTIES LABELS vulkan
+                     ENVIRONMENT OANET_VALIDATION=1)
