@@ -35,19 +35,28 @@ Graph::~Graph() {
   if (query_pool_) vkDestroyQueryPool(context_.vk_device(), query_pool_, nullptr);
 }
 
-void Graph::check_binding(const Binding& b, const char* what) const {
+void Graph::check_storage_binding(const Resolved& b, const char* what) const {
   const DeviceInfo& d = context_.device();
-  OANET_CHECK(b.range.buffer && b.range.buffer->valid(), what, ": a binding names no buffer");
-  OANET_CHECK(b.range.size > 0 && b.range.offset + b.range.size <= b.range.buffer->size_bytes(),
-              what, ": binding range [", b.range.offset, ", ", b.range.offset + b.range.size,
-              ") is empty or outside its buffer of ", b.range.buffer->size_bytes(), " bytes");
-  OANET_CHECK(b.range.offset % d.min_storage_buffer_offset_alignment == 0, what,
-              ": binding offset ", b.range.offset, " is not a multiple of the device's "
-              "minStorageBufferOffsetAlignment (", d.min_storage_buffer_offset_alignment,
+  OANET_CHECK(b.offset % d.min_storage_buffer_offset_alignment == 0, what, ": binding offset ",
+              b.offset, " is not a multiple of the device's minStorageBufferOffsetAlignment (",
+              d.min_storage_buffer_offset_alignment,
               "); pass an element offset in the push constants instead");
-  OANET_CHECK(b.range.size <= d.max_storage_buffer_range, what, ": binding of ", b.range.size,
+  OANET_CHECK(b.size <= d.max_storage_buffer_range, what, ": binding of ", b.size,
               " bytes exceeds maxStorageBufferRange (", d.max_storage_buffer_range, " on ", d.name,
               "); split the tensor");
+}
+
+std::vector<Graph::Resolved> Graph::resolve(const std::vector<Binding>& bindings, const char* what) {
+  std::vector<Resolved> resolved;
+  for (const Binding& b : bindings) {
+    OANET_CHECK(b.range.buffer && b.range.buffer->valid(), what, ": a binding names no buffer");
+    OANET_CHECK(b.range.size > 0 && b.range.offset + b.range.size <= b.range.buffer->size_bytes(),
+                what, ": range [", b.range.offset, ", ", b.range.offset + b.range.size,
+                ") is empty or outside its buffer of ", b.range.buffer->size_bytes(), " bytes");
+    resolved.push_back({b.range.buffer->vk_buffer(), b.range.buffer->block_offset() + b.range.offset,
+                        b.range.size, b.access});
+  }
+  return resolved;
 }
 
 void Graph::dispatch_bytes(const KernelSpec& kernel, std::vector<Binding> bindings,
@@ -58,7 +67,8 @@ void Graph::dispatch_bytes(const KernelSpec& kernel, std::vector<Binding> bindin
   const DeviceInfo& d = context_.device();
   OANET_CHECK(bindings.size() == pipeline.binding_count, "kernel ", pipeline.name, " declares ",
               pipeline.binding_count, " bindings but the dispatch passes ", bindings.size());
-  for (const Binding& b : bindings) check_binding(b, pipeline.name);
+  std::vector<Resolved> resolved = resolve(bindings, pipeline.name);
+  for (const Resolved& b : resolved) check_storage_binding(b, pipeline.name);
   OANET_CHECK(push_bytes % 4 == 0 && push_bytes <= context_.pipelines().push_constant_bytes(),
               "kernel ", pipeline.name, ": push constants of ", push_bytes,
               " bytes must be a multiple of 4 and at most ",
@@ -72,7 +82,7 @@ void Graph::dispatch_bytes(const KernelSpec& kernel, std::vector<Binding> bindin
   node.kind = Kind::Dispatch;
   node.label = label.empty() ? pipeline.name : std::move(label);
   node.pipeline = &pipeline;
-  node.bindings = std::move(bindings);
+  node.bindings = std::move(resolved);
   node.push.resize(push_bytes);
   if (push_bytes) std::memcpy(node.push.data(), push, push_bytes);
   node.groups = groups;
@@ -86,7 +96,7 @@ void Graph::copy(BufferRange src, BufferRange dst, std::string label) {
   Node node;
   node.kind = Kind::Copy;
   node.label = label.empty() ? "copy" : std::move(label);
-  node.bindings = {{src, Access::Read}, {dst, Access::Write}};
+  node.bindings = resolve({{src, Access::Read}, {dst, Access::Write}}, "Graph::copy");
   nodes_.push_back(std::move(node));
 }
 
@@ -97,7 +107,7 @@ void Graph::fill(BufferRange dst, std::uint32_t word, std::string label) {
   Node node;
   node.kind = Kind::Fill;
   node.label = label.empty() ? "fill" : std::move(label);
-  node.bindings = {{dst, Access::Write}};
+  node.bindings = resolve({{dst, Access::Write}}, "Graph::fill");
   node.fill_word = word;
   nodes_.push_back(std::move(node));
 }
@@ -112,7 +122,7 @@ void Graph::host_step(std::function<void()> step, std::vector<Binding> host_acce
   Node node;
   node.kind = Kind::HostStep;
   node.label = label.empty() ? "host step" : std::move(label);
-  node.bindings = std::move(host_access);
+  node.bindings = resolve(host_access, "host step");
   node.step = std::move(step);
   nodes_.push_back(std::move(node));
 }
@@ -125,19 +135,14 @@ std::size_t Graph::segment_count() const {
 
 std::vector<RangeAccess> Graph::accesses_of(const Node& node) {
   std::vector<RangeAccess> accesses;
-  for (const Binding& b : node.bindings) {
-    const std::uint64_t begin = b.range.buffer->block_offset() + b.range.offset;
-    accesses.push_back({b.range.buffer->vk_buffer(), begin, begin + b.range.size,
-                        b.access != Access::Read});
-  }
+  for (const Resolved& b : node.bindings)
+    accesses.push_back({b.buffer, b.offset, b.offset + b.size, b.access != Access::Read});
   return accesses;
 }
 
 void Graph::bind_descriptors(VkCommandBuffer cmd, const Node& node) {
   std::vector<VkDescriptorBufferInfo> infos;
-  for (const Binding& b : node.bindings)
-    infos.push_back({b.range.buffer->vk_buffer(), b.range.buffer->block_offset() + b.range.offset,
-                     b.range.size});
+  for (const Resolved& b : node.bindings) infos.push_back({b.buffer, b.offset, b.size});
   std::vector<VkWriteDescriptorSet> writes(infos.size());
   for (std::uint32_t i = 0; i < infos.size(); ++i) {
     writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
@@ -182,17 +187,15 @@ void Graph::record_node(VkCommandBuffer cmd, const Node& node, std::uint32_t* qu
       vkCmdDispatch(cmd, node.groups.x, node.groups.y, node.groups.z);
       break;
     case Kind::Copy: {
-      const BufferRange& src = node.bindings[0].range;
-      const BufferRange& dst = node.bindings[1].range;
-      VkBufferCopy region{src.buffer->block_offset() + src.offset,
-                          dst.buffer->block_offset() + dst.offset, src.size};
-      vkCmdCopyBuffer(cmd, src.buffer->vk_buffer(), dst.buffer->vk_buffer(), 1, &region);
+      const Resolved& src = node.bindings[0];
+      const Resolved& dst = node.bindings[1];
+      const VkBufferCopy region{src.offset, dst.offset, src.size};
+      vkCmdCopyBuffer(cmd, src.buffer, dst.buffer, 1, &region);
       break;
     }
     case Kind::Fill: {
-      const BufferRange& dst = node.bindings[0].range;
-      vkCmdFillBuffer(cmd, dst.buffer->vk_buffer(), dst.buffer->block_offset() + dst.offset,
-                      dst.size, node.fill_word);
+      const Resolved& dst = node.bindings[0];
+      vkCmdFillBuffer(cmd, dst.buffer, dst.offset, dst.size, node.fill_word);
       break;
     }
     case Kind::HostStep:

@@ -16,9 +16,10 @@
 // Segments: host_step() splits the graph. run() submits segment 1, waits for it, runs the host step
 // (device writes are visible to it through the mapped HostShared buffers), then submits segment 2,
 // and so on; it returns when the last segment finished, with every device write visible to
-// Context::download. Buffers named in a graph must outlive it and keep their addresses: the graph
-// records their handles once. Push-constant values are copied at record time; to change a value
-// per replay, put it in a buffer.
+// Context::download. The memory of every Buffer named in a graph must outlive the graph: each
+// binding is resolved to (VkBuffer, byte range) when the node is added, so the Buffer objects
+// themselves may be moved (e.g. into a std::vector) but not destroyed. Push-constant values are
+// copied when the node is added; to change a value per replay, put it in a buffer.
 //
 // Recording happens on the first run(); nodes cannot be added after it.
 #pragma once
@@ -106,11 +107,17 @@ class Graph {
 
  private:
   enum class Kind { Dispatch, Copy, Fill, HostStep };
+  // A binding resolved when its node is added: the block's VkBuffer and absolute byte range.
+  struct Resolved {
+    VkBuffer buffer = VK_NULL_HANDLE;
+    std::uint64_t offset = 0, size = 0;
+    Access access = Access::Read;
+  };
   struct Node {
     Kind kind = Kind::Dispatch;
     std::string label;
     const Pipeline* pipeline = nullptr;
-    std::vector<Binding> bindings;
+    std::vector<Resolved> bindings;
     std::vector<std::uint8_t> push;
     Groups groups;
     std::uint32_t fill_word = 0;
@@ -122,7 +129,8 @@ class Graph {
     std::uint32_t first_query = 0;  // its first timestamp query (profiling)
   };
 
-  void check_binding(const Binding& b, const char* what) const;
+  void check_storage_binding(const Resolved& b, const char* what) const;
+  static std::vector<Resolved> resolve(const std::vector<Binding>& bindings, const char* what);
   void record();
   void record_node(VkCommandBuffer cmd, const Node& node, std::uint32_t* query);
   void record_barrier_if_needed(VkCommandBuffer cmd, const Node& node);

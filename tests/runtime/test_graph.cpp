@@ -164,6 +164,17 @@ TEST_F(GraphTest, HostStepRunsBetweenSegmentsOnEveryReplay) {
   EXPECT_EQ(steps, 3);
 }
 
+TEST_F(GraphTest, BuffersMayBeMovedAfterRecording) {
+  const std::uint32_t n = 128;
+  std::vector<rt::Buffer> buffers;
+  buffers.push_back(ctx().allocate_array<float>(n));
+  rt::Graph g(ctx());
+  record_fill(g, buffers[0], n, 7.0f);
+  for (int i = 0; i < 16; ++i) buffers.push_back(ctx().allocate_array<float>(n));  // reallocates
+  g.run();
+  EXPECT_EQ(ctx().download<float>(buffers[0]), std::vector<float>(n, 7.0f));
+}
+
 TEST_F(GraphTest, HostStepOnADeviceBufferIsAnError) {
   rt::Buffer device_only = ctx().allocate(64);
   rt::Graph g(ctx());
