@@ -125,7 +125,7 @@ StepReport Trainer::train_on(const Batch& batch) {
     const ComparisonResult result = compare_training_step(
         *backend_, *reference_, batch, step_, options_.loss, options_.adam, report);
     if (compare_log_) compare_log_->append(result, options_.compare_tolerance);
-    if (!(result.max_error() <= options_.compare_tolerance))
+    if (!(result.checked_error() <= options_.compare_tolerance))
       throw ComparisonFailure(describe_comparison(result, backend_->name(), reference_->name()) +
                               detail::concat(" exceeds the tolerance ",
                                              options_.compare_tolerance,

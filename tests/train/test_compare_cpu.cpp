@@ -59,6 +59,7 @@ TEST(CompareCpu, TwoCpuBackendsAgreeOnEveryQuantity) {
   EXPECT_EQ(r.losses, 0);
   EXPECT_EQ(r.logits, 0);
   EXPECT_EQ(r.gradients, 0);
+  EXPECT_EQ(r.gradients_median, 0);
   EXPECT_EQ(r.weights, 0);
   // And the reference really took the step: its weights moved from the primary's start.
   EXPECT_EQ(reference.state().parameters, primary.state().parameters);

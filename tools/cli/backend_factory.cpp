@@ -8,8 +8,7 @@
 namespace oanet::cli {
 namespace {
 
-// The Vulkan network (layers/vulkan_backend.h); throws rt::DeviceUnavailable when there is no
-// usable Vulkan device.
+// Throws rt::DeviceUnavailable (no loader, driver or device; OANET_DEVICE matched nothing).
 std::unique_ptr<ModelBackend> make_vulkan_backend(const ModelConfig& config) {
   return std::make_unique<layers::VulkanBackend>(config);
 }
@@ -27,11 +26,11 @@ BackendSelection make_backend(const std::string& device, const ModelConfig& conf
     selection.note = "CPU reference (--device cpu)";
   } else if (device == "vulkan") {
     selection.backend = make_vulkan_backend(config);
-    selection.note = "Vulkan (--device vulkan)";
+    selection.note = "Vulkan on " + selection.backend->name() + " (--device vulkan)";
   } else if (device == "auto") {
     try {
       selection.backend = make_vulkan_backend(config);
-      selection.note = "Vulkan (--device auto)";
+      selection.note = "Vulkan on " + selection.backend->name() + " (--device auto)";
     } catch (const rt::DeviceUnavailable& e) {
       selection.backend = make_cpu_backend(config);
       selection.note = std::string("CPU reference (--device auto: ") + e.what() + ")";

@@ -1,5 +1,5 @@
-// The one place that turns `--device auto|vulkan|cpu` into a ModelBackend. When the Vulkan
-// network backend (layers/) lands, it is constructed here and nowhere else.
+// The one place that turns `--device auto|vulkan|cpu` into a ModelBackend: the Vulkan network
+// (layers/VulkanBackend, on the device OANET_DEVICE selects) or the CPU reference.
 #pragma once
 #include <memory>
 #include <string>
