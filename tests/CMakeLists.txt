@@ -46,6 +46,7 @@ if(TARGET test_cli)
 endif()
 if(TARGET test_dataset)  # DataCommands runs oanet synth/dump/eval
   add_dependencies(test_dataset oanet)
+  target_sources(test_dataset PRIVATE ${CMAKE_SOURCE_DIR}/tools/cli/progress.cpp)
 endif()
 
 # The runtime suite once more with lavapipe's 128-bit vectors, i.e. subgroup size 4 instead of 8:
