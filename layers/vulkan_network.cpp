@@ -19,7 +19,8 @@ struct VulkanNetwork::Stage {
   rt::Buffer residual;    // B×N, episym under e (the next stage's input)
   rt::Buffer d_gram;      // B×18 float, HostShared: dL/dXwX = sym(u eᵀ) as (u, e)
   rt::Buffer d_logits;    // B×N
-  rt::Buffer cls_stats;   // B×8
+  rt::Buffer cls_stats;   // B×8, HostShared
+  rt::Buffer logits_host; // B×N, HostShared copy of the block's logits (read without staging)
   std::vector<EightPointSolution> solutions;  // B
 };
 
@@ -54,7 +55,8 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
     st->residual = allocate_floats(context, bn);
     st->d_gram = allocate_floats(context, std::uint64_t(batch) * 18, rt::BufferUsage::HostShared);
     st->d_logits = allocate_floats(context, bn);
-    st->cls_stats = allocate_floats(context, std::uint64_t(batch) * 8);
+    st->cls_stats = allocate_floats(context, std::uint64_t(batch) * 8, rt::BufferUsage::HostShared);
+    st->logits_host = allocate_floats(context, bn, rt::BufferUsage::HostShared);
     st->solutions.resize(batch);
     stages_.push_back(std::move(st));
   }
@@ -104,6 +106,7 @@ void VulkanNetwork::record_forward(const Recorder& rec, bool training, bool solv
     st.block->forward(rec, *workspace_, st.input.map(), training);
     record_weights(rec, st.block->logits().map().range, bn, rt::whole(st.weights));
     record_gram(rec, rt::whole(xs_), rt::whole(st.weights), batch_, points_, rt::whole(st.gram));
+    rec.graph().copy(st.block->logits().map().range, rt::whole(st.logits_host), "logits_to_host");
     if (s + 1 < stages) {
       rec.graph().host_step([this, s] { solve_stage(s); },
                             {rt::reads(st.gram), rt::writes(st.e)}, "eight_point_solve");
@@ -193,8 +196,8 @@ ForwardResult VulkanNetwork::collect_forward() {
   ForwardResult result;
   for (auto& st : stages_) {
     StageOutput out;
-    const std::vector<float> logits = context_.download<float>(st->block->logits().buffer);
-    out.logits.assign(logits.begin(), logits.end());
+    const float* logits = static_cast<const float*>(st->logits_host.mapped());
+    out.logits.assign(logits, logits + std::size_t(batch_) * points_);
     for (const EightPointSolution& sol : st->solutions) {
       for (int k = 0; k < 9; ++k) out.e_hat.push_back(sol.e[k]);
       result.degenerate_samples += sol.status != EightPointStatus::kOk;
@@ -259,11 +262,11 @@ StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,
     essential_from_pose(R.data(), tv.data(), e_gt.data() + 9 * b);
   }
   for (std::size_t s = 0; s < stages_.size(); ++s) {
-    const std::vector<float> stats = context_.download<float>(stages_[s]->cls_stats);
+    const float* stats = static_cast<const float*>(stages_[s]->cls_stats.mapped());
     StageLosses l;
     double cls = 0, precision = 0, recall = 0;
     for (std::uint32_t b = 0; b < batch_; ++b) {
-      const float* v = stats.data() + 8 * b;
+      const float* v = stats + 8 * b;
       cls += 0.5 * v[0] / std::max(1.0, double(v[2])) + 0.5 * v[1] / std::max(1.0, double(v[3]));
       precision += v[5] > 0 ? double(v[4]) / v[5] : 0.0;
       recall += v[2] > 0 ? double(v[4]) / v[2] : 0.0;

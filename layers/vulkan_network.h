@@ -7,7 +7,9 @@
 // computes the residual and the next stage. A training step is one graph of stages + 1 segments:
 // the last host step also computes the geometry loss and dL/dXwX (eight_point_backward) of every
 // stage, and the final segment runs the classification loss, every stage's backward, the NaN
-// guard and Adam. Nothing is allocated or recorded again once a graph exists.
+// guard and Adam. Nothing is allocated or recorded again once a graph exists, and what the host
+// reads back after a run (logits, loss sums, the NaN flag) lies in mapped HostShared buffers, so
+// no staging copy is needed on discrete GPUs either.
 #pragma once
 #include <memory>
 #include <vector>
@@ -41,6 +43,8 @@ class VulkanNetwork {
   StepReport train_step(const Batch& batch, std::int64_t step, const LossConfig& loss,
                         const AdamConfig& adam, std::int64_t adam_step);
 
+  // Submits of one training step (the train graph's segments; 0 before the first step).
+  std::size_t train_step_submits() const { return train_graph_ ? train_graph_->segment_count() : 0; }
   // GPU timings of the last run of the graph that ran last (empty unless profiling).
   std::vector<rt::NodeTiming> last_timings() const;
   // Device bytes this network holds (its stored maps, workspace and host-step buffers), without

@@ -175,6 +175,51 @@ TEST_F(VulkanTest, ModelIsDeterministic) {
   for (std::size_t i = 1; i < logits.size(); ++i) EXPECT_EQ(logits[i], logits[0]);
 }
 
+// Once the graphs of a shape exist, a training step allocates nothing and records nothing: the
+// same buffers and graph are replayed; it takes stages + 1 submits.
+TEST_F(VulkanTest, TrainStepReplaysWithoutAllocation) {
+  const RandomModel m = random_model(model_config(), 11);
+  layers::VulkanBackend gpu(model_config(), ctx());
+  gpu.set_state(state_of(m));
+  LossConfig loss;
+  loss.loss_essential_init_iter = 0;
+  gpu.train_step(random_batch(2, 50, 0, 606), 0, loss, AdamConfig{});
+  const rt::AllocatorStats before = ctx().memory_stats();
+  for (std::uint32_t seed : {607u, 608u}) gpu.train_step(random_batch(2, 50, 0, seed), 1, loss, AdamConfig{});
+  const rt::AllocatorStats after = ctx().memory_stats();
+  EXPECT_EQ(after.live_buffers, before.live_buffers);
+  EXPECT_EQ(after.allocated_bytes, before.allocated_bytes);
+  EXPECT_EQ(after.blocks, before.blocks);
+  EXPECT_EQ(gpu.network(2, 50).train_step_submits(),
+            static_cast<std::size_t>(model_config().stages() + 1));
+}
+
+// The discrete-GPU memory path (device buffers not mapped: every upload and download through
+// staging) computes the same step, bit for bit, as the mapped path on the same device.
+TEST_F(VulkanTest, StagedMemoryPathMatchesMapped) {
+  rt::ContextOptions options = rt::ContextOptions::from_environment();
+  options.validation = true;
+  options.force_staging = true;
+  rt::Context staged(options);
+  ASSERT_FALSE(staged.device_memory_mapped());
+  const RandomModel m = random_model(model_config(), 12);
+  const Batch batch = random_batch(2, 45, 0, 707);
+  LossConfig loss;
+  loss.loss_essential_init_iter = 0;
+  std::vector<std::vector<float>> parameters;
+  std::vector<std::vector<double>> logits;
+  for (rt::Context* c : {&ctx(), &staged}) {
+    layers::VulkanBackend gpu(model_config(), *c);
+    gpu.set_state(state_of(m));
+    logits.push_back(gpu.forward(batch, false).stages.back().logits);
+    gpu.train_step(batch, 0, loss, AdamConfig{});
+    parameters.push_back(gpu.state().parameters);
+  }
+  EXPECT_EQ(logits[0], logits[1]);
+  EXPECT_EQ(parameters[0], parameters[1]);
+  for (const std::string& msg : staged.validation_log().take()) ADD_FAILURE() << "validation: " << msg;
+}
+
 // A NaN coordinate makes a gradient non-finite: the device's guard skips the Adam update.
 TEST_F(VulkanTest, NanGradientSkipsTheUpdate) {
   const RandomModel m = random_model(model_config(), 10);
