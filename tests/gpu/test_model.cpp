@@ -175,6 +175,75 @@ TEST_F(VulkanTest, ModelIsDeterministic) {
   for (std::size_t i = 1; i < logits.size(); ++i) EXPECT_EQ(logits[i], logits[0]);
 }
 
+// Three stages with both side channels (ratio, mutual): the stage inputs [xs, sides, residual, w].
+TEST_F(VulkanTest, ThreeStagesWithSideChannelsMatchCpu) {
+  ModelConfig config = model_config();
+  config.iter_num = 2;
+  config.net_depth = 6;  // two per stage: one block per part
+  config.side_channels = 2;
+  RandomModel m = random_model(config, 13);
+  // As in the fixtures: shift each stage's output bias so that about half of the points get a
+  // non-zero weight (else the eight-point problems are rank-deficient and E is arbitrary).
+  for (int s = 0; s < config.stages(); ++s)
+    m.parameters[m.tables.parameters.at(config.stage_prefix(s) + ".output.bias").offset] += 0.5;
+  const Batch batch = random_batch(2, 80, 2, 808);
+  layers::VulkanBackend gpu(config, ctx());
+  reference::CpuBackend cpu(config);
+  gpu.set_state(state_of(m));
+  cpu.set_state(state_of(m));
+  const ForwardResult c_eval = cpu.forward(batch, false);
+  ASSERT_EQ(c_eval.degenerate_samples, 0) << "the drawn problem must be well posed";
+  // Stage 0 to the usual tolerances; the later stages' inputs hold the unnormalized residual of
+  // the previous E (amplifying float32 rounding ~10²×, see test_parity.cpp), so they are held to
+  // 1e-2 — enough to catch any wiring error (a wrong channel gives errors of order 1).
+  const ForwardResult g_eval = gpu.forward(batch, false);
+  for (int s = 0; s < config.stages(); ++s) {
+    EXPECT_LE(relative_error(g_eval.stages[s].logits, c_eval.stages[s].logits), s == 0 ? 1e-4 : 1e-2)
+        << "stage " << s;
+    EXPECT_LE(e_error(g_eval.stages[s].e_hat, c_eval.stages[s].e_hat), s == 0 ? 1e-3 : 1e-2)
+        << "stage " << s;
+  }
+  LossConfig loss;
+  loss.loss_essential_init_iter = 0;
+  const StepReport g = gpu.train_step(batch, 0, loss, AdamConfig{});
+  const StepReport c = cpu.train_step(batch, 0, loss, AdamConfig{});
+  EXPECT_NEAR(g.stages[0].loss, c.stages[0].loss, 1e-4 * std::abs(c.stages[0].loss));
+  EXPECT_NEAR(g.loss_total, c.loss_total, 1e-2 * std::abs(c.loss_total));
+  const std::vector<float> gg = gpu.gradients(), cg = cpu.gradients();
+  double largest = 0;
+  for (float v : cg) largest = std::max(largest, double(std::abs(v)));
+  // Stage 0's gradients (the later stages' inputs carry the epipole-sensitive residual).
+  const ModelTables tables = build_model_tables(config);
+  for (const TensorSpec& spec : tables.parameters.specs()) {
+    if (spec.stage != 0) continue;
+    const std::vector<double> a(gg.begin() + spec.offset, gg.begin() + spec.offset + spec.size);
+    const std::vector<double> b(cg.begin() + spec.offset, cg.begin() + spec.offset + spec.size);
+    EXPECT_LE(relative_error(a, b, 1e-3 * largest), 2e-3) << spec.name;
+  }
+}
+
+// All weights zero (every logit negative): each sample's eight-point problem is degenerate; the
+// GPU path gets the host's defined E and count, like the CPU reference, and a zero eight-point
+// gradient (the step stays finite).
+TEST_F(VulkanTest, DegenerateEightPointMatchesCpu) {
+  RandomModel m = random_model(model_config(), 14);
+  for (const std::string name : {"weights_init.output.bias", "weights_iter.0.output.bias"})
+    m.parameters[m.tables.parameters.at(name).offset] = -1e3;
+  const Batch batch = random_batch(2, 41, 0, 909);
+  layers::VulkanBackend gpu(model_config(), ctx());
+  reference::CpuBackend cpu(model_config());
+  gpu.set_state(state_of(m));
+  cpu.set_state(state_of(m));
+  const ForwardResult g = gpu.forward(batch, false), c = cpu.forward(batch, false);
+  EXPECT_EQ(g.degenerate_samples, 4);
+  expect_forward_match(g, c);
+  LossConfig loss;
+  loss.loss_essential_init_iter = 0;
+  const StepReport r = gpu.train_step(batch, 0, loss, AdamConfig{});
+  EXPECT_FALSE(r.skipped);
+  EXPECT_EQ(r.degenerate_samples, 4);
+}
+
 // Once the graphs of a shape exist, a training step allocates nothing and records nothing: the
 // same buffers and graph are replayed; it takes stages + 1 submits.
 TEST_F(VulkanTest, TrainStepReplaysWithoutAllocation) {
