@@ -44,7 +44,10 @@ class VulkanBackend final : public ModelBackend {
   std::uint64_t device_bytes() const;
 
  private:
-  static constexpr std::size_t kCachedShapes = 3;
+  // Training crops every batch to its own N, so shapes change often; two cover a training shape
+  // and the validation shape interleaved, and bound the memory (a network at B 32, N 2000 of the
+  // default model holds a few GiB).
+  static constexpr std::size_t kCachedShapes = 2;
 
   std::unique_ptr<rt::Context> owned_context_;
   rt::Context* context_;
