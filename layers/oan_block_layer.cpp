@@ -17,7 +17,8 @@ BlockGradients::BlockGradients(rt::Context& context, const ModelConfig& config,
 
 OanBlockLayer::OanBlockLayer(rt::Context& context, const ModelArenas& arenas, int stage,
                              std::uint32_t batch, std::uint32_t points)
-    : batch_(batch),
+    : name_("stage" + std::to_string(stage)),
+      batch_(batch),
       points_(points),
       channels_(static_cast<std::uint32_t>(arenas.config().net_channels)),
       clusters_(static_cast<std::uint32_t>(arenas.config().clusters)) {
@@ -46,26 +47,34 @@ OanBlockLayer::OanBlockLayer(rt::Context& context, const ModelArenas& arenas, in
 
 void OanBlockLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& input,
                             bool training) {
+  const std::string f = name_ + " forward ";
+  rec.mark(f + "conv1");
   record_conv_forward(rec, conv1_, input, conv1_out_.map(), false);
   FeatureMap x = conv1_out_.map();
   for (std::size_t i = 0; i < l1_1_.size(); ++i) {
+    rec.mark(f + "l1_1." + std::to_string(i));
     l1_1_[i]->forward(rec, ws, x, training, l1_1_out_[i].map());
     x = l1_1_out_[i].map();
   }
   const FeatureMap x1_1 = x;
+  rec.mark(f + "down1");
   down1_->forward(rec, ws, x1_1, training, down_out_.map());
   FeatureMap y = down_out_.map();
   for (std::size_t i = 0; i < l2_.size(); ++i) {
+    rec.mark(f + "l2." + std::to_string(i));
     l2_[i]->forward(rec, ws, y, training, l2_out_[i].map());
     y = l2_out_[i].map();
   }
+  rec.mark(f + "up1");
   record_channel_copy(rec, x1_1, 0, concat_.map(), 0, channels_, false);
   up1_->forward(rec, ws, x1_1, y, training, concat_.map(), channels_);
   x = concat_.map();
   for (std::size_t i = 0; i < l1_2_.size(); ++i) {
+    rec.mark(f + "l1_2." + std::to_string(i));
     l1_2_[i]->forward(rec, ws, x, training, l1_2_out_[i].map());
     x = l1_2_out_[i].map();
   }
+  rec.mark(f + "output");
   record_conv_forward(rec, output_, x, logits_.map(), false);
 }
 
@@ -79,36 +88,44 @@ void OanBlockLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMa
   // Output conv and l1_2, ping-ponging between the two point gradient buffers.
   const rt::Buffer* cur = &grads.points_a;
   const rt::Buffer* other = &grads.points_b;
+  const std::string bw = name_ + " backward ";
   FeatureMap d = points_view(*cur, c);
+  rec.mark(bw + "output");
   record_conv_backward(rec, output_, l1_2_out_.back().map(), d_logits_map, &d, false, ws);
   for (std::size_t i = l1_2_.size(); i-- > 0;) {
     const FeatureMap in = i == 0 ? concat_.map() : l1_2_out_[i - 1].map();
     const FeatureMap dx = points_view(*other, in.channels);
+    rec.mark(bw + "l1_2." + std::to_string(i));
     l1_2_[i]->backward(rec, ws, in, d, dx);
     std::swap(cur, other);
     d = dx;
   }
   // d is the concatenation's gradient (B×2C×N): x1_1 directly, and through up1.
   const FeatureMap d_x1_1 = points_view(grads.x1_1, c);
+  rec.mark(bw + "up1");
   record_channel_copy(rec, d, 0, d_x1_1, 0, c, false);
   FeatureMap dk = Workspace::view(grads.clusters_a, b, c, k);
   FeatureMap dk_other = Workspace::view(grads.clusters_b, b, c, k);
   up1_->backward(rec, ws, l1_1_out_.back().map(), l2_out_.back().map(), d, c, d_x1_1, dk);
   for (std::size_t i = l2_.size(); i-- > 0;) {
     const FeatureMap in = i == 0 ? down_out_.map() : l2_out_[i - 1].map();
+    rec.mark(bw + "l2." + std::to_string(i));
     l2_[i]->backward(rec, ws, in, dk, dk_other);
     std::swap(dk, dk_other);
   }
+  rec.mark(bw + "down1");
   down1_->backward(rec, ws, l1_1_out_.back().map(), dk, d_x1_1, true);
   // l1_1, then conv1 (parameter gradients only).
   d = d_x1_1;
   for (std::size_t i = l1_1_.size(); i-- > 0;) {
     const FeatureMap in = i == 0 ? conv1_out_.map() : l1_1_out_[i - 1].map();
     const FeatureMap dx = points_view(*other, c);
+    rec.mark(bw + "l1_1." + std::to_string(i));
     l1_1_[i]->backward(rec, ws, in, d, dx);
     std::swap(cur, other);
     d = dx;
   }
+  rec.mark(bw + "conv1");
   record_conv_backward(rec, conv1_, input, d, nullptr, false, ws);
 }
 

@@ -44,6 +44,7 @@ class OanBlockLayer {
   const FeatureBuffer& l1_2() const { return l1_2_out_.back(); }
 
  private:
+  std::string name_;  // "stage<i>", for the profile's layer marks
   std::uint32_t batch_, points_, channels_, clusters_;
   ConvViews conv1_, output_;
   std::vector<std::unique_ptr<PointCnLayer>> l1_1_, l1_2_;

@@ -41,4 +41,26 @@ rt::Groups Recorder::fold_groups(std::uint64_t n, std::uint32_t wg) {
   return {static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(y), 1};
 }
 
+void Recorder::mark(std::string name) const {
+  if (marks_) marks_->starts.emplace_back(std::move(name), graph_.node_count() - marks_->host_steps);
+}
+
+void Recorder::host_step(std::function<void()> step, std::vector<rt::Binding> access,
+                         std::string label) const {
+  graph_.host_step(std::move(step), std::move(access), std::move(label));
+  if (marks_) ++marks_->host_steps;
+}
+
+std::vector<std::pair<std::string, double>> LayerMarks::sum(
+    const std::vector<rt::NodeTiming>& t) const {
+  std::vector<std::pair<std::string, double>> out;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    const std::size_t end = i + 1 < starts.size() ? starts[i + 1].second : t.size();
+    double ms = 0;
+    for (std::size_t n = starts[i].second; n < end && n < t.size(); ++n) ms += t[n].milliseconds;
+    out.emplace_back(starts[i].first, ms);
+  }
+  return out;
+}
+
 }  // namespace oanet::layers

@@ -3,6 +3,10 @@
 // layout needs every declared binding filled).
 #pragma once
 #include <cstdint>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "runtime/device_info.h"
 #include "runtime/graph.h"
@@ -21,10 +25,20 @@ struct KernelTuning {
 // Sizes within |device|'s workgroup-invocation and shared-memory limits.
 KernelTuning tuning_for(const rt::DeviceInfo& device, bool shader_float64);
 
+// Where each layer's nodes begin in a graph's timed nodes (dispatches, copies, fills: what
+// Graph::timings() lists), so that --profile can sum the GPU time per layer.
+struct LayerMarks {
+  std::vector<std::pair<std::string, std::size_t>> starts;  // layer name, first timed node
+  std::size_t host_steps = 0;                              // untimed nodes recorded so far
+  // GPU milliseconds per marked layer, in recording order, from Graph::timings() of one run.
+  std::vector<std::pair<std::string, double>> sum(const std::vector<rt::NodeTiming>& t) const;
+};
+
 class Recorder {
  public:
-  Recorder(rt::Graph& graph, const KernelTuning& tuning, const rt::Buffer& placeholder)
-      : graph_(graph), tuning_(tuning), placeholder_(placeholder) {}
+  Recorder(rt::Graph& graph, const KernelTuning& tuning, const rt::Buffer& placeholder,
+           LayerMarks* marks = nullptr)
+      : graph_(graph), tuning_(tuning), placeholder_(placeholder), marks_(marks) {}
 
   rt::Graph& graph() const { return graph_; }
   const KernelTuning& tuning() const { return tuning_; }
@@ -35,10 +49,17 @@ class Recorder {
   // exceeds 65535 (the kernels rebuild the index as x + y · groups_x · WG).
   static rt::Groups fold_groups(std::uint64_t n, std::uint32_t wg);
 
+  // The nodes recorded from now on belong to layer |name| (until the next mark).
+  void mark(std::string name) const;
+  // Graph::host_step, counted so that the layer marks stay aligned with the timed nodes.
+  void host_step(std::function<void()> step, std::vector<rt::Binding> access,
+                 std::string label) const;
+
  private:
   rt::Graph& graph_;
   const KernelTuning& tuning_;
   const rt::Buffer& placeholder_;
+  LayerMarks* marks_;
 };
 
 }  // namespace oanet::layers

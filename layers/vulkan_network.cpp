@@ -98,23 +98,25 @@ void VulkanNetwork::record_forward(const Recorder& rec, bool training, bool solv
   for (int s = 0; s < stages; ++s) {
     Stage& st = *stages_[s];
     const Stage* prev = s > 0 ? stages_[s - 1].get() : nullptr;
+    rec.mark("stage" + std::to_string(s) + " input");
     record_stage_input(rec, rt::whole(xs_), rt::whole(sides_),
                        static_cast<std::uint32_t>(arenas_.config().side_channels),
                        prev ? rt::whole(prev->residual) : rt::whole(placeholder_),
                        prev ? rt::whole(prev->weights) : rt::whole(placeholder_), prev != nullptr,
                        st.input.map());
     st.block->forward(rec, *workspace_, st.input.map(), training);
+    rec.mark("stage" + std::to_string(s) + " eight-point (weights, Gram, residual)");
     record_weights(rec, st.block->logits().map().range, bn, rt::whole(st.weights));
     record_gram(rec, rt::whole(xs_), rt::whole(st.weights), batch_, points_, rt::whole(st.gram));
     rec.graph().copy(st.block->logits().map().range, rt::whole(st.logits_host), "logits_to_host");
     if (s + 1 < stages) {
-      rec.graph().host_step([this, s] { solve_stage(s); },
+      rec.host_step([this, s] { solve_stage(s); },
                             {rt::reads(st.gram), rt::writes(st.e)}, "eight_point_solve");
       record_episym(rec, rt::whole(xs_), rt::whole(st.e), batch_, points_, rt::whole(st.residual));
     } else if (solve_last_in_graph) {
       std::vector<rt::Binding> access{rt::reads(st.gram), rt::writes(st.e)};
       for (const auto& other : stages_) access.push_back(rt::writes(other->d_gram));
-      rec.graph().host_step(
+      rec.host_step(
           [this, s] {
             solve_stage(s);
             host_losses_backward();
@@ -128,6 +130,7 @@ void VulkanNetwork::record_train_tail(const Recorder& rec, const LossConfig& los
   const float geod_th = static_cast<float>(loss.obj_geod_th);
   for (auto& st : stages_) {
     const rt::BufferRange logits = st->block->logits().map().range;
+    rec.mark("losses and eight-point backward");
     record_classification_loss(rec, logits, rt::whole(ys_), batch_, points_, geod_th,
                                rt::whole(st->cls_stats));
     record_gram_backward(rec, rt::whole(xs_), logits, rt::whole(st->d_gram), batch_, points_,
@@ -139,6 +142,7 @@ void VulkanNetwork::record_train_tail(const Recorder& rec, const LossConfig& los
     st->block->backward(rec, *workspace_, st->input.map(), rt::whole(st->d_logits), *gradients_);
   }
   const std::uint64_t n = arenas_.parameter_floats();
+  rec.mark("NaN guard and Adam");
   record_finite_check(rec, rt::whole(arenas_.gradients()), n, rt::whole(nan_flag_));
   record_adam(rec, rt::whole(arenas_.parameters()), rt::whole(arenas_.gradients()),
               rt::whole(arenas_.adam_m()), rt::whole(arenas_.adam_v()), rt::whole(adam_hyper_),
@@ -244,7 +248,8 @@ StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,
   if (!train_graph_ || train_graph_loss_.obj_geod_th != loss.obj_geod_th ||
       train_graph_loss_.loss_classif != loss.loss_classif) {
     train_graph_ = new_graph();
-    const Recorder rec(*train_graph_, tuning_, placeholder_);
+    train_marks_ = LayerMarks{};
+    const Recorder rec(*train_graph_, tuning_, placeholder_, &train_marks_);
     record_forward(rec, true, true);
     record_train_tail(rec, loss);
     train_graph_loss_ = loss;
@@ -284,6 +289,11 @@ StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,
   }
   report.skipped = *static_cast<const std::uint32_t*>(nan_flag_.mapped()) != 0;
   return report;
+}
+
+std::vector<std::pair<std::string, double>> VulkanNetwork::train_step_layer_times() const {
+  return train_graph_ ? train_marks_.sum(train_graph_->timings())
+                      : std::vector<std::pair<std::string, double>>{};
 }
 
 std::vector<rt::NodeTiming> VulkanNetwork::last_timings() const {

@@ -45,6 +45,9 @@ class VulkanNetwork {
 
   // Submits of one training step (the train graph's segments; 0 before the first step).
   std::size_t train_step_submits() const { return train_graph_ ? train_graph_->segment_count() : 0; }
+  // GPU milliseconds per layer (module of each stage, forward and backward, the eight-point
+  // kernels, losses, optimizer) of the last training step (empty unless profiling).
+  std::vector<std::pair<std::string, double>> train_step_layer_times() const;
   // GPU timings of the last run of the graph that ran last (empty unless profiling).
   std::vector<rt::NodeTiming> last_timings() const;
   // Device bytes this network holds (its stored maps, workspace and host-step buffers), without
@@ -83,6 +86,7 @@ class VulkanNetwork {
 
   std::unique_ptr<rt::Graph> eval_graph_, train_forward_graph_, train_graph_;
   LossConfig train_graph_loss_;
+  LayerMarks train_marks_;
   rt::Graph* last_graph_ = nullptr;
   std::uint64_t device_bytes_ = 0;
 };

@@ -97,6 +97,7 @@ struct Row {
   double matmul_gflops = 0;
   double device_mib = 0;
   std::map<std::string, double> kernel_ms;  // --profile: GPU time per kernel label, one step
+  std::vector<std::pair<std::string, double>> layer_ms;  // --profile: per layer, one step
   double profiled_ms = 0;
 };
 
@@ -124,8 +125,10 @@ int run_bench_model_vulkan(const VulkanModelBenchOptions& options) {
     r.flops = reference::count_model_flops(config, b, options.points);
     r.device_mib = double(backend.device_bytes()) / (1 << 20);
     if (options.profile) {
-      for (const rt::NodeTiming& t :
-           backend.network(std::uint32_t(b), std::uint32_t(options.points)).last_timings()) {
+      const layers::VulkanNetwork& net =
+          backend.network(std::uint32_t(b), std::uint32_t(options.points));
+      r.layer_ms = net.train_step_layer_times();
+      for (const rt::NodeTiming& t : net.last_timings()) {
         r.kernel_ms[t.label] += t.milliseconds;
         r.profiled_ms += t.milliseconds;
       }
@@ -174,6 +177,10 @@ int run_bench_model_vulkan(const VulkanModelBenchOptions& options) {
               rows.empty() ? "" : (std::to_string(rows.back().matmul_gflops) + " GFLOP/s").c_str());
   if (options.profile) {
     for (const Row& r : rows) {
+      std::printf("\nGPU time per layer, one train step, B %lld N %lld (%.1f ms on the GPU):\n",
+                  static_cast<long long>(r.batch), static_cast<long long>(r.points), r.profiled_ms);
+      for (const auto& [label, ms] : r.layer_ms)
+        std::printf("  %-44s %10.2f ms %6.1f%%\n", label.c_str(), ms, 100.0 * ms / r.profiled_ms);
       std::printf("\nGPU time per kernel, one train step, B %lld N %lld (%.1f ms on the GPU):\n",
                   static_cast<long long>(r.batch), static_cast<long long>(r.points), r.profiled_ms);
       std::vector<std::pair<double, std::string>> sorted;
