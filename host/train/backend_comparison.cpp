@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "host/core/parameters.h"
+#include "host/geometry/eight_point.h"
 
 namespace oanet {
 namespace {
@@ -39,29 +40,44 @@ double relative(double diff, double scale) {
   return scale > 0 ? diff / scale : std::numeric_limits<double>::infinity();
 }
 
-// The geometry term (and the total that includes it) only when no eight-point problem of the
-// step was degenerate: a degenerate sample's E is any unit vector of a null space (eight_point.h),
-// so its geometry loss is not a function of the inputs that two backends could agree on.
-double loss_error(const StepReport& a, const StepReport& b) {
-  const bool geometry_defined = a.degenerate_samples == 0 && b.degenerate_samples == 0;
+// The first stage whose eight-point step has a sample with fewer than 8 positive weights
+// (w = relu(tanh(logit)) > 0 ⇔ logit > 0) in |forward|, or the stage count. Such a sample's E is
+// any unit vector of a null space, so its geometry loss, and every later stage (whose input holds
+// the epipolar residual of that E), is not a function two backends can agree on.
+int first_undefined_stage(const ForwardResult& forward, std::int64_t batch,
+                          std::int64_t points) {
+  for (std::size_t s = 0; s < forward.stages.size(); ++s) {
+    const std::vector<double>& logits = forward.stages[s].logits;  // B×N
+    for (std::int64_t b = 0; b < batch; ++b) {
+      std::int64_t positive = 0;
+      for (std::int64_t i = 0; i < points; ++i) positive += logits[b * points + i] > 0;
+      if (positive < kEightPointMinWeights) return static_cast<int>(s);
+    }
+  }
+  return static_cast<int>(forward.stages.size());
+}
+
+// Classification terms of the stages ≤ |last|, geometry terms of the stages < |defined|, and the
+// total when every stage is defined.
+double loss_error(const StepReport& a, const StepReport& b, int last, int defined) {
   double e = 0;
-  if (geometry_defined)
+  if (defined == static_cast<int>(a.stages.size()))
     e = relative(std::abs(a.loss_total - b.loss_total), std::abs(b.loss_total));
-  for (std::size_t s = 0; s < a.stages.size() && s < b.stages.size(); ++s) {
+  for (int s = 0; s <= last; ++s) {
     e = worst(e, relative(std::abs(a.stages[s].classif - b.stages[s].classif),
                           std::abs(b.stages[s].classif)));
-    if (geometry_defined)
+    if (s < defined)
       e = worst(e, relative(std::abs(a.stages[s].geo - b.stages[s].geo),
                             std::abs(b.stages[s].geo)));
   }
   return e;
 }
 
-double logit_error(const ForwardResult& a, const ForwardResult& b) {
+double logit_error(const ForwardResult& a, const ForwardResult& b, int last) {
   OANET_CHECK(a.stages.size() == b.stages.size(), "the backends returned ", a.stages.size(),
               " and ", b.stages.size(), " stages");
   double e = 0;
-  for (std::size_t s = 0; s < a.stages.size(); ++s) {
+  for (int s = 0; s <= last; ++s) {
     const auto& la = a.stages[s].logits;
     const auto& lb = b.stages[s].logits;
     OANET_CHECK(la.size() == lb.size(), "stage ", s, " logits differ in size");
@@ -71,18 +87,20 @@ double logit_error(const ForwardResult& a, const ForwardResult& b) {
   return e;
 }
 
-// Per-tensor errors; the maximum (and its tensor) and the median over tensors.
+// Per-tensor errors over the tensors of stages ≤ |last|; the maximum (and its tensor) and the
+// median over those tensors.
 struct GradientErrors {
   double max = 0, median = 0;
   std::string worst_name;
 };
 
 GradientErrors gradient_error(const TensorTable& table, const std::vector<float>& a,
-                              const std::vector<float>& b) {
+                              const std::vector<float>& b, int last) {
   const double floor = kNullGradientFraction * max_abs(b.data(), b.size());
   GradientErrors g;
   std::vector<double> per_tensor;
   for (const TensorSpec& spec : table.specs()) {
+    if (spec.stage > last) continue;
     const double scale = std::max(max_abs(b.data() + spec.offset, spec.size), floor);
     const double t =
         relative(max_abs_diff(a.data() + spec.offset, b.data() + spec.offset, spec.size), scale);
@@ -98,12 +116,13 @@ GradientErrors gradient_error(const TensorTable& table, const std::vector<float>
   return g;
 }
 
-// max over the tensors of one arena of max|a − b| / max|b over the arena|; |worst_name| is set to
-// the tensor holding the largest difference when it beats |e|.
+// max over the tensors of stages ≤ |last| of max|a − b| / max|b over the arena|; |worst_name| is
+// set to the tensor holding the largest difference when it beats |e|.
 double arena_error(const TensorTable& table, const std::vector<float>& a,
-                   const std::vector<float>& b, double e, std::string& worst_name) {
+                   const std::vector<float>& b, int last, double e, std::string& worst_name) {
   const double scale = max_abs(b.data(), b.size());
   for (const TensorSpec& spec : table.specs()) {
+    if (spec.stage > last) continue;
     const double t =
         relative(max_abs_diff(a.data() + spec.offset, b.data() + spec.offset, spec.size), scale);
     if (!(t <= e)) worst_name = spec.name;
@@ -113,9 +132,10 @@ double arena_error(const TensorTable& table, const std::vector<float>& a,
 }
 
 double weight_error(const ModelTables& tables, const ModelState<float>& a,
-                    const ModelState<float>& b, std::string& worst_name) {
-  const double e = arena_error(tables.parameters, a.parameters, b.parameters, 0, worst_name);
-  return arena_error(tables.buffers, a.buffers, b.buffers, e, worst_name);
+                    const ModelState<float>& b, int last, std::string& worst_name) {
+  const double e =
+      arena_error(tables.parameters, a.parameters, b.parameters, last, 0, worst_name);
+  return arena_error(tables.buffers, a.buffers, b.buffers, last, e, worst_name);
 }
 
 }  // namespace
@@ -151,17 +171,23 @@ ComparisonResult compare_training_step(ModelBackend& primary, ModelBackend& refe
   ComparisonResult result;
   result.step = step;
   result.skipped = primary_report.skipped;
+  result.stages = static_cast<int>(forward_reference.stages.size());
+  const int defined = first_undefined_stage(forward_reference, batch.batch, batch.points);
+  // Stage |defined| still sees defined inputs; only its geometry term and the stages after it
+  // depend on an arbitrary E.
+  const int last = std::min(defined, result.stages - 1);
+  result.compared_stages = last + 1;
   if (!result.skipped) {
-    result.losses = loss_error(primary_report, reference_report);
-    result.logits = logit_error(forward_primary, forward_reference);
+    result.losses = loss_error(primary_report, reference_report, last, defined);
+    result.logits = logit_error(forward_primary, forward_reference, last);
     const GradientErrors g =
-        gradient_error(tables.parameters, primary.gradients(), reference.gradients());
+        gradient_error(tables.parameters, primary.gradients(), reference.gradients(), last);
     result.gradients = g.max;
     result.gradients_median = g.median;
     result.worst_gradient = g.worst_name;
   }
   result.weights =
-      weight_error(tables, primary.state(), reference.state(), result.worst_weight);
+      weight_error(tables, primary.state(), reference.state(), last, result.worst_weight);
   return result;
 }
 
@@ -177,7 +203,12 @@ std::string describe_comparison(const ComparisonResult& r, const std::string& pr
                 r.weights,
                 named(r.worst_weight).c_str(),
                 r.skipped ? " (step skipped by both NaN guards)" : "");
-  return line;
+  std::string text = line;
+  if (r.compared_stages < r.stages)
+    text += detail::concat("; stages ", r.compared_stages, "-", r.stages - 1,
+                           " not compared (they depend on the arbitrary E of a sample with < 8 "
+                           "positive weights in stage ", r.compared_stages - 1, ")");
+  return text;
 }
 
 }  // namespace oanet

@@ -1,7 +1,10 @@
 // `--compare-cpu`: one training step run by two backends from the same weights, batch and
 // optimizer state, and how far apart they land. Every error is a relative one:
-//   losses     max over stages and terms (classif, geo, total) of |a − b| / |b|; geo and total
-//              only on steps without degenerate eight-point samples (whose E is arbitrary)
+//   losses     max over stages and terms (classif, geo, total) of |a − b| / |b|
+// Stages are compared up to the first whose eight-point step has a sample with fewer than 8
+// positive weights (common early in training): that sample's E is any unit vector of a null
+// space, so its geometry term and every later stage (whose input holds its epipolar residual)
+// are not functions two backends can agree on; the rest of that stage is compared.
 //   logits     training-mode logits of every stage, max|a − b| / max|b| per stage
 //   gradients  per tensor max|a − b| / max(max|b|, 1e-3 · max over the model |b|), the rule of
 //              the parity fixtures: a tensor whose exact gradient is ~0 (a conv bias that feeds
@@ -37,6 +40,8 @@ struct ComparisonResult {
   std::string worst_gradient;  // the tensor with the largest gradient error
   std::string worst_weight;    // the tensor with the largest weight (or running-stat) difference
   bool skipped = false;        // both backends' NaN guards skipped the step (weights compared only)
+  int stages = 0;              // of the model
+  int compared_stages = 0;     // stages 0 … compared_stages−1 were compared
   // What the tolerance applies to: losses, logits, the gradient median and the weights.
   double checked_error() const;
 };

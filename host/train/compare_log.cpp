@@ -10,7 +10,8 @@ namespace oanet {
 namespace {
 
 constexpr const char* kHeader =
-    "step,losses,logits,gradients,gradients_median,weights,worst_gradient,worst_weight,tolerance";
+    "step,losses,logits,gradients,gradients_median,weights,worst_gradient,worst_weight,"
+    "compared_stages,tolerance";
 
 }  // namespace
 
@@ -31,10 +32,10 @@ CompareLog::CompareLog(std::string path, std::int64_t resume_step) : path_(std::
 
 void CompareLog::append(const ComparisonResult& r, double tolerance) {
   char line[512];
-  std::snprintf(line, sizeof line, "%lld,%.6e,%.6e,%.6e,%.6e,%.6e,%s,%s,%.3e\n",
+  std::snprintf(line, sizeof line, "%lld,%.6e,%.6e,%.6e,%.6e,%.6e,%s,%s,%d,%.3e\n",
                 static_cast<long long>(r.step), r.losses, r.logits, r.gradients,
                 r.gradients_median, r.weights, r.worst_gradient.c_str(),
-                r.worst_weight.c_str(), tolerance);
+                r.worst_weight.c_str(), r.compared_stages, tolerance);
   out_ << line;
   out_.flush();
   OANET_CHECK(out_.good(), "writing the comparison log ", path_, " failed (disk full?)");

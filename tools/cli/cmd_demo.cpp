@@ -74,13 +74,15 @@ int cmd_demo(const Args& args) {
               "untrained model against the RANSAC-only baseline, print the table, write plots.");
   p.option("out", "oanet-demo", "output folder (data, checkpoints, logs, plots, reports)")
       .option("device", "auto", "auto | vulkan | cpu")
-      .option("steps", "400", "training steps")
-      .option("train-pairs", "800", "synthetic training pairs")
-      .option("test-pairs", "100", "synthetic test pairs (validation uses 40)")
-      .option("points", "256", "correspondences per pair (the maximum; N varies down to 3/4)")
+      .option("steps", "200", "training steps")
+      .option("train-pairs", "400", "synthetic training pairs")
+      .option("val-pairs", "24", "synthetic validation pairs")
+      .option("test-pairs", "50", "synthetic test pairs")
+      .option("points", "128", "correspondences per pair (the maximum; N varies down to 3/4)")
       .option("channels", "32", "net_channels of the demo model")
       .option("clusters", "16", "clusters of the demo model")
-      .option("batch", "16", "train_batch_size")
+      .option("batch", "8", "train_batch_size")
+      .option("lr", "3e-3", "train_lr (published: 1e-3 over 500000 steps; the demo has 200)")
       .option("compare-cpu", "50", "compare with the CPU reference every this many steps")
       .option("seed", "0", "seed of the data, the weights and the data order");
   if (!p.parse(args)) return kExitOk;
@@ -98,8 +100,9 @@ int cmd_demo(const Args& args) {
   o.model.net_channels = p.get_int("channels");
   o.model.clusters = p.get_int("clusters");
   o.batch_size = p.get_int64("batch");
+  o.adam.lr = p.get_double("lr");
   o.iterations = p.get_int64("steps");
-  o.val_interval = std::max<std::int64_t>(1, o.iterations / 8);
+  o.val_interval = std::max<std::int64_t>(1, o.iterations / 4);
   o.save_interval = o.val_interval;
   // Early enough that the geometry term trains for most of the run, late enough that the
   // classification has found inliers first (the published 20000 of 500000 is 4%).
@@ -110,7 +113,7 @@ int cmd_demo(const Args& args) {
 
   std::printf("oanet demo: writing everything to %s\n", out.c_str());
   synthesize(o.train_path, p.get_int64("train-pairs"), points, seed * 3 + 1);
-  synthesize(o.val_path, 40, points, seed * 3 + 2);
+  synthesize(o.val_path, p.get_int64("val-pairs"), points, seed * 3 + 2);
   synthesize(test_path, p.get_int64("test-pairs"), points, seed * 3 + 3);
   const Dataset test(test_path);
   const double geod_th = o.loss.obj_geod_th;
