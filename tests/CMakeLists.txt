@@ -37,7 +37,7 @@ oanet_test_suite(dataset   LABEL cpu    LIBS oanet_data oanet_eval)
 oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
 oanet_test_suite(gpu       LABEL vulkan LIBS oanet_layers oanet_reference)
 oanet_test_suite(cli       LABEL cpu    LIBS oanet_core)
-oanet_test_suite(train     LABEL cpu    LIBS oanet_train)
+oanet_test_suite(train     LABEL cpu    LIBS oanet_train oanet_layers)  # Vulkan test skips without a device
 if(TARGET test_train)
   add_dependencies(test_train oanet)  # the kill-at-any-moment checkpoint test runs oanet train
 endif()
