@@ -12,9 +12,13 @@ void conv1x1_forward(T* out, const T* in, const T* weight, const T* bias, const 
   ConstMapRM<T> w(weight, s.c_out, s.c_in);                         // C_out×C_in
   Eigen::Map<const VectorX<T>> b_vec(bias, s.c_out);                // C_out
   for (std::int64_t b = 0; b < s.batch; ++b) {
-    MapRM<T> y = sample_matrix(out, out_shape, b);                  // C_out×P
-    y.noalias() = w * sample_matrix(in, in_shape, b);
-    y.colwise() += b_vec;
+    // Accumulated in double and rounded once to T: in float, the sums over C_in (up to the
+    // K = 500 channels of an OAFilter's cluster mixing) otherwise add rounding that the later
+    // stages amplify through the epipolar residual (see diff_pool.cpp). A no-op cast for double.
+    MatrixRM<double> y = w.template cast<double>() *
+                         sample_matrix(in, in_shape, b).template cast<double>();  // C_out×P
+    y.colwise() += b_vec.template cast<double>();
+    sample_matrix(out, out_shape, b) = y.template cast<T>();
   }
 }
 

@@ -20,13 +20,21 @@ void diff_pool_forward(T* out, const T* in, const DiffPool& layer, const Arenas<
                         saved.embed);
   for (std::int64_t b = 0; b < batch; ++b) {
     MapRM<T> a = sample_matrix(saved.assignment.data(), s, b);  // K×N
+    // Softmax and pooling product in double, each rounded once to T. In float these N-term
+    // sums (exp normalizer, Σ_n x·S) and the unpool's dominate stage 0's logits error: doing
+    // both in double cut it from 1.0e-5 to 1.4e-6 (eval) on the default fixture, and stage 1
+    // amplifies stage 0's e_hat error ~1e3× through episym near the epipole.
+    MatrixRM<double> s_d = a.template cast<double>();  // K×N
     // Row-wise softmax, shifted by the row maximum for range.
-    const VectorX<T> row_max = a.rowwise().maxCoeff();
-    a.colwise() -= row_max;
-    a = a.array().exp().matrix();
-    const VectorX<T> row_sum = a.rowwise().sum();
-    a.array().colwise() /= row_sum.array();
-    sample_matrix(out, y, b).noalias() = sample_matrix(in, x, b) * a.transpose();
+    const VectorX<double> row_max = s_d.rowwise().maxCoeff();
+    s_d.colwise() -= row_max;
+    s_d = s_d.array().exp().matrix();
+    const VectorX<double> row_sum = s_d.rowwise().sum();
+    s_d.array().colwise() /= row_sum.array();
+    a = s_d.template cast<T>();
+    const MatrixRM<double> pooled =
+        sample_matrix(in, x, b).template cast<double>() * s_d.transpose();  // C×K
+    sample_matrix(out, y, b) = pooled.template cast<T>();
   }
 }
 

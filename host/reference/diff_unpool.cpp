@@ -18,13 +18,18 @@ void diff_unpool_forward(T* out, const T* in_up, const T* in_down, const DiffUnp
                         training, saved.embed);
   for (std::int64_t b = 0; b < batch; ++b) {
     MapRM<T> a = sample_matrix(saved.assignment.data(), s, b);  // K×N
+    // Softmax and unpooling product in double, each rounded once to T (why: diff_pool.cpp).
+    MatrixRM<double> s_d = a.template cast<double>();  // K×N
     // Column-wise softmax (over the clusters), shifted by the column maximum for range.
-    const Eigen::Matrix<T, 1, Eigen::Dynamic> col_max = a.colwise().maxCoeff();
-    a.rowwise() -= col_max;
-    a = a.array().exp().matrix();
-    const Eigen::Matrix<T, 1, Eigen::Dynamic> col_sum = a.colwise().sum();
-    a.array().rowwise() /= col_sum.array();
-    sample_matrix(out, y, b).noalias() = sample_matrix(in_down, down, b) * a;
+    const Eigen::Matrix<double, 1, Eigen::Dynamic> col_max = s_d.colwise().maxCoeff();
+    s_d.rowwise() -= col_max;
+    s_d = s_d.array().exp().matrix();
+    const Eigen::Matrix<double, 1, Eigen::Dynamic> col_sum = s_d.colwise().sum();
+    s_d.array().rowwise() /= col_sum.array();
+    a = s_d.template cast<T>();
+    const MatrixRM<double> unpooled =
+        sample_matrix(in_down, down, b).template cast<double>() * s_d;  // C×N
+    sample_matrix(out, y, b) = unpooled.template cast<T>();
   }
 }
 

@@ -4,19 +4,12 @@
 //   double: every group, every stage's gradients included, ≤ 1e-7 relative to the float64 answers.
 // The tiny fixture ships in tests/data; the default-size one is checked when ../shared is present.
 //
-// Known float32 limit (reported by `oanet check-parity`, which applies the 3× rule strictly):
-// groups that depend on a later stage inherit the float32 error of stage 0's e_hat through the
-// residual input, and on these fixtures that error is dominated by one or two correspondences
-// near the epipole (|E x1| ~ 1e-3) whose episym is ~1e3 times more sensitive to e than the
-// others'. The result is a chaotic function of float rounding: stage 0 itself is 2× more
-// accurate than the published float32 code, stage 1 fed the exact stage-0 outputs is at ~1e-4,
-// yet rounding each norm output once instead of twice moved the default fixture's later-stage
-// groups from 1–3× to 4–15× the published error (and the tiny one's from 1.2× to 0.05×). The
-// tests therefore hold those later-stage float groups to 30× the published error — enough to
-// catch a broken float path — and the double run holds every group to 1e-7, the exact check.
+// Every float group, the later stages' included, meets the 3× rule: the float path accumulates
+// its long sums (1×1 convolutions, the pool/unpool softmax and products) in double and rounds
+// each output once, which keeps stage 0's e_hat error small enough that stage 1 — fed
+// episym(e_hat), ~1e3 times more sensitive to e near the epipole — stays within it too.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cstdio>
 
 #include "host/reference/cpu_backend.h"
@@ -29,26 +22,13 @@ namespace {
 const char* kTinyFixture = "tiny_C32_K16_seed2_B2_N200.h5";
 const char* kDefaultFixture = "fixtures/oanet-parity/default_seed0_B2_N1000.h5";
 
-constexpr double kLaterStageFloatFactor = 30.0;
-
-// Whether group |name| depends on a stage after the first: all but the stage-0 activations and
-// gradients (the logits and e_hat groups take the maximum over the stages, the losses sum them,
-// the running statistics include every stage's).
-bool depends_on_later_stages(const std::string& name) {
-  return name != "train/activations_stage0" && name.rfind("train/grads/weights_init", 0) != 0;
-}
-
-void expect_all_groups_pass(const std::vector<ParityGroup>& groups, const std::string& label,
-                            ParityPrecision precision) {
+void expect_all_groups_pass(const std::vector<ParityGroup>& groups, const std::string& label) {
   for (const ParityGroup& g : groups) {
     std::printf("  %-8s %-36s error %.3e  tolerance %.3e  %s\n", label.c_str(), g.name.c_str(),
-                g.error, g.tolerance, !g.compared ? "n/a" : g.passed ? "pass" : "over 3x");
+                g.error, g.tolerance, !g.compared ? "n/a" : g.passed ? "pass" : "over tolerance");
     if (!g.compared) continue;
-    const bool loose = precision == ParityPrecision::kFloat && depends_on_later_stages(g.name);
-    const double bound =
-        loose ? std::max(kLaterStageFloatFactor * g.published_float32_error, kParityFloatFloor)
-              : g.tolerance;
-    EXPECT_LE(g.error, bound) << label << " " << g.name;
+    EXPECT_LE(g.error, g.tolerance) << label << " " << g.name;
+    EXPECT_TRUE(g.passed) << label << " " << g.name;
   }
 }
 
@@ -57,14 +37,14 @@ TEST(Parity, TinyFixtureFloat) {
   const auto groups =
       compare_parity(fixture, run_reference_parity<float>(fixture), ParityPrecision::kFloat);
   EXPECT_EQ(groups.size(), 7u + 2u * fixture.config.stages());
-  expect_all_groups_pass(groups, "float", ParityPrecision::kFloat);
+  expect_all_groups_pass(groups, "float");
 }
 
 TEST(Parity, TinyFixtureDouble) {
   const ParityFixture fixture = ParityFixture::load(test::test_data_path(kTinyFixture));
   expect_all_groups_pass(
       compare_parity(fixture, run_reference_parity<double>(fixture), ParityPrecision::kDouble),
-      "double", ParityPrecision::kDouble);
+      "double");
 }
 
 // The interface path any backend takes (the Vulkan network reuses it): same groups, without the
@@ -76,7 +56,7 @@ TEST(Parity, TinyFixtureThroughCpuBackend) {
       compare_parity(fixture, run_backend_parity(backend, fixture), ParityPrecision::kFloat);
   for (const ParityGroup& g : groups)
     EXPECT_EQ(g.compared, g.name != "train/activations_stage0") << g.name;
-  expect_all_groups_pass(groups, "backend", ParityPrecision::kFloat);
+  expect_all_groups_pass(groups, "backend");
   // lr 0: the step left the fixture's parameters as they were.
   EXPECT_EQ(backend.state().parameters, fixture.state.parameters);
 }
@@ -99,10 +79,10 @@ TEST(Parity, DefaultFixtureFloatAndDouble) {
   const ParityFixture fixture = ParityFixture::load(path);
   expect_all_groups_pass(
       compare_parity(fixture, run_reference_parity<float>(fixture), ParityPrecision::kFloat),
-      "float", ParityPrecision::kFloat);
+      "float");
   expect_all_groups_pass(
       compare_parity(fixture, run_reference_parity<double>(fixture), ParityPrecision::kDouble),
-      "double", ParityPrecision::kDouble);
+      "double");
 }
 
 }  // namespace
