@@ -20,7 +20,7 @@ struct Command {
 
 const std::vector<Command> kCommands = {
     {"devices", oanet::cli::cmd_devices, "list Vulkan devices with their limits (--json)"},
-    {"bench", oanet::cli::cmd_bench, "benchmarks: matmul (Vulkan vs Eigen, device ceiling)"},
+    {"bench", oanet::cli::cmd_bench, "benchmarks: matmul (Vulkan vs Eigen, device ceiling), model (--device cpu|vulkan|all)"},
     {"check-parity", oanet::cli::cmd_check_parity,
      "compare the model with a parity fixture of the published code (--precision double)"},
     {"synth", oanet::cli::cmd_synth, "write a synthetic data set in the OANet HDF5 layout"},
