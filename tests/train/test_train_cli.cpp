@@ -1,0 +1,69 @@
+// `oanet train` as users run it: exit codes that mean something, errors that name the input, and
+// the files of a run (with --compare-cpu on the CPU backend).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "tests/train/train_test_util.h"
+
+namespace oanet {
+namespace {
+
+struct CliRun {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CliRun run_cli(const std::string& args, const test::TempDir& dir) {
+  const std::string log = dir.file("cli.log");
+  const int status =
+      std::system((std::string(OANET_CLI_PATH) + " train " + args + " > " + log + " 2>&1").c_str());
+  CliRun r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::stringstream text;
+  text << std::ifstream(log).rdbuf();
+  r.output = text.str();
+  return r;
+}
+
+TEST(TrainCli, MissingRequiredOptionIsAUsageError) {
+  test::TempDir dir;
+  const CliRun r = run_cli("--val v.h5 --out o", dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--data"), std::string::npos) << r.output;
+}
+
+TEST(TrainCli, MissingDataFileIsBadInputNamingTheFile) {
+  test::TempDir dir;
+  const std::string missing = dir.file("nope.h5");
+  const CliRun r = run_cli("--device cpu --data " + missing + " --val " + missing + " --out " +
+                            dir.file("run"),
+                        dir);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("nope.h5"), std::string::npos) << r.output;
+}
+
+TEST(TrainCli, ShortRunWithCompareCpuWritesEveryFile) {
+  test::TempDir dir;
+  const TrainOptions o = test::small_run(dir);
+  const CliRun r = run_cli("--device cpu --data " + o.train_path + " --val " + o.val_path +
+                            " --out " + o.out_dir +
+                            " --net_channels 16 --clusters 8 --net_depth 4 --train_batch_size 4"
+                            " --train_iter 4 --val_intv 2 --save_intv 2"
+                            " --loss_essential_init_iter 1 --compare-cpu 2",
+                        dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("compare cpu vs cpu at step 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("validation after 4 steps"), std::string::npos) << r.output;
+  for (const char* name : {"checkpoint_last.h5", "checkpoint_best.h5", "training_log.csv",
+                           "training_curves.png", "compare_cpu.csv"})
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(o.out_dir) / name)) << name;
+}
+
+}  // namespace
+}  // namespace oanet
