@@ -16,8 +16,11 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   const std::uint32_t k = clusters();
   const FeatureMap embed = Workspace::view(ws.embed, x.batch, k, x.length);
   embed_.forward(rec, ws, x, training, embed);
-  record_softmax_rows(rec, embed, assignment_.map());
-  // out_b (C×K) = x_b (C×N) · S_bᵀ (N×K).
+  // embed becomes E = exp(z − max), normalizer Σ_n E (in d_embed, unused until backward).
+  const rt::BufferRange normalizer = rt::float_range(ws.d_embed, 0, std::uint64_t(x.batch) * k);
+  record_softmax_rows(rec, embed, assignment_.map(), &normalizer);
+  // out_b (C×K) = x_b (C×N) · E_bᵀ (N×K) / normalizer: the same as x_b · S_bᵀ, but divided once
+  // after a compensated sum (rounding S first costs the accuracy later stages need).
   rt::MatmulOp op;
   op.m = x.channels;
   op.n = k;
@@ -26,7 +29,9 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   op.transpose_b = true;  // S_b stored K×N
   op.batch_stride_a = x.channels * x.length;
   op.batch_stride_b = k * x.length;
-  rt::record_matmul(rec.graph(), op, x.range, assignment_.map().range, out.range);
+  op.compensated = true;
+  op.column_divisor = &normalizer;
+  rt::record_matmul(rec.graph(), op, x.range, embed.range, out.range);
 }
 
 void DiffPoolLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& x,

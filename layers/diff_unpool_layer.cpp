@@ -18,8 +18,12 @@ void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureM
   const std::uint32_t k = clusters(), c = x_down.channels, n = x_up.length;
   const FeatureMap embed = Workspace::view(ws.embed, x_up.batch, k, n);
   embed_.forward(rec, ws, x_up, training, embed);
-  record_softmax_columns(rec, embed, assignment_.map());
-  // out_b[offset:offset+C] (C×N) = x_down_b (C×K) · S_b (K×N).
+  // embed becomes E = exp(z − max), normalizer Σ_k E (in d_embed, unused until backward).
+  const rt::BufferRange normalizer =
+      rt::float_range(ws.d_embed, 0, std::uint64_t(x_up.batch) * n);
+  record_softmax_columns(rec, embed, assignment_.map(), &normalizer);
+  // out_b[offset:offset+C] (C×N) = x_down_b (C×K) · E_b (K×N) / normalizer, divided once after a
+  // compensated sum (why: diff_pool_layer.cpp).
   rt::MatmulOp op;
   op.m = c;
   op.n = n;
@@ -29,7 +33,9 @@ void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureM
   op.batch_stride_b = k * n;
   op.batch_stride_c = out.channels * n;
   op.offset_c = out_offset * n;
-  rt::record_matmul(rec.graph(), op, x_down.range, assignment_.map().range, out.range);
+  op.compensated = true;
+  op.column_divisor = &normalizer;
+  rt::record_matmul(rec.graph(), op, x_down.range, embed.range, out.range);
 }
 
 void DiffUnpoolLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& x_up,

@@ -89,11 +89,22 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   const MatmulPush push{op.m,       op.n,       op.k,        lda,         ldb,
                         ldc,        op.batch_stride_a, op.batch_stride_b, stride_c,
                         op.offset_a, op.offset_b, op.offset_c, op.offset_bias, op.beta};
-  KernelSpec kernel(bias ? ShaderId::matmul_bias : ShaderId::matmul, {cfg.wg_x, cfg.wg_y, 1},
+  OANET_CHECK(!op.compensated || !bias, "matmul: compensated accumulation takes no bias");
+  OANET_CHECK(!op.column_divisor || op.compensated,
+              "matmul: a column divisor needs compensated accumulation");
+  if (op.column_divisor) {
+    check_fits("column divisor", 0, op.n, op.batch, op.n, *op.column_divisor);
+  }
+  const ShaderId shader = op.column_divisor ? ShaderId::matmul_compensated_divided
+                          : op.compensated  ? ShaderId::matmul_compensated
+                          : bias            ? ShaderId::matmul_bias
+                                            : ShaderId::matmul;
+  KernelSpec kernel(shader, {cfg.wg_x, cfg.wg_y, 1},
                     {cfg.tm, cfg.tn, op.transpose_a ? 1u : 0u, op.transpose_b ? 1u : 0u, cfg.bk});
   std::vector<Binding> bindings = {reads(a), reads(b),
                                    op.beta != 0.0f ? read_writes(c) : writes(c)};
   if (bias) bindings.push_back(reads(*bias));
+  if (op.column_divisor) bindings.push_back(reads(*op.column_divisor));
   const Groups groups{groups_for(op.n, cfg.wg_x * cfg.tn), groups_for(op.m, cfg.wg_y * cfg.tm),
                       op.batch};
   graph.dispatch(kernel, std::move(bindings), push, groups);

@@ -26,6 +26,12 @@ struct MatmulOp {
   std::uint32_t offset_a = 0, offset_b = 0, offset_c = 0, offset_bias = 0;
   // C is read (and declared read-write) only when beta != 0.
   float beta = 0.0f;
+  // Compensated float32 accumulation (matmul_compensated*: about 10 flops per term, close to a
+  // double dot product; no bias), for results whose rounding later computations amplify.
+  bool compensated = false;
+  // batch × N floats (optional, requires compensated): column n of entry b is divided
+  // by column_divisor[b·N + n] after the accumulation (a softmax normalizer divided once).
+  const BufferRange* column_divisor = nullptr;
 };
 
 // The tile configuration; see shaders/matmul.comp. bk = 0 is register-blocked.

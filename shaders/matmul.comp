@@ -5,11 +5,18 @@
 // op(A) is M×K, op(B) is K×N, C is M×N; all row-major with leading dimensions. Conv forward:
 // A = W (C_out×C_in, batch stride 0), B = X_b (C_in×N); dX = Wᵀ·dY (TRANS_A); dW_b = dY_b·X_bᵀ
 // (TRANS_B). C is read only when beta != 0. Accumulation is float32, in k order.
+// COMPENSATED (the _compensated variants): each product's rounding error (fma) and each sum's
+// (TwoSum) are carried in a second float and added once at the end, so the dot products are
+// nearly as accurate as in double (about 10 flops per term instead of 1): used where later stages
+// amplify the forward rounding (the pooling products, docs/architecture.md).
+// COL_DIVISOR (matmul_compensated_divided): the result's column n of batch entry b is divided by
+// divisor[b·N + n]: the pooling products with their softmax normalizer divided once.
 // Bindings:
 //   0 a     op(A) storage, batch × (M×K or K×M)
 //   1 b     op(B) storage, batch × (K×N or N×K)
 //   2 c     batch × M×N   output (overwritten, or beta-accumulated)
 //   3 bias  M             (matmul_bias only)
+//   3 divisor batch × N   (matmul_compensated_divided only)
 // Workgroup: WG_X × WG_Y invocations, each computing TM×TN outputs strided by the workgroup
 // (rows m0 + ty + i·WG_Y, cols n0 + tx + j·WG_X), so a workgroup covers (WG_Y·TM)×(WG_X·TN).
 // BK = 0: register-blocked, operands read straight from the buffers (fastest where shared-memory
@@ -32,6 +39,9 @@ layout(set = 0, binding = 2) buffer C { float c[]; };
 #ifdef HAS_BIAS
 layout(set = 0, binding = 3) readonly buffer Bias { float bias[]; };
 #endif
+#ifdef COL_DIVISOR
+layout(set = 0, binding = 3) readonly buffer Divisor { float divisor[]; };
+#endif
 
 layout(push_constant) uniform Push {
   uint M, N, K;
@@ -48,6 +58,22 @@ shared float a_tile[BK * BM + 1];  // [k][m], BK×BM
 shared float b_tile[BK * BN + 1];  // [k][n], BK×BN
 
 float acc[TM][TN];
+#ifdef COMPENSATED
+float acc_err[TM][TN];  // the accumulated rounding errors of acc
+
+// acc[i][j] += x·y, its rounding error (TwoProduct by fma, then TwoSum) into acc_err[i][j].
+void accumulate(uint i, uint j, float x, float y) {
+  precise float p = x * y;
+  precise float p_err = fma(x, y, -p);
+  precise float s = acc[i][j] + p;
+  precise float t = s - acc[i][j];
+  precise float s_err = (acc[i][j] - (s - t)) + (p - t);
+  acc[i][j] = s;
+  acc_err[i][j] += p_err + s_err;
+}
+#else
+void accumulate(uint i, uint j, float x, float y) { acc[i][j] = fma(x, y, acc[i][j]); }
+#endif
 
 void multiply_from_buffers(uint base_a, uint base_b, uint m0, uint n0) {
   const uint tx = gl_LocalInvocationID.x, ty = gl_LocalInvocationID.y;
@@ -60,7 +86,7 @@ void multiply_from_buffers(uint base_a, uint base_b, uint m0, uint n0) {
     for (uint i = 0; i < TM; ++i) av[i] = a[a_index(base_a, rows[i], k, pc.lda)];
     for (uint j = 0; j < TN; ++j) bv[j] = b[b_index(base_b, k, cols[j], pc.ldb)];
     for (uint i = 0; i < TM; ++i)
-      for (uint j = 0; j < TN; ++j) acc[i][j] = fma(av[i], bv[j], acc[i][j]);
+      for (uint j = 0; j < TN; ++j) accumulate(i, j, av[i], bv[j]);
   }
 }
 
@@ -84,7 +110,7 @@ void multiply_through_shared(uint base_a, uint base_b, uint m0, uint n0) {
       for (uint i = 0; i < TM; ++i) av[i] = a_tile[kk * BM + ty + i * WG_Y];
       for (uint j = 0; j < TN; ++j) bv[j] = b_tile[kk * BN + tx + j * WG_X];
       for (uint i = 0; i < TM; ++i)
-        for (uint j = 0; j < TN; ++j) acc[i][j] = fma(av[i], bv[j], acc[i][j]);
+        for (uint j = 0; j < TN; ++j) accumulate(i, j, av[i], bv[j]);
     }
     barrier();
   }
@@ -98,6 +124,10 @@ void main() {
   const uint base_c = pc.offset_c + batch * pc.stride_c;
   for (uint i = 0; i < TM; ++i)
     for (uint j = 0; j < TN; ++j) acc[i][j] = 0.0;
+#ifdef COMPENSATED
+  for (uint i = 0; i < TM; ++i)
+    for (uint j = 0; j < TN; ++j) acc_err[i][j] = 0.0;
+#endif
   if (BK == 0) {
     multiply_from_buffers(base_a, base_b, m0, n0);
   } else {
@@ -110,7 +140,14 @@ void main() {
       const uint n = n0 + gl_LocalInvocationID.x + j * WG_X;
       if (n >= pc.N) break;
       const uint at = base_c + m * pc.ldc + n;
+#ifdef COMPENSATED
+      precise float value = acc[i][j] + acc_err[i][j];
+#else
       float value = acc[i][j];
+#endif
+#ifdef COL_DIVISOR
+      value /= divisor[batch * pc.N + n];
+#endif
       if (pc.beta != 0.0) value = fma(pc.beta, c[at], value);
 #ifdef HAS_BIAS
       value += bias[pc.offset_bias + m];

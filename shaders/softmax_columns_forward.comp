@@ -3,13 +3,22 @@
 //   s[b, k, n] = exp(z[b, k, n] − max_k z[b, ·, n]) / Σ_k exp(z[b, k, n] − max)
 // One invocation per column (b, n), looping over k in order (deterministic); neighbouring
 // invocations read neighbouring addresses, so every step of the loop is a coalesced load.
+// EXP_OUT (softmax_columns_forward_exp): z is overwritten in place with e = exp(z − max) and
+// the normalizer Σ_k e (compensated) goes to binding 2, for the unpooling product to divide once
+// (why: softmax_rows_forward.comp).
 // Bindings:
-//   0 z  B×K×N
-//   1 s  B×K×N   output
+//   0 z     B×K×N; e on return with EXP_OUT
+//   1 s     B×K×N   output
+//   2 norm  B×N     output, Σ_k e[b, k, n] (EXP_OUT only)
 layout(constant_id = 0) const uint WG = 64;
 layout(local_size_x_id = 0) in;
 
+#ifdef EXP_OUT
+layout(set = 0, binding = 0) buffer Z { float z[]; };
+layout(set = 0, binding = 2) writeonly buffer Norm { float norm[]; };
+#else
 layout(set = 0, binding = 0) readonly buffer Z { float z[]; };
+#endif
 layout(set = 0, binding = 1) writeonly buffer S { float s[]; };
 
 layout(push_constant) uniform Push {
@@ -25,10 +34,23 @@ void main() {
   const uint base = b * pc.clusters * pc.points + (col - b * pc.points);
   float m = -3.402823466e38;
   for (uint k = 0u; k < pc.clusters; ++k) m = max(m, z[base + k * pc.points]);
-  float sum = 0.0;
-  for (uint k = 0u; k < pc.clusters; ++k) sum += exp(z[base + k * pc.points] - m);
-  const float inv = 1.0 / sum;
+  precise float sum = 0.0, err = 0.0;  // Neumaier-compensated
   for (uint k = 0u; k < pc.clusters; ++k) {
-    s[base + k * pc.points] = exp(z[base + k * pc.points] - m) * inv;
+    precise float e = exp(z[base + k * pc.points] - m);
+    precise float t = sum + e;
+    err += abs(sum) >= e ? (sum - t) + e : (e - t) + sum;
+    sum = t;
   }
+  precise float full = sum + err;
+  const float inv = 1.0 / full;
+  for (uint k = 0u; k < pc.clusters; ++k) {
+    const float e = exp(z[base + k * pc.points] - m);
+    s[base + k * pc.points] = e * inv;
+#ifdef EXP_OUT
+    z[base + k * pc.points] = e;
+#endif
+  }
+#ifdef EXP_OUT
+  norm[col] = full;
+#endif
 }

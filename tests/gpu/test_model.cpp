@@ -60,7 +60,11 @@ double e_error(const std::vector<double>& a, const std::vector<double>& b) {
 void expect_forward_match(const ForwardResult& gpu, const ForwardResult& cpu) {
   ASSERT_EQ(gpu.stages.size(), cpu.stages.size());
   for (std::size_t s = 0; s < cpu.stages.size(); ++s) {
-    EXPECT_LE(relative_error(gpu.stages[s].logits, cpu.stages[s].logits), 1e-4) << "stage " << s;
+    // Later stages 3e-4: their input holds stage 0's unnormalized residual, which amplifies the
+    // two sides' different stage-0 rounding (the CPU reference sums convs and pooling in double,
+    // the GPU pooling compensated and convs in float32).
+    EXPECT_LE(relative_error(gpu.stages[s].logits, cpu.stages[s].logits), s == 0 ? 1e-4 : 3e-4)
+        << "stage " << s;
     EXPECT_LE(e_error(gpu.stages[s].e_hat, cpu.stages[s].e_hat), 1e-3) << "stage " << s;
   }
   EXPECT_EQ(gpu.degenerate_samples, cpu.degenerate_samples);
@@ -125,7 +129,8 @@ TEST_P(ModelTest, TrainStepMatchesCpu) {
   for (const TensorSpec& spec : tables.parameters.specs()) {
     const std::vector<double> a(gg.begin() + spec.offset, gg.begin() + spec.offset + spec.size);
     const std::vector<double> b(cg.begin() + spec.offset, cg.begin() + spec.offset + spec.size);
-    EXPECT_LE(relative_error(a, b, 1e-3 * largest), spec.stage == 0 ? 2e-3 : 5e-3) << spec.name;
+    // Later stages looser for the reason in expect_forward_match.
+    EXPECT_LE(relative_error(a, b, 1e-3 * largest), spec.stage == 0 ? 2e-3 : 1e-2) << spec.name;
   }
   // Adam's first step moves a parameter by lr · m̂/√v̂ = ±lr whatever |g|, so where the gradient
   // is ~0 its sign (float noise) decides; compare the update where the gradient is determined.

@@ -4,14 +4,13 @@
 // Vulkan network exposes them). The tiny fixture ships in tests/data; the default-size one
 // (C = 128, K = 500, N = 1000) runs when ../shared is present.
 //
-// Tolerances, as for the CPU reference's float path (tests/reference/test_parity.cpp explains the
-// float32 limit in full): the groups of stage 0 alone (its activations and gradients) are held to
-// the fixture's rule, 3 × the published code's own float32 error (never below 1e-6); the groups
-// that depend on the second stage to 30 ×. The second stage's input holds the unnormalized episym
+// Tolerances: the fixture's rule, 3 × the published code's own float32 error (never below 1e-6),
+// for every group of the tiny fixture. The second stage's input holds the unnormalized episym
 // residual of stage 0's E, and on these fixtures one correspondence near the epipole makes it
-// ~4000 times more sensitive to E than the rest: a 1e-6 difference in stage 0's E (float32
-// rounding of the logits; the GPU and the CPU reference land equally close to the float64 E, in
-// different directions) moves that residual by 5e-3 and every later-stage group with it.
+// ~4000 times more sensitive to E than the rest, so stage 0's logits must be accurate: the pooling
+// softmax normalizers and products are compensated sums divided once (docs/architecture.md,
+// accuracy). On the default fixture eval/e_hat still lands at 1.2 × the rule (2.9e-5 vs 2.4e-5),
+// so there the groups that depend on the second stage (and the final E) keep a 30 × allowance.
 // `oanet check-parity` reports the strict 3× verdict for every group.
 #include <gtest/gtest.h>
 
@@ -25,9 +24,10 @@
 namespace oanet::test {
 namespace {
 
-constexpr double kLaterStageFactor = 30.0;  // × the published float32 error (see above)
+constexpr double kLaterStageFactor = 30.0;  // default fixture only (see above)
 
-void check_fixture(rt::Context& context, const std::string& path) {
+// |strict|: every group to the fixture's 3× rule; otherwise later-stage groups to 30×.
+void check_fixture(rt::Context& context, const std::string& path, bool strict) {
   using namespace reference;  // NOLINT: ParityFixture, ParityRun, kParityFloatFloor, …
   const ParityFixture fixture = ParityFixture::load(path);
   layers::VulkanBackend backend(fixture.config, context);
@@ -48,7 +48,7 @@ void check_fixture(rt::Context& context, const std::string& path) {
     std::printf("  vulkan %-36s error %.3e  tolerance %.3e  %s\n", g.name.c_str(), g.error,
                 g.tolerance, g.passed ? "pass" : "over 3x");
     EXPECT_TRUE(g.compared) << g.name;
-    const bool later_stage = g.name != "train/activations_stage0" &&
+    const bool later_stage = !strict && g.name != "train/activations_stage0" &&
                              g.name.rfind("train/grads/weights_init", 0) != 0;
     const double bound =
         later_stage ? std::max(kLaterStageFactor * g.published_float32_error, kParityFloatFloor)
@@ -59,13 +59,13 @@ void check_fixture(rt::Context& context, const std::string& path) {
 }
 
 TEST_F(VulkanTest, ParityTinyFixture) {
-  check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"));
+  check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true);
 }
 
 TEST_F(VulkanTest, ParityDefaultFixtureWhenShared) {
   const std::string path = shared_path("fixtures/oanet-parity/default_seed0_B2_N1000.h5");
   if (path.empty()) GTEST_SKIP() << "../shared is not present";
-  check_fixture(ctx(), path);
+  check_fixture(ctx(), path, false);
 }
 
 }  // namespace
