@@ -23,9 +23,7 @@ void record_weights(const Recorder& rec, rt::BufferRange logits, std::uint64_t c
 void record_gram(const Recorder& rec, rt::BufferRange xs, rt::BufferRange weights,
                  std::uint32_t batch, std::uint32_t points, rt::BufferRange gram) {
   const std::uint32_t wg = rec.tuning().gram_wg;
-  const ShaderId shader =
-      rec.tuning().gram_double ? ShaderId::gram_forward_f64 : ShaderId::gram_forward;
-  rec.graph().dispatch({shader, {wg, 1, 1}, {}},
+  rec.graph().dispatch({ShaderId::gram_forward, {wg, 1, 1}, {}},
                        {rt::reads(xs), rt::reads(weights), rt::writes(gram)}, points,
                        {batch, 1, 1}, "gram");
 }

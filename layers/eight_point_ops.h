@@ -13,7 +13,7 @@ inline constexpr std::uint32_t kGramValues = 82;  // 81 entries of XwX + the non
 // |logits|, |weights|: B×N.
 void record_weights(const Recorder& rec, rt::BufferRange logits, std::uint64_t count,
                     rt::BufferRange weights);
-// |gram|: B×82 (float or double per KernelTuning::gram_double), |xs|: B×N×4.
+// |gram|: B×82 floats, |xs|: B×N×4.
 void record_gram(const Recorder& rec, rt::BufferRange xs, rt::BufferRange weights,
                  std::uint32_t batch, std::uint32_t points, rt::BufferRange gram);
 // dz = (X_i G X_iᵀ) · d relu(tanh(z))/dz with G = dL/dXwX = sym(u eᵀ) given as |d_gram| B×18

@@ -14,7 +14,7 @@ std::uint32_t floor_power_of_two(std::uint32_t v) {
 
 }  // namespace
 
-KernelTuning tuning_for(const rt::DeviceInfo& device, bool shader_float64) {
+KernelTuning tuning_for(const rt::DeviceInfo& device) {
   KernelTuning t;
   const std::uint32_t invocations = std::max<std::uint32_t>(device.max_workgroup_invocations, 64);
   const std::uint32_t max_x = std::max<std::uint32_t>(device.max_workgroup_size[0], 64);
@@ -25,8 +25,7 @@ KernelTuning tuning_for(const rt::DeviceInfo& device, bool shader_float64) {
   t.elementwise_wg = std::min<std::uint32_t>(256, limit);
   t.transpose_tile = 16;
   while (t.transpose_tile * t.transpose_tile > invocations) t.transpose_tile /= 2;
-  t.gram_double = shader_float64;
-  const std::uint32_t per_invocation = 45 * (shader_float64 ? 8 : 4) + 4;
+  const std::uint32_t per_invocation = 45 * 4 + 4;
   t.gram_wg = std::min<std::uint32_t>(64, limit);
   while (t.gram_wg > 1 && t.gram_wg * per_invocation > device.max_shared_memory_bytes) {
     t.gram_wg /= 2;

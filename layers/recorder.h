@@ -19,11 +19,10 @@ struct KernelTuning {
   std::uint32_t elementwise_wg = 256; // one invocation per element
   std::uint32_t transpose_tile = 16;  // TILE×TILE workgroups
   std::uint32_t gram_wg = 64;         // the 45-entry Gram reduction (shared memory bound)
-  bool gram_double = false;           // accumulate XwX in float64 (device has shaderFloat64)
 };
 
 // Sizes within |device|'s workgroup-invocation and shared-memory limits.
-KernelTuning tuning_for(const rt::DeviceInfo& device, bool shader_float64);
+KernelTuning tuning_for(const rt::DeviceInfo& device);
 
 // Where each layer's nodes begin in a graph's timed nodes (dispatches, copies, fills: what
 // Graph::timings() lists), so that --profile can sum the GPU time per layer.

@@ -4,16 +4,10 @@
 
 namespace oanet::layers {
 
-namespace {
-// The runtime does not enable shaderFloat64 yet (rt::DeviceInfo has no such field), so the Gram
-// matrix is accumulated in float32 with a pairwise tree; gram_forward_f64 is ready for it.
-constexpr bool kGramInDouble = false;
-}  // namespace
-
 VulkanBackend::VulkanBackend(const ModelConfig& config, NetworkOptions options)
     : owned_context_(std::make_unique<rt::Context>()), context_(owned_context_.get()),
       options_(options) {
-  tuning_ = tuning_for(context_->device(), kGramInDouble);
+  tuning_ = tuning_for(context_->device());
   const std::uint64_t before = context_->memory_stats().allocated_bytes;
   arenas_ = std::make_unique<ModelArenas>(*context_, config);
   arena_bytes_ = context_->memory_stats().allocated_bytes - before;
@@ -22,7 +16,7 @@ VulkanBackend::VulkanBackend(const ModelConfig& config, NetworkOptions options)
 VulkanBackend::VulkanBackend(const ModelConfig& config, rt::Context& context,
                              NetworkOptions options)
     : context_(&context), options_(options) {
-  tuning_ = tuning_for(context_->device(), kGramInDouble);
+  tuning_ = tuning_for(context_->device());
   const std::uint64_t before = context_->memory_stats().allocated_bytes;
   arenas_ = std::make_unique<ModelArenas>(*context_, config);
   arena_bytes_ = context_->memory_stats().allocated_bytes - before;

@@ -43,7 +43,7 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
   xs_ = allocate_floats(context, bn * 4);
   ys_ = allocate_floats(context, bn);
   sides_ = allocate_floats(context, std::max<std::uint64_t>(bn * config.side_channels, 1));
-  const std::uint64_t gram_bytes = std::uint64_t(batch) * 82 * (tuning.gram_double ? 8 : 4);
+  const std::uint64_t gram_bytes = std::uint64_t(batch) * 82 * 4;
   for (int s = 0; s < config.stages(); ++s) {
     auto st = std::make_unique<Stage>();
     st->block = std::make_unique<OanBlockLayer>(context, arenas, s, batch, points);
@@ -155,15 +155,9 @@ void VulkanNetwork::solve_stage(int stage) {
   for (std::uint32_t b = 0; b < batch_; ++b) {
     Matrix9d gram;
     std::int64_t nonzero = 0;
-    if (tuning_.gram_double) {
-      const double* v = static_cast<const double*>(st.gram.mapped()) + 82 * b;
-      for (int i = 0; i < 81; ++i) gram(i / 9, i % 9) = v[i];
-      nonzero = static_cast<std::int64_t>(v[81]);
-    } else {
-      const float* v = static_cast<const float*>(st.gram.mapped()) + 82 * b;
-      for (int i = 0; i < 81; ++i) gram(i / 9, i % 9) = v[i];
-      nonzero = static_cast<std::int64_t>(v[81]);
-    }
+    const float* v = static_cast<const float*>(st.gram.mapped()) + 82 * b;  // 81 + count
+    for (int i = 0; i < 81; ++i) gram(i / 9, i % 9) = v[i];
+    nonzero = static_cast<std::int64_t>(v[81]);
     st.solutions[b] = eight_point_solve(gram, nonzero);
     for (int k = 0; k < 9; ++k) e[9 * b + k] = static_cast<float>(st.solutions[b].e[k]);
   }

@@ -19,7 +19,7 @@ class GpuLayerTest : public VulkanTest {
  protected:
   void SetUp() override {
     VulkanTest::SetUp();
-    tuning_ = layers::tuning_for(ctx().device(), false);
+    tuning_ = layers::tuning_for(ctx().device());
     placeholder_ = ctx().allocate_array<float>(4);
     graph_ = std::make_unique<rt::Graph>(ctx());
     recorder_ = std::make_unique<layers::Recorder>(*graph_, tuning_, placeholder_);
