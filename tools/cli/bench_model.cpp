@@ -4,13 +4,10 @@
 // the peak resident memory of the process.
 #include <omp.h>
 #include <sys/resource.h>
-#include <time.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,9 +15,11 @@
 #include <Eigen/Core>
 
 #include "host/reference/flop_count.h"
+#include "host/train/parameter_init.h"
 #include "host/reference/oanet_model.h"
 #include "tools/cli/args.h"
 #include "tools/cli/bench.h"
+#include "tools/cli/bench_inputs.h"
 #include "tools/cli/bench_model_vulkan.h"
 
 namespace oanet::cli {
@@ -34,78 +33,6 @@ struct ModelTiming {
   double peak_rss_mib = 0;               // of the process so far (getrusage ru_maxrss)
 };
 
-double cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-struct Median {
-  double wall_s = 0, cpu_s = 0;
-};
-
-// Medians of wall time and of process CPU time: on a loaded machine the CPU time still measures
-// the work (for one thread), the wall time does not.
-template <class F>
-Median median_seconds(int repeats, F&& run) {
-  run();  // warm-up: first-touch of every buffer
-  std::vector<double> wall, cpu;
-  for (int i = 0; i < repeats; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    const double cpu_start = cpu_seconds();
-    run();
-    cpu.push_back(cpu_seconds() - cpu_start);
-    wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::sort(wall.begin(), wall.end());
-  std::sort(cpu.begin(), cpu.end());
-  return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
-}
-
-// Parameters U(±1/√fan_in) (PyTorch's default bound for conv weights and biases), BatchNorm
-// γ = 1, β = 0 and running statistics (0, 1); correspondences uniform in [−1, 1], half inliers.
-ModelState<float> random_state(const ModelTables& tables, std::mt19937& rng) {
-  ModelState<float> state;
-  state.parameters.resize(tables.parameters.total_size());
-  for (const TensorSpec& spec : tables.parameters.specs()) {
-    float* p = state.parameters.data() + spec.offset;
-    if (spec.role == TensorRole::kBnWeight || spec.role == TensorRole::kBnBias) {
-      std::fill(p, p + spec.size, spec.role == TensorRole::kBnWeight ? 1.0f : 0.0f);
-      continue;
-    }
-    const double fan_in = spec.role == TensorRole::kConvWeight
-                              ? static_cast<double>(spec.size / spec.shape[0])
-                              : static_cast<double>(tables.parameters.at(
-                                    spec.name.substr(0, spec.name.size() - 4) + "weight").size /
-                                                    spec.size);
-    std::uniform_real_distribution<float> u(-1.0f / std::sqrt(fan_in), 1.0f / std::sqrt(fan_in));
-    for (std::size_t i = 0; i < spec.size; ++i) p[i] = u(rng);
-  }
-  state.buffers.resize(tables.buffers.total_size());
-  for (const TensorSpec& spec : tables.buffers.specs())
-    std::fill(state.buffers.begin() + spec.offset, state.buffers.begin() + spec.offset + spec.size,
-              spec.role == TensorRole::kRunningVar ? 1.0f : 0.0f);
-  return state;
-}
-
-Batch random_batch(std::int64_t b, std::int64_t n, std::mt19937& rng) {
-  std::uniform_real_distribution<float> u(-1, 1), label(0, 2e-4f);
-  Batch batch;
-  batch.batch = b;
-  batch.points = n;
-  batch.xs.resize(b * n * 4);
-  for (float& x : batch.xs) x = u(rng);
-  batch.ys.resize(b * n);
-  for (float& y : batch.ys) y = label(rng);
-  batch.virt.resize(b * kVirtualPoints * 4);
-  for (float& v : batch.virt) v = u(rng);
-  for (std::int64_t s = 0; s < b; ++s) {
-    batch.Rs.insert(batch.Rs.end(), {1, 0, 0, 0, 1, 0, 0, 0, 1});
-    batch.ts.insert(batch.ts.end(), {0.6f, 0.0f, 0.8f});
-  }
-  return batch;
-}
-
 double peak_rss_mib() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -113,10 +40,9 @@ double peak_rss_mib() {
 }
 
 ModelTiming time_model(const ModelConfig& config, std::int64_t b, std::int64_t n, int repeats) {
-  std::mt19937 rng(0);
   reference::OanetModel<float> model(config);
-  model.set_state(random_state(model.tables(), rng));
-  const auto inputs = reference::ModelInputs<float>::from_batch(random_batch(b, n, rng));
+  model.set_state(initial_model_state(config, 0));
+  const auto inputs = reference::ModelInputs<float>::from_batch(bench_batch(b, n, 1));
   const LossConfig loss;
   ModelTiming t;
   t.batch = b;

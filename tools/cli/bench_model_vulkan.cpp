@@ -1,74 +1,20 @@
 #include "tools/cli/bench_model_vulkan.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <random>
 #include <string>
 
 #include "host/reference/flop_count.h"
+#include "host/train/parameter_init.h"
 #include "layers/vulkan_backend.h"
 #include "runtime/matmul.h"
 #include "tools/cli/args.h"
+#include "tools/cli/bench_inputs.h"
 
 namespace oanet::cli {
 namespace {
-
-template <class F>
-double median_seconds(int repeats, F&& run) {
-  run();  // warm-up: pipelines, recording, first touch
-  std::vector<double> seconds;
-  for (int i = 0; i < repeats; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    run();
-    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::sort(seconds.begin(), seconds.end());
-  return seconds[seconds.size() / 2];
-}
-
-// Parameters U(±1/√fan_in), BatchNorm γ = 1, β = 0, running statistics (0, 1); the numbers do not
-// change the work, only keep it finite.
-ModelState<float> bench_state(const ModelConfig& config) {
-  const ModelTables tables = build_model_tables(config);
-  std::mt19937 rng(0);
-  ModelState<float> s;
-  s.parameters.resize(tables.parameters.total_size());
-  for (const TensorSpec& spec : tables.parameters.specs()) {
-    const double fan_in = spec.shape.size() > 1 ? double(spec.shape[1]) : 128.0;
-    std::uniform_real_distribution<float> u(-1.0f / float(std::sqrt(fan_in)), 1.0f / float(std::sqrt(fan_in)));
-    for (std::size_t i = 0; i < spec.size; ++i)
-      s.parameters[spec.offset + i] = spec.role == TensorRole::kBnWeight ? 1.0f
-                                      : spec.role == TensorRole::kBnBias ? 0.0f
-                                                                         : u(rng);
-  }
-  s.buffers.resize(tables.buffers.total_size());
-  for (const TensorSpec& spec : tables.buffers.specs())
-    std::fill_n(s.buffers.begin() + spec.offset, spec.size,
-                spec.role == TensorRole::kRunningVar ? 1.0f : 0.0f);
-  return s;
-}
-
-Batch bench_batch(std::int64_t b, std::int64_t n) {
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<float> u(-1, 1), label(0, 2e-4f);
-  Batch batch;
-  batch.batch = b;
-  batch.points = n;
-  batch.xs.resize(b * n * 4);
-  for (float& x : batch.xs) x = u(rng);
-  batch.ys.resize(b * n);
-  for (float& y : batch.ys) y = label(rng);
-  batch.virt.resize(b * kVirtualPoints * 4);
-  for (float& v : batch.virt) v = u(rng);
-  for (std::int64_t s = 0; s < b; ++s) {
-    batch.Rs.insert(batch.Rs.end(), {1, 0, 0, 0, 1, 0, 0, 0, 1});
-    batch.ts.insert(batch.ts.end(), {0.6f, 0.0f, 0.8f});
-  }
-  return batch;
-}
 
 // GFLOP/s of the runtime's matmul on the model's dominant shape: a 128 → 128 1×1 conv over N
 // points of B samples (the ceiling the network's convolutions can reach on this device).
@@ -86,7 +32,7 @@ double matmul_rate(rt::Context& ctx, std::uint32_t batch, std::uint32_t points, 
   ctx.upload(b, std::vector<float>(std::size_t(batch) * 128 * points, 0.5f));
   rt::Graph g(ctx);
   rt::record_matmul(g, op, rt::whole(a), rt::whole(b), rt::whole(c));
-  const double s = median_seconds(repeats, [&] { g.run(); });
+  const double s = median_seconds(repeats, [&] { g.run(); }).wall_s;
   return rt::matmul_flops(op) * 1e-9 / s;
 }
 
@@ -108,7 +54,7 @@ int run_bench_model_vulkan(const VulkanModelBenchOptions& options) {
   layers::NetworkOptions net_options;
   net_options.profile = options.profile;
   layers::VulkanBackend backend(config, net_options);
-  const ModelState<float> state = bench_state(config);
+  const ModelState<float> state = initial_model_state(config, 0);
   const LossConfig loss;
   const AdamConfig adam;
   std::vector<Row> rows;
@@ -116,12 +62,12 @@ int run_bench_model_vulkan(const VulkanModelBenchOptions& options) {
     Row r;
     r.batch = b;
     r.points = options.points;
-    const Batch batch = bench_batch(b, options.points);
+    const Batch batch = bench_batch(b, options.points, 1);
     backend.set_state(state);
-    r.forward_s = median_seconds(options.repeats, [&] { backend.forward(batch, false); });
+    r.forward_s = median_seconds(options.repeats, [&] { backend.forward(batch, false); }).wall_s;
     r.train_s = median_seconds(options.repeats, [&] {
       backend.train_step(batch, loss.loss_essential_init_iter, loss, adam);
-    });
+    }).wall_s;
     r.flops = reference::count_model_flops(config, b, options.points);
     r.device_mib = double(backend.device_bytes()) / (1 << 20);
     if (options.profile) {
