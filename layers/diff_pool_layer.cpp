@@ -18,7 +18,7 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   embed_.forward(rec, ws, x, training, embed);
   // embed becomes E = exp(z − max), normalizer Σ_n E (in d_embed, unused until backward).
   const rt::BufferRange normalizer = rt::float_range(ws.d_embed, 0, std::uint64_t(x.batch) * k);
-  record_softmax_rows(rec, embed, assignment_.map(), &normalizer);
+  record_softmax_rows(rec, embed, assignment_.map(), normalizer);
   // out_b (C×K) = x_b (C×N) · E_bᵀ (N×K) / normalizer: the same as x_b · S_bᵀ, but divided once
   // after a compensated sum (rounding S first costs the accuracy later stages need).
   rt::MatmulOp op;

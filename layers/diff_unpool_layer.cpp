@@ -21,7 +21,7 @@ void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureM
   // embed becomes E = exp(z − max), normalizer Σ_k E (in d_embed, unused until backward).
   const rt::BufferRange normalizer =
       rt::float_range(ws.d_embed, 0, std::uint64_t(x_up.batch) * n);
-  record_softmax_columns(rec, embed, assignment_.map(), &normalizer);
+  record_softmax_columns(rec, embed, assignment_.map(), normalizer);
   // out_b[offset:offset+C] (C×N) = x_down_b (C×K) · E_b (K×N) / normalizer, divided once after a
   // compensated sum (why: diff_pool_layer.cpp).
   rt::MatmulOp op;

@@ -20,19 +20,13 @@ struct ColumnsPush {
 }  // namespace
 
 void record_softmax_rows(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
-                         const rt::BufferRange* normalizer) {
+                         const rt::BufferRange& normalizer) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
-  if (normalizer) {
-    OANET_CHECK(normalizer->size >= std::uint64_t(z.batch) * z.channels * sizeof(float),
-                "softmax_points: the normalizer range is shorter than B·K floats");
-    rec.graph().dispatch({ShaderId::softmax_rows_forward_exp, {wg, 1, 1}, {}},
-                         {rt::read_writes(z.range), rt::writes(s.range), rt::writes(*normalizer)},
-                         LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "softmax_points");
-    return;
-  }
+  OANET_CHECK(normalizer.size >= std::uint64_t(z.batch) * z.channels * sizeof(float),
+              "softmax_points: the normalizer range is shorter than B·K floats");
   rec.graph().dispatch({ShaderId::softmax_rows_forward, {wg, 1, 1}, {}},
-                       {rt::reads(z.range), rt::writes(s.range)}, LengthPush{z.length},
-                       {z.batch * z.channels, 1, 1}, "softmax_points");
+                       {rt::read_writes(z.range), rt::writes(s.range), rt::writes(normalizer)},
+                       LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "softmax_points");
 }
 
 void record_softmax_rows_backward(const Recorder& rec, const FeatureMap& s, const FeatureMap& ds,
@@ -45,20 +39,12 @@ void record_softmax_rows_backward(const Recorder& rec, const FeatureMap& s, cons
 }
 
 void record_softmax_columns(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
-                            const rt::BufferRange* normalizer) {
+                            const rt::BufferRange& normalizer) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
-  if (normalizer) {
-    OANET_CHECK(normalizer->size >= std::uint64_t(z.batch) * z.length * sizeof(float),
-                "softmax_clusters: the normalizer range is shorter than B·N floats");
-  }
-  std::vector<rt::Binding> bindings = {normalizer ? rt::read_writes(z.range) : rt::reads(z.range),
-                                       rt::writes(s.range)};
-  if (normalizer) bindings.push_back(rt::writes(*normalizer));
-  rec.graph().dispatch({normalizer ? ShaderId::softmax_columns_forward_exp
-                                   : ShaderId::softmax_columns_forward,
-                        {wg, 1, 1},
-                        {}},
-                       std::move(bindings),
+  OANET_CHECK(normalizer.size >= std::uint64_t(z.batch) * z.length * sizeof(float),
+              "softmax_clusters: the normalizer range is shorter than B·N floats");
+  rec.graph().dispatch({ShaderId::softmax_columns_forward, {wg, 1, 1}, {}},
+                       {rt::read_writes(z.range), rt::writes(s.range), rt::writes(normalizer)},
                        ColumnsPush{z.batch, z.channels, z.length},
                        {rt::groups_for(std::uint64_t(z.batch) * z.length, wg), 1, 1},
                        "softmax_clusters");

@@ -8,16 +8,16 @@
 namespace oanet::layers {
 
 // s = softmax over the positions (L) of each row of z (B×K×L): DiffPool. And its backward.
-// With |normalizer| (B·K floats), z is overwritten with e = exp(z − row max) and the normalizer
-// gets each row's Σ e, for a product that divides once (rt::MatmulOp::column_divisor).
+// z is also overwritten with e = exp(z − row max) and |normalizer| (B·K floats) gets each row's
+// Σ e, for a product that divides once (rt::MatmulOp::column_divisor).
 void record_softmax_rows(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
-                         const rt::BufferRange* normalizer = nullptr);
+                         const rt::BufferRange& normalizer);
 void record_softmax_rows_backward(const Recorder& rec, const FeatureMap& s, const FeatureMap& ds,
                                   const FeatureMap& dz);
 // s = softmax over the channels (K) of each column of z (B×K×N): DiffUnpool. And its backward.
-// With |normalizer| (B·N floats): z becomes exp(z − column max), normalizer each column's Σ e.
+// z becomes exp(z − column max) and |normalizer| (B·N floats) each column's Σ e.
 void record_softmax_columns(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
-                            const rt::BufferRange* normalizer = nullptr);
+                            const rt::BufferRange& normalizer);
 void record_softmax_columns_backward(const Recorder& rec, const FeatureMap& s,
                                      const FeatureMap& ds, const FeatureMap& dz);
 

@@ -3,22 +3,17 @@
 //   s[b, k, n] = exp(z[b, k, n] − max_k z[b, ·, n]) / Σ_k exp(z[b, k, n] − max)
 // One invocation per column (b, n), looping over k in order (deterministic); neighbouring
 // invocations read neighbouring addresses, so every step of the loop is a coalesced load.
-// EXP_OUT (softmax_columns_forward_exp): z is overwritten in place with e = exp(z − max) and
-// the normalizer Σ_k e (compensated) goes to binding 2, for the unpooling product to divide once
+// z is also overwritten in place with e = exp(z − max) and the normalizer Σ_k e (compensated) goes to binding 2, for the unpooling product to divide once
 // (why: softmax_rows_forward.comp).
 // Bindings:
-//   0 z     B×K×N; e on return with EXP_OUT
+//   0 z     B×K×N; e on return
 //   1 s     B×K×N   output
-//   2 norm  B×N     output, Σ_k e[b, k, n] (EXP_OUT only)
+//   2 norm  B×N     output, Σ_k e[b, k, n]
 layout(constant_id = 0) const uint WG = 64;
 layout(local_size_x_id = 0) in;
 
-#ifdef EXP_OUT
 layout(set = 0, binding = 0) buffer Z { float z[]; };
 layout(set = 0, binding = 2) writeonly buffer Norm { float norm[]; };
-#else
-layout(set = 0, binding = 0) readonly buffer Z { float z[]; };
-#endif
 layout(set = 0, binding = 1) writeonly buffer S { float s[]; };
 
 layout(push_constant) uniform Push {
@@ -46,11 +41,7 @@ void main() {
   for (uint k = 0u; k < pc.clusters; ++k) {
     const float e = exp(z[base + k * pc.points] - m);
     s[base + k * pc.points] = e * inv;
-#ifdef EXP_OUT
     z[base + k * pc.points] = e;
-#endif
   }
-#ifdef EXP_OUT
   norm[col] = full;
-#endif
 }

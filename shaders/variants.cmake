@@ -3,7 +3,3 @@ oanet_add_shader(matmul_bias ${CMAKE_CURRENT_SOURCE_DIR}/matmul.comp DEFINES HAS
 oanet_add_shader(matmul_compensated ${CMAKE_CURRENT_SOURCE_DIR}/matmul.comp DEFINES COMPENSATED=1)
 oanet_add_shader(matmul_compensated_divided ${CMAKE_CURRENT_SOURCE_DIR}/matmul.comp
                  DEFINES COMPENSATED=1 COL_DIVISOR=1)
-oanet_add_shader(softmax_rows_forward_exp ${CMAKE_CURRENT_SOURCE_DIR}/softmax_rows_forward.comp
-                 DEFINES EXP_OUT=1)
-oanet_add_shader(softmax_columns_forward_exp
-                 ${CMAKE_CURRENT_SOURCE_DIR}/softmax_columns_forward.comp DEFINES EXP_OUT=1)
