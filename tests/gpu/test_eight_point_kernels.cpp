@@ -42,6 +42,7 @@ std::vector<float> near_epipolar_points(std::uint32_t batch, std::uint32_t point
   return xs;
 }
 
+// Kernels: weights_forward, gram_forward, gram_backward_logits.
 TEST_P(EightPointKernels, WeightsGramAndBackward) {
   const auto [B, N] = GetParam();
   const auto xs = near_epipolar_points(B, N, 71);
@@ -86,6 +87,7 @@ TEST_P(EightPointKernels, WeightsGramAndBackward) {
   EXPECT_LE(relative_error(dz, dz_ref), 1e-5);
 }
 
+// Kernel: episym_forward.
 TEST_P(EightPointKernels, EpisymResidual) {
   const auto [B, N] = GetParam();
   const auto xs = near_epipolar_points(B, N, 81);
@@ -105,6 +107,7 @@ TEST_P(EightPointKernels, EpisymResidual) {
   EXPECT_LE(relative_error(host(d_d), ref), 1e-5);
 }
 
+// Kernels: classification_loss_forward, classification_loss_backward_logits.
 TEST_P(EightPointKernels, ClassificationLoss) {
   const auto [B, N] = GetParam();
   const auto logits = random_vector<float>(std::size_t(B) * N, 91, -40.0, 40.0);  // reaches the cap
@@ -141,6 +144,7 @@ TEST_P(EightPointKernels, ClassificationLoss) {
   EXPECT_DOUBLE_EQ(r / B, pr.recall);
 }
 
+// Kernels: stage_input_forward, transpose_forward.
 TEST_P(EightPointKernels, StageInputAndTranspose) {
   const auto [B, N] = GetParam();
   const auto xs = random_vector<float>(std::size_t(B) * N * 4, 101);
@@ -169,6 +173,7 @@ TEST_P(EightPointKernels, StageInputAndTranspose) {
 
 INSTANTIATE_TEST_SUITE_P(Sizes, EightPointKernels, ::testing::Values(Size{1, 37}, Size{3, 200}));
 
+// Kernels: adam_step, finite_check_forward.
 TEST_F(GpuLayerTest, AdamStepMatchesReference) {
   const std::size_t n = 1000;
   const auto p = random_vector<float>(n, 111), g = random_vector<float>(n, 112);

@@ -106,6 +106,7 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
   std::vector<double> ref_gradients_, ref_buffers_;
 };
 
+// Kernels: matmul, matmul_bias, conv_backward_bias, batch_sum_forward (weight gradient over B).
 TEST_P(LayerTest, PointCnIdentityAndConvShortcut) {
   const std::uint32_t B = shape_.batch, N = shape_.points, C = 12;
   for (const std::string name : {"weights_init.l1_1.0", "weights_iter.0.l1_2.0"}) {
@@ -141,6 +142,7 @@ TEST_P(LayerTest, PointCnIdentityAndConvShortcut) {
   }
 }
 
+// Kernels: softmax_rows_forward, softmax_rows_backward_input, matmul_compensated_divided.
 TEST_P(LayerTest, DiffPool) {
   const std::uint32_t B = shape_.batch, N = shape_.points, C = 12, K = 7;
   for (bool training : {false, true}) {
@@ -178,6 +180,7 @@ TEST_P(LayerTest, DiffPool) {
 
 // The unpool writes into, and reads its gradient from, the second half of a 2C-channel map (the
 // l1_2 concatenation), so the strided matmul views are exercised too.
+// Kernels: softmax_columns_forward, softmax_columns_backward_input, matmul_compensated_divided.
 TEST_P(LayerTest, DiffUnpoolIntoConcatenation) {
   const std::uint32_t B = shape_.batch, N = shape_.points, C = 12, K = 7;
   for (bool training : {false, true}) {
@@ -228,6 +231,7 @@ TEST_P(LayerTest, DiffUnpoolIntoConcatenation) {
   }
 }
 
+// Kernels: transpose_forward, concat_forward (channel copies of the residual).
 TEST_P(LayerTest, OaFilter) {
   const std::uint32_t B = shape_.batch, C = 12, K = 7;
   for (bool training : {false, true}) {

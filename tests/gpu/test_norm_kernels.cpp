@@ -50,6 +50,8 @@ ReferenceChain reference_forward(const std::vector<double>& x, const FeatureShap
   return r;
 }
 
+// Kernels: channel_stats_forward, norm_relu_forward, norm_relu_backward_input,
+// norm_relu_backward_params.
 TEST_P(NormKernels, ForwardBackwardMatchReference) {
   const Shape sh = GetParam();
   const FeatureShape s{sh.batch, sh.channels, sh.length};

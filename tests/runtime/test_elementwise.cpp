@@ -26,6 +26,7 @@ double apply(rt::ElementwiseOp op, double a, double b, double alpha, double beta
   return 0.0;
 }
 
+// Kernel: elementwise.
 TEST_F(ElementwiseTest, EveryOpOnAnOddLength) {
   const std::uint32_t n = 1237;
   const auto a = random_vector<float>(n, 1), b = random_vector<float>(n, 2);
@@ -82,6 +83,7 @@ void check_reduce(rt::Context& ctx, rt::ReduceOp op, std::uint32_t rows, std::ui
       << "op " << int(op) << " rows " << rows << " cols " << cols << " ld " << ld;
 }
 
+// Kernel: reduce_rows.
 TEST_F(ReduceRowsTest, SumMaxSumOfSquaresOnOddShapes) {
   for (auto op : {rt::ReduceOp::Sum, rt::ReduceOp::Max, rt::ReduceOp::SumOfSquares}) {
     check_reduce(ctx(), op, 1, 1, 1, 1.0f);
