@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "runtime/graph.h"
+#include "runtime/peak_fma.h"
 #include "tests/runtime/vulkan_test_context.h"
 
 namespace oanet::test {
@@ -31,13 +31,8 @@ TEST_F(PeakFmaTest, StoresTheResultOfEveryChain) {
   rt::Context& context = ctx();
   const std::uint32_t local = 64, groups = 3, iterations = 100;
   rt::Buffer y = context.allocate_array<float>(std::uint64_t{local} * groups);
-  struct Push {
-    std::uint32_t iterations;
-    float seed;
-  };
   rt::Graph g(context);
-  g.dispatch({rt::ShaderId::peak_fma, {local, 1, 1}}, {rt::writes(y)}, Push{iterations, 0.5f},
-             {groups});
+  rt::record_peak_fma(g, y, local, groups, iterations, 0.5f);
   g.run();
   const std::vector<float> out = context.download<float>(y);
   for (std::uint32_t id = 0; id < local * groups; ++id) {

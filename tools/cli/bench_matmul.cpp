@@ -14,6 +14,7 @@
 #include "runtime/context.h"
 #include "runtime/graph.h"
 #include "runtime/matmul.h"
+#include "runtime/peak_fma.h"
 #include "tools/cli/args.h"
 #include "tools/cli/bench.h"
 
@@ -83,15 +84,10 @@ double device_ceiling_gflops(rt::Context& ctx, int repeats) {
   const std::uint32_t local = std::min<std::uint32_t>(64, ctx.device().max_workgroup_invocations);
   const std::uint32_t groups = 256, iterations = 2048;
   rt::Buffer y = ctx.allocate_array<float>(std::uint64_t{local} * groups);
-  struct Push {
-    std::uint32_t iterations;
-    float seed;
-  };
   rt::Graph g(ctx);
-  g.dispatch({rt::ShaderId::peak_fma, {local, 1, 1}}, {rt::writes(y)}, Push{iterations, 1.0f},
-             {groups});
-  const double flops = 64.0 * local * groups * iterations;
-  return flops / median_seconds(repeats, [&] { g.run(); }) * 1e-9;
+  rt::record_peak_fma(g, y, local, groups, iterations, 1.0f);
+  return rt::peak_fma_flops(local, groups, iterations) /
+         median_seconds(repeats, [&] { g.run(); }) * 1e-9;
 }
 
 // The other family than |chosen|, as this device would get it.
