@@ -13,6 +13,8 @@ class DiffPoolLayer {
                 std::uint32_t batch, std::uint32_t points);
 
   std::uint32_t clusters() const { return embed_.c_out(); }
+  // Record at B×·×|points| from now on (at most the shape it was built for).
+  void set_shape(std::uint32_t batch, std::uint32_t points) { assignment_.reshape(batch, points); }
   void forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,
                const FeatureMap& out);
   // dx (B×C×N) overwritten, or added when |accumulate_dx|.

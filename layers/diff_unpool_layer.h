@@ -14,6 +14,8 @@ class DiffUnpoolLayer {
                   std::uint32_t batch, std::uint32_t points);
 
   std::uint32_t clusters() const { return embed_.c_out(); }
+  // Record at B×·×|points| from now on (at most the shape it was built for).
+  void set_shape(std::uint32_t batch, std::uint32_t points) { assignment_.reshape(batch, points); }
   // Writes channels [out_offset, out_offset + C) of |out| (B×C_total×N).
   void forward(const Recorder& rec, Workspace& ws, const FeatureMap& x_up,
                const FeatureMap& x_down, bool training, const FeatureMap& out,

@@ -1,6 +1,17 @@
 #include "layers/feature_map.h"
 
+#include "host/core/error.h"
+
 namespace oanet::layers {
+
+void FeatureBuffer::reshape(std::uint32_t new_batch, std::uint32_t new_length) {
+  const std::uint64_t floats = std::uint64_t(new_batch) * channels * new_length;
+  OANET_CHECK(floats * sizeof(float) <= buffer.size_bytes(), "feature map: a ", new_batch, "×",
+              channels, "×", new_length, " map does not fit its buffer of ", buffer.size_bytes(),
+              " bytes; build the network for the larger shape");
+  batch = new_batch;
+  length = new_length;
+}
 
 FeatureBuffer allocate_feature(rt::Context& context, std::uint32_t batch, std::uint32_t channels,
                                std::uint32_t length) {

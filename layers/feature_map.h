@@ -19,12 +19,19 @@ struct FeatureMap {
   std::uint64_t count() const { return std::uint64_t(batch) * channels * length; }
 };
 
-// A device buffer holding exactly one B×C×L map.
+// A device buffer holding one B×C×L map packed at its start. It is allocated for the largest
+// shape its network will see (the capacity) and reshaped to the shape being recorded, so one
+// buffer serves every (B, N) up to the capacity, and a map's range is exactly B·C·L floats.
 struct FeatureBuffer {
   rt::Buffer buffer;
   std::uint32_t batch = 0, channels = 0, length = 0;
-  FeatureMap map() const { return {rt::whole(buffer), batch, channels, length}; }
+  FeatureMap map() const {
+    return {rt::float_range(buffer, 0, std::uint64_t(batch) * channels * length), batch, channels,
+            length};
+  }
   bool valid() const { return buffer.valid(); }
+  // The map is B×C×|length| from now on (checked against the buffer's capacity).
+  void reshape(std::uint32_t new_batch, std::uint32_t new_length);
 };
 
 FeatureBuffer allocate_feature(rt::Context& context, std::uint32_t batch, std::uint32_t channels,

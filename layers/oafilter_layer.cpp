@@ -15,6 +15,10 @@ OaFilterLayer::OaFilterLayer(rt::Context& context, const ModelArenas& arenas,
   v_ = allocate_feature(context, batch, c, k);
 }
 
+void OaFilterLayer::set_batch(std::uint32_t batch) {
+  for (FeatureBuffer* f : {&h_, &t_, &v_}) f->reshape(batch, f->length);
+}
+
 void OaFilterLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& x,
                             bool training, const FeatureMap& out) {
   const std::uint32_t b = x.batch, c = x.channels, k = x.length;

@@ -14,6 +14,9 @@ class OaFilterLayer {
   OaFilterLayer(rt::Context& context, const ModelArenas& arenas, const std::string& name,
                 std::uint32_t batch);
 
+  // Record at batch |batch| from now on (at most the batch it was built for).
+  void set_batch(std::uint32_t batch);
+
   void forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,
                const FeatureMap& out);
   // dx overwritten.

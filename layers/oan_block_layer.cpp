@@ -45,6 +45,23 @@ OanBlockLayer::OanBlockLayer(rt::Context& context, const ModelArenas& arenas, in
   logits_ = allocate_feature(context, batch, 1, points);
 }
 
+void OanBlockLayer::set_shape(std::uint32_t batch, std::uint32_t points) {
+  batch_ = batch;
+  points_ = points;
+  for (FeatureBuffer* f : {&conv1_out_, &concat_, &logits_}) f->reshape(batch, points);
+  down_out_.reshape(batch, clusters_);
+  for (auto& l : l1_1_) l->set_shape(batch, points);
+  for (auto& l : l1_2_) l->set_shape(batch, points);
+  for (auto& l : l2_) l->set_batch(batch);
+  for (std::size_t i = 0; i < l1_1_out_.size(); ++i) {
+    l1_1_out_[i].reshape(batch, points);
+    l2_out_[i].reshape(batch, clusters_);
+    l1_2_out_[i].reshape(batch, points);
+  }
+  down1_->set_shape(batch, points);
+  up1_->set_shape(batch, points);
+}
+
 void OanBlockLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& input,
                             bool training) {
   const std::string f = name_ + " forward ";

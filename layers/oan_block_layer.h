@@ -1,4 +1,5 @@
-// One OANet stage (OANBlock) on the device, for one (B, N), input B×C_in×N → logits B×N:
+// One OANet stage (OANBlock) on the device, input B×C_in×N → logits B×N, built for a capacity
+// (the largest B and N it will see) and recorded at the shape set last (set_shape):
 //   conv1 → l1_1 (PointCN×half) = x1_1 → down1 → l2 (OAFilter×half) → up1(x1_1, ·)
 //   → [x1_1, x_up] → l1_2 (PointCN(2C→C), PointCN×(half−1)) → output conv → logits.
 // Keeps every module output (what the next module's backward recomputes from) and the two
@@ -29,6 +30,10 @@ class OanBlockLayer {
   OanBlockLayer(rt::Context& context, const ModelArenas& arenas, int stage, std::uint32_t batch,
                 std::uint32_t points);
 
+  // Record at (batch, points) from now on, at most the capacity it was built for: every map it
+  // keeps becomes the packed map of that shape at the start of its buffer.
+  void set_shape(std::uint32_t batch, std::uint32_t points);
+
   void forward(const Recorder& rec, Workspace& ws, const FeatureMap& input, bool training);
   // Parameter gradients of this stage from d_logits (B×N); the input gets none (data/detached).
   void backward(const Recorder& rec, Workspace& ws, const FeatureMap& input,
@@ -45,7 +50,7 @@ class OanBlockLayer {
 
  private:
   std::string name_;  // "stage<i>", for the profile's layer marks
-  std::uint32_t batch_, points_, channels_, clusters_;
+  std::uint32_t batch_, points_, channels_, clusters_;  // the shape set last
   ConvViews conv1_, output_;
   std::vector<std::unique_ptr<PointCnLayer>> l1_1_, l1_2_;
   std::unique_ptr<DiffPoolLayer> down1_;

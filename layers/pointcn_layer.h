@@ -15,6 +15,8 @@ class PointCnLayer {
 
   std::uint32_t c_in() const { return first_.c_in(); }
   std::uint32_t c_out() const { return second_.c_out(); }
+  // Record at B×·×|length| from now on (at most the shape it was built for).
+  void set_shape(std::uint32_t batch, std::uint32_t length) { hidden_.reshape(batch, length); }
   void forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,
                const FeatureMap& out);
   // dx overwritten.

@@ -1,5 +1,7 @@
 #include "layers/vulkan_backend.h"
 
+#include <algorithm>
+
 #include "host/core/error.h"
 
 namespace oanet::layers {
@@ -23,7 +25,7 @@ VulkanBackend::VulkanBackend(const ModelConfig& config, rt::Context& context,
 }
 
 VulkanBackend::~VulkanBackend() {
-  networks_.clear();
+  network_.reset();
   arenas_.reset();
 }
 
@@ -59,16 +61,26 @@ AdamState VulkanBackend::adam_state() const {
 }
 
 VulkanNetwork& VulkanBackend::network(std::uint32_t batch, std::uint32_t points) {
-  for (auto it = networks_.begin(); it != networks_.end(); ++it) {
-    if ((*it)->batch() == batch && (*it)->points() == points) {
-      networks_.splice(networks_.begin(), networks_, it);
-      return *networks_.front();
-    }
+  if (!network_ || batch > network_->batch_capacity() || points > network_->points_capacity()) {
+    grow(batch, points);
   }
-  if (networks_.size() >= kCachedShapes) networks_.pop_back();
-  networks_.push_front(
-      std::make_unique<VulkanNetwork>(*context_, *arenas_, tuning_, batch, points, options_));
-  return *networks_.front();
+  network_->use_shape(batch, points);
+  return *network_;
+}
+
+void VulkanBackend::grow(std::uint32_t batch, std::uint32_t points) {
+  if (network_) {
+    batch = std::max(batch, network_->batch_capacity());
+    points = std::max(points, network_->points_capacity());
+    graphs_recorded_before_ += network_->graphs_recorded();
+  }
+  // The old buffers and the graphs recorded over them go before the larger ones are allocated.
+  network_.reset();
+  network_ = std::make_unique<VulkanNetwork>(*context_, *arenas_, tuning_, batch, points, options_);
+}
+
+std::size_t VulkanBackend::graphs_recorded() const {
+  return graphs_recorded_before_ + (network_ ? network_->graphs_recorded() : 0);
 }
 
 ForwardResult VulkanBackend::forward(const Batch& batch, bool training) {
@@ -94,9 +106,7 @@ StepReport VulkanBackend::train_step(const Batch& batch, std::int64_t step,
 }
 
 std::uint64_t VulkanBackend::device_bytes() const {
-  std::uint64_t total = arena_bytes_;
-  for (const auto& n : networks_) total += n->device_bytes();
-  return total;
+  return arena_bytes_ + (network_ ? network_->device_bytes() : 0);
 }
 
 }  // namespace oanet::layers

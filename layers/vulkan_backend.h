@@ -1,9 +1,9 @@
 // The Vulkan network behind the ModelBackend interface (host/core/model_api.h), so the trainer,
 // the evaluator, check-parity and --compare-cpu drive it exactly like the CPU reference.
-// One VulkanNetwork (buffers + recorded graphs) per batch shape, the few most recent kept: a shape
-// seen again replays its graphs without allocating or recording.
+// One VulkanNetwork, its buffers sized for the largest B and N seen so far: training crops every
+// batch to its own N, and a shape within that capacity allocates nothing (its graphs are recorded
+// once, then replayed). A larger shape rebuilds the network once at the new maximum.
 #pragma once
-#include <list>
 #include <memory>
 
 #include "host/core/model_api.h"
@@ -36,18 +36,21 @@ class VulkanBackend final : public ModelBackend {
                         const AdamConfig& adam) override;
   std::vector<float> gradients() const override { return arenas_->download_gradients(); }
 
-  // The network of this batch shape (created on first use), for benchmarks and activations.
+  // The network, at this batch shape (for benchmarks and activations). A shape beyond its
+  // capacity rebuilds it, which invalidates references to the previous one.
   VulkanNetwork& network(std::uint32_t batch, std::uint32_t points);
   rt::Context& context() { return *context_; }
   const KernelTuning& tuning() const { return tuning_; }
-  // Device bytes held: the model arenas plus every cached network.
+  // Device bytes held: the model arenas plus the network.
   std::uint64_t device_bytes() const;
+  // Command graphs recorded over the backend's life (a shape seen again records none).
+  std::size_t graphs_recorded() const;
 
  private:
-  // Training crops every batch to its own N, so shapes change often; two cover a training shape
-  // and the validation shape interleaved, and bound the memory (a network at B 32, N 2000 of the
-  // default model holds a few GiB).
-  static constexpr std::size_t kCachedShapes = 2;
+  // Rebuilds the network for the largest of its capacity and (batch, points). To the new maximum,
+  // not geometrically: memory is what is scarce (a few GiB at B 32, N 2000 of the default model),
+  // and a new maximum N is rare once training has run a while.
+  void grow(std::uint32_t batch, std::uint32_t points);
 
   std::unique_ptr<rt::Context> owned_context_;
   rt::Context* context_;
@@ -55,7 +58,8 @@ class VulkanBackend final : public ModelBackend {
   KernelTuning tuning_;
   std::unique_ptr<ModelArenas> arenas_;
   std::uint64_t arena_bytes_ = 0;
-  std::list<std::unique_ptr<VulkanNetwork>> networks_;  // most recently used first
+  std::unique_ptr<VulkanNetwork> network_;
+  std::size_t graphs_recorded_before_ = 0;  // by the networks grow() replaced
   std::int64_t num_batches_tracked_ = 0;
   std::int64_t adam_step_ = 0;
 };

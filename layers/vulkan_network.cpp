@@ -30,6 +30,8 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
     : context_(context),
       arenas_(arenas),
       tuning_(tuning),
+      batch_capacity_(batch),
+      points_capacity_(points),
       batch_(batch),
       points_(points),
       options_(options) {
@@ -63,9 +65,30 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
   nan_flag_ = context.allocate(sizeof(std::uint32_t), rt::BufferUsage::HostShared);
   adam_hyper_ = allocate_floats(context, 8, rt::BufferUsage::HostShared);
   device_bytes_ = context.memory_stats().allocated_bytes - before;
+  current_ = &graphs_.at(batch, points);
 }
 
 VulkanNetwork::~VulkanNetwork() = default;
+
+void VulkanNetwork::use_shape(std::uint32_t batch, std::uint32_t points) {
+  OANET_CHECK(batch > 0 && points > 0 && batch <= batch_capacity_ && points <= points_capacity_,
+              "a ", batch, "×", points, " batch given to the Vulkan network built for up to ",
+              batch_capacity_, "×", points_capacity_,
+              " (VulkanBackend::network builds a larger one)");
+  if (batch == batch_ && points == points_) return;
+  batch_ = batch;
+  points_ = points;
+  for (auto& st : stages_) {
+    st->input.reshape(batch, points);
+    st->block->set_shape(batch, points);
+    st->solutions.resize(batch);
+  }
+  current_ = &graphs_.at(batch, points);
+}
+
+rt::BufferRange VulkanNetwork::packed(const rt::Buffer& buffer, std::uint64_t per_sample) const {
+  return rt::float_range(buffer, 0, std::uint64_t(batch_) * per_sample);
+}
 
 std::unique_ptr<rt::Graph> VulkanNetwork::new_graph() {
   rt::GraphOptions o;
@@ -74,8 +97,6 @@ std::unique_ptr<rt::Graph> VulkanNetwork::new_graph() {
 }
 
 void VulkanNetwork::upload_inputs(const Batch& batch) {
-  OANET_CHECK(batch.batch == batch_ && batch.points == points_, "a batch of ", batch.batch, "×",
-              batch.points, " given to the Vulkan network built for ", batch_, "×", points_);
   const std::uint64_t bn = std::uint64_t(batch_) * points_;
   const int s = arenas_.config().side_channels;
   OANET_CHECK(batch.side_channels == s, "the batch has ", batch.side_channels,
@@ -94,28 +115,33 @@ void VulkanNetwork::upload_inputs(const Batch& batch) {
 
 void VulkanNetwork::record_forward(const Recorder& rec, bool training, bool solve_last_in_graph) {
   const int stages = static_cast<int>(stages_.size());
-  const std::uint64_t bn = std::uint64_t(batch_) * points_;
+  const std::uint64_t bn = std::uint64_t(batch_) * points_, n = points_;
+  const std::uint32_t side_channels = static_cast<std::uint32_t>(arenas_.config().side_channels);
+  const rt::BufferRange xs = packed(xs_, n * 4);
+  const rt::BufferRange sides = side_channels > 0 ? packed(sides_, n * side_channels)
+                                                  : rt::whole(sides_);  // 1 unread float
   for (int s = 0; s < stages; ++s) {
     Stage& st = *stages_[s];
     const Stage* prev = s > 0 ? stages_[s - 1].get() : nullptr;
+    const rt::BufferRange weights = packed(st.weights, n), gram = packed(st.gram, 82),
+                          e = packed(st.e, 9);
     rec.mark("stage" + std::to_string(s) + " input");
-    record_stage_input(rec, rt::whole(xs_), rt::whole(sides_),
-                       static_cast<std::uint32_t>(arenas_.config().side_channels),
-                       prev ? rt::whole(prev->residual) : rt::whole(placeholder_),
-                       prev ? rt::whole(prev->weights) : rt::whole(placeholder_), prev != nullptr,
+    record_stage_input(rec, xs, sides, side_channels,
+                       prev ? packed(prev->residual, n) : rt::whole(placeholder_),
+                       prev ? packed(prev->weights, n) : rt::whole(placeholder_), prev != nullptr,
                        st.input.map());
     st.block->forward(rec, *workspace_, st.input.map(), training);
     rec.mark("stage" + std::to_string(s) + " eight-point (weights, Gram, residual)");
-    record_weights(rec, st.block->logits().map().range, bn, rt::whole(st.weights));
-    record_gram(rec, rt::whole(xs_), rt::whole(st.weights), batch_, points_, rt::whole(st.gram));
-    rec.graph().copy(st.block->logits().map().range, rt::whole(st.logits_host), "logits_to_host");
+    record_weights(rec, st.block->logits().map().range, bn, weights);
+    record_gram(rec, xs, weights, batch_, points_, gram);
+    rec.graph().copy(st.block->logits().map().range, packed(st.logits_host, n), "logits_to_host");
     if (s + 1 < stages) {
-      rec.host_step([this, s] { solve_stage(s); },
-                            {rt::reads(st.gram), rt::writes(st.e)}, "eight_point_solve");
-      record_episym(rec, rt::whole(xs_), rt::whole(st.e), batch_, points_, rt::whole(st.residual));
+      rec.host_step([this, s] { solve_stage(s); }, {rt::reads(gram), rt::writes(e)},
+                    "eight_point_solve");
+      record_episym(rec, xs, e, batch_, points_, packed(st.residual, n));
     } else if (solve_last_in_graph) {
-      std::vector<rt::Binding> access{rt::reads(st.gram), rt::writes(st.e)};
-      for (const auto& other : stages_) access.push_back(rt::writes(other->d_gram));
+      std::vector<rt::Binding> access{rt::reads(gram), rt::writes(e)};
+      for (const auto& other : stages_) access.push_back(rt::writes(packed(other->d_gram, 18)));
       rec.host_step(
           [this, s] {
             solve_stage(s);
@@ -128,18 +154,17 @@ void VulkanNetwork::record_forward(const Recorder& rec, bool training, bool solv
 
 void VulkanNetwork::record_train_tail(const Recorder& rec, const LossConfig& loss) {
   const float geod_th = static_cast<float>(loss.obj_geod_th);
+  const rt::BufferRange xs = packed(xs_, std::uint64_t(points_) * 4), ys = packed(ys_, points_);
   for (auto& st : stages_) {
     const rt::BufferRange logits = st->block->logits().map().range;
+    const rt::BufferRange cls_stats = packed(st->cls_stats, 8);
+    const rt::BufferRange d_logits = packed(st->d_logits, points_);
     rec.mark("losses and eight-point backward");
-    record_classification_loss(rec, logits, rt::whole(ys_), batch_, points_, geod_th,
-                               rt::whole(st->cls_stats));
-    record_gram_backward(rec, rt::whole(xs_), logits, rt::whole(st->d_gram), batch_, points_,
-                         rt::whole(st->d_logits));
-    record_classification_loss_backward(rec, logits, rt::whole(ys_), rt::whole(st->cls_stats),
-                                        batch_, points_, geod_th,
-                                        static_cast<float>(loss.loss_classif),
-                                        rt::whole(st->d_logits));
-    st->block->backward(rec, *workspace_, st->input.map(), rt::whole(st->d_logits), *gradients_);
+    record_classification_loss(rec, logits, ys, batch_, points_, geod_th, cls_stats);
+    record_gram_backward(rec, xs, logits, packed(st->d_gram, 18), batch_, points_, d_logits);
+    record_classification_loss_backward(rec, logits, ys, cls_stats, batch_, points_, geod_th,
+                                        static_cast<float>(loss.loss_classif), d_logits);
+    st->block->backward(rec, *workspace_, st->input.map(), d_logits, *gradients_);
   }
   const std::uint64_t n = arenas_.parameter_floats();
   rec.mark("NaN guard and Adam");
@@ -206,15 +231,17 @@ ForwardResult VulkanNetwork::collect_forward() {
 }
 
 ForwardResult VulkanNetwork::forward(const Batch& batch, bool training) {
+  use_shape(static_cast<std::uint32_t>(batch.batch), static_cast<std::uint32_t>(batch.points));
   upload_inputs(batch);
-  std::unique_ptr<rt::Graph>& graph = training ? train_forward_graph_ : eval_graph_;
+  std::unique_ptr<rt::Graph>& graph = training ? current_->train_forward : current_->eval;
   if (!graph) {
     graph = new_graph();
     const Recorder rec(*graph, tuning_, placeholder_);
     record_forward(rec, training, false);
+    ++graphs_recorded_;
   }
   graph->run();
-  last_graph_ = graph.get();
+  current_->last = graph.get();
   solve_stage(static_cast<int>(stages_.size()) - 1);
   return collect_forward();
 }
@@ -222,6 +249,7 @@ ForwardResult VulkanNetwork::forward(const Batch& batch, bool training) {
 StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,
                                      const LossConfig& loss, const AdamConfig& adam,
                                      std::int64_t adam_step) {
+  use_shape(static_cast<std::uint32_t>(batch.batch), static_cast<std::uint32_t>(batch.points));
   upload_inputs(batch);
   OANET_CHECK(batch.virt.size() == std::size_t(batch_) * kVirtualPoints * 4, "batch virt has ",
               batch.virt.size(), " values, expected B×400×4");
@@ -239,17 +267,19 @@ StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,
   hyper[4] = static_cast<float>(1.0 - std::pow(adam.beta1, t));
   hyper[5] = static_cast<float>(std::sqrt(1.0 - std::pow(adam.beta2, t)));
   // Push constants bake obj_geod_th and loss_classif into the recording.
-  if (!train_graph_ || train_graph_loss_.obj_geod_th != loss.obj_geod_th ||
-      train_graph_loss_.loss_classif != loss.loss_classif) {
-    train_graph_ = new_graph();
-    train_marks_ = LayerMarks{};
-    const Recorder rec(*train_graph_, tuning_, placeholder_, &train_marks_);
+  ShapeGraphs& g = *current_;
+  if (!g.train || g.train_loss.obj_geod_th != loss.obj_geod_th ||
+      g.train_loss.loss_classif != loss.loss_classif) {
+    g.train = new_graph();
+    g.train_marks = LayerMarks{};
+    const Recorder rec(*g.train, tuning_, placeholder_, &g.train_marks);
     record_forward(rec, true, true);
     record_train_tail(rec, loss);
-    train_graph_loss_ = loss;
+    g.train_loss = loss;
+    ++graphs_recorded_;
   }
-  train_graph_->run();
-  last_graph_ = train_graph_.get();
+  g.train->run();
+  g.last = g.train.get();
 
   StepReport report;
   const ForwardResult fwd = collect_forward();
@@ -285,18 +315,26 @@ StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,
   return report;
 }
 
+std::size_t VulkanNetwork::train_step_submits() const {
+  return current_->train ? current_->train->segment_count() : 0;
+}
+
 std::vector<std::pair<std::string, double>> VulkanNetwork::train_step_layer_times() const {
-  return train_graph_ ? train_marks_.sum(train_graph_->timings())
-                      : std::vector<std::pair<std::string, double>>{};
+  return current_->train ? current_->train_marks.sum(current_->train->timings())
+                         : std::vector<std::pair<std::string, double>>{};
 }
 
 std::vector<rt::NodeTiming> VulkanNetwork::last_timings() const {
-  return last_graph_ ? last_graph_->timings() : std::vector<rt::NodeTiming>{};
+  return current_->last ? current_->last->timings() : std::vector<rt::NodeTiming>{};
 }
 
 std::vector<float> VulkanNetwork::activation(int stage, const std::string& module) const {
   const OanBlockLayer& block = *stages_.at(static_cast<std::size_t>(stage))->block;
-  auto get = [&](const FeatureBuffer& f) { return context_.download<float>(f.buffer); };
+  auto get = [&](const FeatureBuffer& f) {  // the current shape's map, not the whole capacity
+    std::vector<float> values(f.map().count());
+    context_.download(f.buffer, values.data(), values.size() * sizeof(float));
+    return values;
+  };
   if (module == "conv1") return get(block.conv1());
   if (module == "l1_1") return get(block.x1_1());
   if (module == "down1") return get(block.down1());

@@ -1,5 +1,10 @@
-// The whole OANet on the device for one batch shape (B, N): the stages, their inputs, the host
-// step buffers, and the command graphs, recorded once for this shape and replayed with new data.
+// The whole OANet on the device for every batch shape up to a capacity (B_cap, N_cap): the
+// stages, their inputs and the host-step buffers are allocated once for the capacity, and every
+// map of a shape (B, N) is laid out packed for that shape at the start of its buffer (a B×C×N map
+// occupies the first B·C·N floats), so kernels, push constants and offsets are those of a network
+// built for (B, N) alone. The command graphs are recorded once per shape over those buffers and
+// kept for the most recently used shapes (layers/shape_graphs.h): a shape seen again replays its
+// graphs; a new one records graphs but allocates nothing.
 //
 // Per stage the graph ends a segment after the Gram matrix: the host downloads B×82 values
 // (mapped memory: no copy on UMA devices), solves the eigenproblem with host/geometry's
@@ -19,6 +24,7 @@
 #include "layers/model_arenas.h"
 #include "layers/oan_block_layer.h"
 #include "layers/recorder.h"
+#include "layers/shape_graphs.h"
 #include "layers/workspace.h"
 
 namespace oanet::layers {
@@ -29,12 +35,23 @@ struct NetworkOptions {
 
 class VulkanNetwork {
  public:
+  // Buffers for every shape up to |batch_capacity| × |points_capacity|; the current shape is the
+  // capacity until use_shape.
   VulkanNetwork(rt::Context& context, ModelArenas& arenas, const KernelTuning& tuning,
-                std::uint32_t batch, std::uint32_t points, NetworkOptions options = {});
+                std::uint32_t batch_capacity, std::uint32_t points_capacity,
+                NetworkOptions options = {});
   ~VulkanNetwork();
 
+  std::uint32_t batch_capacity() const { return batch_capacity_; }
+  std::uint32_t points_capacity() const { return points_capacity_; }
+  // The current shape: what the accessors below describe and activation() reads.
   std::uint32_t batch() const { return batch_; }
   std::uint32_t points() const { return points_; }
+  // Makes (batch, points) the current shape (at most the capacity). forward and train_step call
+  // it with their batch's shape.
+  void use_shape(std::uint32_t batch, std::uint32_t points);
+  // Command graphs recorded so far, over every shape (a shape seen again records none).
+  std::size_t graphs_recorded() const { return graphs_recorded_; }
 
   // Eval mode uses the running statistics; train mode the batch statistics, and updates them.
   ForwardResult forward(const Batch& batch, bool training);
@@ -43,21 +60,31 @@ class VulkanNetwork {
   StepReport train_step(const Batch& batch, std::int64_t step, const LossConfig& loss,
                         const AdamConfig& adam, std::int64_t adam_step);
 
-  // Submits of one training step (the train graph's segments; 0 before the first step).
-  std::size_t train_step_submits() const { return train_graph_ ? train_graph_->segment_count() : 0; }
+  // Submits of one training step at the current shape (its train graph's segments; 0 before its
+  // first step).
+  std::size_t train_step_submits() const;
   // GPU milliseconds per layer (module of each stage, forward and backward, the eight-point
-  // kernels, losses, optimizer) of the last training step (empty unless profiling).
+  // kernels, losses, optimizer) of the last training step at the current shape (empty unless
+  // profiling).
   std::vector<std::pair<std::string, double>> train_step_layer_times() const;
-  // GPU timings of the last run of the graph that ran last (empty unless profiling).
+  // GPU timings of the last run of the current shape's graph that ran last (empty unless
+  // profiling).
   std::vector<rt::NodeTiming> last_timings() const;
-  // Device bytes this network holds (its stored maps, workspace and host-step buffers), without
-  // the model arenas.
+  // Device bytes this network holds (its stored maps, workspace and host-step buffers, sized for
+  // the capacity), without the model arenas.
   std::uint64_t device_bytes() const { return device_bytes_; }
-  // Module outputs of stage |stage| after the last forward (B×C×N etc.), fixture names.
+  // Module outputs of stage |stage| after the last forward at the current shape (B×C×N etc.),
+  // fixture names.
   std::vector<float> activation(int stage, const std::string& module) const;
 
  private:
   struct Stage;
+  // Graphs of this many shapes are kept: training's crops draw N from a few hundred values, and
+  // each shape's graphs cost only host memory and descriptor sets.
+  static constexpr std::size_t kCachedShapes = 16;
+
+  // The first B·|per_sample| floats of |buffer|: a per-sample buffer packed for the current B.
+  rt::BufferRange packed(const rt::Buffer& buffer, std::uint64_t per_sample) const;
   void upload_inputs(const Batch& batch);
   void record_forward(const Recorder& rec, bool training, bool solve_last_in_graph);
   void record_train_tail(const Recorder& rec, const LossConfig& loss);
@@ -69,11 +96,14 @@ class VulkanNetwork {
   rt::Context& context_;
   ModelArenas& arenas_;
   const KernelTuning& tuning_;
-  std::uint32_t batch_, points_;
+  std::uint32_t batch_capacity_, points_capacity_;
+  std::uint32_t batch_, points_;  // the current shape
   NetworkOptions options_;
   rt::Buffer placeholder_;
   std::unique_ptr<Workspace> workspace_;
   std::unique_ptr<BlockGradients> gradients_;
+  // Every per-shape buffer below, and in the stages, the workspace and the gradients, holds the
+  // capacity; its shape comments give the packed map of the current shape.
   rt::Buffer xs_, ys_, sides_;  // B×N×4, B×N, B×N×s
   std::vector<std::unique_ptr<Stage>> stages_;
   rt::Buffer nan_flag_, adam_hyper_;  // 1 uint, 6 floats (HostShared)
@@ -84,10 +114,9 @@ class VulkanNetwork {
   bool geometry_active_ = false;
   std::vector<double> geo_loss_;  // per stage, unweighted
 
-  std::unique_ptr<rt::Graph> eval_graph_, train_forward_graph_, train_graph_;
-  LossConfig train_graph_loss_;
-  LayerMarks train_marks_;
-  rt::Graph* last_graph_ = nullptr;
+  ShapeGraphCache graphs_{kCachedShapes};
+  ShapeGraphs* current_ = nullptr;  // the current shape's graphs (the cache's most recent)
+  std::size_t graphs_recorded_ = 0;
   std::uint64_t device_bytes_ = 0;
 };
 
