@@ -20,6 +20,10 @@ void record_conv_forward(const Recorder& rec, const ConvViews& conv, const Featu
   op.batch_stride_a = 0;  // shared weights
   op.batch_stride_b = conv.c_in * x.length;
   op.beta = accumulate ? 1.0f : 0.0f;
+  // Compensated, the bias and residual inside the sum, rounded once: float32 sums over the input
+  // channels (up to the 500 clusters of OAFilter's mixing conv) cost later stages the accuracy
+  // the published parity needs (docs/architecture.md, "Accuracy").
+  op.compensated = true;
   rt::record_matmul(rec.graph(), op, conv.weight, x.range, y.range, &conv.bias);
 }
 

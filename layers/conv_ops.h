@@ -1,5 +1,6 @@
 // A 1×1 convolution on the runtime's batched matmul (runtime/matmul.h):
-//   forward:  Y[b] = W · X[b] + bias (+ Y[b] when accumulating: a residual added in place)
+//   forward:  Y[b] = W · X[b] + bias (+ Y[b] when accumulating: a residual added in place),
+//             compensated (matmul_compensated_bias) and rounded once
 //   backward: dW = Σ_b dY[b] · X[b]ᵀ (one batched A·Bᵀ into scratch, then a deterministic sum over
 //             b), d_bias = Σ_{b,l} dY (conv_backward_bias), dX = Wᵀ · dY (Aᵀ·B).
 #pragma once

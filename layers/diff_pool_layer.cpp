@@ -16,11 +16,15 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   const std::uint32_t k = clusters();
   const FeatureMap embed = Workspace::view(ws.embed, x.batch, k, x.length);
   embed_.forward(rec, ws, x, training, embed);
-  // embed becomes E = exp(z − max), normalizer Σ_n E (in d_embed, unused until backward).
-  const rt::BufferRange normalizer = rt::float_range(ws.d_embed, 0, std::uint64_t(x.batch) * k);
-  record_softmax_rows(rec, embed, assignment_.map(), normalizer);
-  // out_b (C×K) = x_b (C×N) · E_bᵀ (N×K) / normalizer: the same as x_b · S_bᵀ, but divided once
-  // after a compensated sum (rounding S first costs the accuracy later stages need).
+  // embed becomes E = exp(z − max) as hi, its lo in d_embed (unused until backward), and the
+  // normalizer Σ_n E.
+  const FeatureMap e_lo = Workspace::view(ws.d_embed, x.batch, k, x.length);
+  const rt::BufferRange normalizer =
+      rt::float_range(ws.normalizer, 0, 2 * std::uint64_t(x.batch) * k);
+  record_softmax_rows(rec, embed, assignment_.map(), normalizer, e_lo);
+  // out_b (C×K) = x_b (C×N) · E_bᵀ (N×K) / normalizer: the same as x_b · S_bᵀ, but from E in
+  // twice float's precision, divided once after a compensated sum (rounding S, or E, first costs
+  // the accuracy later stages need).
   rt::MatmulOp op;
   op.m = x.channels;
   op.n = k;
@@ -30,6 +34,7 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   op.batch_stride_a = x.channels * x.length;
   op.batch_stride_b = k * x.length;
   op.compensated = true;
+  op.b_low = &e_lo.range;
   op.column_divisor = &normalizer;
   rt::record_matmul(rec.graph(), op, x.range, embed.range, out.range);
 }

@@ -18,10 +18,12 @@ void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureM
   const std::uint32_t k = clusters(), c = x_down.channels, n = x_up.length;
   const FeatureMap embed = Workspace::view(ws.embed, x_up.batch, k, n);
   embed_.forward(rec, ws, x_up, training, embed);
-  // embed becomes E = exp(z − max), normalizer Σ_k E (in d_embed, unused until backward).
+  // embed becomes E = exp(z − max) as hi, its lo in d_embed (unused until backward), and the
+  // normalizer Σ_k E.
+  const FeatureMap e_lo = Workspace::view(ws.d_embed, x_up.batch, k, n);
   const rt::BufferRange normalizer =
-      rt::float_range(ws.d_embed, 0, std::uint64_t(x_up.batch) * n);
-  record_softmax_columns(rec, embed, assignment_.map(), normalizer);
+      rt::float_range(ws.normalizer, 0, 2 * std::uint64_t(x_up.batch) * n);
+  record_softmax_columns(rec, embed, assignment_.map(), normalizer, e_lo);
   // out_b[offset:offset+C] (C×N) = x_down_b (C×K) · E_b (K×N) / normalizer, divided once after a
   // compensated sum (why: diff_pool_layer.cpp).
   rt::MatmulOp op;
@@ -34,6 +36,7 @@ void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureM
   op.batch_stride_c = out.channels * n;
   op.offset_c = out_offset * n;
   op.compensated = true;
+  op.b_low = &e_lo.range;
   op.column_divisor = &normalizer;
   rt::record_matmul(rec.graph(), op, x_down.range, embed.range, out.range);
 }

@@ -43,12 +43,14 @@ void record_episym(const Recorder& rec, rt::BufferRange xs, rt::BufferRange e,
                    std::uint32_t batch, std::uint32_t points, rt::BufferRange residual) {
   struct Push {
     std::uint32_t batch, points;
-    float eps;
+    float eps, eps_lo;  // ε as a float pair
   };
+  const float eps_hi = static_cast<float>(kEpisymEpsilon);
   const std::uint32_t wg = rec.tuning().elementwise_wg;
   rec.graph().dispatch({ShaderId::episym_forward, {wg, 1, 1}, {}},
                        {rt::reads(xs), rt::reads(e), rt::writes(residual)},
-                       Push{batch, points, static_cast<float>(kEpisymEpsilon)},
+                       Push{batch, points, eps_hi,
+                            static_cast<float>(kEpisymEpsilon - double(eps_hi))},
                        {rt::groups_for(std::uint64_t(batch) * points, wg), 1, 1}, "episym");
 }
 

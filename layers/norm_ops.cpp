@@ -10,7 +10,16 @@ using rt::ShaderId;
 
 struct StatsPush {
   std::uint32_t batch, channels, length;
-  float pre_eps, momentum;
+  float pre_eps, pre_eps_lo, momentum;
+};
+
+// The forward kernels take each ε as a float pair (hi, lo): 1e-3 and 1e-5 are not floats.
+float hi_of(double v) { return static_cast<float>(v); }
+float lo_of(double v) { return static_cast<float>(v - hi_of(v)); }
+
+struct ApplyPush {
+  std::uint32_t batch, channels, length;
+  float in_eps, in_eps_lo, bn_eps, bn_eps_lo;
 };
 
 struct ChainPush {
@@ -19,7 +28,7 @@ struct ChainPush {
 };
 
 ChainPush chain_push(const FeatureMap& x) {
-  return {x.batch, x.channels, x.length, kInstanceNormEps, kBatchNormEps};
+  return {x.batch, x.channels, x.length, hi_of(kInstanceNormEpsilon), hi_of(kBatchNormEpsilon)};
 }
 
 rt::BufferRange bn_mean_of(const NormChain& chain, const NormStats& stats, bool training) {
@@ -37,7 +46,8 @@ void record_statistics(const Recorder& rec, const NormChain& chain, const Featur
                          {rt::reads(x.range), rec.unused(), rec.unused(),
                           rt::writes(stats.in_mean), rt::writes(stats.in_var), rec.unused(),
                           rec.unused()},
-                         StatsPush{x.batch, x.channels, x.length, kInstanceNormEps, 0.0f},
+                         StatsPush{x.batch, x.channels, x.length, hi_of(kInstanceNormEpsilon),
+                                   lo_of(kInstanceNormEpsilon), 0.0f},
                          {x.batch * x.channels, 1, 1}, "instance_norm_stats");
   }
   if (!training) return;
@@ -48,7 +58,8 @@ void record_statistics(const Recorder& rec, const NormChain& chain, const Featur
        pre ? rt::reads(stats.in_var) : rec.unused(), rt::writes(stats.bn_mean),
        rt::writes(stats.bn_var), rt::read_writes(chain.bn.running_mean),
        rt::read_writes(chain.bn.running_var)},
-      StatsPush{x.batch, x.channels, x.length, kInstanceNormEps, kBatchNormMomentum},
+      StatsPush{x.batch, x.channels, x.length, hi_of(kInstanceNormEpsilon),
+                lo_of(kInstanceNormEpsilon), kBatchNormMomentum},
       {x.channels, 1, 1}, "batch_norm_stats");
 }
 
@@ -65,11 +76,11 @@ NormStats allocate_norm_stats(rt::Context& context, std::uint32_t batch, std::ui
                               bool instance_norm) {
   NormStats s;
   if (instance_norm) {
-    s.in_mean = allocate_floats(context, std::uint64_t(batch) * channels);
-    s.in_var = allocate_floats(context, std::uint64_t(batch) * channels);
+    s.in_mean = allocate_floats(context, 2 * std::uint64_t(batch) * channels);
+    s.in_var = allocate_floats(context, 2 * std::uint64_t(batch) * channels);
   }
-  s.bn_mean = allocate_floats(context, channels);
-  s.bn_var = allocate_floats(context, channels);
+  s.bn_mean = allocate_floats(context, 2 * std::uint64_t(channels));
+  s.bn_var = allocate_floats(context, 2 * std::uint64_t(channels));
   return s;
 }
 
@@ -84,13 +95,17 @@ void record_norm_relu_forward(const Recorder& rec, const NormChain& chain, const
 void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                             const NormStats& stats, bool training, const FeatureMap& y) {
   const std::uint32_t wg = rec.tuning().elementwise_wg;
-  rec.graph().dispatch({ShaderId::norm_relu_forward, {wg, 1, 1}, {chain.instance_norm ? 1u : 0u}},
+  rec.graph().dispatch({ShaderId::norm_relu_forward, {wg, 1, 1},
+                        {chain.instance_norm ? 1u : 0u, training ? 1u : 0u}},
                        {rt::reads(x.range), in_mean_binding(rec, chain, stats),
                         in_var_binding(rec, chain, stats),
                         rt::reads(bn_mean_of(chain, stats, training)),
                         rt::reads(bn_var_of(chain, stats, training)), rt::reads(chain.bn.gamma),
                         rt::reads(chain.bn.beta), rt::writes(y.range)},
-                       chain_push(x), Recorder::fold_groups(x.count(), wg), "norm_relu");
+                       ApplyPush{x.batch, x.channels, x.length, hi_of(kInstanceNormEpsilon),
+                                 lo_of(kInstanceNormEpsilon), hi_of(kBatchNormEpsilon),
+                                 lo_of(kBatchNormEpsilon)},
+                       Recorder::fold_groups(x.count(), wg), "norm_relu");
 }
 
 void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, const FeatureMap& x,

@@ -8,8 +8,9 @@
 
 namespace oanet::layers {
 
-inline constexpr float kInstanceNormEps = 1e-3f;
-inline constexpr float kBatchNormEps = 1e-5f;
+// The forward kernels take each ε as a float pair, the backward kernels rounded to float.
+inline constexpr double kInstanceNormEpsilon = 1e-3;
+inline constexpr double kBatchNormEpsilon = 1e-5;
 inline constexpr float kBatchNormMomentum = 0.1f;
 
 // One BatchNorm's tensors: views of the parameter, gradient and running-statistics arenas.
@@ -19,10 +20,11 @@ struct BatchNormViews {
   rt::BufferRange running_mean, running_var;  // G, buffers
 };
 
-// Statistics of one chain for one (B, L), owned by the layer.
+// Statistics of one chain for one (B, L), owned by the layer: float pairs, the hi parts first
+// (what the backward kernels read), then the lo parts (channel_stats_forward.comp).
 struct NormStats {
-  rt::Buffer in_mean, in_var;  // B×G (InstanceNorm), when the chain has one
-  rt::Buffer bn_mean, bn_var;  // G (batch statistics, training mode)
+  rt::Buffer in_mean, in_var;  // 2×B×G (InstanceNorm), when the chain has one
+  rt::Buffer bn_mean, bn_var;  // 2×G (batch statistics, training mode)
 };
 
 NormStats allocate_norm_stats(rt::Context& context, std::uint32_t batch, std::uint32_t channels,

@@ -20,12 +20,13 @@ struct ColumnsPush {
 }  // namespace
 
 void record_softmax_rows(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
-                         const rt::BufferRange& normalizer) {
+                         const rt::BufferRange& normalizer, const FeatureMap& e_lo) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
-  OANET_CHECK(normalizer.size >= std::uint64_t(z.batch) * z.channels * sizeof(float),
-              "softmax_points: the normalizer range is shorter than B·K floats");
+  OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.channels * sizeof(float),
+              "softmax_points: the normalizer range is shorter than B·K float pairs");
   rec.graph().dispatch({ShaderId::softmax_rows_forward, {wg, 1, 1}, {}},
-                       {rt::read_writes(z.range), rt::writes(s.range), rt::writes(normalizer)},
+                       {rt::read_writes(z.range), rt::writes(s.range), rt::writes(normalizer),
+                        rt::writes(e_lo.range)},
                        LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "softmax_points");
 }
 
@@ -39,12 +40,13 @@ void record_softmax_rows_backward(const Recorder& rec, const FeatureMap& s, cons
 }
 
 void record_softmax_columns(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
-                            const rt::BufferRange& normalizer) {
+                            const rt::BufferRange& normalizer, const FeatureMap& e_lo) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
-  OANET_CHECK(normalizer.size >= std::uint64_t(z.batch) * z.length * sizeof(float),
-              "softmax_clusters: the normalizer range is shorter than B·N floats");
+  OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.length * sizeof(float),
+              "softmax_clusters: the normalizer range is shorter than B·N float pairs");
   rec.graph().dispatch({ShaderId::softmax_columns_forward, {wg, 1, 1}, {}},
-                       {rt::read_writes(z.range), rt::writes(s.range), rt::writes(normalizer)},
+                       {rt::read_writes(z.range), rt::writes(s.range), rt::writes(normalizer),
+                        rt::writes(e_lo.range)},
                        ColumnsPush{z.batch, z.channels, z.length},
                        {rt::groups_for(std::uint64_t(z.batch) * z.length, wg), 1, 1},
                        "softmax_clusters");

@@ -8,16 +8,18 @@
 namespace oanet::layers {
 
 // s = softmax over the positions (L) of each row of z (B×K×L): DiffPool. And its backward.
-// z is also overwritten with e = exp(z − row max) and |normalizer| (B·K floats) gets each row's
-// Σ e, for a product that divides once (rt::MatmulOp::column_divisor).
+// z is also overwritten with e = exp(z − row max) as a float pair, hi in z and lo in |e_lo| (like
+// z), and |normalizer| (B·K float pairs) gets each row's Σ e, for a product that takes e in twice
+// float's precision and divides once (rt::MatmulOp::b_low, column_divisor).
 void record_softmax_rows(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
-                         const rt::BufferRange& normalizer);
+                         const rt::BufferRange& normalizer, const FeatureMap& e_lo);
 void record_softmax_rows_backward(const Recorder& rec, const FeatureMap& s, const FeatureMap& ds,
                                   const FeatureMap& dz);
 // s = softmax over the channels (K) of each column of z (B×K×N): DiffUnpool. And its backward.
-// z becomes exp(z − column max) and |normalizer| (B·N floats) each column's Σ e.
+// z becomes the hi and |e_lo| the lo of exp(z − column max), |normalizer| (B·N float pairs) each
+// column's Σ e.
 void record_softmax_columns(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
-                            const rt::BufferRange& normalizer);
+                            const rt::BufferRange& normalizer, const FeatureMap& e_lo);
 void record_softmax_columns_backward(const Recorder& rec, const FeatureMap& s,
                                      const FeatureMap& ds, const FeatureMap& dz);
 

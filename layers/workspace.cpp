@@ -14,6 +14,7 @@ WorkspaceSizes workspace_sizes(const ModelConfig& config, std::uint32_t batch,
   s.activation = b * std::max(2 * c * n, c * k);
   s.weight_grad = b * std::max({2 * c * c, k * k, k * c, c * cin});
   s.embed = b * k * n;
+  s.normalizer = 2 * b * std::max(k, n);
   s.point_grad = b * c * n;
   s.cluster = b * c * k;
   return s;
@@ -25,6 +26,7 @@ Workspace::Workspace(rt::Context& context, const WorkspaceSizes& sizes) {
   d_weight = allocate_floats(context, sizes.weight_grad);
   embed = allocate_floats(context, sizes.embed);
   d_embed = allocate_floats(context, sizes.embed);
+  normalizer = allocate_floats(context, sizes.normalizer);
   d_hidden = allocate_floats(context, sizes.point_grad);
   for (rt::Buffer& b : cluster) b = allocate_floats(context, sizes.cluster);
 }
@@ -41,7 +43,7 @@ FeatureMap Workspace::view(const rt::Buffer& buffer, std::uint32_t batch, std::u
 std::uint64_t Workspace::bytes() const {
   std::uint64_t total = activated.size_bytes() + d_activated.size_bytes() +
                         d_weight.size_bytes() + embed.size_bytes() + d_embed.size_bytes() +
-                        d_hidden.size_bytes();
+                        normalizer.size_bytes() + d_hidden.size_bytes();
   for (const rt::Buffer& b : cluster) total += b.size_bytes();
   return total;
 }

@@ -15,6 +15,7 @@ struct WorkspaceSizes {
   std::uint64_t activation = 1;   // floats: the largest norm-chain input, B·max(2C·N, C·K)
   std::uint64_t weight_grad = 1;  // B · the largest C_out·C_in
   std::uint64_t embed = 1;        // B·K·N
+  std::uint64_t normalizer = 1;   // 2·B·max(K, N): a pooling softmax's normalizers (hi, lo)
   std::uint64_t point_grad = 1;   // B·C·N
   std::uint64_t cluster = 1;      // B·C·K
 };
@@ -32,6 +33,7 @@ struct Workspace {
   rt::Buffer activated, d_activated;  // norm-chain output = conv input, and its gradient
   rt::Buffer d_weight;                // B×C_out×C_in, summed over B into the gradient arena
   rt::Buffer embed, d_embed;          // B×K×N pooling logits and their gradient
+  rt::Buffer normalizer;              // B×K×2 (pool) or B×N×2 (unpool) softmax normalizers
   rt::Buffer d_hidden;                // B×C×N, PointCN's inner gradient
   rt::Buffer cluster[4];              // B×C×K, OAFilter's inner maps and gradients
   std::uint64_t bytes() const;

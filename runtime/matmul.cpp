@@ -7,8 +7,11 @@
 namespace oanet::rt {
 namespace {
 
-std::uint64_t shared_bytes(const MatmulConfig& c) {
-  return c.bk == 0 ? 8 : 4ull * (c.bk * c.wg_y * c.tm + 1 + c.bk * c.wg_x * c.tn + 1);
+// |split_b|: the divided variant stages B's low half too.
+std::uint64_t shared_bytes(const MatmulConfig& c, bool split_b = false) {
+  const std::uint64_t b_tile = c.bk * c.wg_x * c.tn + 1;
+  return c.bk == 0 ? (split_b ? 12 : 8)
+                   : 4ull * (c.bk * c.wg_y * c.tm + 1 + b_tile * (split_b ? 2 : 1));
 }
 
 // Highest element index + 1 that a row-major stored operand touches, per batch entry.
@@ -89,14 +92,21 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   const MatmulPush push{op.m,       op.n,       op.k,        lda,         ldb,
                         ldc,        op.batch_stride_a, op.batch_stride_b, stride_c,
                         op.offset_a, op.offset_b, op.offset_c, op.offset_bias, op.beta};
-  OANET_CHECK(!op.compensated || !bias, "matmul: compensated accumulation takes no bias");
-  OANET_CHECK(!op.column_divisor || op.compensated,
-              "matmul: a column divisor needs compensated accumulation");
+  OANET_CHECK(!op.column_divisor == !op.b_low && (!op.column_divisor || (op.compensated && !bias)),
+              "matmul: a column divisor comes with B's low half, compensated accumulation and no "
+              "bias");
   if (op.column_divisor) {
-    check_fits("column divisor", 0, op.n, op.batch, op.n, *op.column_divisor);
+    check_fits("column divisor", 0, 2 * op.n, op.batch, 2 * op.n, *op.column_divisor);
+    check_fits("B low half", op.offset_b, op.batch_stride_b, op.batch, extent(b_rows, b_cols, ldb),
+               *op.b_low);
+    OANET_CHECK(shared_bytes(cfg, true) <= graph.context().device().max_shared_memory_bytes,
+                "matmul config ", cfg.describe(), " with a split B needs ", shared_bytes(cfg, true),
+                " bytes of shared memory; ", graph.context().device().name, " has ",
+                graph.context().device().max_shared_memory_bytes);
   }
   const ShaderId shader = op.column_divisor ? ShaderId::matmul_compensated_divided
-                          : op.compensated  ? ShaderId::matmul_compensated
+                          : op.compensated  ? (bias ? ShaderId::matmul_compensated_bias
+                                                    : ShaderId::matmul_compensated)
                           : bias            ? ShaderId::matmul_bias
                                             : ShaderId::matmul;
   KernelSpec kernel(shader, {cfg.wg_x, cfg.wg_y, 1},
@@ -104,7 +114,10 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   std::vector<Binding> bindings = {reads(a), reads(b),
                                    op.beta != 0.0f ? read_writes(c) : writes(c)};
   if (bias) bindings.push_back(reads(*bias));
-  if (op.column_divisor) bindings.push_back(reads(*op.column_divisor));
+  if (op.column_divisor) {
+    bindings.push_back(reads(*op.column_divisor));
+    bindings.push_back(reads(*op.b_low));
+  }
   const Groups groups{groups_for(op.n, cfg.wg_x * cfg.tn), groups_for(op.m, cfg.wg_y * cfg.tm),
                       op.batch};
   graph.dispatch(kernel, std::move(bindings), push, groups);

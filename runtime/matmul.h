@@ -26,11 +26,15 @@ struct MatmulOp {
   std::uint32_t offset_a = 0, offset_b = 0, offset_c = 0, offset_bias = 0;
   // C is read (and declared read-write) only when beta != 0.
   float beta = 0.0f;
-  // Compensated float32 accumulation (matmul_compensated*: about 10 flops per term, close to a
-  // double dot product; no bias), for results whose rounding later computations amplify.
+  // Compensated float32 accumulation (matmul_compensated*: about 10 flops per term, the bias and
+  // beta·C inside the sum, rounded once: close to a double dot product), for results whose
+  // rounding later computations amplify.
   bool compensated = false;
-  // batch × N floats (optional, requires compensated): column n of entry b is divided
-  // by column_divisor[b·N + n] after the accumulation (a softmax normalizer divided once).
+  // Both or neither (requires compensated, no bias): B's low half (laid out like B: the product
+  // is op(A)·op(B + B_lo)), and batch × N float pairs (hi, lo) by which column n of entry b is
+  // divided after the accumulation (the split softmax exponentials and their normalizer, divided
+  // once).
+  const BufferRange* b_low = nullptr;
   const BufferRange* column_divisor = nullptr;
 };
 

@@ -4,8 +4,11 @@
 // the residual fed to the next stage (unclamped, ε = 1e-15 as in the published torch code):
 //   d = (x2ᵀ E x1)² · [1/((E x1)₀² + (E x1)₁² + ε) + 1/((Eᵀ x2)₀² + (Eᵀ x2)₁² + ε)]
 // with x1 = (x1, y1, 1), x2 = (x2, y2, 1). x2ᵀ E x1 and the epipolar lines are compensated dot
-// products (net/compensated.glsl): for an inlier x2ᵀ E x1 ≈ 0, and plain float32 would lose most
-// of its digits to cancellation (the next stage sees this residual unnormalized).
+// products (net/compensated.glsl): for an inlier x2ᵀ E x1 ≈ 0, and near the epipole the lines
+// vanish, so plain float32 would lose most of their digits to cancellation. The rest is in float
+// pairs (net/float_pair.glsl) and d rounded once, as the CPU reference's double computation is:
+// the next stage sees this residual unnormalized, and the few largest values (points near the
+// epipole) set its InstanceNorm statistics for every point.
 // Bindings:
 //   0 xs  B×N×4
 //   1 e   B×9
@@ -20,10 +23,10 @@ layout(set = 0, binding = 2) writeonly buffer D { float d[]; };
 layout(push_constant) uniform Push {
   uint batch;   // B
   uint points;  // N
-  float eps;    // ε
+  float eps, eps_lo;  // ε as a float pair
 } pc;
 
-#include "net/compensated.glsl"
+#include "net/float_pair.glsl"
 
 void main() {
   const uint i = gl_GlobalInvocationID.x;
@@ -32,11 +35,16 @@ void main() {
   const vec4 p = vec4(xs[4u * i], xs[4u * i + 1u], xs[4u * i + 2u], xs[4u * i + 3u]);
   float m[9];
   for (uint k = 0u; k < 9u; ++k) m[k] = e[9u * b + k];
-  const float r = epipolar_constraint(p, m);
+  const vec2 r = epipolar_constraint_pair(p, m);
   // (E x1)_k = E_k0 x1 + E_k1 y1 + E_k2;  (Eᵀ x2)_l = E_0l x2 + E_1l y2 + E_2l.
-  const float l0 = dot3_compensated(m[0], m[1], m[2], p.x, p.y);
-  const float l1 = dot3_compensated(m[3], m[4], m[5], p.x, p.y);
-  const float k0 = dot3_compensated(m[0], m[3], m[6], p.z, p.w);
-  const float k1 = dot3_compensated(m[1], m[4], m[7], p.z, p.w);
-  d[i] = r * r * (1.0 / (l0 * l0 + l1 * l1 + pc.eps) + 1.0 / (k0 * k0 + k1 * k1 + pc.eps));
+  const vec2 l0 = dot3_pair(m[0], m[1], m[2], p.x, p.y);
+  const vec2 l1 = dot3_pair(m[3], m[4], m[5], p.x, p.y);
+  const vec2 k0 = dot3_pair(m[0], m[3], m[6], p.z, p.w);
+  const vec2 k1 = dot3_pair(m[1], m[4], m[7], p.z, p.w);
+  const vec2 eps = vec2(pc.eps, pc.eps_lo);
+  const vec2 a = pair_add(pair_add(pair_mul(l0, l0), pair_mul(l1, l1)), eps);
+  const vec2 c = pair_add(pair_add(pair_mul(k0, k0), pair_mul(k1, k1)), eps);
+  const vec2 v = pair_mul(pair_mul(r, r), pair_add(pair_reciprocal(a), pair_reciprocal(c)));
+  precise float rounded = v.x + v.y;
+  d[i] = rounded;
 }

@@ -5,18 +5,22 @@
 // op(A) is M×K, op(B) is K×N, C is M×N; all row-major with leading dimensions. Conv forward:
 // A = W (C_out×C_in, batch stride 0), B = X_b (C_in×N); dX = Wᵀ·dY (TRANS_A); dW_b = dY_b·X_bᵀ
 // (TRANS_B). C is read only when beta != 0. Accumulation is float32, in k order.
-// COMPENSATED (the _compensated variants): each product's rounding error (fma) and each sum's
-// (TwoSum) are carried in a second float and added once at the end, so the dot products are
-// nearly as accurate as in double (about 10 flops per term instead of 1): used where later stages
-// amplify the forward rounding (the pooling products, docs/architecture.md).
-// COL_DIVISOR (matmul_compensated_divided): the result's column n of batch entry b is divided by
-// divisor[b·N + n]: the pooling products with their softmax normalizer divided once.
+// COMPENSATED (the _compensated variants): each product's rounding error (TwoProduct) and each sum's
+// (TwoSum) are carried in a second float, the bias starts the sum and beta·C joins it, and the
+// output is rounded once, so the dot products are nearly as accurate as in double (about 10
+// flops per term instead of 1): every forward convolution and the pooling products, whose
+// rounding later stages amplify (docs/architecture.md).
+// COL_DIVISOR (matmul_compensated_divided): B is a float pair, B + B_lo (the softmax's split
+// exponentials), and the result's column n of batch entry b is divided by the float pair
+// divisor[2(b·N + n)] + divisor[2(b·N + n) + 1]: the pooling products with their softmax
+// normalizer, divided once.
 // Bindings:
 //   0 a     op(A) storage, batch × (M×K or K×M)
 //   1 b     op(B) storage, batch × (K×N or N×K)
 //   2 c     batch × M×N   output (overwritten, or beta-accumulated)
 //   3 bias  M             (matmul_bias only)
-//   3 divisor batch × N   (matmul_compensated_divided only)
+//   3 divisor batch × N × 2 (matmul_compensated_divided only)
+//   4 b_lo  like b        (matmul_compensated_divided only)
 // Workgroup: WG_X × WG_Y invocations, each computing TM×TN outputs strided by the workgroup
 // (rows m0 + ty + i·WG_Y, cols n0 + tx + j·WG_X), so a workgroup covers (WG_Y·TM)×(WG_X·TN).
 // BK = 0: register-blocked, operands read straight from the buffers (fastest where shared-memory
@@ -32,6 +36,7 @@ layout(constant_id = 6) const uint TRANS_B = 0;
 layout(constant_id = 7) const uint BK = 0;
 
 #include "common/matmul_indexing.glsl"
+#include "net/compensated.glsl"
 
 layout(set = 0, binding = 0) readonly buffer A { float a[]; };
 layout(set = 0, binding = 1) readonly buffer B { float b[]; };
@@ -41,6 +46,7 @@ layout(set = 0, binding = 3) readonly buffer Bias { float bias[]; };
 #endif
 #ifdef COL_DIVISOR
 layout(set = 0, binding = 3) readonly buffer Divisor { float divisor[]; };
+layout(set = 0, binding = 4) readonly buffer BLow { float b_lo[]; };
 #endif
 
 layout(push_constant) uniform Push {
@@ -56,23 +62,65 @@ const uint BN = WG_X * TN;
 // One element when BK = 0 (register-blocked): the arrays are then unused.
 shared float a_tile[BK * BM + 1];  // [k][m], BK×BM
 shared float b_tile[BK * BN + 1];  // [k][n], BK×BN
+#ifdef COL_DIVISOR
+shared float b_lo_tile[BK * BN + 1];  // [k][n], BK×BN
+#endif
 
 float acc[TM][TN];
 #ifdef COMPENSATED
 float acc_err[TM][TN];  // the accumulated rounding errors of acc
 
-// acc[i][j] += x·y, its rounding error (TwoProduct by fma, then TwoSum) into acc_err[i][j].
-void accumulate(uint i, uint j, float x, float y) {
-  precise float p = x * y;
-  precise float p_err = fma(x, y, -p);
-  precise float s = acc[i][j] + p;
-  precise float t = s - acc[i][j];
-  precise float s_err = (acc[i][j] - (s - t)) + (p - t);
-  acc[i][j] = s;
-  acc_err[i][j] += p_err + s_err;
+// acc[i][j] += av[i]·bv[j] for the whole register tile, each product's rounding error
+// (TwoProduct by Veltkamp splitting, each operand split once per k; not fma, which Vulkan may
+// split into a rounded multiply and an add, as lavapipe does) and each sum's (TwoSum) into
+// acc_err[i][j].
+void accumulate_tile(float av[TM], float bv[TN]) {
+  vec2 as[TM], bs[TN];
+  for (uint i = 0; i < TM; ++i) as[i] = veltkamp_split(av[i]);
+  for (uint j = 0; j < TN; ++j) bs[j] = veltkamp_split(bv[j]);
+  for (uint i = 0; i < TM; ++i) {
+    for (uint j = 0; j < TN; ++j) {
+      precise float p = av[i] * bv[j];
+      precise float p_err = ((as[i].x * bs[j].x - p) + as[i].x * bs[j].y + as[i].y * bs[j].x) +
+                            as[i].y * bs[j].y;
+      precise float s = acc[i][j] + p;
+      precise float t = s - acc[i][j];
+      precise float s_err = (acc[i][j] - (s - t)) + (p - t);
+      acc[i][j] = s;
+      acc_err[i][j] += p_err + s_err;
+    }
+  }
+}
+
+// The stored value of sum + err (+ beta·C, / divisor), rounded once: beta·C joins the compensated
+// sum by TwoSum, and the quotient gets one correction step, q + (v − q·d)/d with the exact
+// remainder and the divisor's low half, so dividing adds no rounding of its own.
+float compensated_result(float sum, float err, uint at, uint divisor_at) {
+  if (pc.beta != 0.0) {
+    precise float t = pc.beta * c[at];
+    precise float s = sum + t;
+    precise float bb = s - sum;
+    err += (sum - (s - bb)) + (t - bb);
+    sum = s;
+  }
+  precise float v = sum + err;
+#ifdef COL_DIVISOR
+  precise float v_err = (sum - v) + err;
+  const float d = divisor[2u * divisor_at], d_lo = divisor[2u * divisor_at + 1u];
+  precise float q = v / d;
+  const vec2 qd = two_product(q, d);
+  precise float remainder = ((((v - qd.x) - qd.y) + v_err) - q * d_lo);
+  q += remainder / d;
+  return q;
+#else
+  return v;
+#endif
 }
 #else
-void accumulate(uint i, uint j, float x, float y) { acc[i][j] = fma(x, y, acc[i][j]); }
+void accumulate_tile(float av[TM], float bv[TN]) {
+  for (uint i = 0; i < TM; ++i)
+    for (uint j = 0; j < TN; ++j) acc[i][j] = fma(av[i], bv[j], acc[i][j]);
+}
 #endif
 
 void multiply_from_buffers(uint base_a, uint base_b, uint m0, uint n0) {
@@ -85,8 +133,12 @@ void multiply_from_buffers(uint base_a, uint base_b, uint m0, uint n0) {
     float av[TM], bv[TN];
     for (uint i = 0; i < TM; ++i) av[i] = a[a_index(base_a, rows[i], k, pc.lda)];
     for (uint j = 0; j < TN; ++j) bv[j] = b[b_index(base_b, k, cols[j], pc.ldb)];
+    accumulate_tile(av, bv);
+#ifdef COL_DIVISOR
+    for (uint j = 0; j < TN; ++j) bv[j] = b_lo[b_index(base_b, k, cols[j], pc.ldb)];
     for (uint i = 0; i < TM; ++i)
-      for (uint j = 0; j < TN; ++j) accumulate(i, j, av[i], bv[j]);
+      for (uint j = 0; j < TN; ++j) acc_err[i][j] = fma(av[i], bv[j], acc_err[i][j]);
+#endif
   }
 }
 
@@ -103,14 +155,21 @@ void multiply_through_shared(uint base_a, uint base_b, uint m0, uint n0) {
       const uint kk = e / BN, nn = e % BN;
       const uint n = n0 + nn, k = k0 + kk;
       b_tile[e] = (n < pc.N && k < pc.K) ? b[b_index(base_b, k, n, pc.ldb)] : 0.0;
+#ifdef COL_DIVISOR
+      b_lo_tile[e] = (n < pc.N && k < pc.K) ? b_lo[b_index(base_b, k, n, pc.ldb)] : 0.0;
+#endif
     }
     barrier();
     for (uint kk = 0; kk < BK; ++kk) {
       float av[TM], bv[TN];
       for (uint i = 0; i < TM; ++i) av[i] = a_tile[kk * BM + ty + i * WG_Y];
       for (uint j = 0; j < TN; ++j) bv[j] = b_tile[kk * BN + tx + j * WG_X];
+      accumulate_tile(av, bv);
+#ifdef COL_DIVISOR
+      for (uint j = 0; j < TN; ++j) bv[j] = b_lo_tile[kk * BN + tx + j * WG_X];
       for (uint i = 0; i < TM; ++i)
-        for (uint j = 0; j < TN; ++j) accumulate(i, j, av[i], bv[j]);
+        for (uint j = 0; j < TN; ++j) acc_err[i][j] = fma(av[i], bv[j], acc_err[i][j]);
+#endif
     }
     barrier();
   }
@@ -122,8 +181,16 @@ void main() {
   const uint base_a = pc.offset_a + batch * pc.stride_a;
   const uint base_b = pc.offset_b + batch * pc.stride_b;
   const uint base_c = pc.offset_c + batch * pc.stride_c;
+#if defined(COMPENSATED) && defined(HAS_BIAS)
+  // The bias starts the compensated sum, so the output is rounded once.
+  for (uint i = 0; i < TM; ++i) {
+    const float row_bias = bias[pc.offset_bias + min(m0 + gl_LocalInvocationID.y + i * WG_Y, pc.M - 1)];
+    for (uint j = 0; j < TN; ++j) acc[i][j] = row_bias;
+  }
+#else
   for (uint i = 0; i < TM; ++i)
     for (uint j = 0; j < TN; ++j) acc[i][j] = 0.0;
+#endif
 #ifdef COMPENSATED
   for (uint i = 0; i < TM; ++i)
     for (uint j = 0; j < TN; ++j) acc_err[i][j] = 0.0;
@@ -141,18 +208,15 @@ void main() {
       if (n >= pc.N) break;
       const uint at = base_c + m * pc.ldc + n;
 #ifdef COMPENSATED
-      precise float value = acc[i][j] + acc_err[i][j];
+      c[at] = compensated_result(acc[i][j], acc_err[i][j], at, batch * pc.N + n);
 #else
       float value = acc[i][j];
-#endif
-#ifdef COL_DIVISOR
-      value /= divisor[batch * pc.N + n];
-#endif
       if (pc.beta != 0.0) value = fma(pc.beta, c[at], value);
 #ifdef HAS_BIAS
       value += bias[pc.offset_bias + m];
 #endif
       c[at] = value;
+#endif
     }
   }
 }

@@ -1,20 +1,25 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // DiffUnpool's softmax over the clusters (PyTorch dim 1): for each sample b and point n,
-//   s[b, k, n] = exp(z[b, k, n] − max_k z[b, ·, n]) / Σ_k exp(z[b, k, n] − max)
+//   s[b, k, n] = e[b, k, n] / Σ_k e[b, k, n],   e[b, k, n] = exp(z[b, k, n] − max_k z[b, ·, n])
 // One invocation per column (b, n), looping over k in order (deterministic); neighbouring
 // invocations read neighbouring addresses, so every step of the loop is a coalesced load.
-// z is also overwritten in place with e = exp(z − max) and the normalizer Σ_k e (compensated) goes to binding 2, for the unpooling product to divide once
-// (why: softmax_rows_forward.comp).
+// As in softmax_rows_forward.comp (and why), e is also returned as hi (in z) + lo (e_lo), with the
+// compensated normalizer Σ_k e as a float pair, for the unpooling product to divide once.
 // Bindings:
-//   0 z     B×K×N; e on return
+//   0 z     B×K×N; hi of e on return
 //   1 s     B×K×N   output
-//   2 norm  B×N     output, Σ_k e[b, k, n]
+//   2 norm  B×N×2   output, Σ_k e[b, k, n] as hi, lo
+//   3 e_lo  B×K×N   output, lo of e
 layout(constant_id = 0) const uint WG = 64;
 layout(local_size_x_id = 0) in;
 
 layout(set = 0, binding = 0) buffer Z { float z[]; };
-layout(set = 0, binding = 2) writeonly buffer Norm { float norm[]; };
 layout(set = 0, binding = 1) writeonly buffer S { float s[]; };
+layout(set = 0, binding = 2) writeonly buffer Norm { float norm[]; };
+layout(set = 0, binding = 3) writeonly buffer ELow { float e_lo[]; };
+
+#include "net/activations.glsl"
 
 layout(push_constant) uniform Push {
   uint batch;     // B
@@ -29,19 +34,22 @@ void main() {
   const uint base = b * pc.clusters * pc.points + (col - b * pc.points);
   float m = -3.402823466e38;
   for (uint k = 0u; k < pc.clusters; ++k) m = max(m, z[base + k * pc.points]);
-  precise float sum = 0.0, err = 0.0;  // Neumaier-compensated
+  precise float sum = 0.0, err = 0.0;  // Neumaier-compensated sum of hi, plus every lo
   for (uint k = 0u; k < pc.clusters; ++k) {
-    precise float e = exp(z[base + k * pc.points] - m);
-    precise float t = sum + e;
-    err += abs(sum) >= e ? (sum - t) + e : (e - t) + sum;
+    const vec2 e = exp_of_difference(z[base + k * pc.points], m);
+    precise float t = sum + e.x;
+    err += (abs(sum) >= e.x ? (sum - t) + e.x : (e.x - t) + sum) + e.y;
     sum = t;
   }
   precise float full = sum + err;
+  precise float full_lo = (sum - full) + err;
   const float inv = 1.0 / full;
   for (uint k = 0u; k < pc.clusters; ++k) {
-    const float e = exp(z[base + k * pc.points] - m);
-    s[base + k * pc.points] = e * inv;
-    z[base + k * pc.points] = e;
+    const vec2 e = exp_of_difference(z[base + k * pc.points], m);
+    s[base + k * pc.points] = e.x * inv;
+    z[base + k * pc.points] = e.x;
+    e_lo[base + k * pc.points] = e.y;
   }
-  norm[col] = full;
+  norm[2u * col] = full;
+  norm[2u * col + 1u] = full_lo;
 }

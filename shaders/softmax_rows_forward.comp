@@ -1,21 +1,26 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // DiffPool's softmax over the points (PyTorch dim 2): for each row r = (b, k) of length L,
-//   s[r, i] = exp(z[r, i] − max_i z[r, ·]) / Σ_i exp(z[r, i] − max)
+//   s[r, i] = e[r, i] / Σ_i e[r, i],   e[r, i] = exp(z[r, i] − max_i z[r, ·])
 // One workgroup per row; deterministic tree max and sum.
-// z is also overwritten in place with e = exp(z − max) and the normalizer Σ e (compensated sum)
-// goes to binding 2, so the pooling product can take the unnormalized e and divide once (matmul_compensated_divided): rounding s = e/Σe first and then
-// multiplying costs most of the accuracy later stages need (docs/architecture.md).
+// For the pooling product (matmul_compensated_divided), which takes the unnormalized e and divides
+// once, e is also returned as a float pair, z ← hi and e_lo ← lo (exp_of_difference: e to ~2⁻³⁴),
+// with the normalizer Σ e as a float pair too (compensated): rounding s = e/Σe, or e itself, before multiplying costs
+// the accuracy later stages need (docs/architecture.md). s is what the backward uses.
 // Bindings:
-//   0 z     R×L (R = B·K rows, contiguous); e on return
+//   0 z     R×L (R = B·K rows, contiguous); hi of e on return
 //   1 s     R×L   output
-//   2 norm  R     output, Σ_i e[r, i]
+//   2 norm  R×2   output, Σ_i e[r, i] as hi, lo
+//   3 e_lo  R×L   output, lo of e
 layout(constant_id = 0) const uint WG = 64;
 layout(local_size_x_id = 0) in;
 
 layout(set = 0, binding = 0) buffer Z { float z[]; };
-layout(set = 0, binding = 2) writeonly buffer Norm { float norm[]; };
 layout(set = 0, binding = 1) writeonly buffer S { float s[]; };
+layout(set = 0, binding = 2) writeonly buffer Norm { float norm[]; };
+layout(set = 0, binding = 3) writeonly buffer ELow { float e_lo[]; };
+
+#include "net/activations.glsl"
 
 layout(push_constant) uniform Push {
   uint len;     // L
@@ -29,21 +34,27 @@ void main() {
   float m = -3.402823466e38;
   for (uint i = lid; i < pc.len; i += WG) m = max(m, z[base + i]);
   m = workgroup_max(m);
-  // Neumaier-compensated partial sums; the partial and its error both go through the tree.
+  // Neumaier-compensated partial sums of hi, lo added to the error term; the partial and its
+  // error both go through the tree.
   precise float sum = 0.0, err = 0.0;
   for (uint i = lid; i < pc.len; i += WG) {
-    precise float e = exp(z[base + i] - m);
-    precise float t = sum + e;
-    err += abs(sum) >= e ? (sum - t) + e : (e - t) + sum;
+    const vec2 e = exp_of_difference(z[base + i], m);
+    precise float t = sum + e.x;
+    err += (abs(sum) >= e.x ? (sum - t) + e.x : (e.x - t) + sum) + e.y;
     sum = t;
   }
-  const vec4 total = workgroup_sum(vec4(sum, err, 0, 0));
+  const vec2 total = workgroup_sum_pair(vec2(sum, err));
   precise float full = total.x + total.y;
+  precise float full_lo = (total.x - full) + total.y;
   const float inv = 1.0 / full;
   for (uint i = lid; i < pc.len; i += WG) {
-    const float e = exp(z[base + i] - m);
-    s[base + i] = e * inv;
-    z[base + i] = e;
+    const vec2 e = exp_of_difference(z[base + i], m);
+    s[base + i] = e.x * inv;
+    z[base + i] = e.x;
+    e_lo[base + i] = e.y;
   }
-  if (lid == 0u) norm[gl_WorkGroupID.x] = full;
+  if (lid == 0u) {
+    norm[2u * gl_WorkGroupID.x] = full;
+    norm[2u * gl_WorkGroupID.x + 1u] = full_lo;
+  }
 }

@@ -4,6 +4,50 @@
 #ifndef OANET_ACTIVATIONS_GLSL
 #define OANET_ACTIVATIONS_GLSL
 
+#include "net/compensated.glsl"
+
+// e^(z − m) for z ≤ m as an unevaluated float pair hi + lo, accurate to about 2⁻³⁰ relative (so
+// that products with it can be as accurate as in double; rounded to a float, hi is within 0.5 ulp
+// plus that). Why not the built-in exp: its precision is implementation-defined (3 + 2|x| ulp in
+// the GLSL spec), and in float z − m itself rounds by up to |z − m|·2⁻²⁴, which e^x turns into that
+// relative error; the pooling products of later stages amplify both (docs/architecture.md).
+//   z − m = d + d_err exactly (TwoSum); d = n·ln2 + r, |r| ≲ ln2/2 (Cody–Waite: ln2 split so that
+//   n·ln2_hi and d − n·ln2_hi are exact, the second step's product and rounding kept by
+//   TwoProduct and Fast2Sum); e^r = 1 + r + r²/2 + r³·q(r) with q the Taylor series to r⁵/8!
+//   (truncation ~2e-10, q's float rounding ~4e-10), the three leading terms added error-free and
+//   everything small into lo;
+//   then both halves scaled by 2ⁿ. No fma: Vulkan may split it (compensated.glsl).
+vec2 exp_of_difference(float z, float m) {
+  const vec2 d = two_sum(z, -m);
+  if (d.x < -104.0) return vec2(0.0);  // e^-104 is below the smallest float
+  const float n = round(d.x * 1.4426950408889634);
+  precise float r1 = d.x - n * 0.693145751953125;  // both steps exact
+  const vec2 t = two_product(n, 1.428606765330187e-06);
+  precise float r = r1 - t.x;
+  precise float r_lo = (((r1 - r) - t.x) - t.y) + d.y;
+  float q = 1.0 / 40320.0;
+  q = q * r + 1.0 / 5040.0;
+  q = q * r + 1.0 / 720.0;
+  q = q * r + 1.0 / 120.0;
+  q = q * r + 1.0 / 24.0;
+  q = q * r + 1.0 / 6.0;
+  const vec2 square = two_product(r, r);
+  precise float p = square.x;
+  precise float p_err = square.y;
+  precise float half_p = 0.5 * p;
+  precise float s1 = 1.0 + r;  // |r| < 1: Fast2Sum
+  precise float e1 = (1.0 - s1) + r;
+  precise float s2 = s1 + half_p;  // s1 > |half_p|
+  precise float e2 = (s1 - s2) + half_p;
+  // e^(r + r_lo) = e^r (1 + r_lo) to r_lo²/2 (< 2e-11: |r_lo| ≲ 2⁻²⁴·|z − m|, from the TwoSum).
+  precise float cubic = (p * r) * q;
+  precise float small_terms = cubic + 0.5 * p_err + e1 + e2 + r_lo * (s2 + cubic);
+  precise float hi = s2 + small_terms;
+  precise float lo = (s2 - hi) + small_terms;
+  const int k = int(n);
+  return vec2(ldexp(hi, k), ldexp(lo, k));
+}
+
 // tanh(x) for x ≥ 0 with a small relative error everywhere: a Taylor series near 0 (where
 // 1 − e^{−2x} cancels), (1 − e^{−2x}) / (1 + e^{−2x}) beyond (e^{−2x} cannot overflow).
 float tanh_nonnegative(float x) {

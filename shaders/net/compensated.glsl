@@ -37,9 +37,16 @@ vec2 dot2_add(vec2 acc, vec2 term) {
   return vec2(s.x, c);
 }
 
+// A compensated sum (s, accumulated error) as a normalized float pair hi + lo, hi = s + err rounded.
+vec2 dot2_result(vec2 acc) {
+  precise float hi = acc.x + acc.y;
+  precise float lo = acc.y - (hi - acc.x);
+  return vec2(hi, lo);
+}
+
 // x2ᵀ E x1 = Σ_j X_j e_j with X = [x2·x1, x2·y1, x2, y2·x1, y2·y1, y2, x1, y1, 1] (E row-major),
-// every product and sum compensated.
-float epipolar_constraint(vec4 p, float e[9]) {
+// every product and sum compensated, as a float pair.
+vec2 epipolar_constraint_pair(vec4 p, float e[9]) {
   const float x1 = p.x, y1 = p.y, x2 = p.z, y2 = p.w;
   const vec2 row[9] = vec2[9](two_product(x2, x1), two_product(x2, y1), vec2(x2, 0.0),
                               two_product(y2, x1), two_product(y2, y1), vec2(y2, 0.0),
@@ -50,17 +57,17 @@ float epipolar_constraint(vec4 p, float e[9]) {
     precise float small_term = t.y + e[j] * row[j].y;
     acc = dot2_add(acc, vec2(t.x, small_term));
   }
-  precise float r = acc.x + acc.y;
-  return r;
+  return dot2_result(acc);
 }
 
-// a·x + b·y + c, compensated (one row of E times a homogeneous point).
-float dot3_compensated(float a, float b, float c, float x, float y) {
+float epipolar_constraint(vec4 p, float e[9]) { return epipolar_constraint_pair(p, e).x; }
+
+// a·x + b·y + c, compensated (one row of E times a homogeneous point), as a float pair.
+vec2 dot3_pair(float a, float b, float c, float x, float y) {
   vec2 acc = two_product(a, x);
   acc = dot2_add(acc, two_product(b, y));
   acc = dot2_add(acc, vec2(c, 0.0));
-  precise float r = acc.x + acc.y;
-  return r;
+  return dot2_result(acc);
 }
 
 #endif

@@ -22,6 +22,28 @@ vec4 workgroup_sum(vec4 v) {
   return total;
 }
 
+// Returns the workgroup's total of the float pairs |v| = hi + lo as a pair, every addition of the
+// tree error-free (TwoSum of the hi parts, the lo parts and the error added), so a compensated
+// partial keeps its accuracy through the tree: the plain tree rounds log2(WG) times.
+vec2 workgroup_sum_pair(vec2 v) {
+  const uint lid = gl_LocalInvocationID.x;
+  wg_sum_scratch[lid].xy = v;
+  barrier();
+  for (uint half_size = WG / 2u; half_size > 0u; half_size >>= 1u) {
+    if (lid < half_size) {
+      const vec2 a = wg_sum_scratch[lid].xy, b = wg_sum_scratch[lid + half_size].xy;
+      precise float s = a.x + b.x;
+      precise float bb = s - a.x;
+      precise float err = ((a.x - (s - bb)) + (b.x - bb)) + (a.y + b.y);
+      wg_sum_scratch[lid].xy = vec2(s, err);
+    }
+    barrier();
+  }
+  const vec2 total = wg_sum_scratch[0].xy;
+  barrier();  // the scratch may be reused by the next call
+  return total;
+}
+
 // Returns the workgroup's maximum of |v| to every invocation (same tree, same determinism).
 float workgroup_max(float v) {
   const uint lid = gl_LocalInvocationID.x;

@@ -6,12 +6,15 @@
 //
 // Configuration: 2 stages of depth 4 (two blocks per part, so the ping-pong of gradients is
 // exercised), C = 16, K = 9 (not a power of two), N = 83, B = 2 (and B = 1, N = 61).
-// Tolerances (relative, max|gpu − cpu| / max|cpu|, both in float32): logits 1e-4 and E 1e-3 (E
-// goes through the eigenvector, whose float32 sensitivity is 1/gap; the CPU accumulates XwX in
-// double, the GPU in a float32 tree); losses 1e-4; gradients 2e-3 per tensor with the fixtures'
-// floor (1e-3 of the largest gradient) for tensors whose exact gradient is ~0 — 5e-3 in the second
-// stage, whose input holds the unnormalized residual (the fixtures' README: later stages are less
-// well conditioned in float32); the Adam update to 1% of lr where the gradient is determined.
+// Tolerances (relative, max|gpu − cpu| / max|cpu|, both in float32). The forward rounds where the
+// CPU reference's float path rounds (compensated sums and float-pair statistics, every output
+// rounded once: docs/architecture.md, "Accuracy"), so stage 0's logits agree to 1e-5; later
+// stages 1e-4 (measured 5e-5): their input holds stage 0's unnormalized residual,
+// which amplifies the last-place differences that remain. E 1e-3 (through the eigenvector, whose
+// float32 sensitivity is 1/gap; the CPU accumulates XwX in double, the GPU in a float32 tree);
+// losses 1e-4; gradients per tensor 2e-4 in stage 0 and 1e-3 later (measured 4e-4), with the
+// fixtures' floor (1e-3 of the largest gradient) for tensors whose exact gradient is ~0; the Adam
+// update to 1% of lr where the gradient is determined.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,6 +27,10 @@
 
 namespace oanet::test {
 namespace {
+
+// Stage 0, then the later stages (see the file comment).
+constexpr double kLogitsTolerance[2] = {1e-5, 1e-4};
+constexpr double kGradientTolerance[2] = {2e-4, 1e-3};
 
 ModelConfig model_config() {
   ModelConfig c;
@@ -60,10 +67,8 @@ double e_error(const std::vector<double>& a, const std::vector<double>& b) {
 void expect_forward_match(const ForwardResult& gpu, const ForwardResult& cpu) {
   ASSERT_EQ(gpu.stages.size(), cpu.stages.size());
   for (std::size_t s = 0; s < cpu.stages.size(); ++s) {
-    // Later stages 3e-4: their input holds stage 0's unnormalized residual, which amplifies the
-    // two sides' different stage-0 rounding (the CPU reference sums convs and pooling in double,
-    // the GPU pooling compensated and convs in float32).
-    EXPECT_LE(relative_error(gpu.stages[s].logits, cpu.stages[s].logits), s == 0 ? 1e-4 : 3e-4)
+    EXPECT_LE(relative_error(gpu.stages[s].logits, cpu.stages[s].logits),
+              kLogitsTolerance[s == 0 ? 0 : 1])
         << "stage " << s;
     EXPECT_LE(e_error(gpu.stages[s].e_hat, cpu.stages[s].e_hat), 1e-3) << "stage " << s;
   }
@@ -129,8 +134,8 @@ TEST_P(ModelTest, TrainStepMatchesCpu) {
   for (const TensorSpec& spec : tables.parameters.specs()) {
     const std::vector<double> a(gg.begin() + spec.offset, gg.begin() + spec.offset + spec.size);
     const std::vector<double> b(cg.begin() + spec.offset, cg.begin() + spec.offset + spec.size);
-    // Later stages looser for the reason in expect_forward_match.
-    EXPECT_LE(relative_error(a, b, 1e-3 * largest), spec.stage == 0 ? 2e-3 : 1e-2) << spec.name;
+    EXPECT_LE(relative_error(a, b, 1e-3 * largest), kGradientTolerance[spec.stage == 0 ? 0 : 1])
+        << spec.name;
   }
   // Adam's first step moves a parameter by lr · m̂/√v̂ = ±lr whatever |g|, so where the gradient
   // is ~0 its sign (float noise) decides; compare the update where the gradient is determined.

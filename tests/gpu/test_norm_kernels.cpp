@@ -2,11 +2,16 @@
 // reference's instance_norm / batch_norm / relu, forward in training and eval mode (with the
 // running-statistics update) and backward, on shapes that are not multiples of the workgroup size.
 //
-// Tolerances (relative, max|gpu − ref| / max|ref|, the reference run in double): forward 2e-5
-// (float32 two-pass statistics over ≤ 400 values err by ~1e-6; the margin covers √ of the
-// normalization's amplification); backward 1e-4 (three nested mean subtractions cancel about one
-// more decimal digit).
+// Tolerances: the forward output within 1 ulp of the CPU reference's float path (pair
+// statistics and pair arithmetic, every result rounded once where the reference rounds), and
+// relative to the double path (max|gpu − ref| / max|ref|) 1e-6: the InstanceNorm output rounded
+// to float (2⁻²⁴) times the BatchNorm's gain. Running statistics 2e-5 (updated from the float
+// statistics). Backward 1e-4 (float statistics, three nested mean subtractions cancel about one
+// more decimal digit than the forward's 2e-5 of float32 statistics).
 #include <gtest/gtest.h>
+
+#include <cstring>
+#include <limits>
 
 #include "host/reference/batch_norm.h"
 #include "host/reference/instance_norm.h"
@@ -16,6 +21,8 @@
 
 namespace oanet::test {
 namespace {
+
+constexpr double kForwardTolerance = 1e-6;
 
 using reference::FeatureShape;
 
@@ -48,6 +55,36 @@ ReferenceChain reference_forward(const std::vector<double>& x, const FeatureShap
                                 r.normalized.data(), bn, s, training);
   reference::relu_forward(r.out.data(), r.out.data(), s.size());
   return r;
+}
+
+// The chain in the CPU reference's float path, from the same float inputs.
+std::vector<float> float_reference_forward(const std::vector<double>& x, const FeatureShape& s,
+                                           bool instance_norm, const std::vector<double>& gamma,
+                                           const std::vector<double>& beta,
+                                           std::vector<float>& rm, std::vector<float>& rv,
+                                           bool training) {
+  std::vector<float> in(x.begin(), x.end()), normalized = in, rstd(s.batch * s.channels);
+  if (instance_norm) reference::instance_norm_forward(normalized.data(), rstd.data(), in.data(), s);
+  const std::vector<float> g(gamma.begin(), gamma.end()), b(beta.begin(), beta.end());
+  std::vector<float> xhat(s.size()), bn_rstd(s.channels), out(s.size());
+  reference::BatchNormTensors<float> bn{g.data(), b.data(), rm.data(), rv.data()};
+  reference::batch_norm_forward(out.data(), xhat.data(), bn_rstd.data(), normalized.data(), bn, s,
+                                training);
+  reference::relu_forward(out.data(), out.data(), s.size());
+  return out;
+}
+
+// The largest distance in units in the last place between corresponding floats.
+std::int64_t max_ulp_distance(const std::vector<float>& a, const std::vector<float>& b) {
+  const auto ordered = [](float v) {  // floats as integers in their numeric order
+    std::int32_t i;
+    std::memcpy(&i, &v, sizeof i);
+    return i < 0 ? std::int64_t(std::numeric_limits<std::int32_t>::min()) - i : std::int64_t(i);
+  };
+  std::int64_t worst = 0;
+  for (std::size_t i = 0; i < b.size(); ++i)
+    worst = std::max(worst, std::abs(ordered(a[i]) - ordered(b[i])));
+  return worst;
 }
 
 // Kernels: channel_stats_forward, norm_relu_forward, norm_relu_backward_input,
@@ -89,7 +126,14 @@ TEST_P(NormKernels, ForwardBackwardMatchReference) {
                                         map(dx_d, sh.batch, sh.channels, sh.length), false);
     }
     g.run();
-    EXPECT_LE(relative_error(host(y_d), ref.out), 2e-5);
+    const std::vector<float> y = host(y_d);
+    EXPECT_LE(relative_error(y, ref.out), kForwardTolerance);
+    // The CPU reference in float rounds t and y once each, as the kernels do from their pair
+    // statistics: the same floats, up to a last-place tie.
+    std::vector<float> rm_f(rm0.begin(), rm0.end()), rv_f(rv0.begin(), rv0.end());
+    const std::vector<float> y_cpu = float_reference_forward(x, s, sh.instance_norm, gamma, beta,
+                                                             rm_f, rv_f, training);
+    EXPECT_LE(max_ulp_distance(y, y_cpu), 1);
     EXPECT_LE(relative_error(host(rm_d), rm), 2e-5);
     EXPECT_LE(relative_error(host(rv_d), rv), 2e-5);
     if (!training) continue;

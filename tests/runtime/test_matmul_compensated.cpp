@@ -1,0 +1,157 @@
+// The compensated matmul variants (matmul_compensated, _bias, _divided) against an exact
+// reference: every output must be the float nearest to the exact result, up to a small excess,
+// where plain float32 accumulation is several ulp off. On odd shapes (nothing a multiple of any
+// tile), batched, with a bias and beta accumulation, with B as a float pair and a pair divisor,
+// in every tile family.
+//
+// Tolerance: 0.55 ulp of each output (correct rounding is 0.5). Dot2-style accumulation rounds
+// once plus an error of about (K·2⁻²⁴)²·Σ|terms|, which for these random products is < 0.01 ulp
+// except for outputs that cancel to almost nothing; the division's correction step adds < 0.01
+// ulp. Measured on lavapipe: 0.4998 at worst. The plain kernel on the same data is ~10³ ulp off
+// (an output near zero), and must exceed 1 ulp, so the bound tells compensated from plain.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "runtime/matmul.h"
+#include "tests/runtime/vulkan_test_context.h"
+#include "tests/support/compare.h"
+
+namespace oanet::test {
+namespace {
+
+constexpr double kUlpTolerance = 0.55;
+
+// |value − exact| in units of the last place of the float nearest to |exact|.
+double ulp_error(float value, long double exact) {
+  const float nearest = static_cast<float>(exact);
+  const float magnitude = std::abs(nearest);
+  const double ulp = std::nextafter(magnitude, INFINITY) - magnitude;
+  return static_cast<double>(std::abs(static_cast<long double>(value) - exact)) / ulp;
+}
+
+struct Problem {
+  std::uint32_t m = 13, n = 37, k = 129, batch = 2;
+  bool bias = false, beta = false, divided = false;
+};
+
+struct Operands {
+  std::vector<float> a, b, b_lo, c0, bias, divisor;  // divisor: batch × N pairs (hi, lo)
+};
+
+Operands draw(const Problem& p, std::uint32_t seed) {
+  Operands o;
+  o.a = random_vector<float>(std::size_t(p.batch) * p.m * p.k, seed, -1.0, 1.0);
+  o.b = random_vector<float>(std::size_t(p.batch) * p.k * p.n, seed + 1, -1.0, 1.0);
+  o.c0 = random_vector<float>(std::size_t(p.batch) * p.m * p.n, seed + 2, -1.0, 1.0);
+  o.bias = random_vector<float>(p.m, seed + 3, -1.0, 1.0);
+  // B's low half below half an ulp of B, the divisor's likewise: what a float pair looks like.
+  const auto frac = random_vector<float>(o.b.size(), seed + 4, -0.5, 0.5);
+  for (std::size_t i = 0; i < o.b.size(); ++i) o.b_lo.push_back(o.b[i] * frac[i] * 0x1p-24f);
+  const auto d = random_vector<float>(std::size_t(p.batch) * p.n, seed + 5, 0.5, 4.0);
+  for (float v : d) {
+    o.divisor.push_back(v);
+    o.divisor.push_back(v * 0x1p-25f);
+  }
+  return o;
+}
+
+std::vector<long double> exact(const Problem& p, const Operands& o) {
+  std::vector<long double> out(std::size_t(p.batch) * p.m * p.n);
+  for (std::uint32_t b = 0; b < p.batch; ++b)
+    for (std::uint32_t m = 0; m < p.m; ++m)
+      for (std::uint32_t n = 0; n < p.n; ++n) {
+        long double sum = p.bias ? o.bias[m] : 0.0L;
+        for (std::uint32_t k = 0; k < p.k; ++k) {
+          const std::size_t bi = (std::size_t(b) * p.k + k) * p.n + n;
+          const long double bv = p.divided ? (long double)o.b[bi] + o.b_lo[bi] : o.b[bi];
+          sum += (long double)o.a[(std::size_t(b) * p.m + m) * p.k + k] * bv;
+        }
+        const std::size_t ci = (std::size_t(b) * p.m + m) * p.n + n;
+        if (p.beta) sum += o.c0[ci];
+        if (p.divided) {
+          const std::size_t di = 2 * (std::size_t(b) * p.n + n);
+          sum /= (long double)o.divisor[di] + o.divisor[di + 1];
+        }
+        out[ci] = sum;
+      }
+  return out;
+}
+
+// The largest ulp error of the device's result for |p| with |compensated| accumulation.
+double run_max_ulp_error(rt::Context& ctx, const Problem& p, bool compensated,
+                         const rt::MatmulConfig* config, std::uint32_t seed) {
+  const Operands o = draw(p, seed);
+  rt::Buffer a = ctx.allocate_array<float>(o.a.size()), b = ctx.allocate_array<float>(o.b.size());
+  rt::Buffer b_lo = ctx.allocate_array<float>(o.b_lo.size());
+  rt::Buffer c = ctx.allocate_array<float>(o.c0.size());
+  rt::Buffer bias = ctx.allocate_array<float>(o.bias.size());
+  rt::Buffer divisor = ctx.allocate_array<float>(o.divisor.size());
+  ctx.upload(a, o.a);
+  ctx.upload(b, o.b);
+  ctx.upload(b_lo, o.b_lo);
+  ctx.upload(c, o.c0);
+  ctx.upload(bias, o.bias);
+  ctx.upload(divisor, o.divisor);
+  rt::MatmulOp op;
+  op.m = p.m;
+  op.n = p.n;
+  op.k = p.k;
+  op.batch = p.batch;
+  op.batch_stride_a = p.m * p.k;
+  op.batch_stride_b = p.k * p.n;
+  op.beta = p.beta ? 1.0f : 0.0f;
+  op.compensated = compensated;
+  const rt::BufferRange bias_range = rt::whole(bias), b_lo_range = rt::whole(b_lo);
+  const rt::BufferRange divisor_range = rt::whole(divisor);
+  if (p.divided) {
+    op.b_low = &b_lo_range;
+    op.column_divisor = &divisor_range;
+  }
+  rt::Graph g(ctx);
+  rt::record_matmul(g, op, rt::whole(a), rt::whole(b), rt::whole(c),
+                    p.bias ? &bias_range : nullptr, config);
+  g.run();
+  const auto out = ctx.download<float>(c);
+  const auto ref = exact(p, o);
+  double worst = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i) worst = std::max(worst, ulp_error(out[i], ref[i]));
+  return worst;
+}
+
+const rt::MatmulConfig kRegisterBlocked{8, 8, 8, 8, 0};
+const rt::MatmulConfig kSharedTiled{16, 16, 4, 4, 16};
+const rt::MatmulConfig kOddTiles{8, 4, 3, 5, 7};
+
+class CompensatedMatmul : public VulkanTest,
+                          public ::testing::WithParamInterface<const rt::MatmulConfig*> {};
+
+// Kernels: matmul_compensated, matmul (the uncompensated contrast).
+TEST_P(CompensatedMatmul, RoundsOnce) {
+  const Problem p;
+  EXPECT_LE(run_max_ulp_error(ctx(), p, true, GetParam(), 1), kUlpTolerance);
+  EXPECT_GT(run_max_ulp_error(ctx(), p, false, GetParam(), 1), 1.0)
+      << "plain float32 accumulation is this accurate: the data no longer tests compensation";
+}
+
+// Kernels: matmul_compensated_bias (a conv forward with a residual added in place).
+TEST_P(CompensatedMatmul, BiasAndResidualJoinTheSum) {
+  Problem p;
+  p.bias = p.beta = true;
+  EXPECT_LE(run_max_ulp_error(ctx(), p, true, GetParam(), 2), kUlpTolerance);
+}
+
+// Kernels: matmul_compensated_divided (the pooling products).
+TEST_P(CompensatedMatmul, PairOperandAndPairDivisor) {
+  Problem p;
+  p.divided = true;
+  p.k = 200;
+  EXPECT_LE(run_max_ulp_error(ctx(), p, true, GetParam(), 3), kUlpTolerance);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tiles, CompensatedMatmul,
+                         ::testing::Values(&kRegisterBlocked, &kSharedTiled, &kOddTiles));
+
+}  // namespace
+}  // namespace oanet::test
