@@ -5,18 +5,20 @@
 // (C = 128, K = 500, N = 1000) runs when ../shared is present.
 //
 // Tolerances: the fixture's rule, 3 × the published code's own float32 error (never below 1e-6),
-// for every group of the tiny fixture. The second stage's input holds the unnormalized episym
-// residual of stage 0's E, and on these fixtures one correspondence near the epipole makes it
-// ~4000 times more sensitive to E than the rest, so stage 0's logits must be accurate: the pooling
-// softmax normalizers and products are compensated sums divided once (docs/architecture.md,
-// accuracy). On the default fixture eval/e_hat still lands at 1.2 × the rule (2.9e-5 vs 2.4e-5),
-// so there the groups that depend on the second stage (and the final E) keep a 30 × allowance.
+// for every group of the tiny fixture. On the default fixture a group may instead stay within its
+// one-ulp noise floor (host/reference/parity_noise_floor.h: the largest error of the double
+// reference over 3 draws of the parameters moved one ulp): there the second stage amplifies the
+// first stage's E error ~10²× through the episym residual of a point near the epipole, and
+// eval/e_hat meets or misses the 3× rule by the luck of the rounding (one-ulp draws alone span
+// 1.5e-5 … 3.5e-5 against 2.4e-5; this network lands at 2.9e-5, matching the CPU reference's
+// float path module by module in stage 0, docs/architecture.md "Accuracy").
 // `oanet check-parity` reports the strict 3× verdict for every group.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
 #include "host/reference/parity.h"
+#include "host/reference/parity_noise_floor.h"
 #include "layers/vulkan_backend.h"
 #include "tests/runtime/vulkan_test_context.h"
 #include "tests/support/compare.h"
@@ -24,9 +26,10 @@
 namespace oanet::test {
 namespace {
 
-constexpr double kLaterStageFactor = 30.0;  // default fixture only (see above)
+constexpr int kNoiseFloorDraws = 3;  // default fixture only (see above)
 
-// |strict|: every group to the fixture's 3× rule; otherwise later-stage groups to 30×.
+// |strict|: every group to the fixture's 3× rule; otherwise to the larger of it and the group's
+// one-ulp noise floor.
 void check_fixture(rt::Context& context, const std::string& path, bool strict) {
   using namespace reference;  // NOLINT: ParityFixture, ParityRun, kParityFloatFloor, …
   const ParityFixture fixture = ParityFixture::load(path);
@@ -44,15 +47,13 @@ void check_fixture(rt::Context& context, const std::string& path, bool strict) {
   run.activations = activations;
   const auto groups = compare_parity(fixture, run, ParityPrecision::kFloat);
   EXPECT_EQ(groups.size(), 6u + 2u * fixture.config.stages() + 1u);  // outputs, grads, running
+  const ParityNoiseFloor floor =
+      strict ? ParityNoiseFloor{} : parity_noise_floor(fixture, kNoiseFloorDraws);
   for (const ParityGroup& g : groups) {
-    std::printf("  vulkan %-36s error %.3e  tolerance %.3e  %s\n", g.name.c_str(), g.error,
-                g.tolerance, g.passed ? "pass" : "over 3x");
+    const double bound = strict ? g.tolerance : std::max(g.tolerance, floor.largest.at(g.name));
+    std::printf("  vulkan %-36s error %.3e  tolerance %.3e  bound %.3e  %s\n", g.name.c_str(),
+                g.error, g.tolerance, bound, g.passed ? "pass" : "over 3x");
     EXPECT_TRUE(g.compared) << g.name;
-    const bool later_stage = !strict && g.name != "train/activations_stage0" &&
-                             g.name.rfind("train/grads/weights_init", 0) != 0;
-    const double bound =
-        later_stage ? std::max(kLaterStageFactor * g.published_float32_error, kParityFloatFloor)
-                    : g.tolerance;
     EXPECT_LE(g.error, bound) << g.name;
   }
   EXPECT_EQ(backend.state().parameters, fixture.state.parameters) << "lr 0 moved a parameter";

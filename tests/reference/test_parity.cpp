@@ -12,7 +12,9 @@
 
 #include <cstdio>
 
+#include "host/core/error.h"
 #include "host/reference/cpu_backend.h"
+#include "host/reference/parity_noise_floor.h"
 #include "host/reference/reference_parity.h"
 #include "tests/support/compare.h"
 
@@ -71,6 +73,22 @@ TEST(Parity, DetectsAPerturbedGradient) {
   fixture.gradients[spec.offset] *= 1.01;
   for (const ParityGroup& g : compare_parity(fixture, run, ParityPrecision::kDouble))
     EXPECT_EQ(g.passed, g.name != "train/grads/weights_iter.0") << g.name;
+}
+
+// The one-ulp noise floor: every group measured, each draw moves the answers far more than the
+// double reference's own error (≤ 1e-7, ~1e-9 here) yet stays of the published float32 error's
+// order (within 10× of it) for stage 0's outputs, and a seed gives the same floor.
+TEST(Parity, OneUlpNoiseFloor) {
+  const ParityFixture fixture = ParityFixture::load(test::test_data_path(kTinyFixture));
+  const ParityNoiseFloor floor = parity_noise_floor(fixture, 2, 7);
+  EXPECT_EQ(floor.draws, 2);
+  EXPECT_EQ(floor.largest.size(), fixture.published_float32_error.size());
+  for (const auto& [group, error] : floor.largest) {
+    EXPECT_GT(error, 1e-8) << group;
+    EXPECT_LT(error, 10 * fixture.published_float32_error.at(group)) << group;
+  }
+  EXPECT_EQ(parity_noise_floor(fixture, 2, 7).largest, floor.largest);
+  EXPECT_THROW(parity_noise_floor(fixture, 0), oanet::Error);
 }
 
 TEST(Parity, DefaultFixtureFloatAndDouble) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "host/reference/parity.h"
+#include "host/reference/parity_noise_floor.h"
 #include "host/reference/reference_parity.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
@@ -36,8 +37,15 @@ const char* verdict(const ParityGroup& g) {
   return !g.compared ? "n/a" : g.passed ? "pass" : "FAIL";
 }
 
+// The group's largest error over the one-ulp draws; NaN when none were run.
+double floor_of(const reference::ParityNoiseFloor& floor, const std::string& group) {
+  const auto it = floor.largest.find(group);
+  return it == floor.largest.end() ? NAN : it->second;
+}
+
 void print_table(const reference::ParityFixture& f, const std::string& device,
-                 const std::string& precision, const std::vector<ParityGroup>& groups) {
+                 const std::string& precision, const std::vector<ParityGroup>& groups,
+                 const reference::ParityNoiseFloor& floor) {
   const ModelConfig& c = f.config;
   std::printf("fixture   %s\n", f.path.c_str());
   std::printf("model     net_depth %d, iter_num %d, channels %d, clusters %d, side channels %d; "
@@ -48,13 +56,30 @@ void print_table(const reference::ParityFixture& f, const std::string& device,
               precision.c_str(),
               precision == "double" ? "1e-7 relative"
                                     : "3 x the published code's float32 error, at least 1e-6");
-  std::printf("%-38s %12s %14s %12s  %s\n", "group", "error", "published f32", "tolerance",
-              "result");
-  int failed = 0;
+  const bool with_floor = floor.draws > 0;
+  std::printf("%-38s %12s %14s %12s%s  %s\n", "group", "error", "published f32", "tolerance",
+              with_floor ? "  1-ulp floor" : "", "result");
+  int failed = 0, within_floor = 0;
   for (const ParityGroup& g : groups) {
-    std::printf("%-38s %12.3e %14.3e %12.3e  %s\n", g.name.c_str(), g.error,
-                g.published_float32_error, g.tolerance, verdict(g));
+    const double floor_error = floor_of(floor, g.name);
+    const bool at_floor = with_floor && !g.passed && g.error <= floor_error;
+    std::printf("%-38s %12.3e %14.3e %12.3e", g.name.c_str(), g.error, g.published_float32_error,
+                g.tolerance);
+    if (with_floor) std::printf(" %12.3e", floor_error);
+    std::printf("  %s%s\n", verdict(g), at_floor ? " (within the 1-ulp floor)" : "");
     failed += !g.passed;
+    within_floor += at_floor;
+  }
+  if (with_floor) {
+    std::printf("\n1-ulp floor: the largest error of %d runs of the CPU reference in double with "
+                "every parameter one ulp away (random direction): what one float32 rounding of "
+                "the model already costs.\n",
+                floor.draws);
+  }
+  if (within_floor > 0) {
+    std::printf("%d failing group%s within the floor: float32 rounding alone lands there, so the "
+                "3x rule is met or missed by the luck of the rounding.\n",
+                within_floor, within_floor == 1 ? " is" : "s are");
   }
   if (failed == 0)
     std::printf("\nall %zu groups pass\n", groups.size());
@@ -63,17 +88,19 @@ void print_table(const reference::ParityFixture& f, const std::string& device,
 }
 
 void print_json(const reference::ParityFixture& f, const std::string& device,
-                const std::string& precision, const std::vector<ParityGroup>& groups) {
+                const std::string& precision, const std::vector<ParityGroup>& groups,
+                const reference::ParityNoiseFloor& floor) {
   std::printf("{\"fixture\": %s, \"device\": %s, \"precision\": %s, \"passed\": %s, \"groups\": [",
               json_string(f.path).c_str(), json_string(device).c_str(),
               json_string(precision).c_str(), reference::all_passed(groups) ? "true" : "false");
   for (std::size_t i = 0; i < groups.size(); ++i) {
     const ParityGroup& g = groups[i];
     std::printf("%s\n  {\"name\": %s, \"error\": %s, \"published_float32_error\": %s, "
-                "\"tolerance\": %s, \"compared\": %s, \"passed\": %s}",
+                "\"tolerance\": %s, \"one_ulp_floor\": %s, \"compared\": %s, \"passed\": %s}",
                 i ? "," : "", json_string(g.name).c_str(), json_number(g.error).c_str(),
                 json_number(g.published_float32_error).c_str(), json_number(g.tolerance).c_str(),
-                g.compared ? "true" : "false", g.passed ? "true" : "false");
+                json_number(floor_of(floor, g.name)).c_str(), g.compared ? "true" : "false",
+                g.passed ? "true" : "false");
   }
   std::printf("\n]}\n");
 }
@@ -87,12 +114,18 @@ int cmd_check_parity(const Args& args) {
   parser.positional("FIXTURE.h5", "a file of the ../shared/fixtures/oanet-parity layout")
       .option("device", "cpu", "cpu | vulkan")
       .option("precision", "float", "float | double (double: CPU only)")
+      .option("noise-floor", "0",
+              "also run the CPU reference in double this many times with every parameter one "
+              "ulp away, and show each group's largest error (what float32 rounding alone costs)")
       .flag("json", "print the groups as JSON");
   if (!parser.parse(args)) return kExitOk;
   const std::string device = parser.get_choice("device", {"cpu", "vulkan"});
   const std::string precision = parser.get_choice("precision", {"float", "double"});
   if (device == "vulkan" && precision == "double")
     throw UsageError("oanet check-parity: --precision double runs on the CPU only");
+
+  const int draws = parser.get_int("noise-floor");
+  if (draws < 0) throw UsageError("oanet check-parity: --noise-floor must be 0 or more draws");
 
   const reference::ParityFixture fixture = reference::ParityFixture::load(parser.get("FIXTURE.h5"));
   const reference::ParityRun run = device == "vulkan"      ? run_vulkan_parity(fixture)
@@ -102,10 +135,12 @@ int cmd_check_parity(const Args& args) {
       fixture, run,
       precision == "double" ? reference::ParityPrecision::kDouble
                             : reference::ParityPrecision::kFloat);
+  const reference::ParityNoiseFloor floor =
+      draws > 0 ? reference::parity_noise_floor(fixture, draws) : reference::ParityNoiseFloor{};
   if (parser.get_flag("json"))
-    print_json(fixture, device, precision, groups);
+    print_json(fixture, device, precision, groups, floor);
   else
-    print_table(fixture, device, precision, groups);
+    print_table(fixture, device, precision, groups, floor);
   return reference::all_passed(groups) ? kExitOk : kExitFailed;
 }
 
