@@ -74,6 +74,18 @@ TEST(CheckParity, VulkanEitherRunsOrSaysItIsUnavailable) {
     EXPECT_NE(r.output.find("train/running_after"), std::string::npos) << r.output;
 }
 
+// --noise-floor adds each group's one-ulp floor: a column in the table, a number in the JSON.
+TEST(CheckParity, NoiseFloorIsReported) {
+  const Result table = run_cli("check-parity " + kTiny + " --noise-floor 1");
+  EXPECT_EQ(table.exit_code, 0) << table.output;
+  EXPECT_NE(table.output.find("1-ulp floor"), std::string::npos) << table.output;
+  const Result json = run_cli("check-parity " + kTiny + " --noise-floor 1 --json");
+  EXPECT_EQ(json.exit_code, 0) << json.output;
+  EXPECT_NE(json.output.find("\"one_ulp_floor\": "), std::string::npos) << json.output;
+  EXPECT_EQ(json.output.find("\"one_ulp_floor\": null"), std::string::npos) << json.output;
+  EXPECT_EQ(run_cli("check-parity " + kTiny + " --noise-floor -1").exit_code, 2);
+}
+
 TEST(CheckParity, ExitCodesForUsageAndInput) {
   EXPECT_EQ(run_cli("check-parity " + kTiny + " --device vulkan --precision double").exit_code,
             2);  // double is CPU only
