@@ -16,6 +16,8 @@ struct RandomModel {
   std::vector<double> parameters, buffers;
   std::vector<float> parameters_f() const { return {parameters.begin(), parameters.end()}; }
   std::vector<float> buffers_f() const { return {buffers.begin(), buffers.end()}; }
+  // As a backend's state, with a BatchNorm step count other than 0 (so it is carried).
+  ModelState<float> state() const { return {parameters_f(), buffers_f(), 3}; }
 };
 
 inline RandomModel random_model(const ModelConfig& config, std::uint32_t seed) {

@@ -41,14 +41,6 @@ ModelConfig model_config() {
   return c;
 }
 
-ModelState<float> state_of(const RandomModel& m) {
-  ModelState<float> s;
-  s.parameters = m.parameters_f();
-  s.buffers = m.buffers_f();
-  s.num_batches_tracked = 3;
-  return s;
-}
-
 // max over samples of min(|a − b|, |a + b|) / max|b|: E is defined up to sign.
 double e_error(const std::vector<double>& a, const std::vector<double>& b) {
   double worst = 0, scale = 0;
@@ -86,8 +78,8 @@ class ModelTest : public VulkanTest, public ::testing::WithParamInterface<ModelS
     model_ = random_model(model_config(), 7);
     gpu_ = std::make_unique<layers::VulkanBackend>(model_config(), ctx());
     cpu_ = std::make_unique<reference::CpuBackend>(model_config());
-    gpu_->set_state(state_of(model_));
-    cpu_->set_state(state_of(model_));
+    gpu_->set_state(model_.state());
+    cpu_->set_state(model_.state());
   }
   void TearDown() override {
     gpu_.reset();
@@ -140,7 +132,7 @@ TEST_P(ModelTest, TrainStepMatchesCpu) {
   // Adam's first step moves a parameter by lr · m̂/√v̂ = ±lr whatever |g|, so where the gradient
   // is ~0 its sign (float noise) decides; compare the update where the gradient is determined.
   const std::vector<float> gp = gpu_->state().parameters, cp = cpu_->state().parameters;
-  const std::vector<float> p0 = state_of(model_).parameters;
+  const std::vector<float> p0 = model_.state().parameters;
   double worst = 0;
   for (std::size_t i = 0; i < cp.size(); ++i) {
     if (std::abs(cg[i]) < 1e-2 * largest) continue;
@@ -168,10 +160,10 @@ TEST_F(VulkanTest, ModelIsDeterministic) {
   std::vector<std::vector<double>> logits;
   for (int run = 0; run < 3; ++run) {
     layers::VulkanBackend gpu(model_config(), ctx());
-    gpu.set_state(state_of(m));
+    gpu.set_state(m.state());
     logits.push_back(gpu.forward(batch, false).stages.back().logits);
     for (int replay = 0; replay < (run == 0 ? 2 : 1); ++replay) {
-      gpu.set_state(state_of(m));
+      gpu.set_state(m.state());
       gpu.set_adam_state({});
       gpu.train_step(batch, 0, loss, AdamConfig{});
       gradients.push_back(gpu.gradients());
@@ -199,8 +191,8 @@ TEST_F(VulkanTest, ThreeStagesWithSideChannelsMatchCpu) {
   const Batch batch = random_batch(2, 80, 2, 808);
   layers::VulkanBackend gpu(config, ctx());
   reference::CpuBackend cpu(config);
-  gpu.set_state(state_of(m));
-  cpu.set_state(state_of(m));
+  gpu.set_state(m.state());
+  cpu.set_state(m.state());
   const ForwardResult c_eval = cpu.forward(batch, false);
   ASSERT_EQ(c_eval.degenerate_samples, 0) << "the drawn problem must be well posed";
   // Stage 0 to the usual tolerances; the later stages' inputs hold the unnormalized residual of
@@ -242,8 +234,8 @@ TEST_F(VulkanTest, DegenerateEightPointMatchesCpu) {
   const Batch batch = random_batch(2, 41, 0, 909);
   layers::VulkanBackend gpu(model_config(), ctx());
   reference::CpuBackend cpu(model_config());
-  gpu.set_state(state_of(m));
-  cpu.set_state(state_of(m));
+  gpu.set_state(m.state());
+  cpu.set_state(m.state());
   const ForwardResult g = gpu.forward(batch, false), c = cpu.forward(batch, false);
   EXPECT_EQ(g.degenerate_samples, 4);
   expect_forward_match(g, c);
@@ -259,7 +251,7 @@ TEST_F(VulkanTest, DegenerateEightPointMatchesCpu) {
 TEST_F(VulkanTest, TrainStepReplaysWithoutAllocation) {
   const RandomModel m = random_model(model_config(), 11);
   layers::VulkanBackend gpu(model_config(), ctx());
-  gpu.set_state(state_of(m));
+  gpu.set_state(m.state());
   LossConfig loss;
   loss.loss_essential_init_iter = 0;
   gpu.train_step(random_batch(2, 50, 0, 606), 0, loss, AdamConfig{});
@@ -289,7 +281,7 @@ TEST_F(VulkanTest, StagedMemoryPathMatchesMapped) {
   std::vector<std::vector<double>> logits;
   for (rt::Context* c : {&ctx(), &staged}) {
     layers::VulkanBackend gpu(model_config(), *c);
-    gpu.set_state(state_of(m));
+    gpu.set_state(m.state());
     logits.push_back(gpu.forward(batch, false).stages.back().logits);
     gpu.train_step(batch, 0, loss, AdamConfig{});
     parameters.push_back(gpu.state().parameters);
@@ -305,12 +297,12 @@ TEST_F(VulkanTest, NanGradientSkipsTheUpdate) {
   Batch batch = random_batch(1, 40, 0, 505);
   batch.xs[5] = std::nanf("");
   layers::VulkanBackend gpu(model_config(), ctx());
-  gpu.set_state(state_of(m));
+  gpu.set_state(m.state());
   LossConfig loss;
   loss.loss_essential_init_iter = 0;
   const StepReport r = gpu.train_step(batch, 0, loss, AdamConfig{});
   EXPECT_TRUE(r.skipped);
-  EXPECT_EQ(gpu.state().parameters, state_of(m).parameters);
+  EXPECT_EQ(gpu.state().parameters, m.state().parameters);
   EXPECT_EQ(gpu.adam_state().step, 0);
 }
 

@@ -53,37 +53,40 @@ void expect_exact(const std::vector<float>& z, const std::vector<double>& hi,
   }
 }
 
-class SoftmaxKernels : public GpuLayerTest, public ::testing::WithParamInterface<Layout> {};
+class SoftmaxKernels : public GpuLayerTest, public ::testing::WithParamInterface<Layout> {
+ protected:
+  // Runs |record| (a record_softmax_* function) on logits of layout |l|, then checks every one of
+  // its |count| softmaxes of |len| elements, element j of softmax r at |index|(r, j).
+  template <class Record, class Index>
+  void check(Record record, std::size_t count, std::size_t len, Index index, std::uint32_t seed) {
+    const Layout l = GetParam();
+    const std::size_t n = std::size_t(l.batch) * l.groups * l.length;
+    const std::vector<float> z = spread_logits(n, seed);
+    rt::Buffer z_d = device(z), s_d = zeros(n), lo_d = zeros(n), norm_d = zeros(2 * count);
+    record(rec(), map(z_d, l.batch, l.groups, l.length), map(s_d, l.batch, l.groups, l.length),
+           rt::whole(norm_d), map(lo_d, l.batch, l.groups, l.length));
+    run();
+    expect_exact(z, head(host(z_d), n), head(host(lo_d), n), head(host(s_d), n), host(norm_d),
+                 count, len, index);
+  }
+};
 
 // Kernels: softmax_rows_forward. groups = K rows per sample, length = L points per row.
 TEST_P(SoftmaxKernels, OverThePoints) {
   const Layout l = GetParam();
-  const std::size_t n = std::size_t(l.batch) * l.groups * l.length, rows = l.batch * l.groups;
-  const std::vector<float> z = spread_logits(n, 3);
-  rt::Buffer z_d = device(z), s_d = zeros(n), lo_d = zeros(n), norm_d = zeros(2 * rows);
-  layers::record_softmax_rows(rec(), map(z_d, l.batch, l.groups, l.length),
-                              map(s_d, l.batch, l.groups, l.length), rt::whole(norm_d),
-                              map(lo_d, l.batch, l.groups, l.length));
-  run();
-  expect_exact(z, head(host(z_d), n), head(host(lo_d), n), head(host(s_d), n), host(norm_d), rows,
-               l.length, [&](std::size_t r, std::size_t j) { return r * l.length + j; });
+  check(layers::record_softmax_rows, std::size_t(l.batch) * l.groups, l.length,
+        [&](std::size_t r, std::size_t j) { return r * l.length + j; }, 3);
 }
 
 // Kernels: softmax_columns_forward. groups = K clusters (the softmax axis), length = N points.
 TEST_P(SoftmaxKernels, OverTheClusters) {
   const Layout l = GetParam();
-  const std::size_t n = std::size_t(l.batch) * l.groups * l.length, cols = l.batch * l.length;
-  const std::vector<float> z = spread_logits(n, 4);
-  rt::Buffer z_d = device(z), s_d = zeros(n), lo_d = zeros(n), norm_d = zeros(2 * cols);
-  layers::record_softmax_columns(rec(), map(z_d, l.batch, l.groups, l.length),
-                                 map(s_d, l.batch, l.groups, l.length), rt::whole(norm_d),
-                                 map(lo_d, l.batch, l.groups, l.length));
-  run();
-  expect_exact(z, head(host(z_d), n), head(host(lo_d), n), head(host(s_d), n), host(norm_d), cols,
-               l.groups, [&](std::size_t c, std::size_t k) {
-                 const std::size_t b = c / l.length, p = c % l.length;
-                 return (b * l.groups + k) * l.length + p;
-               });
+  check(layers::record_softmax_columns, std::size_t(l.batch) * l.length, l.groups,
+        [&](std::size_t c, std::size_t k) {
+          const std::size_t b = c / l.length, p = c % l.length;
+          return (b * l.groups + k) * l.length + p;
+        },
+        4);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, SoftmaxKernels,

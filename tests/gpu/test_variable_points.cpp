@@ -33,14 +33,6 @@ ModelConfig model_config() {
   return c;
 }
 
-ModelState<float> state_of(const RandomModel& m) {
-  ModelState<float> s;
-  s.parameters = m.parameters_f();
-  s.buffers = m.buffers_f();
-  s.num_batches_tracked = 3;
-  return s;
-}
-
 LossConfig geometry_on() {
   LossConfig loss;
   loss.loss_essential_init_iter = 0;
@@ -90,7 +82,7 @@ void expect_same_state(layers::VulkanBackend& a, layers::VulkanBackend& b,
 TEST_F(VulkanTest, ChangingShapesMatchFreshBackends) {
   const ModelConfig config = model_config();
   layers::VulkanBackend gpu(config, ctx());
-  gpu.set_state(state_of(random_model(config, 21)));
+  gpu.set_state(random_model(config, 21).state());
   gpu.set_adam_state({});
   const LossConfig loss = geometry_on();
   const std::vector<Op> ops{{true, 2, 97},   {false, 2, 150}, {true, 2, 150}, {false, 2, 97},
@@ -130,7 +122,7 @@ TEST_F(VulkanTest, ChangingShapesAllocateOnceAndRecordOncePerShape) {
   using Clock = std::chrono::steady_clock;
   const ModelConfig config = model_config();
   layers::VulkanBackend gpu(config, ctx());
-  gpu.set_state(state_of(random_model(config, 22)));
+  gpu.set_state(random_model(config, 22).state());
   gpu.set_adam_state({});
   const LossConfig loss = geometry_on();
   std::uint32_t seed = 1900;
