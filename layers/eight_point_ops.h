@@ -8,12 +8,13 @@
 
 namespace oanet::layers {
 
-inline constexpr std::uint32_t kGramValues = 82;  // 81 entries of XwX + the non-zero weight count
+// Per sample: the 81 entries of XwX as float pairs (81 hi, then 81 lo) + the non-zero weight count.
+inline constexpr std::uint32_t kGramValues = 163;
 
 // |logits|, |weights|: B×N.
 void record_weights(const Recorder& rec, rt::BufferRange logits, std::uint64_t count,
                     rt::BufferRange weights);
-// |gram|: B×82 floats, |xs|: B×N×4.
+// |gram|: B×kGramValues floats, |xs|: B×N×4.
 void record_gram(const Recorder& rec, rt::BufferRange xs, rt::BufferRange weights,
                  std::uint32_t batch, std::uint32_t points, rt::BufferRange gram);
 // dz = (X_i G X_iᵀ) · d relu(tanh(z))/dz with G = dL/dXwX = sym(u eᵀ) given as |d_gram| B×18

@@ -25,7 +25,7 @@ KernelTuning tuning_for(const rt::DeviceInfo& device) {
   t.elementwise_wg = std::min<std::uint32_t>(256, limit);
   t.transpose_tile = 16;
   while (t.transpose_tile * t.transpose_tile > invocations) t.transpose_tile /= 2;
-  const std::uint32_t per_invocation = 45 * 4 + 4;
+  const std::uint32_t per_invocation = 45 * 8 + 4;  // 45 float pairs and a count
   t.gram_wg = std::min<std::uint32_t>(64, limit);
   while (t.gram_wg > 1 && t.gram_wg * per_invocation > device.max_shared_memory_bytes) {
     t.gram_wg /= 2;

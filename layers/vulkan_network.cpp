@@ -14,7 +14,7 @@ struct VulkanNetwork::Stage {
   std::unique_ptr<OanBlockLayer> block;
   FeatureBuffer input;    // B×C_in×N
   rt::Buffer weights;     // B×N, relu(tanh(logits))
-  rt::Buffer gram;        // B×82 float or double, HostShared
+  rt::Buffer gram;        // B×kGramValues float, HostShared
   rt::Buffer e;           // B×9 float, HostShared
   rt::Buffer residual;    // B×N, episym under e (the next stage's input)
   rt::Buffer d_gram;      // B×18 float, HostShared: dL/dXwX = sym(u eᵀ) as (u, e)
@@ -45,7 +45,7 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
   xs_ = allocate_floats(context, bn * 4);
   ys_ = allocate_floats(context, bn);
   sides_ = allocate_floats(context, std::max<std::uint64_t>(bn * config.side_channels, 1));
-  const std::uint64_t gram_bytes = std::uint64_t(batch) * 82 * 4;
+  const std::uint64_t gram_bytes = std::uint64_t(batch) * kGramValues * 4;
   for (int s = 0; s < config.stages(); ++s) {
     auto st = std::make_unique<Stage>();
     st->block = std::make_unique<OanBlockLayer>(context, arenas, s, batch, points);
@@ -123,7 +123,7 @@ void VulkanNetwork::record_forward(const Recorder& rec, bool training, bool solv
   for (int s = 0; s < stages; ++s) {
     Stage& st = *stages_[s];
     const Stage* prev = s > 0 ? stages_[s - 1].get() : nullptr;
-    const rt::BufferRange weights = packed(st.weights, n), gram = packed(st.gram, 82),
+    const rt::BufferRange weights = packed(st.weights, n), gram = packed(st.gram, kGramValues),
                           e = packed(st.e, 9);
     rec.mark("stage" + std::to_string(s) + " input");
     record_stage_input(rec, xs, sides, side_channels,
@@ -180,9 +180,9 @@ void VulkanNetwork::solve_stage(int stage) {
   for (std::uint32_t b = 0; b < batch_; ++b) {
     Matrix9d gram;
     std::int64_t nonzero = 0;
-    const float* v = static_cast<const float*>(st.gram.mapped()) + 82 * b;  // 81 + count
-    for (int i = 0; i < 81; ++i) gram(i / 9, i % 9) = v[i];
-    nonzero = static_cast<std::int64_t>(v[81]);
+    const float* v = static_cast<const float*>(st.gram.mapped()) + kGramValues * b;
+    for (int i = 0; i < 81; ++i) gram(i / 9, i % 9) = double(v[i]) + double(v[81 + i]);
+    nonzero = static_cast<std::int64_t>(v[162]);
     st.solutions[b] = eight_point_solve(gram, nonzero);
     for (int k = 0; k < 9; ++k) e[9 * b + k] = static_cast<float>(st.solutions[b].e[k]);
   }

@@ -5,7 +5,8 @@
 // any workgroup size, B = 1 and 3.
 //
 // Tolerances (relative, max|gpu − ref| / max|ref|, ref in double): weights 1e-6 (tanh to a few
-// ulp); Gram 1e-6 (float32 pairwise tree over ≤ 200 points of O(1) terms); residual 1e-5 and
+// ulp); Gram 1e-11 against the exact Gram of the device's float weights (float pairs, ~2⁻⁴⁰) and
+// 1e-6 against that of the exact weights (their float rounding); residual 1e-5 and
 // dL/dlogits 1e-5 (compensated epipolar constraint, then a few float ops); losses 1e-6; Adam 1e-6
 // (4e-6 for v: both sides in float32, PyTorch's and our operation orders differ by a few ulp).
 #include <gtest/gtest.h>
@@ -62,7 +63,8 @@ TEST_P(EightPointKernels, WeightsGramAndBackward) {
     g[b] = 0.5 * (u * e.transpose() + e * u.transpose());
   }
   rt::Buffer xs_d = device(xs), z_d = device(logits), w_d = zeros(logits.size());
-  rt::Buffer gram_d = zeros(std::size_t(B) * 82), dg_d = device(d_gram), dz_d = zeros(logits.size());
+  rt::Buffer gram_d = zeros(std::size_t(B) * layers::kGramValues), dg_d = device(d_gram);
+  rt::Buffer dz_d = zeros(logits.size());
   layers::record_weights(rec(), rt::whole(z_d), logits.size(), rt::whole(w_d));
   layers::record_gram(rec(), rt::whole(xs_d), rt::whole(w_d), B, N, rt::whole(gram_d));
   layers::record_gram_backward(rec(), rt::whole(xs_d), rt::whole(z_d), rt::whole(dg_d), B, N,
@@ -74,11 +76,19 @@ TEST_P(EightPointKernels, WeightsGramAndBackward) {
   EXPECT_LE(relative_error(w, w_ref), 1e-6);
   const std::vector<double> xs_d64(xs.begin(), xs.end());
   for (std::uint32_t b = 0; b < B; ++b) {
+    const float* v = gram.data() + layers::kGramValues * b;  // 81 hi, 81 lo, count
+    std::vector<double> a(81);
+    for (int i = 0; i < 81; ++i) a[i] = double(v[i]) + double(v[81 + i]);
+    // Against the exact Gram of the device's own float weights: the pairs' accuracy.
+    const std::vector<double> w_gpu(w.begin() + N * b, w.begin() + N * (b + 1));
+    const Matrix9d exact = weighted_gram(xs_d64.data() + 4 * N * b, w_gpu.data(), N);
+    std::vector<double> r(81), r_exact(81);
+    for (int i = 0; i < 81; ++i) r_exact[i] = exact(i / 9, i % 9);
+    EXPECT_LE(relative_error(a, r_exact), 1e-11) << "sample " << b;
     const Matrix9d ref = weighted_gram(xs_d64.data() + 4 * N * b, w_ref.data() + N * b, N);
-    std::vector<double> a(gram.begin() + 82 * b, gram.begin() + 82 * b + 81), r(81);
     for (int i = 0; i < 81; ++i) r[i] = ref(i / 9, i % 9);
     EXPECT_LE(relative_error(a, r), 1e-6) << "sample " << b;
-    EXPECT_EQ(gram[82 * b + 81], float(count_positive_weights(w_ref.data() + N * b, N)));
+    EXPECT_EQ(v[162], float(count_positive_weights(w_ref.data() + N * b, N)));
     std::vector<double> dw(N);
     weighted_gram_backward(xs_d64.data() + 4 * N * b, g[b], N, dw.data());
     const std::vector<double> z(logits.begin() + N * b, logits.begin() + N * (b + 1));
