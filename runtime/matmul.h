@@ -26,7 +26,7 @@ struct MatmulOp {
   std::uint32_t offset_a = 0, offset_b = 0, offset_c = 0, offset_bias = 0;
   // C is read (and declared read-write) only when beta != 0.
   float beta = 0.0f;
-  // Compensated float32 accumulation (matmul_compensated*: about 10 flops per term, the bias and
+  // Compensated float32 accumulation (matmul_compensated*: about 17 flops per term, the bias and
   // beta·C inside the sum, rounded once: close to a double dot product), for results whose
   // rounding later computations amplify.
   bool compensated = false;

@@ -5,10 +5,10 @@
 // op(A) is M×K, op(B) is K×N, C is M×N; all row-major with leading dimensions. Conv forward:
 // A = W (C_out×C_in, batch stride 0), B = X_b (C_in×N); dX = Wᵀ·dY (TRANS_A); dW_b = dY_b·X_bᵀ
 // (TRANS_B). C is read only when beta != 0. Accumulation is float32, in k order.
-// COMPENSATED (the _compensated variants): each product's rounding error (TwoProduct) and each sum's
-// (TwoSum) are carried in a second float, the bias starts the sum and beta·C joins it, and the
-// output is rounded once, so the dot products are nearly as accurate as in double (about 10
-// flops per term instead of 1): every forward convolution and the pooling products, whose
+// COMPENSATED (the _compensated variants): each product's rounding error (TwoProduct) and each
+// sum's (TwoSum) are carried in a second float, the bias starts the sum and beta·C joins it, and the
+// output is rounded once, so the dot products are nearly as accurate as in double (about 17
+// flops per term instead of 1 fma): every forward convolution and the pooling products, whose
 // rounding later stages amplify (docs/architecture.md).
 // COL_DIVISOR (matmul_compensated_divided): B is a float pair, B + B_lo (the softmax's split
 // exponentials), and the result's column n of batch entry b is divided by the float pair
