@@ -37,11 +37,12 @@ vec2 dot2_add(vec2 acc, vec2 term) {
   return vec2(s.x, c);
 }
 
-// A compensated sum (s, accumulated error) as a normalized float pair hi + lo, hi = s + err rounded.
-vec2 dot2_result(vec2 acc) {
-  precise float hi = acc.x + acc.y;
-  precise float lo = acc.y - (hi - acc.x);
-  return vec2(hi, lo);
+// a + b exactly, for |a| ≥ |b| (Dekker's Fast2Sum): renormalizes a pair, or turns a compensated
+// sum (s, accumulated error) into a float pair hi + lo with hi = s + err rounded.
+vec2 fast_two_sum(float a, float b) {
+  precise float s = a + b;
+  precise float err = b - (s - a);
+  return vec2(s, err);
 }
 
 // x2ᵀ E x1 = Σ_j X_j e_j with X = [x2·x1, x2·y1, x2, y2·x1, y2·y1, y2, x1, y1, 1] (E row-major),
@@ -57,7 +58,7 @@ vec2 epipolar_constraint_pair(vec4 p, float e[9]) {
     precise float small_term = t.y + e[j] * row[j].y;
     acc = dot2_add(acc, vec2(t.x, small_term));
   }
-  return dot2_result(acc);
+  return fast_two_sum(acc.x, acc.y);
 }
 
 float epipolar_constraint(vec4 p, float e[9]) { return epipolar_constraint_pair(p, e).x; }
@@ -67,7 +68,7 @@ vec2 dot3_pair(float a, float b, float c, float x, float y) {
   vec2 acc = two_product(a, x);
   acc = dot2_add(acc, two_product(b, y));
   acc = dot2_add(acc, vec2(c, 0.0));
-  return dot2_result(acc);
+  return fast_two_sum(acc.x, acc.y);
 }
 
 #endif

@@ -8,23 +8,16 @@
 
 #include "net/compensated.glsl"
 
-// a + b exactly, for |a| ≥ |b| (Dekker's Fast2Sum): renormalizes a pair.
-vec2 pair_fast_two_sum(float a, float b) {
-  precise float s = a + b;
-  precise float err = b - (s - a);
-  return vec2(s, err);
-}
-
 vec2 pair_add(vec2 a, vec2 b) {
   const vec2 s = two_sum(a.x, b.x);
   precise float lo = s.y + (a.y + b.y);
-  return pair_fast_two_sum(s.x, lo);
+  return fast_two_sum(s.x, lo);
 }
 
 vec2 pair_mul(vec2 a, vec2 b) {
   const vec2 p = two_product(a.x, b.x);
   precise float lo = p.y + (a.x * b.y + a.y * b.x);
-  return pair_fast_two_sum(p.x, lo);
+  return fast_two_sum(p.x, lo);
 }
 
 // a / m for a float m (one correction of the float quotient by its exact remainder).
@@ -32,7 +25,7 @@ vec2 pair_div(vec2 a, float m) {
   precise float q = a.x / m;
   const vec2 p = two_product(q, m);
   precise float remainder = ((a.x - p.x) - p.y) + a.y;
-  return pair_fast_two_sum(q, remainder / m);
+  return fast_two_sum(q, remainder / m);
 }
 
 // 1 / a (one Newton step on the pair residual 1 − a·q).
@@ -40,7 +33,7 @@ vec2 pair_reciprocal(vec2 a) {
   const float q = 1.0 / a.x;
   const vec2 qa = two_product(q, a.x);
   precise float residual = ((1.0 - qa.x) - qa.y) - q * a.y;
-  return pair_fast_two_sum(q, q * residual);
+  return fast_two_sum(q, q * residual);
 }
 
 // 1 / √w, w > 0: the float estimate and one Newton step on the pair residual 1 − w·r².
@@ -49,7 +42,7 @@ vec2 pair_rsqrt(vec2 w) {
   const vec2 h = two_product(r, r);
   const vec2 wh = two_product(w.x, h.x);
   precise float residual = (((1.0 - wh.x) - wh.y) - w.x * h.y) - w.y * h.x;
-  return pair_fast_two_sum(r, 0.5 * r * residual);
+  return fast_two_sum(r, 0.5 * r * residual);
 }
 
 // The float nearest (within a little over 0.5 ulp) to (x − mean) / √(var + eps), all pairs: the
