@@ -2,7 +2,9 @@
 // same name in double precision, forward in eval and training mode (output and running
 // statistics) and backward in training mode (input gradient and every parameter gradient of the
 // layer), on small odd shapes: C = 12, K = 7 clusters (not a power of two), N = 37 and 70 points
-// (not multiples of any workgroup size), B = 1 and 2.
+// (not multiples of any workgroup size), B = 1 and 2. Each test draws its inputs and upstream
+// gradient into a LayerRun (LayerTest::start_run), calls the reference and records the GPU layer on
+// its tensors, and LayerTest::expect_run_matches runs the graph and makes every comparison.
 //
 // Tolerances (relative, max|gpu − ref| / max|ref|): forward 1e-4 — float32 matmuls and two-pass
 // statistics err by ~1e-6 per layer, amplified by the normalizations of a unit chain by ≲ 10²;
@@ -44,6 +46,57 @@ ModelConfig small_config() {
   return c;
 }
 
+// A layer input on the host and its feature-map shape.
+struct HostInput {
+  std::vector<double> values;  // B×channels×length
+  std::uint32_t channels, length;
+};
+
+// Where a layer writes: channels [offset, offset + channels) of a B×total_channels×length map
+// (total_channels > channels only where the layer writes into a concatenation).
+struct OutputSpec {
+  std::uint32_t channels, length;
+  std::uint32_t offset = 0, total_channels = 0;  // 0: channels
+  std::uint32_t total() const { return total_channels == 0 ? channels : total_channels; }
+};
+
+// One case's tensors on both sides and the graph its GPU layer is recorded into. The upstream
+// gradient spans the whole output map; the reference gets the layer's channels of it.
+class LayerRun {
+ public:
+  // Reference side (host, double).
+  const double* x(std::size_t i) const { return inputs_[i].values.data(); }  // like inputs[i]
+  double* dx(std::size_t i) { return dx_[i].data(); }                        // like inputs[i]
+  double* out() { return out_.data(); }                                      // B×C×L
+  const double* d_out() const { return d_out_.data(); }                      // B×C×L
+  // GPU side. The maps name the buffers where they are now (a graph resolves them as it records).
+  const layers::Recorder& rec() const { return *recorder_; }
+  layers::FeatureMap x_map(std::size_t i) const { return input_map(x_d_[i], i); }
+  layers::FeatureMap dx_map(std::size_t i) const { return input_map(dx_d_[i], i); }  // zeroed
+  layers::FeatureMap out_map() const { return output_map(out_d_); }  // B×total×L, zeroed
+  layers::FeatureMap d_out_map() const { return output_map(d_out_d_); }  // B×total×L
+
+ private:
+  friend class LayerTest;
+  layers::FeatureMap input_map(const rt::Buffer& b, std::size_t i) const {
+    return {rt::whole(b), batch_, inputs_[i].channels, inputs_[i].length};
+  }
+  layers::FeatureMap output_map(const rt::Buffer& b) const {
+    return {rt::whole(b), batch_, spec_.total(), spec_.length};
+  }
+
+  std::uint32_t batch_ = 0;
+  std::vector<HostInput> inputs_;
+  OutputSpec spec_{};
+  std::vector<std::vector<double>> dx_;  // reference input gradients, like inputs_
+  std::vector<double> out_, d_out_;      // reference output and upstream gradient, B×C×L
+  std::vector<rt::Buffer> x_d_, dx_d_;   // like inputs_
+  rt::Buffer out_d_, d_out_d_;           // B×total×L
+  // After the buffers: a graph must not outlive the buffers it names.
+  std::unique_ptr<rt::Graph> graph_;
+  std::unique_ptr<layers::Recorder> recorder_;
+};
+
 class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<LayerShape> {
  protected:
   void SetUp() override {
@@ -72,6 +125,77 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
 
   reference::Arenas<double> ref_arenas() {
     return {model_.parameters.data(), ref_gradients_.data(), ref_buffers_.data()};
+  }
+
+  // |body|(training) in eval, then in training mode, each from a fresh state.
+  void for_each_mode(const std::function<void(bool)>& body) {
+    for (bool training : {false, true}) {
+      SCOPED_TRACE(training ? "training" : "eval");
+      reset_state();
+      body(training);
+    }
+  }
+
+  // The tensors of a case at the parameterized batch size: |inputs|, a layer output as |spec|
+  // says, and the upstream gradient |d_out| over the whole output map (B×total×length).
+  LayerRun start_run(std::vector<HostInput> inputs, const OutputSpec& spec,
+                     const std::vector<double>& d_out) {
+    const std::uint32_t B = shape_.batch, L = spec.length, total = spec.total();
+    LayerRun run;
+    run.batch_ = B;
+    run.spec_ = spec;
+    run.out_.resize(B * spec.channels * L);
+    run.d_out_ = channel_range(d_out, spec);
+    for (const HostInput& input : inputs) {
+      run.dx_.emplace_back(input.values.size());
+      run.x_d_.push_back(device(input.values));
+      run.dx_d_.push_back(zeros(input.values.size()));
+    }
+    run.inputs_ = std::move(inputs);
+    run.out_d_ = zeros(B * total * L);
+    run.d_out_d_ = device(d_out);
+    run.graph_ = std::make_unique<rt::Graph>(ctx());
+    run.recorder_ = std::make_unique<layers::Recorder>(*run.graph_, tuning_, placeholder_);
+    return run;
+  }
+
+  // Runs what was recorded on |run| and compares with what the reference wrote into it: the
+  // output (and that nothing outside its channel range was written) and the running statistics
+  // of layer |name|, and in training every input gradient and the layer's parameter gradients.
+  void expect_run_matches(LayerRun& run, const std::string& name, bool training) {
+    run.graph_->run();
+    const auto gpu_out = host(run.out_d_);
+    const std::vector<double> wide(gpu_out.begin(), gpu_out.end());
+    EXPECT_LE(relative_error(channel_range(wide, run.spec_), run.out_), kForwardTolerance);
+    EXPECT_EQ(largest_outside(wide, run.spec_), 0.0) << "the layer wrote outside its channel range";
+    expect_running_match(name);
+    if (!training) return;
+    for (std::size_t i = 0; i < run.inputs_.size(); ++i) {
+      EXPECT_LE(relative_error(host(run.dx_d_[i]), run.dx_[i]), kGradientTolerance)
+          << "input " << i;
+    }
+    expect_tensors_match(name);
+  }
+
+  // The layer's channels of the B×total×length map |v|, as a B×channels×length map.
+  std::vector<double> channel_range(const std::vector<double>& v, const OutputSpec& spec) const {
+    const std::uint32_t size = spec.channels * spec.length;  // one sample's channels
+    std::vector<double> range(shape_.batch * size);
+    for (std::uint32_t b = 0; b < shape_.batch; ++b)
+      for (std::uint32_t i = 0; i < size; ++i)
+        range[b * size + i] = v[(b * spec.total() + spec.offset) * spec.length + i];
+    return range;
+  }
+  // max |v| over the channels of the B×total×length map |v| that are not the layer's.
+  double largest_outside(const std::vector<double>& v, const OutputSpec& spec) const {
+    double largest = 0;
+    for (std::uint32_t b = 0; b < shape_.batch; ++b)
+      for (std::uint32_t ch = 0; ch < spec.total(); ++ch) {
+        if (ch >= spec.offset && ch < spec.offset + spec.channels) continue;
+        for (std::uint32_t p = 0; p < spec.length; ++p)
+          largest = std::max(largest, std::abs(v[(b * spec.total() + ch) * spec.length + p]));
+      }
+    return largest;
   }
 
   // Every parameter gradient and running statistic whose name starts with |prefix|.
@@ -110,72 +234,47 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
 TEST_P(LayerTest, PointCnIdentityAndConvShortcut) {
   const std::uint32_t B = shape_.batch, N = shape_.points, C = 12;
   for (const std::string name : {"weights_init.l1_1.0", "weights_iter.0.l1_2.0"}) {
-    for (bool training : {false, true}) {
-      SCOPED_TRACE(name + (training ? " training" : " eval"));
-      reset_state();
+    SCOPED_TRACE(name);
+    for_each_mode([&](bool training) {
       const auto ref_layer = reference::PointCN::find(model_.tables, name);
       const std::uint32_t cin = static_cast<std::uint32_t>(ref_layer.c_in());
-      const auto x = random_vector<double>(B * cin * N, 31, -2.0, 3.0);
-      const auto d_out = random_vector<double>(B * C * N, 32);
-      std::vector<double> out(B * C * N), dx(B * cin * N);
+      LayerRun run = start_run({{random_vector<double>(B * cin * N, 31, -2.0, 3.0), cin, N}},
+                               {C, N}, random_vector<double>(B * C * N, 32));
       reference::PointCNSaved<double> saved;
-      reference::pointcn_forward(out.data(), x.data(), ref_layer, ref_arenas(), B, N, training,
+      reference::pointcn_forward(run.out(), run.x(0), ref_layer, ref_arenas(), B, N, training,
                                  saved);
-      if (training) {
-        reference::pointcn_backward(dx.data(), d_out.data(), x.data(), ref_layer, ref_arenas(), B,
-                                    N, saved);
-      }
       layers::PointCnLayer layer(ctx(), *arenas_, name, B, N);
-      rt::Buffer x_d = device(x), out_d = zeros(out.size()), dout_d = device(d_out);
-      rt::Buffer dx_d = zeros(dx.size());
-      rt::Graph g(ctx());
-      layers::Recorder r(g, tuning_, placeholder_);
-      layer.forward(r, *ws_, map(x_d, B, cin, N), training, map(out_d, B, C, N));
-      if (training) layer.backward(r, *ws_, map(x_d, B, cin, N), map(dout_d, B, C, N), map(dx_d, B, cin, N));
-      g.run();
-      EXPECT_LE(relative_error(host(out_d), out), kForwardTolerance);
-      expect_running_match(name);
-      if (!training) continue;
-      EXPECT_LE(relative_error(host(dx_d), dx), kGradientTolerance);
-      expect_tensors_match(name);
-    }
+      layer.forward(run.rec(), *ws_, run.x_map(0), training, run.out_map());
+      if (training) {
+        reference::pointcn_backward(run.dx(0), run.d_out(), run.x(0), ref_layer, ref_arenas(), B,
+                                    N, saved);
+        layer.backward(run.rec(), *ws_, run.x_map(0), run.d_out_map(), run.dx_map(0));
+      }
+      expect_run_matches(run, name, training);
+    });
   }
 }
 
 // Kernels: softmax_rows_forward, softmax_rows_backward_input, matmul_compensated_divided.
 TEST_P(LayerTest, DiffPool) {
   const std::uint32_t B = shape_.batch, N = shape_.points, C = 12, K = 7;
-  for (bool training : {false, true}) {
-    SCOPED_TRACE(training ? "training" : "eval");
-    reset_state();
-    const std::string name = "weights_init.down1";
+  const std::string name = "weights_init.down1";
+  for_each_mode([&](bool training) {
+    LayerRun run = start_run({{random_vector<double>(B * C * N, 41, -2.0, 3.0), C, N}}, {C, K},
+                             random_vector<double>(B * C * K, 42));
     const auto ref_layer = reference::DiffPool::find(model_.tables, name);
-    const auto x = random_vector<double>(B * C * N, 41, -2.0, 3.0);
-    const auto d_out = random_vector<double>(B * C * K, 42);
-    std::vector<double> out(B * C * K), dx(B * C * N);
     reference::DiffPoolSaved<double> saved;
-    reference::diff_pool_forward(out.data(), x.data(), ref_layer, ref_arenas(), B, N, training,
+    reference::diff_pool_forward(run.out(), run.x(0), ref_layer, ref_arenas(), B, N, training,
                                  saved);
-    if (training) {
-      reference::diff_pool_backward(dx.data(), d_out.data(), x.data(), ref_layer, ref_arenas(), B,
-                                    N, saved);
-    }
     layers::DiffPoolLayer layer(ctx(), *arenas_, name, B, N);
-    rt::Buffer x_d = device(x), out_d = zeros(out.size()), dout_d = device(d_out);
-    rt::Buffer dx_d = zeros(dx.size());
-    rt::Graph g(ctx());
-    layers::Recorder r(g, tuning_, placeholder_);
-    layer.forward(r, *ws_, map(x_d, B, C, N), training, map(out_d, B, C, K));
+    layer.forward(run.rec(), *ws_, run.x_map(0), training, run.out_map());
     if (training) {
-      layer.backward(r, *ws_, map(x_d, B, C, N), map(dout_d, B, C, K), map(dx_d, B, C, N), false);
+      reference::diff_pool_backward(run.dx(0), run.d_out(), run.x(0), ref_layer, ref_arenas(), B,
+                                    N, saved);
+      layer.backward(run.rec(), *ws_, run.x_map(0), run.d_out_map(), run.dx_map(0), false);
     }
-    g.run();
-    EXPECT_LE(relative_error(host(out_d), out), kForwardTolerance);
-    expect_running_match(name);
-    if (!training) continue;
-    EXPECT_LE(relative_error(host(dx_d), dx), kGradientTolerance);
-    expect_tensors_match(name);
-  }
+    expect_run_matches(run, name, training);
+  });
 }
 
 // The unpool writes into, and reads its gradient from, the second half of a 2C-channel map (the
@@ -183,84 +282,46 @@ TEST_P(LayerTest, DiffPool) {
 // Kernels: softmax_columns_forward, softmax_columns_backward_input, matmul_compensated_divided.
 TEST_P(LayerTest, DiffUnpoolIntoConcatenation) {
   const std::uint32_t B = shape_.batch, N = shape_.points, C = 12, K = 7;
-  for (bool training : {false, true}) {
-    SCOPED_TRACE(training ? "training" : "eval");
-    reset_state();
-    const std::string name = "weights_init.up1";
+  const std::string name = "weights_init.up1";
+  for_each_mode([&](bool training) {
+    LayerRun run = start_run({{random_vector<double>(B * C * N, 51, -2.0, 3.0), C, N},  // x_up
+                              {random_vector<double>(B * C * K, 52), C, K}},            // x_down
+                             {.channels = C, .length = N, .offset = C, .total_channels = 2 * C},
+                             random_vector<double>(B * 2 * C * N, 53));
     const auto ref_layer = reference::DiffUnpool::find(model_.tables, name);
-    const auto x_up = random_vector<double>(B * C * N, 51, -2.0, 3.0);
-    const auto x_down = random_vector<double>(B * C * K, 52);
-    const auto d_wide = random_vector<double>(B * 2 * C * N, 53);
-    std::vector<double> d_out(B * C * N);
-    for (std::uint32_t b = 0; b < B; ++b)
-      for (std::uint32_t i = 0; i < C * N; ++i) d_out[b * C * N + i] = d_wide[(2 * b + 1) * C * N + i];
-    std::vector<double> out(B * C * N), d_up(B * C * N), d_down(B * C * K);
     reference::DiffUnpoolSaved<double> saved;
-    reference::diff_unpool_forward(out.data(), x_up.data(), x_down.data(), ref_layer, ref_arenas(),
-                                   B, N, training, saved);
-    if (training) {
-      reference::diff_unpool_backward(d_up.data(), d_down.data(), d_out.data(), x_down.data(),
-                                      ref_layer, ref_arenas(), B, N, saved);
-    }
+    reference::diff_unpool_forward(run.out(), run.x(0), run.x(1), ref_layer, ref_arenas(), B, N,
+                                   training, saved);
     layers::DiffUnpoolLayer layer(ctx(), *arenas_, name, B, N);
-    rt::Buffer up_d = device(x_up), down_d = device(x_down), wide_d = zeros(B * 2 * C * N);
-    rt::Buffer dwide_d = device(d_wide), dup_d = zeros(d_up.size()), ddown_d = zeros(d_down.size());
-    rt::Graph g(ctx());
-    layers::Recorder r(g, tuning_, placeholder_);
-    layer.forward(r, *ws_, map(up_d, B, C, N), map(down_d, B, C, K), training,
-                  map(wide_d, B, 2 * C, N), C);
+    layer.forward(run.rec(), *ws_, run.x_map(0), run.x_map(1), training, run.out_map(), C);
     if (training) {
-      layer.backward(r, *ws_, map(up_d, B, C, N), map(down_d, B, C, K), map(dwide_d, B, 2 * C, N), C,
-                     map(dup_d, B, C, N), map(ddown_d, B, C, K));
+      reference::diff_unpool_backward(run.dx(0), run.dx(1), run.d_out(), run.x(1), ref_layer,
+                                      ref_arenas(), B, N, saved);
+      layer.backward(run.rec(), *ws_, run.x_map(0), run.x_map(1), run.d_out_map(), C,
+                     run.dx_map(0), run.dx_map(1));
     }
-    g.run();
-    const auto wide = host(wide_d);
-    std::vector<double> gpu_out(B * C * N), first_half_max(1, 0.0);
-    for (std::uint32_t b = 0; b < B; ++b)
-      for (std::uint32_t i = 0; i < C * N; ++i) {
-        gpu_out[b * C * N + i] = wide[(2 * b + 1) * C * N + i];
-        first_half_max[0] = std::max(first_half_max[0], std::abs(double(wide[2 * b * C * N + i])));
-      }
-    EXPECT_LE(relative_error(gpu_out, out), kForwardTolerance);
-    EXPECT_EQ(first_half_max[0], 0.0) << "the unpool wrote outside its channel range";
-    expect_running_match(name);
-    if (!training) continue;
-    EXPECT_LE(relative_error(host(dup_d), d_up), kGradientTolerance);
-    EXPECT_LE(relative_error(host(ddown_d), d_down), kGradientTolerance);
-    expect_tensors_match(name);
-  }
+    expect_run_matches(run, name, training);
+  });
 }
 
 // Kernels: transpose_forward, concat_forward (channel copies of the residual).
 TEST_P(LayerTest, OaFilter) {
   const std::uint32_t B = shape_.batch, C = 12, K = 7;
-  for (bool training : {false, true}) {
-    SCOPED_TRACE(training ? "training" : "eval");
-    reset_state();
-    const std::string name = "weights_iter.0.l2.0";
+  const std::string name = "weights_iter.0.l2.0";
+  for_each_mode([&](bool training) {
+    LayerRun run = start_run({{random_vector<double>(B * C * K, 61, -2.0, 3.0), C, K}}, {C, K},
+                             random_vector<double>(B * C * K, 62));
     const auto ref_layer = reference::OAFilter::find(model_.tables, name);
-    const auto x = random_vector<double>(B * C * K, 61, -2.0, 3.0);
-    const auto d_out = random_vector<double>(B * C * K, 62);
-    std::vector<double> out(B * C * K), dx(B * C * K);
     reference::OAFilterSaved<double> saved;
-    reference::oafilter_forward(out.data(), x.data(), ref_layer, ref_arenas(), B, training, saved);
-    if (training) {
-      reference::oafilter_backward(dx.data(), d_out.data(), ref_layer, ref_arenas(), B, saved);
-    }
+    reference::oafilter_forward(run.out(), run.x(0), ref_layer, ref_arenas(), B, training, saved);
     layers::OaFilterLayer layer(ctx(), *arenas_, name, B);
-    rt::Buffer x_d = device(x), out_d = zeros(out.size()), dout_d = device(d_out);
-    rt::Buffer dx_d = zeros(dx.size());
-    rt::Graph g(ctx());
-    layers::Recorder r(g, tuning_, placeholder_);
-    layer.forward(r, *ws_, map(x_d, B, C, K), training, map(out_d, B, C, K));
-    if (training) layer.backward(r, *ws_, map(x_d, B, C, K), map(dout_d, B, C, K), map(dx_d, B, C, K));
-    g.run();
-    EXPECT_LE(relative_error(host(out_d), out), kForwardTolerance);
-    expect_running_match(name);
-    if (!training) continue;
-    EXPECT_LE(relative_error(host(dx_d), dx), kGradientTolerance);
-    expect_tensors_match(name);
-  }
+    layer.forward(run.rec(), *ws_, run.x_map(0), training, run.out_map());
+    if (training) {
+      reference::oafilter_backward(run.dx(0), run.d_out(), ref_layer, ref_arenas(), B, saved);
+      layer.backward(run.rec(), *ws_, run.x_map(0), run.d_out_map(), run.dx_map(0));
+    }
+    expect_run_matches(run, name, training);
+  });
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, LayerTest,

@@ -1,8 +1,12 @@
 // Every layer's backward against central finite differences in double on small random shapes.
 // The loss is Σ r ⊙ out with a fixed random r, so d_out = r. Tolerance: 1e-6 relative error
 // (max |analytic − numeric| / max |numeric|): central differences with h = 1e-6 are accurate
-// to ~1e-9 here, and a wrong term in a backward gives O(1) errors.
+// to ~1e-9 here, and a wrong term in a backward gives O(1) errors. The block layers share one
+// check (expect_layer_gradients): every input and every parameter of the tiny model.
 #include <gtest/gtest.h>
+
+#include <functional>
+#include <string>
 
 #include "host/reference/batch_norm.h"
 #include "host/reference/conv1x1.h"
@@ -132,12 +136,15 @@ TEST(Pointwise, ConcatSplitAndTransposeRoundTrip) {
   EXPECT_EQ(back, a);
 }
 
-// Checks d_in and every parameter gradient of a block layer of the tiny model. |forward| writes
-// the output for the current input and parameters; |backward| writes d_in for d_out = r.
-void expect_layer_gradients(test::RandomModel& model, std::vector<double>& in,
-                            std::size_t out_size,
-                            const std::function<void(std::vector<double>&)>& forward,
-                            const std::function<void(std::vector<double>&, const std::vector<double>&)>& backward) {
+// The gradient of every input in |inputs| and of every parameter of the tiny model against
+// central differences of Σ r ⊙ out. |forward| writes the output (|out_size| values) for the
+// current inputs and parameters; |backward| writes the gradient of each input, in the order of
+// |inputs|, for d_out = r.
+using InputGradients = std::vector<std::vector<double>>;
+void expect_layer_gradients(
+    test::RandomModel& model, const std::vector<std::vector<double>*>& inputs,
+    std::size_t out_size, const std::function<void(std::vector<double>&)>& forward,
+    const std::function<void(InputGradients&, const std::vector<double>&)>& backward) {
   const auto r = random_vector<double>(out_size, 99);
   std::vector<double> out(out_size);
   auto loss = [&] {
@@ -146,119 +153,109 @@ void expect_layer_gradients(test::RandomModel& model, std::vector<double>& in,
   };
   loss();
   std::fill(model.gradients.begin(), model.gradients.end(), 0.0);
-  std::vector<double> d_in(in.size());
+  InputGradients d_in;
+  for (const std::vector<double>* in : inputs) d_in.emplace_back(in->size());
   backward(d_in, r);
-  EXPECT_LT(relative_error(d_in, numeric_gradient(loss, in)), kTolerance) << "d_in";
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    EXPECT_LT(relative_error(d_in[i], numeric_gradient(loss, *inputs[i])), kTolerance)
+        << "input " << i;
+  }
   EXPECT_LT(relative_error(model.gradients, numeric_gradient(loss, model.parameters)), kTolerance)
       << "parameter gradients";
 }
 
-class BlockLayerGradient : public ::testing::TestWithParam<bool> {};
+class BlockLayerGradient : public ::testing::TestWithParam<bool> {
+ protected:
+  bool training() const { return GetParam(); }
+
+  // PointCN |name| (C_in → 4) of a model drawn from |seed|, on a 2×C_in×6 input drawn from
+  // seed + 1.
+  void expect_pointcn_gradients(const std::string& name, std::uint32_t seed, std::int64_t c_in,
+                                bool has_shortcut) {
+    test::RandomModel model(test::tiny_config(), seed);
+    const PointCN layer = PointCN::find(model.tables, name);
+    ASSERT_EQ(layer.c_in(), c_in);
+    ASSERT_EQ(layer.has_shortcut, has_shortcut);
+    const std::int64_t batch = 2, points = 6;
+    auto in = random_vector<double>(batch * c_in * points, seed + 1);
+    PointCNSaved<double> saved;
+    expect_layer_gradients(
+        model, {&in}, batch * 4 * points,
+        [&](std::vector<double>& out) {
+          pointcn_forward(out.data(), in.data(), layer, model.arenas(), batch, points, training(),
+                          saved);
+        },
+        [&](InputGradients& d_in, const std::vector<double>& d_out) {
+          pointcn_backward(d_in[0].data(), d_out.data(), in.data(), layer, model.arenas(), batch,
+                           points, saved);
+        });
+  }
+};
 
 TEST_P(BlockLayerGradient, PointCNIdentityShortcut) {
-  const bool training = GetParam();
-  test::RandomModel model(test::tiny_config(), 20);
-  const PointCN layer = PointCN::find(model.tables, "weights_init.l1_1.0");
-  ASSERT_FALSE(layer.has_shortcut);
-  const std::int64_t batch = 2, points = 6;
-  auto in = random_vector<double>(batch * 4 * points, 21);
-  PointCNSaved<double> saved;
-  expect_layer_gradients(
-      model, in, batch * 4 * points,
-      [&](std::vector<double>& out) {
-        pointcn_forward(out.data(), in.data(), layer, model.arenas(), batch, points, training, saved);
-      },
-      [&](std::vector<double>& d_in, const std::vector<double>& d_out) {
-        pointcn_backward(d_in.data(), d_out.data(), in.data(), layer, model.arenas(), batch,
-                         points, saved);
-      });
+  expect_pointcn_gradients("weights_init.l1_1.0", 20, /*c_in=*/4, /*has_shortcut=*/false);
 }
 
+// C_in = 8: the concatenation of the point features and the unpooled clusters.
 TEST_P(BlockLayerGradient, PointCNConvShortcut) {
-  const bool training = GetParam();
-  test::RandomModel model(test::tiny_config(), 22);
-  const PointCN layer = PointCN::find(model.tables, "weights_init.l1_2.0");
-  ASSERT_TRUE(layer.has_shortcut);
-  const std::int64_t batch = 2, points = 6;
-  auto in = random_vector<double>(batch * 8 * points, 23);
-  PointCNSaved<double> saved;
-  expect_layer_gradients(
-      model, in, batch * 4 * points,
-      [&](std::vector<double>& out) {
-        pointcn_forward(out.data(), in.data(), layer, model.arenas(), batch, points, training, saved);
-      },
-      [&](std::vector<double>& d_in, const std::vector<double>& d_out) {
-        pointcn_backward(d_in.data(), d_out.data(), in.data(), layer, model.arenas(), batch,
-                         points, saved);
-      });
+  expect_pointcn_gradients("weights_init.l1_2.0", 22, /*c_in=*/8, /*has_shortcut=*/true);
 }
 
 TEST_P(BlockLayerGradient, DiffPool) {
-  const bool training = GetParam();
   test::RandomModel model(test::tiny_config(), 24);
   const DiffPool layer = DiffPool::find(model.tables, "weights_init.down1");
   const std::int64_t batch = 2, points = 7;
   auto in = random_vector<double>(batch * 4 * points, 25);
   DiffPoolSaved<double> saved;
   expect_layer_gradients(
-      model, in, batch * 4 * 3,
+      model, {&in}, batch * 4 * 3,
       [&](std::vector<double>& out) {
-        diff_pool_forward(out.data(), in.data(), layer, model.arenas(), batch, points, training,
+        diff_pool_forward(out.data(), in.data(), layer, model.arenas(), batch, points, training(),
                           saved);
       },
-      [&](std::vector<double>& d_in, const std::vector<double>& d_out) {
-        diff_pool_backward(d_in.data(), d_out.data(), in.data(), layer, model.arenas(), batch,
+      [&](InputGradients& d_in, const std::vector<double>& d_out) {
+        diff_pool_backward(d_in[0].data(), d_out.data(), in.data(), layer, model.arenas(), batch,
                            points, saved);
       });
 }
 
+// Both inputs: the pre-pool point features |up| and the cluster features |down|.
 TEST_P(BlockLayerGradient, DiffUnpoolBothInputs) {
-  const bool training = GetParam();
   test::RandomModel model(test::tiny_config(), 26);
   const DiffUnpool layer = DiffUnpool::find(model.tables, "weights_init.up1");
   const std::int64_t batch = 2, points = 7;
   auto up = random_vector<double>(batch * 4 * points, 27);
   auto down = random_vector<double>(batch * 4 * 3, 28);
   DiffUnpoolSaved<double> saved;
-  std::vector<double> d_down(down.size());
-  auto forward = [&](std::vector<double>& out) {
-    diff_unpool_forward(out.data(), up.data(), down.data(), layer, model.arenas(), batch, points,
-                        training, saved);
-  };
-  auto backward = [&](std::vector<double>& d_up, const std::vector<double>& d_out) {
-    diff_unpool_backward(d_up.data(), d_down.data(), d_out.data(), down.data(), layer,
-                         model.arenas(), batch, points, saved);
-  };
-  expect_layer_gradients(model, up, batch * 4 * points, forward, backward);
-  // The cluster input: the same loss, differentiated in |down|.
-  const auto r = random_vector<double>(batch * 4 * points, 99);
-  std::vector<double> out(r.size());
-  auto loss = [&] {
-    forward(out);
-    return weighted_sum(out, r);
-  };
-  EXPECT_LT(relative_error(d_down, numeric_gradient(loss, down)), kTolerance);
+  expect_layer_gradients(
+      model, {&up, &down}, batch * 4 * points,
+      [&](std::vector<double>& out) {
+        diff_unpool_forward(out.data(), up.data(), down.data(), layer, model.arenas(), batch,
+                            points, training(), saved);
+      },
+      [&](InputGradients& d_in, const std::vector<double>& d_out) {
+        diff_unpool_backward(d_in[0].data(), d_in[1].data(), d_out.data(), down.data(), layer,
+                             model.arenas(), batch, points, saved);
+      });
 }
 
 TEST_P(BlockLayerGradient, OAFilter) {
-  const bool training = GetParam();
   test::RandomModel model(test::tiny_config(), 29);
   const OAFilter layer = OAFilter::find(model.tables, "weights_init.l2.0");
   const std::int64_t batch = 2;
   auto in = random_vector<double>(batch * 4 * 3, 30);
   OAFilterSaved<double> saved;
   expect_layer_gradients(
-      model, in, in.size(),
+      model, {&in}, in.size(),
       [&](std::vector<double>& out) {
-        oafilter_forward(out.data(), in.data(), layer, model.arenas(), batch, training, saved);
+        oafilter_forward(out.data(), in.data(), layer, model.arenas(), batch, training(), saved);
       },
-      [&](std::vector<double>& d_in, const std::vector<double>& d_out) {
-        oafilter_backward(d_in.data(), d_out.data(), layer, model.arenas(), batch, saved);
+      [&](InputGradients& d_in, const std::vector<double>& d_out) {
+        oafilter_backward(d_in[0].data(), d_out.data(), layer, model.arenas(), batch, saved);
       });
 }
 
 TEST_P(BlockLayerGradient, OanBlockSecondStage) {
-  const bool training = GetParam();
   const ModelConfig config = test::tiny_config();
   test::RandomModel model(config, 31);
   const OanBlock block = OanBlock::find(model.tables, config, 1);
@@ -266,13 +263,13 @@ TEST_P(BlockLayerGradient, OanBlockSecondStage) {
   auto in = random_vector<double>(batch * config.stage_input_channels(1) * points, 32);
   OanBlockSaved<double> saved;
   expect_layer_gradients(
-      model, in, batch * points,
+      model, {&in}, batch * points,
       [&](std::vector<double>& out) {
-        oan_block_forward(in.data(), block, model.arenas(), batch, points, training, saved);
+        oan_block_forward(in.data(), block, model.arenas(), batch, points, training(), saved);
         out = saved.logits;
       },
-      [&](std::vector<double>& d_in, const std::vector<double>& d_out) {
-        oan_block_backward(d_in.data(), d_out.data(), in.data(), block, model.arenas(), batch,
+      [&](InputGradients& d_in, const std::vector<double>& d_out) {
+        oan_block_backward(d_in[0].data(), d_out.data(), in.data(), block, model.arenas(), batch,
                            points, saved);
       });
 }
