@@ -4,7 +4,7 @@
 #ifndef OANET_ACTIVATIONS_GLSL
 #define OANET_ACTIVATIONS_GLSL
 
-#include "net/compensated.glsl"
+#include "net/float_pair.glsl"
 
 // e^(z − m) for z ≤ m as an unevaluated float pair hi + lo, accurate to about 2⁻³⁰ relative (so
 // that products with it can be as accurate as in double; rounded to a float, hi is within 0.5 ulp
@@ -48,15 +48,22 @@ vec2 exp_of_difference(float z, float m) {
   return vec2(ldexp(hi, k), ldexp(lo, k));
 }
 
-// tanh(x) for x ≥ 0 with a small relative error everywhere: a Taylor series near 0 (where
-// 1 − e^{−2x} cancels), (1 − e^{−2x}) / (1 + e^{−2x}) beyond (e^{−2x} cannot overflow).
+// tanh(x) for x ≥ 0 to about 0.5 ulp everywhere (the eight-point weights, which set E): a Taylor
+// series near 0 (where 1 − e^{−2x} cancels), beyond it (1 − e^{−2x}) / (1 + e^{−2x}) in float
+// pairs from exp_of_difference (e^{−2x} cannot overflow), the quotient corrected by its remainder.
 float tanh_nonnegative(float x) {
   if (x < 0.0625) {
     const float x2 = x * x;
     return x * (1.0 + x2 * (-1.0 / 3.0 + x2 * (2.0 / 15.0 + x2 * (-17.0 / 315.0))));
   }
-  const float e = exp(-2.0 * x);
-  return (1.0 - e) / (1.0 + e);
+  const vec2 e = exp_of_difference(-2.0 * x, 0.0);
+  const vec2 num = pair_add(vec2(1.0, 0.0), vec2(-e.x, -e.y));
+  const vec2 den = pair_add(vec2(1.0, 0.0), e);
+  const float q = num.x / den.x;
+  const vec2 qd = pair_mul(vec2(q, 0.0), den);
+  const vec2 remainder = pair_add(num, vec2(-qd.x, -qd.y));
+  precise float corrected = q + remainder.x / den.x;
+  return corrected;
 }
 
 // The eight-point weight w = relu(tanh(z)).

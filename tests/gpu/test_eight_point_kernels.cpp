@@ -4,8 +4,8 @@
 // loss sums and gradient, the stage input, the transpose, and one Adam step; N not a multiple of
 // any workgroup size, B = 1 and 3.
 //
-// Tolerances (relative, max|gpu − ref| / max|ref|, ref in double): weights 1e-6 (tanh to a few
-// ulp); Gram 1e-11 against the exact Gram of the device's float weights (float pairs, ~2⁻⁴⁰) and
+// Tolerances (relative, max|gpu − ref| / max|ref|, ref in double): each weight to 7e-8 of itself
+// (tanh rounded within ~0.5 ulp: at most 2⁻²⁴ ≈ 6e-8; measured 5.9e-8); Gram 1e-11 against the exact Gram of the device's float weights (float pairs, ~2⁻⁴⁰) and
 // 1e-6 against that of the exact weights (their float rounding); residual 1e-5 and
 // dL/dlogits 1e-5 (compensated epipolar constraint, then a few float ops); losses 1e-6; Adam 1e-6
 // (4e-6 for v: both sides in float32, PyTorch's and our operation orders differ by a few ulp).
@@ -73,7 +73,10 @@ TEST_P(EightPointKernels, WeightsGramAndBackward) {
   const auto w = host(w_d), gram = host(gram_d), dz = host(dz_d);
   std::vector<double> w_ref(logits.size()), dz_ref(logits.size());
   for (std::size_t i = 0; i < logits.size(); ++i) w_ref[i] = logits[i] > 0 ? std::tanh(double(logits[i])) : 0.0;
-  EXPECT_LE(relative_error(w, w_ref), 1e-6);
+  double worst_weight = 0;  // per weight, relative to itself
+  for (std::size_t i = 0; i < w.size(); ++i)
+    if (w_ref[i] > 0) worst_weight = std::max(worst_weight, std::abs(w[i] - w_ref[i]) / w_ref[i]);
+  EXPECT_LE(worst_weight, 7e-8);
   const std::vector<double> xs_d64(xs.begin(), xs.end());
   for (std::uint32_t b = 0; b < B; ++b) {
     const float* v = gram.data() + layers::kGramValues * b;  // 81 hi, 81 lo, count
