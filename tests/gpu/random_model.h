@@ -20,6 +20,18 @@ struct RandomModel {
   ModelState<float> state() const { return {parameters_f(), buffers_f(), 3}; }
 };
 
+// The whole-model tests' OANet: 2 stages of depth 4 (two blocks per part), C = 16, K = 9 (not a
+// power of two).
+inline ModelConfig small_model_config(int side_channels = 0) {
+  ModelConfig c;
+  c.net_channels = 16;
+  c.clusters = 9;
+  c.net_depth = 8;
+  c.iter_num = 1;
+  c.side_channels = side_channels;
+  return c;
+}
+
 inline RandomModel random_model(const ModelConfig& config, std::uint32_t seed) {
   RandomModel m{config, build_model_tables(config), {}, {}};
   std::mt19937 rng(seed);

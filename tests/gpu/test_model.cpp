@@ -32,14 +32,7 @@ namespace {
 constexpr double kLogitsTolerance[2] = {1e-5, 1e-4};
 constexpr double kGradientTolerance[2] = {2e-4, 1e-3};
 
-ModelConfig model_config() {
-  ModelConfig c;
-  c.net_channels = 16;
-  c.clusters = 9;
-  c.net_depth = 8;
-  c.iter_num = 1;
-  return c;
-}
+ModelConfig model_config() { return small_model_config(); }
 
 // max over samples of min(|a − b|, |a + b|) / max|b|: E is defined up to sign.
 double e_error(const std::vector<double>& a, const std::vector<double>& b) {

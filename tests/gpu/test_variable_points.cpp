@@ -23,15 +23,7 @@ namespace {
 
 constexpr std::int64_t kSideChannels = 2;
 
-ModelConfig model_config() {
-  ModelConfig c;
-  c.net_channels = 16;
-  c.clusters = 9;
-  c.net_depth = 8;
-  c.iter_num = 1;
-  c.side_channels = static_cast<int>(kSideChannels);
-  return c;
-}
+ModelConfig model_config() { return small_model_config(static_cast<int>(kSideChannels)); }
 
 LossConfig geometry_on() {
   LossConfig loss;
