@@ -1,12 +1,12 @@
 #include "host/eval/eval_report.h"
 
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 
 #include "host/core/error.h"
+#include "host/core/json_text.h"
 
 namespace oanet {
 namespace {
@@ -17,41 +17,25 @@ std::string fixed(double v, int decimals) {
   return buf;
 }
 
-// JSON has no NaN/Inf: write null for them.
-std::string number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
 double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
 
 std::string error_json(const PoseError& e) {
-  return "{\"rotation_deg\": " + number(degrees(e.rotation)) +
-         ", \"translation_deg\": " + number(degrees(e.translation)) + "}";
+  return "{\"rotation_deg\": " + json_number(degrees(e.rotation)) +
+         ", \"translation_deg\": " + json_number(degrees(e.translation)) + "}";
 }
 
 std::string method_json(const MethodSummary& m) {
   std::ostringstream o;
-  o << "{\"name\": " << quoted(m.name) << ", \"map5\": " << number(m.accuracy.map5)
-    << ", \"map10\": " << number(m.accuracy.map10) << ", \"map20\": " << number(m.accuracy.map20)
+  o << "{\"name\": " << json_string(m.name) << ", \"map5\": " << json_number(m.accuracy.map5)
+    << ", \"map10\": " << json_number(m.accuracy.map10)
+    << ", \"map20\": " << json_number(m.accuracy.map20)
     << ", \"accuracy_below_deg\": {";
   for (std::size_t b = 0; b < m.accuracy.cumulative.size(); ++b)
     o << (b ? ", " : "") << "\"" << kAccuracyEdgesDeg[b + 1]
-      << "\": " << number(m.accuracy.cumulative[b]);
-  o << "}, \"median_pose_error_deg\": " << number(m.accuracy.median_deg)
-    << ", \"median_rotation_error_deg\": " << number(m.median_rotation_deg)
-    << ", \"median_translation_error_deg\": " << number(m.median_translation_deg) << "}";
+      << "\": " << json_number(m.accuracy.cumulative[b]);
+  o << "}, \"median_pose_error_deg\": " << json_number(m.accuracy.median_deg)
+    << ", \"median_rotation_error_deg\": " << json_number(m.median_rotation_deg)
+    << ", \"median_translation_error_deg\": " << json_number(m.median_translation_deg) << "}";
   return o.str();
 }
 
@@ -62,9 +46,9 @@ std::string pair_json(const PairResult& r) {
   if (r.has_network) {
     o << ", \"network\": " << error_json(r.network)
       << ", \"network_ransac\": " << error_json(r.network_ransac)
-      << ", \"precision\": " << number(r.classification.precision)
-      << ", \"recall\": " << number(r.classification.recall)
-      << ", \"f_score\": " << number(r.classification.f_score);
+      << ", \"precision\": " << json_number(r.classification.precision)
+      << ", \"recall\": " << json_number(r.classification.recall)
+      << ", \"f_score\": " << json_number(r.classification.f_score);
   }
   return o.str() + "}";
 }
@@ -98,7 +82,7 @@ std::string format_eval_table(const EvalReport& rep) {
 
 std::string eval_report_json(const EvalReport& rep) {
   std::ostringstream o;
-  o << "{\n  \"data\": " << quoted(rep.data_path) << ",\n  \"pairs\": " << rep.pairs
+  o << "{\n  \"data\": " << json_string(rep.data_path) << ",\n  \"pairs\": " << rep.pairs
     << ",\n  \"protocol\": {\"ransac_threshold\": 0.001, \"ransac_probability\": 0.999, "
        "\"top_fraction_without_ransac\": 0.1, \"inlier_threshold_episym\": 1e-4},\n"
     << "  \"methods\": [";
@@ -106,8 +90,9 @@ std::string eval_report_json(const EvalReport& rep) {
     o << (i ? ",\n    " : "\n    ") << method_json(rep.methods[i]);
   o << "\n  ]";
   if (rep.has_network) {
-    o << ",\n  \"classification\": {\"precision\": " << number(rep.precision)
-      << ", \"recall\": " << number(rep.recall) << ", \"f_score\": " << number(rep.f_score)
+    o << ",\n  \"classification\": {\"precision\": " << json_number(rep.precision)
+      << ", \"recall\": " << json_number(rep.recall)
+      << ", \"f_score\": " << json_number(rep.f_score)
       << ", \"pairs_without_predictions\": " << rep.pairs_without_predictions
       << ", \"pairs_without_inliers\": " << rep.pairs_without_inliers << "}";
   }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "host/core/json_text.h"
 #include "runtime/context.h"
 #include "runtime/graph.h"
 #include "runtime/matmul.h"
@@ -97,10 +98,10 @@ rt::MatmulConfig other_variant(const rt::MatmulConfig& chosen, const rt::DeviceI
 
 void print_json(const rt::Context& ctx, const rt::MatmulConfig& config, const rt::MatmulConfig& other,
                 double ceiling, const std::vector<ShapeResult>& results, int repeats) {
-  std::printf("{\"device\": \"%s\", \"config\": \"%s\", \"other_config\": \"%s\", "
+  std::printf("{\"device\": %s, \"config\": %s, \"other_config\": %s, "
               "\"repeats\": %d, \"eigen_threads\": %d, \"device_ceiling_gflops\": %.3f, \"shapes\": [",
-              ctx.device().name.c_str(), config.describe().c_str(), other.describe().c_str(), repeats,
-              Eigen::nbThreads(), ceiling);
+              json_string(ctx.device().name).c_str(), json_string(config.describe()).c_str(),
+              json_string(other.describe()).c_str(), repeats, Eigen::nbThreads(), ceiling);
   for (std::size_t i = 0; i < results.size(); ++i) {
     const ShapeResult& r = results[i];
     std::printf("%s\n  {\"m\": %u, \"k\": %u, \"n\": %u, \"vulkan_gflops\": %.3f, "

@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 
+#include "host/core/json_text.h"
 #include "host/reference/flop_count.h"
 #include "host/train/parameter_init.h"
 #include "layers/vulkan_backend.h"
@@ -85,8 +86,8 @@ int run_bench_model_vulkan(const VulkanModelBenchOptions& options) {
   }
   const std::string device = backend.name();
   if (options.json) {
-    std::printf("{\"device\": \"%s\", \"precision\": \"float\", \"repeats\": %d, \"runs\": [",
-                device.c_str(), options.repeats);
+    std::printf("{\"device\": %s, \"precision\": \"float\", \"repeats\": %d, \"runs\": [",
+                json_string(device).c_str(), options.repeats);
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const Row& r = rows[i];
       const double train = r.flops.forward + r.flops.backward;

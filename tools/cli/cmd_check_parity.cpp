@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "host/core/json_text.h"
 #include "host/reference/parity.h"
 #include "host/reference/parity_noise_floor.h"
 #include "host/reference/reference_parity.h"
@@ -17,21 +18,8 @@ namespace {
 
 using reference::ParityGroup;
 
-std::string json_number(double x) {
-  if (!std::isfinite(x)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6e", x);
-  return buffer;
-}
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
+// Errors span many decades: exponent form, seven significant digits (the table shows four).
+std::string scientific(double x) { return json_number(x, "%.6e"); }
 
 const char* verdict(const ParityGroup& g) {
   return !g.compared ? "n/a" : g.passed ? "pass" : "FAIL";
@@ -97,9 +85,9 @@ void print_json(const reference::ParityFixture& f, const std::string& device,
     const ParityGroup& g = groups[i];
     std::printf("%s\n  {\"name\": %s, \"error\": %s, \"published_float32_error\": %s, "
                 "\"tolerance\": %s, \"one_ulp_floor\": %s, \"compared\": %s, \"passed\": %s}",
-                i ? "," : "", json_string(g.name).c_str(), json_number(g.error).c_str(),
-                json_number(g.published_float32_error).c_str(), json_number(g.tolerance).c_str(),
-                json_number(floor_of(floor, g.name)).c_str(), g.compared ? "true" : "false",
+                i ? "," : "", json_string(g.name).c_str(), scientific(g.error).c_str(),
+                scientific(g.published_float32_error).c_str(), scientific(g.tolerance).c_str(),
+                scientific(floor_of(floor, g.name)).c_str(), g.compared ? "true" : "false",
                 g.passed ? "true" : "false");
   }
   std::printf("\n]}\n");

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "host/core/json_text.h"
 #include "runtime/device_info.h"
 #include "runtime/instance.h"
 #include "tools/cli/args.h"
@@ -11,15 +12,6 @@
 
 namespace oanet::cli {
 namespace {
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
 
 void print_text(const std::vector<rt::DeviceInfo>& devices, std::size_t selected, bool validation) {
   for (const rt::DeviceInfo& d : devices) {
