@@ -10,7 +10,7 @@
 // reference over 3 draws of the parameters moved one ulp): there the second stage amplifies the
 // first stage's E error ~10²× through the episym residual of a point near the epipole, and
 // eval/e_hat meets or misses the 3× rule by the luck of the rounding (one-ulp draws alone span
-// 1.5e-5 … 3.5e-5 against 2.4e-5; this network lands at 1.55e-5, matching the CPU reference's
+// 1.5e-5 … 3.5e-5 against 2.4e-5; this network lands at 1.5e-5, matching the CPU reference's
 // float path module by module in stage 0, docs/architecture.md "Accuracy").
 // `oanet check-parity` reports the strict 3× verdict for every group.
 #include <gtest/gtest.h>
