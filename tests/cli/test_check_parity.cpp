@@ -1,34 +1,18 @@
 // `oanet check-parity` end to end on the shipped tiny fixture: exit codes and output.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <string>
 
 #include "host/core/hdf5_file.h"
+#include "tests/support/cli_run.h"
 #include "tests/support/compare.h"
 
 namespace oanet {
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result run_cli(const std::string& arguments) {
-  const std::string command = std::string(OANET_CLI_PATH) + " " + arguments + " 2>&1";
-  Result result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using test::run_cli;
+using Result = test::CliResult;
 
 const std::string kTiny = test::test_data_path("tiny_C32_K16_seed2_B2_N200.h5");
 

@@ -1,10 +1,7 @@
 // `oanet synth`, `oanet dump` and `oanet eval` as a user runs them: exit codes and messages.
 // Needs the oanet binary (built with the whole project; skipped when only this suite was built).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,28 +9,14 @@
 #include "host/core/checkpoint.h"
 #include "host/data/dataset.h"
 #include "tests/dataset/dataset_test_util.h"
+#include "tests/support/cli_run.h"
 #include "tests/support/compare.h"
 
 namespace oanet {
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CommandResult run_cli(const std::string& arguments) {
-  const std::string command = std::string(OANET_CLI_PATH) + " " + arguments + " 2>&1";
-  CommandResult r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer{};
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
-    r.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test::run_cli;
+using CommandResult = test::CliResult;
 
 class DataCommands : public ::testing::Test {
  protected:

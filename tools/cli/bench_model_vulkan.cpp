@@ -54,12 +54,16 @@ int run_bench_model_vulkan(const VulkanModelBenchOptions& options) {
   const ModelConfig config;  // the published defaults
   layers::NetworkOptions net_options;
   net_options.profile = options.profile;
-  layers::VulkanBackend backend(config, net_options);
   const ModelState<float> state = initial_model_state(config, 0);
   const LossConfig loss;
   const AdamConfig adam;
   std::vector<Row> rows;
+  std::string device;
   for (std::int64_t b : options.batches) {
+    // A backend per row: a backend's buffers are sized for the largest shape it has seen, so its
+    // device bytes are this row's only when nothing larger ran before.
+    layers::VulkanBackend backend(config, net_options);
+    device = backend.name();
     Row r;
     r.batch = b;
     r.points = options.points;
@@ -84,7 +88,6 @@ int run_bench_model_vulkan(const VulkanModelBenchOptions& options) {
                                   std::uint32_t(options.points), options.repeats);
     rows.push_back(std::move(r));
   }
-  const std::string device = backend.name();
   if (options.json) {
     std::printf("{\"device\": %s, \"precision\": \"float\", \"repeats\": %d, \"runs\": [",
                 json_string(device).c_str(), options.repeats);

@@ -1,0 +1,15 @@
+// Running the `oanet` executable from a test: exit status and everything it printed.
+#pragma once
+#include <string>
+
+namespace oanet::test {
+
+struct CliResult {
+  int exit_code = -1;  // -1 when it did not exit normally
+  std::string output;  // stdout and stderr, interleaved
+};
+
+// `oanet <arguments>` (the build's executable), run to completion.
+CliResult run_cli(const std::string& arguments);
+
+}  // namespace oanet::test
