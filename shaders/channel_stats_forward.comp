@@ -63,13 +63,6 @@ float value(uint g, uint j) {
 
 uint count() { return PER_SAMPLE == 1u ? pc.len : pc.batch * pc.len; }
 
-// Neumaier step: adds the pair |term| to the running (sum, accumulated error) |acc|.
-vec2 accumulate(vec2 acc, vec2 term) {
-  const vec2 s = two_sum(acc.x, term.x);
-  precise float err = acc.y + (s.y + term.y);
-  return vec2(s.x, err);
-}
-
 void main() {
   const uint g = gl_WorkGroupID.x;
   const uint groups = gl_NumWorkGroups.x;
@@ -77,13 +70,13 @@ void main() {
   const uint m = count();
 
   vec2 s = vec2(0.0);
-  for (uint j = lid; j < m; j += WG) s = accumulate(s, vec2(value(g, j), 0.0));
+  for (uint j = lid; j < m; j += WG) s = dot2_add(s, vec2(value(g, j), 0.0));
   const vec2 mu = pair_div(workgroup_sum_pair(s), float(m));
 
   vec2 q = vec2(0.0);
   for (uint j = lid; j < m; j += WG) {
     const vec2 d = pair_add(vec2(value(g, j), 0.0), vec2(-mu.x, -mu.y));
-    q = accumulate(q, pair_mul(d, d));
+    q = dot2_add(q, pair_mul(d, d));
   }
   const vec2 var = pair_div(workgroup_sum_pair(q), float(m));
 

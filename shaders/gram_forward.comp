@@ -51,10 +51,7 @@ void main() {
     for (uint r = 0u; r < 9u; ++r) {
       const vec2 wr = pair_mul(vec2(wi, 0.0), row[r]);
       for (uint c = r; c < 9u; ++c) {
-        const vec2 term = pair_mul(wr, row[c]);
-        const vec2 s = two_sum(acc[e].x, term.x);
-        precise float err = acc[e].y + (s.y + term.y);
-        acc[e] = vec2(s.x, err);
+        acc[e] = dot2_add(acc[e], pair_mul(wr, row[c]));
         ++e;
       }
     }
@@ -65,10 +62,7 @@ void main() {
   for (uint half_size = WG / 2u; half_size > 0u; half_size >>= 1u) {
     if (lid < half_size) {
       for (uint e = 0u; e < kEntries; ++e) {
-        const vec2 a = partial[e][lid], o = partial[e][lid + half_size];
-        const vec2 s = two_sum(a.x, o.x);
-        precise float err = s.y + (a.y + o.y);
-        partial[e][lid] = vec2(s.x, err);
+        partial[e][lid] = dot2_add(partial[e][lid], partial[e][lid + half_size]);
       }
       partial_count[lid] += partial_count[lid + half_size];
     }

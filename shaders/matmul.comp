@@ -97,11 +97,9 @@ void accumulate_tile(float av[TM], float bv[TN]) {
 // remainder and the divisor's low half, so dividing adds no rounding of its own.
 float compensated_result(float sum, float err, uint at, uint divisor_at) {
   if (pc.beta != 0.0) {
-    precise float t = pc.beta * c[at];
-    precise float s = sum + t;
-    precise float bb = s - sum;
-    err += (sum - (s - bb)) + (t - bb);
-    sum = s;
+    const vec2 s = two_sum(sum, pc.beta * c[at]);
+    err += s.y;
+    sum = s.x;
   }
   precise float v = sum + err;
 #ifdef COL_DIVISOR

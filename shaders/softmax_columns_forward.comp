@@ -34,22 +34,17 @@ void main() {
   const uint base = b * pc.clusters * pc.points + (col - b * pc.points);
   float m = -3.402823466e38;
   for (uint k = 0u; k < pc.clusters; ++k) m = max(m, z[base + k * pc.points]);
-  precise float sum = 0.0, err = 0.0;  // Neumaier-compensated sum of hi, plus every lo
-  for (uint k = 0u; k < pc.clusters; ++k) {
-    const vec2 e = exp_of_difference(z[base + k * pc.points], m);
-    precise float t = sum + e.x;
-    err += (abs(sum) >= e.x ? (sum - t) + e.x : (e.x - t) + sum) + e.y;
-    sum = t;
-  }
-  precise float full = sum + err;
-  precise float full_lo = (sum - full) + err;
-  const float inv = 1.0 / full;
+  vec2 sum = vec2(0.0);  // compensated (sum, accumulated error) of the pairs
+  for (uint k = 0u; k < pc.clusters; ++k)
+    sum = dot2_add(sum, exp_of_difference(z[base + k * pc.points], m));
+  const vec2 full = fast_two_sum(sum.x, sum.y);
+  const float inv = 1.0 / full.x;
   for (uint k = 0u; k < pc.clusters; ++k) {
     const vec2 e = exp_of_difference(z[base + k * pc.points], m);
     s[base + k * pc.points] = e.x * inv;
     z[base + k * pc.points] = e.x;
     e_lo[base + k * pc.points] = e.y;
   }
-  norm[2u * col] = full;
-  norm[2u * col + 1u] = full_lo;
+  norm[2u * col] = full.x;
+  norm[2u * col + 1u] = full.y;
 }

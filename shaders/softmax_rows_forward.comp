@@ -34,19 +34,13 @@ void main() {
   float m = -3.402823466e38;
   for (uint i = lid; i < pc.len; i += WG) m = max(m, z[base + i]);
   m = workgroup_max(m);
-  // Neumaier-compensated partial sums of hi, lo added to the error term; the partial and its
-  // error both go through the tree.
-  precise float sum = 0.0, err = 0.0;
-  for (uint i = lid; i < pc.len; i += WG) {
-    const vec2 e = exp_of_difference(z[base + i], m);
-    precise float t = sum + e.x;
-    err += (abs(sum) >= e.x ? (sum - t) + e.x : (e.x - t) + sum) + e.y;
-    sum = t;
-  }
-  const vec2 total = workgroup_sum_pair(vec2(sum, err));
-  precise float full = total.x + total.y;
-  precise float full_lo = (total.x - full) + total.y;
-  const float inv = 1.0 / full;
+  // Compensated partial sums (sum, accumulated error) of the pairs; both go through the
+  // error-free tree.
+  vec2 sum = vec2(0.0);
+  for (uint i = lid; i < pc.len; i += WG) sum = dot2_add(sum, exp_of_difference(z[base + i], m));
+  const vec2 total = workgroup_sum_pair(sum);
+  const vec2 full = fast_two_sum(total.x, total.y);
+  const float inv = 1.0 / full.x;
   for (uint i = lid; i < pc.len; i += WG) {
     const vec2 e = exp_of_difference(z[base + i], m);
     s[base + i] = e.x * inv;
@@ -54,7 +48,7 @@ void main() {
     e_lo[base + i] = e.y;
   }
   if (lid == 0u) {
-    norm[2u * gl_WorkGroupID.x] = full;
-    norm[2u * gl_WorkGroupID.x + 1u] = full_lo;
+    norm[2u * gl_WorkGroupID.x] = full.x;
+    norm[2u * gl_WorkGroupID.x + 1u] = full.y;
   }
 }

@@ -6,6 +6,8 @@
 #ifndef OANET_WORKGROUP_SUM_GLSL
 #define OANET_WORKGROUP_SUM_GLSL
 
+#include "net/compensated.glsl"
+
 shared vec4 wg_sum_scratch[WG];  // one partial per invocation
 
 // Returns the workgroup's total of |v| to every invocation.
@@ -31,11 +33,7 @@ vec2 workgroup_sum_pair(vec2 v) {
   barrier();
   for (uint half_size = WG / 2u; half_size > 0u; half_size >>= 1u) {
     if (lid < half_size) {
-      const vec2 a = wg_sum_scratch[lid].xy, b = wg_sum_scratch[lid + half_size].xy;
-      precise float s = a.x + b.x;
-      precise float bb = s - a.x;
-      precise float err = ((a.x - (s - bb)) + (b.x - bb)) + (a.y + b.y);
-      wg_sum_scratch[lid].xy = vec2(s, err);
+      wg_sum_scratch[lid].xy = dot2_add(wg_sum_scratch[lid].xy, wg_sum_scratch[lid + half_size].xy);
     }
     barrier();
   }
