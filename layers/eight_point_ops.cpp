@@ -1,6 +1,7 @@
 #include "layers/eight_point_ops.h"
 
 #include "host/geometry/episym.h"
+#include "layers/float_pair.h"
 
 namespace oanet::layers {
 
@@ -45,12 +46,11 @@ void record_episym(const Recorder& rec, rt::BufferRange xs, rt::BufferRange e,
     std::uint32_t batch, points;
     float eps, eps_lo;  // ε as a float pair
   };
-  const float eps_hi = static_cast<float>(kEpisymEpsilon);
+  const FloatPair eps = float_pair(kEpisymEpsilon);
   const std::uint32_t wg = rec.tuning().elementwise_wg;
   rec.graph().dispatch({ShaderId::episym_forward, {wg, 1, 1}, {}},
                        {rt::reads(xs), rt::reads(e), rt::writes(residual)},
-                       Push{batch, points, eps_hi,
-                            static_cast<float>(kEpisymEpsilon - double(eps_hi))},
+                       Push{batch, points, eps.hi, eps.lo},
                        {rt::groups_for(std::uint64_t(batch) * points, wg), 1, 1}, "episym");
 }
 

@@ -1,6 +1,7 @@
 #include "layers/norm_ops.h"
 
 #include "host/core/error.h"
+#include "layers/float_pair.h"
 
 namespace oanet::layers {
 
@@ -13,9 +14,8 @@ struct StatsPush {
   float pre_eps, pre_eps_lo, momentum;
 };
 
-// The forward kernels take each ε as a float pair (hi, lo): 1e-3 and 1e-5 are not floats.
-float hi_of(double v) { return static_cast<float>(v); }
-float lo_of(double v) { return static_cast<float>(v - hi_of(v)); }
+// The forward kernels take each ε as a float pair, the backward kernels its hi part.
+const FloatPair kInEps = float_pair(kInstanceNormEpsilon), kBnEps = float_pair(kBatchNormEpsilon);
 
 struct ApplyPush {
   std::uint32_t batch, channels, length;
@@ -28,7 +28,7 @@ struct ChainPush {
 };
 
 ChainPush chain_push(const FeatureMap& x) {
-  return {x.batch, x.channels, x.length, hi_of(kInstanceNormEpsilon), hi_of(kBatchNormEpsilon)};
+  return {x.batch, x.channels, x.length, kInEps.hi, kBnEps.hi};
 }
 
 rt::BufferRange bn_mean_of(const NormChain& chain, const NormStats& stats, bool training) {
@@ -46,8 +46,7 @@ void record_statistics(const Recorder& rec, const NormChain& chain, const Featur
                          {rt::reads(x.range), rec.unused(), rec.unused(),
                           rt::writes(stats.in_mean), rt::writes(stats.in_var), rec.unused(),
                           rec.unused()},
-                         StatsPush{x.batch, x.channels, x.length, hi_of(kInstanceNormEpsilon),
-                                   lo_of(kInstanceNormEpsilon), 0.0f},
+                         StatsPush{x.batch, x.channels, x.length, kInEps.hi, kInEps.lo, 0.0f},
                          {x.batch * x.channels, 1, 1}, "instance_norm_stats");
   }
   if (!training) return;
@@ -58,8 +57,7 @@ void record_statistics(const Recorder& rec, const NormChain& chain, const Featur
        pre ? rt::reads(stats.in_var) : rec.unused(), rt::writes(stats.bn_mean),
        rt::writes(stats.bn_var), rt::read_writes(chain.bn.running_mean),
        rt::read_writes(chain.bn.running_var)},
-      StatsPush{x.batch, x.channels, x.length, hi_of(kInstanceNormEpsilon),
-                lo_of(kInstanceNormEpsilon), kBatchNormMomentum},
+      StatsPush{x.batch, x.channels, x.length, kInEps.hi, kInEps.lo, kBatchNormMomentum},
       {x.channels, 1, 1}, "batch_norm_stats");
 }
 
@@ -102,9 +100,8 @@ void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const F
                         rt::reads(bn_mean_of(chain, stats, training)),
                         rt::reads(bn_var_of(chain, stats, training)), rt::reads(chain.bn.gamma),
                         rt::reads(chain.bn.beta), rt::writes(y.range)},
-                       ApplyPush{x.batch, x.channels, x.length, hi_of(kInstanceNormEpsilon),
-                                 lo_of(kInstanceNormEpsilon), hi_of(kBatchNormEpsilon),
-                                 lo_of(kBatchNormEpsilon)},
+                       ApplyPush{x.batch, x.channels, x.length, kInEps.hi, kInEps.lo, kBnEps.hi,
+                                 kBnEps.lo},
                        Recorder::fold_groups(x.count(), wg), "norm_relu");
 }
 
