@@ -7,11 +7,11 @@
 namespace oanet::layers {
 
 void record_conv_forward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
-                         const FeatureMap& y, bool accumulate) {
+                         const FeatureMap& y, Store store) {
   OANET_CHECK(x.channels == conv.c_in && y.channels == conv.c_out && x.length == y.length &&
                   x.batch == y.batch,
-              "conv ", conv.c_in, "→", conv.c_out, ": input has ", x.channels,
-              " channels, output ", y.channels);
+              "conv ", conv.c_in, "→", conv.c_out, ": input has ", x.channels, " channels, output ",
+              y.channels);
   rt::MatmulOp op;
   op.m = conv.c_out;
   op.n = x.length;
@@ -19,7 +19,7 @@ void record_conv_forward(const Recorder& rec, const ConvViews& conv, const Featu
   op.batch = x.batch;
   op.batch_stride_a = 0;  // shared weights
   op.batch_stride_b = conv.c_in * x.length;
-  op.beta = accumulate ? 1.0f : 0.0f;
+  op.beta = store == Store::kAdd ? 1.0f : 0.0f;
   // Compensated, the bias and residual inside the sum, rounded once: float32 sums over the input
   // channels (up to the 500 clusters of OAFilter's mixing conv) cost later stages the accuracy
   // the published parity needs (docs/architecture.md, "Accuracy").
@@ -28,7 +28,7 @@ void record_conv_forward(const Recorder& rec, const ConvViews& conv, const Featu
 }
 
 void record_conv_backward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
-                          const FeatureMap& dy, const FeatureMap* dx, bool accumulate_dx,
+                          const FeatureMap& dy, const FeatureMap* dx, Store store_dx,
                           Workspace& workspace) {
   // dW_b = dY_b (C_out×L) · X_bᵀ (L×C_in).
   rt::MatmulOp w;
@@ -58,7 +58,7 @@ void record_conv_backward(const Recorder& rec, const ConvViews& conv, const Feat
   d.transpose_a = true;  // W is stored C_out×C_in = K×M
   d.batch_stride_a = 0;
   d.batch_stride_b = conv.c_out * x.length;
-  d.beta = accumulate_dx ? 1.0f : 0.0f;
+  d.beta = store_dx == Store::kAdd ? 1.0f : 0.0f;
   rt::record_matmul(rec.graph(), d, conv.weight, dy.range, dx->range);
 }
 

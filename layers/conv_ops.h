@@ -12,11 +12,11 @@
 namespace oanet::layers {
 
 void record_conv_forward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
-                         const FeatureMap& y, bool accumulate);
-// Weight and bias gradients (overwritten); dX (overwritten, or added when |accumulate_dx|) when
+                         const FeatureMap& y, Store store);
+// Weight and bias gradients (overwritten); dX (stored by |store_dx|) when
 // |dx| is non-null.
 void record_conv_backward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
-                          const FeatureMap& dy, const FeatureMap* dx, bool accumulate_dx,
+                          const FeatureMap& dy, const FeatureMap* dx, Store store_dx,
                           Workspace& workspace);
 
 }  // namespace oanet::layers

@@ -1,27 +1,57 @@
 #include "layers/diff_pool_layer.h"
 
+#include "host/core/error.h"
 #include "layers/pointwise_ops.h"
 #include "runtime/matmul.h"
 
 namespace oanet::layers {
+namespace {
+
+using rt::ShaderId;
+
+struct LengthPush {
+  std::uint32_t length;
+};
+
+}  // namespace
+
+void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
+                              const rt::BufferRange& normalizer, const FeatureMap& e_lo) {
+  const std::uint32_t wg = rec.tuning().reduce_wg;
+  OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.channels * sizeof(float),
+              "diff_pool_softmax: the normalizer range is shorter than B·K float pairs");
+  rec.graph().dispatch({ShaderId::diff_pool_softmax_forward, {wg, 1, 1}, {}},
+                       {rt::read_writes(z.range), rt::writes(s.range), rt::writes(normalizer),
+                        rt::writes(e_lo.range)},
+                       LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "diff_pool_softmax");
+}
+
+void record_diff_pool_softmax_backward(const Recorder& rec, const FeatureMap& s,
+                                       const FeatureMap& ds, const FeatureMap& dz) {
+  const std::uint32_t wg = rec.tuning().reduce_wg;
+  rec.graph().dispatch({ShaderId::diff_pool_softmax_backward_input, {wg, 1, 1}, {}},
+                       {rt::reads(s.range), rt::reads(ds.range), rt::writes(dz.range)},
+                       LengthPush{s.length}, {s.batch * s.channels, 1, 1},
+                       "diff_pool_softmax_backward");
+}
 
 DiffPoolLayer::DiffPoolLayer(rt::Context& context, const ModelArenas& arenas,
                              const std::string& name, std::uint32_t batch, std::uint32_t points)
-    : embed_(context, arenas, name + ".conv.1", name + ".conv.3", true, batch) {
+    : embed_(context, arenas, name + ".conv.1", name + ".conv.3", Norms::kInstanceAndBatch, batch) {
   assignment_ = allocate_feature(context, batch, embed_.c_out(), points);
 }
 
-void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& x,
-                            bool training, const FeatureMap& out) {
+void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,
+                            const FeatureMap& out) {
   const std::uint32_t k = clusters();
-  const FeatureMap embed = Workspace::view(ws.embed, x.batch, k, x.length);
+  const FeatureMap embed = ws.pool_logits(x.batch, k, x.length);
   embed_.forward(rec, ws, x, training, embed);
-  // embed becomes E = exp(z − max) as hi, its lo in d_embed (unused until backward), and the
+  // embed becomes E = exp(z − max) as hi, its lo in pool_exp_lo, and the
   // normalizer Σ_n E.
-  const FeatureMap e_lo = Workspace::view(ws.d_embed, x.batch, k, x.length);
+  const FeatureMap e_lo = ws.pool_exp_lo(x.batch, k, x.length);
   const rt::BufferRange normalizer =
       rt::float_range(ws.normalizer, 0, 2 * std::uint64_t(x.batch) * k);
-  record_softmax_rows(rec, embed, assignment_.map(), normalizer, e_lo);
+  record_diff_pool_softmax(rec, embed, assignment_.map(), normalizer, e_lo);
   // out_b (C×K) = x_b (C×N) · E_bᵀ (N×K) / normalizer: the same as x_b · S_bᵀ, but from E in
   // twice float's precision, divided once after a compensated sum (rounding S, or E, first costs
   // the accuracy later stages need).
@@ -34,13 +64,13 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   op.batch_stride_a = x.channels * x.length;
   op.batch_stride_b = k * x.length;
   op.compensated = true;
-  op.b_low = &e_lo.range;
+  op.b_lo = &e_lo.range;
   op.column_divisor = &normalizer;
   rt::record_matmul(rec.graph(), op, x.range, embed.range, out.range);
 }
 
 void DiffPoolLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& x,
-                             const FeatureMap& d_out, const FeatureMap& dx, bool accumulate_dx) {
+                             const FeatureMap& d_out, const FeatureMap& dx, Store store_dx) {
   const std::uint32_t k = clusters();
   // dx_b (C×N) (+)= d_out_b (C×K) · S_b (K×N).
   rt::MatmulOp dxo;
@@ -50,10 +80,10 @@ void DiffPoolLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMa
   dxo.batch = x.batch;
   dxo.batch_stride_a = x.channels * k;
   dxo.batch_stride_b = k * x.length;
-  dxo.beta = accumulate_dx ? 1.0f : 0.0f;
+  dxo.beta = store_dx == Store::kAdd ? 1.0f : 0.0f;
   rt::record_matmul(rec.graph(), dxo, d_out.range, assignment_.map().range, dx.range);
   // dS_b (K×N) = d_out_bᵀ (K×C) · x_b (C×N).
-  const FeatureMap d_s = Workspace::view(ws.d_embed, x.batch, k, x.length);
+  const FeatureMap d_s = ws.pool_d_assignment(x.batch, k, x.length);
   rt::MatmulOp ds;
   ds.m = k;
   ds.n = x.length;
@@ -63,9 +93,9 @@ void DiffPoolLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMa
   ds.batch_stride_a = x.channels * k;
   ds.batch_stride_b = x.channels * x.length;
   rt::record_matmul(rec.graph(), ds, d_out.range, x.range, d_s.range);
-  const FeatureMap d_embed = Workspace::view(ws.embed, x.batch, k, x.length);
-  record_softmax_rows_backward(rec, assignment_.map(), d_s, d_embed);
-  embed_.backward(rec, ws, x, d_embed, dx, true);
+  const FeatureMap d_embed = ws.pool_d_logits(x.batch, k, x.length);
+  record_diff_pool_softmax_backward(rec, assignment_.map(), d_s, d_embed);
+  embed_.backward(rec, ws, x, d_embed, dx, Store::kAdd);
 }
 
 }  // namespace oanet::layers

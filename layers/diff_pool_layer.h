@@ -7,6 +7,16 @@
 
 namespace oanet::layers {
 
+// S = softmax over the points (N) of each row of z (B×K×N), and its backward (shaders
+// diff_pool_softmax_forward, diff_pool_softmax_backward_input). z is also overwritten with
+// e = exp(z − row max) as a float pair, hi in z and lo in |e_lo| (like z), and |normalizer| (B·K
+// float pairs) gets each row's Σ e, for a product that takes e in twice float's precision and
+// divides once (rt::MatmulOp::b_lo, column_divisor).
+void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
+                              const rt::BufferRange& normalizer, const FeatureMap& e_lo);
+void record_diff_pool_softmax_backward(const Recorder& rec, const FeatureMap& s,
+                                       const FeatureMap& ds, const FeatureMap& dz);
+
 class DiffPoolLayer {
  public:
   DiffPoolLayer(rt::Context& context, const ModelArenas& arenas, const std::string& name,
@@ -17,9 +27,9 @@ class DiffPoolLayer {
   void set_shape(std::uint32_t batch, std::uint32_t points) { assignment_.reshape(batch, points); }
   void forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,
                const FeatureMap& out);
-  // dx (B×C×N) overwritten, or added when |accumulate_dx|.
+  // dx (B×C×N) stored by |store_dx|.
   void backward(const Recorder& rec, Workspace& ws, const FeatureMap& x, const FeatureMap& d_out,
-                const FeatureMap& dx, bool accumulate_dx);
+                const FeatureMap& dx, Store store_dx);
 
  private:
   NormActConvLayer embed_;

@@ -1,14 +1,46 @@
 #include "layers/diff_unpool_layer.h"
 
+#include "host/core/error.h"
 #include "layers/pointwise_ops.h"
 #include "runtime/matmul.h"
 
 namespace oanet::layers {
+namespace {
+
+using rt::ShaderId;
+
+struct ColumnsPush {
+  std::uint32_t batch, clusters, points;
+};
+
+}  // namespace
+
+void record_diff_unpool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
+                                const rt::BufferRange& normalizer, const FeatureMap& e_lo) {
+  const std::uint32_t wg = rec.tuning().reduce_wg;
+  OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.length * sizeof(float),
+              "diff_unpool_softmax: the normalizer range is shorter than B·N float pairs");
+  rec.graph().dispatch({ShaderId::diff_unpool_softmax_forward, {wg, 1, 1}, {}},
+                       {rt::read_writes(z.range), rt::writes(s.range), rt::writes(normalizer),
+                        rt::writes(e_lo.range)},
+                       ColumnsPush{z.batch, z.channels, z.length},
+                       {rt::groups_for(std::uint64_t(z.batch) * z.length, wg), 1, 1},
+                       "diff_unpool_softmax");
+}
+
+void record_diff_unpool_softmax_backward(const Recorder& rec, const FeatureMap& s,
+                                         const FeatureMap& ds, const FeatureMap& dz) {
+  const std::uint32_t wg = rec.tuning().reduce_wg;
+  rec.graph().dispatch({ShaderId::diff_unpool_softmax_backward_input, {wg, 1, 1}, {}},
+                       {rt::reads(s.range), rt::reads(ds.range), rt::writes(dz.range)},
+                       ColumnsPush{s.batch, s.channels, s.length},
+                       {rt::groups_for(std::uint64_t(s.batch) * s.length, wg), 1, 1},
+                       "diff_unpool_softmax_backward");
+}
 
 DiffUnpoolLayer::DiffUnpoolLayer(rt::Context& context, const ModelArenas& arenas,
-                                 const std::string& name, std::uint32_t batch,
-                                 std::uint32_t points)
-    : embed_(context, arenas, name + ".conv.1", name + ".conv.3", true, batch) {
+                                 const std::string& name, std::uint32_t batch, std::uint32_t points)
+    : embed_(context, arenas, name + ".conv.1", name + ".conv.3", Norms::kInstanceAndBatch, batch) {
   assignment_ = allocate_feature(context, batch, embed_.c_out(), points);
 }
 
@@ -16,14 +48,14 @@ void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureM
                               const FeatureMap& x_down, bool training, const FeatureMap& out,
                               std::uint32_t out_offset) {
   const std::uint32_t k = clusters(), c = x_down.channels, n = x_up.length;
-  const FeatureMap embed = Workspace::view(ws.embed, x_up.batch, k, n);
+  const FeatureMap embed = ws.pool_logits(x_up.batch, k, n);
   embed_.forward(rec, ws, x_up, training, embed);
-  // embed becomes E = exp(z − max) as hi, its lo in d_embed (unused until backward), and the
+  // embed becomes E = exp(z − max) as hi, its lo in pool_exp_lo, and the
   // normalizer Σ_k E.
-  const FeatureMap e_lo = Workspace::view(ws.d_embed, x_up.batch, k, n);
+  const FeatureMap e_lo = ws.pool_exp_lo(x_up.batch, k, n);
   const rt::BufferRange normalizer =
       rt::float_range(ws.normalizer, 0, 2 * std::uint64_t(x_up.batch) * n);
-  record_softmax_columns(rec, embed, assignment_.map(), normalizer, e_lo);
+  record_diff_unpool_softmax(rec, embed, assignment_.map(), normalizer, e_lo);
   // out_b[offset:offset+C] (C×N) = x_down_b (C×K) · E_b (K×N) / normalizer, divided once after a
   // compensated sum (why: diff_pool_layer.cpp).
   rt::MatmulOp op;
@@ -36,7 +68,7 @@ void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureM
   op.batch_stride_c = out.channels * n;
   op.offset_c = out_offset * n;
   op.compensated = true;
-  op.b_low = &e_lo.range;
+  op.b_lo = &e_lo.range;
   op.column_divisor = &normalizer;
   rt::record_matmul(rec.graph(), op, x_down.range, embed.range, out.range);
 }
@@ -58,7 +90,7 @@ void DiffUnpoolLayer::backward(const Recorder& rec, Workspace& ws, const Feature
   dd.batch_stride_b = k * n;
   rt::record_matmul(rec.graph(), dd, d_out.range, assignment_.map().range, d_down.range);
   // dS_b (K×N) = x_down_bᵀ (K×C) · d_out_b (C×N).
-  const FeatureMap d_s = Workspace::view(ws.d_embed, x_up.batch, k, n);
+  const FeatureMap d_s = ws.pool_d_assignment(x_up.batch, k, n);
   rt::MatmulOp ds;
   ds.m = k;
   ds.n = n;
@@ -69,9 +101,9 @@ void DiffUnpoolLayer::backward(const Recorder& rec, Workspace& ws, const Feature
   ds.batch_stride_b = d_out.channels * n;
   ds.offset_b = offset * n;
   rt::record_matmul(rec.graph(), ds, x_down.range, d_out.range, d_s.range);
-  const FeatureMap d_embed = Workspace::view(ws.embed, x_up.batch, k, n);
-  record_softmax_columns_backward(rec, assignment_.map(), d_s, d_embed);
-  embed_.backward(rec, ws, x_up, d_embed, d_up, true);
+  const FeatureMap d_embed = ws.pool_d_logits(x_up.batch, k, n);
+  record_diff_unpool_softmax_backward(rec, assignment_.map(), d_s, d_embed);
+  embed_.backward(rec, ws, x_up, d_embed, d_up, Store::kAdd);
 }
 
 }  // namespace oanet::layers

@@ -8,6 +8,14 @@
 
 namespace oanet::layers {
 
+// S = softmax over the clusters (K) of each column of z (B×K×N), and its backward (shaders
+// diff_unpool_softmax_forward, diff_unpool_softmax_backward_input). z becomes the hi and |e_lo|
+// the lo of exp(z − column max), |normalizer| (B·N float pairs) each column's Σ e.
+void record_diff_unpool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
+                                const rt::BufferRange& normalizer, const FeatureMap& e_lo);
+void record_diff_unpool_softmax_backward(const Recorder& rec, const FeatureMap& s,
+                                         const FeatureMap& ds, const FeatureMap& dz);
+
 class DiffUnpoolLayer {
  public:
   DiffUnpoolLayer(rt::Context& context, const ModelArenas& arenas, const std::string& name,
@@ -17,9 +25,8 @@ class DiffUnpoolLayer {
   // Record at B×·×|points| from now on (at most the shape it was built for).
   void set_shape(std::uint32_t batch, std::uint32_t points) { assignment_.reshape(batch, points); }
   // Writes channels [out_offset, out_offset + C) of |out| (B×C_total×N).
-  void forward(const Recorder& rec, Workspace& ws, const FeatureMap& x_up,
-               const FeatureMap& x_down, bool training, const FeatureMap& out,
-               std::uint32_t out_offset);
+  void forward(const Recorder& rec, Workspace& ws, const FeatureMap& x_up, const FeatureMap& x_down,
+               bool training, const FeatureMap& out, std::uint32_t out_offset);
   // From channels [offset, offset + C) of |d_out|: d_up added into, d_down overwritten.
   void backward(const Recorder& rec, Workspace& ws, const FeatureMap& x_up,
                 const FeatureMap& x_down, const FeatureMap& d_out, std::uint32_t offset,

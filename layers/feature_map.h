@@ -10,6 +10,10 @@
 
 namespace oanet::layers {
 
+// How a recorded kernel stores into its output map: overwrite it, or add to what it holds
+// (residuals, gradients of inputs used twice).
+enum class Store { kOverwrite, kAdd };
+
 // A B×C×L view of (part of) a device buffer.
 struct FeatureMap {
   rt::BufferRange range;

@@ -4,26 +4,26 @@ namespace oanet::layers {
 
 NormActConvLayer::NormActConvLayer(rt::Context& context, const ModelArenas& arenas,
                                    const std::string& bn_name, const std::string& conv_name,
-                                   bool instance_norm, std::uint32_t batch)
-    : chain_{instance_norm, arenas.batch_norm(bn_name)}, conv_(arenas.conv(conv_name)) {
-  stats_ = allocate_norm_stats(context, batch, conv_.c_in, instance_norm);
+                                   Norms norms, std::uint32_t batch)
+    : chain_{norms, arenas.batch_norm(bn_name)}, conv_(arenas.conv(conv_name)) {
+  stats_ = allocate_norm_stats(context, batch, conv_.c_in, norms);
 }
 
 void NormActConvLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& x,
-                               bool training, const FeatureMap& y, bool accumulate) {
+                               bool training, const FeatureMap& y, Store store) {
   training_ = training;
   const FeatureMap act = Workspace::view(ws.activated, x.batch, x.channels, x.length);
   record_norm_relu_forward(rec, chain_, x, stats_, training, act);
-  record_conv_forward(rec, conv_, act, y, accumulate);
+  record_conv_forward(rec, conv_, act, y, store);
 }
 
 void NormActConvLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& x,
-                                const FeatureMap& dy, const FeatureMap& dx, bool accumulate_dx) {
+                                const FeatureMap& dy, const FeatureMap& dx, Store store_dx) {
   const FeatureMap act = Workspace::view(ws.activated, x.batch, x.channels, x.length);
   const FeatureMap d_act = Workspace::view(ws.d_activated, x.batch, x.channels, x.length);
   record_norm_relu_apply(rec, chain_, x, stats_, training_, act);
-  record_conv_backward(rec, conv_, act, dy, &d_act, false, ws);
-  record_norm_relu_backward(rec, chain_, x, stats_, d_act, dx, accumulate_dx);
+  record_conv_backward(rec, conv_, act, dy, &d_act, Store::kOverwrite, ws);
+  record_norm_relu_backward(rec, chain_, x, stats_, d_act, dx, store_dx);
 }
 
 }  // namespace oanet::layers

@@ -13,17 +13,17 @@ namespace oanet::layers {
 class NormActConvLayer {
  public:
   NormActConvLayer(rt::Context& context, const ModelArenas& arenas, const std::string& bn_name,
-                   const std::string& conv_name, bool instance_norm, std::uint32_t batch);
+                   const std::string& conv_name, Norms norms, std::uint32_t batch);
 
   std::uint32_t c_in() const { return conv_.c_in; }
   std::uint32_t c_out() const { return conv_.c_out; }
 
-  // y = conv(relu(bn(in(x)))), y B×C_out×L (added into y when |accumulate|).
+  // y = conv(relu(bn(in(x)))), y B×C_out×L (stored by |store|).
   void forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,
-               const FeatureMap& y, bool accumulate = false);
-  // Parameter gradients, and dx (overwritten, or added when |accumulate_dx|) from dy.
+               const FeatureMap& y, Store store = Store::kOverwrite);
+  // Parameter gradients, and dx (stored by |store_dx|) from dy.
   void backward(const Recorder& rec, Workspace& ws, const FeatureMap& x, const FeatureMap& dy,
-                const FeatureMap& dx, bool accumulate_dx);
+                const FeatureMap& dx, Store store_dx);
 
  private:
   NormChain chain_;

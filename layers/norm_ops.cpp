@@ -41,16 +41,15 @@ rt::BufferRange bn_var_of(const NormChain& chain, const NormStats& stats, bool t
 void record_statistics(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                        NormStats& stats, bool training) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
-  if (chain.instance_norm) {
+  if (chain.instance_norm()) {
     rec.graph().dispatch({ShaderId::channel_stats_forward, {wg, 1, 1}, {1, 0, 0}},
-                         {rt::reads(x.range), rec.unused(), rec.unused(),
-                          rt::writes(stats.in_mean), rt::writes(stats.in_var), rec.unused(),
-                          rec.unused()},
+                         {rt::reads(x.range), rec.unused(), rec.unused(), rt::writes(stats.in_mean),
+                          rt::writes(stats.in_var), rec.unused(), rec.unused()},
                          StatsPush{x.batch, x.channels, x.length, kInEps.hi, kInEps.lo, 0.0f},
                          {x.batch * x.channels, 1, 1}, "instance_norm_stats");
   }
   if (!training) return;
-  const std::uint32_t pre = chain.instance_norm ? 1 : 0;
+  const std::uint32_t pre = chain.instance_norm() ? 1 : 0;
   rec.graph().dispatch(
       {ShaderId::channel_stats_forward, {wg, 1, 1}, {0, pre, 1}},
       {rt::reads(x.range), pre ? rt::reads(stats.in_mean) : rec.unused(),
@@ -62,18 +61,18 @@ void record_statistics(const Recorder& rec, const NormChain& chain, const Featur
 }
 
 rt::Binding in_mean_binding(const Recorder& rec, const NormChain& chain, const NormStats& s) {
-  return chain.instance_norm ? rt::reads(s.in_mean) : rec.unused();
+  return chain.instance_norm() ? rt::reads(s.in_mean) : rec.unused();
 }
 rt::Binding in_var_binding(const Recorder& rec, const NormChain& chain, const NormStats& s) {
-  return chain.instance_norm ? rt::reads(s.in_var) : rec.unused();
+  return chain.instance_norm() ? rt::reads(s.in_var) : rec.unused();
 }
 
 }  // namespace
 
 NormStats allocate_norm_stats(rt::Context& context, std::uint32_t batch, std::uint32_t channels,
-                              bool instance_norm) {
+                              Norms norms) {
   NormStats s;
-  if (instance_norm) {
+  if (norms == Norms::kInstanceAndBatch) {
     s.in_mean = allocate_floats(context, 2 * std::uint64_t(batch) * channels);
     s.in_var = allocate_floats(context, 2 * std::uint64_t(batch) * channels);
   }
@@ -93,23 +92,22 @@ void record_norm_relu_forward(const Recorder& rec, const NormChain& chain, const
 void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                             const NormStats& stats, bool training, const FeatureMap& y) {
   const std::uint32_t wg = rec.tuning().elementwise_wg;
-  rec.graph().dispatch({ShaderId::norm_relu_forward, {wg, 1, 1},
-                        {chain.instance_norm ? 1u : 0u, training ? 1u : 0u}},
-                       {rt::reads(x.range), in_mean_binding(rec, chain, stats),
-                        in_var_binding(rec, chain, stats),
-                        rt::reads(bn_mean_of(chain, stats, training)),
-                        rt::reads(bn_var_of(chain, stats, training)), rt::reads(chain.bn.gamma),
-                        rt::reads(chain.bn.beta), rt::writes(y.range)},
-                       ApplyPush{x.batch, x.channels, x.length, kInEps.hi, kInEps.lo, kBnEps.hi,
-                                 kBnEps.lo},
-                       Recorder::fold_groups(x.count(), wg), "norm_relu");
+  rec.graph().dispatch(
+      {ShaderId::norm_relu_forward,
+       {wg, 1, 1},
+       {chain.instance_norm() ? 1u : 0u, training ? 1u : 0u}},
+      {rt::reads(x.range), in_mean_binding(rec, chain, stats), in_var_binding(rec, chain, stats),
+       rt::reads(bn_mean_of(chain, stats, training)), rt::reads(bn_var_of(chain, stats, training)),
+       rt::reads(chain.bn.gamma), rt::reads(chain.bn.beta), rt::writes(y.range)},
+      ApplyPush{x.batch, x.channels, x.length, kInEps.hi, kInEps.lo, kBnEps.hi, kBnEps.lo},
+      Recorder::fold_groups(x.count(), wg), "norm_relu");
 }
 
 void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                                const NormStats& stats, const FeatureMap& dy, const FeatureMap& dx,
-                               bool accumulate) {
+                               Store store) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
-  const std::uint32_t has_in = chain.instance_norm ? 1 : 0;
+  const std::uint32_t has_in = chain.instance_norm() ? 1 : 0;
   rec.graph().dispatch(
       {ShaderId::norm_relu_backward_params, {wg, 1, 1}, {has_in}},
       {rt::reads(x.range), in_mean_binding(rec, chain, stats), in_var_binding(rec, chain, stats),
@@ -118,12 +116,12 @@ void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, cons
        rt::writes(chain.bn.d_beta)},
       chain_push(x), {x.channels, 1, 1}, "norm_relu_backward_params");
   rec.graph().dispatch(
-      {ShaderId::norm_relu_backward_input, {wg, 1, 1}, {has_in, accumulate ? 1u : 0u}},
+      {ShaderId::norm_relu_backward_input, {wg, 1, 1}, {has_in, store == Store::kAdd ? 1u : 0u}},
       {rt::reads(x.range), in_mean_binding(rec, chain, stats), in_var_binding(rec, chain, stats),
        rt::reads(stats.bn_mean), rt::reads(stats.bn_var), rt::reads(chain.bn.gamma),
        rt::reads(chain.bn.beta), rt::reads(dy.range), rt::reads(chain.bn.d_gamma),
        rt::reads(chain.bn.d_beta),
-       accumulate ? rt::read_writes(dx.range) : rt::writes(dx.range)},
+       store == Store::kAdd ? rt::read_writes(dx.range) : rt::writes(dx.range)},
       chain_push(x), {x.batch * x.channels, 1, 1}, "norm_relu_backward_input");
 }
 

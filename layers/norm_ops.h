@@ -22,16 +22,20 @@ struct BatchNormViews {
 
 // Statistics of one chain for one (B, L), owned by the layer: float pairs, the hi parts first
 // (what the backward kernels read), then the lo parts (channel_stats_forward.comp).
+// Which norms a chain applies before its ReLU.
+enum class Norms { kInstanceAndBatch, kBatch };
+
 struct NormStats {
   rt::Buffer in_mean, in_var;  // 2×B×G (InstanceNorm), when the chain has one
   rt::Buffer bn_mean, bn_var;  // 2×G (batch statistics, training mode)
 };
 
 NormStats allocate_norm_stats(rt::Context& context, std::uint32_t batch, std::uint32_t channels,
-                              bool instance_norm);
+                              Norms norms);
 
 struct NormChain {
-  bool instance_norm = true;
+  Norms norms = Norms::kInstanceAndBatch;
+  bool instance_norm() const { return norms == Norms::kInstanceAndBatch; }
   BatchNormViews bn;
 };
 
@@ -43,10 +47,10 @@ void record_norm_relu_forward(const Recorder& rec, const NormChain& chain, const
 // recomputation of the activated map.
 void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                             const NormStats& stats, bool training, const FeatureMap& y);
-// Training-mode backward: dγ, dβ (overwritten) and dx (overwritten, or added when |accumulate|)
+// Training-mode backward: dγ, dβ (overwritten) and dx (stored by |store|)
 // from dy, the gradient of y.
 void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                                const NormStats& stats, const FeatureMap& dy, const FeatureMap& dx,
-                               bool accumulate);
+                               Store store);
 
 }  // namespace oanet::layers

@@ -5,8 +5,8 @@
 
 namespace oanet::layers {
 
-BlockGradients::BlockGradients(rt::Context& context, const ModelConfig& config,
-                               std::uint32_t batch, std::uint32_t points) {
+BlockGradients::BlockGradients(rt::Context& context, const ModelConfig& config, std::uint32_t batch,
+                               std::uint32_t points) {
   const std::uint64_t c = config.net_channels, k = config.clusters;
   points_a = allocate_floats(context, batch * 2 * c * points);
   points_b = allocate_floats(context, batch * 2 * c * points);
@@ -66,7 +66,7 @@ void OanBlockLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
                             bool training) {
   const std::string f = name_ + " forward ";
   rec.mark(f + "conv1");
-  record_conv_forward(rec, conv1_, input, conv1_out_.map(), false);
+  record_conv_forward(rec, conv1_, input, conv1_out_.map(), Store::kOverwrite);
   FeatureMap x = conv1_out_.map();
   for (std::size_t i = 0; i < l1_1_.size(); ++i) {
     rec.mark(f + "l1_1." + std::to_string(i));
@@ -83,7 +83,7 @@ void OanBlockLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
     y = l2_out_[i].map();
   }
   rec.mark(f + "up1");
-  record_channel_copy(rec, x1_1, 0, concat_.map(), 0, channels_, false);
+  record_channel_copy(rec, x1_1, 0, concat_.map(), 0, channels_, Store::kOverwrite);
   up1_->forward(rec, ws, x1_1, y, training, concat_.map(), channels_);
   x = concat_.map();
   for (std::size_t i = 0; i < l1_2_.size(); ++i) {
@@ -92,7 +92,7 @@ void OanBlockLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
     x = l1_2_out_[i].map();
   }
   rec.mark(f + "output");
-  record_conv_forward(rec, output_, x, logits_.map(), false);
+  record_conv_forward(rec, output_, x, logits_.map(), Store::kOverwrite);
 }
 
 void OanBlockLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& input,
@@ -108,7 +108,8 @@ void OanBlockLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMa
   const std::string bw = name_ + " backward ";
   FeatureMap d = points_view(*cur, c);
   rec.mark(bw + "output");
-  record_conv_backward(rec, output_, l1_2_out_.back().map(), d_logits_map, &d, false, ws);
+  record_conv_backward(rec, output_, l1_2_out_.back().map(), d_logits_map, &d, Store::kOverwrite,
+                       ws);
   for (std::size_t i = l1_2_.size(); i-- > 0;) {
     const FeatureMap in = i == 0 ? concat_.map() : l1_2_out_[i - 1].map();
     const FeatureMap dx = points_view(*other, in.channels);
@@ -120,7 +121,7 @@ void OanBlockLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMa
   // d is the concatenation's gradient (B×2C×N): x1_1 directly, and through up1.
   const FeatureMap d_x1_1 = points_view(grads.x1_1, c);
   rec.mark(bw + "up1");
-  record_channel_copy(rec, d, 0, d_x1_1, 0, c, false);
+  record_channel_copy(rec, d, 0, d_x1_1, 0, c, Store::kOverwrite);
   FeatureMap dk = Workspace::view(grads.clusters_a, b, c, k);
   FeatureMap dk_other = Workspace::view(grads.clusters_b, b, c, k);
   up1_->backward(rec, ws, l1_1_out_.back().map(), l2_out_.back().map(), d, c, d_x1_1, dk);
@@ -131,7 +132,7 @@ void OanBlockLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMa
     std::swap(dk, dk_other);
   }
   rec.mark(bw + "down1");
-  down1_->backward(rec, ws, l1_1_out_.back().map(), dk, d_x1_1, true);
+  down1_->backward(rec, ws, l1_1_out_.back().map(), dk, d_x1_1, Store::kAdd);
   // l1_1, then conv1 (parameter gradients only).
   d = d_x1_1;
   for (std::size_t i = l1_1_.size(); i-- > 0;) {
@@ -143,7 +144,7 @@ void OanBlockLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMa
     d = dx;
   }
   rec.mark(bw + "conv1");
-  record_conv_backward(rec, conv1_, input, d, nullptr, false, ws);
+  record_conv_backward(rec, conv1_, input, d, nullptr, Store::kOverwrite, ws);
 }
 
 }  // namespace oanet::layers

@@ -6,64 +6,9 @@
 
 namespace oanet::layers {
 
-namespace {
-
 using rt::ShaderId;
 
-struct LengthPush {
-  std::uint32_t length;
-};
-struct ColumnsPush {
-  std::uint32_t batch, clusters, points;
-};
-
-}  // namespace
-
-void record_softmax_rows(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
-                         const rt::BufferRange& normalizer, const FeatureMap& e_lo) {
-  const std::uint32_t wg = rec.tuning().reduce_wg;
-  OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.channels * sizeof(float),
-              "softmax_points: the normalizer range is shorter than B·K float pairs");
-  rec.graph().dispatch({ShaderId::softmax_rows_forward, {wg, 1, 1}, {}},
-                       {rt::read_writes(z.range), rt::writes(s.range), rt::writes(normalizer),
-                        rt::writes(e_lo.range)},
-                       LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "softmax_points");
-}
-
-void record_softmax_rows_backward(const Recorder& rec, const FeatureMap& s, const FeatureMap& ds,
-                                  const FeatureMap& dz) {
-  const std::uint32_t wg = rec.tuning().reduce_wg;
-  rec.graph().dispatch({ShaderId::softmax_rows_backward_input, {wg, 1, 1}, {}},
-                       {rt::reads(s.range), rt::reads(ds.range), rt::writes(dz.range)},
-                       LengthPush{s.length}, {s.batch * s.channels, 1, 1},
-                       "softmax_points_backward");
-}
-
-void record_softmax_columns(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
-                            const rt::BufferRange& normalizer, const FeatureMap& e_lo) {
-  const std::uint32_t wg = rec.tuning().reduce_wg;
-  OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.length * sizeof(float),
-              "softmax_clusters: the normalizer range is shorter than B·N float pairs");
-  rec.graph().dispatch({ShaderId::softmax_columns_forward, {wg, 1, 1}, {}},
-                       {rt::read_writes(z.range), rt::writes(s.range), rt::writes(normalizer),
-                        rt::writes(e_lo.range)},
-                       ColumnsPush{z.batch, z.channels, z.length},
-                       {rt::groups_for(std::uint64_t(z.batch) * z.length, wg), 1, 1},
-                       "softmax_clusters");
-}
-
-void record_softmax_columns_backward(const Recorder& rec, const FeatureMap& s,
-                                     const FeatureMap& ds, const FeatureMap& dz) {
-  const std::uint32_t wg = rec.tuning().reduce_wg;
-  rec.graph().dispatch({ShaderId::softmax_columns_backward_input, {wg, 1, 1}, {}},
-                       {rt::reads(s.range), rt::reads(ds.range), rt::writes(dz.range)},
-                       ColumnsPush{s.batch, s.channels, s.length},
-                       {rt::groups_for(std::uint64_t(s.batch) * s.length, wg), 1, 1},
-                       "softmax_clusters_backward");
-}
-
-void record_transpose(const Recorder& rec, const FeatureMap& x, const FeatureMap& y,
-                      bool accumulate) {
+void record_transpose(const Recorder& rec, const FeatureMap& x, const FeatureMap& y, Store store) {
   OANET_CHECK(y.channels == x.length && y.length == x.channels && y.batch == x.batch,
               "transpose: output ", y.channels, "×", y.length, " for an input ", x.channels, "×",
               x.length);
@@ -71,17 +16,17 @@ void record_transpose(const Recorder& rec, const FeatureMap& x, const FeatureMap
     std::uint32_t rows, cols;
   };
   const std::uint32_t tile = rec.tuning().transpose_tile;
-  rec.graph().dispatch(
-      {ShaderId::transpose_forward, {tile, tile, 1}, {accumulate ? 1u : 0u}},
-      {rt::reads(x.range), accumulate ? rt::read_writes(y.range) : rt::writes(y.range)},
-      Push{x.channels, x.length},
-      {rt::groups_for(x.length, tile), rt::groups_for(x.channels, tile), x.batch},
-      accumulate ? "transpose_add" : "transpose");
+  const bool add = store == Store::kAdd;
+  rec.graph().dispatch({ShaderId::transpose_forward, {tile, tile, 1}, {add ? 1u : 0u}},
+                       {rt::reads(x.range), add ? rt::read_writes(y.range) : rt::writes(y.range)},
+                       Push{x.channels, x.length},
+                       {rt::groups_for(x.length, tile), rt::groups_for(x.channels, tile), x.batch},
+                       add ? "transpose_add" : "transpose");
 }
 
 void record_channel_copy(const Recorder& rec, const FeatureMap& src, std::uint32_t src_offset,
                          const FeatureMap& dst, std::uint32_t dst_offset, std::uint32_t channels,
-                         bool accumulate) {
+                         Store store) {
   OANET_CHECK(src.batch == dst.batch && src.length == dst.length &&
                   src_offset + channels <= src.channels && dst_offset + channels <= dst.channels,
               "channel copy: channels [", src_offset, ", ", src_offset + channels, ") of a ",
@@ -92,11 +37,12 @@ void record_channel_copy(const Recorder& rec, const FeatureMap& src, std::uint32
   };
   const std::uint32_t wg = rec.tuning().elementwise_wg;
   const std::uint64_t n = std::uint64_t(src.batch) * channels * src.length;
+  const bool add = store == Store::kAdd;
   rec.graph().dispatch(
-      {ShaderId::concat_forward, {wg, 1, 1}, {accumulate ? 1u : 0u}},
-      {rt::reads(src.range), accumulate ? rt::read_writes(dst.range) : rt::writes(dst.range)},
+      {ShaderId::concat_forward, {wg, 1, 1}, {add ? 1u : 0u}},
+      {rt::reads(src.range), add ? rt::read_writes(dst.range) : rt::writes(dst.range)},
       Push{src.batch, channels, src.length, src.channels, src_offset, dst.channels, dst_offset},
-      Recorder::fold_groups(n, wg), accumulate ? "channel_add" : "channel_copy");
+      Recorder::fold_groups(n, wg), add ? "channel_add" : "channel_copy");
 }
 
 void record_stage_input(const Recorder& rec, rt::BufferRange xs, rt::BufferRange sides,
@@ -108,13 +54,12 @@ void record_stage_input(const Recorder& rec, rt::BufferRange xs, rt::BufferRange
     std::uint32_t batch, points, sides;
   };
   const std::uint32_t wg = rec.tuning().elementwise_wg;
-  rec.graph().dispatch(
-      {ShaderId::stage_input_forward, {wg, 1, 1}, {has_prev ? 1u : 0u}},
-      {rt::reads(xs), side_channels > 0 ? rt::reads(sides) : rec.unused(),
-       has_prev ? rt::reads(residual) : rec.unused(), has_prev ? rt::reads(weights) : rec.unused(),
-       rt::writes(out.range)},
-      Push{out.batch, out.length, side_channels}, Recorder::fold_groups(out.count(), wg),
-      "stage_input");
+  rec.graph().dispatch({ShaderId::stage_input_forward, {wg, 1, 1}, {has_prev ? 1u : 0u}},
+                       {rt::reads(xs), side_channels > 0 ? rt::reads(sides) : rec.unused(),
+                        has_prev ? rt::reads(residual) : rec.unused(),
+                        has_prev ? rt::reads(weights) : rec.unused(), rt::writes(out.range)},
+                       Push{out.batch, out.length, side_channels},
+                       Recorder::fold_groups(out.count(), wg), "stage_input");
 }
 
 void record_conv_bias_gradient(const Recorder& rec, const FeatureMap& d_out,
@@ -135,9 +80,8 @@ void record_batch_sum(const Recorder& rec, rt::BufferRange x, std::uint32_t batc
     std::uint32_t batch, size;
   };
   const std::uint32_t wg = rec.tuning().elementwise_wg;
-  rec.graph().dispatch({ShaderId::batch_sum_forward, {wg, 1, 1}, {}},
-                       {rt::reads(x), rt::writes(y)}, Push{batch, size},
-                       Recorder::fold_groups(size, wg), "batch_sum");
+  rec.graph().dispatch({ShaderId::batch_sum_forward, {wg, 1, 1}, {}}, {rt::reads(x), rt::writes(y)},
+                       Push{batch, size}, Recorder::fold_groups(size, wg), "batch_sum");
 }
 
 }  // namespace oanet::layers

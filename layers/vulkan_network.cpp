@@ -113,7 +113,7 @@ void VulkanNetwork::upload_inputs(const Batch& batch) {
   }
 }
 
-void VulkanNetwork::record_forward(const Recorder& rec, bool training, bool solve_last_in_graph) {
+void VulkanNetwork::record_forward(const Recorder& rec, bool training, LastSolve last_solve) {
   const int stages = static_cast<int>(stages_.size());
   const std::uint64_t bn = std::uint64_t(batch_) * points_, n = points_;
   const std::uint32_t side_channels = static_cast<std::uint32_t>(arenas_.config().side_channels);
@@ -139,7 +139,7 @@ void VulkanNetwork::record_forward(const Recorder& rec, bool training, bool solv
       rec.host_step([this, s] { solve_stage(s); }, {rt::reads(gram), rt::writes(e)},
                     "eight_point_solve");
       record_episym(rec, xs, e, batch_, points_, packed(st.residual, n));
-    } else if (solve_last_in_graph) {
+    } else if (last_solve == LastSolve::kWithLosses) {
       std::vector<rt::Binding> access{rt::reads(gram), rt::writes(e)};
       for (const auto& other : stages_) access.push_back(rt::writes(packed(other->d_gram, 18)));
       rec.host_step(
@@ -237,7 +237,7 @@ ForwardResult VulkanNetwork::forward(const Batch& batch, bool training) {
   if (!graph) {
     graph = new_graph();
     const Recorder rec(*graph, tuning_, placeholder_);
-    record_forward(rec, training, false);
+    record_forward(rec, training, LastSolve::kAfterGraph);
     ++graphs_recorded_;
   }
   graph->run();
@@ -273,7 +273,7 @@ StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,
     g.train = new_graph();
     g.train_marks = LayerMarks{};
     const Recorder rec(*g.train, tuning_, placeholder_, &g.train_marks);
-    record_forward(rec, true, true);
+    record_forward(rec, true, LastSolve::kWithLosses);
     record_train_tail(rec, loss);
     g.train_loss = loss;
     ++graphs_recorded_;

@@ -86,7 +86,10 @@ class VulkanNetwork {
   // The first B·|per_sample| floats of |buffer|: a per-sample buffer packed for the current B.
   rt::BufferRange packed(const rt::Buffer& buffer, std::uint64_t per_sample) const;
   void upload_inputs(const Batch& batch);
-  void record_forward(const Recorder& rec, bool training, bool solve_last_in_graph);
+  // Where the last stage's eight-point solve runs: after the graph (forward only: the backend reads
+  // the Gram matrix), or as its final host step followed by the host losses (a training step).
+  enum class LastSolve { kAfterGraph, kWithLosses };
+  void record_forward(const Recorder& rec, bool training, LastSolve last_solve);
   void record_train_tail(const Recorder& rec, const LossConfig& loss);
   void solve_stage(int stage);
   void host_losses_backward();

@@ -9,7 +9,8 @@ namespace oanet::layers {
 WorkspaceSizes workspace_sizes(const ModelConfig& config, std::uint32_t batch,
                                std::uint32_t points) {
   const std::uint64_t b = batch, n = points, c = config.net_channels, k = config.clusters;
-  const std::uint64_t cin = static_cast<std::uint64_t>(config.stage_input_channels(config.iter_num));
+  const std::uint64_t cin =
+      static_cast<std::uint64_t>(config.stage_input_channels(config.iter_num));
   WorkspaceSizes s;
   s.activation = b * std::max(2 * c * n, c * k);
   s.weight_grad = b * std::max({2 * c * c, k * k, k * c, c * cin});
@@ -24,27 +25,57 @@ Workspace::Workspace(rt::Context& context, const WorkspaceSizes& sizes) {
   activated = allocate_floats(context, sizes.activation);
   d_activated = allocate_floats(context, sizes.activation);
   d_weight = allocate_floats(context, sizes.weight_grad);
-  embed = allocate_floats(context, sizes.embed);
-  d_embed = allocate_floats(context, sizes.embed);
   normalizer = allocate_floats(context, sizes.normalizer);
   d_hidden = allocate_floats(context, sizes.point_grad);
-  for (rt::Buffer& b : cluster) b = allocate_floats(context, sizes.cluster);
+  pool_first_ = allocate_floats(context, sizes.embed);
+  pool_second_ = allocate_floats(context, sizes.embed);
+  oafilter_first_ = allocate_floats(context, sizes.cluster);
+  for (rt::Buffer& b : oafilter_maps_) b = allocate_floats(context, sizes.cluster);
 }
 
 FeatureMap Workspace::view(const rt::Buffer& buffer, std::uint32_t batch, std::uint32_t channels,
                            std::uint32_t length) {
   const std::uint64_t n = std::uint64_t(batch) * channels * length;
-  OANET_CHECK(n * sizeof(float) <= buffer.size_bytes(), "workspace: a ", batch, "×", channels,
-              "×", length, " map does not fit its scratch buffer of ", buffer.size_bytes(),
+  OANET_CHECK(n * sizeof(float) <= buffer.size_bytes(), "workspace: a ", batch, "×", channels, "×",
+              length, " map does not fit its scratch buffer of ", buffer.size_bytes(),
               " bytes (workspace_sizes is too small for this layer)");
   return {rt::float_range(buffer, 0, n), batch, channels, length};
 }
 
+FeatureMap Workspace::pool_logits(std::uint32_t b, std::uint32_t k, std::uint32_t n) const {
+  return view(pool_first_, b, k, n);
+}
+FeatureMap Workspace::pool_exp_lo(std::uint32_t b, std::uint32_t k, std::uint32_t n) const {
+  return view(pool_second_, b, k, n);
+}
+FeatureMap Workspace::pool_d_assignment(std::uint32_t b, std::uint32_t k, std::uint32_t n) const {
+  return view(pool_second_, b, k, n);
+}
+FeatureMap Workspace::pool_d_logits(std::uint32_t b, std::uint32_t k, std::uint32_t n) const {
+  return view(pool_first_, b, k, n);
+}
+
+FeatureMap Workspace::oafilter_t2(std::uint32_t b, std::uint32_t c, std::uint32_t k) const {
+  return view(oafilter_first_, b, k, c);
+}
+FeatureMap Workspace::oafilter_d_v(std::uint32_t b, std::uint32_t c, std::uint32_t k) const {
+  return view(oafilter_first_, b, c, k);
+}
+FeatureMap Workspace::oafilter_d_t2(std::uint32_t b, std::uint32_t c, std::uint32_t k) const {
+  return view(oafilter_maps_[0], b, k, c);
+}
+FeatureMap Workspace::oafilter_d_t(std::uint32_t b, std::uint32_t c, std::uint32_t k) const {
+  return view(oafilter_maps_[1], b, k, c);
+}
+FeatureMap Workspace::oafilter_d_h(std::uint32_t b, std::uint32_t c, std::uint32_t k) const {
+  return view(oafilter_maps_[2], b, c, k);
+}
+
 std::uint64_t Workspace::bytes() const {
-  std::uint64_t total = activated.size_bytes() + d_activated.size_bytes() +
-                        d_weight.size_bytes() + embed.size_bytes() + d_embed.size_bytes() +
-                        normalizer.size_bytes() + d_hidden.size_bytes();
-  for (const rt::Buffer& b : cluster) total += b.size_bytes();
+  std::uint64_t total = activated.size_bytes() + d_activated.size_bytes() + d_weight.size_bytes() +
+                        normalizer.size_bytes() + d_hidden.size_bytes() + pool_first_.size_bytes() +
+                        pool_second_.size_bytes() + oafilter_first_.size_bytes();
+  for (const rt::Buffer& b : oafilter_maps_) total += b.size_bytes();
   return total;
 }
 

@@ -32,11 +32,29 @@ struct Workspace {
 
   rt::Buffer activated, d_activated;  // norm-chain output = conv input, and its gradient
   rt::Buffer d_weight;                // B×C_out×C_in, summed over B into the gradient arena
-  rt::Buffer embed, d_embed;          // B×K×N pooling logits and their gradient
   rt::Buffer normalizer;              // B×K×2 (pool) or B×N×2 (unpool) softmax normalizers
   rt::Buffer d_hidden;                // B×C×N, PointCN's inner gradient
-  rt::Buffer cluster[4];              // B×C×K, OAFilter's inner maps and gradients
+
+  // The pooling layers' maps, B×K×N, by role. Two buffers serve forward (the logits z, overwritten
+  // by the hi half of exp(z − max), and that exponential's lo half) and then backward (dS and the
+  // logits' gradient dz): the roles of one buffer never overlap in time.
+  FeatureMap pool_logits(std::uint32_t b, std::uint32_t k, std::uint32_t n) const;
+  FeatureMap pool_exp_lo(std::uint32_t b, std::uint32_t k, std::uint32_t n) const;
+  FeatureMap pool_d_assignment(std::uint32_t b, std::uint32_t k, std::uint32_t n) const;
+  FeatureMap pool_d_logits(std::uint32_t b, std::uint32_t k, std::uint32_t n) const;
+  // OAFilter's maps, B×C×K or B×K×C, by role: forward the mixed map t2 = t + unit2(t) (B×K×C);
+  // backward the gradients of v (B×C×K), t2 and t (B×K×C) and h (B×C×K).
+  FeatureMap oafilter_t2(std::uint32_t b, std::uint32_t c, std::uint32_t k) const;
+  FeatureMap oafilter_d_v(std::uint32_t b, std::uint32_t c, std::uint32_t k) const;
+  FeatureMap oafilter_d_t2(std::uint32_t b, std::uint32_t c, std::uint32_t k) const;
+  FeatureMap oafilter_d_t(std::uint32_t b, std::uint32_t c, std::uint32_t k) const;
+  FeatureMap oafilter_d_h(std::uint32_t b, std::uint32_t c, std::uint32_t k) const;
+
   std::uint64_t bytes() const;
+
+ private:
+  rt::Buffer pool_first_, pool_second_;           // pool_logits / pool_d_logits, pool_exp_lo / dS
+  rt::Buffer oafilter_first_, oafilter_maps_[3];  // t2 / d_v, then d_t2, d_t, d_h
 };
 
 }  // namespace oanet::layers

@@ -142,7 +142,7 @@ std::size_t select_device(const std::vector<DeviceInfo>& devices, const std::str
   for (const auto& d : devices) names += detail::concat("\n  ", d.index, ": ", d.name);
   throw DeviceUnavailable(detail::concat("OANET_DEVICE=", selector,
                                          " matches no Vulkan device; use an index or a part of "
-                                         "a name from this list (oanet devices):",
+                                         "a name from this list:",
                                          names));
 }
 

@@ -5,9 +5,9 @@
 // write-after-write on overlapping bytes), so independent dispatches run back to back.
 //
 //   rt::Graph g(ctx);
-//   g.dispatch({ShaderId::fill_constant, {64, 1, 1}},            // kernel + local size
+//   g.dispatch({ShaderId::peak_fma, {64, 1, 1}},                 // kernel + local size
 //              {rt::writes(y)},                                   // bindings, in binding order
-//              FillPush{n, 1.0f}, {rt::groups_for(n, 64)});       // push constants, group counts
+//              Push{iterations, seed}, {groups});                 // push constants, group counts
 //   g.host_step([&] { solve(host_buffer.mapped()); },            // ends segment 1
 //               {rt::reads(host_buffer), rt::writes(host_out)});  // HostShared buffers only
 //   g.dispatch(...);                                              // segment 2

@@ -1,4 +1,5 @@
-// A compute kernel: one embedded shader (shaders/<stem>.comp) with specialization constants.
+// A compute kernel: one embedded shader (shaders/<owner>/<stem>.comp) with specialization
+// constants.
 // Specialization-constant convention for every shader in shaders/:
 //   constant_id 0, 1, 2 = local_size_x, y, z (layout(local_size_x_id = 0, ...) in the shader);
 //   constant_id 3 + i   = constants[i] (tile sizes, transposes, op selectors: see the shader).

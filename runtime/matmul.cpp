@@ -92,13 +92,13 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   const MatmulPush push{op.m,       op.n,       op.k,        lda,         ldb,
                         ldc,        op.batch_stride_a, op.batch_stride_b, stride_c,
                         op.offset_a, op.offset_b, op.offset_c, op.offset_bias, op.beta};
-  OANET_CHECK(!op.column_divisor == !op.b_low && (!op.column_divisor || (op.compensated && !bias)),
+  OANET_CHECK(!op.column_divisor == !op.b_lo && (!op.column_divisor || (op.compensated && !bias)),
               "matmul: a column divisor comes with B's low half, compensated accumulation and no "
               "bias");
   if (op.column_divisor) {
     check_fits("column divisor", 0, 2 * op.n, op.batch, 2 * op.n, *op.column_divisor);
     check_fits("B low half", op.offset_b, op.batch_stride_b, op.batch, extent(b_rows, b_cols, ldb),
-               *op.b_low);
+               *op.b_lo);
     OANET_CHECK(shared_bytes(cfg, true) <= graph.context().device().max_shared_memory_bytes,
                 "matmul config ", cfg.describe(), " with a split B needs ", shared_bytes(cfg, true),
                 " bytes of shared memory; ", graph.context().device().name, " has ",
@@ -116,7 +116,7 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   if (bias) bindings.push_back(reads(*bias));
   if (op.column_divisor) {
     bindings.push_back(reads(*op.column_divisor));
-    bindings.push_back(reads(*op.b_low));
+    bindings.push_back(reads(*op.b_lo));
   }
   const Groups groups{groups_for(op.n, cfg.wg_x * cfg.tn), groups_for(op.m, cfg.wg_y * cfg.tm),
                       op.batch};

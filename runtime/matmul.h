@@ -1,4 +1,4 @@
-// Recording the batched matmul kernel (shaders/matmul.comp, matmul_bias with a bias):
+// Recording the batched matmul kernel (shaders/runtime/matmul.comp, matmul_bias with a bias):
 //   C[b] = op(A[b]) · op(B[b]) + beta · C[b]  (+ bias[m]),   b < batch
 // with op(A) M×K, op(B) K×N, C M×N, row-major, float32. A 1×1 convolution of a batch of samples is
 // one call: A = W (C_out×C_in, batch_stride_a = 0), B = X (C_in×N per sample), C = Y.
@@ -30,15 +30,15 @@ struct MatmulOp {
   // beta·C inside the sum, rounded once: close to a double dot product), for results whose
   // rounding later computations amplify.
   bool compensated = false;
-  // Both or neither (requires compensated, no bias): B's low half (laid out like B: the product
-  // is op(A)·op(B + B_lo)), and batch × N float pairs (hi, lo) by which column n of entry b is
-  // divided after the accumulation (the split softmax exponentials and their normalizer, divided
-  // once).
-  const BufferRange* b_low = nullptr;
+  // A ratio of float pairs, both or neither (compensated, no bias): B given as an unevaluated pair
+  // B + B_lo (|b_lo| laid out like B), and batch × N float pairs d (hi, lo) dividing column n of
+  // entry b after the accumulation: C = op(A)·op(B + B_lo) / d, rounded once. For operands
+  // carried in twice float's precision whose normalizer is applied after the product.
+  const BufferRange* b_lo = nullptr;
   const BufferRange* column_divisor = nullptr;
 };
 
-// The tile configuration; see shaders/matmul.comp. bk = 0 is register-blocked.
+// The tile configuration; see shaders/runtime/matmul.comp. bk = 0 is register-blocked.
 struct MatmulConfig {
   std::uint32_t wg_x = 16, wg_y = 8;  // invocations per workgroup
   std::uint32_t tm = 4, tn = 4;       // outputs per invocation
@@ -56,7 +56,7 @@ MatmulConfig shared_tiled_config(const DeviceInfo& device);      // 16x16 workgr
 // Throws unless |config| fits |device| (invocations, workgroup size, shared memory).
 void check_matmul_config(const MatmulConfig& config, const DeviceInfo& device);
 
-// The push-constant block of shaders/matmul.comp, in its declaration order.
+// The push-constant block of shaders/runtime/matmul.comp, in its declaration order.
 struct MatmulPush {
   std::uint32_t m, n, k;
   std::uint32_t lda, ldb, ldc;

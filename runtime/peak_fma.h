@@ -1,4 +1,4 @@
-// The device-ceiling kernel (shaders/peak_fma.comp): |groups| workgroups of |local| invocations
+// The device-ceiling kernel (shaders/runtime/peak_fma.comp): |groups| workgroups of |local| invocations
 // each run 8 independent vec4 FMA chains for |iterations| steps and store one value per
 // invocation into |y| (local × groups floats), so nothing is optimised away.
 #pragma once

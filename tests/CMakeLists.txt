@@ -21,7 +21,7 @@ function(oanet_test_suite folder)
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE oanet_test_support ${ARG_LIBS} GTest::gtest_main)
   # Vulkan suites run under VK_LAYER_KHRONOS_validation with synchronization validation
-  # (runtime/context.h); tests/runtime/vulkan_test_context.h fails a test on any message.
+  # (runtime/context.h); tests/support/vulkan_test_context.h fails a test on any message.
   set(environment "")
   if(ARG_LABEL STREQUAL "vulkan")
     set(environment ENVIRONMENT OANET_VALIDATION=1)
@@ -35,7 +35,7 @@ oanet_test_suite(geometry  LABEL cpu    LIBS oanet_geometry oanet_reference)  # 
 oanet_test_suite(reference LABEL cpu    LIBS oanet_reference)
 oanet_test_suite(dataset   LABEL cpu    LIBS oanet_data oanet_eval)
 oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
-oanet_test_suite(gpu       LABEL vulkan LIBS oanet_layers oanet_reference)
+oanet_test_suite(layers    LABEL vulkan LIBS oanet_layers oanet_reference)
 oanet_test_suite(cli       LABEL cpu    LIBS oanet_core)
 oanet_test_suite(train     LABEL cpu    LIBS oanet_train oanet_layers)  # Vulkan test skips without a device
 if(TARGET test_train)

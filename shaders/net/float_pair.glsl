@@ -6,7 +6,7 @@
 #ifndef OANET_FLOAT_PAIR_GLSL
 #define OANET_FLOAT_PAIR_GLSL
 
-#include "net/compensated.glsl"
+#include "common/compensated.glsl"
 
 vec2 pair_add(vec2 a, vec2 b) {
   const vec2 s = two_sum(a.x, b.x);

@@ -6,7 +6,7 @@
 #ifndef OANET_WORKGROUP_SUM_GLSL
 #define OANET_WORKGROUP_SUM_GLSL
 
-#include "net/compensated.glsl"
+#include "common/compensated.glsl"
 
 shared vec4 wg_sum_scratch[WG];  // one partial per invocation
 

@@ -8,7 +8,7 @@
 #include "runtime/context.h"
 #include "runtime/device_info.h"
 #include "runtime/errors.h"
-#include "tests/runtime/vulkan_test_context.h"
+#include "tests/support/vulkan_test_context.h"
 
 namespace oanet::test {
 namespace {

@@ -2,14 +2,15 @@
 // barrier caught by synchronization validation.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <vector>
 
 #include "host/core/error.h"
-#include "runtime/elementwise.h"
 #include "runtime/graph.h"
 #include "runtime/hazard_tracker.h"
 #include "runtime/matmul.h"
-#include "tests/runtime/vulkan_test_context.h"
+#include "runtime/peak_fma.h"
+#include "tests/support/vulkan_test_context.h"
 #include "tests/support/compare.h"
 
 namespace oanet::test {
@@ -17,22 +18,30 @@ namespace {
 
 using rt::ShaderId;
 
-struct FillPush {
-  std::uint32_t n;
-  float value;
+// The graph is exercised with the runtime's own kernels: shaders/runtime/peak_fma.comp (one
+// binding, an 8-byte push block) for dispatch checks, fills and copies for hazards, and the matmul.
+struct PeakFmaPush {
+  std::uint32_t iterations;
+  float seed;
 };
 
 constexpr std::uint32_t kLocal = 64;
 
+rt::KernelSpec peak_fma_kernel(std::uint32_t local = kLocal) {
+  return {ShaderId::peak_fma, {local, 1, 1}};
+}
+
+// Every word of the first n floats of |y| = |value|.
 void record_fill(rt::Graph& g, const rt::Buffer& y, std::uint32_t n, float value) {
-  g.dispatch({ShaderId::fill_constant, {kLocal, 1, 1}}, {rt::writes(y)}, FillPush{n, value},
-             {rt::groups_for(n, kLocal)});
+  std::uint32_t word;
+  std::memcpy(&word, &value, sizeof word);
+  g.fill(rt::float_range(y, 0, n), word);
 }
 
 class GraphTest : public VulkanTest {};
 
-TEST_F(GraphTest, FillDispatchWritesEveryElementAndNoMore) {
-  const std::uint32_t n = 1000;  // not a multiple of the local size
+TEST_F(GraphTest, FillWritesEveryElementAndNoMore) {
+  const std::uint32_t n = 1000;
   rt::Buffer y = ctx().allocate_array<float>(n + 8);
   ctx().upload(y, std::vector<float>(n + 8, -1.0f));
   rt::Graph g(ctx());
@@ -76,12 +85,17 @@ TEST_F(GraphTest, MissingBarrierIsReportedBySynchronizationValidation) {
   EXPECT_TRUE(hazard) << messages.size() << " messages, none a SYNC-HAZARD";
 }
 
-// y = x + 1, applied |times| times in place: only correct if each dispatch waits for the last.
+// x = 1·ones + x (a 1×1·1×n matmul with beta 1), applied |times| times in place: only correct if
+// each dispatch waits for the last. |ones| holds at least n ones.
 void record_increments(rt::Graph& g, const rt::Buffer& x, const rt::Buffer& ones, std::uint32_t n,
                        int times) {
+  rt::MatmulOp op;
+  op.m = 1;
+  op.k = 1;
+  op.n = n;
+  op.beta = 1.0f;
   for (int i = 0; i < times; ++i)
-    rt::record_elementwise(g, rt::ElementwiseOp::Axpby, n, rt::whole(x), rt::whole(ones),
-                           rt::whole(x), 1.0f, 1.0f);
+    rt::record_matmul(g, op, rt::float_range(ones, 0, 1), rt::whole(ones), rt::whole(x));
 }
 
 TEST_F(GraphTest, DependentDispatchesRunInOrder) {
@@ -97,7 +111,7 @@ TEST_F(GraphTest, DependentDispatchesRunInOrder) {
 }
 
 TEST_F(GraphTest, ReplayWithFreshInputsGivesFreshResults) {
-  // y = W·x + bias, then z = relu(y): recorded once, replayed with three different inputs.
+  // y = W·x + bias, then z = y (a copy node): recorded once, replayed with three different inputs.
   const std::uint32_t c_out = 19, c_in = 23, points = 157;
   const auto w = random_vector<float>(c_out * c_in, 1), bias = random_vector<float>(c_out, 2);
   rt::Buffer w_buf = ctx().allocate_array<float>(w.size()), b_buf = ctx().allocate_array<float>(c_out);
@@ -113,8 +127,7 @@ TEST_F(GraphTest, ReplayWithFreshInputsGivesFreshResults) {
   op.n = points;
   const rt::BufferRange bias_range = rt::whole(b_buf);
   rt::record_matmul(g, op, rt::whole(w_buf), rt::whole(x_buf), rt::whole(y_buf), &bias_range);
-  rt::record_elementwise(g, rt::ElementwiseOp::Relu, c_out * points, rt::whole(y_buf),
-                         rt::whole(y_buf), rt::whole(z_buf));
+  g.copy(rt::whole(y_buf), rt::whole(z_buf));
   for (std::uint32_t replay = 0; replay < 3; ++replay) {
     const auto x = random_vector<float>(c_in * points, 100 + replay);
     ctx().upload(x_buf, x);
@@ -124,7 +137,7 @@ TEST_F(GraphTest, ReplayWithFreshInputsGivesFreshResults) {
       for (std::uint32_t p = 0; p < points; ++p) {
         double acc = bias[m];
         for (std::uint32_t k = 0; k < c_in; ++k) acc += double(w[m * c_in + k]) * x[k * points + p];
-        expected[m * points + p] = std::max(acc, 0.0);
+        expected[m * points + p] = acc;
       }
     // float32 dot products of 23 terms: 1e-5 relative to max|z| (see test_matmul.cpp).
     EXPECT_LE(relative_error(ctx().download<float>(z_buf), expected), 1e-5) << "replay " << replay;
@@ -133,19 +146,16 @@ TEST_F(GraphTest, ReplayWithFreshInputsGivesFreshResults) {
 }
 
 TEST_F(GraphTest, HostStepRunsBetweenSegmentsOnEveryReplay) {
-  // Segment 1 fills h with v; the host step writes h2 = 10·h; segment 2 copies h2 into out.
+  // Segment 1 copies v into h; the host step writes h2 = 10·h; segment 2 copies h2 into out.
   const std::uint32_t n = 64;
   rt::Buffer h = ctx().allocate_array<float>(n, rt::BufferUsage::HostShared);
   rt::Buffer h2 = ctx().allocate_array<float>(n, rt::BufferUsage::HostShared);
   rt::Buffer out = ctx().allocate_array<float>(n);
   rt::Buffer value = ctx().allocate_array<float>(n, rt::BufferUsage::HostShared);
-  rt::Buffer zeros = ctx().allocate_array<float>(n);
-  ctx().upload(zeros, std::vector<float>(n, 0.0f));
   int steps = 0;
   rt::Graph g(ctx());
-  // h = value + 0 (value changes per replay on the host, like a fresh input)
-  rt::record_elementwise(g, rt::ElementwiseOp::Axpby, n, rt::whole(value), rt::whole(zeros),
-                         rt::whole(h));
+  // h = value (value changes per replay on the host, like a fresh input)
+  g.copy(rt::whole(value), rt::whole(h));
   g.host_step(
       [&] {
         const float* in = static_cast<const float*>(h.mapped());
@@ -184,30 +194,27 @@ TEST_F(GraphTest, HostStepOnADeviceBufferIsAnError) {
 TEST_F(GraphTest, WrongBindingCountOrOversizedPushIsAnError) {
   rt::Buffer y = ctx().allocate(64);
   rt::Graph g(ctx());
-  EXPECT_THROW(g.dispatch({ShaderId::fill_constant, {kLocal, 1, 1}}, {rt::writes(y), rt::reads(y)},
-                          FillPush{16, 0.0f}, {1}),
+  EXPECT_THROW(g.dispatch(peak_fma_kernel(), {rt::writes(y), rt::reads(y)}, PeakFmaPush{1, 0.0f},
+                          {1}),
                oanet::Error);
   struct Huge {
     std::uint32_t words[40];
   };
-  EXPECT_THROW(g.dispatch({ShaderId::fill_constant, {kLocal, 1, 1}}, {rt::writes(y)}, Huge{}, {1}),
-               oanet::Error);
-  EXPECT_THROW(g.dispatch({ShaderId::fill_constant, {100000, 1, 1}}, {rt::writes(y)},
-                          FillPush{16, 0.0f}, {1}),
+  EXPECT_THROW(g.dispatch(peak_fma_kernel(), {rt::writes(y)}, Huge{}, {1}), oanet::Error);
+  EXPECT_THROW(g.dispatch(peak_fma_kernel(100000), {rt::writes(y)}, PeakFmaPush{1, 0.0f}, {1}),
                oanet::Error);
 }
 
 TEST_F(GraphTest, PipelinesAreCreatedOncePerSpecialization) {
   rt::Buffer y = ctx().allocate_array<float>(256);
   rt::Graph first(ctx());
-  record_fill(first, y, 256, 1.0f);
+  rt::record_peak_fma(first, y, kLocal, 4, 1, 1.0f);
   const std::size_t pipelines = ctx().pipelines().size();
   rt::Graph second(ctx());
-  record_fill(second, y, 256, 2.0f);  // same shader and constants, other push constants
-  record_fill(second, y, 128, 3.0f);
+  rt::record_peak_fma(second, y, kLocal, 4, 2, 2.0f);  // same shader and constants, other push
+  rt::record_peak_fma(second, y, kLocal, 2, 3, 3.0f);
   EXPECT_EQ(ctx().pipelines().size(), pipelines);
-  second.dispatch({ShaderId::fill_constant, {kLocal / 2, 1, 1}}, {rt::writes(y)},
-                  FillPush{256, 4.0f}, {rt::groups_for(256, kLocal / 2)});
+  rt::record_peak_fma(second, y, kLocal / 2, 8, 1, 4.0f);
   EXPECT_EQ(ctx().pipelines().size(), pipelines + 1);  // another local size: another pipeline
 }
 
@@ -216,9 +223,9 @@ TEST_F(GraphTest, BindingLargerThanMaxStorageBufferRangeIsRefused) {
   if (limit >= (std::uint64_t{1} << 31)) GTEST_SKIP() << "limit " << limit << " too large to test";
   rt::Buffer big = ctx().allocate(limit + 16);  // never touched: no pages are committed
   rt::Graph g(ctx());
-  EXPECT_THROW(record_fill(g, big, 16, 0.0f), oanet::Error);
-  EXPECT_NO_THROW(g.dispatch({ShaderId::fill_constant, {kLocal, 1, 1}},
-                             {rt::writes(rt::range(big, 0, limit))}, FillPush{16, 0.0f}, {1}));
+  EXPECT_THROW(rt::record_peak_fma(g, big, kLocal, 1, 1, 0.0f), oanet::Error);
+  EXPECT_NO_THROW(g.dispatch(peak_fma_kernel(), {rt::writes(rt::range(big, 0, limit))},
+                             PeakFmaPush{1, 0.0f}, {1}));
 }
 
 TEST_F(GraphTest, ProfileGivesOneTimingPerNode) {
@@ -227,13 +234,13 @@ TEST_F(GraphTest, ProfileGivesOneTimingPerNode) {
   rt::GraphOptions options;
   options.profile = true;
   rt::Graph g(ctx(), options);
-  record_fill(g, a, n, 1.0f);
+  rt::record_peak_fma(g, a, kLocal, n / kLocal, 1, 1.0f);
   g.copy(rt::whole(a), rt::whole(b), "copy a to b");
   g.run();
   if (!g.profiling()) GTEST_SKIP() << "device has no compute timestamps";
   const auto timings = g.timings();
   ASSERT_EQ(timings.size(), 2u);
-  EXPECT_EQ(timings[0].label, "fill_constant");
+  EXPECT_EQ(timings[0].label, "peak_fma");
   EXPECT_EQ(timings[1].label, "copy a to b");
   for (const auto& t : timings) EXPECT_GE(t.milliseconds, 0.0);
 }

@@ -11,7 +11,7 @@
 
 #include "host/core/error.h"
 #include "runtime/matmul.h"
-#include "tests/runtime/vulkan_test_context.h"
+#include "tests/support/vulkan_test_context.h"
 #include "tests/support/compare.h"
 
 namespace oanet::test {

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "runtime/matmul.h"
-#include "tests/runtime/vulkan_test_context.h"
+#include "tests/support/vulkan_test_context.h"
 #include "tests/support/compare.h"
 
 namespace oanet::test {
@@ -106,7 +106,7 @@ double run_max_ulp_error(rt::Context& ctx, const Problem& p, bool compensated,
   const rt::BufferRange bias_range = rt::whole(bias), b_lo_range = rt::whole(b_lo);
   const rt::BufferRange divisor_range = rt::whole(divisor);
   if (p.divided) {
-    op.b_low = &b_lo_range;
+    op.b_lo = &b_lo_range;
     op.column_divisor = &divisor_range;
   }
   rt::Graph g(ctx);

@@ -8,7 +8,7 @@
 #include "runtime/context.h"
 #include "runtime/errors.h"
 #include "runtime/graph.h"
-#include "tests/runtime/vulkan_test_context.h"
+#include "tests/support/vulkan_test_context.h"
 #include "tests/support/compare.h"
 
 namespace oanet::test {

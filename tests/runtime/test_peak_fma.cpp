@@ -8,14 +8,14 @@
 #include <vector>
 
 #include "runtime/peak_fma.h"
-#include "tests/runtime/vulkan_test_context.h"
+#include "tests/support/vulkan_test_context.h"
 
 namespace oanet::test {
 namespace {
 
 class PeakFmaTest : public VulkanTest {};
 
-// y[id] of shaders/peak_fma.comp, in double.
+// y[id] of shaders/runtime/peak_fma.comp, in double.
 double peak_fma_expected(std::uint32_t id, std::uint32_t iterations, double seed) {
   const double x = seed + double(id & 7u) * 1e-3;
   double total = 0.0;

@@ -9,7 +9,7 @@
 #include "host/train/trainer.h"
 #include "layers/vulkan_backend.h"
 #include "runtime/errors.h"
-#include "tests/runtime/vulkan_test_context.h"
+#include "tests/support/vulkan_test_context.h"
 #include "tests/train/train_test_util.h"
 
 namespace oanet {

@@ -1,7 +1,7 @@
 // `oanet bench matmul`: median GFLOP/s of the Vulkan matmul (the device's selected tile
 // configuration and the other variant) and of Eigen on the CPU, in the same run, for the 1×1
 // convolution shapes W (M×K) · X (K×N): 128×128×2000 and 500×500×128; plus the device's FMA
-// ceiling (shaders/peak_fma.comp) and the fraction of it the matmul reaches.
+// ceiling (shaders/runtime/peak_fma.comp) and the fraction of it the matmul reaches.
 // Times are wall clock around Graph::run (submit + wait, ~50 µs, included), after one warm-up.
 #include <Eigen/Dense>
 #include <algorithm>
@@ -80,7 +80,7 @@ double eigen_gflops(const rt::MatmulOp& op, int repeats) {
   return rt::matmul_flops(op) / median_seconds(repeats, [&] { c.noalias() = a * b; }) * 1e-9;
 }
 
-// GFLOP/s of shaders/peak_fma.comp: 64 FLOPs per invocation per iteration.
+// GFLOP/s of shaders/runtime/peak_fma.comp: 64 FLOPs per invocation per iteration.
 double device_ceiling_gflops(rt::Context& ctx, int repeats) {
   const std::uint32_t local = std::min<std::uint32_t>(64, ctx.device().max_workgroup_invocations);
   const std::uint32_t groups = 256, iterations = 2048;

@@ -1,0 +1,45 @@
+#version 450
+// Layer: channel concatenation and residuals: layers/pointwise_ops.cpp; CPU reference
+//   host/reference/pointwise.cpp.
+// Channel concatenation as a slice copy between feature maps with different channel counts:
+//   dst[b, dst_offset + c, i] (+)= src[b, src_offset + c, i]   for c < channels, i < L
+// Forward of concat: each part copied into its channel range of the result. Backward: the same
+// kernel with the roles swapped (a slice of the result's gradient added into the part's
+// gradient). With channels = all of them it is a whole-tensor copy (ACCUMULATE = 0) or add
+// (ACCUMULATE = 1), the residual identity shortcut. One invocation per element copied.
+// Bindings:
+//   0 src  B×Cs×L
+//   1 dst  B×Cd×L
+layout(constant_id = 0) const uint WG = 256;
+layout(constant_id = 3) const uint ACCUMULATE = 0;
+layout(local_size_x_id = 0) in;
+
+layout(set = 0, binding = 0) readonly buffer Src { float src[]; };
+layout(set = 0, binding = 1) buffer Dst { float dst[]; };
+
+layout(push_constant) uniform Push {
+  uint batch;         // B
+  uint channels;      // channels copied
+  uint len;           // L
+  uint src_channels;  // Cs
+  uint src_offset;
+  uint dst_channels;  // Cd
+  uint dst_offset;
+} pc;
+
+void main() {
+  const uint idx = gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * WG;
+  const uint per_sample = pc.channels * pc.len;
+  if (idx >= pc.batch * per_sample) return;
+  const uint b = idx / per_sample;
+  const uint r = idx - b * per_sample;
+  const uint c = r / pc.len;
+  const uint i = r - c * pc.len;
+  const uint s = (b * pc.src_channels + pc.src_offset + c) * pc.len + i;
+  const uint d = (b * pc.dst_channels + pc.dst_offset + c) * pc.len + i;
+  if (ACCUMULATE == 1u) {
+    dst[d] += src[s];
+  } else {
+    dst[d] = src[s];
+  }
+}

@@ -1,0 +1,56 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Layer: DiffPool (diff_pool): layers/diff_pool_layer.cpp; CPU reference
+//   host/reference/diff_pool.cpp; docs/derivations/diff_pool.md.
+// DiffPool's softmax over the points (PyTorch dim 2): for each row r = (b, k) of length L,
+//   s[r, i] = e[r, i] / Σ_i e[r, i],   e[r, i] = exp(z[r, i] − max_i z[r, ·])
+// One workgroup per row; deterministic tree max and sum.
+// For the pooling product (matmul_compensated_divided), which takes the unnormalized e and divides
+// once, e is also returned as a float pair, z ← hi and e_lo ← lo (exp_of_difference: e to ~2⁻³⁴),
+// with the normalizer Σ e as a float pair too (compensated): rounding s = e/Σe, or e itself, before multiplying costs
+// the accuracy later stages need (docs/architecture.md). s is what the backward uses.
+// Bindings:
+//   0 z     R×L (R = B·K rows, contiguous); hi of e on return
+//   1 s     R×L   output
+//   2 norm  R×2   output, Σ_i e[r, i] as hi, lo
+//   3 e_lo  R×L   output, lo of e
+layout(constant_id = 0) const uint WG = 64;
+layout(local_size_x_id = 0) in;
+
+layout(set = 0, binding = 0) buffer Z { float z[]; };
+layout(set = 0, binding = 1) writeonly buffer S { float s[]; };
+layout(set = 0, binding = 2) writeonly buffer Norm { float norm[]; };
+layout(set = 0, binding = 3) writeonly buffer ELow { float e_lo[]; };
+
+#include "net/activations.glsl"
+
+layout(push_constant) uniform Push {
+  uint len;     // L
+} pc;
+
+#include "net/workgroup_sum.glsl"
+
+void main() {
+  const uint base = gl_WorkGroupID.x * pc.len;
+  const uint lid = gl_LocalInvocationID.x;
+  float m = -3.402823466e38;
+  for (uint i = lid; i < pc.len; i += WG) m = max(m, z[base + i]);
+  m = workgroup_max(m);
+  // Compensated partial sums (sum, accumulated error) of the pairs; both go through the
+  // error-free tree.
+  vec2 sum = vec2(0.0);
+  for (uint i = lid; i < pc.len; i += WG) sum = dot2_add(sum, exp_of_difference(z[base + i], m));
+  const vec2 total = workgroup_sum_pair(sum);
+  const vec2 full = fast_two_sum(total.x, total.y);
+  const float inv = 1.0 / full.x;
+  for (uint i = lid; i < pc.len; i += WG) {
+    const vec2 e = exp_of_difference(z[base + i], m);
+    s[base + i] = e.x * inv;
+    z[base + i] = e.x;
+    e_lo[base + i] = e.y;
+  }
+  if (lid == 0u) {
+    norm[2u * gl_WorkGroupID.x] = full.x;
+    norm[2u * gl_WorkGroupID.x + 1u] = full.y;
+  }
+}

@@ -1,0 +1,36 @@
+#version 450
+// Layer: DiffUnpool (diff_unpool): layers/diff_unpool_layer.cpp; CPU reference
+//   host/reference/diff_unpool.cpp; docs/derivations/diff_unpool.md.
+// Backward of diff_unpool_softmax_forward: dz[b, k, n] = s[b, k, n] · (ds[b, k, n] − Σ_j s[b, j, n] ds[b, j, n]).
+// One invocation per column (b, n), summing over k in order (deterministic). Overwrites dz.
+// Bindings:
+//   0 s   B×K×N
+//   1 ds  B×K×N
+//   2 dz  B×K×N   output
+layout(constant_id = 0) const uint WG = 64;
+layout(local_size_x_id = 0) in;
+
+layout(set = 0, binding = 0) readonly buffer S { float s[]; };
+layout(set = 0, binding = 1) readonly buffer Ds { float ds[]; };
+layout(set = 0, binding = 2) writeonly buffer Dz { float dz[]; };
+
+layout(push_constant) uniform Push {
+  uint batch;     // B
+  uint clusters;  // K
+  uint points;    // N
+} pc;
+
+void main() {
+  const uint col = gl_GlobalInvocationID.x;
+  if (col >= pc.batch * pc.points) return;
+  const uint b = col / pc.points;
+  const uint base = b * pc.clusters * pc.points + (col - b * pc.points);
+  float dot_sds = 0.0;
+  for (uint k = 0u; k < pc.clusters; ++k) {
+    dot_sds += s[base + k * pc.points] * ds[base + k * pc.points];
+  }
+  for (uint k = 0u; k < pc.clusters; ++k) {
+    const uint idx = base + k * pc.points;
+    dz[idx] = s[idx] * (ds[idx] - dot_sds);
+  }
+}

@@ -1,0 +1,52 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Layer: DiffUnpool (diff_unpool): layers/diff_unpool_layer.cpp; CPU reference
+//   host/reference/diff_unpool.cpp; docs/derivations/diff_unpool.md.
+// DiffUnpool's softmax over the clusters (PyTorch dim 1): for each sample b and point n,
+//   s[b, k, n] = e[b, k, n] / Σ_k e[b, k, n],   e[b, k, n] = exp(z[b, k, n] − max_k z[b, ·, n])
+// One invocation per column (b, n), looping over k in order (deterministic); neighbouring
+// invocations read neighbouring addresses, so every step of the loop is a coalesced load.
+// As in diff_pool_softmax_forward.comp (and why), e is also returned as hi (in z) + lo (e_lo), with the
+// compensated normalizer Σ_k e as a float pair, for the unpooling product to divide once.
+// Bindings:
+//   0 z     B×K×N; hi of e on return
+//   1 s     B×K×N   output
+//   2 norm  B×N×2   output, Σ_k e[b, k, n] as hi, lo
+//   3 e_lo  B×K×N   output, lo of e
+layout(constant_id = 0) const uint WG = 64;
+layout(local_size_x_id = 0) in;
+
+layout(set = 0, binding = 0) buffer Z { float z[]; };
+layout(set = 0, binding = 1) writeonly buffer S { float s[]; };
+layout(set = 0, binding = 2) writeonly buffer Norm { float norm[]; };
+layout(set = 0, binding = 3) writeonly buffer ELow { float e_lo[]; };
+
+#include "net/activations.glsl"
+
+layout(push_constant) uniform Push {
+  uint batch;     // B
+  uint clusters;  // K
+  uint points;    // N
+} pc;
+
+void main() {
+  const uint col = gl_GlobalInvocationID.x;
+  if (col >= pc.batch * pc.points) return;
+  const uint b = col / pc.points;
+  const uint base = b * pc.clusters * pc.points + (col - b * pc.points);
+  float m = -3.402823466e38;
+  for (uint k = 0u; k < pc.clusters; ++k) m = max(m, z[base + k * pc.points]);
+  vec2 sum = vec2(0.0);  // compensated (sum, accumulated error) of the pairs
+  for (uint k = 0u; k < pc.clusters; ++k)
+    sum = dot2_add(sum, exp_of_difference(z[base + k * pc.points], m));
+  const vec2 full = fast_two_sum(sum.x, sum.y);
+  const float inv = 1.0 / full.x;
+  for (uint k = 0u; k < pc.clusters; ++k) {
+    const vec2 e = exp_of_difference(z[base + k * pc.points], m);
+    s[base + k * pc.points] = e.x * inv;
+    z[base + k * pc.points] = e.x;
+    e_lo[base + k * pc.points] = e.y;
+  }
+  norm[2u * col] = full.x;
+  norm[2u * col + 1u] = full.y;
+}

@@ -1,0 +1,190 @@
+// The [InstanceNorm →] BatchNorm → ReLU chain on the GPU (layers/norm_ops) against the CPU
+// reference's instance_norm / batch_norm / relu, forward in training and eval mode (with the
+// running-statistics update) and backward, on shapes that are not multiples of the workgroup size.
+//
+// Tolerances: the forward output within 1 ulp of the CPU reference's float path (pair
+// statistics and pair arithmetic, every result rounded once where the reference rounds), and
+// relative to the double path (max|gpu − ref| / max|ref|) 1e-6: the InstanceNorm output rounded
+// to float (2⁻²⁴) times the BatchNorm's gain. Running statistics 2e-5 (updated from the float
+// statistics). Backward 1e-4 (float statistics, three nested mean subtractions cancel about one
+// more decimal digit than the forward's 2e-5 of float32 statistics).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <limits>
+
+#include "host/reference/batch_norm.h"
+#include "host/reference/instance_norm.h"
+#include "host/reference/pointwise.h"
+#include "layers/norm_ops.h"
+#include "tests/layers/gpu_test_support.h"
+
+namespace oanet::test {
+namespace {
+
+constexpr double kForwardTolerance = 1e-6;
+
+using reference::FeatureShape;
+
+struct Shape {
+  std::uint32_t batch, channels, length;
+  bool instance_norm;
+};
+
+class NormKernels : public GpuLayerTest, public ::testing::WithParamInterface<Shape> {};
+
+struct ReferenceChain {
+  std::vector<double> normalized, in_rstd, xhat, bn_rstd, out;
+};
+
+ReferenceChain reference_forward(const std::vector<double>& x, const FeatureShape& s,
+                                 bool instance_norm, const std::vector<double>& gamma,
+                                 const std::vector<double>& beta, std::vector<double>& rm,
+                                 std::vector<double>& rv, bool training) {
+  ReferenceChain r;
+  r.normalized = x;
+  if (instance_norm) {
+    r.in_rstd.resize(s.batch * s.channels);
+    reference::instance_norm_forward(r.normalized.data(), r.in_rstd.data(), x.data(), s);
+  }
+  r.xhat.resize(s.size());
+  r.bn_rstd.resize(s.channels);
+  r.out.resize(s.size());
+  reference::BatchNormTensors<double> bn{gamma.data(), beta.data(), rm.data(), rv.data()};
+  reference::batch_norm_forward(r.out.data(), r.xhat.data(), r.bn_rstd.data(),
+                                r.normalized.data(), bn, s, training);
+  reference::relu_forward(r.out.data(), r.out.data(), s.size());
+  return r;
+}
+
+// The chain in the CPU reference's float path, from the same float inputs.
+std::vector<float> float_reference_forward(const std::vector<double>& x, const FeatureShape& s,
+                                           bool instance_norm, const std::vector<double>& gamma,
+                                           const std::vector<double>& beta,
+                                           std::vector<float>& rm, std::vector<float>& rv,
+                                           bool training) {
+  std::vector<float> in(x.begin(), x.end()), normalized = in, rstd(s.batch * s.channels);
+  if (instance_norm) reference::instance_norm_forward(normalized.data(), rstd.data(), in.data(), s);
+  const std::vector<float> g(gamma.begin(), gamma.end()), b(beta.begin(), beta.end());
+  std::vector<float> xhat(s.size()), bn_rstd(s.channels), out(s.size());
+  reference::BatchNormTensors<float> bn{g.data(), b.data(), rm.data(), rv.data()};
+  reference::batch_norm_forward(out.data(), xhat.data(), bn_rstd.data(), normalized.data(), bn, s,
+                                training);
+  reference::relu_forward(out.data(), out.data(), s.size());
+  return out;
+}
+
+// The largest distance in units in the last place between corresponding floats.
+std::int64_t max_ulp_distance(const std::vector<float>& a, const std::vector<float>& b) {
+  const auto ordered = [](float v) {  // floats as integers in their numeric order
+    std::int32_t i;
+    std::memcpy(&i, &v, sizeof i);
+    return i < 0 ? std::int64_t(std::numeric_limits<std::int32_t>::min()) - i : std::int64_t(i);
+  };
+  std::int64_t worst = 0;
+  for (std::size_t i = 0; i < b.size(); ++i)
+    worst = std::max(worst, std::abs(ordered(a[i]) - ordered(b[i])));
+  return worst;
+}
+
+// Kernels: channel_stats_forward, norm_relu_forward, norm_relu_backward_input,
+// norm_relu_backward_params.
+TEST_P(NormKernels, ForwardBackwardMatchReference) {
+  const Shape sh = GetParam();
+  const FeatureShape s{sh.batch, sh.channels, sh.length};
+  // Offset and scale the input so the statistics are not trivially 0 and 1.
+  const auto x = random_vector<double>(s.size(), 11, -3.0, 5.0);
+  const auto gamma = random_vector<double>(sh.channels, 12, 0.5, 1.5);
+  const auto beta = random_vector<double>(sh.channels, 13, -0.5, 0.5);
+  const auto rm0 = random_vector<double>(sh.channels, 14, -0.2, 0.2);
+  const auto rv0 = random_vector<double>(sh.channels, 15, 0.5, 2.0);
+  const auto dy = random_vector<double>(s.size(), 16);
+
+  for (bool training : {false, true}) {
+    SCOPED_TRACE(training ? "training" : "eval");
+    std::vector<double> rm = rm0, rv = rv0;
+    const ReferenceChain ref =
+        reference_forward(x, s, sh.instance_norm, gamma, beta, rm, rv, training);
+
+    rt::Buffer x_d = device(x), g_d = device(gamma), b_d = device(beta);
+    rt::Buffer rm_d = device(rm0), rv_d = device(rv0), y_d = zeros(s.size());
+    rt::Buffer dg_d = zeros(sh.channels), db_d = zeros(sh.channels);
+    rt::Buffer dy_d = device(dy), dx_d = zeros(s.size());
+    const layers::Norms norms =
+        sh.instance_norm ? layers::Norms::kInstanceAndBatch : layers::Norms::kBatch;
+    layers::NormChain chain{norms,
+                            {rt::whole(g_d), rt::whole(b_d), rt::whole(dg_d), rt::whole(db_d),
+                             rt::whole(rm_d), rt::whole(rv_d)}};
+    layers::NormStats stats =
+        layers::allocate_norm_stats(ctx(), sh.batch, sh.channels, norms);
+    const auto xm = map(x_d, sh.batch, sh.channels, sh.length);
+    rt::Graph g(ctx());
+    layers::Recorder r(g, tuning_, placeholder_);
+    layers::record_norm_relu_forward(r, chain, xm, stats, training,
+                                     map(y_d, sh.batch, sh.channels, sh.length));
+    if (training) {
+      layers::record_norm_relu_backward(r, chain, xm, stats,
+                                        map(dy_d, sh.batch, sh.channels, sh.length),
+                                        map(dx_d, sh.batch, sh.channels, sh.length), layers::Store::kOverwrite);
+    }
+    g.run();
+    const std::vector<float> y = host(y_d);
+    EXPECT_LE(relative_error(y, ref.out), kForwardTolerance);
+    // The CPU reference in float rounds t and y once each, as the kernels do from their pair
+    // statistics: the same floats, up to a last-place tie.
+    std::vector<float> rm_f(rm0.begin(), rm0.end()), rv_f(rv0.begin(), rv0.end());
+    const std::vector<float> y_cpu = float_reference_forward(x, s, sh.instance_norm, gamma, beta,
+                                                             rm_f, rv_f, training);
+    EXPECT_LE(max_ulp_distance(y, y_cpu), 1);
+    EXPECT_LE(relative_error(host(rm_d), rm), 2e-5);
+    EXPECT_LE(relative_error(host(rv_d), rv), 2e-5);
+    if (!training) continue;
+
+    std::vector<double> d = dy, dgamma(sh.channels, 0.0), dbeta(sh.channels, 0.0);
+    reference::relu_backward(d.data(), d.data(), ref.out.data(), s.size());
+    reference::batch_norm_backward(d.data(), dgamma.data(), dbeta.data(), d.data(),
+                                   ref.xhat.data(), ref.bn_rstd.data(), gamma.data(), s, true);
+    if (sh.instance_norm) {
+      reference::instance_norm_backward(d.data(), d.data(), ref.normalized.data(),
+                                        ref.in_rstd.data(), s);
+    }
+    EXPECT_LE(relative_error(host(dg_d), dgamma), 1e-4);
+    EXPECT_LE(relative_error(host(db_d), dbeta), 1e-4);
+    EXPECT_LE(relative_error(host(dx_d), d), 1e-4);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, NormKernels,
+                         ::testing::Values(Shape{1, 8, 37, true}, Shape{2, 13, 200, true},
+                                           Shape{2, 16, 5, true}, Shape{2, 11, 24, false},
+                                           Shape{1, 5, 129, false}));
+
+// The input-gradient kernel adds into dx when asked (a block input that also feeds a shortcut).
+TEST_F(GpuLayerTest, NormBackwardAccumulates) {
+  const std::uint32_t B = 2, C = 3, L = 41;
+  const auto x = random_vector<double>(B * C * L, 21);
+  const auto dy = random_vector<double>(B * C * L, 22);
+  const auto base = random_vector<double>(B * C * L, 23);
+  rt::Buffer x_d = device(x), dy_d = device(dy), g_d = device(std::vector<float>(C, 1.0f));
+  rt::Buffer b_d = device(std::vector<float>(C, 0.1f)), rm = zeros(C), rv = zeros(C);
+  rt::Buffer dg = zeros(C), db = zeros(C), dx1 = zeros(B * C * L), dx2 = device(base);
+  rt::Buffer y = zeros(B * C * L);
+  layers::NormChain chain{layers::Norms::kInstanceAndBatch,
+                          {rt::whole(g_d), rt::whole(b_d), rt::whole(dg), rt::whole(db),
+                           rt::whole(rm), rt::whole(rv)}};
+  layers::NormStats stats =
+      layers::allocate_norm_stats(ctx(), B, C, layers::Norms::kInstanceAndBatch);
+  layers::record_norm_relu_forward(rec(), chain, map(x_d, B, C, L), stats, true, map(y, B, C, L));
+  layers::record_norm_relu_backward(rec(), chain, map(x_d, B, C, L), stats, map(dy_d, B, C, L),
+                                    map(dx1, B, C, L), layers::Store::kOverwrite);
+  layers::record_norm_relu_backward(rec(), chain, map(x_d, B, C, L), stats, map(dy_d, B, C, L),
+                                    map(dx2, B, C, L), layers::Store::kAdd);
+  run();
+  const auto a = host(dx1), b = host(dx2);
+  std::vector<double> expected(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) expected[i] = double(a[i]) + base[i];
+  EXPECT_LE(relative_error(b, expected), 1e-6);
+}
+
+}  // namespace
+}  // namespace oanet::test

@@ -1,0 +1,73 @@
+// Parity of the Vulkan network with the published model on the fixtures
+// (../shared/fixtures/oanet-parity/README.md), through the same code the CPU reference is checked
+// with (host/reference/parity.h). The training-mode stage-0 activations are compared too (the
+// Vulkan network exposes them). The tiny fixture ships in tests/data; the default-size one
+// (C = 128, K = 500, N = 1000) runs when ../shared is present.
+//
+// Tolerances: the fixture's rule, 3 × the published code's own float32 error (never below 1e-6),
+// for every group of the tiny fixture. On the default fixture a group may instead stay within its
+// one-ulp noise floor (host/reference/parity_noise_floor.h: the largest error of the double
+// reference over 3 draws of the parameters moved one ulp): there the second stage amplifies the
+// first stage's E error ~10²× through the episym residual of a point near the epipole, and
+// eval/e_hat meets or misses the 3× rule by the luck of the rounding (one-ulp draws alone span
+// 1.5e-5 … 3.5e-5 against 2.4e-5; this network lands at 1.5e-5, matching the CPU reference's
+// float path module by module in stage 0, docs/architecture.md "Accuracy").
+// `oanet check-parity` reports the strict 3× verdict for every group.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "host/reference/parity.h"
+#include "host/reference/parity_noise_floor.h"
+#include "layers/vulkan_backend.h"
+#include "tests/support/vulkan_test_context.h"
+#include "tests/support/compare.h"
+
+namespace oanet::test {
+namespace {
+
+constexpr int kNoiseFloorDraws = 3;  // default fixture only (see above)
+
+// |strict|: every group to the fixture's 3× rule; otherwise to the larger of it and the group's
+// one-ulp noise floor.
+void check_fixture(rt::Context& context, const std::string& path, bool strict) {
+  using namespace reference;  // NOLINT: ParityFixture, ParityRun, kParityFloatFloor, …
+  const ParityFixture fixture = ParityFixture::load(path);
+  layers::VulkanBackend backend(fixture.config, context);
+  ParityRun run = run_backend_parity(backend, fixture);
+  // The step's forward ran from the fixture's state with lr 0: its stored module outputs are the
+  // training-mode activations of stage 0.
+  layers::VulkanNetwork& net = backend.network(static_cast<std::uint32_t>(fixture.batch.batch),
+                                               static_cast<std::uint32_t>(fixture.batch.points));
+  std::map<std::string, std::vector<double>> activations;
+  for (const std::string& module : kParityActivationModules) {
+    const std::vector<float> a = net.activation(0, module);
+    activations[module] = std::vector<double>(a.begin(), a.end());
+  }
+  run.activations = activations;
+  const auto groups = compare_parity(fixture, run, ParityPrecision::kFloat);
+  EXPECT_EQ(groups.size(), 6u + 2u * fixture.config.stages() + 1u);  // outputs, grads, running
+  const ParityNoiseFloor floor =
+      strict ? ParityNoiseFloor{} : parity_noise_floor(fixture, kNoiseFloorDraws);
+  for (const ParityGroup& g : groups) {
+    const double bound = strict ? g.tolerance : std::max(g.tolerance, floor.largest.at(g.name));
+    std::printf("  vulkan %-36s error %.3e  tolerance %.3e  bound %.3e  %s\n", g.name.c_str(),
+                g.error, g.tolerance, bound, g.passed ? "pass" : "over 3x");
+    EXPECT_TRUE(g.compared) << g.name;
+    EXPECT_LE(g.error, bound) << g.name;
+  }
+  EXPECT_EQ(backend.state().parameters, fixture.state.parameters) << "lr 0 moved a parameter";
+}
+
+TEST_F(VulkanTest, ParityTinyFixture) {
+  check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true);
+}
+
+TEST_F(VulkanTest, ParityDefaultFixtureWhenShared) {
+  const std::string path = shared_path("fixtures/oanet-parity/default_seed0_B2_N1000.h5");
+  if (path.empty()) GTEST_SKIP() << "../shared is not present";
+  check_fixture(ctx(), path, false);
+}
+
+}  // namespace
+}  // namespace oanet::test

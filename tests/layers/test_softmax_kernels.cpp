@@ -1,0 +1,98 @@
+// The pooling softmaxes (layers/pointwise_ops: over the points for DiffPool, over the clusters for
+// DiffUnpool) against exact exponentials: the split e = hi + lo and the normalizer pair the
+// pooling products take, and the rounded s the backward takes. Logits spread over [−30, 30] with
+// some far below the maximum (e underflows), on lengths that are not multiples of the workgroup.
+//
+// Tolerances (relative, per element): e = hi + lo 2e-9 (exp_of_difference: ~2⁻³⁰, where plain
+// float e^(z − m) errs by up to |z − m|·2⁻²⁴ ≈ 4e-6 here); normalizer 1e-9; s 2.5e-7 (hi·(1/Σ),
+// two roundings). Where the exact e is below 1e-30 only |hi + lo| ≤ 1e-30 is asked (the float
+// range ends there).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "layers/diff_pool_layer.h"
+#include "layers/diff_unpool_layer.h"
+#include "tests/layers/gpu_test_support.h"
+
+namespace oanet::test {
+namespace {
+
+struct Layout {
+  std::uint32_t batch, groups, length;  // B, softmax axis and the other one (see each test)
+};
+
+std::vector<float> spread_logits(std::size_t n, std::uint32_t seed) {
+  std::vector<float> z = random_vector<float>(n, seed, -30.0, 30.0);
+  for (std::size_t i = 0; i < n; i += 7) z[i] -= 150.0f;  // far below the maximum
+  return z;
+}
+
+// Checks one softmax: |index(r, j)| is element j of softmax r, |count| softmaxes of |len| each.
+template <class Index>
+void expect_exact(const std::vector<float>& z, const std::vector<double>& hi,
+                  const std::vector<double>& lo, const std::vector<double>& s,
+                  const std::vector<float>& normalizer, std::size_t count, std::size_t len,
+                  Index index) {
+  for (std::size_t r = 0; r < count; ++r) {
+    long double m = -INFINITY, sum = 0;
+    for (std::size_t j = 0; j < len; ++j) m = std::max(m, (long double)z[index(r, j)]);
+    for (std::size_t j = 0; j < len; ++j) sum += std::exp((long double)z[index(r, j)] - m);
+    const long double norm = (long double)normalizer[2 * r] + normalizer[2 * r + 1];
+    EXPECT_LE(std::abs(norm - sum) / sum, 1e-9) << "softmax " << r;
+    for (std::size_t j = 0; j < len; ++j) {
+      const std::size_t i = index(r, j);
+      const long double e = std::exp((long double)z[i] - m);
+      const long double split = (long double)hi[i] + lo[i];
+      if (e < 1e-30L) {
+        EXPECT_LE(std::abs(split), 1e-30L) << "element " << i;
+        continue;
+      }
+      EXPECT_LE(std::abs(split - e) / e, 2e-9) << "element " << i << ", z − max " << z[i] - m;
+      EXPECT_LE(std::abs(s[i] - e / sum) / (e / sum), 2.5e-7) << "element " << i;
+    }
+  }
+}
+
+class SoftmaxKernels : public GpuLayerTest, public ::testing::WithParamInterface<Layout> {
+ protected:
+  // Runs |record| (a record_softmax_* function) on logits of layout |l|, then checks every one of
+  // its |count| softmaxes of |len| elements, element j of softmax r at |index|(r, j).
+  template <class Record, class Index>
+  void check(Record record, std::size_t count, std::size_t len, Index index, std::uint32_t seed) {
+    const Layout l = GetParam();
+    const std::size_t n = std::size_t(l.batch) * l.groups * l.length;
+    const std::vector<float> z = spread_logits(n, seed);
+    rt::Buffer z_d = device(z), s_d = zeros(n), lo_d = zeros(n), norm_d = zeros(2 * count);
+    record(rec(), map(z_d, l.batch, l.groups, l.length), map(s_d, l.batch, l.groups, l.length),
+           rt::whole(norm_d), map(lo_d, l.batch, l.groups, l.length));
+    run();
+    expect_exact(z, head(host(z_d), n), head(host(lo_d), n), head(host(s_d), n), host(norm_d),
+                 count, len, index);
+  }
+};
+
+// Kernels: diff_pool_softmax_forward. groups = K rows per sample, length = L points per row.
+TEST_P(SoftmaxKernels, OverThePoints) {
+  const Layout l = GetParam();
+  check(layers::record_diff_pool_softmax, std::size_t(l.batch) * l.groups, l.length,
+        [&](std::size_t r, std::size_t j) { return r * l.length + j; }, 3);
+}
+
+// Kernels: diff_unpool_softmax_forward. groups = K clusters (the softmax axis), length = N points.
+TEST_P(SoftmaxKernels, OverTheClusters) {
+  const Layout l = GetParam();
+  check(layers::record_diff_unpool_softmax, std::size_t(l.batch) * l.length, l.groups,
+        [&](std::size_t c, std::size_t k) {
+          const std::size_t b = c / l.length, p = c % l.length;
+          return (b * l.groups + k) * l.length + p;
+        },
+        4);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, SoftmaxKernels,
+                         ::testing::Values(Layout{1, 3, 37}, Layout{2, 7, 1000},
+                                           Layout{2, 500, 5}));
+
+}  // namespace
+}  // namespace oanet::test
