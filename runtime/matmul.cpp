@@ -104,7 +104,13 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
                 " bytes of shared memory; ", graph.context().device().name, " has ",
                 graph.context().device().max_shared_memory_bytes);
   }
-  const ShaderId shader = op.column_divisor ? ShaderId::matmul_compensated_divided
+  if (op.b_affine_relu) {
+    OANET_CHECK(!op.compensated && bias && !op.column_divisor,
+                "matmul: the affine-ReLU operand comes with plain accumulation and a bias");
+    check_fits("B affine", 0, 0, 1, 2ull * op.batch * op.k, *op.b_affine_relu);
+  }
+  const ShaderId shader = op.b_affine_relu    ? ShaderId::matmul_bias_affine_relu
+                          : op.column_divisor ? ShaderId::matmul_compensated_divided
                           : op.compensated  ? (bias ? ShaderId::matmul_compensated_bias
                                                     : ShaderId::matmul_compensated)
                           : bias            ? ShaderId::matmul_bias
@@ -114,6 +120,7 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   std::vector<Binding> bindings = {reads(a), reads(b),
                                    op.beta != 0.0f ? read_writes(c) : writes(c)};
   if (bias) bindings.push_back(reads(*bias));
+  if (op.b_affine_relu) bindings.push_back(reads(*op.b_affine_relu));
   if (op.column_divisor) {
     bindings.push_back(reads(*op.column_divisor));
     bindings.push_back(reads(*op.b_lo));

@@ -36,6 +36,10 @@ struct MatmulOp {
   // carried in twice float's precision whose normalizer is applied after the product.
   const BufferRange* b_lo = nullptr;
   const BufferRange* column_divisor = nullptr;
+  // Optional (plain accumulation, with a bias): B is read as relu(scale·B + shift), the scale and
+  // shift per (batch entry b, row k of op(B)), 2 × batch × K floats (the scales, then the shifts):
+  // a per-row affine map and ReLU fused into the operand load (matmul_bias_affine_relu).
+  const BufferRange* b_affine_relu = nullptr;
 };
 
 // The tile configuration; see shaders/runtime/matmul.comp. bk = 0 is register-blocked.

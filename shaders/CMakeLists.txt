@@ -12,6 +12,7 @@ endforeach()
 
 set(matmul_source ${CMAKE_CURRENT_SOURCE_DIR}/runtime/matmul.comp)
 oanet_add_shader(matmul_bias ${matmul_source} DEFINES HAS_BIAS=1)
+oanet_add_shader(matmul_bias_affine_relu ${matmul_source} DEFINES HAS_BIAS=1 B_AFFINE_RELU=1)
 oanet_add_shader(matmul_compensated ${matmul_source} DEFINES COMPENSATED=1)
 oanet_add_shader(matmul_compensated_divided ${matmul_source} DEFINES COMPENSATED=1 COL_DIVISOR=1)
 oanet_add_shader(matmul_compensated_bias ${matmul_source} DEFINES COMPENSATED=1 HAS_BIAS=1)

@@ -12,6 +12,9 @@
 // COL_DIVISOR (matmul_compensated_divided): B is a float pair, B + B_lo, and the result's column n
 // of batch entry b is divided by the float pair divisor[2(b·N + n)] + divisor[2(b·N + n) + 1]:
 // a ratio of float pairs, rounded once.
+// B_AFFINE_RELU (matmul_bias_affine_relu): B is read as relu(scale·B + shift), with a scale and a
+// shift per (batch entry b, row k of op(B)): a normalization and activation applied as the
+// operand is loaded, so its result is never stored.
 // Bindings:
 //   0 a     op(A) storage, batch × (M×K or K×M)
 //   1 b     op(B) storage, batch × (K×N or N×K)
@@ -19,6 +22,7 @@
 //   3 bias  M             (matmul_bias only)
 //   3 divisor batch × N × 2 (matmul_compensated_divided only)
 //   4 b_lo  like b        (matmul_compensated_divided only)
+//   4 b_affine  2 × batch × K: the scales, then the shifts (matmul_bias_affine_relu only)
 // Workgroup: WG_X × WG_Y invocations, each computing TM×TN outputs strided by the workgroup
 // (rows m0 + ty + i·WG_Y, cols n0 + tx + j·WG_X), so a workgroup covers (WG_Y·TM)×(WG_X·TN).
 // BK = 0: register-blocked, operands read straight from the buffers (fastest where shared-memory
@@ -41,6 +45,9 @@ layout(set = 0, binding = 1) readonly buffer B { float b[]; };
 layout(set = 0, binding = 2) buffer C { float c[]; };
 #ifdef HAS_BIAS
 layout(set = 0, binding = 3) readonly buffer Bias { float bias[]; };
+#endif
+#ifdef B_AFFINE_RELU
+layout(set = 0, binding = 4) readonly buffer BAffine { float b_affine[]; };
 #endif
 #ifdef COL_DIVISOR
 layout(set = 0, binding = 3) readonly buffer Divisor { float divisor[]; };
@@ -119,6 +126,17 @@ void accumulate_tile(float av[TM], float bv[TN]) {
 }
 #endif
 
+// Element (k, n) of op(B) of this workgroup's batch entry, as the product reads it.
+float load_b(uint base_b, uint k, uint n) {
+  const float v = b[b_index(base_b, k, n, pc.ldb)];
+#ifdef B_AFFINE_RELU
+  const uint row = gl_WorkGroupID.z * pc.K + k;
+  return max(fma(b_affine[row], v, b_affine[gl_NumWorkGroups.z * pc.K + row]), 0.0);
+#else
+  return v;
+#endif
+}
+
 void multiply_from_buffers(uint base_a, uint base_b, uint m0, uint n0) {
   const uint tx = gl_LocalInvocationID.x, ty = gl_LocalInvocationID.y;
   uint rows[TM], cols[TN];
@@ -128,7 +146,7 @@ void multiply_from_buffers(uint base_a, uint base_b, uint m0, uint n0) {
   for (uint k = 0; k < pc.K; ++k) {
     float av[TM], bv[TN];
     for (uint i = 0; i < TM; ++i) av[i] = a[a_index(base_a, rows[i], k, pc.lda)];
-    for (uint j = 0; j < TN; ++j) bv[j] = b[b_index(base_b, k, cols[j], pc.ldb)];
+    for (uint j = 0; j < TN; ++j) bv[j] = load_b(base_b, k, cols[j]);
     accumulate_tile(av, bv);
 #ifdef COL_DIVISOR
     for (uint j = 0; j < TN; ++j) bv[j] = b_lo[b_index(base_b, k, cols[j], pc.ldb)];
@@ -150,7 +168,7 @@ void multiply_through_shared(uint base_a, uint base_b, uint m0, uint n0) {
     for (uint e = lane; e < BK * BN; e += lanes) {
       const uint kk = e / BN, nn = e % BN;
       const uint n = n0 + nn, k = k0 + kk;
-      b_tile[e] = (n < pc.N && k < pc.K) ? b[b_index(base_b, k, n, pc.ldb)] : 0.0;
+      b_tile[e] = (n < pc.N && k < pc.K) ? load_b(base_b, k, n) : 0.0;
 #ifdef COL_DIVISOR
       b_lo_tile[e] = (n < pc.N && k < pc.K) ? b_lo[b_index(base_b, k, n, pc.ldb)] : 0.0;
 #endif

@@ -1,5 +1,6 @@
 // The matmul kernel against Eigen (double) on aligned and odd shapes, every transpose, both tile
-// variants, batching with a shared operand, bias, beta accumulation, leading dimensions and offsets.
+// variants, batching with a shared operand, bias, beta accumulation, leading dimensions and offsets,
+// and the affine-ReLU operand (matmul_bias_affine_relu).
 //
 // Tolerance: relative error max|gpu − ref| / max|ref| ≤ 1e-5. Float32 accumulation of K terms
 // errs by about √K·2⁻²⁴ relative to the largest output (≈ 3e-6 at K = 2000), so 1e-5 leaves a
@@ -7,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <vector>
 
 #include "host/core/error.h"
@@ -32,6 +34,7 @@ RowMatrix stored(const std::vector<float>& v, std::size_t base, std::size_t rows
 struct Case {
   rt::MatmulOp op;
   bool with_bias = false;
+  bool with_affine = false;  // B read as relu(scale·B + shift) per (batch entry, row k of op(B))
 };
 
 // Runs |c| on the device and checks every output element (and that padding is untouched).
@@ -49,6 +52,7 @@ void check_case(rt::Context& ctx, const Case& c, const rt::MatmulConfig* config,
   const auto b = random_vector<float>(b_size, seed + 1);
   const auto c0 = random_vector<float>(c_size, seed + 2);
   const auto bias = random_vector<float>(op.offset_bias + op.m, seed + 3);
+  const auto affine = random_vector<float>(2 * std::size_t(op.batch) * op.k, seed + 4);
 
   rt::Buffer a_buf = ctx.allocate_array<float>(a_size), b_buf = ctx.allocate_array<float>(b_size);
   rt::Buffer c_buf = ctx.allocate_array<float>(c_size);
@@ -57,9 +61,14 @@ void check_case(rt::Context& ctx, const Case& c, const rt::MatmulConfig* config,
   ctx.upload(b_buf, b);
   ctx.upload(c_buf, c0);
   ctx.upload(bias_buf, bias);
+  rt::Buffer affine_buf = ctx.allocate_array<float>(affine.size());
+  ctx.upload(affine_buf, affine);
+  const rt::BufferRange affine_range = rt::whole(affine_buf);
+  rt::MatmulOp recorded = op;
+  if (c.with_affine) recorded.b_affine_relu = &affine_range;
   rt::Graph g(ctx);
   const rt::BufferRange bias_range = rt::whole(bias_buf);
-  rt::record_matmul(g, op, rt::whole(a_buf), rt::whole(b_buf), rt::whole(c_buf),
+  rt::record_matmul(g, recorded, rt::whole(a_buf), rt::whole(b_buf), rt::whole(c_buf),
                     c.with_bias ? &bias_range : nullptr, config);
   g.run();
   const auto out = ctx.download<float>(c_buf);
@@ -70,6 +79,14 @@ void check_case(rt::Context& ctx, const Case& c, const rt::MatmulConfig* config,
     RowMatrix B = stored(b, op.offset_b + batch * op.batch_stride_b, b_rows, b_cols, ldb);
     if (op.transpose_a) A.transposeInPlace();
     if (op.transpose_b) B.transposeInPlace();
+    if (c.with_affine) {
+      const std::size_t rows = std::size_t(op.batch) * op.k;
+      for (std::size_t k = 0; k < op.k; ++k)
+        for (std::size_t n = 0; n < op.n; ++n) {
+          const std::size_t r = batch * op.k + k;
+          B(k, n) = std::max(double(affine[r]) * B(k, n) + affine[rows + r], 0.0);
+        }
+    }
     const RowMatrix C = A * B;
     const std::size_t base = op.offset_c + batch * stride_c;
     for (std::size_t m = 0; m < op.m; ++m)
@@ -148,6 +165,22 @@ TEST_F(MatmulTest, BatchedConvForwardWithBias) {
   op.batch_stride_b = 12 * 101;
   check_case(ctx(), {op, true}, nullptr, 70);
   check_case(ctx(), {op, true}, &kSharedTiled, 71);
+}
+
+// The fast conv forward: relu(scale·X + shift) per (sample, input channel) as X is loaded, with a
+// bias and a residual (beta), on every tile family and shapes no tile divides.
+TEST_F(MatmulTest, AffineReluOperandBatchedWithBiasAndResidual) {
+  std::uint32_t seed = 90;
+  for (const rt::MatmulConfig* config : {&kRegisterBlocked, &kSharedTiled, &kOddTiles}) {
+    rt::MatmulOp op = shape(24, 13, 101);
+    op.batch = 3;
+    op.batch_stride_b = 13 * 101;
+    check_case(ctx(), {op, true, true}, config, seed++);
+    op.beta = 1.0f;
+    check_case(ctx(), {op, true, true}, config, seed++);
+  }
+  rt::MatmulOp wide = shape(128, 128, 2000);
+  check_case(ctx(), {wide, true, true}, nullptr, seed++);
 }
 
 TEST_F(MatmulTest, BetaAccumulatesLeadingDimensionsAndOffsets) {
