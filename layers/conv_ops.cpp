@@ -6,8 +6,10 @@
 
 namespace oanet::layers {
 
-void record_conv_forward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
-                         const FeatureMap& y, Store store) {
+namespace {
+
+rt::MatmulOp conv_forward_op(const ConvViews& conv, const FeatureMap& x, const FeatureMap& y,
+                             Store store) {
   OANET_CHECK(x.channels == conv.c_in && y.channels == conv.c_out && x.length == y.length &&
                   x.batch == y.batch,
               "conv ", conv.c_in, "→", conv.c_out, ": input has ", x.channels, " channels, output ",
@@ -20,10 +22,27 @@ void record_conv_forward(const Recorder& rec, const ConvViews& conv, const Featu
   op.batch_stride_a = 0;  // shared weights
   op.batch_stride_b = conv.c_in * x.length;
   op.beta = store == Store::kAdd ? 1.0f : 0.0f;
-  // Compensated, the bias and residual inside the sum, rounded once: float32 sums over the input
-  // channels (up to the 500 clusters of OAFilter's mixing conv) cost later stages the accuracy
-  // the published parity needs (docs/architecture.md, "Accuracy").
-  op.compensated = true;
+  return op;
+}
+
+}  // namespace
+
+void record_conv_forward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
+                         const FeatureMap& y, Store store) {
+  rt::MatmulOp op = conv_forward_op(conv, x, y, store);
+  // Exact: compensated, the bias and residual inside the sum, rounded once: float32 sums over the
+  // input channels (up to the 500 clusters of OAFilter's mixing conv) cost later stages the
+  // accuracy the published parity needs (docs/numerics.md).
+  op.compensated = !rec.fast();
+  rt::record_matmul(rec.graph(), op, conv.weight, x.range, y.range, &conv.bias);
+}
+
+void record_conv_forward_affine_relu(const Recorder& rec, const ConvViews& conv,
+                                     const FeatureMap& x, const rt::BufferRange& affine,
+                                     const FeatureMap& y, Store store) {
+  OANET_CHECK(rec.fast(), "conv: the fused norm operand is a fast-mode kernel");
+  rt::MatmulOp op = conv_forward_op(conv, x, y, store);
+  op.b_affine_relu = &affine;
   rt::record_matmul(rec.graph(), op, conv.weight, x.range, y.range, &conv.bias);
 }
 

@@ -12,6 +12,11 @@ NormActConvLayer::NormActConvLayer(rt::Context& context, const ModelArenas& aren
 void NormActConvLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& x,
                                bool training, const FeatureMap& y, Store store) {
   training_ = training;
+  if (rec.fast()) {  // the chain as the convolution's operand load: its output is never stored
+    record_norm_affine(rec, chain_, x, stats_, training);
+    record_conv_forward_affine_relu(rec, conv_, x, rt::whole(stats_.affine), y, store);
+    return;
+  }
   const FeatureMap act = Workspace::view(ws.activated, x.batch, x.channels, x.length);
   record_norm_relu_forward(rec, chain_, x, stats_, training, act);
   record_conv_forward(rec, conv_, act, y, store);

@@ -78,6 +78,7 @@ NormStats allocate_norm_stats(rt::Context& context, std::uint32_t batch, std::ui
   }
   s.bn_mean = allocate_floats(context, 2 * std::uint64_t(channels));
   s.bn_var = allocate_floats(context, 2 * std::uint64_t(channels));
+  s.affine = allocate_floats(context, 2 * std::uint64_t(batch) * channels);
   return s;
 }
 
@@ -85,13 +86,51 @@ void record_norm_relu_forward(const Recorder& rec, const NormChain& chain, const
                               NormStats& stats, bool training, const FeatureMap& y) {
   OANET_CHECK(x.count() == y.count(), "norm_relu: output of ", y.count(),
               " values for an input of ", x.count());
-  record_statistics(rec, chain, x, stats, training);
+  if (rec.fast()) {
+    record_norm_affine(rec, chain, x, stats, training);
+  } else {
+    record_statistics(rec, chain, x, stats, training);
+  }
   record_norm_relu_apply(rec, chain, x, stats, training, y);
+}
+
+void record_norm_affine(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
+                        NormStats& stats, bool training) {
+  struct Push {
+    std::uint32_t batch, channels, length;
+    float in_eps, bn_eps, momentum;
+  };
+  OANET_CHECK(stats.affine.size_bytes() >= 2 * x.batch * std::uint64_t(x.channels) * sizeof(float),
+              "norm_affine: statistics allocated for a smaller batch than ", x.batch);
+  const std::uint32_t wg = rec.tuning().reduce_wg;
+  const bool in = chain.instance_norm();
+  rec.graph().dispatch(
+      {ShaderId::norm_affine_forward, {wg, 1, 1}, {in ? 1u : 0u, training ? 1u : 0u}},
+      {rt::reads(x.range), in ? rt::read_writes(stats.in_mean) : rec.unused(),
+       in ? rt::read_writes(stats.in_var) : rec.unused(),
+       training ? rt::writes(stats.bn_mean) : rec.unused(),
+       training ? rt::writes(stats.bn_var) : rec.unused(),
+       training ? rt::read_writes(chain.bn.running_mean) : rt::reads(chain.bn.running_mean),
+       training ? rt::read_writes(chain.bn.running_var) : rt::reads(chain.bn.running_var),
+       rt::reads(chain.bn.gamma), rt::reads(chain.bn.beta), rt::writes(stats.affine)},
+      Push{x.batch, x.channels, x.length, float(kInstanceNormEpsilon), float(kBatchNormEpsilon),
+           kBatchNormMomentum},
+      {x.channels, 1, 1}, "norm_affine");
 }
 
 void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                             const NormStats& stats, bool training, const FeatureMap& y) {
   const std::uint32_t wg = rec.tuning().elementwise_wg;
+  if (rec.fast()) {
+    struct Push {
+      std::uint32_t rows, length;
+    };
+    rec.graph().dispatch({ShaderId::norm_relu_affine_forward, {wg, 1, 1}},
+                         {rt::reads(x.range), rt::reads(stats.affine), rt::writes(y.range)},
+                         Push{x.batch * x.channels, x.length},
+                         Recorder::fold_groups(x.count(), wg), "norm_relu_affine");
+    return;
+  }
   rec.graph().dispatch(
       {ShaderId::norm_relu_forward,
        {wg, 1, 1},

@@ -1,5 +1,6 @@
 // Recording of the pre-activation chain [InstanceNorm →] BatchNorm → ReLU (shaders
-// channel_stats_forward, norm_relu_forward, norm_relu_backward_params, norm_relu_backward_input).
+// channel_stats_forward, norm_relu_forward, norm_relu_backward_params, norm_relu_backward_input;
+// in the fast precision mode norm_affine_forward and norm_relu_affine_forward).
 // Only the statistics are kept for backward (B×G + G values per chain): the normalized and
 // activated maps are recomputed from the chain's input, which the previous layer keeps anyway.
 #pragma once
@@ -28,6 +29,9 @@ enum class Norms { kInstanceAndBatch, kBatch };
 struct NormStats {
   rt::Buffer in_mean, in_var;  // 2×B×G (InstanceNorm), when the chain has one
   rt::Buffer bn_mean, bn_var;  // 2×G (batch statistics, training mode)
+  // Fast mode: the chain as y = relu(a·x + s) per (b, g), 2×B×G (a, then s): what the next
+  // convolution applies to its operand (rt::MatmulOp::b_affine_relu).
+  rt::Buffer affine;
 };
 
 NormStats allocate_norm_stats(rt::Context& context, std::uint32_t batch, std::uint32_t channels,
@@ -43,6 +47,10 @@ struct NormChain {
 // then y = relu(bn(in(x))). |y| has the shape of |x|.
 void record_norm_relu_forward(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                               NormStats& stats, bool training, const FeatureMap& y);
+// Fast mode: the statistics (as record_norm_relu_forward computes them, one pass) and
+// |stats|.affine, without applying them.
+void record_norm_affine(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
+                        NormStats& stats, bool training);
 // Only the elementwise apply (the statistics of an earlier forward are reused): backward's
 // recomputation of the activated map.
 void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const FeatureMap& x,

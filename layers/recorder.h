@@ -1,5 +1,5 @@
 // What every layer records its kernels with: the graph, the workgroup sizes chosen for this device,
-// and a small placeholder buffer bound to the bindings a kernel variant does not read (a pipeline
+// the precision mode (which kernels to record), and a small placeholder buffer bound to the bindings a kernel variant does not read (a pipeline
 // layout needs every declared binding filled).
 #pragma once
 #include <cstdint>
@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "layers/precision.h"
 #include "runtime/device_info.h"
 #include "runtime/graph.h"
 
@@ -36,11 +37,17 @@ struct LayerMarks {
 class Recorder {
  public:
   Recorder(rt::Graph& graph, const KernelTuning& tuning, const rt::Buffer& placeholder,
-           LayerMarks* marks = nullptr)
-      : graph_(graph), tuning_(tuning), placeholder_(placeholder), marks_(marks) {}
+           Precision precision, LayerMarks* marks = nullptr)
+      : graph_(graph),
+        tuning_(tuning),
+        placeholder_(placeholder),
+        precision_(precision),
+        marks_(marks) {}
 
   rt::Graph& graph() const { return graph_; }
   const KernelTuning& tuning() const { return tuning_; }
+  Precision precision() const { return precision_; }
+  bool fast() const { return precision_ == Precision::kFast; }
   // Bound where a kernel variant ignores a binding (read-only, never written).
   rt::Binding unused() const { return rt::reads(placeholder_); }
 
@@ -58,6 +65,7 @@ class Recorder {
   rt::Graph& graph_;
   const KernelTuning& tuning_;
   const rt::Buffer& placeholder_;
+  Precision precision_;
   LayerMarks* marks_;
 };
 

@@ -236,7 +236,7 @@ ForwardResult VulkanNetwork::forward(const Batch& batch, bool training) {
   std::unique_ptr<rt::Graph>& graph = training ? current_->train_forward : current_->eval;
   if (!graph) {
     graph = new_graph();
-    const Recorder rec(*graph, tuning_, placeholder_);
+    const Recorder rec(*graph, tuning_, placeholder_, options_.precision);
     record_forward(rec, training, LastSolve::kAfterGraph);
     ++graphs_recorded_;
   }
@@ -272,7 +272,7 @@ StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,
       g.train_loss.loss_classif != loss.loss_classif) {
     g.train = new_graph();
     g.train_marks = LayerMarks{};
-    const Recorder rec(*g.train, tuning_, placeholder_, &g.train_marks);
+    const Recorder rec(*g.train, tuning_, placeholder_, options_.precision, &g.train_marks);
     record_forward(rec, true, LastSolve::kWithLosses);
     record_train_tail(rec, loss);
     g.train_loss = loss;

@@ -31,6 +31,7 @@ namespace oanet::layers {
 
 struct NetworkOptions {
   bool profile = false;  // per-node GPU timestamps (Graph::timings)
+  Precision precision = Precision::kFast;
 };
 
 class VulkanNetwork {

@@ -21,8 +21,13 @@ class GpuLayerTest : public VulkanTest {
     VulkanTest::SetUp();
     tuning_ = layers::tuning_for(ctx().device());
     placeholder_ = ctx().allocate_array<float>(4);
+    use_precision(layers::Precision::kExact);
+  }
+  // A fresh graph whose recorder picks the kernels of |precision| (exact unless a test says).
+  void use_precision(layers::Precision precision) {
+    recorder_.reset();
     graph_ = std::make_unique<rt::Graph>(ctx());
-    recorder_ = std::make_unique<layers::Recorder>(*graph_, tuning_, placeholder_);
+    recorder_ = std::make_unique<layers::Recorder>(*graph_, tuning_, placeholder_, precision);
   }
   void TearDown() override {
     recorder_.reset();

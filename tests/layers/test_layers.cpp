@@ -2,7 +2,9 @@
 // same name in double precision, forward in eval and training mode (output and running
 // statistics) and backward in training mode (input gradient and every parameter gradient of the
 // layer), on small odd shapes: C = 12, K = 7 clusters (not a power of two), N = 37 and 70 points
-// (not multiples of any workgroup size), B = 1 and 2. Each test draws its inputs and upstream
+// (not multiples of any workgroup size), B = 1 and 2, in both precision modes (fast: plain
+// matmuls with the norm chain fused into the operand load, one-pass statistics, plain softmaxes;
+// exact: compensated). Each test draws its inputs and upstream
 // gradient into a LayerRun (LayerTest::start_run), calls the reference and records the GPU layer on
 // its tensors, and LayerTest::expect_run_matches runs the graph and makes every comparison.
 //
@@ -127,12 +129,16 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
     return {model_.parameters.data(), ref_gradients_.data(), ref_buffers_.data()};
   }
 
-  // |body|(training) in eval, then in training mode, each from a fresh state.
+  // |body|(training) in eval, then in training mode, each from a fresh state, in both precision
+  // modes (start_run records with precision_).
   void for_each_mode(const std::function<void(bool)>& body) {
-    for (bool training : {false, true}) {
-      SCOPED_TRACE(training ? "training" : "eval");
-      reset_state();
-      body(training);
+    for (layers::Precision precision : {layers::Precision::kExact, layers::Precision::kFast}) {
+      for (bool training : {false, true}) {
+        SCOPED_TRACE(layers::precision_name(precision) + (training ? ", training" : ", eval"));
+        precision_ = precision;
+        reset_state();
+        body(training);
+      }
     }
   }
 
@@ -155,7 +161,8 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
     run.out_d_ = zeros(B * total * L);
     run.d_out_d_ = device(d_out);
     run.graph_ = std::make_unique<rt::Graph>(ctx());
-    run.recorder_ = std::make_unique<layers::Recorder>(*run.graph_, tuning_, placeholder_);
+    run.recorder_ =
+        std::make_unique<layers::Recorder>(*run.graph_, tuning_, placeholder_, precision_);
     return run;
   }
 
@@ -227,6 +234,7 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
   std::unique_ptr<layers::ModelArenas> arenas_;
   std::unique_ptr<layers::Workspace> ws_;
   LayerShape shape_{};
+  layers::Precision precision_ = layers::Precision::kExact;
   std::vector<double> ref_gradients_, ref_buffers_;
 };
 

@@ -14,7 +14,8 @@
 // float32 sensitivity is 1/gap; the CPU accumulates XwX in double, the GPU in a float32 tree);
 // losses 1e-4; gradients per tensor 2e-4 in stage 0 and 1e-3 later (measured 4e-4), with the
 // fixtures' floor (1e-3 of the largest gradient) for tensors whose exact gradient is ~0; the Adam
-// update to 1% of lr where the gradient is determined.
+// update to 1% of lr where the gradient is determined. Every case runs in both precision modes
+// (layers/precision.h); the fast mode's tolerances are stated at kFastTolerances.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -28,9 +29,17 @@
 namespace oanet::test {
 namespace {
 
-// Stage 0, then the later stages (see the file comment).
-constexpr double kLogitsTolerance[2] = {1e-5, 1e-4};
-constexpr double kGradientTolerance[2] = {2e-4, 1e-3};
+// Stage 0, then the later stages (see the file comment), per precision mode.
+struct ModelTolerances {
+  double logits[2], gradients[2];
+};
+constexpr ModelTolerances kExactTolerances{{1e-5, 1e-4}, {2e-4, 1e-3}};
+// Fast mode (plain float32 convolutions and one-pass statistics; measured up to 3.1e-6 and 1.6e-4
+// for the logits, 2.1e-3 for a later-stage gradient): about 2–3× the worst measured.
+constexpr ModelTolerances kFastTolerances{{1e-5, 5e-4}, {1e-3, 5e-3}};
+const ModelTolerances& tolerances(layers::Precision precision) {
+  return precision == layers::Precision::kExact ? kExactTolerances : kFastTolerances;
+}
 
 ModelConfig model_config() { return small_model_config(); }
 
@@ -49,11 +58,12 @@ double e_error(const std::vector<double>& a, const std::vector<double>& b) {
   return worst / scale;
 }
 
-void expect_forward_match(const ForwardResult& gpu, const ForwardResult& cpu) {
+void expect_forward_match(const ForwardResult& gpu, const ForwardResult& cpu,
+                          const ModelTolerances& tolerance = kExactTolerances) {
   ASSERT_EQ(gpu.stages.size(), cpu.stages.size());
   for (std::size_t s = 0; s < cpu.stages.size(); ++s) {
     EXPECT_LE(relative_error(gpu.stages[s].logits, cpu.stages[s].logits),
-              kLogitsTolerance[s == 0 ? 0 : 1])
+              tolerance.logits[s == 0 ? 0 : 1])
         << "stage " << s;
     EXPECT_LE(e_error(gpu.stages[s].e_hat, cpu.stages[s].e_hat), 1e-3) << "stage " << s;
   }
@@ -62,6 +72,7 @@ void expect_forward_match(const ForwardResult& gpu, const ForwardResult& cpu) {
 
 struct ModelShape {
   std::int64_t batch, points;
+  layers::Precision precision;
 };
 
 class ModelTest : public VulkanTest, public ::testing::WithParamInterface<ModelShape> {
@@ -69,7 +80,9 @@ class ModelTest : public VulkanTest, public ::testing::WithParamInterface<ModelS
   void SetUp() override {
     VulkanTest::SetUp();
     model_ = random_model(model_config(), 7);
-    gpu_ = std::make_unique<layers::VulkanBackend>(model_config(), ctx());
+    layers::NetworkOptions options;
+    options.precision = GetParam().precision;
+    gpu_ = std::make_unique<layers::VulkanBackend>(model_config(), ctx(), options);
     cpu_ = std::make_unique<reference::CpuBackend>(model_config());
     gpu_->set_state(model_.state());
     cpu_->set_state(model_.state());
@@ -85,14 +98,15 @@ class ModelTest : public VulkanTest, public ::testing::WithParamInterface<ModelS
 
 TEST_P(ModelTest, EvalAndTrainForwardMatchCpu) {
   const Batch batch = random_batch(GetParam().batch, GetParam().points, 0, 101);
-  expect_forward_match(gpu_->forward(batch, false), cpu_->forward(batch, false));
-  expect_forward_match(gpu_->forward(batch, true), cpu_->forward(batch, true));
+  const ModelTolerances& tolerance = tolerances(GetParam().precision);
+  expect_forward_match(gpu_->forward(batch, false), cpu_->forward(batch, false), tolerance);
+  expect_forward_match(gpu_->forward(batch, true), cpu_->forward(batch, true), tolerance);
   const ModelState<float> g = gpu_->state(), c = cpu_->state();
   EXPECT_LE(relative_error(g.buffers, c.buffers), 1e-4) << "running statistics";
   EXPECT_EQ(g.num_batches_tracked, c.num_batches_tracked);
   // Replay of the recorded graphs with different data.
   const Batch other = random_batch(GetParam().batch, GetParam().points, 0, 202);
-  expect_forward_match(gpu_->forward(other, false), cpu_->forward(other, false));
+  expect_forward_match(gpu_->forward(other, false), cpu_->forward(other, false), tolerance);
 }
 
 TEST_P(ModelTest, TrainStepMatchesCpu) {
@@ -119,7 +133,8 @@ TEST_P(ModelTest, TrainStepMatchesCpu) {
   for (const TensorSpec& spec : tables.parameters.specs()) {
     const std::vector<double> a(gg.begin() + spec.offset, gg.begin() + spec.offset + spec.size);
     const std::vector<double> b(cg.begin() + spec.offset, cg.begin() + spec.offset + spec.size);
-    EXPECT_LE(relative_error(a, b, 1e-3 * largest), kGradientTolerance[spec.stage == 0 ? 0 : 1])
+    EXPECT_LE(relative_error(a, b, 1e-3 * largest),
+              tolerances(GetParam().precision).gradients[spec.stage == 0 ? 0 : 1])
         << spec.name;
   }
   // Adam's first step moves a parameter by lr · m̂/√v̂ = ±lr whatever |g|, so where the gradient
@@ -140,7 +155,10 @@ TEST_P(ModelTest, TrainStepMatchesCpu) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, ModelTest,
-                         ::testing::Values(ModelShape{2, 83}, ModelShape{1, 61}));
+                         ::testing::Values(ModelShape{2, 83, layers::Precision::kExact},
+                                           ModelShape{1, 61, layers::Precision::kExact},
+                                           ModelShape{2, 83, layers::Precision::kFast},
+                                           ModelShape{1, 61, layers::Precision::kFast}));
 
 // The same input gives bit-identical outputs, gradients and updates, run after run (no float
 // atomics; fixed reduction trees), also across two freshly built networks.
@@ -182,7 +200,9 @@ TEST_F(VulkanTest, ThreeStagesWithSideChannelsMatchCpu) {
   for (int s = 0; s < config.stages(); ++s)
     m.parameters[m.tables.parameters.at(config.stage_prefix(s) + ".output.bias").offset] += 0.5;
   const Batch batch = random_batch(2, 80, 2, 808);
-  layers::VulkanBackend gpu(config, ctx());
+  layers::NetworkOptions exact;
+  exact.precision = layers::Precision::kExact;
+  layers::VulkanBackend gpu(config, ctx(), exact);
   reference::CpuBackend cpu(config);
   gpu.set_state(m.state());
   cpu.set_state(m.state());

@@ -119,7 +119,7 @@ TEST_P(NormKernels, ForwardBackwardMatchReference) {
         layers::allocate_norm_stats(ctx(), sh.batch, sh.channels, norms);
     const auto xm = map(x_d, sh.batch, sh.channels, sh.length);
     rt::Graph g(ctx());
-    layers::Recorder r(g, tuning_, placeholder_);
+    layers::Recorder r(g, tuning_, placeholder_, layers::Precision::kExact);
     layers::record_norm_relu_forward(r, chain, xm, stats, training,
                                      map(y_d, sh.batch, sh.channels, sh.length));
     if (training) {

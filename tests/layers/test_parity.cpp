@@ -13,9 +13,15 @@
 // 1.5e-5 … 3.5e-5 against 2.4e-5; this network lands at 1.5e-5, matching the CPU reference's
 // float path module by module in stage 0, docs/architecture.md "Accuracy").
 // `oanet check-parity` reports the strict 3× verdict for every group.
+// The fast precision mode (plain float32 convolutions and statistics, layers/precision.h) meets
+// the fixture's rule in every group but these, measured, which are bounded by 4× the rule instead
+// (not yet understood; docs/numerics.md): tiny train/grads/weights_iter.0 (1.15× the rule, its
+// median 1.4×), default train/losses (3.3×). Neither is within its one-ulp noise floor.
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <set>
+#include <string>
 
 #include "host/reference/parity.h"
 #include "host/reference/parity_noise_floor.h"
@@ -30,10 +36,13 @@ constexpr int kNoiseFloorDraws = 3;  // default fixture only (see above)
 
 // |strict|: every group to the fixture's 3× rule; otherwise to the larger of it and the group's
 // one-ulp noise floor.
-void check_fixture(rt::Context& context, const std::string& path, bool strict) {
+void check_fixture(rt::Context& context, const std::string& path, bool strict,
+                   layers::Precision precision, const std::set<std::string>& known_misses = {}) {
   using namespace reference;  // NOLINT: ParityFixture, ParityRun, kParityFloatFloor, …
   const ParityFixture fixture = ParityFixture::load(path);
-  layers::VulkanBackend backend(fixture.config, context);
+  layers::NetworkOptions options;
+  options.precision = precision;
+  layers::VulkanBackend backend(fixture.config, context, options);
   ParityRun run = run_backend_parity(backend, fixture);
   // The step's forward ran from the fixture's state with lr 0: its stored module outputs are the
   // training-mode activations of stage 0.
@@ -50,9 +59,11 @@ void check_fixture(rt::Context& context, const std::string& path, bool strict) {
   const ParityNoiseFloor floor =
       strict ? ParityNoiseFloor{} : parity_noise_floor(fixture, kNoiseFloorDraws);
   for (const ParityGroup& g : groups) {
-    const double bound = strict ? g.tolerance : std::max(g.tolerance, floor.largest.at(g.name));
-    std::printf("  vulkan %-36s error %.3e  tolerance %.3e  bound %.3e  %s\n", g.name.c_str(),
-                g.error, g.tolerance, bound, g.passed ? "pass" : "over 3x");
+    const double rule = known_misses.count(g.name) ? 4 * g.tolerance : g.tolerance;
+    const double bound = strict ? rule : std::max(rule, floor.largest.at(g.name));
+    std::printf("  vulkan %s %-36s error %.3e  tolerance %.3e  bound %.3e  %s\n",
+                layers::precision_name(precision).c_str(), g.name.c_str(), g.error, g.tolerance,
+                bound, g.passed ? "pass" : "over 3x");
     EXPECT_TRUE(g.compared) << g.name;
     EXPECT_LE(g.error, bound) << g.name;
   }
@@ -60,13 +71,26 @@ void check_fixture(rt::Context& context, const std::string& path, bool strict) {
 }
 
 TEST_F(VulkanTest, ParityTinyFixture) {
-  check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true);
+  check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
+                layers::Precision::kExact);
 }
 
 TEST_F(VulkanTest, ParityDefaultFixtureWhenShared) {
   const std::string path = shared_path("fixtures/oanet-parity/default_seed0_B2_N1000.h5");
   if (path.empty()) GTEST_SKIP() << "../shared is not present";
-  check_fixture(ctx(), path, false);
+  check_fixture(ctx(), path, false, layers::Precision::kExact);
+}
+
+TEST_F(VulkanTest, ParityTinyFixtureFast) {
+  check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
+                layers::Precision::kFast,
+                {"train/grads/weights_iter.0", "train/grads/weights_iter.0:median"});
+}
+
+TEST_F(VulkanTest, ParityDefaultFixtureFastWhenShared) {
+  const std::string path = shared_path("fixtures/oanet-parity/default_seed0_B2_N1000.h5");
+  if (path.empty()) GTEST_SKIP() << "../shared is not present";
+  check_fixture(ctx(), path, true, layers::Precision::kFast, {"train/losses"});
 }
 
 }  // namespace

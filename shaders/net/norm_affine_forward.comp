@@ -1,0 +1,121 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Layer: instance_norm → batch_norm → relu, fast precision mode: layers/norm_ops.cpp; CPU
+//   reference host/reference/instance_norm.cpp, batch_norm.cpp; docs/derivations/instance_norm.md,
+//   batch_norm.md.
+// The chain y = relu(γ (t − μ_bn) / √(σ²_bn + ε_bn) + β), t = HAS_IN ? (x − μ_b) / √(σ²_b + ε_in) : x,
+// is an affine map of x per (sample b, channel g) followed by a ReLU: y = relu(a[b,g]·x + s[b,g]).
+// This kernel computes the statistics in one pass over x and writes a and s, which the next
+// convolution applies as it loads its operand (matmul_bias_affine_relu), so t and y are never
+// stored.
+// One pass: shifted sums Σ(x − x₀), Σ(x − x₀)² (x₀ the group's first value: no E[x²] − E[x]²
+// cancellation unless the mean is many standard deviations from x₀), a deterministic tree.
+// With the InstanceNorm first, the BatchNorm statistics of t follow from the per-sample ones:
+// every row of t has mean 0 and variance σ²_b/(σ²_b + ε_in), so μ_bn = 0 and
+// σ²_bn = mean_b σ²_b/(σ²_b + ε_in), exactly what the batch statistics of t are in exact arithmetic.
+// TRAINING: the batch statistics, stored hi (the lo halves 0) as channel_stats_forward.comp stores
+// them for the backward kernels, and the running statistics updated as PyTorch does
+// (r ← (1 − m) r + m v, the variance unbiased by M/(M − 1), M = B·L). Otherwise the running
+// statistics are used.
+// One workgroup per channel g.
+// Bindings:
+//   0 x            B×G×L
+//   1 in_mean      2×B×G   output when HAS_IN (hi, then lo = 0)
+//   2 in_var       2×B×G   output when HAS_IN, biased
+//   3 bn_mean      2×G     output when TRAINING
+//   4 bn_var       2×G     output when TRAINING, biased
+//   5 running_mean G       read, updated when TRAINING
+//   6 running_var  G
+//   7 gamma        G
+//   8 beta         G
+//   9 affine       2×B×G   output: a[b·G + g], then s at B·G + b·G + g
+layout(constant_id = 0) const uint WG = 64;
+layout(constant_id = 3) const uint HAS_IN = 1;
+layout(constant_id = 4) const uint TRAINING = 0;
+layout(local_size_x_id = 0) in;
+
+layout(set = 0, binding = 0) readonly buffer X { float x[]; };
+layout(set = 0, binding = 1) buffer InMean { float in_mean[]; };  // read back by its writer
+layout(set = 0, binding = 2) buffer InVar { float in_var[]; };
+layout(set = 0, binding = 3) writeonly buffer BnMean { float bn_mean[]; };
+layout(set = 0, binding = 4) writeonly buffer BnVar { float bn_var[]; };
+layout(set = 0, binding = 5) buffer RunningMean { float running_mean[]; };
+layout(set = 0, binding = 6) buffer RunningVar { float running_var[]; };
+layout(set = 0, binding = 7) readonly buffer Gamma { float gamma[]; };
+layout(set = 0, binding = 8) readonly buffer Beta { float beta[]; };
+layout(set = 0, binding = 9) writeonly buffer Affine { float affine[]; };
+
+layout(push_constant) uniform Push {
+  uint batch;     // B
+  uint channels;  // G
+  uint len;       // L
+  float in_eps, bn_eps, momentum;
+} pc;
+
+#include "net/workgroup_sum.glsl"
+
+// Mean and biased variance of x[row0 + j·stride + i], j < rows, i < L (rows = 1: one sample's row;
+// rows = B: channel g over the batch), from sums shifted by the first value.
+vec2 shifted_moments(uint row0, uint rows, uint stride) {
+  const float shift = x[row0];
+  vec2 partial = vec2(0.0);
+  for (uint j = 0u; j < rows; ++j) {
+    for (uint i = gl_LocalInvocationID.x; i < pc.len; i += WG) {
+      const float d = x[row0 + j * stride + i] - shift;
+      partial += vec2(d, d * d);
+    }
+  }
+  const vec2 sums = workgroup_sum(vec4(partial, 0.0, 0.0)).xy;
+  const float n = float(rows * pc.len);
+  const float mean_d = sums.x / n;
+  return vec2(shift + mean_d, max(sums.y / n - mean_d * mean_d, 0.0));
+}
+
+void main() {
+  const uint g = gl_WorkGroupID.x, G = pc.channels, B = pc.batch;
+  const bool leader = gl_LocalInvocationID.x == 0u;
+  float mu_bn = running_mean[g], var_bn = running_var[g];
+  if (TRAINING == 1u || HAS_IN == 1u) {
+    float normalized_var_sum = 0.0;  // Σ_b σ²_b/(σ²_b + ε_in), in sample order
+    if (HAS_IN == 1u) {
+      for (uint b = 0u; b < B; ++b) {
+        const vec2 m = shifted_moments((b * G + g) * pc.len, 1u, 0u);
+        normalized_var_sum += m.y / (m.y + pc.in_eps);
+        if (leader) {
+          in_mean[b * G + g] = m.x;
+          in_mean[B * G + b * G + g] = 0.0;
+          in_var[b * G + g] = m.y;
+          in_var[B * G + b * G + g] = 0.0;
+        }
+      }
+    }
+    if (TRAINING == 1u) {
+      const vec2 m = HAS_IN == 1u ? vec2(0.0, normalized_var_sum / float(B))
+                                  : shifted_moments(g * pc.len, B, G * pc.len);
+      mu_bn = m.x;
+      var_bn = m.y;
+      if (leader) {
+        bn_mean[g] = m.x;
+        bn_mean[G + g] = 0.0;
+        bn_var[g] = m.y;
+        bn_var[G + g] = 0.0;
+        const float count = float(B * pc.len);
+        const float unbiased = count > 1.0 ? m.y * count / (count - 1.0) : m.y;
+        running_mean[g] = (1.0 - pc.momentum) * running_mean[g] + pc.momentum * m.x;
+        running_var[g] = (1.0 - pc.momentum) * running_var[g] + pc.momentum * unbiased;
+      }
+    }
+  }
+  if (!leader) return;
+  const float scale_bn = gamma[g] * inversesqrt(var_bn + pc.bn_eps);
+  for (uint b = 0u; b < B; ++b) {
+    float a = scale_bn, s = beta[g] - scale_bn * mu_bn;
+    if (HAS_IN == 1u) {
+      const float r = inversesqrt(in_var[b * G + g] + pc.in_eps);
+      a = scale_bn * r;
+      s -= a * in_mean[b * G + g];
+    }
+    affine[b * G + g] = a;
+    affine[B * G + b * G + g] = s;
+  }
+}
