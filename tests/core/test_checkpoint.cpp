@@ -11,9 +11,12 @@
 #include "host/core/hdf5_file.h"
 #include "host/core/parameters.h"
 #include "tests/support/compare.h"
+#include "tests/support/expect_error.h"
 
 namespace oanet {
 namespace {
+
+using test::expect_error_naming;
 
 // A fresh folder per test under the system temp folder.
 std::string scratch_folder(const std::string& test) {
@@ -64,19 +67,6 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
   EXPECT_EQ(a.global_step, b.global_step);
   EXPECT_EQ(a.metadata.numbers, b.metadata.numbers);
   EXPECT_EQ(a.metadata.text, b.metadata.text);
-}
-
-// Runs |body| expecting an oanet::Error whose message contains every one of |parts|.
-template <class Body>
-void expect_error_naming(Body body, const std::vector<std::string>& parts) {
-  try {
-    body();
-    ADD_FAILURE() << "no error thrown";
-  } catch (const Error& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts)
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-  }
 }
 
 TEST(Checkpoint, RoundTripIsExact) {

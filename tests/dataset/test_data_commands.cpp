@@ -8,9 +8,9 @@
 
 #include "host/core/checkpoint.h"
 #include "host/data/dataset.h"
-#include "tests/dataset/dataset_test_util.h"
 #include "tests/support/cli_run.h"
 #include "tests/support/compare.h"
+#include "tests/support/temp_path.h"
 
 namespace oanet {
 namespace {

@@ -11,7 +11,9 @@
 #include "host/data/epoch_sampler.h"
 #include "host/data/pose_labels.h"
 #include "host/data/virtual_points.h"
-#include "tests/dataset/dataset_test_util.h"
+#include "tests/support/expect_error.h"
+#include "tests/support/small_pair.h"
+#include "tests/support/temp_path.h"
 
 namespace oanet {
 namespace {

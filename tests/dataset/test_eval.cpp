@@ -8,12 +8,13 @@
 
 #include "host/data/dataset.h"
 #include "host/data/pose_labels.h"
+#include "host/data/synthetic_pairs.h"
 #include "host/eval/eval_report.h"
 #include "host/eval/evaluator.h"
 #include "host/eval/metrics.h"
 #include "host/eval/pose_error.h"
 #include "host/eval/pose_estimation.h"
-#include "tests/dataset/dataset_test_util.h"
+#include "tests/support/expect_error.h"
 
 namespace oanet {
 namespace {

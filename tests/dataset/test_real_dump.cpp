@@ -15,8 +15,9 @@
 #include "host/data/real_pair_dump.h"
 #include "host/data/sift_matching.h"
 #include "host/eval/evaluator.h"
-#include "tests/dataset/dataset_test_util.h"
 #include "tests/support/compare.h"
+#include "tests/support/expect_error.h"
+#include "tests/support/temp_path.h"
 
 namespace oanet {
 namespace {

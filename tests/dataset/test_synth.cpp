@@ -8,7 +8,8 @@
 #include "host/data/dump_file.h"
 #include "host/data/pose_labels.h"
 #include "host/data/synthetic_pairs.h"
-#include "tests/dataset/dataset_test_util.h"
+#include "tests/support/expect_error.h"
+#include "tests/support/temp_path.h"
 
 namespace oanet {
 namespace {
