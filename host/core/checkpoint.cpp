@@ -1,17 +1,11 @@
 // Checkpoint and fixture-parameter I/O over the tensor table. Layout: checkpoint.h.
 #include "host/core/checkpoint.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
 #include <set>
 #include <vector>
 
+#include "host/core/atomic_file.h"
 #include "host/core/error.h"
 
 namespace oanet {
@@ -169,16 +163,6 @@ CheckpointMetadata read_metadata(const Hdf5File& file) {
   return metadata;
 }
 
-// fsync of a path opened read-only: the file's data, or a folder's entries after a rename.
-void sync_path(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  OANET_CHECK(fd >= 0, "cannot open '", path, "' to sync it: ", std::strerror(errno));
-  const int rc = ::fsync(fd);
-  const int saved_errno = errno;
-  ::close(fd);
-  OANET_CHECK(rc == 0, "cannot sync '", path, "' to disk: ", std::strerror(saved_errno));
-}
-
 void write_checkpoint_file(const std::string& path, const Checkpoint& checkpoint) {
   const ModelTables tables = build_model_tables(checkpoint.config);
   Hdf5File file(path, Hdf5File::Mode::kTruncate);
@@ -190,7 +174,8 @@ void write_checkpoint_file(const std::string& path, const Checkpoint& checkpoint
   write_optimizer(file, tables, checkpoint.adam);
   write_metadata(file, checkpoint.metadata);
   file.flush();
-}  // closes the file
+  file.close();
+}
 
 }  // namespace
 
@@ -251,18 +236,9 @@ void write_state_dict(Hdf5File& file, const std::string& group, const ModelTable
 }
 
 void save_checkpoint(const std::string& path, const Checkpoint& checkpoint) {
-  const std::string tmp = path + ".tmp";
-  try {
-    write_checkpoint_file(tmp, checkpoint);
-    sync_path(tmp);
-  } catch (...) {
-    std::remove(tmp.c_str());  // best effort: a torn .tmp is ignored by the loader anyway
-    throw;
-  }
-  OANET_CHECK(std::rename(tmp.c_str(), path.c_str()) == 0, "cannot rename '", tmp, "' to '",
-              path, "': ", std::strerror(errno));
-  const std::filesystem::path folder = std::filesystem::absolute(path).parent_path();
-  sync_path(folder.string());
+  AtomicFile file(path);
+  write_checkpoint_file(file.temporary(), checkpoint);
+  file.commit();
 }
 
 Checkpoint load_checkpoint(const std::string& path) {

@@ -42,8 +42,8 @@ struct Checkpoint {
   CheckpointMetadata metadata;
 };
 
-// Writes <path>.tmp, flushes, closes, fsyncs, renames it over |path| and fsyncs the folder: a
-// crash leaves either the old file or the new one, never a torn one (a stale .tmp is ignored).
+// Writes |path| through an AtomicFile (host/core/atomic_file.h): a crash leaves either the old
+// file or the new one, never a torn one (a stale <path>.tmp is ignored).
 void save_checkpoint(const std::string& path, const Checkpoint& checkpoint);
 // Rejects a missing, extra or mis-shaped tensor, naming the tensor and both shapes.
 Checkpoint load_checkpoint(const std::string& path);

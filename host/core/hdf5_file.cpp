@@ -290,7 +290,16 @@ void Hdf5File::create_group(const std::string& group) {
   make_parent_groups(file_, group + "/");  // every prefix of "<group>/", i.e. up to |group|
 }
 
-void Hdf5File::flush() { H5Fflush(file_, H5F_SCOPE_GLOBAL); }
+void Hdf5File::flush() {
+  OANET_CHECK(H5Fflush(file_, H5F_SCOPE_GLOBAL) >= 0, "flushing HDF5 file '", path_,
+              "' failed (disk full?)");
+}
+
+void Hdf5File::close() {
+  const hid_t file = file_;
+  file_ = -1;
+  OANET_CHECK(H5Fclose(file) >= 0, "closing HDF5 file '", path_, "' failed (disk full?)");
+}
 
 template HostArray<float> Hdf5File::read<float>(const std::string&) const;
 template HostArray<double> Hdf5File::read<double>(const std::string&) const;

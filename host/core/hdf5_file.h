@@ -53,8 +53,11 @@ class Hdf5File {
   void write_attribute(const std::string& object, const std::string& name, std::int64_t value);
   void write_attribute(const std::string& object, const std::string& name,
                        const std::string& value);
-  // Flushes everything written so far to disk (for atomic checkpoint writes).
+  // Flushes everything written so far to the file; throws oanet::Error naming it if HDF5 cannot.
   void flush();
+  // Closes the file now, reporting what the destructor cannot: a failed final write. Nothing may
+  // be read or written after.
+  void close();
 
  private:
   std::string path_;

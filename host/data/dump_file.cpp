@@ -96,10 +96,11 @@ void check_record(const PairRecord& p, const std::string& where) {
 
 }  // namespace
 
-DumpWriter::DumpWriter(const std::string& path) : file_(path, Hdf5File::Mode::kTruncate) {}
+DumpWriter::DumpWriter(const std::string& path)
+    : output_(path), file_(output_.temporary(), Hdf5File::Mode::kTruncate) {}
 
 void DumpWriter::append(const PairRecord& p) {
-  check_record(p, file_.path() + ": pair " + std::to_string(count_));
+  check_record(p, output_.target() + ": pair " + std::to_string(count_));
   const std::int64_t n = p.points, i = count_;
   file_.write(dataset_path("xs", i), p.xs.data(), {1, n, 4});
   file_.write(dataset_path("ys", i), p.ys.data(), {n, 1});
@@ -114,6 +115,12 @@ void DumpWriter::append(const PairRecord& p) {
   file_.write(dataset_path("f1s", i), p.f1.data(), {1, 2});
   file_.write(dataset_path("f2s", i), p.f2.data(), {1, 2});
   ++count_;
+}
+
+void DumpWriter::commit() {
+  file_.flush();
+  file_.close();
+  output_.commit();
 }
 
 std::int64_t dump_pair_count(const Hdf5File& file) {

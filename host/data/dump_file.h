@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "host/core/atomic_file.h"
 #include "host/core/hdf5_file.h"
 #include "host/data/pair_record.h"
 
@@ -14,17 +15,21 @@ namespace oanet {
 // eight-point step needs.
 inline constexpr std::int64_t kMinCorrespondences = 8;
 
-// Writes pairs "0", "1", … in order into a new (truncated) file.
+// Writes pairs "0", "1", … in order into a new dump that replaces |path| on commit(). Until then
+// the pairs go to a temporary, so a failure never truncates an existing dump; destroyed
+// uncommitted, the writer leaves |path| as it was.
 class DumpWriter {
  public:
   explicit DumpWriter(const std::string& path);
   // Throws oanet::Error if |pair| is inconsistent (field sizes that disagree with pair.points).
   void append(const PairRecord& pair);
   std::int64_t size() const { return count_; }
-  void flush() { file_.flush(); }
+  // Flushes and closes the dump and renames it over |path|; nothing may be appended after.
+  void commit();
 
  private:
-  Hdf5File file_;
+  AtomicFile output_;
+  Hdf5File file_;  // on output_.temporary()
   std::int64_t count_ = 0;
 };
 

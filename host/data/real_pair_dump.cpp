@@ -87,7 +87,7 @@ DumpSummary write_real_dataset(const std::vector<PairEntry>& pairs, const std::s
     if (progress) progress(i + 1, total);
   }
   OANET_CHECK(summary.written > 0, pairs_path, ": every pair has a zero baseline; nothing written");
-  writer.flush();
+  writer.commit();
   return summary;
 }
 

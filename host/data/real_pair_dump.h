@@ -30,7 +30,8 @@ struct DumpSummary {
 };
 
 // Extracts SIFT once per image (cached across pairs), matches, labels and writes every pair of
-// |pairs| to |output|. Images are |images_dir|/name. |progress| (may be empty) gets (done, total).
+// |pairs| to |output|, replaced only once every pair is written (a failure leaves it as it was).
+// Images are |images_dir|/name. |progress| (may be empty) gets (done, total).
 DumpSummary write_real_dataset(const std::vector<PairEntry>& pairs, const std::string& pairs_path,
                                const std::string& images_dir, const std::string& output,
                                const SiftOptions& sift,

@@ -330,7 +330,7 @@ void write_synthetic_dataset(const SynthOptions& options, const std::string& pat
     writer.append(synthesize_pair(options, i));
     if (progress) progress(i + 1, options.pairs);
   }
-  writer.flush();
+  writer.commit();
 }
 
 }  // namespace oanet

@@ -28,8 +28,8 @@ struct SynthOptions {
 // not depend on how many pairs are generated.
 PairRecord synthesize_pair(const SynthOptions& options, std::int64_t index);
 
-// Writes options.pairs pairs to |path| in the dump layout; |progress| (may be empty) is called
-// with (pairs done, total) after each pair.
+// Writes options.pairs pairs to |path| in the dump layout, replacing |path| only once every pair
+// is written; |progress| (may be empty) is called with (pairs done, total) after each pair.
 void write_synthetic_dataset(const SynthOptions& options, const std::string& path,
                              const std::function<void(std::int64_t, std::int64_t)>& progress);
 

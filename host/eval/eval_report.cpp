@@ -1,11 +1,10 @@
 #include "host/eval/eval_report.h"
 
 #include <cstdio>
-#include <fstream>
 #include <numbers>
 #include <sstream>
 
-#include "host/core/error.h"
+#include "host/core/atomic_file.h"
 #include "host/core/json_text.h"
 
 namespace oanet {
@@ -104,11 +103,7 @@ std::string eval_report_json(const EvalReport& rep) {
 }
 
 void write_eval_report_json(const EvalReport& report, const std::string& path) {
-  std::ofstream out(path);
-  OANET_CHECK(out.good(), "cannot write the JSON report '", path,
-              "': check that the folder exists and is writable");
-  out << eval_report_json(report);
-  OANET_CHECK(out.good(), "writing the JSON report '", path, "' failed (disk full?)");
+  write_file_atomically(path, eval_report_json(report));
 }
 
 }  // namespace oanet

@@ -13,7 +13,8 @@ std::string format_eval_table(const EvalReport& report);
 
 std::string eval_report_json(const EvalReport& report);
 
-// Writes eval_report_json to |path|; throws oanet::Error naming the path if it cannot.
+// Writes eval_report_json to |path| atomically (host/core/atomic_file.h); throws oanet::Error
+// naming the path if it cannot.
 void write_eval_report_json(const EvalReport& report, const std::string& path);
 
 }  // namespace oanet

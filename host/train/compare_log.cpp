@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "host/core/atomic_file.h"
 #include "host/core/error.h"
-#include "host/train/atomic_file.h"
 
 namespace oanet {
 namespace {

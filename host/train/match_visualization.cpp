@@ -6,8 +6,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "host/core/atomic_file.h"
 #include "host/core/error.h"
-#include "host/train/atomic_file.h"
 
 namespace oanet {
 namespace {

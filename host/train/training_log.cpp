@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "host/core/atomic_file.h"
 #include "host/core/error.h"
-#include "host/train/atomic_file.h"
 
 namespace oanet {
 namespace {

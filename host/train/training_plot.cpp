@@ -5,8 +5,8 @@
 #include <deque>
 #include <opencv2/imgcodecs.hpp>
 
+#include "host/core/atomic_file.h"
 #include "host/core/error.h"
-#include "host/train/atomic_file.h"
 #include "host/train/line_chart.h"
 
 namespace oanet {

@@ -116,6 +116,17 @@ TEST(Checkpoint, LeftoverTmpDoesNotBreakLoadingOrSaving) {
   expect_same(load_checkpoint(path), second);
 }
 
+TEST(Checkpoint, FailedSaveLeavesTheOldFileAndNoTemporary) {
+  const std::string path = scratch_folder("failed_save") + "/model.h5";
+  const Checkpoint first = random_checkpoint(12);
+  save_checkpoint(path, first);
+  Checkpoint broken = random_checkpoint(13);
+  broken.state.parameters.pop_back();  // fails halfway through writing the temporary
+  expect_error_naming([&] { save_checkpoint(path, broken); }, {"the parameter arena"});
+  expect_same(load_checkpoint(path), first);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+}
+
 TEST(Checkpoint, RejectsMisShapedTensorNamingBothShapes) {
   const std::string path = scratch_folder("mis_shaped") + "/model.h5";
   save_checkpoint(path, random_checkpoint(6));

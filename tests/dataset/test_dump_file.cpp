@@ -24,6 +24,7 @@ using test::TempPath;
 void write_pairs(const std::string& path, int count, std::int64_t points = 64) {
   DumpWriter w(path);
   for (int i = 0; i < count; ++i) w.append(small_pair(points, i));
+  w.commit();
 }
 
 TEST(DumpFile, RoundTripIsExactAndUsesThePublishedLayout) {
@@ -33,6 +34,7 @@ TEST(DumpFile, RoundTripIsExactAndUsesThePublishedLayout) {
     DumpWriter w(file.str());
     w.append(a);
     w.append(b);
+    w.commit();
   }
   Hdf5File f(file.str(), Hdf5File::Mode::kRead);
   EXPECT_EQ(f.list("/").size(), kDumpGroups.size());
@@ -57,6 +59,17 @@ TEST(DumpFile, RoundTripIsExactAndUsesThePublishedLayout) {
   EXPECT_EQ(back.cy2, b.cy2);
   EXPECT_EQ(back.f1, b.f1);
   EXPECT_EQ(back.f2, b.f2);
+}
+
+TEST(DumpFile, UncommittedWriterLeavesTheOldDumpAndNoTemporary) {
+  TempPath file(".h5");
+  write_pairs(file.str(), 2);
+  {
+    DumpWriter w(file.str());
+    w.append(small_pair(64, 5));
+  }  // a failure before commit()
+  EXPECT_EQ(Dataset(file.str()).size(), 2);
+  EXPECT_FALSE(std::filesystem::exists(file.str() + ".tmp"));
 }
 
 TEST(DumpFile, AcceptsTheOtherShapesThePublishedLoaderAccepts) {

@@ -1,0 +1,40 @@
+// Replacing a file whole, so that a reader, or a run killed at any moment, finds the old contents
+// or the new ones and never a torn file: write a temporary in the same folder (where rename is
+// atomic), close it, flush it to disk, rename it over the target, then flush the folder entry.
+#pragma once
+#include <string>
+#include <string_view>
+
+namespace oanet {
+
+// One replacement of |target|: write the file at temporary() with any library, close it checking
+// the close, then commit(). Destroyed uncommitted (an error on the way), it removes the
+// temporary and leaves |target| as it was.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string target);
+  ~AtomicFile() { abandon(); }
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  const std::string& target() const { return target_; }
+  // "<target>.tmp": readers never open it, and a stale one left by a killed run is overwritten.
+  const std::string& temporary() const { return temporary_; }
+
+  // fsyncs the closed temporary, renames it over target() and fsyncs the folder. Throws
+  // oanet::Error naming the path and the system's reason.
+  void commit();
+  // Removes the temporary unless it was committed; target() is untouched.
+  void abandon() noexcept;
+
+ private:
+  std::string target_;
+  std::string temporary_;
+  bool committed_ = false;
+};
+
+// |contents| (text or binary) as the whole of |path|, through an AtomicFile; every write and the
+// close are checked.
+void write_file_atomically(const std::string& path, std::string_view contents);
+
+}  // namespace oanet
