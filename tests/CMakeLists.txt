@@ -31,9 +31,10 @@ function(oanet_test_suite folder)
 endfunction()
 
 oanet_test_suite(core      LABEL cpu    LIBS oanet_core)
-oanet_test_suite(geometry  LABEL cpu    LIBS oanet_geometry oanet_reference)  # + losses, Adam
+oanet_test_suite(geometry  LABEL cpu    LIBS oanet_geometry oanet_reference)  # fixture losses: + classification
 oanet_test_suite(reference LABEL cpu    LIBS oanet_reference)
-oanet_test_suite(dataset   LABEL cpu    LIBS oanet_data oanet_eval)
+oanet_test_suite(data      LABEL cpu    LIBS oanet_data oanet_eval)  # RealDump checks a pose
+oanet_test_suite(eval      LABEL cpu    LIBS oanet_eval oanet_data)
 oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
 oanet_test_suite(gpu       LABEL vulkan LIBS oanet_layers oanet_reference)
 oanet_test_suite(cli       LABEL cpu    LIBS oanet_core)
@@ -43,10 +44,10 @@ if(TARGET test_train)
 endif()
 if(TARGET test_cli)
   add_dependencies(test_cli oanet)
+  target_sources(test_cli PRIVATE ${CMAKE_SOURCE_DIR}/tools/cli/progress.cpp)  # ProgressBar
 endif()
-if(TARGET test_dataset)  # DataCommands runs oanet synth/dump/eval
-  add_dependencies(test_dataset oanet)
-  target_sources(test_dataset PRIVATE ${CMAKE_SOURCE_DIR}/tools/cli/progress.cpp)
+if(TARGET test_data)  # DataCommands runs oanet synth/dump/eval
+  add_dependencies(test_data oanet)
 endif()
 
 # The runtime suite once more with lavapipe's 128-bit vectors, i.e. subgroup size 4 instead of 8:

@@ -10,8 +10,8 @@
 #include "host/core/hdf5_file.h"
 #include "host/data/dataset.h"
 #include "host/data/dump_file.h"
+#include "tests/data/small_pair.h"
 #include "tests/support/expect_error.h"
-#include "tests/support/small_pair.h"
 #include "tests/support/temp_path.h"
 
 namespace oanet {

@@ -11,8 +11,8 @@
 #include "host/data/epoch_sampler.h"
 #include "host/data/pose_labels.h"
 #include "host/data/virtual_points.h"
+#include "tests/data/small_pair.h"
 #include "tests/support/expect_error.h"
-#include "tests/support/small_pair.h"
 #include "tests/support/temp_path.h"
 
 namespace oanet {

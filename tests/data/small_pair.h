@@ -1,4 +1,4 @@
-// A small valid pair for the data and evaluation tests (needs oanet_data).
+// A small valid pair for the data tests.
 #pragma once
 #include <cstdint>
 
