@@ -7,7 +7,7 @@
 // On the default fixture the second stage is that sensitive: its input holds the unnormalized
 // episym residual of the first stage's E, and a point near the epipole amplifies E's error ~10²×.
 // There one-ulp draws put eval/e_hat at 1.5e-5 … 3.5e-5 against a 3× rule of 2.4e-5, so that
-// group passes or fails the rule by the luck of the rounding (docs/architecture.md, "Accuracy").
+// group passes or fails the rule by the luck of the rounding (docs/numerics.md).
 #pragma once
 #include <cstdint>
 #include <map>
