@@ -6,9 +6,10 @@
 // kept for the most recently used shapes (layers/shape_graphs.h): a shape seen again replays its
 // graphs; a new one records graphs but allocates nothing.
 //
-// Per stage the graph ends a segment after the Gram matrix: the host downloads B×82 values
-// (mapped memory: no copy on UMA devices), solves the eigenproblem with host/geometry's
-// eight_point_solve — the CPU reference's own code — and writes e (B×9) back, and the next segment
+// Per stage the graph ends a segment after the Gram matrix: the host downloads B×163 values (XwX
+// as 81 float pairs, then the non-zero weight count: kGramValues; mapped memory, no copy on UMA
+// devices), solves the eigenproblem with host/geometry's eight_point_solve — the CPU reference's
+// own code — and writes e (B×9) back, and the next segment
 // computes the residual and the next stage. A training step is one graph of stages + 1 segments:
 // the last host step also computes the geometry loss and dL/dXwX (eight_point_backward) of every
 // stage, and the final segment runs the classification loss, every stage's backward, the NaN
