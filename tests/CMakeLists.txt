@@ -31,7 +31,7 @@ function(oanet_test_suite folder)
 endfunction()
 
 oanet_test_suite(core      LABEL cpu    LIBS oanet_core)
-oanet_test_suite(geometry  LABEL cpu    LIBS oanet_geometry oanet_reference)  # fixture losses: + classification
+oanet_test_suite(geometry  LABEL cpu    LIBS oanet_geometry oanet_reference)  # fixture losses need the classification loss
 oanet_test_suite(reference LABEL cpu    LIBS oanet_reference)
 oanet_test_suite(data      LABEL cpu    LIBS oanet_data oanet_eval)  # RealDump checks a pose
 oanet_test_suite(eval      LABEL cpu    LIBS oanet_eval oanet_data)
