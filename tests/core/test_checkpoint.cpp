@@ -11,9 +11,12 @@
 #include "host/core/hdf5_file.h"
 #include "host/core/parameters.h"
 #include "tests/support/compare.h"
+#include "tests/support/expect_error.h"
 
 namespace oanet {
 namespace {
+
+using test::expect_error_naming;
 
 // A fresh folder per test under the system temp folder.
 std::string scratch_folder(const std::string& test) {
@@ -66,19 +69,6 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
   EXPECT_EQ(a.metadata.text, b.metadata.text);
 }
 
-// Runs |body| expecting an oanet::Error whose message contains every one of |parts|.
-template <class Body>
-void expect_error_naming(Body body, const std::vector<std::string>& parts) {
-  try {
-    body();
-    ADD_FAILURE() << "no error thrown";
-  } catch (const Error& e) {
-    const std::string message = e.what();
-    for (const std::string& part : parts)
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-  }
-}
-
 TEST(Checkpoint, RoundTripIsExact) {
   const std::string path = scratch_folder("round_trip") + "/model.h5";
   const Checkpoint saved = random_checkpoint(1);
@@ -124,6 +114,17 @@ TEST(Checkpoint, LeftoverTmpDoesNotBreakLoadingOrSaving) {
   save_checkpoint(path, second);
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   expect_same(load_checkpoint(path), second);
+}
+
+TEST(Checkpoint, FailedSaveLeavesTheOldFileAndNoTemporary) {
+  const std::string path = scratch_folder("failed_save") + "/model.h5";
+  const Checkpoint first = random_checkpoint(12);
+  save_checkpoint(path, first);
+  Checkpoint broken = random_checkpoint(13);
+  broken.state.parameters.pop_back();  // fails halfway through writing the temporary
+  expect_error_naming([&] { save_checkpoint(path, broken); }, {"the parameter arena"});
+  expect_same(load_checkpoint(path), first);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
 }
 
 TEST(Checkpoint, RejectsMisShapedTensorNamingBothShapes) {
