@@ -1,6 +1,12 @@
-# The oanet command-line tool; the README's build puts it at build/oanet.
+# The oanet command-line tool; the README's build puts it at build/oanet. Every tools/cli/*.cpp but
+# main.cpp is the oanet_cli library, so the tests link the code the tool runs.
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(oanet ${cli_sources})
-target_link_libraries(oanet PRIVATE oanet_layers oanet_reference oanet_data oanet_eval
+list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
+add_library(oanet_cli STATIC ${cli_sources})
+target_include_directories(oanet_cli PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(oanet_cli PUBLIC oanet_layers oanet_reference oanet_data oanet_eval
   oanet_train)
+
+add_executable(oanet cli/main.cpp)
+target_link_libraries(oanet PRIVATE oanet_cli)
 set_target_properties(oanet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
