@@ -1,61 +1,68 @@
-// A small, strict flag parser shared by every `oanet <command>`: declared options only, typed
-// values, generated --help. Unknown flags and bad values are usage errors (exit code 2).
+// The command line of every `oanet <command>`, parsed by CLI11 straight into the structs that
+// configure the command: each option is bound to a struct member, so its default is that member's
+// initializer (and --help prints it from there). Every option takes '_' and '-' between words
+// alike (--use_ratio and --use-ratio); --help shows the spelling it is declared with. Whatever
+// CLI11 rejects (an unknown option, a bad or missing value, a missing argument) is a UsageError.
 #pragma once
-#include <map>
-#include <optional>
-#include <stdexcept>
+#include <CLI/CLI.hpp>
+
 #include <string>
+#include <type_traits>
 #include <vector>
+
+#include "tools/cli/commands.h"
+#include "tools/cli/exit_codes.h"
 
 namespace oanet::cli {
 
-// Exit codes that mean something (documented in README.md).
-enum ExitCode : int {
-  kExitOk = 0,
-  kExitFailed = 1,      // the command ran and its check failed (parity, compare-cpu, tests)
-  kExitUsage = 2,       // bad command line
-  kExitBadInput = 3,    // an input file or value was wrong (the message says which)
-  kExitNoDevice = 4,    // a Vulkan device was required and none is usable
-};
+// "use_ratio" → "--use_ratio,--use-ratio"; "compare-cpu" → "--compare-cpu,--compare_cpu";
+// "json" → "--json". The given spelling comes first: it is the one --help shows.
+std::string both_spellings(const std::string& name);
 
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// CLI11 reads integers with strtoll in base 0 ("010" is 8, "08" an error); the options of oanet
+// have always been decimal. Rewrites a decimal integer so that CLI11 reads it as such, or rejects
+// the value.
+CLI::Validator decimal_integer();
 
-class ArgParser {
- public:
-  ArgParser(std::string command, std::string summary);
-  // A --name VALUE option with a default shown in --help.
-  ArgParser& option(const std::string& name, const std::string& default_value,
-                    const std::string& help);
-  // A --name switch (false unless given).
-  ArgParser& flag(const std::string& name, const std::string& help);
-  // A required positional argument.
-  ArgParser& positional(const std::string& name, const std::string& help);
+// Rejects a number below |minimum| ("must be at least 1, got 0"); a value that is no number is
+// left to CLI11's conversion to reject.
+CLI::Validator at_least(double minimum);
 
-  // Returns false when --help was asked (help already printed). Throws UsageError.
-  bool parse(const std::vector<std::string>& args);
+// What every command and `bench` subcommand has alike: -h/--help (one spelling per option, with
+// its default) and the last of a repeated option winning.
+void configure_command(CLI::App& app);
 
-  std::string get(const std::string& name) const;
-  int get_int(const std::string& name) const;
-  long long get_int64(const std::string& name) const;
-  double get_double(const std::string& name) const;
-  bool get_flag(const std::string& name) const;
-  // Throws UsageError unless the value is one of |choices|.
-  std::string get_choice(const std::string& name, const std::vector<std::string>& choices) const;
-  std::string help() const;
+// --name VALUE bound to |value|: what |value| holds now is the default. |aliases| are older names
+// that keep working, in both spellings too, without being shown.
+template <class T>
+CLI::Option* add_option(CLI::App& app, const std::string& name, T& value, const std::string& help,
+                        const std::vector<std::string>& aliases = {});
 
- private:
-  struct Option {
-    std::string default_value, help;
-    bool is_flag = false;
-  };
-  std::string command_, summary_;
-  std::vector<std::string> option_order_;
-  std::map<std::string, Option> options_;
-  std::vector<std::pair<std::string, std::string>> positionals_;
-  std::map<std::string, std::string> values_;
-};
+// --name, a switch: |value| becomes true when it is given.
+CLI::Option* add_flag(CLI::App& app, const std::string& name, bool& value, const std::string& help);
+
+// Parses |args| (the words after the command's name) into the variables bound to |app|. Returns
+// false when --help or --version was asked for (and printed). Throws UsageError.
+bool parse_command_line(CLI::App& app, const Args& args);
+
+// ---- implementation of the template
+
+namespace detail {
+template <class T>
+inline constexpr bool kIsInteger = std::is_integral_v<T> && !std::is_same_v<T, bool>;
+template <class T>
+inline constexpr bool kIsInteger<std::vector<T>> = kIsInteger<T>;
+
+std::string option_names(const std::string& name, const std::vector<std::string>& aliases);
+}  // namespace detail
+
+template <class T>
+CLI::Option* add_option(CLI::App& app, const std::string& name, T& value, const std::string& help,
+                        const std::vector<std::string>& aliases) {
+  CLI::Option* option =
+      app.add_option(detail::option_names(name, aliases), value, help)->capture_default_str();
+  if constexpr (detail::kIsInteger<T>) option->transform(decimal_integer());
+  return option;
+}
 
 }  // namespace oanet::cli

@@ -3,7 +3,7 @@
 #include "host/reference/cpu_backend.h"
 #include "layers/vulkan_backend.h"
 #include "runtime/errors.h"
-#include "tools/cli/args.h"
+#include "tools/cli/exit_codes.h"
 
 namespace oanet::cli {
 namespace {

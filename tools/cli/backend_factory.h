@@ -3,13 +3,19 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "host/core/config.h"
 #include "host/core/model_api.h"
 
 namespace oanet::cli {
 
-inline constexpr const char* kDeviceChoices[] = {"auto", "vulkan", "cpu"};
+inline const std::vector<std::string> kDeviceChoices = {"auto", "vulkan", "cpu"};
+
+// --device of the commands that run the model (tools/cli/shared_options.h).
+struct DeviceChoice {
+  std::string name = "auto";  // one of kDeviceChoices
+};
 
 struct BackendSelection {
   std::unique_ptr<ModelBackend> backend;

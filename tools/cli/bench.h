@@ -1,11 +1,40 @@
-// `oanet bench <what>`: one function per benchmark, each in its own bench_<what>.cpp, dispatched
-// by cmd_bench.cpp. Each prints medians (and --json) and returns an exit code.
+// `oanet bench <what>`: one benchmark per bench_<what>.cpp, each a subcommand of `oanet bench`
+// (cmd_bench.cpp) configured by its options struct, whose initializers are the defaults. Each
+// prints medians (and --json) and returns an exit code.
 #pragma once
-#include "tools/cli/commands.h"
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
 
 namespace oanet::cli {
 
-int run_bench_matmul(const Args& args);  // bench_matmul.cpp
-int run_bench_model(const Args& args);   // bench_model.cpp
+struct BenchMatmulOptions {
+  int repeats = 5;
+  std::string tiles = "auto";  // wg_x,wg_y,tm,tn,bk, or the device's own configuration
+  bool profile = false;        // also GPU timestamps of the dispatch alone
+  bool json = false;
+};
+
+// `bench matmul`, its options bound to |options| (bench_matmul.cpp).
+CLI::App* add_bench_matmul_command(CLI::App& bench, BenchMatmulOptions& options);
+int run_bench_matmul(const BenchMatmulOptions& options);
+
+struct BenchModelOptions {
+  std::string device = "cpu";  // cpu | vulkan | all
+  std::vector<std::int64_t> batches{1, 8};
+  std::int64_t points = 2000;
+  int repeats = 3;
+  int threads = 0;       // OpenMP/Eigen threads, 0: all cores
+  bool profile = false;  // Vulkan: per-layer and per-kernel GPU timestamps of one training step
+  bool json = false;
+};
+
+// `bench model`, its options bound to |options| (bench_model.cpp).
+CLI::App* add_bench_model_command(CLI::App& bench, BenchModelOptions& options);
+int run_bench_model(const BenchModelOptions& options);
 
 }  // namespace oanet::cli

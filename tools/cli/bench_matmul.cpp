@@ -8,6 +8,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -145,42 +146,45 @@ rt::MatmulConfig parse_tiles(const std::string& text) {
 
 }  // namespace
 
-int run_bench_matmul(const Args& args) {
-  ArgParser parser("bench matmul",
-                   "Median GFLOP/s of the Vulkan matmul and of Eigen (CPU) for 128x128x2000 and "
-                   "500x500x128 (M x K x N), and the device's FMA ceiling.");
-  parser.option("repeats", "5", "timed runs per measurement (after one warm-up)");
-  parser.option("tiles", "auto",
-                "matmul tile configuration wg_x,wg_y,tm,tn,bk (bk 0 = register-blocked), or auto");
-  parser.flag("profile", "also time the matmul dispatch alone with GPU timestamps");
-  parser.flag("json", "print JSON instead of text");
-  if (!parser.parse(args)) return kExitOk;
-  const bool profile = parser.get_flag("profile");
-  const int repeats = parser.get_int("repeats");
-  if (repeats < 1) throw UsageError("oanet bench matmul: --repeats must be at least 1");
+CLI::App* add_bench_matmul_command(CLI::App& bench, BenchMatmulOptions& o) {
+  CLI::App& app = *bench.add_subcommand(
+      "matmul",
+      "Median GFLOP/s of the Vulkan matmul and of Eigen (CPU) for 128x128x2000 and 500x500x128 "
+      "(M x K x N), and the device's FMA ceiling.");
+  configure_command(app);
+  add_option(app, "repeats", o.repeats, "timed runs per measurement (after one warm-up)")
+      ->check(at_least(1));
+  add_option(app, "tiles", o.tiles,
+             "matmul tile configuration wg_x,wg_y,tm,tn,bk (bk 0 = register-blocked), or auto");
+  add_flag(app, "profile", o.profile, "also time the matmul dispatch alone with GPU timestamps");
+  add_flag(app, "json", o.json, "print JSON instead of text");
+  return &app;
+}
 
+int run_bench_matmul(const BenchMatmulOptions& o) {
+  // Read before any Vulkan work: a bad --tiles is a usage error with or without a device.
+  const std::optional<rt::MatmulConfig> tiles =
+      o.tiles == "auto" ? std::nullopt : std::optional(parse_tiles(o.tiles));
   rt::Context ctx;
-  const rt::MatmulConfig config = parser.get("tiles") == "auto"
-                                      ? rt::matmul_config_for(ctx.device())
-                                      : parse_tiles(parser.get("tiles"));
+  const rt::MatmulConfig config = tiles ? *tiles : rt::matmul_config_for(ctx.device());
   rt::check_matmul_config(config, ctx.device());
   const rt::MatmulConfig other = other_variant(config, ctx.device());
-  const double ceiling = device_ceiling_gflops(ctx, repeats);
+  const double ceiling = device_ceiling_gflops(ctx, o.repeats);
   std::vector<ShapeResult> results;
   for (const auto& [m, k, n] : {std::array<std::uint32_t, 3>{128, 128, 2000}, {500, 500, 128}}) {
     rt::MatmulOp op;
     op.m = m;
     op.k = k;
     op.n = n;
-    const VulkanTiming chosen = vulkan_timing(ctx, op, config, repeats, profile);
-    const VulkanTiming alternative = vulkan_timing(ctx, op, other, repeats, false);
-    results.push_back({m, k, n, chosen.gflops, alternative.gflops, eigen_gflops(op, repeats),
+    const VulkanTiming chosen = vulkan_timing(ctx, op, config, o.repeats, o.profile);
+    const VulkanTiming alternative = vulkan_timing(ctx, op, other, o.repeats, false);
+    results.push_back({m, k, n, chosen.gflops, alternative.gflops, eigen_gflops(op, o.repeats),
                        chosen.gpu_gflops});
   }
-  if (parser.get_flag("json")) {
-    print_json(ctx, config, other, ceiling, results, repeats);
+  if (o.json) {
+    print_json(ctx, config, other, ceiling, results, o.repeats);
   } else {
-    print_text(ctx, config, other, ceiling, results, repeats);
+    print_text(ctx, config, other, ceiling, results, o.repeats);
   }
   return kExitOk;
 }

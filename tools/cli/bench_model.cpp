@@ -1,4 +1,5 @@
-// `oanet bench model --device cpu`: forward and forward+backward time of the model (default
+// `oanet bench model`: its options, the --device dispatch, and the CPU reference's side (the
+// Vulkan one is bench_model_vulkan.cpp): forward and forward+backward time of the model (default
 // configuration) at B = 1 and B = 8 with N = 2000, medians of a few repeats after one warm-up,
 // with the analytic FLOPs of each pass (host/reference/flop_count.h), the achieved GFLOP/s and
 // the peak resident memory of the process.
@@ -8,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -62,69 +62,15 @@ ModelTiming time_model(const ModelConfig& config, std::int64_t b, std::int64_t n
   return t;
 }
 
-std::vector<std::int64_t> parse_list(const std::string& text, const std::string& option) {
-  std::vector<std::int64_t> values;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    try {
-      values.push_back(std::stoll(item));
-    } catch (const std::exception&) {
-      throw UsageError("oanet bench model: --" + option + " takes comma-separated integers, got '" +
-                       text + "'");
-    }
-    if (values.back() <= 0) throw UsageError("oanet bench model: --" + option + " must be > 0");
-  }
-  return values;
-}
-
-}  // namespace
-
-int run_bench_model(const Args& args) {
-  ArgParser parser("bench model",
-                   "Forward and forward+backward time of the model on the CPU reference (float), "
-                   "with analytic FLOPs, GFLOP/s and peak memory.");
-  parser.option("device", "cpu", "cpu | vulkan | all (both, one after the other in one run)")
-      .option("batches", "1,8", "batch sizes, comma-separated")
-      .option("points", "2000", "correspondences per pair")
-      .option("repeats", "3", "timed repeats per pass (median), after one warm-up")
-      .option("threads", "0", "OpenMP/Eigen threads (0: all cores)")
-      .flag("json", "print the figures as JSON")
-      .flag("profile", "Vulkan: GPU time per kernel of one training step (timestamps)");
-  if (!parser.parse(args)) return kExitOk;
-  const std::string device = parser.get_choice("device", {"cpu", "vulkan", "all"});
-  const int repeats = parser.get_int("repeats");
-  if (repeats < 1) throw UsageError("oanet bench model: --repeats must be >= 1");
-  const int threads = parser.get_int("threads");
-  if (threads < 0) throw UsageError("oanet bench model: --threads must be >= 0");
-  if (threads > 0) {
-    omp_set_num_threads(threads);
-    Eigen::setNbThreads(threads);
-  }
-  const int used_threads = omp_get_max_threads();
+// The CPU reference's side: its table, or JSON.
+int run_bench_model_cpu(const BenchModelOptions& o) {
   const ModelConfig config;  // the published defaults
-  const std::int64_t points = parser.get_int64("points");
-  if (points < 1) throw UsageError("oanet bench model: --points must be > 0");
-
-  if (device != "cpu") {
-    VulkanModelBenchOptions vulkan{parse_list(parser.get("batches"), "batches"), points, repeats,
-                                   parser.get_flag("profile"), parser.get_flag("json")};
-    if (device == "vulkan") return run_bench_model_vulkan(vulkan);
-    // --device all: the CPU table below, then the Vulkan one, from the same run.
-    Args cpu_args = args;
-    for (std::size_t i = 0; i + 1 < cpu_args.size(); ++i)
-      if (cpu_args[i] == "--device") cpu_args[i + 1] = "cpu";
-    for (std::string& a : cpu_args)
-      if (a == "--device=all") a = "--device=cpu";
-    const int rc = run_bench_model(cpu_args);
-    std::printf("\n");
-    return rc != kExitOk ? rc : run_bench_model_vulkan(vulkan);
-  }
-
+  const int repeats = o.repeats;
+  const int used_threads = omp_get_max_threads();
   std::vector<ModelTiming> timings;
-  for (std::int64_t b : parse_list(parser.get("batches"), "batches"))
-    timings.push_back(time_model(config, b, points, repeats));
+  for (std::int64_t b : o.batches) timings.push_back(time_model(config, b, o.points, repeats));
 
-  if (parser.get_flag("json")) {
+  if (o.json) {
     std::printf("{\"device\": \"cpu\", \"precision\": \"float\", \"net_channels\": %d, "
                 "\"clusters\": %d, \"net_depth\": %d, \"iter_num\": %d, \"repeats\": %d, "
                 "\"threads\": %d, \"runs\": [",
@@ -165,6 +111,43 @@ int run_bench_model(const Args& args) {
               "median process CPU time of the pass (all threads); peak RSS: of the process up "
               "to that row (getrusage)\n");
   return kExitOk;
+}
+
+}  // namespace
+
+CLI::App* add_bench_model_command(CLI::App& bench, BenchModelOptions& o) {
+  CLI::App& app = *bench.add_subcommand(
+      "model",
+      "Forward and forward+backward time of the whole model (published defaults) on the CPU "
+      "reference and/or the Vulkan network (--device cpu|vulkan|all), with analytic FLOPs, "
+      "GFLOP/s, peak memory and, with --profile, the GPU time per layer and per kernel.");
+  configure_command(app);
+  add_option(app, "device", o.device, "cpu | vulkan | all (both, one after the other in one run)")
+      ->check(CLI::IsMember({"cpu", "vulkan", "all"}));
+  add_option(app, "batches", o.batches, "batch sizes, comma-separated")
+      ->delimiter(',')
+      ->check(at_least(1));
+  add_option(app, "points", o.points, "correspondences per pair")->check(at_least(1));
+  add_option(app, "repeats", o.repeats, "timed repeats per pass (median), after one warm-up")
+      ->check(at_least(1));
+  add_option(app, "threads", o.threads, "OpenMP/Eigen threads (0: all cores)")
+      ->check(at_least(0));
+  add_flag(app, "json", o.json, "print the figures as JSON");
+  add_flag(app, "profile", o.profile,
+           "Vulkan: GPU time per kernel of one training step (timestamps)");
+  return &app;
+}
+
+int run_bench_model(const BenchModelOptions& o) {
+  if (o.threads > 0) {
+    omp_set_num_threads(o.threads);
+    Eigen::setNbThreads(o.threads);
+  }
+  if (o.device == "vulkan") return run_bench_model_vulkan(o);
+  const int rc = run_bench_model_cpu(o);
+  if (o.device == "cpu" || rc != kExitOk) return rc;
+  std::printf("\n");  // --device all: the Vulkan table after the CPU one, from the same run
+  return run_bench_model_vulkan(o);
 }
 
 }  // namespace oanet::cli

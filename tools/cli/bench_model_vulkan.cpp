@@ -11,7 +11,7 @@
 #include "host/train/parameter_init.h"
 #include "layers/vulkan_backend.h"
 #include "runtime/matmul.h"
-#include "tools/cli/args.h"
+#include "tools/cli/exit_codes.h"
 #include "tools/cli/bench_inputs.h"
 
 namespace oanet::cli {
@@ -50,7 +50,7 @@ struct Row {
 
 }  // namespace
 
-int run_bench_model_vulkan(const VulkanModelBenchOptions& options) {
+int run_bench_model_vulkan(const BenchModelOptions& options) {
   const ModelConfig config;  // the published defaults
   layers::NetworkOptions net_options;
   net_options.profile = options.profile;

@@ -1,26 +1,21 @@
-// `oanet bench <what> [options]`: dispatches to the benchmark named by the first argument.
-#include <cstdio>
-#include <string>
-
+// `oanet bench matmul|model [options]`: the benchmarks (tools/cli/bench.h) as subcommands.
 #include "tools/cli/args.h"
 #include "tools/cli/bench.h"
 
 namespace oanet::cli {
 
 int cmd_bench(const Args& args) {
-  const std::string usage =
-      "usage: oanet bench matmul|model [options]   (oanet bench <what> --help)\n"
-      "  matmul   Vulkan matmul vs Eigen on the CPU, and the device's FMA ceiling\n"
-      "  model    the whole model's forward and forward+backward time (--device cpu)";
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    if (args.empty()) throw UsageError(usage);
-    std::puts(usage.c_str());
-    return kExitOk;
-  }
-  const Args rest(args.begin() + 1, args.end());
-  if (args[0] == "matmul") return run_bench_matmul(rest);
-  if (args[0] == "model") return run_bench_model(rest);
-  throw UsageError("oanet bench: unknown benchmark '" + args[0] + "'\n" + usage);
+  CLI::App app("Benchmarks: medians, GFLOP/s, the device ceiling and peak memory, the CPU and the "
+               "GPU in the same run (oanet bench <what> --help).",
+               "oanet bench");
+  configure_command(app);
+  app.require_subcommand(1);
+  BenchMatmulOptions matmul;
+  BenchModelOptions model;
+  const CLI::App* matmul_command = add_bench_matmul_command(app, matmul);
+  add_bench_model_command(app, model);
+  if (!parse_command_line(app, args)) return kExitOk;
+  return matmul_command->parsed() ? run_bench_matmul(matmul) : run_bench_model(model);
 }
 
 }  // namespace oanet::cli

@@ -93,29 +93,44 @@ void print_json(const reference::ParityFixture& f, const std::string& device,
   std::printf("\n]}\n");
 }
 
+// What `oanet check-parity` is configured by; the initializers are the defaults.
+struct CheckParityOptions {
+  std::string fixture;
+  std::string device = "cpu";
+  std::string precision = "float";
+  int noise_floor_draws = 0;
+  bool json = false;
+};
+
+void declare_options(CLI::App& app, CheckParityOptions& o) {
+  app.add_option("FIXTURE.h5", o.fixture, "a file of the ../shared/fixtures/oanet-parity layout")
+      ->required();
+  add_option(app, "device", o.device, "cpu | vulkan")->check(CLI::IsMember({"cpu", "vulkan"}));
+  add_option(app, "precision", o.precision, "float | double (double: CPU only)")
+      ->check(CLI::IsMember({"float", "double"}));
+  add_option(app, "noise-floor", o.noise_floor_draws,
+             "also run the CPU reference in double this many times with every parameter one "
+             "ulp away, and show each group's largest error (what float32 rounding alone costs)")
+      ->check(at_least(0));
+  add_flag(app, "json", o.json, "print the groups as JSON");
+}
+
 }  // namespace
 
 int cmd_check_parity(const Args& args) {
-  ArgParser parser("check-parity",
-                   "Run the model a parity fixture describes and compare every group with its "
-                   "float64 answers.");
-  parser.positional("FIXTURE.h5", "a file of the ../shared/fixtures/oanet-parity layout")
-      .option("device", "cpu", "cpu | vulkan")
-      .option("precision", "float", "float | double (double: CPU only)")
-      .option("noise-floor", "0",
-              "also run the CPU reference in double this many times with every parameter one "
-              "ulp away, and show each group's largest error (what float32 rounding alone costs)")
-      .flag("json", "print the groups as JSON");
-  if (!parser.parse(args)) return kExitOk;
-  const std::string device = parser.get_choice("device", {"cpu", "vulkan"});
-  const std::string precision = parser.get_choice("precision", {"float", "double"});
+  CLI::App app("Run the model a parity fixture describes and compare every group with its "
+               "float64 answers.",
+               "oanet check-parity");
+  configure_command(app);
+  CheckParityOptions o;
+  declare_options(app, o);
+  if (!parse_command_line(app, args)) return kExitOk;
+  const std::string& device = o.device;
+  const std::string& precision = o.precision;
   if (device == "vulkan" && precision == "double")
     throw UsageError("oanet check-parity: --precision double runs on the CPU only");
 
-  const int draws = parser.get_int("noise-floor");
-  if (draws < 0) throw UsageError("oanet check-parity: --noise-floor must be 0 or more draws");
-
-  const reference::ParityFixture fixture = reference::ParityFixture::load(parser.get("FIXTURE.h5"));
+  const reference::ParityFixture fixture = reference::ParityFixture::load(o.fixture);
   const reference::ParityRun run = device == "vulkan"      ? run_vulkan_parity(fixture)
                                    : precision == "double" ? reference::run_reference_parity<double>(fixture)
                                                            : reference::run_reference_parity<float>(fixture);
@@ -124,8 +139,9 @@ int cmd_check_parity(const Args& args) {
       precision == "double" ? reference::ParityPrecision::kDouble
                             : reference::ParityPrecision::kFloat);
   const reference::ParityNoiseFloor floor =
-      draws > 0 ? reference::parity_noise_floor(fixture, draws) : reference::ParityNoiseFloor{};
-  if (parser.get_flag("json"))
+      o.noise_floor_draws > 0 ? reference::parity_noise_floor(fixture, o.noise_floor_draws)
+                              : reference::ParityNoiseFloor{};
+  if (o.json)
     print_json(fixture, device, precision, groups, floor);
   else
     print_table(fixture, device, precision, groups, floor);

@@ -18,6 +18,7 @@
 #include "tools/cli/backend_factory.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/progress.h"
+#include "tools/cli/shared_options.h"
 #include "tools/cli/training_console.h"
 
 namespace oanet::cli {
@@ -65,60 +66,77 @@ std::int64_t pair_to_draw(const Dataset& test, double geod_th) {
   return best;
 }
 
+// The demo's run: the published topology, narrower, and a schedule that finishes in minutes on
+// two cores (the published lr 1e-3 is tuned for 500000 steps; the demo has 200).
+TrainOptions demo_training() {
+  TrainOptions o;
+  o.model.net_channels = 32;
+  o.model.clusters = 16;
+  o.batch_size = 8;
+  o.adam.lr = 3e-3;
+  o.iterations = 200;
+  o.compare_every = 50;
+  return o;
+}
+
+// What `oanet demo` is configured by; the initializers are the defaults.
+struct DemoOptions {
+  std::string out = "oanet-demo";
+  DeviceChoice device;
+  std::int64_t train_pairs = 400, val_pairs = 24, test_pairs = 50;
+  std::int64_t points = 128;  // the maximum; N varies down to 3/4
+  TrainOptions training = demo_training();
+};
+
+void declare_options(CLI::App& app, DemoOptions& o) {
+  add_option(app, "out", o.out, "output folder (data, checkpoints, logs, plots, reports)");
+  add_device_option(app, o.device);
+  add_step_options(app, o.training);
+  add_option(app, "train-pairs", o.train_pairs, "synthetic training pairs");
+  add_option(app, "val-pairs", o.val_pairs, "synthetic validation pairs");
+  add_option(app, "test-pairs", o.test_pairs, "synthetic test pairs");
+  add_option(app, "points", o.points,
+             "correspondences per pair (the maximum; N varies down to 3/4)");
+  add_model_options(app, o.training.model);
+  add_compare_options(app, o.training);
+  add_option(app, "seed", o.training.seed, "seed of the data, the weights and the data order");
+}
+
 }  // namespace
 
 int cmd_demo(const Args& args) {
-  ArgParser p("demo",
-              "The whole job on built-in defaults: synthesize train/val/test sets, train a small "
-              "OANet on the best available device with --compare-cpu, evaluate it and the "
-              "untrained model against the RANSAC-only baseline, print the table, write plots.");
-  p.option("out", "oanet-demo", "output folder (data, checkpoints, logs, plots, reports)")
-      .option("device", "auto", "auto | vulkan | cpu")
-      .option("steps", "200", "training steps")
-      .option("train-pairs", "400", "synthetic training pairs")
-      .option("val-pairs", "24", "synthetic validation pairs")
-      .option("test-pairs", "50", "synthetic test pairs")
-      .option("points", "128", "correspondences per pair (the maximum; N varies down to 3/4)")
-      .option("channels", "32", "net_channels of the demo model")
-      .option("clusters", "16", "clusters of the demo model")
-      .option("batch", "8", "train_batch_size")
-      .option("lr", "3e-3", "train_lr (published: 1e-3 over 500000 steps; the demo has 200)")
-      .option("compare-cpu", "50", "compare with the CPU reference every this many steps")
-      .option("seed", "0", "seed of the data, the weights and the data order");
-  if (!p.parse(args)) return kExitOk;
+  CLI::App app("The whole job on built-in defaults: synthesize train/val/test sets, train a small "
+               "OANet on the best available device with --compare-cpu, evaluate it and the "
+               "untrained model against the RANSAC-only baseline, print the table, write plots.",
+               "oanet demo");
+  configure_command(app);
+  DemoOptions demo;
+  declare_options(app, demo);
+  if (!parse_command_line(app, args)) return kExitOk;
   const Clock::time_point start = Clock::now();
-  const std::string out = p.get("out");
-  const auto seed = static_cast<std::uint64_t>(p.get_int64("seed"));
-  const std::int64_t points = p.get_int64("points");
+  const std::string& out = demo.out;
   std::filesystem::create_directories(in_dir(out, "data"));
 
-  TrainOptions o;
+  TrainOptions& o = demo.training;
   o.train_path = in_dir(out, "data/train.h5");
   o.val_path = in_dir(out, "data/val.h5");
   const std::string test_path = in_dir(out, "data/test.h5");
   o.out_dir = in_dir(out, "train");
-  o.model.net_channels = p.get_int("channels");
-  o.model.clusters = p.get_int("clusters");
-  o.batch_size = p.get_int64("batch");
-  o.adam.lr = p.get_double("lr");
-  o.iterations = p.get_int64("steps");
   o.val_interval = std::max<std::int64_t>(1, o.iterations / 4);
   o.save_interval = o.val_interval;
   // Early enough that the geometry term trains for most of the run, late enough that the
   // classification has found inliers first (the published 20000 of 500000 is 4%).
   o.loss.loss_essential_init_iter = static_cast<int>(o.iterations / 4);
-  o.compare_every = p.get_int64("compare-cpu");
-  o.seed = seed;
   o.validate();
 
   std::printf("oanet demo: writing everything to %s\n", out.c_str());
-  synthesize(o.train_path, p.get_int64("train-pairs"), points, seed * 3 + 1);
-  synthesize(o.val_path, p.get_int64("val-pairs"), points, seed * 3 + 2);
-  synthesize(test_path, p.get_int64("test-pairs"), points, seed * 3 + 3);
+  synthesize(o.train_path, demo.train_pairs, demo.points, o.seed * 3 + 1);
+  synthesize(o.val_path, demo.val_pairs, demo.points, o.seed * 3 + 2);
+  synthesize(test_path, demo.test_pairs, demo.points, o.seed * 3 + 3);
   const Dataset test(test_path);
   const double geod_th = o.loss.obj_geod_th;
 
-  BackendSelection selection = make_backend(p.get("device"), o.model);
+  BackendSelection selection = make_backend(demo.device.name, o.model);
   std::printf("model: C=%d, K=%d, depth %d, %d stages; %lld steps of %lld pairs on %s\n",
               o.model.net_channels, o.model.clusters, o.model.net_depth, o.model.stages(),
               static_cast<long long>(o.iterations), static_cast<long long>(o.batch_size),

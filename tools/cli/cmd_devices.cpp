@@ -70,14 +70,16 @@ void print_json(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
 }  // namespace
 
 int cmd_devices(const Args& args) {
-  ArgParser parser("devices", "List every Vulkan device with its limits and memory heaps.");
-  parser.flag("json", "print JSON instead of text");
-  if (!parser.parse(args)) return kExitOk;
+  CLI::App app("List every Vulkan device with its limits and memory heaps.", "oanet devices");
+  configure_command(app);
+  bool json = false;
+  add_flag(app, "json", json, "print JSON instead of text");
+  if (!parse_command_line(app, args)) return kExitOk;
   const auto devices = rt::list_devices();  // throws DeviceUnavailable: exit code 4
   const char* selector = std::getenv("OANET_DEVICE");
   const std::size_t selected = rt::select_device(devices, selector ? selector : "");
   const bool validation = rt::validation_layer_installed();
-  if (parser.get_flag("json")) {
+  if (json) {
     print_json(devices, selected, validation);
   } else {
     print_text(devices, selected, validation);

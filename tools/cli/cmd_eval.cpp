@@ -2,6 +2,7 @@
 // and with RANSAC, and the RANSAC-only baseline on the same pairs — as a table and a JSON report.
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include "host/core/checkpoint.h"
 #include "host/core/error.h"
@@ -13,6 +14,7 @@
 #include "tools/cli/backend_factory.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/progress.h"
+#include "tools/cli/shared_options.h"
 
 namespace oanet::cli {
 namespace {
@@ -23,8 +25,8 @@ std::unique_ptr<ModelBackend> open_backend(const std::string& device, const std:
                                            const Dataset& data) {
   const Checkpoint checkpoint = load_checkpoint(path);
   OANET_CHECK(checkpoint.config.side_channels == data.side_channels(), path, ": the model takes ",
-              checkpoint.config.side_channels, " side channels but --use-ratio ",
-              data.options().use_ratio, " --use-mutual ", data.options().use_mutual, " give ",
+              checkpoint.config.side_channels, " side channels but --use_ratio ",
+              data.options().use_ratio, " --use_mutual ", data.options().use_mutual, " give ",
               data.side_channels(), ": pass the options the model was trained with");
   BackendSelection selection = make_backend(device, checkpoint.config);
   std::fprintf(stderr, "model %s (step %lld) on %s\n", path.c_str(),
@@ -45,33 +47,45 @@ PairPrediction predict(ModelBackend& backend, const Sample& sample) {
   return p;
 }
 
+// What `oanet eval` is configured by; the initializers are the defaults.
+struct EvalOptions {
+  std::string data, checkpoint, json;
+  DeviceChoice device;
+  DataOptions filters;
+  LossConfig loss;  // obj_geod_th only: the ground-truth inlier threshold
+  std::int64_t max_pairs = 0;  // 0: all
+};
+
+void declare_options(CLI::App& app, EvalOptions& o) {
+  app.add_option("DATA", o.data, "the .h5 data set")->required();
+  add_option(app, "checkpoint", o.checkpoint,
+             "model checkpoint (.h5); empty: RANSAC baseline only");
+  add_device_option(app, o.device);
+  add_option(app, "json", o.json, "also write the report as JSON to this path");
+  add_data_options(app, o.filters);
+  add_option(app, "max-pairs", o.max_pairs, "evaluate only the first N pairs (0: all)");
+  add_inlier_threshold_option(app, o.loss);
+}
+
 }  // namespace
 
 int cmd_eval(const Args& args) {
-  ArgParser p("eval",
-              "Evaluate on DATA (published OANet HDF5 layout) with the published protocol: "
-              "without RANSAC (network E, top 10% by logit, recoverPose), with RANSAC (logit >= 0, "
-              "findEssentialMat threshold 0.001, prob 0.999) and the RANSAC-only baseline; "
-              "mAP@5/10/20 and precision/recall/F. Without --checkpoint only the baseline runs.");
-  p.positional("DATA", "the .h5 data set")
-      .option("checkpoint", "", "model checkpoint (.h5); empty: RANSAC baseline only")
-      .option("device", "auto", "auto | vulkan | cpu (auto: Vulkan when usable, else CPU)")
-      .option("json", "", "also write the report as JSON to this path")
-      .option("use-ratio", "0", "0 ignore, 1 keep ratio < 0.8, 2 side channel")
-      .option("use-mutual", "0", "0 ignore, 1 keep mutual matches, 2 side channel")
-      .option("max-pairs", "0", "evaluate only the first N pairs (0: all)")
-      .option("geod-th", "1e-4", "ground-truth inlier threshold on episym (obj_geod_th)");
-  if (!p.parse(args)) return kExitOk;
-  const std::string device = p.get_choice("device", {"auto", "vulkan", "cpu"});
-  const Dataset data(p.get("DATA"), DataOptions{p.get_int("use-ratio"), p.get_int("use-mutual")});
-  const std::string checkpoint = p.get("checkpoint");
+  CLI::App app("Evaluate on DATA (published OANet HDF5 layout) with the published protocol: "
+               "without RANSAC (network E, top 10% by logit, recoverPose), with RANSAC (logit >= "
+               "0, findEssentialMat threshold 0.001, prob 0.999) and the RANSAC-only baseline; "
+               "mAP@5/10/20 and precision/recall/F. Without --checkpoint only the baseline runs.",
+               "oanet eval");
+  configure_command(app);
+  EvalOptions o;
+  declare_options(app, o);
+  if (!parse_command_line(app, args)) return kExitOk;
+  const Dataset data(o.data, o.filters);
   std::unique_ptr<ModelBackend> backend =
-      checkpoint.empty() ? nullptr : open_backend(device, checkpoint, data);
-  const long long max_pairs = p.get_int64("max-pairs");
+      o.checkpoint.empty() ? nullptr : open_backend(o.device.name, o.checkpoint, data);
   const std::int64_t n =
-      max_pairs > 0 ? std::min<std::int64_t>(max_pairs, data.size()) : data.size();
+      o.max_pairs > 0 ? std::min<std::int64_t>(o.max_pairs, data.size()) : data.size();
 
-  Evaluator evaluator(data.path(), p.get_double("geod-th"));
+  Evaluator evaluator(data.path(), o.loss.obj_geod_th);
   ProgressBar bar("eval", n, "pairs");
   for (std::int64_t i = 0; i < n; ++i) {
     const Sample sample = data.pair(i);
@@ -85,9 +99,9 @@ int cmd_eval(const Args& args) {
   const EvalReport report = evaluator.report();
   std::fputs(format_eval_table(report).c_str(), stdout);
   if (!backend) std::puts("(RANSAC baseline only: pass --checkpoint to evaluate a model)");
-  if (const std::string json = p.get("json"); !json.empty()) {
-    write_eval_report_json(report, json);
-    std::printf("wrote %s\n", json.c_str());
+  if (!o.json.empty()) {
+    write_eval_report_json(report, o.json);
+    std::printf("wrote %s\n", o.json.c_str());
   }
   return kExitOk;
 }

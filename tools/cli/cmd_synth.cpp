@@ -1,5 +1,6 @@
 // oanet synth OUT.h5: a synthetic two-view matching data set in the published dump layout.
 #include <cstdio>
+#include <string>
 
 #include "host/data/synthetic_pairs.h"
 #include "tools/cli/args.h"
@@ -8,29 +9,43 @@
 
 namespace oanet::cli {
 
+namespace {
+
+// What `oanet synth` is configured by; the initializers are the defaults.
+struct SynthCommandOptions {
+  std::string output;
+  SynthOptions synth;
+  std::int64_t min_points = 0;  // 0: synth.points, whatever --points says
+};
+
+void declare_options(CLI::App& app, SynthCommandOptions& o) {
+  app.add_option("OUTPUT", o.output, "the .h5 file to write (overwritten)")->required();
+  add_option(app, "pairs", o.synth.pairs, "number of image pairs");
+  add_option(app, "points", o.synth.points,
+             "correspondences per pair (the maximum with --min-points)");
+  add_option(app, "min-points", o.min_points,
+             "each pair draws N in [min-points, points]; 0: always --points");
+  add_option(app, "outlier-min", o.synth.outlier_min, "smallest outlier fraction of a pair");
+  add_option(app, "outlier-max", o.synth.outlier_max, "largest outlier fraction of a pair");
+  add_option(app, "seed", o.synth.seed, "random seed (same seed, same file)");
+}
+
+}  // namespace
+
 int cmd_synth(const Args& args) {
-  ArgParser p("synth",
-              "Write a synthetic data set in the published OANet HDF5 layout: random two-view "
-              "geometry (scenes in front of both cameras, realistic intrinsics and baselines, "
-              "pixel noise), outliers like real mismatches, ratio/mutual side information, "
-              "labels from the true pose. Seeded and reproducible.");
-  p.positional("OUTPUT", "the .h5 file to write (overwritten)")
-      .option("pairs", "100", "number of image pairs")
-      .option("points", "2000", "correspondences per pair (the maximum with --min-points)")
-      .option("min-points", "0", "each pair draws N in [min-points, points]; 0: always --points")
-      .option("outlier-min", "0.1", "smallest outlier fraction of a pair")
-      .option("outlier-max", "0.95", "largest outlier fraction of a pair")
-      .option("seed", "0", "random seed (same seed, same file)");
-  if (!p.parse(args)) return kExitOk;
-  SynthOptions o;
-  o.pairs = p.get_int64("pairs");
-  o.points = p.get_int64("points");
-  o.min_points = p.get_int64("min-points") == 0 ? o.points : p.get_int64("min-points");
-  o.outlier_min = p.get_double("outlier-min");
-  o.outlier_max = p.get_double("outlier-max");
-  o.seed = static_cast<std::uint64_t>(p.get_int64("seed"));
+  CLI::App app("Write a synthetic data set in the published OANet HDF5 layout: random two-view "
+               "geometry (scenes in front of both cameras, realistic intrinsics and baselines, "
+               "pixel noise), outliers like real mismatches, ratio/mutual side information, "
+               "labels from the true pose. Seeded and reproducible.",
+               "oanet synth");
+  configure_command(app);
+  SynthCommandOptions command;
+  declare_options(app, command);
+  if (!parse_command_line(app, args)) return kExitOk;
+  SynthOptions& o = command.synth;
+  o.min_points = command.min_points == 0 ? o.points : command.min_points;
   o.validate();
-  const std::string output = p.get("OUTPUT");
+  const std::string& output = command.output;
   ProgressBar bar("synth", o.pairs, "pairs");
   write_synthetic_dataset(o, output, [&](std::int64_t done, std::int64_t) { bar.update(done); });
   bar.finish();

@@ -7,8 +7,8 @@
 
 #include "host/core/error.h"
 #include "runtime/errors.h"
-#include "tools/cli/args.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/exit_codes.h"
 
 namespace {
 

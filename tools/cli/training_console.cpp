@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "tools/cli/args.h"
+#include "tools/cli/exit_codes.h"
 #include "tools/cli/progress.h"
 
 namespace oanet::cli {

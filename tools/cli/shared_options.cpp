@@ -1,0 +1,53 @@
+#include "tools/cli/shared_options.h"
+
+#include "tools/cli/args.h"
+
+namespace oanet::cli {
+
+void add_model_options(CLI::App& app, ModelConfig& model) {
+  add_option(app, "net_channels", model.net_channels, "channels C", {"channels"});
+  add_option(app, "clusters", model.clusters, "clusters K of the differentiable pooling");
+  add_option(app, "net_depth", model.net_depth, "blocks, split over the iter_num + 1 stages");
+  add_option(app, "iter_num", model.iter_num, "refinement stages after the first");
+}
+
+void add_loss_options(CLI::App& app, LossConfig& loss) {
+  add_option(app, "loss_essential_init_iter", loss.loss_essential_init_iter,
+             "step from which the geometry loss is on");
+  add_option(app, "loss_classif", loss.loss_classif, "weight of the classification loss");
+  add_option(app, "loss_essential", loss.loss_essential, "weight of the geometry loss");
+  add_option(app, "geo_loss_margin", loss.geo_loss_margin, "clamp of the per-point geometry loss");
+  add_inlier_threshold_option(app, loss);
+}
+
+void add_inlier_threshold_option(CLI::App& app, LossConfig& loss) {
+  add_option(app, "obj_geod_th", loss.obj_geod_th,
+             "inlier threshold on the ground-truth episym distance", {"geod-th"});
+}
+
+void add_data_options(CLI::App& app, DataOptions& data) {
+  add_option(app, "use_ratio", data.use_ratio, "0: ignore, 1: keep ratio < 0.8, 2: side channel");
+  add_option(app, "use_mutual", data.use_mutual,
+             "0: ignore, 1: keep mutual matches, 2: side channel");
+}
+
+void add_step_options(CLI::App& app, TrainOptions& options) {
+  add_option(app, "train_lr", options.adam.lr, "Adam learning rate", {"lr"});
+  add_option(app, "train_batch_size", options.batch_size, "pairs per step", {"batch"});
+  add_option(app, "train_iter", options.iterations, "training steps", {"steps"});
+}
+
+void add_compare_options(CLI::App& app, TrainOptions& options) {
+  add_option(app, "compare-cpu", options.compare_every,
+             "every K steps also run the step on the CPU reference (0: off)");
+  add_option(app, "compare-tol", options.compare_tolerance,
+             "largest relative difference --compare-cpu accepts");
+}
+
+void add_device_option(CLI::App& app, DeviceChoice& device) {
+  add_option(app, "device", device.name,
+             "auto | vulkan | cpu (auto: Vulkan when usable, else the CPU reference)")
+      ->check(CLI::IsMember(kDeviceChoices));
+}
+
+}  // namespace oanet::cli

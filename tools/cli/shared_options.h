@@ -1,0 +1,40 @@
+// The options more than one command takes, each declared once, here, and bound to the struct it
+// configures. Model, loss, data and step options carry the names of the published config.py
+// (with '_'); the others are ours (with '-'). Both spellings work either way (tools/cli/args.h).
+#pragma once
+#include "host/core/config.h"
+#include "host/data/dataset.h"
+#include "host/train/train_options.h"
+#include "tools/cli/backend_factory.h"
+
+namespace CLI {
+class App;
+}
+
+namespace oanet::cli {
+
+// --net_channels, --clusters, --net_depth, --iter_num (train, demo).
+void add_model_options(CLI::App& app, ModelConfig& model);
+
+// --loss_essential_init_iter, --loss_classif, --loss_essential, --geo_loss_margin and
+// add_inlier_threshold_option's --obj_geod_th (train).
+void add_loss_options(CLI::App& app, LossConfig& loss);
+
+// --obj_geod_th, the ground-truth inlier threshold (train, eval; eval's --geod-th before 0.2.0).
+void add_inlier_threshold_option(CLI::App& app, LossConfig& loss);
+
+// --use_ratio, --use_mutual: what the data sets' ratio and mutual side information is used for
+// (train, eval).
+void add_data_options(CLI::App& app, DataOptions& data);
+
+// --train_lr, --train_batch_size, --train_iter: how long and in what steps a run trains (train,
+// demo; the demo's --lr, --batch and --steps before 0.2.0).
+void add_step_options(CLI::App& app, TrainOptions& options);
+
+// --compare-cpu, --compare-tol: the check against the CPU reference while training (train, demo).
+void add_compare_options(CLI::App& app, TrainOptions& options);
+
+// --device auto|vulkan|cpu of the commands that run the model (train, eval, demo).
+void add_device_option(CLI::App& app, DeviceChoice& device);
+
+}  // namespace oanet::cli
