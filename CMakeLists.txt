@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(oanet_vk LANGUAGES C CXX)
+project(oanet_vk VERSION 0.2.0 LANGUAGES C CXX)  # `oanet --version` (cmake/version.cmake)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -10,6 +10,7 @@
 #include "tools/cli/args.h"
 #include "tools/cli/bench.h"
 #include "tools/cli/shared_options.h"
+#include "tools/cli/version.h"
 
 namespace oanet::cli {
 namespace {
@@ -144,12 +145,14 @@ TEST(Args, RejectionsAreUsageErrorsNamingTheCommandAndTheOption) {
   expect_usage_error(parse({"stray"}), {"stray"});
 }
 
-TEST(Args, HelpReturnsFalse) {
+TEST(Args, HelpAndVersionReturnFalse) {
   testing::internal::CaptureStdout();
   EXPECT_FALSE(TrainLikeCommand().parse({"--help"}));
   EXPECT_FALSE(TrainLikeCommand().parse({"-h"}));
+  EXPECT_FALSE(TrainLikeCommand().parse({"--version"}));
   const std::string printed = testing::internal::GetCapturedStdout();
   EXPECT_NE(printed.find("Usage: oanet test"), std::string::npos) << printed;
+  EXPECT_NE(printed.find(version_text() + "\n"), std::string::npos) << printed;
 }
 
 TEST(Args, AtLeastRejectsSmallerNumbersOnly) {

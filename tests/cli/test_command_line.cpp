@@ -1,5 +1,5 @@
-// Every `oanet` command's command line through the built executable: --help (one spelling per
-// option), the other spelling of every option accepted, usage errors exit 2.
+// Every `oanet` command's command line through the built executable: --version, --help (one
+// spelling per option), the other spelling of every option accepted, usage errors exit 2.
 #include <gtest/gtest.h>
 
 #include <regex>
@@ -32,6 +32,19 @@ std::vector<std::string> value_options(const std::string& help) {
 std::string other_spelling(std::string name) {
   for (char& c : name) c = c == '_' ? '-' : c == '-' ? '_' : c;
   return name;
+}
+
+TEST(CommandLine, VersionOnTheToolAndEveryCommand) {
+  const std::regex version(
+      "oanet [0-9]+\\.[0-9]+\\.[0-9]+ \\(git ([0-9a-f]+(-dirty)?|unknown)\\)\n");
+  const auto r = run_cli("--version");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::regex_match(r.output, version)) << r.output;
+  for (const std::string& command : kCommands) {
+    const auto c = run_cli(command + " --version");
+    EXPECT_EQ(c.exit_code, 0) << command << ": " << c.output;
+    EXPECT_EQ(c.output, r.output) << command;
+  }
 }
 
 // Each option given in its other spelling without a value: a usage error that names the option

@@ -3,6 +3,8 @@
 #include <memory>
 #include <sstream>
 
+#include "tools/cli/version.h"
+
 namespace oanet::cli {
 namespace {
 
@@ -65,6 +67,7 @@ void configure_command(CLI::App& app) {
   formatter->column_width(40);
   app.formatter(formatter);
   app.set_help_flag("-h,--help", "print this help and exit");
+  app.set_version_flag("--version", version_text(), "print the version and the git commit");
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   app.footer("Options take '_' or '-' between words alike: --use_ratio is --use-ratio.");
 }

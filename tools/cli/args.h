@@ -29,7 +29,7 @@ CLI::Validator decimal_integer();
 CLI::Validator at_least(double minimum);
 
 // What every command and `bench` subcommand has alike: -h/--help (one spelling per option, with
-// its default) and the last of a repeated option winning.
+// its default), --version, and the last of a repeated option winning.
 void configure_command(CLI::App& app);
 
 // --name VALUE bound to |value|: what |value| holds now is the default. |aliases| are older names

@@ -9,6 +9,7 @@
 #include "runtime/errors.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
+#include "tools/cli/version.h"
 
 namespace {
 
@@ -34,6 +35,7 @@ void print_usage(std::FILE* out) {
   std::fprintf(out,
                "usage: oanet <command> [options]    (oanet <command> --help for its options)\n\n"
                "OANet two-view correspondence network on any Vulkan device, with a CPU reference.\n"
+               "oanet --version prints the version and the git commit.\n"
                "\ncommands:\n");
   for (const Command& c : kCommands) std::fprintf(out, "  %-14s %s\n", c.name, c.summary);
 }
@@ -45,6 +47,10 @@ int main(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     print_usage(argc < 2 ? stderr : stdout);
     return argc < 2 ? kExitUsage : kExitOk;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::puts(version_text().c_str());
+    return kExitOk;
   }
   const Args args(argv + 2, argv + argc);
   for (const Command& c : kCommands) {
