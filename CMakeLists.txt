@@ -27,6 +27,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
 find_package(GTest REQUIRED)
 find_package(CLI11 2.1 REQUIRED)          # the oanet command line (tools/cli/args.h)
+find_package(nlohmann_json 3.11 REQUIRED)  # tests parse every JSON output
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 include(cmake/shaders.cmake)

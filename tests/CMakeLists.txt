@@ -36,7 +36,7 @@ oanet_test_suite(reference LABEL cpu    LIBS oanet_reference)
 oanet_test_suite(dataset   LABEL cpu    LIBS oanet_data oanet_eval)
 oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
 oanet_test_suite(gpu       LABEL vulkan LIBS oanet_layers oanet_reference)
-oanet_test_suite(cli       LABEL cpu    LIBS oanet_cli)
+oanet_test_suite(cli       LABEL cpu    LIBS oanet_cli nlohmann_json::nlohmann_json)
 oanet_test_suite(train     LABEL cpu    LIBS oanet_train oanet_layers)  # Vulkan test skips without a device
 if(TARGET test_train)
   add_dependencies(test_train oanet)  # the kill-at-any-moment checkpoint test runs oanet train
@@ -46,7 +46,7 @@ if(TARGET test_cli)
 endif()
 if(TARGET test_dataset)  # DataCommands runs oanet synth/dump/eval
   add_dependencies(test_dataset oanet)
-  target_link_libraries(test_dataset PRIVATE oanet_cli)  # ProgressBar
+  target_link_libraries(test_dataset PRIVATE oanet_cli nlohmann_json::nlohmann_json)  # ProgressBar
 endif()
 
 # The runtime suite once more with lavapipe's 128-bit vectors, i.e. subgroup size 4 instead of 8:

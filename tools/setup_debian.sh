@@ -6,7 +6,7 @@ packages=(
   build-essential cmake pkg-config git
   libvulkan-dev mesa-vulkan-drivers vulkan-tools vulkan-validationlayers glslang-tools
   libeigen3-dev libopencv-dev libhdf5-dev hdf5-tools
-  googletest libgtest-dev libcli11-dev
+  googletest libgtest-dev libcli11-dev nlohmann-json3-dev
 )
 missing=()
 for p in "${packages[@]}"; do

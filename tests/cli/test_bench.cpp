@@ -5,7 +5,7 @@
 // positive where a measurement must be.
 #include <gtest/gtest.h>
 
-#include <regex>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "tests/support/cli_run.h"
@@ -13,17 +13,26 @@
 namespace oanet {
 namespace {
 
+using nlohmann::json;
 using test::run_cli;
+using test::run_cli_stdout;
 
 // Exit status 4: no Vulkan device on this machine (the CLI says so); the test does not apply.
 #define SKIP_WITHOUT_VULKAN(result) \
   if ((result).exit_code == 4) GTEST_SKIP() << (result).output
 
-// The first number after "key": in a JSON text (-1 when absent).
-double json_field(const std::string& json, const std::string& key) {
-  std::smatch m;
-  const std::regex pattern("\"" + key + "\": ([-0-9.eE+]+)");
-  return std::regex_search(json, m, pattern) ? std::stod(m[1]) : -1.0;
+// |text| as JSON; a discarded value (and the test fails) when it is not valid JSON.
+json parse_json(const std::string& text) {
+  json parsed = json::parse(text, nullptr, false);
+  EXPECT_FALSE(parsed.is_discarded()) << "not JSON: " << text;
+  return parsed;
+}
+
+// object[key] is a number > 0.
+void expect_positive_number(const json& object, const std::string& key) {
+  ASSERT_TRUE(object.contains(key)) << key << " missing in " << object.dump();
+  ASSERT_TRUE(object[key].is_number()) << key << " in " << object.dump();
+  EXPECT_GT(object[key].get<double>(), 0) << key << " in " << object.dump();
 }
 
 TEST(Bench, ModelOnBothDevicesInOneRun) {
@@ -43,20 +52,42 @@ TEST(Bench, ModelProfileAndJson) {
   EXPECT_NE(r.output.find("GPU time per layer"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("GPU time per kernel"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("matmul_compensated_bias"), std::string::npos) << r.output;
-  const auto json = run_cli("bench model --device vulkan --batches 1 --points 64 --repeats 1 --json");
-  ASSERT_EQ(json.exit_code, 0) << json.output;
-  EXPECT_GT(json_field(json.output, "forward_s"), 0) << json.output;
-  EXPECT_GT(json_field(json.output, "train_step_gflops"), 0) << json.output;
-  EXPECT_GT(json_field(json.output, "device_mib"), 0) << json.output;
+  const auto r_json =
+      run_cli_stdout("bench model --device vulkan --batches 1 --points 64 --repeats 1 --json");
+  ASSERT_EQ(r_json.exit_code, 0) << r_json.output;
+  const json report = parse_json(r_json.output);
+  ASSERT_TRUE(report.is_object()) << r_json.output;
+  EXPECT_TRUE(report.at("device").is_string()) << r_json.output;
+  EXPECT_EQ(report.at("repeats"), 1) << r_json.output;
+  const json& runs = report.at("runs");
+  ASSERT_TRUE(runs.is_array()) << r_json.output;
+  ASSERT_EQ(runs.size(), 1u) << r_json.output;
+  EXPECT_EQ(runs[0].at("batch"), 1) << r_json.output;
+  EXPECT_EQ(runs[0].at("points"), 64) << r_json.output;
+  for (const char* key : {"forward_s", "forward_gflops", "train_step_s", "train_step_gflops",
+                          "matmul_gflops", "device_mib"})
+    expect_positive_number(runs[0], key);
 }
 
 TEST(Bench, MatmulAgainstItsCeiling) {
-  const auto r = run_cli("bench matmul --repeats 1 --json");
+  const auto r = run_cli_stdout("bench matmul --repeats 1 --json");
   SKIP_WITHOUT_VULKAN(r);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_GT(json_field(r.output, "device_ceiling_gflops"), 0) << r.output;
-  EXPECT_GT(json_field(r.output, "vulkan_gflops"), 0) << r.output;
-  EXPECT_GT(json_field(r.output, "eigen_gflops"), 0) << r.output;
+  const json report = parse_json(r.output);
+  ASSERT_TRUE(report.is_object()) << r.output;
+  for (const char* key : {"device", "config", "other_config"})
+    EXPECT_TRUE(report.at(key).is_string()) << key << " in " << r.output;
+  EXPECT_EQ(report.at("repeats"), 1) << r.output;
+  expect_positive_number(report, "device_ceiling_gflops");
+  const json& shapes = report.at("shapes");
+  ASSERT_TRUE(shapes.is_array()) << r.output;
+  ASSERT_EQ(shapes.size(), 2u) << r.output;  // 128x128x2000 and 500x500x128
+  for (const json& shape : shapes) {
+    for (const char* key : {"m", "k", "n"}) EXPECT_TRUE(shape.at(key).is_number_unsigned()) << key;
+    for (const char* key : {"vulkan_gflops", "other_variant_gflops", "eigen_gflops",
+                            "fraction_of_ceiling", "vulkan_over_eigen"})
+      expect_positive_number(shape, key);
+  }
 }
 
 TEST(Bench, UsageErrors) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "host/core/hdf5_file.h"
@@ -11,7 +12,9 @@
 namespace oanet {
 namespace {
 
+using nlohmann::json;
 using test::run_cli;
+using test::run_cli_stdout;
 using Result = test::CliResult;
 
 const std::string kTiny = test::test_data_path("tiny_C32_K16_seed2_B2_N200.h5");
@@ -23,11 +26,28 @@ TEST(CheckParity, TinyFixturePassesInFloat) {
   EXPECT_NE(r.output.find("train/grads/weights_iter.0:median"), std::string::npos);
 }
 
+// The --json report: an object with "passed" and one object per group.
+json parse_report(const Result& r) {
+  const json report = json::parse(r.output, nullptr, false);
+  EXPECT_TRUE(report.is_object()) << "not a JSON object: " << r.output;
+  EXPECT_TRUE(report.is_object() && report.contains("groups") && report["groups"].is_array())
+      << r.output;
+  return report;
+}
+
 TEST(CheckParity, TinyFixturePassesInDoubleWithJson) {
-  const Result r = run_cli("check-parity " + kTiny + " --precision double --json");
+  const Result r = run_cli_stdout("check-parity " + kTiny + " --precision double --json");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("\"passed\": true, \"groups\""), std::string::npos) << r.output;
-  EXPECT_EQ(r.output.find("\"passed\": false"), std::string::npos) << r.output;
+  const json report = parse_report(r);
+  ASSERT_TRUE(report.is_object());
+  EXPECT_EQ(report.at("passed"), true) << r.output;
+  EXPECT_EQ(report.at("precision"), "double") << r.output;
+  EXPECT_EQ(report.at("groups").size(), 11u) << r.output;
+  for (const json& group : report.at("groups")) {
+    EXPECT_TRUE(group.at("name").is_string()) << group.dump();
+    EXPECT_TRUE(group.at("error").is_number()) << group.dump();
+    EXPECT_EQ(group.at("passed"), true) << group.dump();
+  }
 }
 
 // One gradient of the fixture changed by 1%: the double check must fail that group (exit 1).
@@ -63,10 +83,12 @@ TEST(CheckParity, NoiseFloorIsReported) {
   const Result table = run_cli("check-parity " + kTiny + " --noise-floor 1");
   EXPECT_EQ(table.exit_code, 0) << table.output;
   EXPECT_NE(table.output.find("1-ulp floor"), std::string::npos) << table.output;
-  const Result json = run_cli("check-parity " + kTiny + " --noise-floor 1 --json");
-  EXPECT_EQ(json.exit_code, 0) << json.output;
-  EXPECT_NE(json.output.find("\"one_ulp_floor\": "), std::string::npos) << json.output;
-  EXPECT_EQ(json.output.find("\"one_ulp_floor\": null"), std::string::npos) << json.output;
+  const Result r_json = run_cli_stdout("check-parity " + kTiny + " --noise-floor 1 --json");
+  EXPECT_EQ(r_json.exit_code, 0) << r_json.output;
+  const json report = parse_report(r_json);
+  ASSERT_TRUE(report.is_object());
+  for (const json& group : report.at("groups"))
+    EXPECT_TRUE(group.at("one_ulp_floor").is_number()) << group.dump();
   EXPECT_EQ(run_cli("check-parity " + kTiny + " --noise-floor -1").exit_code, 2);
 }
 

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "host/core/checkpoint.h"
 #include "host/data/dataset.h"
@@ -17,6 +17,13 @@ namespace {
 
 using test::run_cli;
 using CommandResult = test::CliResult;
+
+// The JSON file at |path|; a discarded value (and the test fails) when it is not valid JSON.
+nlohmann::json read_json(const std::string& path) {
+  const nlohmann::json parsed = nlohmann::json::parse(std::ifstream(path), nullptr, false);
+  EXPECT_TRUE(parsed.is_object()) << path << " is no JSON object";
+  return parsed;
+}
 
 class DataCommands : public ::testing::Test {
  protected:
@@ -40,11 +47,14 @@ TEST_F(DataCommands, SynthIsReproducibleAndEvalWritesTheBaselineReport) {
   r = run_cli("eval " + a.str() + " --json " + json.str());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("mAP@5"), std::string::npos) << r.output;
-  std::ifstream in(json.str());
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_NE(text.str().find("\"name\": \"RANSAC\""), std::string::npos) << text.str();
-  EXPECT_NE(text.str().find("\"pairs\": 6"), std::string::npos);
+  const nlohmann::json report = read_json(json.str());
+  ASSERT_TRUE(report.is_object());
+  EXPECT_EQ(report.at("pairs"), 6) << report.dump();
+  const nlohmann::json& methods = report.at("methods");
+  ASSERT_EQ(methods.size(), 1u) << report.dump();  // no checkpoint: the baseline alone
+  EXPECT_EQ(methods[0].at("name"), "RANSAC") << report.dump();
+  EXPECT_TRUE(methods[0].at("map20").is_number()) << report.dump();
+  EXPECT_EQ(report.at("per_pair").size(), 6u) << report.dump();
 }
 
 // A small model with random weights: the wiring of checkpoint → CPU backend → evaluator.
@@ -64,11 +74,13 @@ TEST_F(DataCommands, EvalRunsACheckpointThroughTheProtocol) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* row : {"OANet ", "OANet + RANSAC", "RANSAC ", "precision"})
     EXPECT_NE(r.output.find(row), std::string::npos) << row << " in " << r.output;
-  std::ifstream in(json.str());
-  std::stringstream text;
-  text << in.rdbuf();
-  EXPECT_NE(text.str().find("\"network_ransac\""), std::string::npos);
-  EXPECT_NE(text.str().find("\"classification\""), std::string::npos);
+  const nlohmann::json report = read_json(json.str());
+  ASSERT_TRUE(report.is_object());
+  EXPECT_TRUE(report.at("classification").at("precision").is_number()) << report.dump();
+  const nlohmann::json& per_pair = report.at("per_pair");
+  ASSERT_EQ(per_pair.size(), 3u) << report.dump();
+  for (const nlohmann::json& pair : per_pair)
+    EXPECT_TRUE(pair.at("network_ransac").at("rotation_deg").is_number()) << pair.dump();
   // The model takes no side channel: --use-ratio 2 would feed one.
   r = run_cli("eval " + data.str() + " --checkpoint " + model.str() + " --use-ratio 2");
   EXPECT_EQ(r.exit_code, 3) << r.output;

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "host/data/dataset.h"
@@ -184,9 +185,12 @@ TEST(Evaluator, ReportSummarizesEveryMethodAndWritesJson) {
   const std::string table = format_eval_table(rep);
   EXPECT_NE(table.find("mAP@5"), std::string::npos);
   EXPECT_NE(table.find("100.00"), std::string::npos);
-  const std::string json = eval_report_json(rep);
-  EXPECT_NE(json.find("\"map20\""), std::string::npos);
-  EXPECT_NE(json.find("\"per_pair\""), std::string::npos);
+  const nlohmann::json json = nlohmann::json::parse(eval_report_json(rep), nullptr, false);
+  ASSERT_TRUE(json.is_object()) << eval_report_json(rep);
+  ASSERT_EQ(json.at("methods").size(), 3u);
+  for (const nlohmann::json& method : json.at("methods"))
+    EXPECT_TRUE(method.at("map20").is_number()) << method.dump();
+  EXPECT_EQ(json.at("per_pair").size(), 3u);
 
   Evaluator baseline("b.h5");
   baseline.add_baseline(oracle_pair(0.4, 10).sample);

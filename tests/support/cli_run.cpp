@@ -6,9 +6,9 @@
 #include <cstdio>
 
 namespace oanet::test {
+namespace {
 
-CliResult run_cli(const std::string& arguments) {
-  const std::string command = std::string(OANET_CLI_PATH) + " " + arguments + " 2>&1";
+CliResult run(const std::string& command) {
   CliResult r;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return r;
@@ -18,6 +18,16 @@ CliResult run_cli(const std::string& arguments) {
   const int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+}  // namespace
+
+CliResult run_cli(const std::string& arguments) {
+  return run(std::string(OANET_CLI_PATH) + " " + arguments + " 2>&1");
+}
+
+CliResult run_cli_stdout(const std::string& arguments) {
+  return run(std::string(OANET_CLI_PATH) + " " + arguments);
 }
 
 }  // namespace oanet::test

@@ -12,4 +12,8 @@ struct CliResult {
 // `oanet <arguments>` (the build's executable), run to completion.
 CliResult run_cli(const std::string& arguments);
 
+// The same with |output| its stdout alone (what a script parses, e.g. --json), stderr going to
+// the test's stderr.
+CliResult run_cli_stdout(const std::string& arguments);
+
 }  // namespace oanet::test
