@@ -1,7 +1,9 @@
 #include "tools/cli/args.h"
 
+#include <cstdlib>
 #include <memory>
 #include <sstream>
+#include <string>
 
 #include "tools/cli/version.h"
 
