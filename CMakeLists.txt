@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(oanet_vk LANGUAGES C CXX)
+project(oanet_vk VERSION 0.2.0 LANGUAGES C CXX)  # `oanet --version` (cmake/version.cmake)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -26,6 +26,8 @@ find_package(OpenMP REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
 find_package(GTest REQUIRED)
+find_package(CLI11 2.1 REQUIRED)          # the oanet command line (tools/cli/args.h)
+find_package(nlohmann_json 3.11 REQUIRED)  # tests parse every JSON output
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 include(cmake/shaders.cmake)

@@ -37,18 +37,20 @@ oanet_test_suite(data      LABEL cpu    LIBS oanet_data oanet_eval)  # RealDump 
 oanet_test_suite(eval      LABEL cpu    LIBS oanet_eval oanet_data)
 oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
 oanet_test_suite(layers    LABEL vulkan LIBS oanet_layers oanet_reference)
-oanet_test_suite(cli       LABEL cpu    LIBS oanet_core)
+oanet_test_suite(cli       LABEL cpu    LIBS oanet_cli nlohmann_json::nlohmann_json)
 oanet_test_suite(train     LABEL cpu    LIBS oanet_train oanet_layers)  # Vulkan test skips without a device
 if(TARGET test_train)
   add_dependencies(test_train oanet)  # the kill-at-any-moment checkpoint test runs oanet train
 endif()
 if(TARGET test_cli)
   add_dependencies(test_cli oanet)
-  target_sources(test_cli PRIVATE ${CMAKE_SOURCE_DIR}/tools/cli/progress.cpp)  # ProgressBar
 endif()
-if(TARGET test_data)  # DataCommands runs oanet synth/dump/eval
-  add_dependencies(test_data oanet)
-endif()
+foreach(suite IN ITEMS test_data test_eval)  # DataCommands and the eval tests run oanet
+  if(TARGET ${suite})
+    add_dependencies(${suite} oanet)
+    target_link_libraries(${suite} PRIVATE nlohmann_json::nlohmann_json)  # JSON reports parsed
+  endif()
+endforeach()
 
 # The runtime suite once more with lavapipe's 128-bit vectors, i.e. subgroup size 4 instead of 8:
 # kernels must not assume a subgroup size (other drivers ignore the variable).

@@ -24,7 +24,7 @@
 #include "layers/vulkan_backend.h"
 #include "tests/layers/gpu_test_support.h"
 #include "tests/layers/random_model.h"
-#include "tests/reference/random_batch.h"
+#include "tests/support/random_batch.h"
 
 namespace oanet::test {
 namespace {

@@ -15,7 +15,7 @@
 
 #include "layers/vulkan_backend.h"
 #include "tests/layers/random_model.h"
-#include "tests/reference/random_batch.h"
+#include "tests/support/random_batch.h"
 #include "tests/support/vulkan_test_context.h"
 
 namespace oanet::test {

@@ -7,7 +7,7 @@
 
 #include "host/reference/cpu_backend.h"
 #include "tests/reference/gradient_check.h"
-#include "tests/reference/random_batch.h"
+#include "tests/support/random_batch.h"
 
 namespace oanet::reference {
 namespace {
