@@ -9,8 +9,25 @@ namespace oanet::cli {
 namespace {
 
 // Throws rt::DeviceUnavailable (no loader, driver or device; OANET_DEVICE matched nothing).
-std::unique_ptr<ModelBackend> make_vulkan_backend(const ModelConfig& config) {
-  return std::make_unique<layers::VulkanBackend>(config);
+std::unique_ptr<ModelBackend> make_vulkan_backend(const ModelConfig& config,
+                                                  layers::Precision precision) {
+  layers::NetworkOptions options;
+  options.precision = precision;
+  return std::make_unique<layers::VulkanBackend>(config, options);
+}
+
+// The CPU reference of train, eval and demo computes in float.
+void check_cpu_precision(const std::string& precision) {
+  if (!precision.empty() && precision != "float")
+    throw UsageError("--precision " + precision +
+                     " does not run on the CPU reference (--device cpu computes in float); "
+                     "fast and exact are the Vulkan modes");
+}
+
+std::string vulkan_note(const ModelBackend& backend, layers::Precision precision,
+                        const std::string& why) {
+  return "Vulkan on " + backend.name() + ", precision " + layers::precision_name(precision) +
+         " (" + why + ")";
 }
 
 }  // namespace
@@ -19,24 +36,35 @@ std::unique_ptr<ModelBackend> make_cpu_backend(const ModelConfig& config) {
   return std::make_unique<reference::CpuBackend>(config);
 }
 
-BackendSelection make_backend(const std::string& device, const ModelConfig& config) {
+layers::Precision vulkan_precision(const std::string& name) {
+  if (name.empty() || name == "fast") return layers::Precision::kFast;
+  if (name == "exact" || name == "float") return layers::Precision::kExact;
+  throw UsageError("--precision " + name +
+                   " does not run on Vulkan (its modes are fast and exact; double is the CPU "
+                   "reference's, in check-parity)");
+}
+
+BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& config) {
   BackendSelection selection;
-  if (device == "cpu") {
+  if (device.name == "cpu") {
+    check_cpu_precision(device.precision);
     selection.backend = make_cpu_backend(config);
-    selection.note = "CPU reference (--device cpu)";
-  } else if (device == "vulkan") {
-    selection.backend = make_vulkan_backend(config);
-    selection.note = "Vulkan on " + selection.backend->name() + " (--device vulkan)";
-  } else if (device == "auto") {
+    selection.note = "CPU reference in float (--device cpu)";
+  } else if (device.name == "vulkan") {
+    const layers::Precision precision = vulkan_precision(device.precision);
+    selection.backend = make_vulkan_backend(config, precision);
+    selection.note = vulkan_note(*selection.backend, precision, "--device vulkan");
+  } else if (device.name == "auto") {
+    const layers::Precision precision = vulkan_precision(device.precision);
     try {
-      selection.backend = make_vulkan_backend(config);
-      selection.note = "Vulkan on " + selection.backend->name() + " (--device auto)";
+      selection.backend = make_vulkan_backend(config, precision);
+      selection.note = vulkan_note(*selection.backend, precision, "--device auto");
     } catch (const rt::DeviceUnavailable& e) {
       selection.backend = make_cpu_backend(config);
-      selection.note = std::string("CPU reference (--device auto: ") + e.what() + ")";
+      selection.note = std::string("CPU reference in float (--device auto: ") + e.what() + ")";
     }
   } else {
-    throw UsageError("--device must be auto, vulkan or cpu, got '" + device + "'");
+    throw UsageError("--device must be auto, vulkan or cpu, got '" + device.name + "'");
   }
   return selection;
 }

@@ -10,6 +10,7 @@
 #include "host/reference/parity_noise_floor.h"
 #include "host/reference/reference_parity.h"
 #include "tools/cli/args.h"
+#include "tools/cli/backend_factory.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/vulkan_parity.h"
 
@@ -93,11 +94,28 @@ void print_json(const reference::ParityFixture& f, const std::string& device,
   std::printf("\n]}\n");
 }
 
+// The precision check-parity runs |device| in: the CPU reference float or double, the Vulkan
+// network exact (its default here: parity is what it is for) or fast. Throws a UsageError naming
+// a combination the device cannot run.
+std::string effective_precision(const std::string& device, const std::string& precision) {
+  if (device == "cpu") {
+    if (precision.empty()) return "float";
+    if (precision != "float" && precision != "double")
+      throw UsageError("oanet check-parity: --precision " + precision +
+                       " is a Vulkan mode; the CPU reference runs in float or double");
+    return precision;
+  }
+  if (precision == "double")
+    throw UsageError("oanet check-parity: --precision double runs on the CPU only");
+  return layers::precision_name(precision.empty() ? layers::Precision::kExact
+                                                  : vulkan_precision(precision));
+}
+
 // What `oanet check-parity` is configured by; the initializers are the defaults.
 struct CheckParityOptions {
   std::string fixture;
   std::string device = "cpu";
-  std::string precision = "float";
+  std::string precision;  // empty: the device's default (CPU float, Vulkan exact)
   int noise_floor_draws = 0;
   bool json = false;
 };
@@ -106,8 +124,10 @@ void declare_options(CLI::App& app, CheckParityOptions& o) {
   app.add_option("FIXTURE.h5", o.fixture, "a file of the ../shared/fixtures/oanet-parity layout")
       ->required();
   add_option(app, "device", o.device, "cpu | vulkan")->check(CLI::IsMember({"cpu", "vulkan"}));
-  add_option(app, "precision", o.precision, "float | double (double: CPU only)")
-      ->check(CLI::IsMember({"float", "double"}));
+  add_option(app, "precision", o.precision,
+             "CPU reference: float (default) | double; Vulkan: exact (default; 'float' is its "
+             "old name) | fast")
+      ->check(CLI::IsMember(kPrecisionChoices));
   add_option(app, "noise-floor", o.noise_floor_draws,
              "also run the CPU reference in double this many times with every parameter one "
              "ulp away, and show each group's largest error (what float32 rounding alone costs)")
@@ -126,14 +146,13 @@ int cmd_check_parity(const Args& args) {
   declare_options(app, o);
   if (!parse_command_line(app, args)) return kExitOk;
   const std::string& device = o.device;
-  const std::string& precision = o.precision;
-  if (device == "vulkan" && precision == "double")
-    throw UsageError("oanet check-parity: --precision double runs on the CPU only");
+  const std::string precision = effective_precision(device, o.precision);
 
   const reference::ParityFixture fixture = reference::ParityFixture::load(o.fixture);
-  const reference::ParityRun run = device == "vulkan"      ? run_vulkan_parity(fixture)
-                                   : precision == "double" ? reference::run_reference_parity<double>(fixture)
-                                                           : reference::run_reference_parity<float>(fixture);
+  const reference::ParityRun run =
+      device == "vulkan" ? run_vulkan_parity(fixture, vulkan_precision(precision))
+      : precision == "double" ? reference::run_reference_parity<double>(fixture)
+                              : reference::run_reference_parity<float>(fixture);
   const std::vector<ParityGroup> groups = reference::compare_parity(
       fixture, run,
       precision == "double" ? reference::ParityPrecision::kDouble

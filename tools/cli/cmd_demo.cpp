@@ -136,7 +136,7 @@ int cmd_demo(const Args& args) {
   const Dataset test(test_path);
   const double geod_th = o.loss.obj_geod_th;
 
-  BackendSelection selection = make_backend(demo.device.name, o.model);
+  BackendSelection selection = make_backend(demo.device, o.model);
   std::printf("model: C=%d, K=%d, depth %d, %d stages; %lld steps of %lld pairs on %s\n",
               o.model.net_channels, o.model.clusters, o.model.net_depth, o.model.stages(),
               static_cast<long long>(o.iterations), static_cast<long long>(o.batch_size),

@@ -21,7 +21,7 @@ namespace {
 
 // The model of |path| on |device| (tools/cli/backend_factory.h); its side channels must be the
 // ones the data options give.
-std::unique_ptr<ModelBackend> open_backend(const std::string& device, const std::string& path,
+std::unique_ptr<ModelBackend> open_backend(const DeviceChoice& device, const std::string& path,
                                            const Dataset& data) {
   const Checkpoint checkpoint = load_checkpoint(path);
   OANET_CHECK(checkpoint.config.side_channels == data.side_channels(), path, ": the model takes ",
@@ -81,7 +81,7 @@ int cmd_eval(const Args& args) {
   if (!parse_command_line(app, args)) return kExitOk;
   const Dataset data(o.data, o.filters);
   std::unique_ptr<ModelBackend> backend =
-      o.checkpoint.empty() ? nullptr : open_backend(o.device.name, o.checkpoint, data);
+      o.checkpoint.empty() ? nullptr : open_backend(o.device, o.checkpoint, data);
   const std::int64_t n =
       o.max_pairs > 0 ? std::min<std::int64_t>(o.max_pairs, data.size()) : data.size();
 

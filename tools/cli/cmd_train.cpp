@@ -58,7 +58,7 @@ int cmd_train(const Args& args) {
   if (!parse_command_line(app, args)) return kExitOk;
   options.model.side_channels = options.data.side_channels();
   options.validate();
-  BackendSelection selection = make_backend(device.name, options.model);
+  BackendSelection selection = make_backend(device, options.model);
   std::printf("training on %s\n", selection.note.c_str());
   std::unique_ptr<ModelBackend> reference;
   if (options.compare_every > 0) reference = make_cpu_backend(options.model);

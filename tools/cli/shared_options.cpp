@@ -48,6 +48,10 @@ void add_device_option(CLI::App& app, DeviceChoice& device) {
   add_option(app, "device", device.name,
              "auto | vulkan | cpu (auto: Vulkan when usable, else the CPU reference)")
       ->check(CLI::IsMember(kDeviceChoices));
+  add_option(app, "precision", device.precision,
+             "Vulkan: fast (default: plain float32) | exact (the forward rounded as the CPU "
+             "reference's float path; 'float' is its old name); CPU reference: float")
+      ->check(CLI::IsMember(kPrecisionChoices));
 }
 
 }  // namespace oanet::cli

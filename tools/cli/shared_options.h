@@ -34,7 +34,8 @@ void add_step_options(CLI::App& app, TrainOptions& options);
 // --compare-cpu, --compare-tol: the check against the CPU reference while training (train, demo).
 void add_compare_options(CLI::App& app, TrainOptions& options);
 
-// --device auto|vulkan|cpu of the commands that run the model (train, eval, demo).
+// --device auto|vulkan|cpu and --precision fast|exact|float of the commands that run the model
+// (train, eval, demo).
 void add_device_option(CLI::App& app, DeviceChoice& device);
 
 }  // namespace oanet::cli

@@ -4,8 +4,11 @@
 
 namespace oanet::cli {
 
-reference::ParityRun run_vulkan_parity(const reference::ParityFixture& fixture) {
-  layers::VulkanBackend backend(fixture.config);
+reference::ParityRun run_vulkan_parity(const reference::ParityFixture& fixture,
+                                       layers::Precision precision) {
+  layers::NetworkOptions options;
+  options.precision = precision;
+  layers::VulkanBackend backend(fixture.config, options);
   reference::ParityRun run = reference::run_backend_parity(backend, fixture);
   // The step's forward ran from the fixture's state with lr 0, so the network's stored module
   // outputs are the training-mode activations of stage 0.

@@ -3,10 +3,12 @@
 // stage-0 training-mode activations, which the Vulkan network exposes.
 #pragma once
 #include "host/reference/parity.h"
+#include "layers/precision.h"
 
 namespace oanet::cli {
 
 // Throws rt::DeviceUnavailable when there is no Vulkan device.
-reference::ParityRun run_vulkan_parity(const reference::ParityFixture& fixture);
+reference::ParityRun run_vulkan_parity(const reference::ParityFixture& fixture,
+                                       layers::Precision precision);
 
 }  // namespace oanet::cli
