@@ -40,28 +40,38 @@ TEST(Bench, ModelOnBothDevicesInOneRun) {
   SKIP_WITHOUT_VULKAN(r);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("CPU reference (float)"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("Vulkan network (float)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Vulkan network on"), std::string::npos) << r.output;
+  // Both Vulkan modes by default, each against the matmul and the device's FMA ceiling.
+  EXPECT_NE(r.output.find("\nfast "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\nexact "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("of matmul"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("of ceiling"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("device MiB"), std::string::npos) << r.output;
 }
 
 TEST(Bench, ModelProfileAndJson) {
-  const auto r = run_cli("bench model --device vulkan --batches 1 --points 64 --repeats 1 --profile");
+  const auto r = run_cli(
+      "bench model --device vulkan --batches 1 --points 64 --repeats 1 --profile "
+      "--precision fast,exact");
   SKIP_WITHOUT_VULKAN(r);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("GPU time per layer"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("GPU time per kernel"), std::string::npos) << r.output;
+  // The modes record different kernels (layers/precision.h).
+  EXPECT_NE(r.output.find("matmul_bias_affine_relu"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("matmul_compensated_bias"), std::string::npos) << r.output;
-  const auto r_json =
-      run_cli_stdout("bench model --device vulkan --batches 1 --points 64 --repeats 1 --json");
+  const auto r_json = run_cli_stdout(
+      "bench model --device vulkan --batches 1 --points 64 --repeats 1 --json --precision exact");
   ASSERT_EQ(r_json.exit_code, 0) << r_json.output;
   const json report = parse_json(r_json.output);
   ASSERT_TRUE(report.is_object()) << r_json.output;
   EXPECT_TRUE(report.at("device").is_string()) << r_json.output;
   EXPECT_EQ(report.at("repeats"), 1) << r_json.output;
+  expect_positive_number(report, "device_ceiling_gflops");
   const json& runs = report.at("runs");
   ASSERT_TRUE(runs.is_array()) << r_json.output;
   ASSERT_EQ(runs.size(), 1u) << r_json.output;
+  EXPECT_EQ(runs[0].at("precision"), "exact") << r_json.output;
   EXPECT_EQ(runs[0].at("batch"), 1) << r_json.output;
   EXPECT_EQ(runs[0].at("points"), 64) << r_json.output;
   for (const char* key : {"forward_s", "forward_gflops", "train_step_s", "train_step_gflops",
@@ -93,6 +103,8 @@ TEST(Bench, MatmulAgainstItsCeiling) {
 TEST(Bench, UsageErrors) {
   EXPECT_EQ(run_cli("bench model --device gpu").exit_code, 2);
   EXPECT_EQ(run_cli("bench model --batches 0").exit_code, 2);
+  EXPECT_EQ(run_cli("bench model --precision half").exit_code, 2);
+  EXPECT_EQ(run_cli("bench model --precision double").exit_code, 2);
   EXPECT_EQ(run_cli("bench matmul --tiles 1,2,3").exit_code, 2);
   EXPECT_EQ(run_cli("bench nothing").exit_code, 2);
 }

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "host/core/hdf5_file.h"
 #include "tests/support/cli_run.h"
@@ -78,6 +80,18 @@ TEST(CheckParity, VulkanEitherRunsOrSaysItIsUnavailable) {
     EXPECT_NE(r.output.find("train/running_after"), std::string::npos) << r.output;
 }
 
+// The Vulkan network runs exact by default here (parity is what that mode is for), fast or exact
+// on request, and 'float' is exact's old name.
+TEST(CheckParity, VulkanPrecisionModes) {
+  for (const auto& [flag, mode] : std::vector<std::pair<std::string, std::string>>{
+           {"", "exact"}, {" --precision fast", "fast"}, {" --precision float", "exact"}}) {
+    const Result r = run_cli("check-parity " + kTiny + " --device vulkan" + flag);
+    if (r.exit_code == 4) GTEST_SKIP() << r.output;
+    EXPECT_NE(r.output.find("precision " + mode + ";"), std::string::npos) << flag << r.output;
+    EXPECT_NE(r.output.find("train/running_after"), std::string::npos) << r.output;
+  }
+}
+
 // --noise-floor adds each group's one-ulp floor: a column in the table, a number in the JSON.
 TEST(CheckParity, NoiseFloorIsReported) {
   const Result table = run_cli("check-parity " + kTiny + " --noise-floor 1");
@@ -96,6 +110,8 @@ TEST(CheckParity, ExitCodesForUsageAndInput) {
   EXPECT_EQ(run_cli("check-parity " + kTiny + " --device vulkan --precision double").exit_code,
             2);  // double is CPU only
   EXPECT_EQ(run_cli("check-parity " + kTiny + " --precision half").exit_code, 2);
+  EXPECT_EQ(run_cli("check-parity " + kTiny + " --device cpu --precision fast").exit_code,
+            2);  // fast and exact are Vulkan modes
   EXPECT_EQ(run_cli("check-parity").exit_code, 2);  // missing fixture
   EXPECT_EQ(run_cli("check-parity /nonexistent/fixture.h5").exit_code, 3);
 }

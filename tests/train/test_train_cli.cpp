@@ -41,22 +41,53 @@ TEST(TrainCli, MissingRequiredOptionIsAUsageError) {
 TEST(TrainCli, MissingDataFileIsBadInputNamingTheFile) {
   test::TempDir dir;
   const std::string missing = dir.file("nope.h5");
-  const CliRun r = run_cli("--device cpu --data " + missing + " --val " + missing + " --out " +
-                            dir.file("run"),
-                        dir);
+  const CliRun r = run_cli(
+      "--device cpu --data " + missing + " --val " + missing + " --out " + dir.file("run"), dir);
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("nope.h5"), std::string::npos) << r.output;
+}
+
+TEST(TrainCli, PrecisionTheDeviceCannotRunIsAUsageError) {
+  test::TempDir dir;
+  const TrainOptions o = test::small_run(dir);
+  for (const std::string combination :
+       {"--device cpu --precision exact", "--device cpu --precision fast",
+        "--device vulkan --precision double"}) {
+    const CliRun r = run_cli(
+        combination + " --data " + o.train_path + " --val " + o.val_path + " --out " + o.out_dir,
+        dir);
+    EXPECT_EQ(r.exit_code, 2) << combination << ": " << r.output;
+    EXPECT_NE(r.output.find("--precision"), std::string::npos) << r.output;
+  }
+}
+
+// A short Vulkan run in each precision mode, every step checked against the CPU reference with
+// the default --compare-tol.
+TEST(TrainCli, VulkanRunInEachPrecisionPassesCompareCpu) {
+  for (const std::string mode : {"fast", "exact"}) {
+    test::TempDir dir;
+    const TrainOptions o = test::small_run(dir);
+    const CliRun r = run_cli("--device vulkan --precision " + mode + " --data " + o.train_path +
+                                 " --val " + o.val_path + " --out " + o.out_dir +
+                                 " --net_channels 16 --clusters 8 --net_depth 4"
+                                 " --train_batch_size 4 --train_iter 4 --val_intv 2 --save_intv 2"
+                                 " --loss_essential_init_iter 1 --compare-cpu 1",
+                             dir);
+    if (r.exit_code == 4) GTEST_SKIP() << r.output;
+    EXPECT_EQ(r.exit_code, 0) << mode << ": " << r.output;
+    EXPECT_NE(r.output.find("precision " + mode), std::string::npos) << r.output;
+  }
 }
 
 TEST(TrainCli, ShortRunWithCompareCpuWritesEveryFile) {
   test::TempDir dir;
   const TrainOptions o = test::small_run(dir);
   const CliRun r = run_cli("--device cpu --data " + o.train_path + " --val " + o.val_path +
-                            " --out " + o.out_dir +
-                            " --net_channels 16 --clusters 8 --net_depth 4 --train_batch_size 4"
-                            " --train_iter 4 --val_intv 2 --save_intv 2"
-                            " --loss_essential_init_iter 1 --compare-cpu 2",
-                        dir);
+                               " --out " + o.out_dir +
+                               " --net_channels 16 --clusters 8 --net_depth 4 --train_batch_size 4"
+                               " --train_iter 4 --val_intv 2 --save_intv 2"
+                               " --loss_essential_init_iter 1 --compare-cpu 2",
+                           dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("compare cpu vs cpu at step 0"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("validation after 4 steps"), std::string::npos) << r.output;

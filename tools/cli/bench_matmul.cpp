@@ -16,9 +16,9 @@
 #include "runtime/context.h"
 #include "runtime/graph.h"
 #include "runtime/matmul.h"
-#include "runtime/peak_fma.h"
 #include "tools/cli/args.h"
 #include "tools/cli/bench.h"
+#include "tools/cli/device_ceiling.h"
 
 namespace oanet::cli {
 namespace {
@@ -79,17 +79,6 @@ double eigen_gflops(const rt::MatmulOp& op, int repeats) {
   const RowMatrix b = RowMatrix::Constant(op.k, op.n, 0.25f);
   RowMatrix c(op.m, op.n);
   return rt::matmul_flops(op) / median_seconds(repeats, [&] { c.noalias() = a * b; }) * 1e-9;
-}
-
-// GFLOP/s of shaders/runtime/peak_fma.comp: 64 FLOPs per invocation per iteration.
-double device_ceiling_gflops(rt::Context& ctx, int repeats) {
-  const std::uint32_t local = std::min<std::uint32_t>(64, ctx.device().max_workgroup_invocations);
-  const std::uint32_t groups = 256, iterations = 2048;
-  rt::Buffer y = ctx.allocate_array<float>(std::uint64_t{local} * groups);
-  rt::Graph g(ctx);
-  rt::record_peak_fma(g, y, local, groups, iterations, 1.0f);
-  return rt::peak_fma_flops(local, groups, iterations) /
-         median_seconds(repeats, [&] { g.run(); }) * 1e-9;
 }
 
 // The other family than |chosen|, as this device would get it.

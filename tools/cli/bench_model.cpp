@@ -127,6 +127,11 @@ CLI::App* add_bench_model_command(CLI::App& bench, BenchModelOptions& o) {
   add_option(app, "batches", o.batches, "batch sizes, comma-separated")
       ->delimiter(',')
       ->check(at_least(1));
+  add_option(app, "precision", o.precisions,
+             "Vulkan modes, comma-separated: fast, exact ('float' = exact); the CPU reference "
+             "runs in float")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"fast", "exact", "float"}));
   add_option(app, "points", o.points, "correspondences per pair")->check(at_least(1));
   add_option(app, "repeats", o.repeats, "timed repeats per pass (median), after one warm-up")
       ->check(at_least(1));

@@ -11,8 +11,10 @@
 #include "host/train/parameter_init.h"
 #include "layers/vulkan_backend.h"
 #include "runtime/matmul.h"
-#include "tools/cli/exit_codes.h"
+#include "tools/cli/backend_factory.h"
 #include "tools/cli/bench_inputs.h"
+#include "tools/cli/device_ceiling.h"
+#include "tools/cli/exit_codes.h"
 
 namespace oanet::cli {
 namespace {
@@ -38,6 +40,7 @@ double matmul_rate(rt::Context& ctx, std::uint32_t batch, std::uint32_t points, 
 }
 
 struct Row {
+  std::string precision;
   std::int64_t batch = 0, points = 0;
   double forward_s = 0, train_s = 0;
   reference::ModelFlops flops;
@@ -50,89 +53,117 @@ struct Row {
 
 }  // namespace
 
-int run_bench_model_vulkan(const BenchModelOptions& options) {
+namespace {
+
+// One row: |b| samples of options.points in mode |precision|, on a backend of its own (a backend's
+// buffers are sized for the largest shape it has seen, so its device bytes are this row's only
+// when nothing larger ran before).
+Row time_row(const BenchModelOptions& options, layers::Precision precision, std::int64_t b,
+             std::string& device, double& ceiling) {
   const ModelConfig config;  // the published defaults
   layers::NetworkOptions net_options;
   net_options.profile = options.profile;
+  net_options.precision = precision;
   const ModelState<float> state = initial_model_state(config, 0);
   const LossConfig loss;
   const AdamConfig adam;
+  layers::VulkanBackend backend(config, net_options);
+  device = backend.name();
+  if (ceiling == 0) ceiling = device_ceiling_gflops(backend.context(), options.repeats);
+  Row r;
+  r.precision = layers::precision_name(precision);
+  r.batch = b;
+  r.points = options.points;
+  const Batch batch = bench_batch(b, options.points, 1);
+  backend.set_state(state);
+  r.forward_s = median_seconds(options.repeats, [&] { backend.forward(batch, false); }).wall_s;
+  r.train_s = median_seconds(options.repeats, [&] {
+                backend.train_step(batch, loss.loss_essential_init_iter, loss, adam);
+              }).wall_s;
+  r.flops = reference::count_model_flops(config, b, options.points);
+  r.device_mib = double(backend.device_bytes()) / (1 << 20);
+  if (options.profile) {
+    const layers::VulkanNetwork& net =
+        backend.network(std::uint32_t(b), std::uint32_t(options.points));
+    r.layer_ms = net.train_step_layer_times();
+    for (const rt::NodeTiming& t : net.last_timings()) {
+      r.kernel_ms[t.label] += t.milliseconds;
+      r.profiled_ms += t.milliseconds;
+    }
+  }
+  r.matmul_gflops = matmul_rate(backend.context(), std::uint32_t(b), std::uint32_t(options.points),
+                                options.repeats);
+  return r;
+}
+
+}  // namespace
+
+int run_bench_model_vulkan(const BenchModelOptions& options) {
+  const ModelConfig config;  // the published defaults
   std::vector<Row> rows;
   std::string device;
-  for (std::int64_t b : options.batches) {
-    // A backend per row: a backend's buffers are sized for the largest shape it has seen, so its
-    // device bytes are this row's only when nothing larger ran before.
-    layers::VulkanBackend backend(config, net_options);
-    device = backend.name();
-    Row r;
-    r.batch = b;
-    r.points = options.points;
-    const Batch batch = bench_batch(b, options.points, 1);
-    backend.set_state(state);
-    r.forward_s = median_seconds(options.repeats, [&] { backend.forward(batch, false); }).wall_s;
-    r.train_s = median_seconds(options.repeats, [&] {
-      backend.train_step(batch, loss.loss_essential_init_iter, loss, adam);
-    }).wall_s;
-    r.flops = reference::count_model_flops(config, b, options.points);
-    r.device_mib = double(backend.device_bytes()) / (1 << 20);
-    if (options.profile) {
-      const layers::VulkanNetwork& net =
-          backend.network(std::uint32_t(b), std::uint32_t(options.points));
-      r.layer_ms = net.train_step_layer_times();
-      for (const rt::NodeTiming& t : net.last_timings()) {
-        r.kernel_ms[t.label] += t.milliseconds;
-        r.profiled_ms += t.milliseconds;
-      }
-    }
-    r.matmul_gflops = matmul_rate(backend.context(), std::uint32_t(b),
-                                  std::uint32_t(options.points), options.repeats);
-    rows.push_back(std::move(r));
+  double ceiling = 0;
+  for (const std::string& name : options.precisions) {
+    const layers::Precision precision = vulkan_precision(name);
+    for (std::int64_t b : options.batches)
+      rows.push_back(time_row(options, precision, b, device, ceiling));
   }
   if (options.json) {
-    std::printf("{\"device\": %s, \"precision\": \"float\", \"repeats\": %d, \"runs\": [",
-                json_string(device).c_str(), options.repeats);
+    std::printf(
+        "{\"device\": %s, \"device_ceiling_gflops\": %.3f, \"repeats\": %d, "
+        "\"runs\": [",
+        json_string(device).c_str(), ceiling, options.repeats);
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const Row& r = rows[i];
       const double train = r.flops.forward + r.flops.backward;
-      std::printf("%s\n  {\"batch\": %lld, \"points\": %lld, \"forward_s\": %.6f, "
-                  "\"forward_gflops\": %.3f, \"train_step_s\": %.6f, \"train_step_gflops\": %.3f, "
-                  "\"matmul_gflops\": %.3f, \"device_mib\": %.1f}",
-                  i ? "," : "", static_cast<long long>(r.batch), static_cast<long long>(r.points),
-                  r.forward_s, r.flops.forward * 1e-9 / r.forward_s, r.train_s,
-                  train * 1e-9 / r.train_s, r.matmul_gflops, r.device_mib);
+      std::printf(
+          "%s\n  {\"precision\": %s, \"batch\": %lld, \"points\": %lld, "
+          "\"forward_s\": %.6f, \"forward_gflops\": %.3f, \"train_step_s\": %.6f, "
+          "\"train_step_gflops\": %.3f, \"matmul_gflops\": %.3f, \"device_mib\": %.1f}",
+          i ? "," : "", json_string(r.precision).c_str(), static_cast<long long>(r.batch),
+          static_cast<long long>(r.points), r.forward_s, r.flops.forward * 1e-9 / r.forward_s,
+          r.train_s, train * 1e-9 / r.train_s, r.matmul_gflops, r.device_mib);
     }
     std::printf("\n]}\n");
     return kExitOk;
   }
-  std::printf("Vulkan network (float) on %s, default model (C %d, K %d, depth %d, iter_num %d); "
-              "median of %d after a warm-up\n\n",
-              device.c_str(), config.net_channels, config.clusters, config.net_depth,
-              config.iter_num, options.repeats);
-  std::printf("%5s %6s  %-17s %10s %10s %9s %12s %12s\n", "B", "N", "pass", "time (s)", "GFLOP",
-              "GFLOP/s", "of matmul", "device MiB");
+  std::printf(
+      "Vulkan network on %s, default model (C %d, K %d, depth %d, iter_num %d); "
+      "median of %d after a warm-up; device FMA ceiling %.2f GFLOP/s\n\n",
+      device.c_str(), config.net_channels, config.clusters, config.net_depth, config.iter_num,
+      options.repeats, ceiling);
+  std::printf("%-9s %5s %6s  %-17s %10s %10s %9s %10s %11s %12s\n", "precision", "B", "N", "pass",
+              "time (s)", "GFLOP", "GFLOP/s", "of matmul", "of ceiling", "device MiB");
   for (const Row& r : rows) {
     const double train = r.flops.forward + r.flops.backward;
     const double fwd_rate = r.flops.forward * 1e-9 / r.forward_s;
     const double train_rate = train * 1e-9 / r.train_s;
-    std::printf("%5lld %6lld  %-17s %10.3f %10.2f %9.2f %11.0f%% %12.1f\n",
-                static_cast<long long>(r.batch), static_cast<long long>(r.points),
-                "forward (eval)", r.forward_s, r.flops.forward * 1e-9, fwd_rate,
-                100.0 * fwd_rate / r.matmul_gflops, r.device_mib);
-    std::printf("%5s %6s  %-17s %10.3f %10.2f %9.2f %11.0f%%\n", "", "", "train step", r.train_s,
-                train * 1e-9, train_rate, 100.0 * train_rate / r.matmul_gflops);
+    std::printf("%-9s %5lld %6lld  %-17s %10.3f %10.2f %9.2f %9.0f%% %10.1f%% %12.1f\n",
+                r.precision.c_str(), static_cast<long long>(r.batch),
+                static_cast<long long>(r.points), "forward (eval)", r.forward_s,
+                r.flops.forward * 1e-9, fwd_rate, 100.0 * fwd_rate / r.matmul_gflops,
+                100.0 * fwd_rate / ceiling, r.device_mib);
+    std::printf("%-9s %5s %6s  %-17s %10.3f %10.2f %9.2f %9.0f%% %10.1f%%\n", "", "", "",
+                "train step", r.train_s, train * 1e-9, train_rate,
+                100.0 * train_rate / r.matmul_gflops, 100.0 * train_rate / ceiling);
   }
-  std::printf("\nmatmul: the runtime's kernel on a 128→128 conv over N points, measured in this run "
-              "(%s); train step = forward + losses + backward + Adam, stages + 1 submits; device "
-              "MiB: every buffer the backend holds (model arenas, stored maps, workspace)\n",
-              rows.empty() ? "" : (std::to_string(rows.back().matmul_gflops) + " GFLOP/s").c_str());
+  std::printf(
+      "\nmatmul: the runtime's kernel on a 128→128 conv over N points, measured in this run "
+      "(%s); ceiling: peak_fma, measured in this run; train step = forward + losses + "
+      "backward + Adam, stages + 1 submits; device MiB: every buffer the backend holds "
+      "(model arenas, stored maps, workspace)\n",
+      rows.empty() ? "" : (std::to_string(rows.back().matmul_gflops) + " GFLOP/s").c_str());
   if (options.profile) {
     for (const Row& r : rows) {
-      std::printf("\nGPU time per layer, one train step, B %lld N %lld (%.1f ms on the GPU):\n",
-                  static_cast<long long>(r.batch), static_cast<long long>(r.points), r.profiled_ms);
+      std::printf("\nGPU time per layer, one train step, %s, B %lld N %lld (%.1f ms on the GPU):\n",
+                  r.precision.c_str(), static_cast<long long>(r.batch),
+                  static_cast<long long>(r.points), r.profiled_ms);
       for (const auto& [label, ms] : r.layer_ms)
         std::printf("  %-44s %10.2f ms %6.1f%%\n", label.c_str(), ms, 100.0 * ms / r.profiled_ms);
-      std::printf("\nGPU time per kernel, one train step, B %lld N %lld (%.1f ms on the GPU):\n",
-                  static_cast<long long>(r.batch), static_cast<long long>(r.points), r.profiled_ms);
+      std::printf(
+          "\nGPU time per kernel, one train step, %s, B %lld N %lld (%.1f ms on the GPU):\n",
+          r.precision.c_str(), static_cast<long long>(r.batch), static_cast<long long>(r.points),
+          r.profiled_ms);
       std::vector<std::pair<double, std::string>> sorted;
       for (const auto& [label, ms] : r.kernel_ms) sorted.push_back({ms, label});
       std::sort(sorted.rbegin(), sorted.rend());
