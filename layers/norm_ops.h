@@ -47,8 +47,8 @@ struct NormChain {
 // then y = relu(bn(in(x))). |y| has the shape of |x|.
 void record_norm_relu_forward(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                               NormStats& stats, bool training, const FeatureMap& y);
-// Fast mode: the statistics (as record_norm_relu_forward computes them, one pass) and
-// |stats|.affine, without applying them.
+// Fast mode: the statistics (plain float, one dispatch: norm_affine_forward) and |stats|.affine,
+// without applying them.
 void record_norm_affine(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                         NormStats& stats, bool training);
 // Only the elementwise apply (the statistics of an earlier forward are reused): backward's

@@ -1,7 +1,8 @@
 // The Vulkan network's precision modes. A mode picks kernels when a graph is recorded (never by a
 // branch inside a kernel); docs/architecture.md lists the kernels that differ and why.
 //   fast:  plain float32 with FMA accumulation: the 1×1 convolutions as plain matmuls with the
-//          norm chain applied as the operand is loaded, one-pass norm statistics. The default.
+//          norm chain applied as the operand is loaded, the norm statistics in one plain-float
+//          dispatch. The default.
 //          The pooling softmaxes and products stay as in exact mode: rounding the assignment S
 //          to float before its product over the points tripled the default parity fixture's
 //          later-stage errors (docs/numerics.md).

@@ -5,11 +5,11 @@
 //   batch_norm.md.
 // The chain y = relu(γ (t − μ_bn) / √(σ²_bn + ε_bn) + β), t = HAS_IN ? (x − μ_b) / √(σ²_b + ε_in) : x,
 // is an affine map of x per (sample b, channel g) followed by a ReLU: y = relu(a[b,g]·x + s[b,g]).
-// This kernel computes the statistics in one pass over x and writes a and s, which the next
-// convolution applies as it loads its operand (matmul_bias_affine_relu), so t and y are never
+// This kernel computes the statistics and writes a and s, which the next convolution applies as it loads its operand (matmul_bias_affine_relu), so t and y are never
 // stored.
-// One pass: shifted sums Σ(x − x₀), Σ(x − x₀)² (x₀ the group's first value: no E[x²] − E[x]²
-// cancellation unless the mean is many standard deviations from x₀), a deterministic tree.
+// The statistics in two passes over each group (the mean, then the centered squares), both in one
+// dispatch: one-pass alternatives (shifted sums, Welford with Chan's merge) cost the tiny parity
+// fixture's second-stage gradients up to 1.4× its rule (docs/numerics.md).
 // With the InstanceNorm first, the BatchNorm statistics of t follow from the per-sample ones:
 // every row of t has mean 0 and variance σ²_b/(σ²_b + ε_in), so μ_bn = 0 and
 // σ²_bn = mean_b σ²_b/(σ²_b + ε_in), exactly what the batch statistics of t are in exact arithmetic.
@@ -54,21 +54,25 @@ layout(push_constant) uniform Push {
 
 #include "net/workgroup_sum.glsl"
 
+
 // Mean and biased variance of x[row0 + j·stride + i], j < rows, i < L (rows = 1: one sample's row;
-// rows = B: channel g over the batch), from sums shifted by the first value.
-vec2 shifted_moments(uint row0, uint rows, uint stride) {
-  const float shift = x[row0];
-  vec2 partial = vec2(0.0);
+// rows = B: channel g over the batch), two passes (the mean, then Σ(x − mean)²) through the
+// deterministic tree; the group is small enough to be read twice from cache.
+vec2 moments(uint row0, uint rows, uint stride) {
+  const uint lid = gl_LocalInvocationID.x;
+  const float n = float(rows * pc.len);
+  float partial = 0.0;
+  for (uint j = 0u; j < rows; ++j)
+    for (uint i = lid; i < pc.len; i += WG) partial += x[row0 + j * stride + i];
+  const float mean = workgroup_sum(vec4(partial, 0.0, 0.0, 0.0)).x / n;
+  partial = 0.0;
   for (uint j = 0u; j < rows; ++j) {
-    for (uint i = gl_LocalInvocationID.x; i < pc.len; i += WG) {
-      const float d = x[row0 + j * stride + i] - shift;
-      partial += vec2(d, d * d);
+    for (uint i = lid; i < pc.len; i += WG) {
+      const float d = x[row0 + j * stride + i] - mean;
+      partial = fma(d, d, partial);
     }
   }
-  const vec2 sums = workgroup_sum(vec4(partial, 0.0, 0.0)).xy;
-  const float n = float(rows * pc.len);
-  const float mean_d = sums.x / n;
-  return vec2(shift + mean_d, max(sums.y / n - mean_d * mean_d, 0.0));
+  return vec2(mean, workgroup_sum(vec4(partial, 0.0, 0.0, 0.0)).x / n);
 }
 
 void main() {
@@ -79,7 +83,7 @@ void main() {
     float normalized_var_sum = 0.0;  // Σ_b σ²_b/(σ²_b + ε_in), in sample order
     if (HAS_IN == 1u) {
       for (uint b = 0u; b < B; ++b) {
-        const vec2 m = shifted_moments((b * G + g) * pc.len, 1u, 0u);
+        const vec2 m = moments((b * G + g) * pc.len, 1u, 0u);
         normalized_var_sum += m.y / (m.y + pc.in_eps);
         if (leader) {
           in_mean[b * G + g] = m.x;
@@ -91,7 +95,7 @@ void main() {
     }
     if (TRAINING == 1u) {
       const vec2 m = HAS_IN == 1u ? vec2(0.0, normalized_var_sum / float(B))
-                                  : shifted_moments(g * pc.len, B, G * pc.len);
+                                  : moments(g * pc.len, B, G * pc.len);
       mu_bn = m.x;
       var_bn = m.y;
       if (leader) {

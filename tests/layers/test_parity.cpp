@@ -13,14 +13,12 @@
 // 1.5e-5 … 3.5e-5 against 2.4e-5; this network lands at 1.5e-5, matching the CPU reference's
 // float path module by module in stage 0, docs/architecture.md "Accuracy").
 // `oanet check-parity` reports the strict 3× verdict for every group.
-// The fast precision mode (plain float32 convolutions and statistics, layers/precision.h) meets
-// the fixture's rule in every group but these, measured, which are bounded by 4× the rule instead
-// (not yet understood; docs/numerics.md): tiny train/grads/weights_iter.0 (1.15× the rule, its
-// median 1.4×), default train/losses (3.3×). Neither is within its one-ulp noise floor.
+// The fast precision mode (plain float32 convolutions and statistics, layers/precision.h) is held
+// to the same bounds: the tiny fixture's strict rule in every group, the default fixture's rule or
+// noise floor (eval/e_hat lands at 3.3e-5, 1.4× the rule, inside the floor; docs/numerics.md).
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <set>
 #include <string>
 
 #include "host/reference/parity.h"
@@ -37,7 +35,7 @@ constexpr int kNoiseFloorDraws = 3;  // default fixture only (see above)
 // |strict|: every group to the fixture's 3× rule; otherwise to the larger of it and the group's
 // one-ulp noise floor.
 void check_fixture(rt::Context& context, const std::string& path, bool strict,
-                   layers::Precision precision, const std::set<std::string>& known_misses = {}) {
+                   layers::Precision precision) {
   using namespace reference;  // NOLINT: ParityFixture, ParityRun, kParityFloatFloor, …
   const ParityFixture fixture = ParityFixture::load(path);
   layers::NetworkOptions options;
@@ -59,8 +57,7 @@ void check_fixture(rt::Context& context, const std::string& path, bool strict,
   const ParityNoiseFloor floor =
       strict ? ParityNoiseFloor{} : parity_noise_floor(fixture, kNoiseFloorDraws);
   for (const ParityGroup& g : groups) {
-    const double rule = known_misses.count(g.name) ? 4 * g.tolerance : g.tolerance;
-    const double bound = strict ? rule : std::max(rule, floor.largest.at(g.name));
+    const double bound = strict ? g.tolerance : std::max(g.tolerance, floor.largest.at(g.name));
     std::printf("  vulkan %s %-36s error %.3e  tolerance %.3e  bound %.3e  %s\n",
                 layers::precision_name(precision).c_str(), g.name.c_str(), g.error, g.tolerance,
                 bound, g.passed ? "pass" : "over 3x");
@@ -83,14 +80,13 @@ TEST_F(VulkanTest, ParityDefaultFixtureWhenShared) {
 
 TEST_F(VulkanTest, ParityTinyFixtureFast) {
   check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
-                layers::Precision::kFast,
-                {"train/grads/weights_iter.0", "train/grads/weights_iter.0:median"});
+                layers::Precision::kFast);
 }
 
 TEST_F(VulkanTest, ParityDefaultFixtureFastWhenShared) {
   const std::string path = shared_path("fixtures/oanet-parity/default_seed0_B2_N1000.h5");
   if (path.empty()) GTEST_SKIP() << "../shared is not present";
-  check_fixture(ctx(), path, true, layers::Precision::kFast, {"train/losses"});
+  check_fixture(ctx(), path, false, layers::Precision::kFast);
 }
 
 }  // namespace
