@@ -3,10 +3,10 @@
 // statistics) and backward in training mode (input gradient and every parameter gradient of the
 // layer), on small odd shapes: C = 12, K = 7 clusters (not a power of two), N = 37 and 70 points
 // (not multiples of any workgroup size), B = 1 and 2, in both precision modes (fast: plain
-// matmuls with the norm chain fused into the operand load, one-pass statistics, plain softmaxes;
-// exact: compensated). Each test draws its inputs and upstream
-// gradient into a LayerRun (LayerTest::start_run), calls the reference and records the GPU layer on
-// its tensors, and LayerTest::expect_run_matches runs the graph and makes every comparison.
+// matmuls with the norm chain fused into the operand load, plain-float statistics; exact:
+// compensated). Each test draws its inputs and upstream gradient into a LayerRun
+// (LayerTest::start_run), calls the reference and records the GPU layer on its tensors, and
+// LayerTest::expect_run_matches runs the graph and makes every comparison.
 //
 // Tolerances (relative, max|gpu − ref| / max|ref|): forward 1e-4 — float32 matmuls and two-pass
 // statistics err by ~1e-6 per layer, amplified by the normalizations of a unit chain by ≲ 10²;

@@ -34,7 +34,7 @@ struct ModelTolerances {
   double logits[2], gradients[2];
 };
 constexpr ModelTolerances kExactTolerances{{1e-5, 1e-4}, {2e-4, 1e-3}};
-// Fast mode (plain float32 convolutions and one-pass statistics; measured up to 3.1e-6 and 1.6e-4
+// Fast mode (plain float32 convolutions and statistics; measured up to 3.1e-6 and 1.6e-4
 // for the logits, 2.1e-3 for a later-stage gradient): about 2–3× the worst measured.
 constexpr ModelTolerances kFastTolerances{{1e-5, 5e-4}, {1e-3, 5e-3}};
 const ModelTolerances& tolerances(layers::Precision precision) {
