@@ -6,11 +6,11 @@
 
 #include "net/float_pair.glsl"
 
-// e^(z − m) for z ≤ m as an unevaluated float pair hi + lo, accurate to about 2⁻³⁰ relative (so
+// e^(z − m) for z ≤ m as an unevaluated float pair hi + lo, accurate to about 2⁻²⁹ relative (so
 // that products with it can be as accurate as in double; rounded to a float, hi is within 0.5 ulp
 // plus that). Why not the built-in exp: its precision is implementation-defined (3 + 2|x| ulp in
 // the GLSL spec), and in float z − m itself rounds by up to |z − m|·2⁻²⁴, which e^x turns into that
-// relative error; the pooling products of later stages amplify both (docs/architecture.md).
+// relative error; the pooling products of later stages amplify both (docs/numerics.md).
 //   z − m = d + d_err exactly (TwoSum); d = n·ln2 + r, |r| ≲ ln2/2 (Cody–Waite: ln2 split so that
 //   n·ln2_hi and d − n·ln2_hi are exact, the second step's product and rounding kept by
 //   TwoProduct and Fast2Sum); e^r = 1 + r + r²/2 + r³·q(r) with q the Taylor series to r⁵/8!

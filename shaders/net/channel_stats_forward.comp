@@ -8,7 +8,7 @@
 // sums through an error-free tree (deterministic), so the statistics carry about 48 bits, as the
 // CPU reference's double statistics do. Rounded to float they would shift or scale every value of
 // a group alike, and such correlated errors survive the sums over points that follow (the pooling
-// products) where independent roundings average out (docs/architecture.md, "Accuracy").
+// products) where independent roundings average out (docs/numerics.md, "Accuracy").
 //   PER_SAMPLE = 1 (InstanceNorm):  group r = (b, g), over the L positions of row r.
 //   PER_SAMPLE = 0 (BatchNorm):     group g, over all B × L positions of channel g; with
 //     PRE_NORM = 1 the values are first instance-normalized, v = (x − μ_in[b,g]) / √(σ²_in[b,g] + ε_in)

@@ -6,9 +6,10 @@
 //   s[r, i] = e[r, i] / Σ_i e[r, i],   e[r, i] = exp(z[r, i] − max_i z[r, ·])
 // One workgroup per row; deterministic tree max and sum.
 // For the pooling product (matmul_compensated_divided), which takes the unnormalized e and divides
-// once, e is also returned as a float pair, z ← hi and e_lo ← lo (exp_of_difference: e to ~2⁻³⁴),
-// with the normalizer Σ e as a float pair too (compensated): rounding s = e/Σe, or e itself, before multiplying costs
-// the accuracy later stages need (docs/architecture.md). s is what the backward uses.
+// once, e is also returned as a float pair, z ← hi and e_lo ← lo (exp_of_difference: e to about
+// 2⁻²⁹), with the normalizer Σ e as a float pair too (compensated): rounding s = e/Σe, or e itself,
+// before multiplying costs the accuracy later stages need (docs/numerics.md). s is what the
+// backward uses.
 // Bindings:
 //   0 z     R×L (R = B·K rows, contiguous); hi of e on return
 //   1 s     R×L   output

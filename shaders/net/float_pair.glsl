@@ -1,6 +1,6 @@
 // Float pairs: a value as the unevaluated sum hi + lo of two floats (about 48 significant bits),
 // for the few quantities whose float32 rounding later stages amplify: the normalization
-// statistics and what is computed from them (docs/architecture.md, "Accuracy"). Built on the
+// statistics and what is computed from them (docs/numerics.md, "Accuracy"). Built on the
 // error-free transformations of compensated.glsl (TwoSum; TwoProduct by Veltkamp splitting, not
 // fma, which Vulkan may split into a rounded multiply and an add: lavapipe does).
 #ifndef OANET_FLOAT_PAIR_GLSL

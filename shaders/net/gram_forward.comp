@@ -8,7 +8,7 @@
 // accumulated as float pairs (net/float_pair.glsl: every product of w_i X_ir X_ic and every sum
 // error-free, through an error-free tree), so the host gets XwX to about 2⁻⁴⁰ and solves in double,
 // as the CPU reference does: the next stage amplifies E's error ~10²× through the episym residual
-// (docs/architecture.md, "Accuracy"), and a float32 XwX added a third to stage 0's E error there.
+// (docs/numerics.md, "Accuracy"), and a float32 XwX added a third to stage 0's E error there.
 // One workgroup per sample, the 45 upper-triangle entries per invocation over a strided share of
 // the points; WG × (45 · 8 + 4) bytes of shared memory, the host picks WG to fit the device.
 // Bindings:

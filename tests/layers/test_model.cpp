@@ -8,7 +8,7 @@
 // exercised), C = 16, K = 9 (not a power of two), N = 83, B = 2 (and B = 1, N = 61).
 // Tolerances (relative, max|gpu − cpu| / max|cpu|, both in float32). The forward rounds where the
 // CPU reference's float path rounds (compensated sums and float-pair statistics, every output
-// rounded once: docs/architecture.md, "Accuracy"), so stage 0's logits agree to 1e-5; later
+// rounded once: docs/numerics.md, "Accuracy"), so stage 0's logits agree to 1e-5; later
 // stages 1e-4 (measured 5e-5): their input holds stage 0's unnormalized residual,
 // which amplifies the last-place differences that remain. E 1e-3 (through the eigenvector, whose
 // float32 sensitivity is 1/gap; the CPU accumulates XwX in double, the GPU in a float32 tree);

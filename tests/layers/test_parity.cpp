@@ -11,7 +11,7 @@
 // first stage's E error ~10²× through the episym residual of a point near the epipole, and
 // eval/e_hat meets or misses the 3× rule by the luck of the rounding (one-ulp draws alone span
 // 1.5e-5 … 3.5e-5 against 2.4e-5; this network lands at 1.5e-5, matching the CPU reference's
-// float path module by module in stage 0, docs/architecture.md "Accuracy").
+// float path module by module in stage 0, docs/numerics.md "Accuracy").
 // `oanet check-parity` reports the strict 3× verdict for every group.
 // The fast precision mode (plain float32 convolutions and statistics, layers/precision.h) is held
 // to the same bounds: the tiny fixture's strict rule in every group, the default fixture's rule or

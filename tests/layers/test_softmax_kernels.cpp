@@ -3,7 +3,7 @@
 // pooling products take, and the rounded s the backward takes. Logits spread over [−30, 30] with
 // some far below the maximum (e underflows), on lengths that are not multiples of the workgroup.
 //
-// Tolerances (relative, per element): e = hi + lo 2e-9 (exp_of_difference: ~2⁻³⁰, where plain
+// Tolerances (relative, per element): e = hi + lo 2e-9 (exp_of_difference: ~2⁻²⁹, where plain
 // float e^(z − m) errs by up to |z − m|·2⁻²⁴ ≈ 4e-6 here); normalizer 1e-9; s 2.5e-7 (hi·(1/Σ),
 // two roundings). Where the exact e is below 1e-30 only |hi + lo| ≤ 1e-30 is asked (the float
 // range ends there).
