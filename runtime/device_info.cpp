@@ -83,8 +83,13 @@ DeviceInfo query_device_info(VkPhysicalDevice device, std::uint32_t index) {
   info.type = props.properties.deviceType;
   info.driver_name = has_driver_properties ? driver.driverName : "unknown";
   info.driver_info = has_driver_properties ? driver.driverInfo : "";
+  info.vendor_id = props.properties.vendorID;
+  info.device_id = props.properties.deviceID;
+  info.driver_version = props.properties.driverVersion;
   info.api_version = props.properties.apiVersion;
   info.subgroup_size = subgroup.subgroupSize;
+  info.compute_subgroup_operations =
+      (subgroup.supportedStages & VK_SHADER_STAGE_COMPUTE_BIT) ? subgroup.supportedOperations : 0;
   info.max_shared_memory_bytes = limits.maxComputeSharedMemorySize;
   for (int i = 0; i < 3; ++i) {
     info.max_workgroup_size[i] = limits.maxComputeWorkGroupSize[i];

@@ -21,8 +21,11 @@ struct DeviceInfo {
   std::string name;
   VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
   std::string driver_name, driver_info;
+  std::uint32_t vendor_id = 0, device_id = 0, driver_version = 0;  // as the driver reports them
   std::uint32_t api_version = 0;
   std::uint32_t subgroup_size = 0;
+  // VkSubgroupFeatureFlags usable in compute shaders (0 when compute has no subgroup operations).
+  std::uint32_t compute_subgroup_operations = 0;
   std::uint32_t max_shared_memory_bytes = 0;
   std::uint32_t max_workgroup_size[3] = {0, 0, 0};
   std::uint32_t max_workgroup_invocations = 0;

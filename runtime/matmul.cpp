@@ -7,11 +7,12 @@
 namespace oanet::rt {
 namespace {
 
-// |split_b|: the divided variant stages B's low half too.
+// The shared arrays of shaders/runtime/matmul.comp (tile rows padded by one float; one float each
+// when unused). |split_b|: the divided variant stages B's low half too.
 std::uint64_t shared_bytes(const MatmulConfig& c, bool split_b = false) {
-  const std::uint64_t b_tile = c.bk * c.wg_x * c.tn + 1;
-  return c.bk == 0 ? (split_b ? 12 : 8)
-                   : 4ull * (c.bk * c.wg_y * c.tm + 1 + b_tile * (split_b ? 2 : 1));
+  const std::uint64_t a_tile = std::uint64_t{c.bk} * (c.wg_y * c.tm + 1) + 1;
+  const std::uint64_t b_tile = std::uint64_t{c.bk} * (c.wg_x * c.tn + 1) + 1;
+  return 4 * (a_tile + b_tile * (split_b ? 2 : 1));
 }
 
 // Highest element index + 1 that a row-major stored operand touches, per batch entry.
@@ -24,6 +25,62 @@ void check_fits(const char* name, std::uint64_t offset, std::uint64_t stride, st
   const std::uint64_t needed = offset + std::uint64_t{batch - 1} * stride + per_entry;
   OANET_CHECK(needed * sizeof(float) <= range.size, "matmul: operand ", name, " needs ",
               needed, " floats but its range holds ", range.size / sizeof(float));
+}
+
+// The subgroup operations of the matmul_subgroup* modules.
+constexpr std::uint32_t kSharingOperations =
+    VK_SUBGROUP_FEATURE_BALLOT_BIT | VK_SUBGROUP_FEATURE_VOTE_BIT | VK_SUBGROUP_FEATURE_SHUFFLE_BIT;
+
+// The subgroup size across which the register-blocked family shares A on |d|, 0 where it cannot:
+// the operations, subgroups of 4 to 16 lanes (a chunk of that many k is held per lane, read in
+// quads) and workgroup rows of whole subgroups.
+std::uint32_t sharing_subgroup(const MatmulConfig& c, const DeviceInfo& d) {
+  const std::uint32_t s = d.subgroup_size;
+  const bool operations =
+      (d.compute_subgroup_operations & kSharingOperations) == kSharingOperations;
+  return c.bk == 0 && operations && s >= 4 && s <= 16 && s % 4 == 0 && c.wg_x % s == 0 ? s : 0;
+}
+
+// Whether a stored operand may be read as aligned quads along its rows.
+bool quad_aligned(std::uint32_t ld, std::uint32_t offset, std::uint32_t stride,
+                  const BufferRange& range) {
+  return ld % 4 == 0 && offset % 4 == 0 && stride % 4 == 0 && range.offset % 16 == 0;
+}
+
+// Specialization constants 3... of shaders/runtime/matmul.comp: tiles, transposes, which operands
+// are read as quads (every quad aligned and inside a row; see the shader), the sharing subgroup.
+std::vector<std::uint32_t> matmul_constants(const MatmulOp& op, const MatmulPush& p,
+                                            const MatmulConfig& c, std::uint32_t subgroup,
+                                            const BufferRange& a, const BufferRange& b,
+                                            const BufferRange& out) {
+  const bool registers = c.bk == 0;
+  const bool a_aligned = quad_aligned(p.lda, p.offset_a, p.stride_a, a);
+  const bool b_aligned =
+      quad_aligned(p.ldb, p.offset_b, p.stride_b, b) && (!op.b_lo || op.b_lo->offset % 16 == 0);
+  // Register-blocked: quads of A and of a transposed B only in the subgroup's chunks of K.
+  const bool quads_a =
+      a_aligned && (registers ? subgroup > 0 && c.tm % 4 == 0 && (!op.transpose_a || op.m % 4 == 0)
+                              : (op.transpose_a ? c.wg_y * c.tm : c.bk) % 4 == 0);
+  const bool quads_b =
+      b_aligned && (registers ? (op.transpose_b ? subgroup > 0 : op.n % 4 == 0 && c.tn % 4 == 0)
+                              : (op.transpose_b ? c.bk : c.wg_x * c.tn) % 4 == 0);
+  const bool quads_c = registers && quads_b && !op.transpose_b && !op.compensated &&
+                       quad_aligned(p.ldc, p.offset_c, p.stride_c, out);
+  return {c.tm, c.tn, op.transpose_a, op.transpose_b, c.bk, quads_a, quads_b, quads_c, subgroup};
+}
+
+// The module of |op|'s variant, or of its subgroup-sharing twin.
+ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup) {
+  using S = ShaderId;
+  if (op.b_affine_relu)
+    return subgroup ? S::matmul_subgroup_bias_affine_relu : S::matmul_bias_affine_relu;
+  if (op.column_divisor)
+    return subgroup ? S::matmul_subgroup_compensated_divided : S::matmul_compensated_divided;
+  if (op.compensated && bias)
+    return subgroup ? S::matmul_subgroup_compensated_bias : S::matmul_compensated_bias;
+  if (op.compensated) return subgroup ? S::matmul_subgroup_compensated : S::matmul_compensated;
+  if (bias) return subgroup ? S::matmul_subgroup_bias : S::matmul_bias;
+  return subgroup ? S::matmul_subgroup : S::matmul;
 }
 
 }  // namespace
@@ -56,19 +113,36 @@ MatmulConfig fitted(MatmulConfig c, const DeviceInfo& d) {
   return c;
 }
 
+// The capped tile of compensated accumulation: about 17 flops per term make it compute-bound, and
+// a larger register tile only lengthens the pipeline compile (32x16 outputs: about a minute on
+// lavapipe, once per specialization).
+MatmulConfig for_accumulation(MatmulConfig c, const MatmulOp& op) {
+  if (op.compensated && c.bk == 0) {
+    c.tm = std::min(c.tm, 8u);
+    c.tn = std::min(c.tn, 8u);
+  }
+  return c;
+}
+
 }  // namespace
 
-MatmulConfig register_blocked_config(const DeviceInfo& d) { return fitted({8, 8, 8, 8, 0}, d); }
+MatmulConfig register_blocked_config(const DeviceInfo& d) {
+  const std::uint32_t lanes = d.subgroup_size >= 8 && d.subgroup_size <= 16 ? d.subgroup_size : 8;
+  return fitted({lanes, 1, 32, 16, 0}, d);
+}
 
-MatmulConfig shared_tiled_config(const DeviceInfo& d) { return fitted({16, 16, 4, 4, 16}, d); }
+MatmulConfig shared_tiled_config(const DeviceInfo& d) {
+  MatmulConfig c{16, 16, 4, 4, 32};
+  while (c.bk > 8 && 2 * shared_bytes(c, true) > d.max_shared_memory_bytes) c.bk /= 2;
+  return fitted(c, d);
+}
 
 MatmulConfig matmul_config_for(const DeviceInfo& d) {
-  return d.type == VK_PHYSICAL_DEVICE_TYPE_CPU ? register_blocked_config(d) : shared_tiled_config(d);
+  return d.type == VK_PHYSICAL_DEVICE_TYPE_CPU ? register_blocked_config(d)
+                                               : shared_tiled_config(d);
 }
 
-double matmul_flops(const MatmulOp& op) {
-  return 2.0 * op.m * op.n * double(op.k) * op.batch;
-}
+double matmul_flops(const MatmulOp& op) { return 2.0 * op.m * op.n * double(op.k) * op.batch; }
 
 void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange b, BufferRange c,
                    const BufferRange* bias, const MatmulConfig* config) {
@@ -87,11 +161,23 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   check_fits("C", op.offset_c, stride_c, op.batch, extent(op.m, op.n, ldc), c);
   if (bias) check_fits("bias", op.offset_bias, 0, 1, op.m, *bias);
 
-  const MatmulConfig cfg = config ? *config : matmul_config_for(graph.context().device());
+  const MatmulConfig cfg =
+      for_accumulation(config ? *config : matmul_config_for(graph.context().device()), op);
   check_matmul_config(cfg, graph.context().device());
-  const MatmulPush push{op.m,       op.n,       op.k,        lda,         ldb,
-                        ldc,        op.batch_stride_a, op.batch_stride_b, stride_c,
-                        op.offset_a, op.offset_b, op.offset_c, op.offset_bias, op.beta};
+  const MatmulPush push{op.m,
+                        op.n,
+                        op.k,
+                        lda,
+                        ldb,
+                        ldc,
+                        op.batch_stride_a,
+                        op.batch_stride_b,
+                        stride_c,
+                        op.offset_a,
+                        op.offset_b,
+                        op.offset_c,
+                        op.offset_bias,
+                        op.beta};
   OANET_CHECK(!op.column_divisor == !op.b_lo && (!op.column_divisor || (op.compensated && !bias)),
               "matmul: a column divisor comes with B's low half, compensated accumulation and no "
               "bias");
@@ -109,14 +195,9 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
                 "matmul: the affine-ReLU operand comes with plain accumulation and a bias");
     check_fits("B affine", 0, 0, 1, 2ull * op.batch * op.k, *op.b_affine_relu);
   }
-  const ShaderId shader = op.b_affine_relu    ? ShaderId::matmul_bias_affine_relu
-                          : op.column_divisor ? ShaderId::matmul_compensated_divided
-                          : op.compensated  ? (bias ? ShaderId::matmul_compensated_bias
-                                                    : ShaderId::matmul_compensated)
-                          : bias            ? ShaderId::matmul_bias
-                                            : ShaderId::matmul;
-  KernelSpec kernel(shader, {cfg.wg_x, cfg.wg_y, 1},
-                    {cfg.tm, cfg.tn, op.transpose_a ? 1u : 0u, op.transpose_b ? 1u : 0u, cfg.bk});
+  const std::uint32_t subgroup = sharing_subgroup(cfg, graph.context().device());
+  const KernelSpec kernel(matmul_shader(op, bias != nullptr, subgroup > 0), {cfg.wg_x, cfg.wg_y, 1},
+                          matmul_constants(op, push, cfg, subgroup, a, b, c));
   std::vector<Binding> bindings = {reads(a), reads(b),
                                    op.beta != 0.0f ? read_writes(c) : writes(c)};
   if (bias) bindings.push_back(reads(*bias));
@@ -125,8 +206,10 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
     bindings.push_back(reads(*op.column_divisor));
     bindings.push_back(reads(*op.b_lo));
   }
-  const Groups groups{groups_for(op.n, cfg.wg_x * cfg.tn), groups_for(op.m, cfg.wg_y * cfg.tm),
-                      op.batch};
+  const std::uint32_t n_groups = groups_for(op.n, cfg.wg_x * cfg.tn);
+  const std::uint32_t m_groups = groups_for(op.m, cfg.wg_y * cfg.tm);
+  const Groups groups =
+      cfg.bk == 0 ? Groups{m_groups, n_groups, op.batch} : Groups{n_groups, m_groups, op.batch};
   graph.dispatch(kernel, std::move(bindings), push, groups);
 }
 

@@ -42,7 +42,11 @@ struct MatmulOp {
   const BufferRange* b_affine_relu = nullptr;
 };
 
-// The tile configuration; see shaders/runtime/matmul.comp. bk = 0 is register-blocked.
+// The tile configuration; see shaders/runtime/matmul.comp. bk = 0 is register-blocked: where the
+// device has subgroup ballot, vote and shuffle and wg_x is a multiple of its subgroup size (4 to
+// 16), A is shared across each subgroup (the matmul_subgroup* modules); compensated accumulation
+// caps its tile at 8x8 per invocation (compute-bound, and larger tiles only lengthen the compile).
+// Operands are read as quads wherever their alignment allows; record_matmul decides per op.
 struct MatmulConfig {
   std::uint32_t wg_x = 16, wg_y = 8;  // invocations per workgroup
   std::uint32_t tm = 4, tn = 4;       // outputs per invocation
@@ -50,13 +54,17 @@ struct MatmulConfig {
   std::string describe() const;       // "register-blocked 16x8 wg, 4x4 per thread"
 };
 
-// The configuration for |device|: register-blocked on CPU devices (lavapipe, where shared-memory
-// barriers are expensive: 2-3x slower there, measured in docs/PERFORMANCE.md), shared-memory tiles
-// on GPUs. Both are shrunk to the device's workgroup and shared-memory limits.
+// The configuration for |device| without measuring (runtime/matmul_tuner.h measures):
+// register-blocked on CPU devices (lavapipe, where shared-memory barriers are expensive and every
+// buffer load in a loop is a per-lane loop; docs/PERFORMANCE.md), shared-memory tiles on GPUs.
+// Both are shrunk to the device's workgroup and shared-memory limits.
 MatmulConfig matmul_config_for(const DeviceInfo& device);
 // The two families, each fitted to |device|.
-MatmulConfig register_blocked_config(const DeviceInfo& device);  // 8x8 workgroup, 8x8 per thread
-MatmulConfig shared_tiled_config(const DeviceInfo& device);      // 16x16 workgroup, 4x4, K tile 16
+// One row of 8 lanes (or of one subgroup of 8 to 16), 32x16 outputs each: lavapipe's best.
+MatmulConfig register_blocked_config(const DeviceInfo& device);
+// 16x16 invocations, 4x4 outputs each, and the deepest K tile of 32, 16 or 8 whose tiles (all three
+// of the divided variant) take at most half the shared memory. Unmeasured: no GPU here yet.
+MatmulConfig shared_tiled_config(const DeviceInfo& device);
 // Throws unless |config| fits |device| (invocations, workgroup size, shared memory).
 void check_matmul_config(const MatmulConfig& config, const DeviceInfo& device);
 

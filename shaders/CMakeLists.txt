@@ -10,12 +10,17 @@ foreach(owner IN ITEMS runtime net)
   endforeach()
 endforeach()
 
+# matmul: each variant, and its twin for the register-blocked family that shares A through subgroup
+# shuffles (matmul_subgroup*: needs subgroup ballot, vote and shuffle, so a separate module).
 set(matmul_source ${CMAKE_CURRENT_SOURCE_DIR}/runtime/matmul.comp)
-oanet_add_shader(matmul_bias ${matmul_source} DEFINES HAS_BIAS=1)
-oanet_add_shader(matmul_bias_affine_relu ${matmul_source} DEFINES HAS_BIAS=1 B_AFFINE_RELU=1)
-oanet_add_shader(matmul_compensated ${matmul_source} DEFINES COMPENSATED=1)
-oanet_add_shader(matmul_compensated_divided ${matmul_source} DEFINES COMPENSATED=1 COL_DIVISOR=1)
-oanet_add_shader(matmul_compensated_bias ${matmul_source} DEFINES COMPENSATED=1 HAS_BIAS=1)
+oanet_add_shader(matmul_subgroup ${matmul_source} DEFINES SUBGROUP_A=1)
+foreach(variant IN ITEMS "bias;HAS_BIAS=1" "bias_affine_relu;HAS_BIAS=1;B_AFFINE_RELU=1"
+                         "compensated;COMPENSATED=1" "compensated_divided;COMPENSATED=1;COL_DIVISOR=1"
+                         "compensated_bias;COMPENSATED=1;HAS_BIAS=1")
+  list(POP_FRONT variant suffix)
+  oanet_add_shader(matmul_${suffix} ${matmul_source} DEFINES ${variant})
+  oanet_add_shader(matmul_subgroup_${suffix} ${matmul_source} DEFINES ${variant} SUBGROUP_A=1)
+endforeach()
 
 oanet_write_shader_registry()
 get_property(shader_headers GLOBAL PROPERTY OANET_SHADER_HEADERS)

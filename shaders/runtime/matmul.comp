@@ -1,5 +1,10 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#ifdef SUBGROUP_A
+#extension GL_KHR_shader_subgroup_ballot : require
+#extension GL_KHR_shader_subgroup_shuffle : require
+#extension GL_KHR_shader_subgroup_vote : require
+#endif
 // Batched matrix multiply, the core of every 1×1 convolution and of its backward passes:
 //   C[b] = op(A[b]) · op(B[b]) + beta · C[b]  (+ bias[m] with HAS_BIAS),   b < batch
 // op(A) is M×K, op(B) is K×N, C is M×N; all row-major with leading dimensions. Conv forward:
@@ -15,6 +20,8 @@
 // B_AFFINE_RELU (matmul_bias_affine_relu): B is read as relu(scale·B + shift), with a scale and a
 // shift per (batch entry b, row k of op(B)): a normalization and activation applied as the
 // operand is loaded, so its result is never stored.
+// SUBGROUP_A (the matmul_subgroup* variants): the register-blocked family shares A through
+// subgroup shuffles (below); needs subgroup ballot, vote and shuffle.
 // Bindings:
 //   0 a     op(A) storage, batch × (M×K or K×M)
 //   1 b     op(B) storage, batch × (K×N or N×K)
@@ -23,11 +30,21 @@
 //   3 divisor batch × N × 2 (matmul_compensated_divided only)
 //   4 b_lo  like b        (matmul_compensated_divided only)
 //   4 b_affine  2 × batch × K: the scales, then the shifts (matmul_bias_affine_relu only)
-// Workgroup: WG_X × WG_Y invocations, each computing TM×TN outputs strided by the workgroup
-// (rows m0 + ty + i·WG_Y, cols n0 + tx + j·WG_X), so a workgroup covers (WG_Y·TM)×(WG_X·TN).
-// BK = 0: register-blocked, operands read straight from the buffers (fastest where shared-memory
-// barriers are expensive, e.g. lavapipe). BK > 0: operands staged through shared memory in K tiles
-// of BK. The host picks per device (runtime/matmul.cpp); nothing assumes a subgroup size.
+// Workgroup: WG_X × WG_Y invocations, each computing TM×TN outputs, so a workgroup covers
+// (WG_Y·TM)×(WG_X·TN). Two families, picked per device by the host (runtime/matmul.cpp):
+// BK > 0, shared-memory tiles (GPUs): operands staged through shared memory in K tiles of BK, each
+//   lane loading consecutive addresses of the stored operand whatever the transposes (quads where
+//   QUADS_A / QUADS_B allow); outputs strided by the workgroup (rows m0 + ty + i·WG_Y, columns
+//   n0 + tx + j·WG_X), so shared-memory reads are conflict-free.
+// BK = 0, register-blocked (CPU devices, where barriers are expensive and every buffer load inside
+//   a loop is a per-lane loop): rows m0 + ty·TM + i, contiguous; with QUADS_B and op(B) not
+//   transposed, lane tx owns the column quads tx + q·WG_X (consecutive lanes read consecutive
+//   quads of a row of B), else columns n0 + tx + j·WG_X (each lane reads quads along k of its own
+//   stored row of B). With SG > 0 (SUBGROUP_A, subgroups of SG lanes that share their rows), K is
+//   walked in chunks of SG: the subgroup loads the chunk's A values once, one lane per element
+//   (quads where QUADS_A allows), and every lane takes them by shuffles, so A costs 1/SG of the
+//   loads; each output is then updated once per chunk, not once per k. Nothing assumes a
+//   subgroup size or layout: a subgroup that is not full or spans rows takes the per-k path.
 layout(local_size_x_id = 0, local_size_y_id = 1, local_size_z = 1) in;
 layout(constant_id = 0) const uint WG_X = 16;
 layout(constant_id = 1) const uint WG_Y = 8;
@@ -36,13 +53,22 @@ layout(constant_id = 4) const uint TN = 4;
 layout(constant_id = 5) const uint TRANS_A = 0;
 layout(constant_id = 6) const uint TRANS_B = 0;
 layout(constant_id = 7) const uint BK = 0;
+// 1: the stored operand may be read as quads along its rows (aligned, rows a multiple of 4 long
+// where a quad could cross one; the host checks). QUADS_C: the same for C, register family only.
+layout(constant_id = 8) const uint QUADS_A = 0;
+layout(constant_id = 9) const uint QUADS_B = 0;
+layout(constant_id = 10) const uint QUADS_C = 0;
+layout(constant_id = 11) const uint SG = 0;  // subgroup size sharing A (SUBGROUP_A), 0: none
 
 #include "common/matmul_indexing.glsl"
 #include "common/compensated.glsl"
 
 layout(set = 0, binding = 0) readonly buffer A { float a[]; };
+layout(set = 0, binding = 0) readonly buffer A4 { vec4 a4[]; };
 layout(set = 0, binding = 1) readonly buffer B { float b[]; };
+layout(set = 0, binding = 1) readonly buffer B4 { vec4 b4[]; };
 layout(set = 0, binding = 2) buffer C { float c[]; };
+layout(set = 0, binding = 2) buffer C4 { vec4 c4[]; };
 #ifdef HAS_BIAS
 layout(set = 0, binding = 3) readonly buffer Bias { float bias[]; };
 #endif
@@ -52,6 +78,7 @@ layout(set = 0, binding = 4) readonly buffer BAffine { float b_affine[]; };
 #ifdef COL_DIVISOR
 layout(set = 0, binding = 3) readonly buffer Divisor { float divisor[]; };
 layout(set = 0, binding = 4) readonly buffer BLow { float b_lo[]; };
+layout(set = 0, binding = 4) readonly buffer BLow4 { vec4 b_lo4[]; };
 #endif
 
 layout(push_constant) uniform Push {
@@ -64,11 +91,13 @@ layout(push_constant) uniform Push {
 
 const uint BM = WG_Y * TM;
 const uint BN = WG_X * TN;
-// One element when BK = 0 (register-blocked): the arrays are then unused.
-shared float a_tile[BK * BM + 1];  // [k][m], BK×BM
-shared float b_tile[BK * BN + 1];  // [k][n], BK×BN
+// Tile rows are padded by one float, so that lanes storing down a column (the operand stored the
+// other way) hit different banks. One element when BK = 0 (register-blocked): then unused.
+const uint A_ROW = BM + 1, B_ROW = BN + 1;
+shared float a_tile[BK * A_ROW + 1];  // [k][m], BK×BM
+shared float b_tile[BK * B_ROW + 1];  // [k][n], BK×BN
 #ifdef COL_DIVISOR
-shared float b_lo_tile[BK * BN + 1];  // [k][n], BK×BN
+shared float b_lo_tile[BK * B_ROW + 1];  // [k][n], BK×BN
 #endif
 
 float acc[TM][TN];
@@ -126,9 +155,8 @@ void accumulate_tile(float av[TM], float bv[TN]) {
 }
 #endif
 
-// Element (k, n) of op(B) of this workgroup's batch entry, as the product reads it.
-float load_b(uint base_b, uint k, uint n) {
-  const float v = b[b_index(base_b, k, n, pc.ldb)];
+// Row k of op(B), batch entry of this workgroup: relu(scale·v + shift) under B_AFFINE_RELU.
+float affine_relu(uint k, float v) {
 #ifdef B_AFFINE_RELU
   const uint row = gl_WorkGroupID.z * pc.K + k;
   return max(fma(b_affine[row], v, b_affine[gl_NumWorkGroups.z * pc.K + row]), 0.0);
@@ -137,50 +165,239 @@ float load_b(uint base_b, uint k, uint n) {
 #endif
 }
 
-void multiply_from_buffers(uint base_a, uint base_b, uint m0, uint n0) {
-  const uint tx = gl_LocalInvocationID.x, ty = gl_LocalInvocationID.y;
-  uint rows[TM], cols[TN];
-  // Out-of-range rows/cols read a valid clamped element; their results are never stored.
-  for (uint i = 0; i < TM; ++i) rows[i] = min(m0 + ty + i * WG_Y, pc.M - 1);
-  for (uint j = 0; j < TN; ++j) cols[j] = min(n0 + tx + j * WG_X, pc.N - 1);
-  for (uint k = 0; k < pc.K; ++k) {
-    float av[TM], bv[TN];
-    for (uint i = 0; i < TM; ++i) av[i] = a[a_index(base_a, rows[i], k, pc.lda)];
-    for (uint j = 0; j < TN; ++j) bv[j] = load_b(base_b, k, cols[j]);
-    accumulate_tile(av, bv);
+// Element (k, n) of op(B) of this workgroup's batch entry, as the product reads it.
+float load_b(uint base_b, uint k, uint n) { return affine_relu(k, b[b_index(base_b, k, n, pc.ldb)]); }
+
+// ---- Register-blocked family (BK = 0) ----
+
+uint reg_row(uint m0, uint i) { return m0 + (WG_Y == 1 ? 0u : gl_LocalInvocationID.y * TM) + i; }
+bool column_quads() { return QUADS_B != 0 && TRANS_B == 0; }
+uint reg_col(uint n0, uint j) {
+  const uint tx = gl_LocalInvocationID.x;
+  return column_quads() ? n0 + (tx + (j / 4) * WG_X) * 4 + j % 4 : n0 + tx + j * WG_X;
+}
+
+// One k: every invocation loads its own operands (the K tail, and subgroups that cannot share).
+void multiply_step(uint base_a, uint base_b, uint rows[TM], uint cols[TN], uint k) {
+  float av[TM], bv[TN];
+  for (uint i = 0; i < TM; ++i) av[i] = a[a_index(base_a, rows[i], k, pc.lda)];
+  for (uint j = 0; j < TN; ++j) bv[j] = load_b(base_b, k, cols[j]);
+  accumulate_tile(av, bv);
 #ifdef COL_DIVISOR
-    for (uint j = 0; j < TN; ++j) bv[j] = b_lo[b_index(base_b, k, cols[j], pc.ldb)];
-    for (uint i = 0; i < TM; ++i)
-      for (uint j = 0; j < TN; ++j) acc_err[i][j] = fma(av[i], bv[j], acc_err[i][j]);
+  for (uint j = 0; j < TN; ++j) bv[j] = b_lo[b_index(base_b, k, cols[j], pc.ldb)];
+  for (uint i = 0; i < TM; ++i)
+    for (uint j = 0; j < TN; ++j) acc_err[i][j] = fma(av[i], bv[j], acc_err[i][j]);
 #endif
+}
+
+#ifdef SUBGROUP_A
+const uint KC = SG == 0 ? 1 : SG;  // k per chunk: one per lane of the subgroup
+const uint KQ = KC / 4;            // quads along k per chunk (QUADS_A: SG is a multiple of 4)
+
+// Whether this subgroup is full and shares its rows, so that lane s can load A for k0 + s.
+bool subgroup_shares_rows() {
+  return SG != 0 && subgroupBallotBitCount(subgroupBallot(true)) == SG &&
+         subgroupAllEqual(gl_LocalInvocationID.y);
+}
+
+// av[kk][i] = op(A)(rows[i], k0 + kk) for the chunk: each lane loads a distinct part once.
+void load_a_chunk(uint base_a, uint m0, uint rows[TM], uint k0, out float av[KC][TM]) {
+  const uint lane = gl_SubgroupInvocationID;
+  if (QUADS_A != 0 && TRANS_A == 0) {
+    // Four rows per pass; lane s loads the quad s % KQ along k of row s / KQ.
+    for (uint p = 0; p < TM / 4; ++p) {
+      const uint row = min(reg_row(m0, 4 * p + lane / KQ), pc.M - 1);
+      const vec4 q = a4[(base_a + row * pc.lda + k0) / 4 + lane % KQ];
+      for (uint kk = 0; kk < KC; ++kk)
+        for (uint r = 0; r < 4; ++r) av[kk][4 * p + r] = subgroupShuffle(q[kk % 4], r * KQ + kk / 4);
+    }
+  } else if (QUADS_A != 0) {
+    // op(A) transposed: lane s loads four consecutive rows at k0 + s (M is a multiple of 4).
+    for (uint p = 0; p < TM / 4; ++p) {
+      const uint row = min(reg_row(m0, 4 * p), pc.M - 4);
+      const vec4 q = a4[(base_a + (k0 + lane) * pc.lda + row) / 4];
+      for (uint kk = 0; kk < KC; ++kk)
+        for (uint r = 0; r < 4; ++r) av[kk][4 * p + r] = subgroupShuffle(q[r], kk);
+    }
+  } else {
+    for (uint i = 0; i < TM; ++i) {
+      const float v = a[a_index(base_a, rows[i], k0 + lane, pc.lda)];
+      for (uint kk = 0; kk < KC; ++kk) av[kk][i] = subgroupShuffle(v, kk);
+    }
   }
 }
 
+// The B_AFFINE_RELU scale and shift of row k0 + kk of op(B), loaded once per chunk.
+void load_affine_chunk(uint k0, out vec2 affine[KC]) {
+#ifdef B_AFFINE_RELU
+  const uint row = gl_WorkGroupID.z * pc.K + k0 + gl_SubgroupInvocationID;
+  const vec2 mine = vec2(b_affine[row], b_affine[gl_NumWorkGroups.z * pc.K + row]);
+  for (uint kk = 0; kk < KC; ++kk) affine[kk] = subgroupShuffle(mine, kk);
+#else
+  for (uint kk = 0; kk < KC; ++kk) affine[kk] = vec2(1.0, 0.0);
+#endif
+}
+
+// bv[kk][j] = op(S)(k0 + kk, cols[j]) for S = B (affine-mapped) or its low half.
+#define LOAD_B_CHUNK(NAME, SCALARS, QUADS, MAP)                                                 \
+  void NAME(uint base_b, uint cols[TN], uint k0, vec2 affine[KC], out float bv[KC][TN]) {      \
+    if (QUADS_B != 0 && TRANS_B == 0) {                                                       \
+      for (uint kk = 0; kk < KC; ++kk) {                                                       \
+        const uint row = (base_b + (k0 + kk) * pc.ldb) / 4;                                    \
+        for (uint q = 0; q < TN / 4; ++q) {                                                    \
+          const vec4 v = QUADS[row + cols[4 * q] / 4];                                         \
+          for (uint e = 0; e < 4; ++e) bv[kk][4 * q + e] = MAP(v[e]);                          \
+        }                                                                                      \
+      }                                                                                        \
+    } else if (QUADS_B != 0) {                                                                 \
+      for (uint j = 0; j < TN; ++j)                                                            \
+        for (uint q = 0; q < KQ; ++q) {                                                        \
+          const vec4 v = QUADS[(base_b + cols[j] * pc.ldb + k0) / 4 + q];                      \
+          for (uint e = 0; e < 4; ++e) {                                                       \
+            const uint kk = 4 * q + e;                                                         \
+            bv[kk][j] = MAP(v[e]);                                                             \
+          }                                                                                    \
+        }                                                                                      \
+    } else {                                                                                   \
+      for (uint kk = 0; kk < KC; ++kk)                                                         \
+        for (uint j = 0; j < TN; ++j) {                                                        \
+          const float v = SCALARS[b_index(base_b, k0 + kk, cols[j], pc.ldb)];                  \
+          bv[kk][j] = MAP(v);                                                                  \
+        }                                                                                      \
+    }                                                                                          \
+  }
+#define AFFINE_RELU_MAP(v) max(fma(affine[kk].x, (v), affine[kk].y), 0.0)
+#define IDENTITY_MAP(v) (v)
+#ifdef B_AFFINE_RELU
+LOAD_B_CHUNK(load_b_chunk, b, b4, AFFINE_RELU_MAP)
+#else
+LOAD_B_CHUNK(load_b_chunk, b, b4, IDENTITY_MAP)
+#endif
+#ifdef COL_DIVISOR
+LOAD_B_CHUNK(load_b_lo_chunk, b_lo, b_lo4, IDENTITY_MAP)
+#endif
+
+// KC values of k: each output is read and written once per chunk, summed in k order.
+void multiply_chunk(uint base_a, uint base_b, uint m0, uint rows[TM], uint cols[TN], uint k0) {
+  float av[KC][TM], bv[KC][TN];
+  vec2 affine[KC];
+  load_a_chunk(base_a, m0, rows, k0, av);
+  load_affine_chunk(k0, affine);
+  load_b_chunk(base_b, cols, k0, affine, bv);
+#ifdef COMPENSATED
+  for (uint kk = 0; kk < KC; ++kk) accumulate_tile(av[kk], bv[kk]);
+#else
+  for (uint i = 0; i < TM; ++i)
+    for (uint j = 0; j < TN; ++j) {
+      float sum = acc[i][j];
+      for (uint kk = 0; kk < KC; ++kk) sum = fma(av[kk][i], bv[kk][j], sum);
+      acc[i][j] = sum;
+    }
+#endif
+#ifdef COL_DIVISOR
+  load_b_lo_chunk(base_b, cols, k0, affine, bv);
+  for (uint kk = 0; kk < KC; ++kk)
+    for (uint i = 0; i < TM; ++i)
+      for (uint j = 0; j < TN; ++j) acc_err[i][j] = fma(av[kk][i], bv[kk][j], acc_err[i][j]);
+#endif
+}
+#endif
+
+void multiply_registers(uint base_a, uint base_b, uint m0, uint n0) {
+  uint rows[TM], cols[TN];
+  // Out-of-range rows/cols read a valid clamped element; their results are never stored.
+  for (uint i = 0; i < TM; ++i) rows[i] = min(reg_row(m0, i), pc.M - 1);
+  for (uint j = 0; j < TN; ++j) cols[j] = min(reg_col(n0, j), pc.N - 1);
+  uint k = 0;
+#ifdef SUBGROUP_A
+  if (subgroup_shares_rows())
+    for (; k + KC <= pc.K; k += KC) multiply_chunk(base_a, base_b, m0, rows, cols, k);
+#endif
+  for (; k < pc.K; ++k) multiply_step(base_a, base_b, rows, cols, k);
+}
+
+// ---- Shared-memory tiled family (BK > 0) ----
+
+// Element (m, k) of op(A) for the tile, 0 outside the matrix.
+float a_or_zero(uint base_a, uint m, uint k) {
+  return (m < pc.M && k < pc.K) ? a[a_index(base_a, m, k, pc.lda)] : 0.0;
+}
+
+// The K tile from k0 of op(A) into a_tile[kk][mm]: consecutive lanes read consecutive addresses of
+// the stored A (along k, or along m when transposed), four at a time with QUADS_A.
+void stage_a(uint base_a, uint m0, uint k0) {
+  const uint lane = gl_LocalInvocationIndex, lanes = WG_X * WG_Y;
+  const uint run = TRANS_A != 0 ? BM : BK;  // stored-row length inside the tile
+  const uint step = QUADS_A != 0 ? 4 : 1;
+  for (uint e = lane; e < BK * BM / step; e += lanes) {
+    const uint along = (e % (run / step)) * step, across = e / (run / step);
+    const uint mm = TRANS_A != 0 ? along : across, kk = TRANS_A != 0 ? across : along;
+    const uint m = m0 + mm, k = k0 + kk;
+    const bool whole = TRANS_A != 0 ? (k < pc.K && m + 3 < pc.M) : (m < pc.M && k + 3 < pc.K);
+    if (QUADS_A != 0 && whole) {
+      const vec4 v = a4[a_index(base_a, m, k, pc.lda) / 4];
+      for (uint s = 0; s < 4; ++s) {
+        if (TRANS_A != 0) a_tile[kk * A_ROW + mm + s] = v[s];
+        else a_tile[(kk + s) * A_ROW + mm] = v[s];
+      }
+    } else {
+      for (uint s = 0; s < step; ++s) {
+        if (TRANS_A != 0) a_tile[kk * A_ROW + mm + s] = a_or_zero(base_a, m + s, k);
+        else a_tile[(kk + s) * A_ROW + mm] = a_or_zero(base_a, m, k + s);
+      }
+    }
+  }
+}
+
+// The K tile from k0 of op(S) (S = B, affine-mapped, or its low half) into TILE[kk][nn], as
+// stage_a: consecutive lanes read consecutive addresses of the stored operand.
+#define STAGE_B(NAME, TILE, SCALARS, QUADS, MAP)                                                 \
+  void NAME(uint base_b, uint n0, uint k0) {                                                    \
+    const uint lane = gl_LocalInvocationIndex, lanes = WG_X * WG_Y;                             \
+    const uint run = TRANS_B != 0 ? BK : BN;                                                    \
+    const uint step = QUADS_B != 0 ? 4 : 1;                                                     \
+    for (uint e = lane; e < BK * BN / step; e += lanes) {                                       \
+      const uint along = (e % (run / step)) * step, across = e / (run / step);                  \
+      const uint nn = TRANS_B != 0 ? across : along, kk = TRANS_B != 0 ? along : across;        \
+      const uint n = n0 + nn, k = k0 + kk;                                                      \
+      const bool whole = TRANS_B != 0 ? (n < pc.N && k + 3 < pc.K) : (k < pc.K && n + 3 < pc.N); \
+      vec4 v = vec4(0.0);                                                                       \
+      if (QUADS_B != 0 && whole) {                                                              \
+        v = QUADS[b_index(base_b, k, n, pc.ldb) / 4];                                           \
+      } else {                                                                                  \
+        for (uint s = 0; s < step; ++s) {                                                       \
+          const uint ks = TRANS_B != 0 ? k + s : k, ns = TRANS_B != 0 ? n : n + s;              \
+          if (ks < pc.K && ns < pc.N) v[s] = SCALARS[b_index(base_b, ks, ns, pc.ldb)];          \
+        }                                                                                       \
+      }                                                                                         \
+      for (uint s = 0; s < step; ++s) {                                                         \
+        const uint ks = TRANS_B != 0 ? kk + s : kk, ns = TRANS_B != 0 ? nn : nn + s;            \
+        TILE[ks * B_ROW + ns] = (k0 + ks < pc.K && n0 + ns < pc.N) ? MAP(k0 + ks, v[s]) : 0.0;  \
+      }                                                                                         \
+    }                                                                                           \
+  }
+#define IDENTITY_AT(k, v) (v)
+STAGE_B(stage_b, b_tile, b, b4, affine_relu)
+#ifdef COL_DIVISOR
+STAGE_B(stage_b_lo, b_lo_tile, b_lo, b_lo4, IDENTITY_AT)
+#endif
+
 void multiply_through_shared(uint base_a, uint base_b, uint m0, uint n0) {
   const uint tx = gl_LocalInvocationID.x, ty = gl_LocalInvocationID.y;
-  const uint lane = gl_LocalInvocationIndex, lanes = WG_X * WG_Y;
   for (uint k0 = 0; k0 < pc.K; k0 += BK) {
-    for (uint e = lane; e < BK * BM; e += lanes) {
-      const uint kk = e / BM, mm = e % BM;
-      const uint m = m0 + mm, k = k0 + kk;
-      a_tile[e] = (m < pc.M && k < pc.K) ? a[a_index(base_a, m, k, pc.lda)] : 0.0;
-    }
-    for (uint e = lane; e < BK * BN; e += lanes) {
-      const uint kk = e / BN, nn = e % BN;
-      const uint n = n0 + nn, k = k0 + kk;
-      b_tile[e] = (n < pc.N && k < pc.K) ? load_b(base_b, k, n) : 0.0;
+    stage_a(base_a, m0, k0);
+    stage_b(base_b, n0, k0);
 #ifdef COL_DIVISOR
-      b_lo_tile[e] = (n < pc.N && k < pc.K) ? b_lo[b_index(base_b, k, n, pc.ldb)] : 0.0;
+    stage_b_lo(base_b, n0, k0);
 #endif
-    }
     barrier();
     for (uint kk = 0; kk < BK; ++kk) {
       float av[TM], bv[TN];
-      for (uint i = 0; i < TM; ++i) av[i] = a_tile[kk * BM + ty + i * WG_Y];
-      for (uint j = 0; j < TN; ++j) bv[j] = b_tile[kk * BN + tx + j * WG_X];
+      for (uint i = 0; i < TM; ++i) av[i] = a_tile[kk * A_ROW + ty + i * WG_Y];
+      for (uint j = 0; j < TN; ++j) bv[j] = b_tile[kk * B_ROW + tx + j * WG_X];
       accumulate_tile(av, bv);
 #ifdef COL_DIVISOR
-      for (uint j = 0; j < TN; ++j) bv[j] = b_lo_tile[kk * BN + tx + j * WG_X];
+      for (uint j = 0; j < TN; ++j) bv[j] = b_lo_tile[kk * B_ROW + tx + j * WG_X];
       for (uint i = 0; i < TM; ++i)
         for (uint j = 0; j < TN; ++j) acc_err[i][j] = fma(av[i], bv[j], acc_err[i][j]);
 #endif
@@ -189,16 +406,69 @@ void multiply_through_shared(uint base_a, uint base_b, uint m0, uint n0) {
   }
 }
 
+// ---- Output ----
+
+// The output element (row, column) that acc[i][j] holds.
+uint out_row(uint m0, uint i) { return BK == 0 ? reg_row(m0, i) : m0 + gl_LocalInvocationID.y + i * WG_Y; }
+uint out_col(uint n0, uint j) { return BK == 0 ? reg_col(n0, j) : n0 + gl_LocalInvocationID.x + j * WG_X; }
+
+// acc[i][j] (+ beta·C, + bias) as stored; plain accumulation.
+float plain_result(uint i, uint j, float old, float row_bias) {
+  float value = acc[i][j];
+  if (pc.beta != 0.0) value = fma(pc.beta, old, value);
+  return value + row_bias;
+}
+
+void store(uint base_c, uint m0, uint n0) {
+  for (uint i = 0; i < TM; ++i) {
+    const uint m = out_row(m0, i);
+    if (m >= pc.M) break;
+#if defined(HAS_BIAS) && !defined(COMPENSATED)
+    const float row_bias = bias[pc.offset_bias + m];
+#else
+    const float row_bias = 0.0;  // (the compensated sum started from the bias)
+#endif
+#ifndef COMPENSATED
+    if (BK == 0 && QUADS_C != 0) {
+      // Column quads of a row of C (N, ldc and the offsets are multiples of 4).
+      for (uint q = 0; q < TN / 4; ++q) {
+        const uint n = out_col(n0, 4 * q);
+        if (n >= pc.N) break;
+        const uint at = (base_c + m * pc.ldc + n) / 4;
+        const vec4 old = pc.beta != 0.0 ? c4[at] : vec4(0.0);
+        vec4 value;
+        for (uint e = 0; e < 4; ++e) value[e] = plain_result(i, 4 * q + e, old[e], row_bias);
+        c4[at] = value;
+      }
+      continue;
+    }
+#endif
+    for (uint j = 0; j < TN; ++j) {
+      const uint n = out_col(n0, j);
+      if (n >= pc.N) break;
+      const uint at = base_c + m * pc.ldc + n;
+#ifdef COMPENSATED
+      c[at] = compensated_result(acc[i][j], acc_err[i][j], at, gl_WorkGroupID.z * pc.N + n);
+#else
+      c[at] = plain_result(i, j, pc.beta != 0.0 ? c[at] : 0.0, row_bias);
+#endif
+    }
+  }
+}
+
 void main() {
   const uint batch = gl_WorkGroupID.z;
-  const uint m0 = gl_WorkGroupID.y * BM, n0 = gl_WorkGroupID.x * BN;
+  // Register-blocked: consecutive workgroups walk M, so they share a block of B's columns while
+  // it is in the cache; tiled: they walk N.
+  const uint m0 = (BK == 0 ? gl_WorkGroupID.x : gl_WorkGroupID.y) * BM;
+  const uint n0 = (BK == 0 ? gl_WorkGroupID.y : gl_WorkGroupID.x) * BN;
   const uint base_a = pc.offset_a + batch * pc.stride_a;
   const uint base_b = pc.offset_b + batch * pc.stride_b;
   const uint base_c = pc.offset_c + batch * pc.stride_c;
 #if defined(COMPENSATED) && defined(HAS_BIAS)
   // The bias starts the compensated sum, so the output is rounded once.
   for (uint i = 0; i < TM; ++i) {
-    const float row_bias = bias[pc.offset_bias + min(m0 + gl_LocalInvocationID.y + i * WG_Y, pc.M - 1)];
+    const float row_bias = bias[pc.offset_bias + min(out_row(m0, i), pc.M - 1)];
     for (uint j = 0; j < TN; ++j) acc[i][j] = row_bias;
   }
 #else
@@ -210,27 +480,9 @@ void main() {
     for (uint j = 0; j < TN; ++j) acc_err[i][j] = 0.0;
 #endif
   if (BK == 0) {
-    multiply_from_buffers(base_a, base_b, m0, n0);
+    multiply_registers(base_a, base_b, m0, n0);
   } else {
     multiply_through_shared(base_a, base_b, m0, n0);
   }
-  for (uint i = 0; i < TM; ++i) {
-    const uint m = m0 + gl_LocalInvocationID.y + i * WG_Y;
-    if (m >= pc.M) break;
-    for (uint j = 0; j < TN; ++j) {
-      const uint n = n0 + gl_LocalInvocationID.x + j * WG_X;
-      if (n >= pc.N) break;
-      const uint at = base_c + m * pc.ldc + n;
-#ifdef COMPENSATED
-      c[at] = compensated_result(acc[i][j], acc_err[i][j], at, batch * pc.N + n);
-#else
-      float value = acc[i][j];
-      if (pc.beta != 0.0) value = fma(pc.beta, c[at], value);
-#ifdef HAS_BIAS
-      value += bias[pc.offset_bias + m];
-#endif
-      c[at] = value;
-#endif
-    }
-  }
+  store(base_c, m0, n0);
 }

@@ -116,6 +116,12 @@ rt::MatmulOp shape(std::uint32_t m, std::uint32_t k, std::uint32_t n, bool ta = 
 const rt::MatmulConfig kRegisterBlocked{16, 8, 4, 4, 0};
 const rt::MatmulConfig kSharedTiled{16, 16, 4, 4, 16};
 const rt::MatmulConfig kOddTiles{8, 4, 3, 5, 7};  // nothing divides anything
+// Register-blocked with rows of 6 lanes: never whole subgroups, so A is not shared.
+const rt::MatmulConfig kRegistersUnshared{6, 2, 4, 4, 0};
+// lavapipe's measured best (docs/PERFORMANCE.md): A shared across subgroups, quads of B and C.
+const rt::MatmulConfig kRegistersWide{8, 1, 32, 16, 0};
+const rt::MatmulConfig* const kEveryFamily[] = {&kRegisterBlocked, &kSharedTiled, &kOddTiles,
+                                                 &kRegistersUnshared, &kRegistersWide};
 
 class MatmulTest : public VulkanTest {};
 
@@ -123,14 +129,14 @@ TEST_F(MatmulTest, OneByOne) { check_case(ctx(), {shape(1, 1, 1)}, nullptr, 1); 
 
 TEST_F(MatmulTest, SmallOddShapeEveryTransposeEveryVariant) {
   std::uint32_t seed = 10;
-  for (const rt::MatmulConfig* config : {&kRegisterBlocked, &kSharedTiled, &kOddTiles})
+  for (const rt::MatmulConfig* config : kEveryFamily)
     for (bool ta : {false, true})
       for (bool tb : {false, true}) check_case(ctx(), {shape(7, 13, 5, ta, tb)}, config, seed++);
 }
 
 TEST_F(MatmulTest, ShapesThatAreNotMultiplesOfAnyTile) {
   std::uint32_t seed = 30;
-  for (const rt::MatmulConfig* config : {&kRegisterBlocked, &kSharedTiled, &kOddTiles}) {
+  for (const rt::MatmulConfig* config : kEveryFamily) {
     check_case(ctx(), {shape(33, 65, 17)}, config, seed++);
     check_case(ctx(), {shape(129, 3, 257, true, false)}, config, seed++);
     check_case(ctx(), {shape(61, 127, 67, false, true)}, config, seed++);
@@ -145,18 +151,24 @@ TEST_F(MatmulTest, LargeShapesWithTheOtherVariant) {
   check_case(ctx(), {shape(500, 500, 128, true, false)}, &kSharedTiled, 53);
 }
 
-// Conv backward shapes: dX = Wᵀ·dY, dW_b = dY_b·X_bᵀ, over a batch.
+// Conv backward shapes: dX = Wᵀ·dY, dW_b = dY_b·X_bᵀ, over a batch, in every family. Every
+// dimension is a multiple of 4, so the quad loads of both operands (and of C) are taken.
 TEST_F(MatmulTest, ConvBackwardTransposesBatched) {
   rt::MatmulOp d_x = shape(32, 16, 200, true, false);  // W stored 16×32 (C_out×C_in)
   d_x.batch = 3;
   d_x.batch_stride_a = 0;         // the same W for every sample
   d_x.batch_stride_b = 16 * 200;  // dY_b: C_out×N
-  check_case(ctx(), {d_x}, nullptr, 60);
   rt::MatmulOp d_w = shape(16, 200, 32, false, true);  // dY_b (16×200) · X_bᵀ (X_b 32×200)
   d_w.batch = 3;
   d_w.batch_stride_a = 16 * 200;
   d_w.batch_stride_b = 32 * 200;
-  check_case(ctx(), {d_w}, nullptr, 61);
+  std::uint32_t seed = 60;
+  for (const rt::MatmulConfig* config : kEveryFamily) {
+    check_case(ctx(), {d_x}, config, seed++);
+    check_case(ctx(), {d_w}, config, seed++);
+  }
+  check_case(ctx(), {d_x}, nullptr, seed++);
+  check_case(ctx(), {d_w}, nullptr, seed++);
 }
 
 TEST_F(MatmulTest, BatchedConvForwardWithBias) {
@@ -171,7 +183,7 @@ TEST_F(MatmulTest, BatchedConvForwardWithBias) {
 // bias and a residual (beta), on every tile family and shapes no tile divides.
 TEST_F(MatmulTest, AffineReluOperandBatchedWithBiasAndResidual) {
   std::uint32_t seed = 90;
-  for (const rt::MatmulConfig* config : {&kRegisterBlocked, &kSharedTiled, &kOddTiles}) {
+  for (const rt::MatmulConfig* config : kEveryFamily) {
     rt::MatmulOp op = shape(24, 13, 101);
     op.batch = 3;
     op.batch_stride_b = 13 * 101;
@@ -197,8 +209,7 @@ TEST_F(MatmulTest, BetaAccumulatesLeadingDimensionsAndOffsets) {
   op.batch_stride_a = 9 * 15 + 1;
   op.batch_stride_b = 11 * 14 + 2;
   op.batch_stride_c = 9 * 16 + 3;
-  for (const rt::MatmulConfig* config : {&kRegisterBlocked, &kSharedTiled})
-    check_case(ctx(), {op, true}, config, 80);
+  for (const rt::MatmulConfig* config : kEveryFamily) check_case(ctx(), {op, true}, config, 80);
   op.beta = 0.5f;
   check_case(ctx(), {op}, nullptr, 81);
 }

@@ -123,6 +123,8 @@ double run_max_ulp_error(rt::Context& ctx, const Problem& p, bool compensated,
 const rt::MatmulConfig kRegisterBlocked{8, 8, 8, 8, 0};
 const rt::MatmulConfig kSharedTiled{16, 16, 4, 4, 16};
 const rt::MatmulConfig kOddTiles{8, 4, 3, 5, 7};
+const rt::MatmulConfig kRegistersUnshared{6, 2, 4, 4, 0};  // A not shared across a subgroup
+const rt::MatmulConfig kRegistersWide{8, 1, 32, 16, 0};    // capped to 8x8 per invocation
 
 class CompensatedMatmul : public VulkanTest,
                           public ::testing::WithParamInterface<const rt::MatmulConfig*> {};
@@ -151,7 +153,8 @@ TEST_P(CompensatedMatmul, PairOperandAndPairDivisor) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Tiles, CompensatedMatmul,
-                         ::testing::Values(&kRegisterBlocked, &kSharedTiled, &kOddTiles));
+                         ::testing::Values(&kRegisterBlocked, &kSharedTiled, &kOddTiles,
+                                           &kRegistersUnshared, &kRegistersWide));
 
 }  // namespace
 }  // namespace oanet::test
