@@ -10,6 +10,8 @@ target_compile_definitions(oanet_test_support PUBLIC
   OANET_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
   OANET_CLI_PATH="$<TARGET_FILE:oanet>")
 
+set(OANET_TEST_CACHE_DIR ${CMAKE_BINARY_DIR}/test_cache)
+
 # oanet_test_suite(<folder> LABEL cpu|vulkan LIBS ...): tests/<folder>/test_*.cpp -> one binary.
 function(oanet_test_suite folder)
   cmake_parse_arguments(ARG "" "LABEL" "LIBS" ${ARGN})
@@ -21,10 +23,12 @@ function(oanet_test_suite folder)
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE oanet_test_support ${ARG_LIBS} GTest::gtest_main)
   # Vulkan suites run under VK_LAYER_KHRONOS_validation with synchronization validation
-  # (runtime/context.h); tests/support/vulkan_test_context.h fails a test on any message.
-  set(environment "")
+  # (runtime/context.h); tests/support/vulkan_test_context.h fails a test on any message. The
+  # matmul tuning cache of every suite (oanet bench matmul tunes) lives in the build tree.
+  # (Two properties, each with one value: gtest_discover_tests splits a list value.)
+  set(environment ENVIRONMENT_MODIFICATION OANET_CACHE_DIR=set:${OANET_TEST_CACHE_DIR})
   if(ARG_LABEL STREQUAL "vulkan")
-    set(environment ENVIRONMENT OANET_VALIDATION=1)
+    list(APPEND environment ENVIRONMENT OANET_VALIDATION=1)
   endif()
   gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS ${ARG_LABEL} ${environment})
@@ -54,7 +58,7 @@ endif()
 if(TARGET test_runtime)
   add_test(NAME runtime_suite_subgroup_4 COMMAND test_runtime)
   set_tests_properties(runtime_suite_subgroup_4 PROPERTIES LABELS vulkan
-    ENVIRONMENT "LP_NATIVE_VECTOR_WIDTH=128;OANET_VALIDATION=1")
+    ENVIRONMENT "LP_NATIVE_VECTOR_WIDTH=128;OANET_VALIDATION=1;OANET_CACHE_DIR=${OANET_TEST_CACHE_DIR}")
 endif()
 
 # `oanet check-parity --device vulkan` on the shipped tiny fixture (the Vulkan network vs the
@@ -63,4 +67,4 @@ add_test(NAME cli.check_parity_vulkan_tiny
          COMMAND oanet check-parity ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_C32_K16_seed2_B2_N200.h5
                  --device vulkan)
 set_tests_properties(cli.check_parity_vulkan_tiny PROPERTIES LABELS vulkan
-                     ENVIRONMENT OANET_VALIDATION=1)
+                     ENVIRONMENT "OANET_VALIDATION=1;OANET_CACHE_DIR=${OANET_TEST_CACHE_DIR}")

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libvulkan-dev mesa-vulkan-drivers vulkan-tools vulkan-validationlayers glslang-tools
-  libeigen3-dev libopencv-dev libhdf5-dev hdf5-tools
+  libeigen3-dev libopencv-dev libhdf5-dev hdf5-tools nlohmann-json3-dev
   googletest libgtest-dev
 )
 missing=()

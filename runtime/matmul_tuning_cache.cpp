@@ -1,0 +1,261 @@
+#include "runtime/matmul_tuning_cache.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "runtime/errors.h"
+
+namespace oanet::rt {
+namespace {
+
+using Json = nlohmann::json;
+constexpr int kFormat = 1;
+
+std::string env(const char* name) {
+  const char* value = std::getenv(name);
+  return value ? value : "";
+}
+
+Json to_json(const MatmulConfig& c) {
+  return {{"wg_x", c.wg_x}, {"wg_y", c.wg_y}, {"tm", c.tm}, {"tn", c.tn}, {"bk", c.bk}};
+}
+
+MatmulConfig config_from(const Json& j) {
+  return {j.at("wg_x").get<std::uint32_t>(), j.at("wg_y").get<std::uint32_t>(),
+          j.at("tm").get<std::uint32_t>(), j.at("tn").get<std::uint32_t>(),
+          j.at("bk").get<std::uint32_t>()};
+}
+
+Json to_json(const MatmulTuningKey& k) {
+  return {{"vendor_id", k.vendor_id},
+          {"device_id", k.device_id},
+          {"driver_version", k.driver_version},
+          {"driver_name", k.driver_name},
+          {"kernel_version", k.kernel_version}};
+}
+
+MatmulTuningKey key_from(const Json& j) {
+  return {j.at("vendor_id").get<std::uint32_t>(), j.at("device_id").get<std::uint32_t>(),
+          j.at("driver_version").get<std::uint32_t>(), j.at("driver_name").get<std::string>(),
+          j.at("kernel_version").get<std::string>()};
+}
+
+Json to_json(const MatmulOp& op) {
+  return {{"m", op.m},
+          {"n", op.n},
+          {"k", op.k},
+          {"batch", op.batch},
+          {"transpose_a", op.transpose_a},
+          {"transpose_b", op.transpose_b}};
+}
+
+MatmulOp shape_from(const Json& j) {
+  MatmulOp op;
+  op.m = j.at("m").get<std::uint32_t>();
+  op.n = j.at("n").get<std::uint32_t>();
+  op.k = j.at("k").get<std::uint32_t>();
+  op.batch = j.at("batch").get<std::uint32_t>();
+  op.transpose_a = j.at("transpose_a").get<bool>();
+  op.transpose_b = j.at("transpose_b").get<bool>();
+  return op;
+}
+
+Json to_json(const MatmulTuning& t, const DeviceInfo& device) {
+  Json shapes = Json::array(), candidates = Json::array(), per_class = Json::object();
+  for (const MatmulOp& op : t.shapes) shapes.push_back(to_json(op));
+  for (const MatmulCandidateTiming& c : t.candidates)
+    candidates.push_back({{"config", to_json(c.config)},
+                          {"description", c.config.describe()},
+                          {"gflops", c.gflops}});
+  for (std::size_t cls = 0; cls < t.per_class.size(); ++cls)
+    if (t.per_class[cls]) per_class[transpose_class_name(cls)] = to_json(*t.per_class[cls]);
+  return {{"device_name", device.name},
+          {"key", to_json(t.key)},
+          {"shapes", shapes},
+          {"candidates", candidates},
+          {"choice", {{"overall", to_json(t.overall)}, {"per_class", per_class}}}};
+}
+
+MatmulTuning tuning_from(const Json& j) {
+  MatmulTuning t;
+  t.key = key_from(j.at("key"));
+  for (const Json& s : j.at("shapes")) t.shapes.push_back(shape_from(s));
+  for (const Json& c : j.at("candidates"))
+    t.candidates.push_back(
+        {config_from(c.at("config")), c.at("gflops").get<std::vector<double>>()});
+  const Json& choice = j.at("choice");
+  t.overall = config_from(choice.at("overall"));
+  for (std::size_t cls = 0; cls < t.per_class.size(); ++cls)
+    if (choice.at("per_class").contains(transpose_class_name(cls)))
+      t.per_class[cls] = config_from(choice.at("per_class").at(transpose_class_name(cls)));
+  t.from_cache = true;
+  return t;
+}
+
+// The same device and driver, whatever the versions: such an entry is this device's to replace.
+bool same_device(const MatmulTuningKey& a, const MatmulTuningKey& b) {
+  return a.vendor_id == b.vendor_id && a.device_id == b.device_id && a.driver_name == b.driver_name;
+}
+
+// The key of a cache entry, or none where it is malformed.
+std::optional<MatmulTuningKey> entry_key(const Json& entry) {
+  try {
+    return key_from(entry.at("key"));
+  } catch (const Json::exception&) {
+    return std::nullopt;
+  }
+}
+
+void warn(const std::string& path, const std::string& reason) {
+  std::fprintf(stderr, "oanet: ignoring the matmul tuning cache %s: %s\n", path.c_str(),
+               reason.c_str());
+}
+
+// The file's JSON, or null (missing: silently; unreadable or not ours: with a warning when |loud|).
+Json read_cache_file(const std::string& path, bool loud) {
+  std::error_code error;
+  if (!std::filesystem::exists(path, error)) return nullptr;
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  if (in.is_open()) text << in.rdbuf();
+  if (!in.is_open() || in.bad()) {
+    if (loud) warn(path, std::string("cannot be read (") + std::strerror(errno) + ")");
+    return nullptr;
+  }
+  Json j = Json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) {
+    if (loud) warn(path, "not valid JSON");
+    return nullptr;
+  }
+  if (!j.is_object() || j.value("format", 0) != kFormat || !j.contains("devices") ||
+      !j["devices"].is_array()) {
+    if (loud) warn(path, "not a format-1 matmul tuning cache");
+    return nullptr;
+  }
+  return j;
+}
+
+// Why |t| cannot be trusted on |device|, or empty.
+std::string distrust(const MatmulTuning& t, const DeviceInfo& device) {
+  const MatmulTuningKey key = matmul_tuning_key(device);
+  if (!(t.key == key))
+    return detail::concat("its entry for ", device.name, " was tuned with driver version ",
+                          t.key.driver_version, " and kernels ", t.key.kernel_version,
+                          "; this is driver version ", key.driver_version, " with kernels ",
+                          key.kernel_version);
+  try {
+    check_matmul_config(t.overall, device);
+    for (const auto& c : t.per_class)
+      if (c) check_matmul_config(*c, device);
+  } catch (const oanet::Error& e) {
+    return e.what();
+  }
+  return {};
+}
+
+[[noreturn]] void fail(const std::string& path, const char* call) {
+  throw oanet::Error(detail::concat("cannot write the matmul tuning cache ", path, ": ", call,
+                                    " failed (", std::strerror(errno), ")"));
+}
+
+// Writes |text| to a temporary file next to |path|, syncs it and renames it over |path|, then syncs
+// the folder so that the rename itself is durable.
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::filesystem::path target(path);
+  std::string temporary = path + ".XXXXXX";
+  const int fd = mkstemp(temporary.data());
+  if (fd < 0) fail(temporary, "mkstemp");
+  const auto abandon = [&](const char* call) {
+    const int saved = errno;
+    close(fd);
+    unlink(temporary.c_str());
+    errno = saved;
+    fail(temporary, call);
+  };
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) abandon("write");
+    done += static_cast<std::size_t>(n);
+  }
+  if (fsync(fd) != 0) abandon("fsync");
+  if (close(fd) != 0) {
+    unlink(temporary.c_str());
+    fail(temporary, "close");
+  }
+  if (rename(temporary.c_str(), path.c_str()) != 0) {
+    const int saved = errno;
+    unlink(temporary.c_str());
+    errno = saved;
+    fail(path, "rename");
+  }
+  const std::string folder = target.parent_path().empty() ? "." : target.parent_path().string();
+  const int dir = open(folder.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dir < 0) fail(folder, "open");
+  if (fsync(dir) != 0) {
+    close(dir);
+    fail(folder, "fsync");
+  }
+  if (close(dir) != 0) fail(folder, "close");
+}
+
+}  // namespace
+
+std::string matmul_tuning_cache_path() {
+  std::string folder = env("OANET_CACHE_DIR");
+  if (folder.empty() && !env("XDG_CACHE_HOME").empty())
+    folder = env("XDG_CACHE_HOME") + "/oanet-vk";
+  if (folder.empty() && !env("HOME").empty()) folder = env("HOME") + "/.cache/oanet-vk";
+  return folder.empty() ? "" : folder + "/matmul_tuning.json";
+}
+
+std::optional<MatmulTuning> read_matmul_tuning(const std::string& path, const DeviceInfo& device) {
+  const Json file = read_cache_file(path, /*loud=*/true);
+  if (file.is_null()) return std::nullopt;
+  const MatmulTuningKey key = matmul_tuning_key(device);
+  for (const Json& entry : file["devices"]) {
+    const std::optional<MatmulTuningKey> entry_of = entry_key(entry);
+    if (!entry_of) warn(path, "skipping an entry without a valid key");
+    if (!entry_of || !same_device(*entry_of, key)) continue;
+    try {
+      MatmulTuning tuning = tuning_from(entry);
+      const std::string reason = distrust(tuning, device);
+      if (reason.empty()) return tuning;
+      warn(path, reason);
+    } catch (const Json::exception& e) {
+      warn(path, std::string("malformed entry (") + e.what() + ")");
+    }
+    return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+void write_matmul_tuning(const std::string& path, const DeviceInfo& device,
+                         const MatmulTuning& tuning) {
+  std::error_code error;
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  if (!folder.empty() && !std::filesystem::create_directories(folder, error) && error)
+    throw oanet::Error(detail::concat("cannot create the matmul tuning cache folder ",
+                                      folder.string(), ": ", error.message()));
+  // Other devices' entries survive; this device's, and anything unreadable, is replaced.
+  Json devices = Json::array();
+  const Json old = read_cache_file(path, /*loud=*/false);
+  if (!old.is_null())
+    for (const Json& entry : old["devices"]) {
+      const std::optional<MatmulTuningKey> entry_of = entry_key(entry);
+      if (entry_of && !same_device(*entry_of, tuning.key)) devices.push_back(entry);
+    }
+  devices.push_back(to_json(tuning, device));
+  write_atomically(path, Json{{"format", kFormat}, {"devices", devices}}.dump(2) + "\n");
+}
+
+}  // namespace oanet::rt

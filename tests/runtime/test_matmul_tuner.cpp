@@ -1,0 +1,209 @@
+// The matmul tuner and its cache (runtime/matmul_tuner.h, runtime/matmul_tuning_cache.h): a cache
+// is written; a second call reuses it without timing anything; a corrupt file, an entry with a
+// foreign key and a choice beyond the device's limits are each ignored with a warning and re-tuned;
+// a forced re-tune overwrites; other devices' entries survive; the folder follows the environment.
+// Tiny shapes and two candidates keep each test to a few seconds.
+#include <gtest/gtest.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "runtime/matmul_tuner.h"
+#include "runtime/matmul_tuning_cache.h"
+#include "tests/support/vulkan_test_context.h"
+
+namespace oanet::test {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::json;
+
+rt::MatmulOp product(std::uint32_t m, std::uint32_t k, std::uint32_t n, bool ta, bool tb) {
+  rt::MatmulOp op;
+  op.m = m;
+  op.k = k;
+  op.n = n;
+  op.transpose_a = ta;
+  op.transpose_b = tb;
+  return op;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path) << text;
+}
+
+// Sets an environment variable for the scope, restoring the old value.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = getenv(name)) old_ = old;
+    if (value)
+      setenv(name, value, 1);
+    else
+      unsetenv(name);
+  }
+  ~ScopedEnv() {
+    if (old_)
+      setenv(name_, old_->c_str(), 1);
+    else
+      unsetenv(name_);
+  }
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+class MatmulTuner : public VulkanTest {
+ protected:
+  void SetUp() override {
+    VulkanTest::SetUp();
+    folder_ = fs::temp_directory_path() /
+              ("oanet_tuner_" + std::to_string(getpid()) + "_" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(folder_);
+    options_.shapes = {product(16, 24, 32, false, false), product(16, 24, 32, true, false),
+                       product(16, 32, 24, false, true)};
+    options_.candidates = {{8, 1, 4, 4, 0}, {16, 16, 2, 2, 8}};
+    options_.repeats = 2;
+    options_.cache_path = path().string();
+  }
+  void TearDown() override {
+    fs::remove_all(folder_);
+    VulkanTest::TearDown();
+  }
+  fs::path path() const { return folder_ / "matmul_tuning.json"; }
+  Json cache() const { return Json::parse(read_text(path())); }
+  Json& entry(Json& file) const { return file["devices"].at(0); }
+
+  // Tunes (or reads the cache), returning the tuning and what went to stderr.
+  rt::MatmulTuning tune(std::string* warnings = nullptr) {
+    ::testing::internal::CaptureStderr();
+    rt::MatmulTuning t = rt::tuned_matmul_config(ctx(), options_);
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    if (warnings) *warnings = err;
+    return t;
+  }
+
+  fs::path folder_;
+  rt::MatmulTuningOptions options_;
+};
+
+TEST_F(MatmulTuner, WritesTheCacheThenReusesItWithoutTiming) {
+  const rt::MatmulTuning first = tune();
+  EXPECT_FALSE(first.from_cache);
+  EXPECT_EQ(first.timed_runs, 2u * options_.shapes.size() * options_.candidates.size());
+  ASSERT_TRUE(fs::exists(path()));
+  Json file = cache();
+  EXPECT_EQ(entry(file)["key"]["driver_name"], ctx().device().driver_name);
+  EXPECT_EQ(entry(file)["candidates"].size(), 2u);
+  EXPECT_EQ(entry(file)["candidates"][0]["gflops"].size(), 3u);
+  EXPECT_GT(entry(file)["candidates"][0]["gflops"][0].get<double>(), 0.0);
+
+  std::string warnings;
+  const rt::MatmulTuning second = tune(&warnings);
+  EXPECT_TRUE(second.from_cache);
+  EXPECT_EQ(second.timed_runs, 0u);
+  EXPECT_EQ(warnings, "");
+  EXPECT_EQ(second.overall.describe(), first.overall.describe());
+  for (const rt::MatmulOp& op : options_.shapes)
+    EXPECT_EQ(second.config_for(op).describe(), first.config_for(op).describe());
+}
+
+TEST_F(MatmulTuner, CorruptFileIsIgnoredWithAWarningAndRetuned) {
+  write_text(path(), "{\"format\": 1, \"devices\": [");
+  std::string warnings;
+  const rt::MatmulTuning t = tune(&warnings);
+  EXPECT_NE(warnings.find("ignoring the matmul tuning cache"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("not valid JSON"), std::string::npos) << warnings;
+  EXPECT_EQ(std::count(warnings.begin(), warnings.end(), '\n'), 1) << warnings;
+  EXPECT_FALSE(t.from_cache);
+  EXPECT_GT(t.timed_runs, 0u);
+  EXPECT_NO_THROW(cache());  // rewritten whole
+}
+
+TEST_F(MatmulTuner, ForeignKeyIsIgnoredWithAWarningAndRetuned) {
+  tune();
+  Json file = cache();
+  entry(file)["key"]["kernel_version"] = "0123456789abcdef";  // other kernels than this build's
+  write_text(path(), file.dump());
+  std::string warnings;
+  const rt::MatmulTuning t = tune(&warnings);
+  EXPECT_NE(warnings.find("kernels 0123456789abcdef"), std::string::npos) << warnings;
+  EXPECT_GT(t.timed_runs, 0u);
+  Json rewritten = cache();
+  EXPECT_EQ(rewritten["devices"].size(), 1u);  // this device's entry replaced, not added
+  EXPECT_EQ(entry(rewritten)["key"]["kernel_version"],
+            rt::matmul_tuning_key(ctx().device()).kernel_version);
+}
+
+TEST_F(MatmulTuner, ChoiceBeyondTheDeviceLimitsIsIgnoredAndRetuned) {
+  tune();
+  Json file = cache();
+  entry(file)["choice"]["overall"]["wg_x"] = ctx().device().max_workgroup_invocations + 1;
+  write_text(path(), file.dump());
+  std::string warnings;
+  const rt::MatmulTuning t = tune(&warnings);
+  EXPECT_NE(warnings.find("exceeds the workgroup limits"), std::string::npos) << warnings;
+  EXPECT_GT(t.timed_runs, 0u);
+  EXPECT_NO_THROW(rt::check_matmul_config(t.overall, ctx().device()));
+}
+
+TEST_F(MatmulTuner, ForcedRetuneOverwritesTheCache) {
+  tune();
+  options_.force = true;
+  options_.candidates = {{8, 1, 8, 4, 0}};
+  const rt::MatmulTuning t = tune();
+  EXPECT_FALSE(t.from_cache);
+  EXPECT_GT(t.timed_runs, 0u);
+  Json file = cache();
+  ASSERT_EQ(entry(file)["candidates"].size(), 1u);
+  EXPECT_EQ(entry(file)["candidates"][0]["config"]["tm"], 8);
+  EXPECT_EQ(t.overall.describe(), rt::MatmulConfig({8, 1, 8, 4, 0}).describe());
+}
+
+TEST_F(MatmulTuner, OtherDevicesEntriesSurviveARewrite) {
+  tune();
+  Json file = cache();
+  Json other = entry(file);
+  other["key"]["vendor_id"] = 0x10de;
+  other["device_name"] = "another device";
+  file["devices"].push_back(other);
+  write_text(path(), file.dump());
+  options_.force = true;
+  tune();
+  const Json rewritten = cache();
+  ASSERT_EQ(rewritten["devices"].size(), 2u);
+  EXPECT_EQ(rewritten["devices"][0]["device_name"], "another device");
+}
+
+TEST(MatmulTuningCache, FolderFollowsTheEnvironment) {
+  {
+    ScopedEnv cache("OANET_CACHE_DIR", "/tmp/oanet-override");
+    EXPECT_EQ(rt::matmul_tuning_cache_path(), "/tmp/oanet-override/matmul_tuning.json");
+  }
+  ScopedEnv no_override("OANET_CACHE_DIR", nullptr);
+  {
+    ScopedEnv xdg("XDG_CACHE_HOME", "/tmp/xdg");
+    EXPECT_EQ(rt::matmul_tuning_cache_path(), "/tmp/xdg/oanet-vk/matmul_tuning.json");
+  }
+  ScopedEnv no_xdg("XDG_CACHE_HOME", nullptr);
+  ScopedEnv home("HOME", "/home/someone");
+  EXPECT_EQ(rt::matmul_tuning_cache_path(), "/home/someone/.cache/oanet-vk/matmul_tuning.json");
+}
+
+}  // namespace
+}  // namespace oanet::test
