@@ -27,7 +27,7 @@ void check_fits(const char* name, std::uint64_t offset, std::uint64_t stride, st
               needed, " floats but its range holds ", range.size / sizeof(float));
 }
 
-// The subgroup operations of the matmul_subgroup* modules.
+// The subgroup operations of the matmul*_subgroup modules.
 constexpr std::uint32_t kSharingOperations =
     VK_SUBGROUP_FEATURE_BALLOT_BIT | VK_SUBGROUP_FEATURE_VOTE_BIT | VK_SUBGROUP_FEATURE_SHUFFLE_BIT;
 
@@ -73,13 +73,13 @@ std::vector<std::uint32_t> matmul_constants(const MatmulOp& op, const MatmulPush
 ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup) {
   using S = ShaderId;
   if (op.b_affine_relu)
-    return subgroup ? S::matmul_subgroup_bias_affine_relu : S::matmul_bias_affine_relu;
+    return subgroup ? S::matmul_bias_affine_relu_subgroup : S::matmul_bias_affine_relu;
   if (op.column_divisor)
-    return subgroup ? S::matmul_subgroup_compensated_divided : S::matmul_compensated_divided;
+    return subgroup ? S::matmul_compensated_divided_subgroup : S::matmul_compensated_divided;
   if (op.compensated && bias)
-    return subgroup ? S::matmul_subgroup_compensated_bias : S::matmul_compensated_bias;
-  if (op.compensated) return subgroup ? S::matmul_subgroup_compensated : S::matmul_compensated;
-  if (bias) return subgroup ? S::matmul_subgroup_bias : S::matmul_bias;
+    return subgroup ? S::matmul_compensated_bias_subgroup : S::matmul_compensated_bias;
+  if (op.compensated) return subgroup ? S::matmul_compensated_subgroup : S::matmul_compensated;
+  if (bias) return subgroup ? S::matmul_bias_subgroup : S::matmul_bias;
   return subgroup ? S::matmul_subgroup : S::matmul;
 }
 

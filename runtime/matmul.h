@@ -44,7 +44,7 @@ struct MatmulOp {
 
 // The tile configuration; see shaders/runtime/matmul.comp. bk = 0 is register-blocked: where the
 // device has subgroup ballot, vote and shuffle and wg_x is a multiple of its subgroup size (4 to
-// 16), A is shared across each subgroup (the matmul_subgroup* modules); compensated accumulation
+// 16), A is shared across each subgroup (the matmul*_subgroup modules); compensated accumulation
 // caps its tile at 8x8 per invocation (compute-bound, and larger tiles only lengthen the compile).
 // Operands are read as quads wherever their alignment allows; record_matmul decides per op.
 struct MatmulConfig {

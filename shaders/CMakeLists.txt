@@ -11,7 +11,7 @@ foreach(owner IN ITEMS runtime net)
 endforeach()
 
 # matmul: each variant, and its twin for the register-blocked family that shares A through subgroup
-# shuffles (matmul_subgroup*: needs subgroup ballot, vote and shuffle, so a separate module).
+# shuffles (matmul*_subgroup: needs subgroup ballot, vote and shuffle, so a separate module).
 set(matmul_source ${CMAKE_CURRENT_SOURCE_DIR}/runtime/matmul.comp)
 oanet_add_shader(matmul_subgroup ${matmul_source} DEFINES SUBGROUP_A=1)
 foreach(variant IN ITEMS "bias;HAS_BIAS=1" "bias_affine_relu;HAS_BIAS=1;B_AFFINE_RELU=1"
@@ -19,7 +19,7 @@ foreach(variant IN ITEMS "bias;HAS_BIAS=1" "bias_affine_relu;HAS_BIAS=1;B_AFFINE
                          "compensated_bias;COMPENSATED=1;HAS_BIAS=1")
   list(POP_FRONT variant suffix)
   oanet_add_shader(matmul_${suffix} ${matmul_source} DEFINES ${variant})
-  oanet_add_shader(matmul_subgroup_${suffix} ${matmul_source} DEFINES ${variant} SUBGROUP_A=1)
+  oanet_add_shader(matmul_${suffix}_subgroup ${matmul_source} DEFINES ${variant} SUBGROUP_A=1)
 endforeach()
 
 oanet_write_shader_registry()

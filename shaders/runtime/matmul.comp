@@ -20,7 +20,7 @@
 // B_AFFINE_RELU (matmul_bias_affine_relu): B is read as relu(scale·B + shift), with a scale and a
 // shift per (batch entry b, row k of op(B)): a normalization and activation applied as the
 // operand is loaded, so its result is never stored.
-// SUBGROUP_A (the matmul_subgroup* variants): the register-blocked family shares A through
+// SUBGROUP_A (the matmul*_subgroup variants): the register-blocked family shares A through
 // subgroup shuffles (below); needs subgroup ballot, vote and shuffle.
 // Bindings:
 //   0 a     op(A) storage, batch × (M×K or K×M)
