@@ -3,6 +3,9 @@
 // convolution shapes W (M×K) · X (K×N): 128×128×2000 and 500×500×128; plus the device's FMA
 // ceiling (shaders/runtime/peak_fma.comp) and the fraction of it the matmul reaches.
 // Times are wall clock around Graph::run (submit + wait, ~50 µs, included), after one warm-up.
+// Then one row per kernel variant (plain, bias, affine-ReLU operand, the compensated ones, and the
+// backward products Aᵀ·B and A·Bᵀ) on 128×128×2000, with the default configuration and with the
+// tuned one (runtime/matmul_tuner.h: read from the cache, or measured now and cached).
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
@@ -11,10 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "host/core/error.h"
 #include "host/core/json_text.h"
 #include "runtime/context.h"
 #include "runtime/graph.h"
 #include "runtime/matmul.h"
+#include "runtime/matmul_tuner.h"
 #include "runtime/peak_fma.h"
 #include "tools/cli/args.h"
 #include "tools/cli/bench.h"
@@ -96,6 +101,127 @@ rt::MatmulConfig other_variant(const rt::MatmulConfig& chosen, const rt::DeviceI
   return chosen.bk == 0 ? rt::shared_tiled_config(device) : rt::register_blocked_config(device);
 }
 
+rt::MatmulOp product(std::uint32_t m, std::uint32_t k, std::uint32_t n, bool ta = false,
+                     bool tb = false) {
+  rt::MatmulOp op;
+  op.m = m;
+  op.k = k;
+  op.n = n;
+  op.transpose_a = ta;
+  op.transpose_b = tb;
+  return op;
+}
+
+// One row per kernel variant: the conv shape W (128×128) · X (128×2000) and its backward products.
+struct VariantRow {
+  const char* name;
+  rt::MatmulOp op;
+  bool bias = false, affine = false, divided = false;
+  double default_gflops = 0.0, tuned_gflops = 0.0;
+};
+
+std::vector<VariantRow> variant_rows() {
+  rt::MatmulOp compensated = product(128, 128, 2000);
+  compensated.compensated = true;
+  return {{"matmul (A*B)", product(128, 128, 2000)},
+          {"matmul_bias", product(128, 128, 2000), true},
+          {"matmul_bias_affine_relu", product(128, 128, 2000), true, true},
+          {"matmul_compensated", compensated},
+          {"matmul_compensated_bias", compensated, true},
+          {"matmul_compensated_divided", compensated, false, false, true},
+          {"matmul At*B (dX = Wt*dY)", product(128, 128, 2000, true, false)},
+          {"matmul A*Bt (dW = dY*Xt)", product(128, 2000, 128, false, true)}};
+}
+
+// The products the tuner measures: both benchmark shapes and the backward products.
+std::vector<rt::MatmulOp> tuning_shapes() {
+  return {product(128, 128, 2000), product(500, 500, 128), product(128, 128, 2000, true, false),
+          product(128, 2000, 128, false, true)};
+}
+
+// Median GFLOP/s (wall clock) of |row|'s variant with |config|.
+double variant_gflops(rt::Context& ctx, const VariantRow& row, const rt::MatmulConfig& config,
+                      int repeats) {
+  const rt::MatmulOp& shape = row.op;
+  const std::uint64_t ab = std::uint64_t{shape.m} * shape.k, bn = std::uint64_t{shape.k} * shape.n;
+  rt::Buffer a = ctx.allocate_array<float>(ab), b = ctx.allocate_array<float>(bn);
+  rt::Buffer b_lo = ctx.allocate_array<float>(bn);
+  rt::Buffer c = ctx.allocate_array<float>(std::uint64_t{shape.m} * shape.n);
+  rt::Buffer bias = ctx.allocate_array<float>(shape.m);
+  rt::Buffer affine = ctx.allocate_array<float>(2ull * shape.k);
+  rt::Buffer divisor = ctx.allocate_array<float>(2ull * shape.n);
+  ctx.upload(a, std::vector<float>(ab, 0.5f));
+  ctx.upload(b, std::vector<float>(bn, 0.25f));
+  ctx.upload(b_lo, std::vector<float>(bn, 0.0f));
+  ctx.upload(bias, std::vector<float>(shape.m, 0.125f));
+  ctx.upload(affine, std::vector<float>(2ull * shape.k, 0.5f));
+  ctx.upload(divisor, std::vector<float>(2ull * shape.n, 1.0f));
+  const rt::BufferRange bias_range = rt::whole(bias), affine_range = rt::whole(affine);
+  const rt::BufferRange b_lo_range = rt::whole(b_lo), divisor_range = rt::whole(divisor);
+  rt::MatmulOp op = shape;
+  if (row.affine) op.b_affine_relu = &affine_range;
+  if (row.divided) {
+    op.b_lo = &b_lo_range;
+    op.column_divisor = &divisor_range;
+  }
+  rt::Graph g(ctx);
+  rt::record_matmul(g, op, rt::whole(a), rt::whole(b), rt::whole(c),
+                    row.bias ? &bias_range : nullptr, &config);
+  return rt::matmul_flops(op) * 1e-9 / median_seconds(repeats, [&] { g.run(); });
+}
+
+// Times every variant with the default and the tuned configuration (once where they agree).
+void time_variants(rt::Context& ctx, const rt::MatmulTuning& tuning, int repeats,
+                   std::vector<VariantRow>& rows) {
+  const rt::MatmulConfig fallback = rt::matmul_config_for(ctx.device());
+  for (VariantRow& row : rows) {
+    const rt::MatmulConfig& tuned = tuning.config_for(row.op);
+    row.default_gflops = variant_gflops(ctx, row, fallback, repeats);
+    row.tuned_gflops = tuned.describe() == fallback.describe()
+                           ? row.default_gflops
+                           : variant_gflops(ctx, row, tuned, repeats);
+  }
+}
+
+std::string tuning_source(const rt::MatmulTuning& tuning, double seconds) {
+  char text[64];
+  std::snprintf(text, sizeof text, "measured now in %.1f s", seconds);
+  return tuning.from_cache ? "read from the cache" : text;
+}
+
+void print_variants_json(const rt::MatmulTuning& tuning, double seconds, double ceiling,
+                         const std::vector<VariantRow>& rows) {
+  std::printf(", \"tuned_config\": %s, \"tuning\": %s, \"variants_ceiling_gflops\": %.3f, "
+              "\"variants\": [",
+              json_string(tuning.overall.describe()).c_str(),
+              json_string(tuning_source(tuning, seconds)).c_str(), ceiling);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    std::printf(
+        "%s\n  {\"name\": %s, \"default_gflops\": %.3f, \"default_fraction_of_ceiling\": "
+        "%.4f, \"tuned_gflops\": %.3f, \"tuned_fraction_of_ceiling\": %.4f}",
+        i ? "," : "", json_string(rows[i].name).c_str(), rows[i].default_gflops,
+        rows[i].default_gflops / ceiling, rows[i].tuned_gflops, rows[i].tuned_gflops / ceiling);
+  std::printf("\n]");
+}
+
+void print_variants_text(const rt::MatmulTuning& tuning, double seconds, double ceiling,
+                         const std::vector<VariantRow>& rows) {
+  std::printf("\ntuned config  %s (%s)\n", tuning.overall.describe().c_str(),
+              tuning_source(tuning, seconds).c_str());
+  for (std::size_t cls = 0; cls < tuning.per_class.size(); ++cls)
+    if (tuning.per_class[cls])
+      std::printf("  for %s: %s\n", rt::transpose_class_name(cls),
+                  tuning.per_class[cls]->describe().c_str());
+  std::printf("device FMA ceiling measured again before these rows: %.2f GFLOP/s\n", ceiling);
+  std::printf("\n%-28s %18s %18s\n", "variant (M x K x N)", "default", "tuned");
+  for (const VariantRow& r : rows) {
+    const std::string shape = detail::concat(r.op.m, "x", r.op.k, "x", r.op.n);
+    std::printf("%-28s %7.2f GF/s %5.1f%% %7.2f GF/s %5.1f%%   %s\n", r.name, r.default_gflops,
+                100.0 * r.default_gflops / ceiling, r.tuned_gflops,
+                100.0 * r.tuned_gflops / ceiling, shape.c_str());
+  }
+}
+
 void print_json(const rt::Context& ctx, const rt::MatmulConfig& config, const rt::MatmulConfig& other,
                 double ceiling, const std::vector<ShapeResult>& results, int repeats) {
   std::printf("{\"device\": %s, \"config\": %s, \"other_config\": %s, "
@@ -112,7 +238,7 @@ void print_json(const rt::Context& ctx, const rt::MatmulConfig& config, const rt
                 r.eigen_gflops, r.vulkan_gflops / ceiling, r.vulkan_gflops / r.eigen_gflops,
                 r.gpu_gflops);
   }
-  std::printf("\n]}\n");
+  std::printf("\n]");
 }
 
 void print_text(const rt::Context& ctx, const rt::MatmulConfig& config, const rt::MatmulConfig& other,
@@ -177,10 +303,22 @@ int run_bench_matmul(const Args& args) {
     results.push_back({m, k, n, chosen.gflops, alternative.gflops, eigen_gflops(op, repeats),
                        chosen.gpu_gflops});
   }
+  rt::MatmulTuningOptions tuning_options;
+  tuning_options.shapes = tuning_shapes();
+  const auto tuning_start = Clock::now();
+  const rt::MatmulTuning tuning = rt::tuned_matmul_config(ctx, tuning_options);
+  const double tuning_seconds = std::chrono::duration<double>(Clock::now() - tuning_start).count();
+  // The ceiling again, next to the rows it scales (a shared machine's load drifts in seconds).
+  const double variants_ceiling = device_ceiling_gflops(ctx, repeats);
+  std::vector<VariantRow> rows = variant_rows();
+  time_variants(ctx, tuning, repeats, rows);
   if (parser.get_flag("json")) {
     print_json(ctx, config, other, ceiling, results, repeats);
+    print_variants_json(tuning, tuning_seconds, variants_ceiling, rows);
+    std::printf("}\n");
   } else {
     print_text(ctx, config, other, ceiling, results, repeats);
+    print_variants_text(tuning, tuning_seconds, variants_ceiling, rows);
   }
   return kExitOk;
 }
