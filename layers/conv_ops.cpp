@@ -34,7 +34,7 @@ void record_conv_forward(const Recorder& rec, const ConvViews& conv, const Featu
   // input channels (up to the 500 clusters of OAFilter's mixing conv) cost later stages the
   // accuracy the published parity needs (docs/numerics.md).
   op.compensated = !rec.fast();
-  rt::record_matmul(rec.graph(), op, conv.weight, x.range, y.range, &conv.bias);
+  rec.matmul(op, conv.weight, x.range, y.range, &conv.bias);
 }
 
 void record_conv_forward_affine_relu(const Recorder& rec, const ConvViews& conv,
@@ -43,7 +43,7 @@ void record_conv_forward_affine_relu(const Recorder& rec, const ConvViews& conv,
   OANET_CHECK(rec.fast(), "conv: the fused norm operand is a fast-mode kernel");
   rt::MatmulOp op = conv_forward_op(conv, x, y, store);
   op.b_affine_relu = &affine;
-  rt::record_matmul(rec.graph(), op, conv.weight, x.range, y.range, &conv.bias);
+  rec.matmul(op, conv.weight, x.range, y.range, &conv.bias);
 }
 
 void record_conv_backward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
@@ -60,10 +60,10 @@ void record_conv_backward(const Recorder& rec, const ConvViews& conv, const Feat
   w.batch_stride_b = conv.c_in * x.length;
   const std::uint64_t size = std::uint64_t(conv.c_out) * conv.c_in;
   if (x.batch == 1) {
-    rt::record_matmul(rec.graph(), w, dy.range, x.range, conv.d_weight);
+    rec.matmul(w, dy.range, x.range, conv.d_weight);
   } else {
     const rt::BufferRange scratch = rt::float_range(workspace.d_weight, 0, size * x.batch);
-    rt::record_matmul(rec.graph(), w, dy.range, x.range, scratch);
+    rec.matmul(w, dy.range, x.range, scratch);
     record_batch_sum(rec, scratch, x.batch, static_cast<std::uint32_t>(size), conv.d_weight);
   }
   record_conv_bias_gradient(rec, dy, conv.d_bias);
@@ -78,7 +78,7 @@ void record_conv_backward(const Recorder& rec, const ConvViews& conv, const Feat
   d.batch_stride_a = 0;
   d.batch_stride_b = conv.c_out * x.length;
   d.beta = store_dx == Store::kAdd ? 1.0f : 0.0f;
-  rt::record_matmul(rec.graph(), d, conv.weight, dy.range, dx->range);
+  rec.matmul(d, conv.weight, dy.range, dx->range);
 }
 
 }  // namespace oanet::layers

@@ -66,7 +66,7 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   op.compensated = true;
   op.b_lo = &e_lo.range;
   op.column_divisor = &normalizer;
-  rt::record_matmul(rec.graph(), op, x.range, embed.range, out.range);
+  rec.matmul(op, x.range, embed.range, out.range);
 }
 
 void DiffPoolLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& x,
@@ -81,7 +81,7 @@ void DiffPoolLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMa
   dxo.batch_stride_a = x.channels * k;
   dxo.batch_stride_b = k * x.length;
   dxo.beta = store_dx == Store::kAdd ? 1.0f : 0.0f;
-  rt::record_matmul(rec.graph(), dxo, d_out.range, assignment_.map().range, dx.range);
+  rec.matmul(dxo, d_out.range, assignment_.map().range, dx.range);
   // dS_b (K×N) = d_out_bᵀ (K×C) · x_b (C×N).
   const FeatureMap d_s = ws.pool_d_assignment(x.batch, k, x.length);
   rt::MatmulOp ds;
@@ -92,7 +92,7 @@ void DiffPoolLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMa
   ds.transpose_a = true;  // d_out_b stored C×K
   ds.batch_stride_a = x.channels * k;
   ds.batch_stride_b = x.channels * x.length;
-  rt::record_matmul(rec.graph(), ds, d_out.range, x.range, d_s.range);
+  rec.matmul(ds, d_out.range, x.range, d_s.range);
   const FeatureMap d_embed = ws.pool_d_logits(x.batch, k, x.length);
   record_diff_pool_softmax_backward(rec, assignment_.map(), d_s, d_embed);
   embed_.backward(rec, ws, x, d_embed, dx, Store::kAdd);

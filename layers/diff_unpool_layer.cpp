@@ -70,7 +70,7 @@ void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureM
   op.compensated = true;
   op.b_lo = &e_lo.range;
   op.column_divisor = &normalizer;
-  rt::record_matmul(rec.graph(), op, x_down.range, embed.range, out.range);
+  rec.matmul(op, x_down.range, embed.range, out.range);
 }
 
 void DiffUnpoolLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& x_up,
@@ -88,7 +88,7 @@ void DiffUnpoolLayer::backward(const Recorder& rec, Workspace& ws, const Feature
   dd.batch_stride_a = d_out.channels * n;
   dd.offset_a = offset * n;
   dd.batch_stride_b = k * n;
-  rt::record_matmul(rec.graph(), dd, d_out.range, assignment_.map().range, d_down.range);
+  rec.matmul(dd, d_out.range, assignment_.map().range, d_down.range);
   // dS_b (K×N) = x_down_bᵀ (K×C) · d_out_b (C×N).
   const FeatureMap d_s = ws.pool_d_assignment(x_up.batch, k, n);
   rt::MatmulOp ds;
@@ -100,7 +100,7 @@ void DiffUnpoolLayer::backward(const Recorder& rec, Workspace& ws, const Feature
   ds.batch_stride_a = c * k;
   ds.batch_stride_b = d_out.channels * n;
   ds.offset_b = offset * n;
-  rt::record_matmul(rec.graph(), ds, x_down.range, d_out.range, d_s.range);
+  rec.matmul(ds, x_down.range, d_out.range, d_s.range);
   const FeatureMap d_embed = ws.pool_d_logits(x_up.batch, k, n);
   record_diff_unpool_softmax_backward(rec, assignment_.map(), d_s, d_embed);
   embed_.backward(rec, ws, x_up, d_embed, d_up, Store::kAdd);

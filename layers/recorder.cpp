@@ -33,6 +33,12 @@ KernelTuning tuning_for(const rt::DeviceInfo& device) {
   return t;
 }
 
+void Recorder::matmul(const rt::MatmulOp& op, rt::BufferRange a, rt::BufferRange b,
+                      rt::BufferRange c, const rt::BufferRange* bias) const {
+  rt::record_matmul(graph_, op, a, b, c, bias,
+                    tuning_.matmul ? &tuning_.matmul->config_for(op) : nullptr);
+}
+
 rt::Groups Recorder::fold_groups(std::uint64_t n, std::uint32_t wg) {
   const std::uint64_t groups = std::max<std::uint64_t>(1, (n + wg - 1) / wg);
   const std::uint64_t x = std::min<std::uint64_t>(groups, 65535);

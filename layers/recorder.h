@@ -4,6 +4,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -11,6 +12,8 @@
 #include "layers/precision.h"
 #include "runtime/device_info.h"
 #include "runtime/graph.h"
+#include "runtime/matmul.h"
+#include "runtime/matmul_tuning.h"
 
 namespace oanet::layers {
 
@@ -20,6 +23,9 @@ struct KernelTuning {
   std::uint32_t elementwise_wg = 256; // one invocation per element
   std::uint32_t transpose_tile = 16;  // TILE×TILE workgroups
   std::uint32_t gram_wg = 64;         // the 45-entry Gram reduction (shared memory bound)
+  // The matmul configurations measured on this device for the network's products
+  // (runtime/matmul_tuner.h); null: the device class's default (rt::matmul_config_for).
+  std::shared_ptr<const rt::MatmulTuning> matmul;
 };
 
 // Sizes within |device|'s workgroup-invocation and shared-memory limits.
@@ -50,6 +56,10 @@ class Recorder {
   bool fast() const { return precision_ == Precision::kFast; }
   // Bound where a kernel variant ignores a binding (read-only, never written).
   rt::Binding unused() const { return rt::reads(placeholder_); }
+
+  // rt::record_matmul with the configuration tuned for |op|'s class, where there is a tuning.
+  void matmul(const rt::MatmulOp& op, rt::BufferRange a, rt::BufferRange b, rt::BufferRange c,
+              const rt::BufferRange* bias = nullptr) const;
 
   // Groups covering |n| invocations of |wg| each, folded onto x and y so that no dimension
   // exceeds 65535 (the kernels rebuild the index as x + y · groups_x · WG).

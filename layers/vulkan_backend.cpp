@@ -3,13 +3,34 @@
 #include <algorithm>
 
 #include "host/core/error.h"
+#include "layers/matmul_shapes.h"
+#include "runtime/matmul_tuner.h"
 
 namespace oanet::layers {
 
+namespace {
+
+// Points per sample of the products the matmul is tuned on: the published N.
+constexpr std::uint32_t kTuningPoints = 2000;
+
+// The device's workgroup sizes and its matmul configurations: measured on the network's products
+// at first use of the device, then read from the cache (runtime/matmul_tuning_cache.h).
+KernelTuning tuned_kernels(rt::Context& context, const ModelConfig& config) {
+  KernelTuning tuning = tuning_for(context.device());
+  rt::MatmulTuningOptions options;
+  options.shapes = network_matmul_shapes(config, kTuningPoints);
+  tuning.matmul =
+      std::make_shared<const rt::MatmulTuning>(rt::tuned_matmul_config(context, options));
+  return tuning;
+}
+
+}  // namespace
+
 VulkanBackend::VulkanBackend(const ModelConfig& config, NetworkOptions options)
-    : owned_context_(std::make_unique<rt::Context>()), context_(owned_context_.get()),
+    : owned_context_(std::make_unique<rt::Context>()),
+      context_(owned_context_.get()),
       options_(options) {
-  tuning_ = tuning_for(context_->device());
+  tuning_ = tuned_kernels(*context_, config);
   const std::uint64_t before = context_->memory_stats().allocated_bytes;
   arenas_ = std::make_unique<ModelArenas>(*context_, config);
   arena_bytes_ = context_->memory_stats().allocated_bytes - before;
@@ -18,7 +39,7 @@ VulkanBackend::VulkanBackend(const ModelConfig& config, NetworkOptions options)
 VulkanBackend::VulkanBackend(const ModelConfig& config, rt::Context& context,
                              NetworkOptions options)
     : context_(&context), options_(options) {
-  tuning_ = tuning_for(context_->device());
+  tuning_ = tuned_kernels(*context_, config);
   const std::uint64_t before = context_->memory_stats().allocated_bytes;
   arenas_ = std::make_unique<ModelArenas>(*context_, config);
   arena_bytes_ = context_->memory_stats().allocated_bytes - before;
@@ -86,20 +107,20 @@ std::size_t VulkanBackend::graphs_recorded() const {
 ForwardResult VulkanBackend::forward(const Batch& batch, bool training) {
   OANET_CHECK(batch.batch > 0 && batch.points > 0, "forward: empty batch (", batch.batch, "×",
               batch.points, ")");
-  ForwardResult r = network(static_cast<std::uint32_t>(batch.batch),
-                            static_cast<std::uint32_t>(batch.points))
-                        .forward(batch, training);
+  ForwardResult r =
+      network(static_cast<std::uint32_t>(batch.batch), static_cast<std::uint32_t>(batch.points))
+          .forward(batch, training);
   if (training) ++num_batches_tracked_;
   return r;
 }
 
-StepReport VulkanBackend::train_step(const Batch& batch, std::int64_t step,
-                                     const LossConfig& loss, const AdamConfig& adam) {
+StepReport VulkanBackend::train_step(const Batch& batch, std::int64_t step, const LossConfig& loss,
+                                     const AdamConfig& adam) {
   OANET_CHECK(batch.batch > 0 && batch.points > 0, "train_step: empty batch (", batch.batch, "×",
               batch.points, ")");
-  StepReport r = network(static_cast<std::uint32_t>(batch.batch),
-                         static_cast<std::uint32_t>(batch.points))
-                     .train_step(batch, step, loss, adam, adam_step_);
+  StepReport r =
+      network(static_cast<std::uint32_t>(batch.batch), static_cast<std::uint32_t>(batch.points))
+          .train_step(batch, step, loss, adam, adam_step_);
   ++num_batches_tracked_;
   if (!r.skipped) ++adam_step_;
   return r;

@@ -7,11 +7,19 @@
 #include "host/core/json_text.h"
 #include "runtime/device_info.h"
 #include "runtime/instance.h"
+#include "runtime/matmul_tuning_cache.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
 
 namespace oanet::cli {
 namespace {
+
+// The cached matmul choice of |d| (runtime/matmul_tuning_cache.h), or what to do about none.
+std::string tuned_matmul(const rt::DeviceInfo& d) {
+  const std::optional<rt::MatmulTuning> t =
+      rt::read_matmul_tuning(rt::matmul_tuning_cache_path(), d);
+  return t ? t->overall.describe() : "not tuned yet (the first run tunes; oanet tune re-measures)";
+}
 
 void print_text(const std::vector<rt::DeviceInfo>& devices, std::size_t selected, bool validation) {
   for (const rt::DeviceInfo& d : devices) {
@@ -33,14 +41,25 @@ void print_text(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
       std::printf("     memory heap %zu       %llu MiB%s\n", h,
                   static_cast<unsigned long long>(d.heaps[h].size_bytes >> 20),
                   d.heaps[h].device_local ? ", device-local" : "");
+    std::printf("     matmul (tuned)      %s\n", tuned_matmul(d).c_str());
   }
-  std::printf("\n* selected (OANET_DEVICE=<index|name> overrides); validation layer: %s\n",
+  std::printf("\nmatmul tuning cache: %s\n", rt::matmul_tuning_cache_path().c_str());
+  std::printf("* selected (OANET_DEVICE=<index|name> overrides); validation layer: %s\n",
               validation ? "installed" : "not installed (Debian package vulkan-validationlayers)");
 }
 
+// The cached matmul choice of |d| as JSON: its description, or null.
+std::string json_tuned_matmul(const rt::DeviceInfo& d) {
+  const std::optional<rt::MatmulTuning> t =
+      rt::read_matmul_tuning(rt::matmul_tuning_cache_path(), d);
+  return t ? json_string(t->overall.describe()) : "null";
+}
+
 void print_json(const std::vector<rt::DeviceInfo>& devices, std::size_t selected, bool validation) {
-  std::printf("{\"selected\": %zu, \"validation_layer\": %s, \"devices\": [", selected,
-              validation ? "true" : "false");
+  std::printf("{\"selected\": %zu, \"validation_layer\": %s, \"matmul_tuning_cache\": %s, "
+              "\"devices\": [",
+              selected, validation ? "true" : "false",
+              json_string(rt::matmul_tuning_cache_path()).c_str());
   for (std::size_t i = 0; i < devices.size(); ++i) {
     const rt::DeviceInfo& d = devices[i];
     std::printf("%s\n  {\"index\": %u, \"name\": %s, \"type\": %s, \"driver\": %s, "
@@ -48,7 +67,8 @@ void print_json(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
                 "\"max_shared_memory_bytes\": %u, \"max_workgroup_size\": [%u, %u, %u], "
                 "\"max_workgroup_invocations\": %u, \"max_workgroup_count\": [%u, %u, %u], "
                 "\"max_push_constants_bytes\": %u, \"max_storage_buffer_range\": %u, "
-                "\"push_descriptors\": %s, \"timestamps\": %s, \"heaps\": [",
+                "\"push_descriptors\": %s, \"timestamps\": %s, \"matmul_tuned\": %s, "
+                "\"heaps\": [",
                 i ? "," : "", d.index, json_string(d.name).c_str(),
                 json_string(rt::device_type_name(d.type)).c_str(),
                 json_string(d.driver_name).c_str(), json_string(d.driver_info).c_str(),
@@ -57,7 +77,7 @@ void print_json(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
                 d.max_workgroup_size[2], d.max_workgroup_invocations, d.max_workgroup_count[0],
                 d.max_workgroup_count[1], d.max_workgroup_count[2], d.max_push_constants_bytes,
                 d.max_storage_buffer_range, d.push_descriptors ? "true" : "false",
-                d.timestamp_period_ns > 0 ? "true" : "false");
+                d.timestamp_period_ns > 0 ? "true" : "false", json_tuned_matmul(d).c_str());
     for (std::size_t h = 0; h < d.heaps.size(); ++h)
       std::printf("%s{\"size_bytes\": %llu, \"device_local\": %s}", h ? ", " : "",
                   static_cast<unsigned long long>(d.heaps[h].size_bytes),

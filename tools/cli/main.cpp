@@ -21,6 +21,7 @@ struct Command {
 
 const std::vector<Command> kCommands = {
     {"devices", oanet::cli::cmd_devices, "list Vulkan devices with their limits (--json)"},
+    {"tune", oanet::cli::cmd_tune, "measure and cache the matmul configuration of the device"},
     {"bench", oanet::cli::cmd_bench, "benchmarks: matmul (Vulkan vs Eigen, device ceiling), model (--device cpu|vulkan|all)"},
     {"check-parity", oanet::cli::cmd_check_parity,
      "compare the model with a parity fixture of the published code (--precision double)"},
