@@ -43,8 +43,10 @@
 //   stored row of B). With SG > 0 (SUBGROUP_A, subgroups of SG lanes that share their rows), K is
 //   walked in chunks of SG: the subgroup loads the chunk's A values once, one lane per element
 //   (quads where QUADS_A allows), and every lane takes them by shuffles, so A costs 1/SG of the
-//   loads; each output is then updated once per chunk, not once per k. Nothing assumes a
-//   subgroup size or layout: a subgroup that is not full or spans rows takes the per-k path.
+//   loads; with plain accumulation each output is then written once per chunk (the sum runs in
+//   a temporary, still in k order), not once per k, since a CPU device blends every write of a
+//   loop-carried value with the loop's lane mask. Nothing assumes a subgroup size or layout: a
+//   subgroup that is not full or spans rows takes the per-k path.
 layout(local_size_x_id = 0, local_size_y_id = 1, local_size_z = 1) in;
 layout(constant_id = 0) const uint WG_X = 16;
 layout(constant_id = 1) const uint WG_Y = 8;
