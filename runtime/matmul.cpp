@@ -138,11 +138,12 @@ MatmulConfig shared_tiled_config(const DeviceInfo& d) {
 }
 
 MatmulConfig matmul_config_for(const DeviceInfo& d) {
-  return d.type == VK_PHYSICAL_DEVICE_TYPE_CPU ? register_blocked_config(d)
-                                               : shared_tiled_config(d);
+  return d.type == VK_PHYSICAL_DEVICE_TYPE_CPU ? register_blocked_config(d) : shared_tiled_config(d);
 }
 
-double matmul_flops(const MatmulOp& op) { return 2.0 * op.m * op.n * double(op.k) * op.batch; }
+double matmul_flops(const MatmulOp& op) {
+  return 2.0 * op.m * op.n * double(op.k) * op.batch;
+}
 
 void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange b, BufferRange c,
                    const BufferRange* bias, const MatmulConfig* config) {
@@ -164,20 +165,9 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   const MatmulConfig cfg =
       for_accumulation(config ? *config : matmul_config_for(graph.context().device()), op);
   check_matmul_config(cfg, graph.context().device());
-  const MatmulPush push{op.m,
-                        op.n,
-                        op.k,
-                        lda,
-                        ldb,
-                        ldc,
-                        op.batch_stride_a,
-                        op.batch_stride_b,
-                        stride_c,
-                        op.offset_a,
-                        op.offset_b,
-                        op.offset_c,
-                        op.offset_bias,
-                        op.beta};
+  const MatmulPush push{op.m,       op.n,       op.k,        lda,         ldb,
+                        ldc,        op.batch_stride_a, op.batch_stride_b, stride_c,
+                        op.offset_a, op.offset_b, op.offset_c, op.offset_bias, op.beta};
   OANET_CHECK(!op.column_divisor == !op.b_lo && (!op.column_divisor || (op.compensated && !bias)),
               "matmul: a column divisor comes with B's low half, compensated accumulation and no "
               "bias");

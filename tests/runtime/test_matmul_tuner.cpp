@@ -79,6 +79,7 @@ class MatmulTuner : public VulkanTest {
                        product(16, 32, 24, false, true)};
     options_.candidates = {{8, 1, 4, 4, 0}, {16, 16, 2, 2, 8}};
     options_.repeats = 2;
+    options_.budget_seconds = 1e9;  // every round, however loaded the machine
     options_.cache_path = path().string();
   }
   void TearDown() override {
