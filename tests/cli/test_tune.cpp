@@ -1,0 +1,76 @@
+// `oanet tune` and the tuned matmul in `oanet devices`, end to end through the binary, on a cache
+// folder of the test's own (OANET_CACHE_DIR): before tuning devices reports none, tune measures
+// and writes the cache, devices then reports the same choice, and a corrupt cache is replaced.
+#include <gtest/gtest.h>
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tests/support/cli_run.h"
+#include "tests/support/temp_path.h"
+
+namespace oanet {
+namespace {
+
+using nlohmann::json;
+
+// Small products, so that tuning takes a fraction of a second on lavapipe.
+const std::string kTune = "tune --json --net_channels 16 --clusters 8 --points 64";
+
+class TuneCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::filesystem::create_directories(folder_.str());
+    setenv("OANET_CACHE_DIR", folder_.str().c_str(), 1);
+  }
+  void TearDown() override { unsetenv("OANET_CACHE_DIR"); }
+  // The selected device's "matmul_tuned" of `oanet devices --json`.
+  json selected_tuning() {
+    const auto r = test::run_cli_stdout("devices --json");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const json devices = json::parse(r.output);
+    return devices.at("devices").at(devices.at("selected").get<std::size_t>()).at("matmul_tuned");
+  }
+  std::string cache_file() const { return folder_.str() + "/matmul_tuning.json"; }
+  test::TempPath folder_{"cache"};
+};
+
+TEST_F(TuneCli, TuneWritesTheChoiceThatDevicesShows) {
+  const auto devices = test::run_cli("devices");
+  if (devices.exit_code == 4) GTEST_SKIP() << devices.output;
+  EXPECT_NE(devices.output.find("not tuned yet"), std::string::npos) << devices.output;
+  EXPECT_TRUE(selected_tuning().is_null());
+  const auto r = test::run_cli_stdout(kTune);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json report = json::parse(r.output);
+  ASSERT_TRUE(report.at("chosen").is_string()) << r.output;
+  EXPECT_EQ(report.at("shapes").size(), 4u) << r.output;
+  ASSERT_FALSE(report.at("candidates").empty()) << r.output;
+  for (const json& c : report.at("candidates")) EXPECT_EQ(c.at("gflops").size(), 4u) << c.dump();
+  EXPECT_TRUE(std::filesystem::exists(cache_file()));
+  EXPECT_EQ(selected_tuning(), report.at("chosen"));
+}
+
+TEST_F(TuneCli, CorruptCacheIsReplacedWithAWarning) {
+  if (test::run_cli("devices").exit_code == 4) GTEST_SKIP() << "no Vulkan device";
+  std::ofstream(cache_file()) << "{ not json";
+  const auto devices = test::run_cli("devices");
+  EXPECT_EQ(devices.exit_code, 0) << devices.output;
+  EXPECT_NE(devices.output.find("not tuned yet"), std::string::npos) << devices.output;
+  EXPECT_NE(devices.output.find("ignoring the matmul tuning cache"), std::string::npos)
+      << devices.output;
+  const auto r = test::run_cli(kTune);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(selected_tuning().is_string());
+}
+
+TEST(TuneCliUsage, BadOptionsAreUsageErrors) {
+  EXPECT_EQ(test::run_cli("tune --points 0").exit_code, 2);
+  EXPECT_EQ(test::run_cli("tune --net_channels x").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace oanet
