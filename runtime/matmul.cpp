@@ -141,6 +141,17 @@ MatmulConfig matmul_config_for(const DeviceInfo& d) {
   return d.type == VK_PHYSICAL_DEVICE_TYPE_CPU ? register_blocked_config(d) : shared_tiled_config(d);
 }
 
+MatmulOp matmul_op(std::uint32_t m, std::uint32_t k, std::uint32_t n, bool transpose_a,
+                   bool transpose_b) {
+  MatmulOp op;
+  op.m = m;
+  op.k = k;
+  op.n = n;
+  op.transpose_a = transpose_a;
+  op.transpose_b = transpose_b;
+  return op;
+}
+
 double matmul_flops(const MatmulOp& op) {
   return 2.0 * op.m * op.n * double(op.k) * op.batch;
 }

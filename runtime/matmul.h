@@ -42,6 +42,11 @@ struct MatmulOp {
   const BufferRange* b_affine_relu = nullptr;
 };
 
+// An M×K·K×N product (packed operands, batch 1) with the given transposes: the shape of a product
+// for tuning, benchmarks and tests.
+MatmulOp matmul_op(std::uint32_t m, std::uint32_t k, std::uint32_t n, bool transpose_a = false,
+                   bool transpose_b = false);
+
 // The tile configuration; see shaders/runtime/matmul.comp. bk = 0 is register-blocked: where the
 // device has subgroup ballot, vote and shuffle and wg_x is a multiple of its subgroup size (4 to
 // 16), A is shared across each subgroup (the matmul*_subgroup modules); compensated accumulation

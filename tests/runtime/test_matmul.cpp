@@ -102,16 +102,7 @@ void check_case(rt::Context& ctx, const Case& c, const rt::MatmulConfig* config,
       << (config ? " config " + config->describe() : std::string());
 }
 
-rt::MatmulOp shape(std::uint32_t m, std::uint32_t k, std::uint32_t n, bool ta = false,
-                   bool tb = false) {
-  rt::MatmulOp op;
-  op.m = m;
-  op.n = n;
-  op.k = k;
-  op.transpose_a = ta;
-  op.transpose_b = tb;
-  return op;
-}
+using rt::matmul_op;
 
 const rt::MatmulConfig kRegisterBlocked{16, 8, 4, 4, 0};
 const rt::MatmulConfig kSharedTiled{16, 16, 4, 4, 16};
@@ -125,40 +116,40 @@ const rt::MatmulConfig* const kEveryFamily[] = {&kRegisterBlocked, &kSharedTiled
 
 class MatmulTest : public VulkanTest {};
 
-TEST_F(MatmulTest, OneByOne) { check_case(ctx(), {shape(1, 1, 1)}, nullptr, 1); }
+TEST_F(MatmulTest, OneByOne) { check_case(ctx(), {matmul_op(1, 1, 1)}, nullptr, 1); }
 
 TEST_F(MatmulTest, SmallOddShapeEveryTransposeEveryVariant) {
   std::uint32_t seed = 10;
   for (const rt::MatmulConfig* config : kEveryFamily)
     for (bool ta : {false, true})
-      for (bool tb : {false, true}) check_case(ctx(), {shape(7, 13, 5, ta, tb)}, config, seed++);
+      for (bool tb : {false, true}) check_case(ctx(), {matmul_op(7, 13, 5, ta, tb)}, config, seed++);
 }
 
 TEST_F(MatmulTest, ShapesThatAreNotMultiplesOfAnyTile) {
   std::uint32_t seed = 30;
   for (const rt::MatmulConfig* config : kEveryFamily) {
-    check_case(ctx(), {shape(33, 65, 17)}, config, seed++);
-    check_case(ctx(), {shape(129, 3, 257, true, false)}, config, seed++);
-    check_case(ctx(), {shape(61, 127, 67, false, true)}, config, seed++);
+    check_case(ctx(), {matmul_op(33, 65, 17)}, config, seed++);
+    check_case(ctx(), {matmul_op(129, 3, 257, true, false)}, config, seed++);
+    check_case(ctx(), {matmul_op(61, 127, 67, false, true)}, config, seed++);
   }
 }
 
 // The two benchmark shapes (M×K×N): W 128×128 times X 128×2000, and W 500×500 times X 500×128.
-TEST_F(MatmulTest, ConvShape128x128x2000) { check_case(ctx(), {shape(128, 128, 2000)}, nullptr, 50); }
-TEST_F(MatmulTest, ConvShape500x500x128) { check_case(ctx(), {shape(500, 500, 128)}, nullptr, 51); }
+TEST_F(MatmulTest, ConvShape128x128x2000) { check_case(ctx(), {matmul_op(128, 128, 2000)}, nullptr, 50); }
+TEST_F(MatmulTest, ConvShape500x500x128) { check_case(ctx(), {matmul_op(500, 500, 128)}, nullptr, 51); }
 TEST_F(MatmulTest, LargeShapesWithTheOtherVariant) {
-  check_case(ctx(), {shape(128, 128, 2000)}, &kSharedTiled, 52);
-  check_case(ctx(), {shape(500, 500, 128, true, false)}, &kSharedTiled, 53);
+  check_case(ctx(), {matmul_op(128, 128, 2000)}, &kSharedTiled, 52);
+  check_case(ctx(), {matmul_op(500, 500, 128, true, false)}, &kSharedTiled, 53);
 }
 
 // Conv backward shapes: dX = Wᵀ·dY, dW_b = dY_b·X_bᵀ, over a batch, in every family. Every
 // dimension is a multiple of 4, so the quad loads of both operands (and of C) are taken.
 TEST_F(MatmulTest, ConvBackwardTransposesBatched) {
-  rt::MatmulOp d_x = shape(32, 16, 200, true, false);  // W stored 16×32 (C_out×C_in)
+  rt::MatmulOp d_x = matmul_op(32, 16, 200, true, false);  // W stored 16×32 (C_out×C_in)
   d_x.batch = 3;
   d_x.batch_stride_a = 0;         // the same W for every sample
   d_x.batch_stride_b = 16 * 200;  // dY_b: C_out×N
-  rt::MatmulOp d_w = shape(16, 200, 32, false, true);  // dY_b (16×200) · X_bᵀ (X_b 32×200)
+  rt::MatmulOp d_w = matmul_op(16, 200, 32, false, true);  // dY_b (16×200) · X_bᵀ (X_b 32×200)
   d_w.batch = 3;
   d_w.batch_stride_a = 16 * 200;
   d_w.batch_stride_b = 32 * 200;
@@ -172,7 +163,7 @@ TEST_F(MatmulTest, ConvBackwardTransposesBatched) {
 }
 
 TEST_F(MatmulTest, BatchedConvForwardWithBias) {
-  rt::MatmulOp op = shape(24, 12, 101);
+  rt::MatmulOp op = matmul_op(24, 12, 101);
   op.batch = 4;
   op.batch_stride_b = 12 * 101;
   check_case(ctx(), {op, true}, nullptr, 70);
@@ -184,19 +175,19 @@ TEST_F(MatmulTest, BatchedConvForwardWithBias) {
 TEST_F(MatmulTest, AffineReluOperandBatchedWithBiasAndResidual) {
   std::uint32_t seed = 90;
   for (const rt::MatmulConfig* config : kEveryFamily) {
-    rt::MatmulOp op = shape(24, 13, 101);
+    rt::MatmulOp op = matmul_op(24, 13, 101);
     op.batch = 3;
     op.batch_stride_b = 13 * 101;
     check_case(ctx(), {op, true, true}, config, seed++);
     op.beta = 1.0f;
     check_case(ctx(), {op, true, true}, config, seed++);
   }
-  rt::MatmulOp wide = shape(128, 128, 2000);
+  rt::MatmulOp wide = matmul_op(128, 128, 2000);
   check_case(ctx(), {wide, true, true}, nullptr, seed++);
 }
 
 TEST_F(MatmulTest, BetaAccumulatesLeadingDimensionsAndOffsets) {
-  rt::MatmulOp op = shape(9, 11, 13);
+  rt::MatmulOp op = matmul_op(9, 11, 13);
   op.beta = 1.0f;  // gradient accumulation: C += A·B
   op.lda = 15;
   op.ldb = 14;
@@ -227,7 +218,7 @@ TEST_F(MatmulTest, OperandTooSmallForItsShapeIsAnError) {
   rt::Buffer a = ctx().allocate_array<float>(10), b = ctx().allocate_array<float>(10);
   rt::Buffer c = ctx().allocate_array<float>(10);
   rt::Graph g(ctx());
-  EXPECT_THROW(rt::record_matmul(g, shape(4, 4, 4), rt::whole(a), rt::whole(b), rt::whole(c)), oanet::Error);
+  EXPECT_THROW(rt::record_matmul(g, matmul_op(4, 4, 4), rt::whole(a), rt::whole(b), rt::whole(c)), oanet::Error);
 }
 
 }  // namespace

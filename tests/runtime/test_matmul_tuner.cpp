@@ -23,16 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-rt::MatmulOp product(std::uint32_t m, std::uint32_t k, std::uint32_t n, bool ta, bool tb) {
-  rt::MatmulOp op;
-  op.m = m;
-  op.k = k;
-  op.n = n;
-  op.transpose_a = ta;
-  op.transpose_b = tb;
-  return op;
-}
-
 std::string read_text(const fs::path& path) {
   std::ifstream in(path);
   std::stringstream text;
@@ -75,8 +65,8 @@ class MatmulTuner : public VulkanTest {
               ("oanet_tuner_" + std::to_string(getpid()) + "_" +
                ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(folder_);
-    options_.shapes = {product(16, 24, 32, false, false), product(16, 24, 32, true, false),
-                       product(16, 32, 24, false, true)};
+    options_.shapes = {rt::matmul_op(16, 24, 32, false, false), rt::matmul_op(16, 24, 32, true, false),
+                       rt::matmul_op(16, 32, 24, false, true)};
     options_.candidates = {{8, 1, 4, 4, 0}, {16, 16, 2, 2, 8}};
     options_.repeats = 2;
     options_.budget_seconds = 1e9;  // every round, however loaded the machine

@@ -91,17 +91,6 @@ rt::MatmulConfig other_variant(const rt::MatmulConfig& chosen, const rt::DeviceI
   return chosen.bk == 0 ? rt::shared_tiled_config(device) : rt::register_blocked_config(device);
 }
 
-rt::MatmulOp product(std::uint32_t m, std::uint32_t k, std::uint32_t n, bool ta = false,
-                     bool tb = false) {
-  rt::MatmulOp op;
-  op.m = m;
-  op.k = k;
-  op.n = n;
-  op.transpose_a = ta;
-  op.transpose_b = tb;
-  return op;
-}
-
 // One row per kernel variant: the conv shape W (128×128) · X (128×2000) and its backward products.
 struct VariantRow {
   const char* name;
@@ -111,22 +100,22 @@ struct VariantRow {
 };
 
 std::vector<VariantRow> variant_rows() {
-  rt::MatmulOp compensated = product(128, 128, 2000);
+  rt::MatmulOp compensated = rt::matmul_op(128, 128, 2000);
   compensated.compensated = true;
-  return {{"matmul (A*B)", product(128, 128, 2000)},
-          {"matmul_bias", product(128, 128, 2000), true},
-          {"matmul_bias_affine_relu", product(128, 128, 2000), true, true},
+  return {{"matmul (A*B)", rt::matmul_op(128, 128, 2000)},
+          {"matmul_bias", rt::matmul_op(128, 128, 2000), true},
+          {"matmul_bias_affine_relu", rt::matmul_op(128, 128, 2000), true, true},
           {"matmul_compensated", compensated},
           {"matmul_compensated_bias", compensated, true},
           {"matmul_compensated_divided", compensated, false, false, true},
-          {"matmul At*B (dX = Wt*dY)", product(128, 128, 2000, true, false)},
-          {"matmul A*Bt (dW = dY*Xt)", product(128, 2000, 128, false, true)}};
+          {"matmul At*B (dX = Wt*dY)", rt::matmul_op(128, 128, 2000, true, false)},
+          {"matmul A*Bt (dW = dY*Xt)", rt::matmul_op(128, 2000, 128, false, true)}};
 }
 
 // The products the tuner measures: both benchmark shapes and the backward products.
 std::vector<rt::MatmulOp> tuning_shapes() {
-  return {product(128, 128, 2000), product(500, 500, 128), product(128, 128, 2000, true, false),
-          product(128, 2000, 128, false, true)};
+  return {rt::matmul_op(128, 128, 2000), rt::matmul_op(500, 500, 128), rt::matmul_op(128, 128, 2000, true, false),
+          rt::matmul_op(128, 2000, 128, false, true)};
 }
 
 // Median GFLOP/s (wall clock) of |row|'s variant with |config|.
