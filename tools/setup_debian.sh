@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Installs every Debian package the project uses, only those that are missing. Run as root on
 # Debian 12 (bookworm); a no-op when everything is there.
+# OANET_SKIP_MESA=1 leaves out mesa-vulkan-drivers, for a machine whose Vulkan driver is not Mesa's
+# (NVIDIA's, AMDVLK): tools/gpu_check.sh sets it there, where Mesa would only add lavapipe.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
-  libvulkan-dev mesa-vulkan-drivers vulkan-tools vulkan-validationlayers glslang-tools
+  libvulkan-dev vulkan-tools vulkan-validationlayers glslang-tools
   libeigen3-dev libopencv-dev libhdf5-dev hdf5-tools
   googletest libgtest-dev libcli11-dev nlohmann-json3-dev
 )
+[ "${OANET_SKIP_MESA:-0}" = 1 ] || packages+=(mesa-vulkan-drivers)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -24,7 +27,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 # Vulkan: without a GPU driver, Mesa's lavapipe (mesa-vulkan-drivers) is the device; the suite runs
 # under VK_LAYER_KHRONOS_validation (vulkan-validationlayers). Say so when either is absent.
-[ -e /usr/share/vulkan/icd.d/lvp_icd.x86_64.json ] || ls /usr/share/vulkan/icd.d/*.json >/dev/null 2>&1 ||
-  echo "setup: no Vulkan driver found (install mesa-vulkan-drivers)" >&2
+compgen -G "/usr/share/vulkan/icd.d/*.json" >/dev/null || compgen -G "/etc/vulkan/icd.d/*.json" >/dev/null ||
+  echo "setup: no Vulkan driver found (install mesa-vulkan-drivers, or the GPU vendor's driver)" >&2
 [ -e /usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json ] ||
   echo "setup: VK_LAYER_KHRONOS_validation not found; tests will run without validation" >&2
