@@ -57,6 +57,7 @@ step() {
 
 # The machine: OS, CPU, compiler, the Vulkan and NVIDIA views of the GPU, the commit.
 describe_machine() {
+  echo "GPU_CHECK_QUICK=${GPU_CHECK_QUICK:-0}"
   cat /etc/os-release
   uname -a
   nproc
@@ -94,12 +95,12 @@ echo "gpu_check: writing everything to $out"
 step machine 30 machine.txt bash -c describe_machine
 if command -v nvidia-smi >/dev/null; then step nvidia-smi 30 nvidia-smi.txt nvidia-smi; fi
 vendor_driver_only && export OANET_SKIP_MESA=1
-step setup 150 setup.log bash -c install_missing
+step setup 210 setup.log bash -c install_missing  # a fresh machine spends most of its time here
 if command -v vulkaninfo >/dev/null; then
   step vulkaninfo 30 vulkaninfo.txt vulkaninfo --summary
 fi
 step configure 60 configure.log cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
-step build 240 build.log cmake --build "$build" -j"$jobs"
+step build 210 build.log cmake --build "$build" -j"$jobs"
 step devices 30 devices.txt "$build/oanet" devices
 step ctest-vulkan 180 ctest.log ctest --test-dir "$build" -L vulkan "${ctest_args[@]}" \
   --output-on-failure -j"$jobs" --output-junit "$out/ctest.xml"
