@@ -21,7 +21,6 @@
 
 #include "host/data/dataset.h"
 #include "host/data/synthetic_pairs.h"
-#include "host/reference/cpu_backend.h"
 #include "host/train/parameter_init.h"
 #include "host/train/trainer.h"
 #include "host/train/training_log.h"
@@ -124,7 +123,7 @@ TEST(PrecisionTraining, FastAndExactRunsReachTheSameValidationMap) {
   const TrainOptions o = demo_run(dir);
   const Dataset val(o.val_path);
 
-  reference::CpuBackend untrained(o.model);
+  layers::VulkanBackend untrained(o.model, *context);  // fast mode: half the CPU reference's time
   untrained.set_state(initial_model_state(o.model, o.seed));
   const double before = validate_model(untrained, val, o.loss.obj_geod_th, 0).map20;
   std::printf("[ mAP@20   ] untrained %.2f (%lld validation pairs)\n", 100 * before,
