@@ -239,6 +239,9 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
 };
 
 // Kernels: matmul, matmul_bias, conv_backward_bias, batch_sum_forward (weight gradient over B).
+// In the fast mode (every case runs in both): norm_affine_forward, matmul_bias_affine_relu and, in
+// backward, norm_relu_affine_forward, against the double reference on N = 37 and 70 points, no
+// multiple of any workgroup size.
 TEST_P(LayerTest, PointCnIdentityAndConvShortcut) {
   const std::uint32_t B = shape_.batch, N = shape_.points, C = 12;
   for (const std::string name : {"weights_init.l1_1.0", "weights_iter.0.l1_2.0"}) {
