@@ -1,11 +1,20 @@
 #include "host/train/train_options.h"
 
+#include <cmath>
+
 #include "host/core/error.h"
 
 namespace oanet {
 
 void TrainOptions::validate() const {
-  OANET_CHECK(!train_path.empty(), "the training data path (--data) is empty");
+  OANET_CHECK(!train_sets.empty(), "no training data: give --data");
+  OANET_CHECK(train_sets.size() <= kMaxTrainFiles, train_sets.size(), " --data files; at most ",
+              kMaxTrainFiles, " are supported");
+  for (const DataSource& source : train_sets) {
+    OANET_CHECK(!source.path.empty(), "a training data path (--data) is empty");
+    OANET_CHECK(std::isfinite(source.weight) && source.weight > 0, "--data ", source.path,
+                ": the weight must be positive, got ", source.weight);
+  }
   OANET_CHECK(!val_path.empty(), "the validation data path (--val) is empty");
   OANET_CHECK(!out_dir.empty(), "the output folder (--out) is empty");
   model.validate();
@@ -20,7 +29,9 @@ void TrainOptions::validate() const {
   OANET_CHECK(val_max_pairs >= 0, "val_max_pairs must be >= 0 (0 = all), got ", val_max_pairs);
   OANET_CHECK(compare_every >= 0, "--compare-cpu must be >= 0 (0 = off), got ", compare_every);
   OANET_CHECK(compare_tolerance > 0, "--compare-tol must be positive, got ", compare_tolerance);
-  OANET_CHECK(adam.lr > 0, "train_lr must be positive, got ", adam.lr);
+  OANET_CHECK(std::isfinite(adam.lr) && adam.lr > 0, "train_lr must be positive and finite, got ",
+              adam.lr);
+  lr.validate(adam.lr);
   OANET_CHECK(loss.obj_geod_th > 0, "obj_geod_th must be positive, got ", loss.obj_geod_th);
   OANET_CHECK(loss.geo_loss_margin > 0, "geo_loss_margin must be positive, got ",
               loss.geo_loss_margin);

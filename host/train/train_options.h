@@ -3,22 +3,31 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "host/core/config.h"
 #include "host/core/model_api.h"
+#include "host/data/data_mixture.h"
 #include "host/data/dataset.h"
+#include "host/train/lr_schedule.h"
+#include "host/train/model_selection.h"
 
 namespace oanet {
 
 struct TrainOptions {
-  std::string train_path;  // dump layout (oanet synth / oanet dump / the published dumps)
+  // Dump layout (oanet synth / oanet dump / the published dumps); several files are drawn from
+  // by weight (data_mixture.h).
+  std::vector<DataSource> train_sets;
   std::string val_path;
+  std::string init_path;   // --init: start from this checkpoint's weights (fresh Adam and order)
   std::string out_dir;     // checkpoints, training_log.csv, training_curves.png
 
   ModelConfig model;
   LossConfig loss;
-  AdamConfig adam;  // train_lr → adam.lr
+  AdamConfig adam;  // train_lr → adam.lr, the base rate of |lr|
+  LrSchedule lr;
   DataOptions data;
+  Selection select = kDefaultSelection;  // the validation metric that picks checkpoint_best.h5
 
   std::int64_t batch_size = 32;        // train_batch_size
   std::int64_t iterations = 500000;    // train_iter: steps 0 … iterations−1

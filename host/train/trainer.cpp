@@ -29,6 +29,41 @@ bool due(std::int64_t steps_done, std::int64_t interval, std::int64_t iterations
   return steps_done % interval == 0 || steps_done == iterations;
 }
 
+std::vector<Dataset> open_train_sets(const TrainOptions& options) {
+  options.validate();
+  std::vector<Dataset> sets;
+  for (const DataSource& source : options.train_sets) sets.emplace_back(source.path, options.data);
+  return sets;
+}
+
+std::vector<std::int64_t> sizes_of(const std::vector<Dataset>& sets) {
+  std::vector<std::int64_t> sizes;
+  for (const Dataset& set : sets) sizes.push_back(set.size());
+  return sizes;
+}
+
+std::vector<double> weights_of(const std::vector<DataSource>& sources) {
+  std::vector<double> weights;
+  for (const DataSource& source : sources) weights.push_back(source.weight);
+  return weights;
+}
+
+// --init: the model of |path| must be the one these options train.
+void check_init_compatible(const ModelConfig& ours, const ModelConfig& theirs,
+                           const std::string& path) {
+  const auto same = [&](const char* option, std::int64_t a, std::int64_t b) {
+    OANET_CHECK(a == b, "--init ", path, ": its ", option, " is ", b, " but this run has ", a,
+                "; pass --", option, " ", b, " to start from it");
+  };
+  same("net_channels", ours.net_channels, theirs.net_channels);
+  same("clusters", ours.clusters, theirs.clusters);
+  same("net_depth", ours.net_depth, theirs.net_depth);
+  same("iter_num", ours.iter_num, theirs.iter_num);
+  OANET_CHECK(ours.side_channels == theirs.side_channels, "--init ", path, ": it was trained with ",
+              theirs.side_channels, " side channels but this run has ", ours.side_channels,
+              "; set --use_ratio / --use_mutual (2 = side channel) as that run did");
+}
+
 }  // namespace
 
 std::string last_checkpoint_path(const std::string& out_dir) {
@@ -40,26 +75,34 @@ std::string best_checkpoint_path(const std::string& out_dir) {
 
 Trainer::Trainer(TrainOptions options, std::unique_ptr<ModelBackend> backend,
                  std::unique_ptr<ModelBackend> reference)
-    : options_((options.validate(), std::move(options))),
+    : options_(std::move(options)),
       backend_(std::move(backend)),
       reference_(std::move(reference)),
-      train_data_(options_.train_path, options_.data),
+      train_sets_(open_train_sets(options_)),
       val_data_(options_.val_path, options_.data),
-      sampler_(train_data_.size(), options_.seed) {
+      sampler_(sizes_of(train_sets_), weights_of(options_.train_sets), options_.seed) {
   OANET_CHECK(backend_, "no backend to train on");
   OANET_CHECK(options_.compare_every == 0 || reference_,
               "--compare-cpu needs a CPU reference backend");
   OANET_CHECK(val_data_.size() > 0, "the validation set ", options_.val_path, " has no pairs");
-  OANET_CHECK(train_data_.side_channels() == options_.model.side_channels,
-              "internal: data and model side channels differ");
+  for (const Dataset& set : train_sets_)
+    OANET_CHECK(set.side_channels() == options_.model.side_channels,
+                "internal: data and model side channels differ");
 }
 
 void Trainer::set_observer(std::function<void(const TrainingProgress&)> observer) {
   observer_ = std::move(observer);
 }
 
+ModelState<float> Trainer::initial_state() const {
+  if (options_.init_path.empty()) return initial_model_state(options_.model, options_.seed);
+  const Checkpoint checkpoint = load_checkpoint(options_.init_path);
+  check_init_compatible(options_.model, checkpoint.config, options_.init_path);
+  return checkpoint.state;
+}
+
 void Trainer::start_fresh() {
-  const ModelState<float> initial = initial_model_state(options_.model, options_.seed);
+  const ModelState<float> initial = initial_state();
   backend_->set_state(initial);
   AdamState adam;
   adam.m.assign(initial.parameters.size(), 0.0f);
@@ -77,7 +120,7 @@ void Trainer::resume_from_checkpoint() {
               " does not exist; run without --resume to start training in ", options_.out_dir);
   const Checkpoint checkpoint = load_checkpoint(path);
   const TrainingState state = get_training_state(checkpoint, path);
-  check_resume_compatible(options_, checkpoint, state, path);
+  check_resume_compatible(options_, sizes_of(train_sets_), checkpoint, state, path);
   backend_->set_state(checkpoint.state);
   backend_->set_adam_state(checkpoint.adam);
   sampler_.restore(state.sampler);
@@ -94,7 +137,10 @@ void Trainer::write_checkpoint(const std::string& path) const {
   checkpoint.adam = backend_->adam_state();
   checkpoint.global_step = step_;
   TrainingState state;
+  state.seed = options_.seed;
   state.sampler = sampler_.state();
+  state.train_sets = options_.train_sets;
+  state.train_sizes = sizes_of(train_sets_);
   state.skipped = skipped_;
   state.best_score = best_score_;
   state.best_step = best_step_;
@@ -106,24 +152,28 @@ void Trainer::write_checkpoint(const std::string& path) const {
 }
 
 Batch Trainer::next_batch() {
-  const SampledBatch sampled = sampler_.next(options_.batch_size);
+  const MixtureBatch sampled = sampler_.next(options_.batch_size);
   std::vector<Sample> samples;
-  samples.reserve(sampled.indices.size());
-  for (std::int64_t index : sampled.indices) samples.push_back(train_data_.pair(index));
+  samples.reserve(sampled.pairs.size());
+  for (const MixtureIndex& p : sampled.pairs)
+    samples.push_back(train_sets_[static_cast<std::size_t>(p.source)].pair(p.index));
   return make_batch(samples, sampled.crop_seed);
 }
 
 ValidationResult Trainer::validate() {
-  return validate_model(*backend_, val_data_, options_.loss.obj_geod_th, options_.val_max_pairs);
+  return validate_model(*backend_, val_data_, options_.loss.obj_geod_th, options_.val_max_pairs,
+                        needs_ransac(options_.select));
 }
 
 StepReport Trainer::train_on(const Batch& batch) {
   StepReport report;
   last_comparison_.reset();
+  AdamConfig adam = options_.adam;
+  adam.lr = options_.lr.rate(options_.adam.lr, step_, options_.iterations);
   const bool compare = options_.compare_every > 0 && step_ % options_.compare_every == 0;
   if (compare) {
     const ComparisonResult result = compare_training_step(
-        *backend_, *reference_, batch, step_, options_.loss, options_.adam, report);
+        *backend_, *reference_, batch, step_, options_.loss, adam, report);
     if (compare_log_) compare_log_->append(result, options_.compare_tolerance);
     if (!(result.checked_error() <= options_.compare_tolerance))
       throw ComparisonFailure(describe_comparison(result, backend_->name(), reference_->name()) +
@@ -132,7 +182,7 @@ StepReport Trainer::train_on(const Batch& batch) {
                                              " (--compare-tol); see docs/training.md"));
     last_comparison_ = result;
   } else {
-    report = backend_->train_step(batch, step_, options_.loss, options_.adam);
+    report = backend_->train_step(batch, step_, options_.loss, adam);
   }
   if (report.skipped) ++skipped_;
   ++step_;
@@ -179,8 +229,9 @@ TrainingSummary Trainer::run() {
     if (due(step_, options_.val_interval, options_.iterations)) {
       row.validation = validate();
       progress.validation = row.validation;
-      if (row.validation->map20 > best_score_) {
-        best_score_ = row.validation->map20;
+      const double score = selection_score(*row.validation, options_.select);
+      if (improves(score, best_score_)) {
+        best_score_ = score;
         best_step_ = step_;
         write_checkpoint(summary.best_checkpoint);
       }

@@ -5,7 +5,7 @@
 //
 // Files in options.out_dir:
 //   checkpoint_last.h5   every save_intv steps and at the end; --resume continues from it
-//   checkpoint_best.h5   whenever the validation score (mAP@20 proxy) improves
+//   checkpoint_best.h5   whenever the --select validation score is at least the best so far
 //   training_log.csv     one row per step (training_log.h)
 //   training_curves.png  rewritten with every checkpoint
 //   compare_cpu.csv      with --compare-cpu
@@ -22,7 +22,7 @@
 
 #include "host/core/model_api.h"
 #include "host/data/dataset.h"
-#include "host/data/epoch_sampler.h"
+#include "host/data/data_mixture.h"
 #include "host/train/backend_comparison.h"
 #include "host/train/compare_log.h"
 #include "host/train/train_options.h"
@@ -49,7 +49,7 @@ struct TrainingSummary {
   std::int64_t first_step = 0;  // 0, or the resumed step
   std::int64_t steps_run = 0;
   std::int64_t skipped = 0;     // NaN-guard skips over the whole run (resumed part included)
-  double best_score = 0;        // best validation mAP@20 proxy
+  double best_score = 0;        // best validation score of options.select
   std::int64_t best_step = -1;  // steps trained when it was reached
   double seconds = 0;
   std::string last_checkpoint, best_checkpoint, log_path, plot_path, compare_path;
@@ -64,7 +64,8 @@ class Trainer {
 
   void set_observer(std::function<void(const TrainingProgress&)> observer);
 
-  // Trains to options.iterations, from scratch or (options.resume) from checkpoint_last.h5.
+  // Trains to options.iterations, from scratch (from options.init_path's weights when given) or
+  // (options.resume) from checkpoint_last.h5.
   TrainingSummary run();
 
   // One guarded step on an explicit batch at the current step: the unit run() repeats. Counts a
@@ -72,11 +73,13 @@ class Trainer {
   StepReport train_on(const Batch& batch);
 
   ModelBackend& backend() { return *backend_; }
+  const TrainOptions& options() const { return options_; }
   std::int64_t step() const { return step_; }
   std::int64_t skipped() const { return skipped_; }
 
  private:
   void start_fresh();
+  ModelState<float> initial_state() const;
   void resume_from_checkpoint();
   void write_checkpoint(const std::string& path) const;
   Batch next_batch();
@@ -86,9 +89,9 @@ class Trainer {
   std::unique_ptr<ModelBackend> backend_;
   std::unique_ptr<ModelBackend> reference_;
   std::function<void(const TrainingProgress&)> observer_;
-  Dataset train_data_;
+  std::vector<Dataset> train_sets_;
   Dataset val_data_;
-  EpochSampler sampler_;
+  MixtureSampler sampler_;
   std::int64_t step_ = 0;
   std::int64_t skipped_ = 0;
   double best_score_ = -1;  // below any score: the first validation always saves a best

@@ -18,7 +18,12 @@ std::int64_t integer(const Checkpoint& c, const std::string& key, const std::str
   return static_cast<std::int64_t>(number(c, key, path));
 }
 
-void check_same(const char* option, double ours, double theirs, const std::string& path) {
+// Keys of training file |i|: file 0 keeps the names of single-file checkpoints.
+std::string file_key(const char* name, std::size_t i) {
+  return i == 0 ? std::string(name) : std::string(name) + "_" + std::to_string(i);
+}
+
+void check_same(const std::string& option, double ours, double theirs, const std::string& path) {
   OANET_CHECK(ours == theirs, "--resume: ", option, " is ", ours, " but the run in ", path,
               " used ", theirs, "; give the same value to continue that run");
 }
@@ -28,9 +33,18 @@ void check_same(const char* option, double ours, double theirs, const std::strin
 void put_training_state(const TrainingState& state, Checkpoint& checkpoint) {
   auto& numbers = checkpoint.metadata.numbers;
   // 64-bit seeds do not fit a double exactly: stored as text.
-  checkpoint.metadata.text["train_seed"] = std::to_string(state.sampler.seed);
-  numbers["sampler_epoch"] = static_cast<double>(state.sampler.epoch);
-  numbers["sampler_position"] = static_cast<double>(state.sampler.position);
+  checkpoint.metadata.text["train_seed"] = std::to_string(state.seed);
+  for (std::size_t i = 0; i < state.sampler.sources.size(); ++i) {
+    numbers[file_key("sampler_epoch", i)] = static_cast<double>(state.sampler.sources[i].epoch);
+    numbers[file_key("sampler_position", i)] =
+        static_cast<double>(state.sampler.sources[i].position);
+  }
+  numbers["sampler_draws"] = static_cast<double>(state.sampler.draws);
+  numbers["train_files"] = static_cast<double>(state.sampler.sources.size());
+  for (std::size_t i = 0; i < state.train_sets.size(); ++i)
+    numbers[file_key("train_weight", i)] = state.train_sets[i].weight;
+  for (std::size_t i = 0; i < state.train_sizes.size(); ++i)
+    numbers[file_key("train_pairs", i)] = static_cast<double>(state.train_sizes[i]);
   numbers["skipped_steps"] = static_cast<double>(state.skipped);
   numbers["best_acc"] = state.best_score;
   numbers["best_step"] = static_cast<double>(state.best_step);
@@ -46,9 +60,22 @@ TrainingState get_training_state(const Checkpoint& checkpoint, const std::string
   OANET_CHECK(seed != checkpoint.metadata.text.end(), path,
               ": metadata 'train_seed' is missing; only checkpoints written by `oanet train` "
               "can be resumed");
-  state.sampler.seed = std::strtoull(seed->second.c_str(), nullptr, 10);
-  state.sampler.epoch = integer(checkpoint, "sampler_epoch", path);
-  state.sampler.position = integer(checkpoint, "sampler_position", path);
+  state.seed = std::strtoull(seed->second.c_str(), nullptr, 10);
+  // Checkpoints of single-file runs before mixtures existed have no train_files or draws.
+  const auto& numbers = checkpoint.metadata.numbers;
+  const std::size_t files =
+      numbers.count("train_files") ? static_cast<std::size_t>(integer(checkpoint, "train_files", path))
+                                   : 1;
+  OANET_CHECK(files >= 1 && files <= kMaxTrainFiles, path, ": metadata 'train_files' is ", files,
+              ", expected 1 to ", kMaxTrainFiles);
+  for (std::size_t i = 0; i < files; ++i) {
+    state.sampler.sources.push_back({integer(checkpoint, file_key("sampler_epoch", i), path),
+                                     integer(checkpoint, file_key("sampler_position", i), path)});
+    const std::string weight = file_key("train_weight", i), pairs = file_key("train_pairs", i);
+    if (numbers.count(weight)) state.train_sets.push_back({"", number(checkpoint, weight, path)});
+    if (numbers.count(pairs)) state.train_sizes.push_back(integer(checkpoint, pairs, path));
+  }
+  state.sampler.draws = numbers.count("sampler_draws") ? integer(checkpoint, "sampler_draws", path) : 0;
   state.skipped = integer(checkpoint, "skipped_steps", path);
   state.best_score = number(checkpoint, "best_acc", path);
   state.best_step = integer(checkpoint, "best_step", path);
@@ -59,8 +86,10 @@ TrainingState get_training_state(const Checkpoint& checkpoint, const std::string
   return state;
 }
 
-void check_resume_compatible(const TrainOptions& options, const Checkpoint& checkpoint,
-                             const TrainingState& state, const std::string& path) {
+void check_resume_compatible(const TrainOptions& options,
+                             const std::vector<std::int64_t>& train_sizes,
+                             const Checkpoint& checkpoint, const TrainingState& state,
+                             const std::string& path) {
   const ModelConfig& a = options.model;
   const ModelConfig& b = checkpoint.config;
   check_same("net_channels", a.net_channels, b.net_channels, path);
@@ -68,14 +97,23 @@ void check_resume_compatible(const TrainOptions& options, const Checkpoint& chec
   check_same("net_depth", a.net_depth, b.net_depth, path);
   check_same("iter_num", a.iter_num, b.iter_num, path);
   check_same("side channels", a.side_channels, b.side_channels, path);
-  OANET_CHECK(options.seed == state.sampler.seed, "--resume: seed is ", options.seed,
-              " but the run in ", path, " used ", state.sampler.seed,
+  OANET_CHECK(options.seed == state.seed, "--resume: seed is ", options.seed,
+              " but the run in ", path, " used ", state.seed,
               "; give the same value to continue that run");
   check_same("train_batch_size", static_cast<double>(options.batch_size),
              static_cast<double>(state.batch_size), path);
   check_same("use_ratio", options.data.use_ratio, state.data.use_ratio, path);
   check_same("use_mutual", options.data.use_mutual, state.data.use_mutual, path);
   check_same("ratio_threshold", options.data.ratio_threshold, state.data.ratio_threshold, path);
+  check_same("the number of --data files", static_cast<double>(options.train_sets.size()),
+             static_cast<double>(state.sampler.sources.size()), path);
+  for (std::size_t i = 0; i < state.train_sets.size(); ++i)
+    check_same("the weight of --data " + options.train_sets[i].path,
+               options.train_sets[i].weight, state.train_sets[i].weight, path);
+  for (std::size_t i = 0; i < state.train_sizes.size(); ++i)
+    check_same("the pair count of --data " + options.train_sets[i].path,
+               static_cast<double>(train_sizes[i]), static_cast<double>(state.train_sizes[i]),
+               path);
 }
 
 }  // namespace oanet

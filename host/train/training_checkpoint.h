@@ -6,18 +6,21 @@
 #include <string>
 
 #include "host/core/checkpoint.h"
-#include "host/data/epoch_sampler.h"
+#include "host/data/data_mixture.h"
 #include "host/train/train_options.h"
 
 namespace oanet {
 
 struct TrainingState {
-  SamplerState sampler;       // sampler.seed is the run's seed
+  std::uint64_t seed = 0;     // the run's --seed
+  MixtureState sampler;       // where the data order stands, per training file
   std::int64_t skipped = 0;   // NaN-guard skips so far
   double best_score = -1;     // best validation mAP@20 proxy (-1: none yet)
   std::int64_t best_step = -1;
   std::int64_t batch_size = 0;
   DataOptions data;
+  std::vector<DataSource> train_sets;  // weights as given; paths are not compared on resume
+  std::vector<std::int64_t> train_sizes;  // pairs per training file (empty: not recorded)
 };
 
 // Adds |state| to |checkpoint|'s metadata (published key "best_acc" for the best score).
@@ -27,8 +30,12 @@ void put_training_state(const TrainingState& state, Checkpoint& checkpoint);
 TrainingState get_training_state(const Checkpoint& checkpoint, const std::string& path);
 
 // Throws oanet::Error naming the option when |options| cannot continue the run of |checkpoint|
-// (different model, seed, batch size or data options: the data order would not be the same).
-void check_resume_compatible(const TrainOptions& options, const Checkpoint& checkpoint,
-                             const TrainingState& state, const std::string& path);
+// (different model, seed, batch size, data options, or training files of other sizes or weights:
+// the data order would not be the same). |train_sizes| are the pairs of options.train_sets.
+
+void check_resume_compatible(const TrainOptions& options,
+                             const std::vector<std::int64_t>& train_sizes,
+                             const Checkpoint& checkpoint, const TrainingState& state,
+                             const std::string& path);
 
 }  // namespace oanet

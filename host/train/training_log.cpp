@@ -12,9 +12,12 @@ namespace oanet {
 namespace {
 
 constexpr const char* kStageColumns[] = {"classif", "geo", "l2", "precision", "recall"};
-constexpr const char* kValidationColumns[] = {"val_map20",     "val_map5",   "val_map10",
-                                              "val_precision", "val_recall", "val_f"};
-constexpr int kValidationFields = 6;
+constexpr const char* kValidationColumns[] = {
+    "val_map20", "val_map5",          "val_map10",         "val_precision",
+    "val_recall", "val_f",            "val_map5_ransac",   "val_map10_ransac",
+    "val_map20_ransac"};
+constexpr int kValidationFields = 9;
+constexpr int kRansacFields = 3;  // the last ones: empty when the validation ran without RANSAC
 
 std::string number(double value) {
   char buffer[32];
@@ -32,6 +35,11 @@ std::string format_row(const LogRow& row) {
   if (const auto& v = row.validation) {
     for (double x : {v->map20, v->map5, v->map10, v->precision, v->recall, v->f_score})
       out << ',' << number(x);
+    if (v->with_ransac) {
+      for (double x : {v->map5_ransac, v->map10_ransac, v->map20_ransac}) out << ',' << number(x);
+    } else {
+      for (int i = 0; i < kRansacFields; ++i) out << ',';
+    }
   } else {
     for (int i = 0; i < kValidationFields; ++i) out << ',';
   }
@@ -79,6 +87,11 @@ LogRow parse_row(const std::string& line, int stages, const std::string& where) 
     ValidationResult v;
     for (double* x : {&v.map20, &v.map5, &v.map10, &v.precision, &v.recall, &v.f_score})
       *x = parse_number(f[k++], where);
+    if (!f[k].empty()) {
+      v.with_ransac = true;
+      for (double* x : {&v.map5_ransac, &v.map10_ransac, &v.map20_ransac})
+        *x = parse_number(f[k++], where);
+    }
     row.validation = v;
   }
   return row;

@@ -13,10 +13,9 @@
 namespace oanet {
 namespace {
 
-// max(err_R, err_t) in degrees of the network's E without RANSAC, as the protocol measures it.
-double network_pose_error_deg(const Sample& pair, const PairPrediction& prediction) {
-  const std::vector<double> xs(pair.xs.begin(), pair.xs.end());  // N×4, float64 as published
-  const PoseEstimate estimate = pose_from_network_essential(xs, prediction.logits, prediction.e);
+// max(err_R, err_t) in degrees of |estimate| against the pair's ground truth (a failed estimate
+// counts as the protocol's (π, π/2)).
+double pose_error_deg(const Sample& pair, const PoseEstimate& estimate) {
   PoseError error = failed_pose_error();
   if (estimate.ok) {
     std::array<double, 9> R_gt{};
@@ -26,6 +25,10 @@ double network_pose_error_deg(const Sample& pair, const PairPrediction& predicti
     error = pose_error(R_gt, t_gt, estimate.R, estimate.t);
   }
   return std::max(error.rotation, error.translation) * 180.0 / std::numbers::pi;
+}
+
+std::vector<double> points_of(const Sample& pair) {
+  return std::vector<double>(pair.xs.begin(), pair.xs.end());  // N×4, float64 as published
 }
 
 }  // namespace
@@ -42,14 +45,19 @@ PairPrediction predict_pair(ModelBackend& backend, const Sample& pair) {
 }
 
 ValidationResult validate_model(ModelBackend& backend, const Dataset& data, double geod_th,
-                                std::int64_t max_pairs) {
+                                std::int64_t max_pairs, bool with_ransac) {
   const std::int64_t pairs = max_pairs > 0 ? std::min(max_pairs, data.size()) : data.size();
-  std::vector<double> errors_deg;
+  std::vector<double> errors_deg, ransac_errors_deg;
   ValidationResult result;
   for (std::int64_t i = 0; i < pairs; ++i) {
     const Sample pair = data.pair(i);
     const PairPrediction prediction = predict_pair(backend, pair);
-    errors_deg.push_back(network_pose_error_deg(pair, prediction));
+    const std::vector<double> xs = points_of(pair);
+    errors_deg.push_back(
+        pose_error_deg(pair, pose_from_network_essential(xs, prediction.logits, prediction.e)));
+    if (with_ransac)
+      ransac_errors_deg.push_back(
+          pose_error_deg(pair, pose_from_ransac_on_inliers(xs, prediction.logits)));
     const Classification c = classify_pair(prediction.logits, pair.ys, geod_th);
     result.precision += c.precision;
     result.recall += c.recall;
@@ -60,6 +68,13 @@ ValidationResult validate_model(ModelBackend& backend, const Dataset& data, doub
   result.map5 = accuracy.map5;
   result.map10 = accuracy.map10;
   result.map20 = accuracy.map20;
+  if (with_ransac) {
+    const PoseAccuracy ransac = pose_accuracy(ransac_errors_deg);
+    result.with_ransac = true;
+    result.map5_ransac = ransac.map5;
+    result.map10_ransac = ransac.map10;
+    result.map20_ransac = ransac.map20;
+  }
   if (pairs > 0) {
     result.precision /= static_cast<double>(pairs);
     result.recall /= static_cast<double>(pairs);

@@ -26,6 +26,10 @@ CliResult run_cli(const std::string& arguments) {
   return run(std::string(OANET_CLI_PATH) + " " + arguments + " 2>&1");
 }
 
+CliResult run_cli_with_env(const std::string& environment, const std::string& arguments) {
+  return run(environment + " " + std::string(OANET_CLI_PATH) + " " + arguments + " 2>&1");
+}
+
 CliResult run_cli_stdout(const std::string& arguments) {
   return run(std::string(OANET_CLI_PATH) + " " + arguments);
 }

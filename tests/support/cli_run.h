@@ -16,4 +16,7 @@ CliResult run_cli(const std::string& arguments);
 // the test's stderr.
 CliResult run_cli_stdout(const std::string& arguments);
 
+// run_cli with shell variable assignments in front (|environment|: "NAME=value …", may be empty).
+CliResult run_cli_with_env(const std::string& environment, const std::string& arguments);
+
 }  // namespace oanet::test

@@ -27,7 +27,7 @@ namespace {
 
 pid_t spawn_train(const TrainOptions& o, bool resume) {
   std::vector<std::string> args = {OANET_CLI_PATH, "train", "--device", "cpu",
-                                   "--data", o.train_path, "--val", o.val_path,
+                                   "--data", o.train_sets[0].path, "--val", o.val_path,
                                    "--out", o.out_dir, "--net_channels", "16",
                                    "--clusters", "8", "--net_depth", "4",
                                    "--train_batch_size", "4", "--train_iter", "100000",

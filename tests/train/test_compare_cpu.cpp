@@ -47,7 +47,7 @@ TEST(CompareCpu, TwoCpuBackendsAgreeOnEveryQuantity) {
   reference::CpuBackend primary(o.model), reference(o.model);
   primary.set_state(initial_model_state(o.model, 3));
   reference.set_state(initial_model_state(o.model, 4));  // overwritten by the comparison
-  const Dataset data(o.train_path);
+  const Dataset data(o.train_sets[0].path);
   const Batch batch = make_batch({data.pair(0), data.pair(1), data.pair(2), data.pair(3)}, 9);
   StepReport report;
   // Step 5: past loss_essential_init_iter, so the geometry term is compared too.

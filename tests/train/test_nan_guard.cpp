@@ -14,7 +14,7 @@ namespace oanet {
 namespace {
 
 Batch first_batch(const TrainOptions& o) {
-  const Dataset data(o.train_path, o.data);
+  const Dataset data(o.train_sets[0].path, o.data);
   return make_batch({data.pair(0), data.pair(1), data.pair(2)}, 1);
 }
 

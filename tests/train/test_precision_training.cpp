@@ -53,9 +53,9 @@ void write_demo_data(const std::string& path, std::int64_t pairs, std::uint64_t 
 // The demo's run (cmd_demo.cpp demo_training), kSteps long, without --compare-cpu.
 TrainOptions demo_run(const test::TempDir& dir) {
   TrainOptions o;
-  o.train_path = dir.file("train.h5");
+  o.train_sets = {{dir.file("train.h5")}};
   o.val_path = dir.file("val.h5");
-  write_demo_data(o.train_path, 400, o.seed * 3 + 1);
+  write_demo_data(o.train_sets[0].path, 400, o.seed * 3 + 1);
   write_demo_data(o.val_path, kValPairs, o.seed * 3 + 2);
   o.model.net_channels = 32;
   o.model.clusters = 16;

@@ -64,9 +64,9 @@ TEST(Resume, StoppedAndResumedRunIsBitIdentical) {
   EXPECT_EQ(a.adam.v, b.adam.v);
   EXPECT_EQ(a.adam.step, b.adam.step);
   const TrainingState sa = get_training_state(a, "full"), sb = get_training_state(b, "resumed");
-  EXPECT_EQ(sa.sampler.epoch, sb.sampler.epoch);
-  EXPECT_EQ(sa.sampler.position, sb.sampler.position);
-  EXPECT_EQ(sa.sampler.epoch, 1);  // the second epoch was reached
+  EXPECT_EQ(sa.sampler.sources[0].epoch, sb.sampler.sources[0].epoch);
+  EXPECT_EQ(sa.sampler.sources[0].position, sb.sampler.sources[0].position);
+  EXPECT_EQ(sa.sampler.sources[0].epoch, 1);  // the second epoch was reached
   EXPECT_EQ(sa.best_score, sb.best_score);
   EXPECT_EQ(sa.best_step, sb.best_step);
 

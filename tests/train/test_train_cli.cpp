@@ -54,7 +54,7 @@ TEST(TrainCli, PrecisionTheDeviceCannotRunIsAUsageError) {
        {"--device cpu --precision exact", "--device cpu --precision fast",
         "--device vulkan --precision double"}) {
     const CliRun r = run_cli(
-        combination + " --data " + o.train_path + " --val " + o.val_path + " --out " + o.out_dir,
+        combination + " --data " + o.train_sets[0].path + " --val " + o.val_path + " --out " + o.out_dir,
         dir);
     EXPECT_EQ(r.exit_code, 2) << combination << ": " << r.output;
     EXPECT_NE(r.output.find("--precision"), std::string::npos) << r.output;
@@ -67,7 +67,7 @@ TEST(TrainCli, VulkanRunInEachPrecisionPassesCompareCpu) {
   for (const std::string mode : {"fast", "exact"}) {
     test::TempDir dir;
     const TrainOptions o = test::small_run(dir);
-    const CliRun r = run_cli("--device vulkan --precision " + mode + " --data " + o.train_path +
+    const CliRun r = run_cli("--device vulkan --precision " + mode + " --data " + o.train_sets[0].path +
                                  " --val " + o.val_path + " --out " + o.out_dir +
                                  " --net_channels 16 --clusters 8 --net_depth 4"
                                  " --train_batch_size 4 --train_iter 4 --val_intv 2 --save_intv 2"
@@ -82,7 +82,7 @@ TEST(TrainCli, VulkanRunInEachPrecisionPassesCompareCpu) {
 TEST(TrainCli, ShortRunWithCompareCpuWritesEveryFile) {
   test::TempDir dir;
   const TrainOptions o = test::small_run(dir);
-  const CliRun r = run_cli("--device cpu --data " + o.train_path + " --val " + o.val_path +
+  const CliRun r = run_cli("--device cpu --data " + o.train_sets[0].path + " --val " + o.val_path +
                                " --out " + o.out_dir +
                                " --net_channels 16 --clusters 8 --net_depth 4 --train_batch_size 4"
                                " --train_iter 4 --val_intv 2 --save_intv 2"
@@ -94,6 +94,42 @@ TEST(TrainCli, ShortRunWithCompareCpuWritesEveryFile) {
   for (const char* name : {"checkpoint_last.h5", "checkpoint_best.h5", "training_log.csv",
                            "training_curves.png", "compare_cpu.csv"})
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(o.out_dir) / name)) << name;
+}
+
+TEST(TrainCli, SeveralWeightedDataFilesInitAndSchedule) {
+  test::TempDir dir;
+  const TrainOptions o = test::small_run(dir, 16, 64);
+  const std::string second = dir.file("second.h5");
+  test::write_synthetic(second, 8, 64, 5);
+  const std::string model = " --net_channels 16 --clusters 8 --net_depth 4 --train_batch_size 4"
+                            " --train_iter 2 --val_intv 2 --save_intv 2 --device cpu --threads 1";
+  const std::string data = " --data " + o.train_sets[0].path + ":3 --data " + second + ":1";
+  const CliRun first = run_cli(data + " --val " + o.val_path + " --out " + o.out_dir + model +
+                                   " --select f1 --lr_schedule cosine --lr_min 1e-4",
+                               dir);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_NE(first.output.find("best validation f1"), std::string::npos) << first.output;
+
+  const CliRun init = run_cli(data + " --val " + o.val_path + " --out " + dir.file("ft") + model +
+                                  " --init " + o.out_dir + "/checkpoint_last.h5",
+                              dir);
+  EXPECT_EQ(init.exit_code, 0) << init.output;
+  const CliRun mismatch =
+      run_cli(data + " --val " + o.val_path + " --out " + dir.file("bad") + model +
+                  " --use_ratio 2 --init " + o.out_dir + "/checkpoint_last.h5",
+              dir);
+  EXPECT_EQ(mismatch.exit_code, 3) << mismatch.output;
+  EXPECT_NE(mismatch.output.find("--use_ratio"), std::string::npos) << mismatch.output;
+
+  const CliRun bad_weight = run_cli(" --data " + o.train_sets[0].path + ":-2 --val " + o.val_path +
+                                        " --out " + dir.file("w") + model,
+                                    dir);
+  EXPECT_EQ(bad_weight.exit_code, 3) << bad_weight.output;
+  EXPECT_NE(bad_weight.output.find(":-2"), std::string::npos) << bad_weight.output;
+  const CliRun bad_select = run_cli(data + " --val " + o.val_path + " --out " + dir.file("s") +
+                                        model + " --select map10",
+                                    dir);
+  EXPECT_EQ(bad_select.exit_code, 2) << bad_select.output;
 }
 
 }  // namespace

@@ -48,10 +48,10 @@ inline void write_synthetic(const std::string& path, std::int64_t pairs, std::in
 inline TrainOptions small_run(const TempDir& dir, std::int64_t train_pairs = 48,
                               std::int64_t points = 96) {
   TrainOptions o;
-  o.train_path = dir.file("train.h5");
+  o.train_sets = {{dir.file("train.h5")}};
   o.val_path = dir.file("val.h5");
   o.out_dir = dir.file("run");
-  write_synthetic(o.train_path, train_pairs, points, 11);
+  write_synthetic(o.train_sets[0].path, train_pairs, points, 11);
   write_synthetic(o.val_path, 12, points, 12);
   o.model.net_channels = 16;
   o.model.clusters = 8;

@@ -1,7 +1,14 @@
 #include "tools/cli/backend_factory.h"
 
+#include <omp.h>
+
+#include <Eigen/Core>
+#include <cstdlib>
+#include <opencv2/core/utility.hpp>
+
 #include "host/reference/cpu_backend.h"
 #include "layers/vulkan_backend.h"
+#include "runtime/device_info.h"
 #include "runtime/errors.h"
 #include "tools/cli/exit_codes.h"
 
@@ -30,7 +37,27 @@ std::string vulkan_note(const ModelBackend& backend, layers::Precision precision
          " (" + why + ")";
 }
 
+// --device auto's rule: why the CPU reference is used instead of Vulkan, or empty for Vulkan.
+// Throws rt::DeviceUnavailable when there is no Vulkan device at all.
+std::string why_not_vulkan() {
+  const char* chosen = std::getenv("OANET_DEVICE");
+  if (chosen && *chosen) return "";  // the user named the device: use it
+  const std::vector<rt::DeviceInfo> devices = rt::list_devices();
+  const rt::DeviceInfo& best = devices[rt::select_device(devices, "")];
+  if (best.type != VK_PHYSICAL_DEVICE_TYPE_CPU) return "";
+  return "the only Vulkan device, " + best.name +
+         ", runs on the CPU, where the CPU reference is faster; OANET_DEVICE or --device vulkan "
+         "uses it anyway";
+}
+
 }  // namespace
+
+void apply_thread_count(int threads) {
+  if (threads <= 0) return;
+  omp_set_num_threads(threads);
+  Eigen::setNbThreads(threads);
+  cv::setNumThreads(threads);
+}
 
 std::unique_ptr<ModelBackend> make_cpu_backend(const ModelConfig& config) {
   return std::make_unique<reference::CpuBackend>(config);
@@ -45,6 +72,7 @@ layers::Precision vulkan_precision(const std::string& name) {
 }
 
 BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& config) {
+  apply_thread_count(device.threads);
   BackendSelection selection;
   if (device.name == "cpu") {
     check_cpu_precision(device.precision);
@@ -57,6 +85,12 @@ BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& con
   } else if (device.name == "auto") {
     const layers::Precision precision = vulkan_precision(device.precision);
     try {
+      const std::string why = device.auto_prefers_vulkan ? "" : why_not_vulkan();
+      if (!why.empty()) {
+        selection.backend = make_cpu_backend(config);
+        selection.note = "CPU reference in float (--device auto: " + why + ")";
+        return selection;
+      }
       selection.backend = make_vulkan_backend(config, precision);
       selection.note = vulkan_note(*selection.backend, precision, "--device auto");
     } catch (const rt::DeviceUnavailable& e) {

@@ -21,7 +21,15 @@ inline const std::vector<std::string> kPrecisionChoices = {"fast", "exact", "flo
 struct DeviceChoice {
   std::string name = "auto";  // one of kDeviceChoices
   std::string precision;      // one of kPrecisionChoices; empty: the device's default
+  int threads = 0;            // CPU threads of the CPU reference and OpenCV (0: every core)
+  // auto picks any usable Vulkan device, CPU ones included (the demo, whose point is checking
+  // the Vulkan network against the CPU reference).
+  bool auto_prefers_vulkan = false;
 };
+
+// Sets the CPU threads the CPU reference (OpenMP, Eigen) and OpenCV (SIFT, RANSAC) use; 0 leaves
+// their defaults (every core).
+void apply_thread_count(int threads);
 
 // The Vulkan mode --precision |name| selects (empty: fast); a UsageError (exit 2) naming the
 // combination for one Vulkan cannot run.
@@ -33,9 +41,11 @@ struct BackendSelection {
 };
 
 // |device|: "cpu" → the CPU reference; "vulkan" → the Vulkan network, or rt::DeviceUnavailable
-// (exit code kExitNoDevice) saying what is missing; "auto" → Vulkan when it is usable, else the
-// CPU reference with a note saying why. Anything else, or a precision the device cannot run, is a
-// UsageError.
+// (exit code kExitNoDevice) saying what is missing; "auto" → Vulkan on a GPU, or on the device
+// OANET_DEVICE names; the CPU reference when the only Vulkan device is a CPU one (lavapipe,
+// SwiftShader: the CPU reference trains 3–5× faster on the same cores, docs/PERFORMANCE.md) or
+// there is none, with a note saying why (device.auto_prefers_vulkan: any usable Vulkan device). Anything else, or a precision the device cannot run, is
+// a UsageError. Applies device.threads first.
 BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& config);
 
 // The CPU reference (also the --compare-cpu partner of any backend).

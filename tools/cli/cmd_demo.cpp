@@ -79,10 +79,17 @@ TrainOptions demo_training() {
   return o;
 }
 
+// The demo checks the Vulkan network against the CPU reference: auto takes any Vulkan device.
+DeviceChoice demo_device() {
+  DeviceChoice device;
+  device.auto_prefers_vulkan = true;
+  return device;
+}
+
 // What `oanet demo` is configured by; the initializers are the defaults.
 struct DemoOptions {
   std::string out = "oanet-demo";
-  DeviceChoice device;
+  DeviceChoice device = demo_device();
   std::int64_t train_pairs = 400, val_pairs = 24, test_pairs = 50;
   std::int64_t points = 128;  // the maximum; N varies down to 3/4
   TrainOptions training = demo_training();
@@ -118,7 +125,7 @@ int cmd_demo(const Args& args) {
   std::filesystem::create_directories(in_dir(out, "data"));
 
   TrainOptions& o = demo.training;
-  o.train_path = in_dir(out, "data/train.h5");
+  o.train_sets = {{in_dir(out, "data/train.h5")}};
   o.val_path = in_dir(out, "data/val.h5");
   const std::string test_path = in_dir(out, "data/test.h5");
   o.out_dir = in_dir(out, "train");
@@ -130,7 +137,7 @@ int cmd_demo(const Args& args) {
   o.validate();
 
   std::printf("oanet demo: writing everything to %s\n", out.c_str());
-  synthesize(o.train_path, demo.train_pairs, demo.points, o.seed * 3 + 1);
+  synthesize(o.train_sets[0].path, demo.train_pairs, demo.points, o.seed * 3 + 1);
   synthesize(o.val_path, demo.val_pairs, demo.points, o.seed * 3 + 2);
   synthesize(test_path, demo.test_pairs, demo.points, o.seed * 3 + 3);
   const Dataset test(test_path);

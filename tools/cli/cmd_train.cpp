@@ -3,6 +3,7 @@
 // reference, optionally checking every K-th step against the CPU reference (--compare-cpu K).
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "host/train/trainer.h"
 #include "tools/cli/args.h"
@@ -20,10 +21,19 @@ CLI::Option* required_path(CLI::Option* option) {
       [](const std::string& path) { return path.empty() ? "must not be empty" : std::string(); });
 }
 
-// Every option binds to |options| or |device|: their initializers are the defaults.
-void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device) {
-  required_path(
-      add_option(app, "data", options.train_path, "training set in the OANet dump layout"));
+// What the strings of --data, --select and --lr_schedule become in TrainOptions.
+struct TextOptions {
+  std::vector<std::string> data;
+  std::string select = selection_name(kDefaultSelection);
+  std::string lr_schedule = lr_decay_name(LrDecay::kConstant);
+};
+
+// Every option binds to |options|, |device| or |text|: their initializers are the defaults.
+void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device,
+                     TextOptions& text) {
+  required_path(add_option(app, "data", text.data,
+                           "training set in the OANet dump layout, PATH or PATH:WEIGHT; repeat "
+                           "it to draw from several files in proportion to their weights"));
   required_path(add_option(app, "val", options.val_path, "validation set in the same layout"));
   required_path(add_option(app, "out", options.out_dir,
                            "output folder: checkpoints, training_log.csv, training_curves.png"));
@@ -38,6 +48,21 @@ void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device)
              "write checkpoint_last.h5 every this many steps");
   add_option(app, "val_pairs", options.val_max_pairs,
              "validate on the first this many pairs (0: all)");
+  add_option(app, "select", text.select,
+             "validation metric that picks checkpoint_best.h5, a tie going to the later step: "
+             "map20_ransac | map5_ransac (after RANSAC on the network's inliers) | map20 (the "
+             "published score, network alone) | f1")
+      ->check(CLI::IsMember({"map20", "map20_ransac", "map5_ransac", "f1"}));
+  add_option(app, "init", options.init_path,
+             "start from this checkpoint's weights (fresh Adam state and data order; its model "
+             "options must match)");
+  add_option(app, "lr_schedule", text.lr_schedule,
+             "constant (published) | cosine (to --lr_min at the last step) | step (× --lr_gamma "
+             "every --lr_step_size steps)")
+      ->check(CLI::IsMember({"constant", "cosine", "step"}));
+  add_option(app, "lr_min", options.lr.min_lr, "cosine schedule: the rate at the last step");
+  add_option(app, "lr_step_size", options.lr.step_size, "step schedule: steps between decays");
+  add_option(app, "lr_gamma", options.lr.gamma, "step schedule: the factor of each decay");
   add_loss_options(app, options.loss);
   add_model_options(app, options.model);
   add_data_options(app, options.data);
@@ -48,14 +73,18 @@ void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device)
 int cmd_train(const Args& args) {
   CLI::App app("Train OANet on a data set in the published dump layout, with the published "
                "defaults. Writes checkpoint_last.h5 (every save_intv steps; --resume continues "
-               "from it exactly), checkpoint_best.h5 (best validation mAP@20 without RANSAC), "
+               "from it exactly), checkpoint_best.h5 (best validation score of --select), "
                "training_log.csv and training_curves.png into --out.",
                "oanet train");
   configure_command(app);
   TrainOptions options;
   DeviceChoice device;
-  declare_options(app, options, device);
+  TextOptions text;
+  declare_options(app, options, device, text);
   if (!parse_command_line(app, args)) return kExitOk;
+  for (const std::string& spec : text.data) options.train_sets.push_back(parse_data_source(spec));
+  options.select = parse_selection(text.select);
+  options.lr.decay = parse_lr_decay(text.lr_schedule);
   options.model.side_channels = options.data.side_channels();
   options.validate();
   BackendSelection selection = make_backend(device, options.model);

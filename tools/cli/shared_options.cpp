@@ -46,12 +46,16 @@ void add_compare_options(CLI::App& app, TrainOptions& options) {
 
 void add_device_option(CLI::App& app, DeviceChoice& device) {
   add_option(app, "device", device.name,
-             "auto | vulkan | cpu (auto: Vulkan when usable, else the CPU reference)")
+             "auto | vulkan | cpu (auto: Vulkan on a GPU or the OANET_DEVICE device, else the CPU "
+             "reference)")
       ->check(CLI::IsMember(kDeviceChoices));
   add_option(app, "precision", device.precision,
              "Vulkan: fast (default: plain float32) | exact (the forward rounded as the CPU "
              "reference's float path; 'float' is its old name); CPU reference: float")
       ->check(CLI::IsMember(kPrecisionChoices));
+  add_option(app, "threads", device.threads,
+             "CPU threads of the CPU reference, SIFT and RANSAC (0: every core)")
+      ->check(CLI::Range(0, 1024));
 }
 
 }  // namespace oanet::cli

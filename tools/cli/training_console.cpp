@@ -17,13 +17,19 @@ void print_above_progress(const std::string& line) {
   std::fflush(stdout);
 }
 
-std::string describe_validation(std::int64_t steps, const ValidationResult& v, double best) {
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "validation after %lld steps (%lld pairs, no RANSAC): mAP@20 %.1f%% (best "
-                "%.1f%%), mAP@5 %.1f%%, P %.2f R %.2f F %.2f",
-                static_cast<long long>(steps), static_cast<long long>(v.pairs), 100 * v.map20,
-                100 * best, 100 * v.map5, v.precision, v.recall, v.f_score);
+std::string describe_validation(std::int64_t steps, const ValidationResult& v, double best,
+                                Selection select) {
+  char line[320];
+  int used = std::snprintf(line, sizeof line,
+                           "validation after %lld steps (%lld pairs): network mAP@20 %.1f%% "
+                           "mAP@5 %.1f%%, P %.2f R %.2f F %.2f",
+                           static_cast<long long>(steps), static_cast<long long>(v.pairs),
+                           100 * v.map20, 100 * v.map5, v.precision, v.recall, v.f_score);
+  if (v.with_ransac)
+    used += std::snprintf(line + used, sizeof line - used,
+                          "; + RANSAC mAP@20 %.1f%% mAP@5 %.1f%%", 100 * v.map20_ransac,
+                          100 * v.map5_ransac);
+  std::snprintf(line + used, sizeof line - used, " (best %s %.3f)", selection_name(select), best);
   return line;
 }
 
@@ -41,8 +47,9 @@ int run_training(Trainer& trainer, TrainingSummary& summary) {
       print_above_progress("step " + std::to_string(p.step) +
                            " skipped: a gradient was NaN or Inf (NaN guard; " +
                            std::to_string(p.skipped) + " so far)");
-    if (p.validation) print_above_progress(describe_validation(p.step + 1, *p.validation,
-                                                               p.best_score));
+    if (p.validation)
+      print_above_progress(describe_validation(p.step + 1, *p.validation, p.best_score,
+                                               trainer.options().select));
     char status[160];
     std::snprintf(status, sizeof status, "step %lld loss=%.4f %.1f pairs/s skipped=%lld",
                   static_cast<long long>(p.step + 1), p.loss, p.pairs_per_s,
@@ -62,7 +69,8 @@ int run_training(Trainer& trainer, TrainingSummary& summary) {
               static_cast<long long>(summary.first_step + summary.steps_run),
               trainer.backend().name().c_str(), summary.seconds,
               static_cast<long long>(summary.skipped));
-  std::printf("best validation mAP@20 %.1f%% after %lld steps\n", 100 * summary.best_score,
+  std::printf("best validation %s %.3f after %lld steps\n",
+              selection_name(trainer.options().select), summary.best_score,
               static_cast<long long>(summary.best_step));
   std::printf("files: %s\n       %s\n       %s\n       %s\n", summary.last_checkpoint.c_str(),
               summary.best_checkpoint.c_str(), summary.log_path.c_str(),

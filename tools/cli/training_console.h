@@ -11,7 +11,8 @@ namespace oanet::cli {
 // A whole line on stdout, clearing a progress bar drawn on the same terminal first.
 void print_above_progress(const std::string& line);
 
-std::string describe_validation(std::int64_t steps, const ValidationResult& v, double best);
+std::string describe_validation(std::int64_t steps, const ValidationResult& v, double best,
+                                Selection select);
 
 // Runs |trainer| to the end with the progress display and fills |summary|. Returns kExitOk, or
 // kExitFailed after printing why when --compare-cpu exceeded its tolerance.
