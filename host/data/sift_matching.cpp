@@ -4,8 +4,10 @@
 #include <filesystem>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "host/core/error.h"
+#include "host/data/pixel_scaling.h"
 
 namespace oanet {
 
@@ -24,11 +26,20 @@ ImageFeatures extract_sift(const cv::Mat& image, const SiftOptions& options,
       cv::SIFT::create(options.features, options.octave_layers, options.contrast_threshold);
   std::vector<cv::KeyPoint> keypoints;
   ImageFeatures f;
-  sift->detectAndCompute(image, cv::noArray(), keypoints, f.descriptors);
+  const double s = downscale_factor(image.cols, image.rows, options.max_size);
+  if (s < 1) {
+    cv::Mat smaller;
+    cv::resize(image, smaller, cv::Size(), s, s, cv::INTER_AREA);
+    sift->detectAndCompute(smaller, cv::noArray(), keypoints, f.descriptors);
+  } else {
+    sift->detectAndCompute(image, cv::noArray(), keypoints, f.descriptors);
+  }
   OANET_CHECK(keypoints.size() >= 2, "image '", name, "': SIFT found ", keypoints.size(),
               " keypoints, at least 2 are needed to match (is the image blank?)");
   f.points.reserve(keypoints.size());
-  for (const cv::KeyPoint& k : keypoints) f.points.push_back(k.pt);
+  for (const cv::KeyPoint& k : keypoints)
+    f.points.emplace_back(static_cast<float>(unscale_coordinate(k.pt.x, s)),
+                          static_cast<float>(unscale_coordinate(k.pt.y, s)));
   return f;
 }
 

@@ -14,6 +14,9 @@ struct SiftOptions {
   int features = 2000;
   int octave_layers = 3;             // OpenCV default
   double contrast_threshold = 1e-5;  // published: so low that ~2000 keypoints are always found
+  // Downscale (INTER_AREA) so that the longer side is at most this many pixels before detection;
+  // 0: never. Keypoints are mapped back to the original pixels (pixel_scaling.h).
+  int max_size = 0;
 };
 
 struct ImageFeatures {
@@ -24,7 +27,8 @@ struct ImageFeatures {
 // cv::imread in colour. Errors name the path: a missing file, or one OpenCV cannot decode.
 cv::Mat load_image(const std::string& path);
 
-// |name| is used in errors (an image with too few keypoints to match).
+// Keypoints are in |image|'s own pixels, whatever options.max_size does. |name| is used in errors
+// (an image with too few keypoints to match).
 ImageFeatures extract_sift(const cv::Mat& image, const SiftOptions& options,
                            const std::string& name);
 

@@ -12,6 +12,7 @@
 
 #include "host/data/dataset.h"
 #include "host/data/pairs_file.h"
+#include "host/data/pixel_scaling.h"
 #include "host/data/real_pair_dump.h"
 #include "host/data/sift_matching.h"
 #include "host/eval/evaluator.h"
@@ -115,9 +116,15 @@ cv::Mat textured_image(std::uint32_t seed) {
   return img;
 }
 
-TEST(RealDump, GeneratedPlanarPairGivesLabelsConsistentWithThePose) {
-  TempPath dir("");
-  std::filesystem::create_directories(dir.str() + "/images");
+// A generated planar scene seen from two poses: images a.png, b.png in |dir|/images and a pairs
+// file (the pair, then a zero-baseline pair) at the returned path.
+struct PlanarPair {
+  std::string pairs_path;
+  std::array<double, 3> t{};
+};
+
+PlanarPair write_planar_pair(const std::string& dir) {
+  std::filesystem::create_directories(dir + "/images");
   const double depth = 4, angle = 4 * 3.14159265358979 / 180;
   const std::array<double, 9> R = {std::cos(angle),  0, std::sin(angle), 0, 1, 0,
                                    -std::sin(angle), 0, std::cos(angle)};
@@ -131,15 +138,42 @@ TEST(RealDump, GeneratedPlanarPairGivesLabelsConsistentWithThePose) {
   cv::Mat image1;
   cv::warpPerspective(image0, image1, H, image0.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
                       cv::Scalar(128, 128, 128));
-  cv::imwrite(dir.str() + "/images/a.png", image0);
-  cv::imwrite(dir.str() + "/images/b.png", image1);
-  const std::string pairs_path = dir.str() + "/pairs.txt";
-  std::ofstream(pairs_path) << pair_line("a.png", "b.png", kK, R, t)
-                            << pair_line("a.png", "a.png", kK, kIdentity, {0, 0, 0});
+  cv::imwrite(dir + "/images/a.png", image0);
+  cv::imwrite(dir + "/images/b.png", image1);
+  PlanarPair pair{dir + "/pairs.txt", t};
+  std::ofstream(pair.pairs_path) << pair_line("a.png", "b.png", kK, R, t)
+                                 << pair_line("a.png", "a.png", kK, kIdentity, {0, 0, 0});
+  return pair;
+}
 
+// Confident matches (ratio < 0.8 and mutual) are mostly true under the pose, and the RANSAC
+// baseline on the dumped pair finds the pose within |max_error_deg|.
+void expect_consistent_labels(const std::string& dump, double max_error_deg) {
+  Dataset d(dump);
+  ASSERT_EQ(d.size(), 1);
+  const PairRecord r = d.record(0);
+  int confident = 0, confident_inliers = 0;
+  for (std::int64_t i = 0; i < r.points; ++i) {
+    if (r.ratios[i] < 0.8f && r.mutuals[i] > 0.5f) {
+      ++confident;
+      confident_inliers += r.ys[i] < 1e-4f;
+    }
+  }
+  EXPECT_GT(confident, 50);
+  EXPECT_GT(confident_inliers, 0.9 * confident);
+  Evaluator ev(dump);
+  const PairResult res = ev.add_baseline(d.pair(0));
+  EXPECT_LT(std::max(res.ransac.rotation, res.ransac.translation) * 180 / 3.14159265,
+            max_error_deg);
+}
+
+TEST(RealDump, GeneratedPlanarPairGivesLabelsConsistentWithThePose) {
+  TempPath dir("");
+  const PlanarPair planar = write_planar_pair(dir.str());
   const std::string out = dir.str() + "/dump.h5";
-  const DumpSummary summary = write_real_dataset(read_pairs_file(pairs_path), pairs_path,
-                                                 dir.str() + "/images", out, {}, {});
+  const DumpSummary summary = write_real_dataset(read_pairs_file(planar.pairs_path),
+                                                 planar.pairs_path, dir.str() + "/images", out,
+                                                 {}, {});
   EXPECT_EQ(summary.written, 1);
   ASSERT_EQ(summary.skipped.size(), 1u);  // the zero-baseline pair, named by its line
   EXPECT_NE(summary.skipped[0].find("line 2"), std::string::npos);
@@ -151,23 +185,37 @@ TEST(RealDump, GeneratedPlanarPairGivesLabelsConsistentWithThePose) {
   EXPECT_LE(r.points, 2100);  // 2000 SIFT features (OpenCV may keep a few more on ties)
   EXPECT_EQ(r.cx1, 159.5f);
   EXPECT_EQ(r.f2[1], 410.0f);
-  const double norm_t = std::hypot(t[0], t[1], t[2]);
-  EXPECT_NEAR(r.t[0], t[0] / norm_t, 1e-6);
-  // Confident matches (ratio < 0.8 and mutual) are mostly true under the pose; unfiltered
-  // nearest neighbours include many wrong ones.
-  int confident = 0, confident_inliers = 0;
-  for (std::int64_t i = 0; i < r.points; ++i) {
-    if (r.ratios[i] < 0.8f && r.mutuals[i] > 0.5f) {
-      ++confident;
-      confident_inliers += r.ys[i] < 1e-4f;
-    }
+  const double norm_t = std::hypot(planar.t[0], planar.t[1], planar.t[2]);
+  EXPECT_NEAR(r.t[0], planar.t[0] / norm_t, 1e-6);
+  expect_consistent_labels(out, 5.0);
+}
+
+TEST(RealDump, MaxSizeDetectsOnTheSmallerImageAndKeepsOriginalPixels) {
+  EXPECT_EQ(downscale_factor(320, 240, 0), 1.0);
+  EXPECT_EQ(downscale_factor(320, 240, 320), 1.0);
+  EXPECT_EQ(downscale_factor(240, 320, 160), 0.5);
+  EXPECT_EQ(unscale_coordinate(0.0, 0.5), 0.5);  // the centre of the first 2×2 block
+  EXPECT_EQ(unscale_coordinate(-0.5, 0.5), -0.5);  // the image edge stays the edge
+
+  TempPath dir("");
+  const PlanarPair planar = write_planar_pair(dir.str());
+  SiftOptions half;
+  half.max_size = 200;  // 320×240 → 200×150
+  const ImageFeatures full = extract_sift(load_image(dir.str() + "/images/a.png"), {}, "a");
+  const ImageFeatures small = extract_sift(load_image(dir.str() + "/images/a.png"), half, "a");
+  EXPECT_LT(small.points.size(), full.points.size());  // fewer details at the smaller size
+  float max_x = 0, max_y = 0;
+  for (const cv::Point2f& p : small.points) {
+    max_x = std::max(max_x, p.x);
+    max_y = std::max(max_y, p.y);
   }
-  EXPECT_GT(confident, 50);
-  EXPECT_GT(confident_inliers, 0.9 * confident);
-  // And the RANSAC baseline on the dumped pair finds the pose (within 5°).
-  Evaluator ev(out);
-  const PairResult res = ev.add_baseline(d.pair(0));
-  EXPECT_LT(std::max(res.ransac.rotation, res.ransac.translation) * 180 / 3.14159265, 5.0);
+  EXPECT_GT(max_x, 250.f);  // beyond the 200-pixel-wide downscaled frame: original pixels
+  EXPECT_LE(max_x, 320.f);
+  EXPECT_LE(max_y, 240.f);
+  const std::string out = dir.str() + "/dump.h5";
+  write_real_dataset(read_pairs_file(planar.pairs_path), planar.pairs_path,
+                     dir.str() + "/images", out, half, {});
+  expect_consistent_labels(out, 5.0);
 }
 
 // Optional: the real Herz-Jesu pair 0000-0001 of ../shared/data, when present.

@@ -26,6 +26,10 @@ void declare_options(CLI::App& app, DumpOptions& o) {
   add_option(app, "images", o.images, "folder of the images (default: <folder of PAIRS>/images)");
   add_option(app, "features", o.sift.features, "SIFT features per image")->check(at_least(8));
   add_option(app, "contrast", o.sift.contrast_threshold, "SIFT contrast threshold");
+  add_option(app, "max-size", o.sift.max_size,
+             "downscale each image so that its longer side is at most this many pixels before "
+             "SIFT (0: full size); coordinates and K stay those of the original pixels")
+      ->check(CLI::Range(0, 1 << 16));
 }
 
 }  // namespace
