@@ -95,8 +95,10 @@ MixtureState MixtureSampler::state() const {
 }
 
 void MixtureSampler::restore(const MixtureState& state) {
-  OANET_CHECK(state.sources.size() == samplers_.size(), "cannot resume the data order: the run "
-              "drew from ", state.sources.size(), " data files, this one has ", samplers_.size());
+  OANET_CHECK(state.sources.size() == samplers_.size(),
+              "cannot resume the data order: the run "
+              "drew from ",
+              state.sources.size(), " data files, this one has ", samplers_.size());
   OANET_CHECK(state.draws >= 0, "cannot resume the data order: ", state.draws, " draws");
   for (std::size_t i = 0; i < samplers_.size(); ++i) {
     SamplerState restored = samplers_[i].state();

@@ -13,9 +13,8 @@ double LrSchedule::rate(double lr, std::int64_t step, std::int64_t iterations) c
     case LrDecay::kConstant:
       return lr;
     case LrDecay::kCosine: {
-      const double progress = iterations > 1 ? std::clamp(double(step) / double(iterations - 1),
-                                                          0.0, 1.0)
-                                             : 1.0;
+      const double progress =
+          iterations > 1 ? std::clamp(double(step) / double(iterations - 1), 0.0, 1.0) : 1.0;
       return min_lr + 0.5 * (lr - min_lr) * (1 + std::cos(std::numbers::pi * progress));
     }
     case LrDecay::kStep:
@@ -29,8 +28,8 @@ void LrSchedule::validate(double lr) const {
               "lr_min must be finite and between 0 and train_lr (", lr, "), got ", min_lr);
   if (decay != LrDecay::kStep) return;
   OANET_CHECK(step_size >= 1, "--lr_schedule step needs --lr_step_size >= 1, got ", step_size);
-  OANET_CHECK(std::isfinite(gamma) && gamma > 0 && gamma <= 1,
-              "lr_gamma must be in (0, 1], got ", gamma);
+  OANET_CHECK(std::isfinite(gamma) && gamma > 0 && gamma <= 1, "lr_gamma must be in (0, 1], got ",
+              gamma);
 }
 
 LrDecay parse_lr_decay(const std::string& name) {
@@ -42,9 +41,12 @@ LrDecay parse_lr_decay(const std::string& name) {
 
 const char* lr_decay_name(LrDecay decay) {
   switch (decay) {
-    case LrDecay::kConstant: return "constant";
-    case LrDecay::kCosine: return "cosine";
-    case LrDecay::kStep: return "step";
+    case LrDecay::kConstant:
+      return "constant";
+    case LrDecay::kCosine:
+      return "cosine";
+    case LrDecay::kStep:
+      return "step";
   }
   return "constant";
 }

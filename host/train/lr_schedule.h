@@ -12,9 +12,9 @@ enum class LrDecay { kConstant, kCosine, kStep };
 
 struct LrSchedule {
   LrDecay decay = LrDecay::kConstant;
-  double min_lr = 0;            // cosine: the rate reached at the last step
-  std::int64_t step_size = 0;   // step: multiply by gamma every this many steps
-  double gamma = 0.1;           // step: the factor
+  double min_lr = 0;           // cosine: the rate reached at the last step
+  std::int64_t step_size = 0;  // step: multiply by gamma every this many steps
+  double gamma = 0.1;          // step: the factor
 
   // The rate of 0-based |step| of |iterations| for base rate |lr|.
   double rate(double lr, std::int64_t step, std::int64_t iterations) const;

@@ -139,7 +139,7 @@ void Trainer::write_checkpoint(const std::string& path) const {
   TrainingState state;
   state.seed = options_.seed;
   state.sampler = sampler_.state();
-  state.train_sets = options_.train_sets;
+  state.train_weights = weights_of(options_.train_sets);
   state.train_sizes = sizes_of(train_sets_);
   state.skipped = skipped_;
   state.best_score = best_score_;
@@ -172,13 +172,12 @@ StepReport Trainer::train_on(const Batch& batch) {
   adam.lr = options_.lr.rate(options_.adam.lr, step_, options_.iterations);
   const bool compare = options_.compare_every > 0 && step_ % options_.compare_every == 0;
   if (compare) {
-    const ComparisonResult result = compare_training_step(
-        *backend_, *reference_, batch, step_, options_.loss, adam, report);
+    const ComparisonResult result =
+        compare_training_step(*backend_, *reference_, batch, step_, options_.loss, adam, report);
     if (compare_log_) compare_log_->append(result, options_.compare_tolerance);
     if (!(result.checked_error() <= options_.compare_tolerance))
       throw ComparisonFailure(describe_comparison(result, backend_->name(), reference_->name()) +
-                              detail::concat(" exceeds the tolerance ",
-                                             options_.compare_tolerance,
+                              detail::concat(" exceeds the tolerance ", options_.compare_tolerance,
                                              " (--compare-tol); see docs/training.md"));
     last_comparison_ = result;
   } else {

@@ -41,8 +41,8 @@ void put_training_state(const TrainingState& state, Checkpoint& checkpoint) {
   }
   numbers["sampler_draws"] = static_cast<double>(state.sampler.draws);
   numbers["train_files"] = static_cast<double>(state.sampler.sources.size());
-  for (std::size_t i = 0; i < state.train_sets.size(); ++i)
-    numbers[file_key("train_weight", i)] = state.train_sets[i].weight;
+  for (std::size_t i = 0; i < state.train_weights.size(); ++i)
+    numbers[file_key("train_weight", i)] = state.train_weights[i];
   for (std::size_t i = 0; i < state.train_sizes.size(); ++i)
     numbers[file_key("train_pairs", i)] = static_cast<double>(state.train_sizes[i]);
   numbers["skipped_steps"] = static_cast<double>(state.skipped);
@@ -63,19 +63,20 @@ TrainingState get_training_state(const Checkpoint& checkpoint, const std::string
   state.seed = std::strtoull(seed->second.c_str(), nullptr, 10);
   // Checkpoints of single-file runs before mixtures existed have no train_files or draws.
   const auto& numbers = checkpoint.metadata.numbers;
-  const std::size_t files =
-      numbers.count("train_files") ? static_cast<std::size_t>(integer(checkpoint, "train_files", path))
-                                   : 1;
+  const std::size_t files = numbers.count("train_files")
+                                ? static_cast<std::size_t>(integer(checkpoint, "train_files", path))
+                                : 1;
   OANET_CHECK(files >= 1 && files <= kMaxTrainFiles, path, ": metadata 'train_files' is ", files,
               ", expected 1 to ", kMaxTrainFiles);
   for (std::size_t i = 0; i < files; ++i) {
     state.sampler.sources.push_back({integer(checkpoint, file_key("sampler_epoch", i), path),
                                      integer(checkpoint, file_key("sampler_position", i), path)});
     const std::string weight = file_key("train_weight", i), pairs = file_key("train_pairs", i);
-    if (numbers.count(weight)) state.train_sets.push_back({"", number(checkpoint, weight, path)});
+    if (numbers.count(weight)) state.train_weights.push_back(number(checkpoint, weight, path));
     if (numbers.count(pairs)) state.train_sizes.push_back(integer(checkpoint, pairs, path));
   }
-  state.sampler.draws = numbers.count("sampler_draws") ? integer(checkpoint, "sampler_draws", path) : 0;
+  state.sampler.draws =
+      numbers.count("sampler_draws") ? integer(checkpoint, "sampler_draws", path) : 0;
   state.skipped = integer(checkpoint, "skipped_steps", path);
   state.best_score = number(checkpoint, "best_acc", path);
   state.best_step = integer(checkpoint, "best_step", path);
@@ -97,9 +98,8 @@ void check_resume_compatible(const TrainOptions& options,
   check_same("net_depth", a.net_depth, b.net_depth, path);
   check_same("iter_num", a.iter_num, b.iter_num, path);
   check_same("side channels", a.side_channels, b.side_channels, path);
-  OANET_CHECK(options.seed == state.seed, "--resume: seed is ", options.seed,
-              " but the run in ", path, " used ", state.seed,
-              "; give the same value to continue that run");
+  OANET_CHECK(options.seed == state.seed, "--resume: seed is ", options.seed, " but the run in ",
+              path, " used ", state.seed, "; give the same value to continue that run");
   check_same("train_batch_size", static_cast<double>(options.batch_size),
              static_cast<double>(state.batch_size), path);
   check_same("use_ratio", options.data.use_ratio, state.data.use_ratio, path);
@@ -107,9 +107,9 @@ void check_resume_compatible(const TrainOptions& options,
   check_same("ratio_threshold", options.data.ratio_threshold, state.data.ratio_threshold, path);
   check_same("the number of --data files", static_cast<double>(options.train_sets.size()),
              static_cast<double>(state.sampler.sources.size()), path);
-  for (std::size_t i = 0; i < state.train_sets.size(); ++i)
-    check_same("the weight of --data " + options.train_sets[i].path,
-               options.train_sets[i].weight, state.train_sets[i].weight, path);
+  for (std::size_t i = 0; i < state.train_weights.size(); ++i)
+    check_same("the weight of --data " + options.train_sets[i].path, options.train_sets[i].weight,
+               state.train_weights[i], path);
   for (std::size_t i = 0; i < state.train_sizes.size(); ++i)
     check_same("the pair count of --data " + options.train_sets[i].path,
                static_cast<double>(train_sizes[i]), static_cast<double>(state.train_sizes[i]),

@@ -19,7 +19,7 @@ struct TrainingState {
   std::int64_t best_step = -1;
   std::int64_t batch_size = 0;
   DataOptions data;
-  std::vector<DataSource> train_sets;  // weights as given; paths are not compared on resume
+  std::vector<double> train_weights;      // per training file (paths are not compared)
   std::vector<std::int64_t> train_sizes;  // pairs per training file (empty: not recorded)
 };
 

@@ -115,7 +115,8 @@ TEST(Init, StartsFromTheCheckpointWithFreshAdamAndChecksTheConfig) {
   // One Adam step moves every weight by at most about lr from where the checkpoint left it.
   double moved = 0;
   for (std::size_t i = 0; i < start.state.parameters.size(); ++i)
-    moved = std::max(moved, double(std::abs(after.state.parameters[i] - start.state.parameters[i])));
+    moved =
+        std::max(moved, double(std::abs(after.state.parameters[i] - start.state.parameters[i])));
   EXPECT_GT(moved, 0.0);
   EXPECT_LE(moved, 1.01 * first.adam.lr);
 
