@@ -8,6 +8,7 @@ target_link_libraries(oanet_test_support PUBLIC oanet_core GTest::gtest)
 target_compile_definitions(oanet_test_support PUBLIC
   OANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   OANET_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+  OANET_MODELS_DIR="${CMAKE_SOURCE_DIR}/models"
   OANET_CLI_PATH="$<TARGET_FILE:oanet>")
 
 set(OANET_TEST_CACHE_DIR ${CMAKE_BINARY_DIR}/test_cache)
@@ -38,7 +39,7 @@ oanet_test_suite(core      LABEL cpu    LIBS oanet_core)
 oanet_test_suite(geometry  LABEL cpu    LIBS oanet_geometry oanet_reference)  # fixture losses need the classification loss
 oanet_test_suite(reference LABEL cpu    LIBS oanet_reference)
 oanet_test_suite(data      LABEL cpu    LIBS oanet_data oanet_eval)  # RealDump checks a pose
-oanet_test_suite(eval      LABEL cpu    LIBS oanet_eval oanet_data)
+oanet_test_suite(eval      LABEL cpu    LIBS oanet_eval oanet_data oanet_train)
 oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
 oanet_test_suite(layers    LABEL vulkan LIBS oanet_layers oanet_reference)
 oanet_test_suite(cli       LABEL cpu    LIBS oanet_cli nlohmann_json::nlohmann_json)
