@@ -2,6 +2,8 @@
 #include "host/core/checkpoint.h"
 
 #include <algorithm>
+#include <array>
+#include <fstream>
 #include <set>
 #include <vector>
 
@@ -45,7 +47,8 @@ std::string describe_file_config(const Hdf5File& file) {
     const ModelConfig c = read_model_config(file, kConfigGroup);
     return detail::concat("the file's /config: net_channels ", c.net_channels, ", clusters ",
                           c.clusters, ", net_depth ", c.net_depth, ", iter_num ", c.iter_num,
-                          ", side_channels ", c.side_channels);
+                          ", side_channels ", c.side_channels, ", use_fundamental ",
+                          c.use_fundamental ? 1 : 0);
   } catch (const Error&) {
     return "the file has no readable /config";
   }
@@ -163,6 +166,17 @@ CheckpointMetadata read_metadata(const Hdf5File& file) {
   return metadata;
 }
 
+// torch.save writes a zip archive (PyTorch >= 1.6) or a pickle (protocol 2: byte 0x80) — the
+// published model_best.pth is one of those; an HDF5 file starts with its own signature.
+bool looks_like_pytorch_checkpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::array<char, 4> head{};
+  if (!in.read(head.data(), head.size())) return false;
+  const bool zip = head[0] == 'P' && head[1] == 'K' && head[2] == 3 && head[3] == 4;
+  const bool pickle = static_cast<unsigned char>(head[0]) == 0x80;
+  return zip || pickle;
+}
+
 void write_checkpoint_file(const std::string& path, const Checkpoint& checkpoint) {
   const ModelTables tables = build_model_tables(checkpoint.config);
   Hdf5File file(path, Hdf5File::Mode::kTruncate);
@@ -175,6 +189,15 @@ void write_checkpoint_file(const std::string& path, const Checkpoint& checkpoint
   write_metadata(file, checkpoint.metadata);
   file.flush();
   file.close();
+}
+
+// Checkpoints and fixtures written before the attribute existed are essential-mode models.
+bool read_use_fundamental(const Hdf5File& file, const std::string& group) {
+  if (!file.has_attribute(group, "use_fundamental")) return false;
+  const std::int64_t value = file.read_attribute_int(group, "use_fundamental");
+  OANET_CHECK(value == 0 || value == 1, file.path(), ": attribute 'use_fundamental' of '", group,
+              "' is ", value, ", expected 0 (essential) or 1 (fundamental)");
+  return value == 1;
 }
 
 }  // namespace
@@ -191,6 +214,7 @@ ModelConfig read_model_config(const Hdf5File& file, const std::string& group) {
   config.net_depth = read("net_depth");
   config.iter_num = read("iter_num");
   config.side_channels = read("side_channels");
+  config.use_fundamental = read_use_fundamental(file, group);
   config.validate();
   return config;
 }
@@ -203,6 +227,7 @@ void write_model_config(Hdf5File& file, const std::string& group, const ModelCon
   file.write_attribute(group, "net_depth", std::int64_t{config.net_depth});
   file.write_attribute(group, "iter_num", std::int64_t{config.iter_num});
   file.write_attribute(group, "side_channels", std::int64_t{config.side_channels});
+  file.write_attribute(group, "use_fundamental", std::int64_t{config.use_fundamental ? 1 : 0});
 }
 
 ModelState<float> read_state_dict(const Hdf5File& file, const std::string& group,
@@ -242,6 +267,11 @@ void save_checkpoint(const std::string& path, const Checkpoint& checkpoint) {
 }
 
 Checkpoint load_checkpoint(const std::string& path) {
+  OANET_CHECK(!looks_like_pytorch_checkpoint(path), path,
+              " is a PyTorch checkpoint (torch.save), not an oanet-vk one: convert it first with "
+              "python3 tools/import_pytorch_checkpoint.py ", path,
+              " OUT.h5 (add --use_fundamental for a fundamental-mode model such as the GL3D one; "
+              "see README, 'Published checkpoints') and pass OUT.h5");
   Hdf5File file(path, Hdf5File::Mode::kRead);
   OANET_CHECK(file.has_attribute("/", "format") &&
                   file.read_attribute_string("/", "format") == kFormatName,

@@ -5,7 +5,9 @@
 //   /                       attributes format = "oanet-vk checkpoint", format_version = 1,
 //                           global_step (training steps done = the 0-based index of the next
 //                           step; the published "epoch" key holds the same number)
-//   /config                 attributes net_channels, clusters, net_depth, iter_num, side_channels
+//   /config                 attributes net_channels, clusters, net_depth, iter_num, side_channels,
+//                           use_fundamental (0/1; absent in files written before it existed,
+//                           which are essential-mode models: read as 0)
 //   /state_dict/<name>      float32: parameters and BatchNorm running_mean/running_var;
 //                           int64 scalar: <bn>.num_batches_tracked for every BatchNorm
 //   /optimizer              attribute step (Adam updates applied)

@@ -11,6 +11,11 @@ struct ModelConfig {
   int net_depth = 12;      // split evenly over the iter_num + 1 stages
   int iter_num = 1;        // refinement stages after the first
   int side_channels = 0;   // s: 0, 1 ([ratio] or [mutual]) or 2 ([ratio, mutual])
+  // The frame of the network's inputs and E (published use_fundamental): false, points normalised
+  // by the intrinsics and E essential; true, points Hartley-normalised per image from pixels and
+  // E a fundamental matrix in those frames (oanet-implementation.md §5.3). Not topology, but a
+  // checkpoint must carry it so that eval and match prepare its inputs as it was trained.
+  bool use_fundamental = false;
 
   int stages() const { return iter_num + 1; }
   int depth_per_stage() const { return net_depth / (iter_num + 1); }

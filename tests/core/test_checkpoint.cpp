@@ -1,6 +1,7 @@
 // Checkpoints: exact round trip, atomic replacement, every rejection naming the tensor and both
 // shapes, and the parity fixture's parameters read through the same state-dict reader.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <filesystem>
 #include <fstream>
@@ -58,6 +59,7 @@ void expect_same(const Checkpoint& a, const Checkpoint& b) {
   EXPECT_EQ(a.config.net_depth, b.config.net_depth);
   EXPECT_EQ(a.config.iter_num, b.config.iter_num);
   EXPECT_EQ(a.config.side_channels, b.config.side_channels);
+  EXPECT_EQ(a.config.use_fundamental, b.config.use_fundamental);
   EXPECT_EQ(a.state.parameters, b.state.parameters);  // bit-exact: float32 stored as float32
   EXPECT_EQ(a.state.buffers, b.state.buffers);
   EXPECT_EQ(a.state.num_batches_tracked, b.state.num_batches_tracked);
@@ -75,6 +77,43 @@ TEST(Checkpoint, RoundTripIsExact) {
   save_checkpoint(path, saved);
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   expect_same(load_checkpoint(path), saved);
+}
+
+TEST(Checkpoint, RecordsTheFundamentalMode) {
+  const std::string folder = scratch_folder("fundamental");
+  for (const bool fundamental : {false, true}) {
+    Checkpoint saved = random_checkpoint(2);
+    saved.config.use_fundamental = fundamental;
+    const std::string path = folder + (fundamental ? "/f.h5" : "/e.h5");
+    save_checkpoint(path, saved);
+    EXPECT_EQ(load_checkpoint(path).config.use_fundamental, fundamental);
+    Hdf5File file(path, Hdf5File::Mode::kRead);
+    EXPECT_EQ(file.read_attribute_int("/config", "use_fundamental"), fundamental ? 1 : 0);
+  }
+}
+
+TEST(Checkpoint, WithoutTheModeAttributeIsAnEssentialModel) {
+  // Checkpoints written before the attribute existed: remove it as they lacked it.
+  const std::string path = scratch_folder("no_mode") + "/model.h5";
+  Checkpoint saved = random_checkpoint(3);
+  saved.config.use_fundamental = true;
+  save_checkpoint(path, saved);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  ASSERT_GE(H5Adelete_by_name(file, "/config", "use_fundamental", H5P_DEFAULT), 0);
+  H5Fclose(file);
+  EXPECT_FALSE(load_checkpoint(path).config.use_fundamental);
+}
+
+TEST(Checkpoint, RejectsAModeThatIsNeitherZeroNorOne) {
+  const std::string path = scratch_folder("bad_mode") + "/model.h5";
+  save_checkpoint(path, random_checkpoint(4));
+  {
+    Hdf5File file(path, Hdf5File::Mode::kReadWrite);
+    file.write_attribute("/config", "use_fundamental", std::int64_t{2});
+  }
+  expect_error_naming([&] { load_checkpoint(path); },
+                      {path, "'use_fundamental'", "is 2", "expected 0 (essential) or 1"});
 }
 
 TEST(Checkpoint, StoresPublishedNamesAndShapes) {
@@ -200,6 +239,19 @@ TEST(Checkpoint, RejectsFileThatIsNotACheckpoint) {
       {"not an oanet-vk checkpoint", "import_pytorch_checkpoint.py"});
 }
 
+TEST(Checkpoint, PyTorchCheckpointSaysToRunTheImportTool) {
+  // The first bytes of what torch.save writes: a zip archive, or a protocol-2 pickle.
+  const std::string folder = scratch_folder("pth");
+  for (const std::string& head :
+       {std::string("PK\x03\x04rest", 8), std::string("\x80\x02}q\x00", 5)}) {
+    const std::string path = folder + "/model_best.pth";
+    std::ofstream(path, std::ios::binary) << head;
+    expect_error_naming(
+        [&] { load_checkpoint(path); },
+        {path, "PyTorch checkpoint", "tools/import_pytorch_checkpoint.py", "--use_fundamental"});
+  }
+}
+
 TEST(Checkpoint, SavingIntoMissingFolderFailsClearly) {
   const std::string path = scratch_folder("no_folder") + "/absent/model.h5";
   expect_error_naming([&] { save_checkpoint(path, random_checkpoint(11)); },
@@ -221,6 +273,7 @@ TEST(FixtureParams, TinyFixtureLoadsByStateDictNames) {
   EXPECT_EQ(model.config.net_depth, 12);
   EXPECT_EQ(model.config.iter_num, 1);
   EXPECT_EQ(model.config.side_channels, 0);
+  EXPECT_FALSE(model.config.use_fundamental);  // the fixture predates the attribute
   const ModelTables tables = build_model_tables(model.config);
   ASSERT_EQ(model.state.parameters.size(), tables.parameters.total_size());
   ASSERT_EQ(model.state.buffers.size(), tables.buffers.total_size());

@@ -31,6 +31,12 @@ void add_data_options(CLI::App& app, DataOptions& data) {
              "0: ignore, 1: keep mutual matches, 2: side channel");
 }
 
+void add_fundamental_option(CLI::App& app, bool& use_fundamental) {
+  add_flag(app, "use_fundamental", use_fundamental,
+           "fundamental mode: points Hartley-normalised per image from pixels (K from the dump's "
+           "f and c), the network estimates F; recorded in the checkpoint");
+}
+
 void add_step_options(CLI::App& app, TrainOptions& options) {
   add_option(app, "train_lr", options.adam.lr, "Adam learning rate", {"lr"});
   add_option(app, "train_batch_size", options.batch_size, "pairs per step", {"batch"});

@@ -27,6 +27,10 @@ void add_inlier_threshold_option(CLI::App& app, LossConfig& loss);
 // (train, eval).
 void add_data_options(CLI::App& app, DataOptions& data);
 
+// --use_fundamental: the fundamental mode (points Hartley-normalised per image from pixels, the
+// network's E a fundamental matrix; host/geometry/fundamental.h) (train, eval, match).
+void add_fundamental_option(CLI::App& app, bool& use_fundamental);
+
 // --train_lr, --train_batch_size, --train_iter: how long and in what steps a run trains (train,
 // demo; the demo's --lr, --batch and --steps before 0.2.0).
 void add_step_options(CLI::App& app, TrainOptions& options);
