@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 #include "host/core/error.h"
@@ -64,7 +65,10 @@ Matrix3x3 hartley_normalization(const double* points, std::int64_t n, std::int64
   for (std::int64_t i = 0; i < n; ++i)
     mean_distance += std::hypot(points[i * stride] - mx, points[i * stride + 1] - my);
   mean_distance /= static_cast<double>(n);
-  OANET_CHECK(mean_distance > 0.0, "all ", n, " points are at (", mx, ", ", my,
+  // Identical points leave a centroid that rounding puts ~1e-16 relative off them: that spread is
+  // no spread.
+  const double spread_floor = 1e-12 * std::max({1.0, std::abs(mx), std::abs(my)});
+  OANET_CHECK(mean_distance > spread_floor, "all ", n, " points are at (", mx, ", ", my,
               "): Hartley normalisation needs points that are not all the same");
   const double s = std::sqrt(2.0) / mean_distance;
   return {s, 0.0, -s * mx, 0.0, s, -s * my, 0.0, 0.0, 1.0};

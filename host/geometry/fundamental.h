@@ -27,7 +27,7 @@ Matrix3x3 intrinsics_matrix(double fx, double fy, double cx, double cy);
 // T = [[s, 0, −s·mx], [0, s, −s·my], [0, 0, 1]] with (mx, my) the centroid and
 // s = √2 / (mean distance to the centroid), so the mapped points have centroid 0 and mean
 // distance √2. Throws oanet::Error when n < 1, a coordinate is not finite, or every point is the
-// same (mean distance 0).
+// same (mean distance below 1e-12 of the centroid's magnitude).
 Matrix3x3 hartley_normalization(const double* points, std::int64_t n, std::int64_t stride = 2);
 
 // M·(x, y, 1) for an affine |frame| (last row [0, 0, 1]).
