@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "host/core/error.h"
+#include "host/geometry/fundamental.h"
 #include "host/geometry/geometry_loss.h"
 #include "layers/eight_point_ops.h"
 #include "layers/optimizer_ops.h"
@@ -306,7 +307,9 @@ StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,
     l.geo = geometry_active_ ? loss.loss_essential * geo_loss_[s] : 0.0;
     std::vector<double> e_hat(fwd.stages[s].e_hat.begin(), fwd.stages[s].e_hat.end());
     for (double& v : e_hat) v = double(float(v));
-    l.l2 = essential_l2_loss(e_hat.data(), e_gt.data(), batch_);
+    // The geometry loss saw the raw output (an F in fundamental mode); the L2 sees its E (§3.4).
+    const std::vector<double> e_estimate = essential_estimates(e_hat.data(), batch_, batch.frames);
+    l.l2 = essential_l2_loss(e_estimate.data(), e_gt.data(), batch_);
     l.loss = l.classif + l.geo;
     report.loss_total += l.loss;
     report.stages.push_back(l);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "host/core/config.h"
+#include "host/core/pair_frames.h"
 #include "host/core/parameters.h"
 
 namespace oanet {
@@ -20,17 +21,22 @@ struct Batch {
   std::int64_t batch = 0;          // B
   std::int64_t points = 0;         // N
   std::int64_t side_channels = 0;  // s
+  // xs are in the Hartley frames of `frames` in fundamental mode, and virt on the F of those.
   std::vector<float> xs;       // B×N×4 (x1, y1, x2, y2), normalized by the intrinsics
   std::vector<float> ys;       // B×N ground-truth episym distance (label: inlier if < obj_geod_th)
   std::vector<float> sides;    // B×N×s ([ratio], [mutual] or [ratio, mutual])
   std::vector<float> Rs;       // B×9 ground-truth rotation, row-major
   std::vector<float> ts;       // B×3 ground-truth unit translation
   std::vector<float> virt;     // B×400×4 virtual correspondences on the true E
+  // Fundamental mode: B entries, each pair's K and T, which take the network's F back to the E
+  // the logged L2 loss compares (host/geometry/fundamental.h); empty in essential mode.
+  std::vector<PairFrames> frames;
 };
 
 struct StageOutput {
   std::vector<double> logits;  // B×N
-  std::vector<double> e_hat;   // B×9, unit norm, row-major E (sign arbitrary)
+  std::vector<double> e_hat;   // B×9, unit norm, row-major E (sign arbitrary); in fundamental
+                               // mode the F of the Hartley frames
 };
 
 struct ForwardResult {

@@ -30,6 +30,7 @@ void append_sample(const Sample& s, const std::vector<std::int64_t>& rows, Batch
   b.Rs.insert(b.Rs.end(), s.R.begin(), s.R.end());
   b.ts.insert(b.ts.end(), s.t.begin(), s.t.end());
   b.virt.insert(b.virt.end(), s.virt.begin(), s.virt.end());
+  if (s.frames) b.frames.push_back(*s.frames);
 }
 
 }  // namespace
@@ -46,6 +47,9 @@ Batch make_batch(const std::vector<Sample>& samples, std::uint64_t crop_seed) {
                 b.side_channels);
     OANET_CHECK(s.virt.size() == static_cast<std::size_t>(kVirtualPoints) * 4, "make_batch: pair ",
                 s.index, " has no virtual points");
+    OANET_CHECK(s.frames.has_value() == samples.front().frames.has_value(), "make_batch: pair ",
+                s.index, " and pair ", samples.front().index,
+                " disagree on the fundamental mode (one has Hartley frames, the other not)");
     b.points = std::min(b.points, s.points);
   }
   std::mt19937_64 rng(crop_seed);

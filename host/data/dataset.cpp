@@ -2,8 +2,10 @@
 
 #include "host/core/error.h"
 #include "host/data/dump_file.h"
+#include "host/data/fundamental_sample.h"
 #include "host/data/pose_labels.h"
 #include "host/data/virtual_points.h"
+#include "host/geometry/fundamental.h"
 
 namespace oanet {
 namespace {
@@ -33,6 +35,7 @@ Sample make_sample(const PairRecord& r, const DataOptions& o, std::int64_t index
     if (!keep(r, o, i)) continue;
     s.xs.insert(s.xs.end(), r.xs.begin() + 4 * i, r.xs.begin() + 4 * i + 4);
     s.ys.push_back(r.ys[i]);
+    s.source_rows.push_back(i);
     if (o.use_ratio == 2) s.sides.push_back(r.ratios[i]);
     if (o.use_mutual == 2) s.sides.push_back(r.mutuals[i]);
   }
@@ -47,10 +50,20 @@ Sample make_sample(const PairRecord& r, const DataOptions& o, std::int64_t index
   std::array<double, 3> t{};
   for (int k = 0; k < 9; ++k) R[k] = r.R[k];
   for (int k = 0; k < 3; ++k) t[k] = r.t[k];
+  Matrix3x3 E{};
   try {
-    s.virt = virtual_correspondences(unit_essential(R, t));
+    E = unit_essential(R, t);
   } catch (const Error& e) {
     throw Error(where + ", field 'ts': " + e.what());
+  }
+  if (o.use_fundamental) {
+    // The published loader normalises over the points that pass the filter (§5.3).
+    PairFrames frames = pair_intrinsics(r, where);
+    to_hartley_frames(s.xs, frames, where);
+    s.virt = virtual_correspondences(network_fundamental_from_essential(E, frames));
+    s.frames = frames;
+  } else {
+    s.virt = virtual_correspondences(E);
   }
   return s;
 }

@@ -3,10 +3,12 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "host/core/hdf5_file.h"
+#include "host/core/pair_frames.h"
 #include "host/data/pair_record.h"
 
 namespace oanet {
@@ -19,6 +21,9 @@ struct DataOptions {
   int use_ratio = 0;
   int use_mutual = 0;
   double ratio_threshold = 0.8;  // published: ratio < 0.8
+  // Fundamental mode (host/data/fundamental_sample.h): xs in the Hartley frames, virtual points
+  // on the F of those frames, the frames kept with the sample.
+  bool use_fundamental = false;
   // Throws oanet::Error naming the option when a value is not 0, 1 or 2.
   void validate() const;
   int side_channels() const { return (use_ratio == 2) + (use_mutual == 2); }
@@ -35,6 +40,10 @@ struct Sample {
   std::array<float, 9> R{};        // row-major
   std::array<float, 3> t{};        // unit
   std::vector<float> virt;         // kVirtualPoints×4, on the true E
+  std::vector<std::int64_t> source_rows;  // N: each correspondence's row in the dump's xs
+  // Fundamental mode only: K and T of both images; xs are then in the Hartley frames and virt
+  // on the F of those frames.
+  std::optional<PairFrames> frames;
 };
 
 class Dataset {
@@ -49,9 +58,10 @@ class Dataset {
 
   // The stored pair, validated (read_pair_record); unfiltered.
   PairRecord record(std::int64_t index) const;
-  // The filtered pair with side channels and virtual points. Throws oanet::Error naming the
-  // file, the pair and the field when the pair is invalid, or when fewer than 8 correspondences
-  // survive the ratio/mutual filter.
+  // The filtered pair with side channels and virtual points (in the fundamental frames with
+  // use_fundamental). Throws oanet::Error naming the file, the pair and the field when the pair
+  // is invalid, when fewer than 8 correspondences survive the ratio/mutual filter, or when
+  // fundamental mode lacks the intrinsics it needs.
   Sample pair(std::int64_t index) const;
 
  private:

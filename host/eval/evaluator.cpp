@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "host/core/error.h"
+#include "host/eval/calibrated_pair.h"
 #include "host/eval/pose_estimation.h"
 
 namespace oanet {
@@ -41,7 +42,7 @@ MethodSummary summarize(const std::string& name, const std::vector<PairResult>& 
 }  // namespace
 
 PairResult evaluate_pair(const Sample& pair, const PairPrediction* prediction, double geod_th) {
-  const std::vector<double> xs(pair.xs.begin(), pair.xs.end());  // float64 as in the protocol
+  const std::vector<double> xs = calibrated_points(pair);
   PairResult r;
   r.index = pair.index;
   r.points = pair.points;
@@ -51,7 +52,8 @@ PairResult evaluate_pair(const Sample& pair, const PairPrediction* prediction, d
               pair.index, ": the model returned ", prediction->logits.size(), " logits for ",
               pair.points, " correspondences");
   r.has_network = true;
-  r.network = error_of(pose_from_network_essential(xs, prediction->logits, prediction->e), pair);
+  const std::array<double, 9> E = calibrated_essential(pair, prediction->e);
+  r.network = error_of(pose_from_network_essential(xs, prediction->logits, E), pair);
   r.network_ransac = error_of(pose_from_ransac_on_inliers(xs, prediction->logits), pair);
   r.classification = classify_pair(prediction->logits, pair.ys, geod_th);
   return r;

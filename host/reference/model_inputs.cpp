@@ -18,6 +18,9 @@ ModelInputs<T> ModelInputs<T>::from_batch(const Batch& batch) {
   expect(batch.Rs, b_count * 9, "Rs");
   expect(batch.ts, b_count * 3, "ts");
   expect(batch.virt, b_count * kVirtualPoints * 4, "virt");
+  OANET_CHECK(batch.frames.empty() || static_cast<std::int64_t>(batch.frames.size()) == b_count,
+              "batch field 'frames' has ", batch.frames.size(), " entries; expected 0 or ",
+              b_count);
 
   ModelInputs in;
   in.batch = b_count;
@@ -26,6 +29,7 @@ ModelInputs<T> ModelInputs<T>::from_batch(const Batch& batch) {
   in.xs.assign(batch.xs.begin(), batch.xs.end());
   in.ys.assign(batch.ys.begin(), batch.ys.end());
   in.virt.assign(batch.virt.begin(), batch.virt.end());
+  in.frames = batch.frames;
   const std::int64_t c_in = 4 + s;
   in.features.resize(b_count * c_in * n);
   for (std::int64_t b = 0; b < b_count; ++b)

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "host/core/model_api.h"
+#include "host/core/pair_frames.h"
 
 namespace oanet::reference {
 
@@ -17,6 +18,7 @@ struct ModelInputs {
   std::vector<T> features;  // B×(4+s)×N: [x1, y1, x2, y2, sides] as channels, the stage-0 input
   std::vector<T> virt;      // B×400×4 virtual correspondences
   std::vector<T> e_gt;      // B×9 ground-truth E, unit norm, row-major
+  std::vector<PairFrames> frames;  // fundamental mode: B entries (Batch::frames), else empty
 
   // Throws oanet::Error naming the field whose size does not match B, N and s.
   static ModelInputs from_batch(const Batch& batch);

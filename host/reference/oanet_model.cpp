@@ -4,6 +4,7 @@
 
 #include "host/core/error.h"
 #include "host/geometry/episym.h"
+#include "host/geometry/fundamental.h"
 #include "host/geometry/geometry_loss.h"
 #include "host/geometry/weights.h"
 #include "host/reference/classification_loss.h"
@@ -120,7 +121,10 @@ std::vector<StageLosses> OanetModel<T>::losses(const ModelInputs<T>& inputs, std
                                    saved.d_e_hat.data()));
       for (T& d : saved.d_e_hat) d *= T(loss.loss_essential);
     }
-    l.l2 = double(essential_l2_loss(saved.e_hat.data(), inputs.e_gt.data(), b_count));
+    // The geometry loss sees the raw output (an F in fundamental mode); the L2 its E (§3.4).
+    const std::vector<T> e_estimate =
+        essential_estimates(saved.e_hat.data(), b_count, inputs.frames);
+    l.l2 = double(essential_l2_loss(e_estimate.data(), inputs.e_gt.data(), b_count));
     const PrecisionRecall pr =
         precision_recall(logits, inputs.ys.data(), b_count, n, loss.obj_geod_th);
     l.precision = pr.precision;

@@ -68,6 +68,7 @@ void check_resume_compatible(const TrainOptions& options, const Checkpoint& chec
   check_same("net_depth", a.net_depth, b.net_depth, path);
   check_same("iter_num", a.iter_num, b.iter_num, path);
   check_same("side channels", a.side_channels, b.side_channels, path);
+  check_same("use_fundamental", a.use_fundamental, b.use_fundamental, path);
   OANET_CHECK(options.seed == state.sampler.seed, "--resume: seed is ", options.seed,
               " but the run in ", path, " used ", state.sampler.seed,
               "; give the same value to continue that run");

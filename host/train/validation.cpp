@@ -5,7 +5,9 @@
 #include <numbers>
 #include <vector>
 
+#include "host/core/error.h"
 #include "host/data/batching.h"
+#include "host/eval/calibrated_pair.h"
 #include "host/eval/metrics.h"
 #include "host/eval/pose_error.h"
 #include "host/eval/pose_estimation.h"
@@ -15,8 +17,8 @@ namespace {
 
 // max(err_R, err_t) in degrees of the network's E without RANSAC, as the protocol measures it.
 double network_pose_error_deg(const Sample& pair, const PairPrediction& prediction) {
-  const std::vector<double> xs(pair.xs.begin(), pair.xs.end());  // N×4, float64 as published
-  const PoseEstimate estimate = pose_from_network_essential(xs, prediction.logits, prediction.e);
+  const PoseEstimate estimate = pose_from_network_essential(
+      calibrated_points(pair), prediction.logits, calibrated_essential(pair, prediction.e));
   PoseError error = failed_pose_error();
   if (estimate.ok) {
     std::array<double, 9> R_gt{};
@@ -33,7 +35,11 @@ double network_pose_error_deg(const Sample& pair, const PairPrediction& predicti
 Batch single_pair_batch(const Sample& sample) { return make_batch({sample}, 0); }
 
 PairPrediction predict_pair(ModelBackend& backend, const Sample& pair) {
-  const ForwardResult forward = backend.forward(single_pair_batch(pair), /*training=*/false);
+  return last_stage_prediction(backend.forward(single_pair_batch(pair), /*training=*/false));
+}
+
+PairPrediction last_stage_prediction(const ForwardResult& forward) {
+  OANET_CHECK(!forward.stages.empty(), "the model returned no stage output");
   const StageOutput& last = forward.stages.back();
   PairPrediction prediction;
   prediction.logits = last.logits;

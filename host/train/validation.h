@@ -30,4 +30,7 @@ Batch single_pair_batch(const Sample& sample);
 // The last stage's prediction for |pair| (batch size 1, eval mode).
 PairPrediction predict_pair(ModelBackend& backend, const Sample& pair);
 
+// The last stage's logits and E of a batch-size-1 forward.
+PairPrediction last_stage_prediction(const ForwardResult& forward);
+
 }  // namespace oanet

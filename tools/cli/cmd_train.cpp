@@ -41,6 +41,7 @@ void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device)
   add_loss_options(app, options.loss);
   add_model_options(app, options.model);
   add_data_options(app, options.data);
+  add_fundamental_option(app, options.data.use_fundamental);
 }
 
 }  // namespace
@@ -57,6 +58,7 @@ int cmd_train(const Args& args) {
   declare_options(app, options, device);
   if (!parse_command_line(app, args)) return kExitOk;
   options.model.side_channels = options.data.side_channels();
+  options.model.use_fundamental = options.data.use_fundamental;  // recorded in the checkpoints
   options.validate();
   BackendSelection selection = make_backend(device, options.model);
   std::printf("training on %s\n", selection.note.c_str());
