@@ -26,6 +26,9 @@ def parse_args():
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("pth", help="PyTorch checkpoint (model_best.pth, checkpoint.pth)")
     parser.add_argument("output", help="HDF5 checkpoint to write (replaced atomically)")
+    parser.add_argument("--use_fundamental", action="store_true",
+                        help="a fundamental-mode model (e.g. the GL3D sift-4000 one), recorded "
+                             "as /config use_fundamental 1; the shapes cannot tell")
     return parser.parse_args()
 
 
@@ -94,6 +97,7 @@ def main():
     if "weights_init.conv1.weight" not in state:
         sys.exit(f"{args.pth} holds no OANet state dict (no weights_init.conv1.weight)")
     config = infer_config(state)
+    config["use_fundamental"] = int(args.use_fundamental)
     parameter_names = [k for k in state if not k.endswith(BUFFER_SUFFIXES)]
     missing_counts = [k[: -len(".running_mean")] + ".num_batches_tracked"
                       for k in state if k.endswith(".running_mean")]
