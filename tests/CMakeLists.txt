@@ -42,7 +42,7 @@ oanet_test_suite(eval      LABEL cpu    LIBS oanet_eval oanet_data)
 oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
 oanet_test_suite(layers    LABEL vulkan LIBS oanet_layers oanet_reference)
 oanet_test_suite(cli       LABEL cpu    LIBS oanet_cli nlohmann_json::nlohmann_json)
-oanet_test_suite(train     LABEL cpu    LIBS oanet_train oanet_layers)  # Vulkan test skips without a device
+oanet_test_suite(train     LABEL cpu    LIBS oanet_train oanet_layers nlohmann_json::nlohmann_json)  # Vulkan tests skip without a device; eval JSON parsed
 if(TARGET test_train)
   add_dependencies(test_train oanet)  # the kill-at-any-moment checkpoint test runs oanet train
 endif()
