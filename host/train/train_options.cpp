@@ -16,6 +16,8 @@ void TrainOptions::validate() const {
   OANET_CHECK(model.use_fundamental == data.use_fundamental, "the model is in ",
               model.use_fundamental ? "fundamental" : "essential", " mode but the data in ",
               data.use_fundamental ? "fundamental" : "essential", " mode");
+  OANET_CHECK(init_checkpoint.empty() || !resume, "--checkpoint starts a new run and --resume "
+              "continues one: give one of them");
   OANET_CHECK(batch_size >= 1, "train_batch_size must be at least 1, got ", batch_size);
   OANET_CHECK(iterations >= 1, "train_iter must be at least 1, got ", iterations);
   OANET_CHECK(val_interval >= 1, "val_intv must be at least 1, got ", val_interval);

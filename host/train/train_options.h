@@ -30,6 +30,10 @@ struct TrainOptions {
   std::int64_t compare_every = 0;      // --compare-cpu K (0 = off)
   double compare_tolerance = 0.1;      // --compare-tol; see docs/training.md for why
   bool resume = false;                 // continue from <out_dir>/checkpoint_last.h5
+  // Start from this checkpoint's weights and BatchNorm statistics instead of the seed's
+  // initialisation (fine-tuning, e.g. an imported published model); Adam and the step start
+  // fresh. Empty: none. Not with resume.
+  std::string init_checkpoint;
 
   // Throws oanet::Error naming the option that is out of range.
   void validate() const;

@@ -29,6 +29,14 @@ bool due(std::int64_t steps_done, std::int64_t interval, std::int64_t iterations
   return steps_done % interval == 0 || steps_done == iterations;
 }
 
+// The seed's initialisation, or the weights of options.init_checkpoint (same model required).
+ModelState<float> starting_state(const TrainOptions& options) {
+  if (options.init_checkpoint.empty()) return initial_model_state(options.model, options.seed);
+  const Checkpoint checkpoint = load_checkpoint(options.init_checkpoint);
+  check_same_model(options.model, checkpoint.config, options.init_checkpoint, "--checkpoint");
+  return checkpoint.state;
+}
+
 }  // namespace
 
 std::string last_checkpoint_path(const std::string& out_dir) {
@@ -59,7 +67,7 @@ void Trainer::set_observer(std::function<void(const TrainingProgress&)> observer
 }
 
 void Trainer::start_fresh() {
-  const ModelState<float> initial = initial_model_state(options_.model, options_.seed);
+  const ModelState<float> initial = starting_state(options_);
   backend_->set_state(initial);
   AdamState adam;
   adam.m.assign(initial.parameters.size(), 0.0f);

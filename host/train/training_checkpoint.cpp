@@ -23,6 +23,12 @@ void check_same(const char* option, double ours, double theirs, const std::strin
               " used ", theirs, "; give the same value to continue that run");
 }
 
+void check_same_option(const char* use, const char* option, double ours, double theirs,
+                       const std::string& path) {
+  OANET_CHECK(ours == theirs, use, ": ", option, " is ", ours, " but the model in ", path, " has ",
+              theirs, "; give the model's value");
+}
+
 }  // namespace
 
 void put_training_state(const TrainingState& state, Checkpoint& checkpoint) {
@@ -59,16 +65,19 @@ TrainingState get_training_state(const Checkpoint& checkpoint, const std::string
   return state;
 }
 
+void check_same_model(const ModelConfig& a, const ModelConfig& b, const std::string& path,
+                      const char* use) {
+  check_same_option(use, "net_channels", a.net_channels, b.net_channels, path);
+  check_same_option(use, "clusters", a.clusters, b.clusters, path);
+  check_same_option(use, "net_depth", a.net_depth, b.net_depth, path);
+  check_same_option(use, "iter_num", a.iter_num, b.iter_num, path);
+  check_same_option(use, "side channels", a.side_channels, b.side_channels, path);
+  check_same_option(use, "use_fundamental", a.use_fundamental, b.use_fundamental, path);
+}
+
 void check_resume_compatible(const TrainOptions& options, const Checkpoint& checkpoint,
                              const TrainingState& state, const std::string& path) {
-  const ModelConfig& a = options.model;
-  const ModelConfig& b = checkpoint.config;
-  check_same("net_channels", a.net_channels, b.net_channels, path);
-  check_same("clusters", a.clusters, b.clusters, path);
-  check_same("net_depth", a.net_depth, b.net_depth, path);
-  check_same("iter_num", a.iter_num, b.iter_num, path);
-  check_same("side channels", a.side_channels, b.side_channels, path);
-  check_same("use_fundamental", a.use_fundamental, b.use_fundamental, path);
+  check_same_model(options.model, checkpoint.config, path, "--resume");
   OANET_CHECK(options.seed == state.sampler.seed, "--resume: seed is ", options.seed,
               " but the run in ", path, " used ", state.sampler.seed,
               "; give the same value to continue that run");

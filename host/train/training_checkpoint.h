@@ -26,6 +26,12 @@ void put_training_state(const TrainingState& state, Checkpoint& checkpoint);
 // checkpoint that was not written by `oanet train` cannot be resumed).
 TrainingState get_training_state(const Checkpoint& checkpoint, const std::string& path);
 
+// Throws oanet::Error naming the option (prefixed by |use|, e.g. "--checkpoint") when the model
+// of a checkpoint (|checkpoint|, from |path|) is not the one |model| describes: topology, side
+// channels or mode.
+void check_same_model(const ModelConfig& model, const ModelConfig& checkpoint,
+                      const std::string& path, const char* use);
+
 // Throws oanet::Error naming the option when |options| cannot continue the run of |checkpoint|
 // (different model, seed, batch size or data options: the data order would not be the same).
 void check_resume_compatible(const TrainOptions& options, const Checkpoint& checkpoint,

@@ -30,6 +30,9 @@ void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device)
   add_device_option(app, device);
   add_flag(app, "resume", options.resume,
            "continue the run in --out from checkpoint_last.h5, exactly");
+  add_option(app, "checkpoint", options.init_checkpoint,
+             "start from this checkpoint's weights (e.g. an imported published model) instead "
+             "of the seed's; Adam and the step start fresh");
   add_compare_options(app, options);
   add_option(app, "seed", options.seed, "initial weights, data order and crops");
   add_step_options(app, options);
