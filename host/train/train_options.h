@@ -19,7 +19,10 @@ struct TrainOptions {
   // by weight (data_mixture.h).
   std::vector<DataSource> train_sets;
   std::string val_path;
-  std::string init_path;   // --init: start from this checkpoint's weights (fresh Adam and order)
+  // --init: start from this checkpoint's weights and BatchNorm statistics instead of the seed's
+  // initialisation (fine-tuning, e.g. an imported published model); Adam, the step and the data
+  // order start fresh. Empty: none. Not with resume.
+  std::string init_path;
   std::string out_dir;     // checkpoints, training_log.csv, training_curves.png
 
   ModelConfig model;
@@ -39,7 +42,6 @@ struct TrainOptions {
   std::int64_t compare_every = 0;      // --compare-cpu K (0 = off)
   double compare_tolerance = 0.1;      // --compare-tol; see docs/training.md for why
   bool resume = false;                 // continue from <out_dir>/checkpoint_last.h5
-
   // Throws oanet::Error naming the option that is out of range.
   void validate() const;
 };

@@ -48,20 +48,12 @@ std::vector<double> weights_of(const std::vector<DataSource>& sources) {
   return weights;
 }
 
-// --init: the model of |path| must be the one these options train.
-void check_init_compatible(const ModelConfig& ours, const ModelConfig& theirs,
-                           const std::string& path) {
-  const auto same = [&](const char* option, std::int64_t a, std::int64_t b) {
-    OANET_CHECK(a == b, "--init ", path, ": its ", option, " is ", b, " but this run has ", a,
-                "; pass --", option, " ", b, " to start from it");
-  };
-  same("net_channels", ours.net_channels, theirs.net_channels);
-  same("clusters", ours.clusters, theirs.clusters);
-  same("net_depth", ours.net_depth, theirs.net_depth);
-  same("iter_num", ours.iter_num, theirs.iter_num);
-  OANET_CHECK(ours.side_channels == theirs.side_channels, "--init ", path, ": it was trained with ",
-              theirs.side_channels, " side channels but this run has ", ours.side_channels,
-              "; set --use_ratio / --use_mutual (2 = side channel) as that run did");
+// The seed's initialisation, or the weights of options.init_path (--init: the same model).
+ModelState<float> starting_state(const TrainOptions& options) {
+  if (options.init_path.empty()) return initial_model_state(options.model, options.seed);
+  const Checkpoint checkpoint = load_checkpoint(options.init_path);
+  check_same_model(options.model, checkpoint.config, options.init_path, "--init");
+  return checkpoint.state;
 }
 
 }  // namespace
@@ -94,15 +86,8 @@ void Trainer::set_observer(std::function<void(const TrainingProgress&)> observer
   observer_ = std::move(observer);
 }
 
-ModelState<float> Trainer::initial_state() const {
-  if (options_.init_path.empty()) return initial_model_state(options_.model, options_.seed);
-  const Checkpoint checkpoint = load_checkpoint(options_.init_path);
-  check_init_compatible(options_.model, checkpoint.config, options_.init_path);
-  return checkpoint.state;
-}
-
 void Trainer::start_fresh() {
-  const ModelState<float> initial = initial_state();
+  const ModelState<float> initial = starting_state(options_);
   backend_->set_state(initial);
   AdamState adam;
   adam.m.assign(initial.parameters.size(), 0.0f);

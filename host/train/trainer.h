@@ -79,7 +79,6 @@ class Trainer {
 
  private:
   void start_fresh();
-  ModelState<float> initial_state() const;
   void resume_from_checkpoint();
   void write_checkpoint(const std::string& path) const;
   Batch next_batch();

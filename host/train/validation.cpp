@@ -5,7 +5,9 @@
 #include <numbers>
 #include <vector>
 
+#include "host/core/error.h"
 #include "host/data/batching.h"
+#include "host/eval/calibrated_pair.h"
 #include "host/eval/metrics.h"
 #include "host/eval/pose_error.h"
 #include "host/eval/pose_estimation.h"
@@ -27,16 +29,16 @@ double pose_error_deg(const Sample& pair, const PoseEstimate& estimate) {
   return std::max(error.rotation, error.translation) * 180.0 / std::numbers::pi;
 }
 
-std::vector<double> points_of(const Sample& pair) {
-  return std::vector<double>(pair.xs.begin(), pair.xs.end());  // N×4, float64 as published
-}
-
 }  // namespace
 
 Batch single_pair_batch(const Sample& sample) { return make_batch({sample}, 0); }
 
 PairPrediction predict_pair(ModelBackend& backend, const Sample& pair) {
-  const ForwardResult forward = backend.forward(single_pair_batch(pair), /*training=*/false);
+  return last_stage_prediction(backend.forward(single_pair_batch(pair), /*training=*/false));
+}
+
+PairPrediction last_stage_prediction(const ForwardResult& forward) {
+  OANET_CHECK(!forward.stages.empty(), "the model returned no stage output");
   const StageOutput& last = forward.stages.back();
   PairPrediction prediction;
   prediction.logits = last.logits;
@@ -52,9 +54,11 @@ ValidationResult validate_model(ModelBackend& backend, const Dataset& data, doub
   for (std::int64_t i = 0; i < pairs; ++i) {
     const Sample pair = data.pair(i);
     const PairPrediction prediction = predict_pair(backend, pair);
-    const std::vector<double> xs = points_of(pair);
-    errors_deg.push_back(
-        pose_error_deg(pair, pose_from_network_essential(xs, prediction.logits, prediction.e)));
+    // In the fundamental mode, the network's F is E again and the points are K-normalized.
+    const std::vector<double> xs = calibrated_points(pair);
+    errors_deg.push_back(pose_error_deg(
+        pair, pose_from_network_essential(xs, prediction.logits,
+                                          calibrated_essential(pair, prediction.e))));
     if (with_ransac)
       ransac_errors_deg.push_back(
           pose_error_deg(pair, pose_from_ransac_on_inliers(xs, prediction.logits)));

@@ -119,7 +119,8 @@ TEST(TrainCli, SeveralWeightedDataFilesInitAndSchedule) {
                   " --use_ratio 2 --init " + o.out_dir + "/checkpoint_last.h5",
               dir);
   EXPECT_EQ(mismatch.exit_code, 3) << mismatch.output;
-  EXPECT_NE(mismatch.output.find("--use_ratio"), std::string::npos) << mismatch.output;
+  EXPECT_NE(mismatch.output.find("--init: side channels is 1"), std::string::npos)
+      << mismatch.output;
 
   const CliRun bad_weight = run_cli(" --data " + o.train_sets[0].path + ":-2 --val " + o.val_path +
                                         " --out " + dir.file("w") + model,

@@ -127,7 +127,8 @@ TEST(Init, StartsFromTheCheckpointWithFreshAdamAndChecksTheConfig) {
     Trainer(other, test::cpu_backend(other), nullptr).run();
     ADD_FAILURE() << "--init accepted a checkpoint of another model";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--net_channels 16"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--init: net_channels is 32"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -54,8 +54,9 @@ void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device,
              "published score, network alone) | f1")
       ->check(CLI::IsMember({"map20", "map20_ransac", "map5_ransac", "f1"}));
   add_option(app, "init", options.init_path,
-             "start from this checkpoint's weights (fresh Adam state and data order; its model "
-             "options must match)");
+             "start from this checkpoint's weights (e.g. an imported published model): fresh "
+             "Adam state, step and data order; its model options must match",
+             {"checkpoint"});
   add_option(app, "lr_schedule", text.lr_schedule,
              "constant (published) | cosine (to --lr_min at the last step) | step (× --lr_gamma "
              "every --lr_step_size steps)")
@@ -66,6 +67,7 @@ void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device,
   add_loss_options(app, options.loss);
   add_model_options(app, options.model);
   add_data_options(app, options.data);
+  add_fundamental_option(app, options.data.use_fundamental);
 }
 
 }  // namespace
@@ -86,6 +88,7 @@ int cmd_train(const Args& args) {
   options.select = parse_selection(text.select);
   options.lr.decay = parse_lr_decay(text.lr_schedule);
   options.model.side_channels = options.data.side_channels();
+  options.model.use_fundamental = options.data.use_fundamental;  // recorded in the checkpoints
   options.validate();
   BackendSelection selection = make_backend(device, options.model);
   std::printf("training on %s\n", selection.note.c_str());
