@@ -6,7 +6,7 @@ list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 add_library(oanet_cli STATIC ${cli_sources})
 target_include_directories(oanet_cli PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${OANET_VERSION_DIR})
 target_link_libraries(oanet_cli PUBLIC oanet_layers oanet_reference oanet_data oanet_eval
-  oanet_train CLI11::CLI11)
+  oanet_train oanet_match CLI11::CLI11)
 
 add_executable(oanet cli/main.cpp)
 target_link_libraries(oanet PRIVATE oanet_cli)

@@ -37,7 +37,9 @@ void check_intrinsics(const std::array<double, 9>& K, const char* name, const st
               " is not an intrinsics matrix [fx s cx; 0 fy cy; 0 0 1] with fx, fy != 0");
 }
 
-PairEntry parse_line(const std::vector<std::string>& tok, const std::string& where, int line) {
+// name0 name1 rot0 rot1 K0 K1: the first kPairsFileTokensWithoutPose fields of a line.
+PairEntry parse_names_and_intrinsics(const std::vector<std::string>& tok, const std::string& where,
+                                     int line) {
   PairEntry e;
   e.line = line;
   e.image0 = tok[0];
@@ -49,17 +51,42 @@ PairEntry parse_line(const std::vector<std::string>& tok, const std::string& whe
   e.K1 = numbers<9>(tok, 13, where);
   check_intrinsics(e.K0, "K0 (fields 4-12)", where);
   check_intrinsics(e.K1, "K1 (fields 13-21)", where);
+  e.has_pose = false;
+  return e;
+}
+
+PairEntry parse_line(const std::vector<std::string>& tok, const std::string& where, int line) {
+  PairEntry e = parse_names_and_intrinsics(tok, where, line);
   const std::array<double, 16> T = numbers<16>(tok, 22, where);
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) e.R[r * 3 + c] = T[r * 4 + c];
     e.t[r] = T[r * 4 + 3];
   }
+  e.has_pose = true;
   return e;
 }
 
-}  // namespace
+PairEntry parse_line_without_ground_truth(const std::vector<std::string>& tok,
+                                          const std::string& where, int line) {
+  const auto n = static_cast<int>(tok.size());
+  if (n == kPairsFileTokens) return parse_line(tok, where, line);
+  if (n == kPairsFileTokensWithoutPose) return parse_names_and_intrinsics(tok, where, line);
+  OANET_CHECK(n == kPairsFileTokensNamesOnly, where, ": ", n, " fields, expected ",
+              kPairsFileTokensNamesOnly, " (name0 name1), ", kPairsFileTokensWithoutPose,
+              " (name0 name1 rot0 rot1 K0 K1) or ", kPairsFileTokens, " (… and T_0to1 as 16 numbers)");
+  PairEntry e;
+  e.line = line;
+  e.image0 = tok[0];
+  e.image1 = tok[1];
+  e.has_intrinsics = false;
+  e.has_pose = false;
+  return e;
+}
 
-std::vector<PairEntry> parse_pairs(const std::string& text, const std::string& path) {
+using LineParser = PairEntry (*)(const std::vector<std::string>&, const std::string&, int);
+
+std::vector<PairEntry> parse_lines(const std::string& text, const std::string& path,
+                                   LineParser parse) {
   std::vector<PairEntry> pairs;
   std::istringstream in(text);
   std::string line;
@@ -68,22 +95,45 @@ std::vector<PairEntry> parse_pairs(const std::string& text, const std::string& p
     std::vector<std::string> tok;
     for (std::string s; fields >> s;) tok.push_back(s);
     if (tok.empty() || tok[0][0] == '#') continue;
-    const std::string where = path + ", line " + std::to_string(number);
-    OANET_CHECK(static_cast<int>(tok.size()) == kPairsFileTokens, where, ": ", tok.size(),
-                " fields, expected ", kPairsFileTokens,
-                " (name0 name1 rot0 rot1, K0 and K1 as 9 numbers each, T_0to1 as 16 numbers)");
-    pairs.push_back(parse_line(tok, where, number));
+    pairs.push_back(parse(tok, path + ", line " + std::to_string(number), number));
   }
   OANET_CHECK(!pairs.empty(), path, ": no pairs in the file");
   return pairs;
 }
 
-std::vector<PairEntry> read_pairs_file(const std::string& path) {
+PairEntry parse_full_line(const std::vector<std::string>& tok, const std::string& where,
+                          int line) {
+  OANET_CHECK(static_cast<int>(tok.size()) == kPairsFileTokens, where, ": ", tok.size(),
+              " fields, expected ", kPairsFileTokens,
+              " (name0 name1 rot0 rot1, K0 and K1 as 9 numbers each, T_0to1 as 16 numbers)");
+  return parse_line(tok, where, line);
+}
+
+std::string read_text(const std::string& path) {
   std::ifstream in(path);
   OANET_CHECK(in.good(), "cannot read the pairs file '", path, "': check the path");
   std::stringstream text;
   text << in.rdbuf();
-  return parse_pairs(text.str(), path);
+  return text.str();
+}
+
+}  // namespace
+
+std::vector<PairEntry> parse_pairs(const std::string& text, const std::string& path) {
+  return parse_lines(text, path, parse_full_line);
+}
+
+std::vector<PairEntry> read_pairs_file(const std::string& path) {
+  return parse_pairs(read_text(path), path);
+}
+
+std::vector<PairEntry> parse_pairs_without_ground_truth(const std::string& text,
+                                                        const std::string& path) {
+  return parse_lines(text, path, parse_line_without_ground_truth);
+}
+
+std::vector<PairEntry> read_pairs_file_without_ground_truth(const std::string& path) {
+  return parse_pairs_without_ground_truth(read_text(path), path);
 }
 
 }  // namespace oanet

@@ -10,6 +10,10 @@
 namespace oanet {
 
 inline constexpr int kPairsFileTokens = 38;
+// `oanet match --pairs` also takes lines without the pose (name0 name1 rot0 rot1 K0 K1) and lines
+// with the two names alone (no intrinsics: fundamental mode).
+inline constexpr int kPairsFileTokensWithoutPose = 22;
+inline constexpr int kPairsFileTokensNamesOnly = 2;
 
 struct PairEntry {
   std::string image0, image1;        // relative to the images folder
@@ -17,6 +21,8 @@ struct PairEntry {
   std::array<double, 9> R{};         // rotation of T_0to1, row-major
   std::array<double, 3> t{};         // translation of T_0to1 (any unit)
   int line = 0;                      // 1-based line in the file
+  bool has_intrinsics = true;        // false: K0, K1 unknown (a names-only line)
+  bool has_pose = true;              // false: R, t unknown (no ground truth on the line)
 };
 
 // Parses |text| (the content of |path|, named in errors). Blank lines and lines starting with '#'
@@ -27,5 +33,11 @@ std::vector<PairEntry> parse_pairs(const std::string& text, const std::string& p
 
 // Reads and parses |path|; a file that cannot be read is an oanet::Error naming it.
 std::vector<PairEntry> read_pairs_file(const std::string& path);
+
+// As parse_pairs, but each line may also have kPairsFileTokensWithoutPose or
+// kPairsFileTokensNamesOnly fields (has_pose / has_intrinsics say what it had).
+std::vector<PairEntry> parse_pairs_without_ground_truth(const std::string& text,
+                                                        const std::string& path);
+std::vector<PairEntry> read_pairs_file_without_ground_truth(const std::string& path);
 
 }  // namespace oanet

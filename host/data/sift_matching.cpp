@@ -25,8 +25,10 @@ ImageFeatures extract_sift(const cv::Mat& image, const SiftOptions& options,
   std::vector<cv::KeyPoint> keypoints;
   ImageFeatures f;
   sift->detectAndCompute(image, cv::noArray(), keypoints, f.descriptors);
-  OANET_CHECK(keypoints.size() >= 2, "image '", name, "': SIFT found ", keypoints.size(),
-              " keypoints, at least 2 are needed to match (is the image blank?)");
+  if (keypoints.size() < 2)
+    throw TooFewMatches(detail::concat("image '", name, "': SIFT found ", keypoints.size(),
+                                       " keypoints, at least 2 are needed to match (is the "
+                                       "image blank?)"));
   f.points.reserve(keypoints.size());
   for (const cv::KeyPoint& k : keypoints) f.points.push_back(k.pt);
   return f;

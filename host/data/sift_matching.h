@@ -8,7 +8,16 @@
 #include <string>
 #include <vector>
 
+#include "host/core/error.h"
+
 namespace oanet {
+
+// A pair that has too few keypoints or matches to estimate geometry from (a blank or unrelated
+// image): an input error, but one that `oanet match --pairs` reports per pair and skips.
+class TooFewMatches : public Error {
+ public:
+  using Error::Error;
+};
 
 struct SiftOptions {
   int features = 2000;
@@ -24,7 +33,7 @@ struct ImageFeatures {
 // cv::imread in colour. Errors name the path: a missing file, or one OpenCV cannot decode.
 cv::Mat load_image(const std::string& path);
 
-// |name| is used in errors (an image with too few keypoints to match).
+// |name| is used in errors (an image with too few keypoints to match: TooFewMatches).
 ImageFeatures extract_sift(const cv::Mat& image, const SiftOptions& options,
                            const std::string& name);
 

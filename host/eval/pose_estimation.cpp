@@ -65,15 +65,18 @@ PoseEstimate pose_from_network_essential(const std::vector<double>& xs,
   return to_estimate(R, t, inliers, p1.rows);
 }
 
-PoseEstimate pose_from_ransac(const std::vector<double>& xs, const std::vector<bool>& mask) {
+RansacPose ransac_pose(const std::vector<double>& xs, const std::vector<bool>& mask,
+                       const RansacOptions& options) {
   cv::Mat p1, p2;
   gather(xs, mask, p1, p2);
-  PoseEstimate best;
-  best.used = p1.rows;
+  RansacPose best;
+  best.pose.used = p1.rows;
+  best.inliers.assign(xs.size() / 4, false);
   if (p1.rows < kMinPosePoints) return best;
   cv::Mat ransac_mask;  // N'×1 uint8
-  const cv::Mat E = cv::findEssentialMat(p1, p2, 1.0, cv::Point2d(0, 0), cv::RANSAC,
-                                         kRansacProbability, kRansacThreshold, 1000, ransac_mask);
+  const cv::Mat E =
+      cv::findEssentialMat(p1, p2, 1.0, cv::Point2d(0, 0), cv::RANSAC, options.probability,
+                           options.threshold, options.iterations, ransac_mask);
   if (E.empty()) return best;
   for (int k = 0; k + 3 <= E.rows; k += 3) {
     // recoverPose overwrites its mask with the cheirality mask: each candidate gets its own copy
@@ -81,9 +84,19 @@ PoseEstimate pose_from_ransac(const std::vector<double>& xs, const std::vector<b
     cv::Mat candidate_mask = ransac_mask.clone(), R, t;
     const int inliers =
         cv::recoverPose(E.rowRange(k, k + 3), p1, p2, R, t, 1.0, cv::Point2d(0, 0), candidate_mask);
-    if (inliers > best.inliers) best = to_estimate(R, t, inliers, p1.rows);
+    if (inliers <= best.pose.inliers) continue;
+    best.pose = to_estimate(R, t, inliers, p1.rows);
+    for (int i = 0; i < 9; ++i) best.E[i] = E.at<double>(k + i / 3, i % 3);
+  }
+  for (std::size_t i = 0, row = 0; i < best.inliers.size(); ++i) {
+    if (!mask.empty() && !mask[i]) continue;
+    best.inliers[i] = ransac_mask.at<unsigned char>(static_cast<int>(row++)) != 0;
   }
   return best;
+}
+
+PoseEstimate pose_from_ransac(const std::vector<double>& xs, const std::vector<bool>& mask) {
+  return ransac_pose(xs, mask, RansacOptions{}).pose;
 }
 
 PoseEstimate pose_from_ransac_on_inliers(const std::vector<double>& xs,

@@ -9,7 +9,15 @@ namespace oanet {
 
 inline constexpr double kRansacThreshold = 0.001;  // normalized-image units
 inline constexpr double kRansacProbability = 0.999;
+inline constexpr int kRansacIterations = 1000;  // OpenCV's default maxIters
 inline constexpr int kMinPosePoints = 5;
+
+// findEssentialMat's RANSAC settings; the defaults are the published ones.
+struct RansacOptions {
+  double threshold = kRansacThreshold;  // normalized-image units
+  double probability = kRansacProbability;
+  int iterations = kRansacIterations;
+};
 
 struct PoseEstimate {
   bool ok = false;            // false: the protocol counts the pair as failed (π, π/2)
@@ -37,5 +45,15 @@ PoseEstimate pose_from_ransac_on_inliers(const std::vector<double>& xs,
 // The RANSAC-only baseline: the same estimator on all correspondences, no network.
 // |mask| (N, may be empty = all) selects the correspondences.
 PoseEstimate pose_from_ransac(const std::vector<double>& xs, const std::vector<bool>& mask);
+
+// What pose_from_ransac computes, with the E it chose and RANSAC's inliers: what `oanet match
+// --ransac` reports.
+struct RansacPose {
+  PoseEstimate pose;
+  std::array<double, 9> E{};   // the winning candidate, row-major (zero when !pose.ok)
+  std::vector<bool> inliers;   // N: RANSAC's epipolar inliers (false where |mask| left a point out)
+};
+RansacPose ransac_pose(const std::vector<double>& xs, const std::vector<bool>& mask,
+                       const RansacOptions& options);
 
 }  // namespace oanet

@@ -15,6 +15,7 @@ int cmd_dump(const Args& args);          // cmd_dump.cpp
 int cmd_train(const Args& args);         // cmd_train.cpp
 int cmd_eval(const Args& args);          // cmd_eval.cpp
 int cmd_demo(const Args& args);          // cmd_demo.cpp
+int cmd_match(const Args& args);         // cmd_match.cpp: one pair, or --pairs
 int cmd_tune(const Args& args);          // cmd_tune.cpp
 
 }  // namespace oanet::cli

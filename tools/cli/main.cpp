@@ -29,6 +29,8 @@ const std::vector<Command> kCommands = {
     {"dump", oanet::cli::cmd_dump, "SIFT matches of real image pairs with ground truth -> HDF5"},
     {"eval", oanet::cli::cmd_eval, "published evaluation: mAP@5/10/20, P/R/F, RANSAC baseline"},
     {"train", oanet::cli::cmd_train, "train OANet (published defaults, --resume, --compare-cpu)"},
+    {"match", oanet::cli::cmd_match,
+     "match two images (or --pairs): SIFT, OANet scores and inliers, E/F, R and t"},
     {"demo", oanet::cli::cmd_demo, "the main job: synthesize, train, evaluate vs RANSAC, plot"},
 };
 

@@ -1,0 +1,109 @@
+#include "host/match/intrinsics.h"
+
+#include <cmath>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+#include "host/core/error.h"
+#include "host/data/pairs_file.h"
+
+namespace oanet {
+namespace {
+
+constexpr const char* kFieldNames[4] = {"fx", "fy", "cx", "cy"};
+
+double parse_field(const std::string& token, const std::string& where, int field) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(token, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  OANET_CHECK(!token.empty() && used == token.size() && std::isfinite(v), where, ": field ",
+              kFieldNames[field], " '", token, "' is not a finite number");
+  return v;
+}
+
+Intrinsics from_fields(const std::vector<std::string>& fields, const std::string& where) {
+  OANET_CHECK(fields.size() == 4, where, ": ", fields.size(),
+              " values, expected 4 (fx, fy, cx, cy in pixels)");
+  double v[4];
+  for (int i = 0; i < 4; ++i) v[i] = parse_field(fields[static_cast<std::size_t>(i)], where, i);
+  return make_intrinsics(v[0], v[1], v[2], v[3], where);
+}
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  while (std::getline(in, part, separator)) parts.push_back(part);
+  if (!text.empty() && text.back() == separator) parts.push_back("");
+  return parts;
+}
+
+// "K0 fx fy cx cy" / "K1 …" / "K …" lines.
+CameraPair read_key_lines(const std::vector<std::vector<std::string>>& lines,
+                          const std::vector<int>& numbers, const std::string& path) {
+  std::optional<Intrinsics> K0, K1;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string where = path + ", line " + std::to_string(numbers[i]);
+    const std::string& key = lines[i][0];
+    OANET_CHECK(key == "K" || key == "K0" || key == "K1", where, ": '", key,
+                "' is not K, K0 or K1 (lines are 'K0 fx fy cx cy' and 'K1 fx fy cx cy')");
+    const Intrinsics K = from_fields({lines[i].begin() + 1, lines[i].end()}, where);
+    OANET_CHECK(!(key != "K1" && K0) && !(key != "K0" && K1), where, ": ", key,
+                " is given twice");
+    if (key != "K1") K0 = K;
+    if (key != "K0") K1 = K;
+  }
+  OANET_CHECK(K0 && K1, path, ": ", K0 ? "K1" : "K0",
+              " is missing (give 'K0 fx fy cx cy' and 'K1 fx fy cx cy', or 'K fx fy cx cy' for "
+              "both)");
+  return {*K0, *K1};
+}
+
+}  // namespace
+
+Intrinsics make_intrinsics(double fx, double fy, double cx, double cy, const std::string& where) {
+  OANET_CHECK(std::isfinite(fx) && fx > 0, where, ": field fx is ", fx, ", it must be > 0");
+  OANET_CHECK(std::isfinite(fy) && fy > 0, where, ": field fy is ", fy, ", it must be > 0");
+  OANET_CHECK(std::isfinite(cx) && std::isfinite(cy), where, ": cx and cy must be finite");
+  return {fx, 0, cx, 0, fy, cy, 0, 0, 1};
+}
+
+Intrinsics parse_intrinsics_option(const std::string& text, const std::string& option) {
+  return from_fields(split(text, ','), option + " '" + text + "'");
+}
+
+CameraPair read_intrinsics_file(const std::string& path) {
+  std::ifstream in(path);
+  OANET_CHECK(in.good(), "cannot read the intrinsics file '", path, "': check the path");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::vector<std::vector<std::string>> lines;
+  std::vector<int> numbers;
+  std::istringstream stream(text.str());
+  std::string line;
+  for (int number = 1; std::getline(stream, line); ++number) {
+    std::istringstream fields(line);
+    std::vector<std::string> tok;
+    for (std::string s; fields >> s;) tok.push_back(s);
+    if (tok.empty() || tok[0][0] == '#') continue;
+    lines.push_back(tok);
+    numbers.push_back(number);
+  }
+  OANET_CHECK(!lines.empty(), path, ": no intrinsics in the file");
+  if (lines[0][0].rfind('K', 0) == 0 && lines[0][0].size() <= 2)
+    return read_key_lines(lines, numbers, path);
+  const std::vector<PairEntry> pairs = parse_pairs_without_ground_truth(text.str(), path);
+  OANET_CHECK(pairs.size() == 1, path, ": ", pairs.size(),
+              " pairs lines, an intrinsics file holds one (use --pairs for many pairs)");
+  OANET_CHECK(pairs[0].has_intrinsics, path, ", line ", pairs[0].line,
+              ": the line has no intrinsics (name0 name1 rot0 rot1 K0(9) K1(9) expected)");
+  return {pairs[0].K0, pairs[0].K1};
+}
+
+}  // namespace oanet

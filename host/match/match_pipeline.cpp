@@ -1,0 +1,190 @@
+#include "host/match/match_pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "host/core/error.h"
+#include "host/data/dump_file.h"
+#include "host/data/real_pair_dump.h"
+
+namespace oanet {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// The published loader's filter (host/data/dataset.cpp): ratio < threshold compared in float32,
+// mutual > 0.5.
+std::vector<int> filter_matches(const PutativeMatches& m, const DataOptions& o,
+                                const std::string& where) {
+  OANET_CHECK(o.use_ratio == 0 || !m.ratio.empty(), where, ": use_ratio ", o.use_ratio,
+              " needs each match's ratio, and none was given");
+  OANET_CHECK(o.use_mutual == 0 || !m.mutual.empty(), where, ": use_mutual ", o.use_mutual,
+              " needs each match's mutual flag, and none was given");
+  std::vector<int> used;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    if (o.use_ratio == 1 && !(m.ratio[i] < static_cast<float>(o.ratio_threshold))) continue;
+    if (o.use_mutual == 1 && !(m.mutual[i] > 0.5f)) continue;
+    used.push_back(static_cast<int>(i));
+  }
+  if (static_cast<std::int64_t>(used.size()) < kMinCorrespondences)
+    throw TooFewMatches(detail::concat(
+        where, ": only ", used.size(), " of ", m.size(), " putative matches",
+        (o.use_ratio == 1 || o.use_mutual == 1) ? " pass the ratio/mutual filter" : "",
+        ", at least ", kMinCorrespondences,
+        " are needed (are the images of the same scene? more --features may help)"));
+  return used;
+}
+
+// N×4 (x0, y0, x1, y1) of the used matches, normalized by each image's K.
+std::vector<float> normalized_coordinates(const PutativeMatches& m, const std::vector<int>& used,
+                                          const CameraPair& cameras) {
+  std::vector<float> xs;
+  xs.reserve(used.size() * 4);
+  for (const int i : used) {
+    const cv::Point2f p0 = m.keypoints0[static_cast<std::size_t>(m.index0[i])];
+    const cv::Point2f p1 = m.keypoints1[static_cast<std::size_t>(m.index1[i])];
+    double x0, y0, x1, y1;
+    normalize_point(cameras.K0, p0.x, p0.y, x0, y0);
+    normalize_point(cameras.K1, p1.x, p1.y, x1, y1);
+    xs.insert(xs.end(), {static_cast<float>(x0), static_cast<float>(y0), static_cast<float>(x1),
+                         static_cast<float>(y1)});
+  }
+  return xs;
+}
+
+std::vector<float> side_channels(const PutativeMatches& m, const std::vector<int>& used,
+                                 const DataOptions& o) {
+  std::vector<float> sides;
+  for (const int i : used) {
+    if (o.use_ratio == 2) sides.push_back(m.ratio[static_cast<std::size_t>(i)]);
+    if (o.use_mutual == 2) sides.push_back(m.mutual[static_cast<std::size_t>(i)]);
+  }
+  return sides;
+}
+
+// Batch size 1 in eval mode. The ground-truth fields only feed the losses, which inference does
+// not compute; they hold a valid placeholder pose so the backends' input checks pass.
+StageOutput run_network(ModelBackend& model, std::vector<float> xs, std::vector<float> sides,
+                        int side_count) {
+  Batch b;
+  b.batch = 1;
+  b.points = static_cast<std::int64_t>(xs.size() / 4);
+  b.side_channels = side_count;
+  b.xs = std::move(xs);
+  b.sides = std::move(sides);
+  b.ys.assign(static_cast<std::size_t>(b.points), 0.f);
+  b.Rs = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  b.ts = {1, 0, 0};
+  b.virt.assign(static_cast<std::size_t>(kVirtualPoints) * 4, 0.f);
+  ForwardResult result = model.forward(b, false);
+  OANET_CHECK(!result.stages.empty(), "the model returned no stage output");
+  return std::move(result.stages.back());
+}
+
+std::array<double, 9> unit_norm(std::array<double, 9> m) {
+  double norm = 0;
+  for (const double v : m) norm += v * v;
+  norm = std::sqrt(norm);
+  if (norm > 0)
+    for (double& v : m) v /= norm;
+  return m;
+}
+
+cv::Matx33d matx(const std::array<double, 9>& a) { return cv::Matx33d(a.data()); }
+
+std::array<double, 9> array_of(const cv::Matx33d& m) {
+  std::array<double, 9> a{};
+  for (int i = 0; i < 9; ++i) a[static_cast<std::size_t>(i)] = m.val[i];
+  return a;
+}
+
+// F = K1⁻ᵀ E K0⁻¹: p1ᵀ F p0 = 0 for pixel points.
+std::array<double, 9> fundamental_from_essential(const std::array<double, 9>& E,
+                                                 const CameraPair& cameras) {
+  const cv::Matx33d K0inv = matx(cameras.K0).inv(), K1inv = matx(cameras.K1).inv();
+  return unit_norm(array_of(K1inv.t() * matx(E) * K0inv));
+}
+
+void calibrated_geometry(MatchResult& r, const CameraPair& cameras, const MatchSettings& settings) {
+  const std::vector<double> x(r.xs.begin(), r.xs.end());  // float64 as in the published protocol
+  if (settings.ransac) {
+    // The published eval_decompose mask: logit ≥ max(0, min logit).
+    const double threshold = std::max(0.0, *std::min_element(r.logits.begin(), r.logits.end()));
+    std::vector<bool> mask(r.logits.size());
+    for (std::size_t i = 0; i < mask.size(); ++i) mask[i] = r.logits[i] >= threshold;
+    const RansacPose ransac = ransac_pose(x, mask, settings.ransac_options);
+    r.pose = ransac.pose;
+    r.ransac_inlier = ransac.inliers;
+    if (ransac.pose.ok) r.E = unit_norm(ransac.E);
+  } else {
+    r.pose = pose_from_network_essential(x, r.logits, r.E);
+  }
+  r.F = fundamental_from_essential(r.E, cameras);
+}
+
+}  // namespace
+
+std::int64_t MatchResult::inliers() const {
+  return std::count(inlier.begin(), inlier.end(), true);
+}
+
+MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
+                           const std::optional<CameraPair>& cameras, const MatchSettings& settings,
+                           const std::string& where) {
+  check_putative_matches(putative, where);
+  OANET_CHECK(cameras.has_value(), where,
+              ": fundamental mode (no intrinsics) needs a fundamental-mode model and the Hartley "
+              "normalization, which this build does not have yet; give the intrinsics "
+              "(--K0/--K1 or --intrinsics)");
+  MatchResult r;
+  r.putative = putative;
+  r.calibrated = true;
+  r.used = filter_matches(putative, settings.filters, where);
+  r.xs = normalized_coordinates(putative, r.used, *cameras);
+
+  auto start = Clock::now();
+  const StageOutput last =
+      run_network(model, r.xs, side_channels(putative, r.used, settings.filters),
+                  settings.filters.side_channels());
+  r.timings.network = ms_since(start);
+  OANET_CHECK(last.logits.size() == r.used.size() && last.e_hat.size() == 9, where,
+              ": the model returned ", last.logits.size(), " logits for ", r.used.size(),
+              " matches");
+  r.logits = last.logits;
+  r.weights.resize(r.logits.size());
+  r.inlier.resize(r.logits.size());
+  for (std::size_t i = 0; i < r.logits.size(); ++i) {
+    r.weights[i] = std::max(0.0, std::tanh(r.logits[i]));
+    r.inlier[i] = r.logits[i] > 0;
+  }
+  std::copy(last.e_hat.begin(), last.e_hat.end(), r.network_E.begin());
+  r.E = r.network_E;
+
+  start = Clock::now();
+  calibrated_geometry(r, *cameras, settings);
+  r.timings.geometry = ms_since(start);
+  return r;
+}
+
+MatchResult match_images(ModelBackend& model, const cv::Mat& image0, const cv::Mat& image1,
+                         const std::optional<CameraPair>& cameras, const MatchSettings& settings,
+                         const std::string& name0, const std::string& name1) {
+  auto start = Clock::now();
+  const ImageKeypoints k0 = sift_keypoints(image0, settings.sift, settings.max_size, name0);
+  const ImageKeypoints k1 = sift_keypoints(image1, settings.sift, settings.max_size, name1);
+  const double features = ms_since(start);
+  start = Clock::now();
+  const PutativeMatches putative = nearest_neighbour_matches(k0.features, k1.features);
+  const double matching = ms_since(start);
+  MatchResult r = match_putative(model, putative, cameras, settings, name0 + " / " + name1);
+  r.timings.features = features;
+  r.timings.matching = matching;
+  return r;
+}
+
+}  // namespace oanet

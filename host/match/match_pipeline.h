@@ -1,0 +1,66 @@
+// The match pipeline that `oanet match` and oanet::Matcher both run: putative correspondences →
+// the ratio/mutual filter and side channels of the checkpoint's config → coordinates normalized
+// by K → OANet (eval mode, batch 1, the last stage) → per-match logit, weight relu(tanh(logit))
+// and inlier flag logit > 0 (§1.8 of the reference doc) → E and, by recoverPose, R and t (the
+// published eval: without RANSAC on the top 10% by logit, with RANSAC on logit ≥ 0).
+// Without intrinsics the pair runs in fundamental mode (CameraPair absent).
+#pragma once
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "host/core/model_api.h"
+#include "host/data/dataset.h"
+#include "host/eval/pose_estimation.h"
+#include "host/match/image_keypoints.h"
+#include "host/match/intrinsics.h"
+#include "host/match/putative_matches.h"
+
+namespace oanet {
+
+struct MatchSettings {
+  SiftOptions sift;       // features: SIFT keypoints per image
+  int max_size = 0;       // > 0: SIFT runs on the image downscaled to this longer side
+  DataOptions filters;    // use_ratio / use_mutual (host/match/match_filters.h)
+  bool ransac = false;    // E by RANSAC on the network's inliers instead of the network's E
+  RansacOptions ransac_options;
+};
+
+struct MatchTimings {  // milliseconds
+  double features = 0;  // loading and SIFT, both images
+  double matching = 0;  // nearest neighbours, ratio, mutual
+  double network = 0;   // the OANet forward
+  double geometry = 0;  // E/F, RANSAC, recoverPose
+};
+
+struct MatchResult {
+  PutativeMatches putative;
+  std::vector<int> used;         // the putative matches the network saw (after the filter)
+  std::vector<float> xs;         // used×4: the network's input coordinates (x0, y0, x1, y1)
+  std::vector<double> logits;    // per used match: last-stage logit
+  std::vector<double> weights;   // relu(tanh(logit))
+  std::vector<bool> inlier;      // logit > 0
+  std::vector<bool> ransac_inlier;  // with MatchSettings::ransac: RANSAC's epipolar inliers
+  bool calibrated = false;       // K known: E, R, t are set
+  std::array<double, 9> E{};     // row-major, normalized coordinates, unit norm (RANSAC's with
+                                 // MatchSettings::ransac, else network_E)
+  std::array<double, 9> network_E{};  // the network's own E (last stage)
+  std::array<double, 9> F{};     // row-major, pixels of the original images, unit norm
+  PoseEstimate pose;             // R, t (X1 = R X0 + t, unit t); pose.ok false: not recovered
+  MatchTimings timings;
+  std::int64_t inliers() const;
+};
+
+// Filters |putative| with |settings.filters| (TooFewMatches when fewer than 8 remain), runs
+// |model| and the geometry. |where| names the pair in errors.
+MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
+                           const std::optional<CameraPair>& cameras, const MatchSettings& settings,
+                           const std::string& where);
+
+// From two images (cv::imread colour, any size): SIFT, nearest neighbours, then match_putative.
+MatchResult match_images(ModelBackend& model, const cv::Mat& image0, const cv::Mat& image1,
+                         const std::optional<CameraPair>& cameras, const MatchSettings& settings,
+                         const std::string& name0, const std::string& name1);
+
+}  // namespace oanet

@@ -1,0 +1,31 @@
+// What `oanet match` writes about one pair: a JSON document with everything (the images, the
+// options, every keypoint, every match the network saw with its logit, weight and inlier flag,
+// E, F, R, t and the timings) and a short human summary.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "host/match/match_pipeline.h"
+
+namespace oanet {
+
+struct MatchContext {
+  std::string image0, image1;  // paths as given
+  cv::Size size0, size1;       // original image sizes
+  std::optional<CameraPair> cameras;
+  std::string checkpoint;
+  std::string device;  // the backend's description
+  MatchSettings settings;
+};
+
+nlohmann::json match_report_json(const MatchResult& result, const MatchContext& context);
+
+// Writes match_report_json to |path| atomically (host/core/atomic_file.h).
+void write_match_report(const MatchResult& result, const MatchContext& context,
+                        const std::string& path);
+
+// A few lines: matches, inliers, E/F, R and t (rotation angle and translation direction), timings.
+std::string match_summary(const MatchResult& result, const MatchContext& context);
+
+}  // namespace oanet

@@ -1,0 +1,159 @@
+// oanet match IMG0 IMG1 [--checkpoint CKPT.h5] [--K0 fx,fy,cx,cy --K1 … | --intrinsics FILE]:
+// SIFT, nearest-neighbour matches, OANet, E/F and the pose of one image pair (host/match); or
+// oanet match --pairs PAIRS.txt --images DIR --out DIR for every pair of a pairs file
+// (tools/cli/match_pairs.h).
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "host/core/error.h"
+#include "host/data/sift_matching.h"
+#include "host/match/match_drawing.h"
+#include "host/match/match_filters.h"
+#include "host/match/match_report.h"
+#include "tools/cli/args.h"
+#include "tools/cli/commands.h"
+#include "tools/cli/match_model.h"
+#include "tools/cli/match_pairs.h"
+#include "tools/cli/shared_options.h"
+
+namespace oanet::cli {
+namespace {
+
+// What `oanet match` is configured by; the initializers are the defaults.
+struct MatchOptions {
+  std::string image0, image1;
+  std::string checkpoint;  // empty: the default model (host/match/default_model.h)
+  std::string K0, K1, intrinsics;
+  DeviceChoice device;
+  MatchSettings settings;
+  int use_ratio = kFromCheckpoint, use_mutual = kFromCheckpoint;
+  std::string json, draw;
+  DrawOptions drawing;
+  PairsRun pairs;
+};
+
+void declare_options(CLI::App& app, MatchOptions& o) {
+  app.add_option("IMG0", o.image0, "the first image (any format OpenCV reads)");
+  app.add_option("IMG1", o.image1, "the second image");
+  add_option(app, "checkpoint", o.checkpoint, "model checkpoint (.h5; see tools/"
+             "import_pytorch_checkpoint.py for PyTorch ones)");
+  add_option(app, "K0", o.K0, "intrinsics of IMG0 as fx,fy,cx,cy (pixels; also IMG1's without "
+             "--K1)");
+  add_option(app, "K1", o.K1, "intrinsics of IMG1 as fx,fy,cx,cy");
+  add_option(app, "intrinsics", o.intrinsics, "a file with the intrinsics: 'K0 fx fy cx cy' and "
+             "'K1 fx fy cx cy' lines, or one pairs-file line without the pose");
+  add_option(app, "features", o.settings.sift.features, "SIFT keypoints per image")
+      ->check(at_least(8));
+  add_option(app, "max-size", o.settings.max_size, "downscale images to this longer side for "
+             "SIFT (0: full size); outputs stay in original pixels")->check(at_least(0));
+  add_option(app, "use_ratio", o.use_ratio, "0: ignore, 1: keep ratio < 0.8, 2: side channel; "
+             "-1: what the checkpoint was trained with");
+  add_option(app, "use_mutual", o.use_mutual, "0: ignore, 1: keep mutual matches, 2: side "
+             "channel; -1: what the checkpoint was trained with");
+  add_device_option(app, o.device);
+  add_flag(app, "ransac", o.settings.ransac, "E by RANSAC on the network's inliers (logit >= 0) "
+           "instead of the network's E");
+  add_option(app, "ransac-threshold", o.settings.ransac_options.threshold,
+             "RANSAC threshold (normalized image units)");
+  add_option(app, "ransac-prob", o.settings.ransac_options.probability, "RANSAC confidence");
+  add_option(app, "ransac-iterations", o.settings.ransac_options.iterations,
+             "RANSAC iterations at most")->check(at_least(1));
+  add_option(app, "json", o.json, "write everything (keypoints, matches, logits, mask, matrices, "
+             "timings) as JSON to this path");
+  add_option(app, "draw", o.draw, "write a PNG of the images with the kept matches coloured by "
+             "weight");
+  add_flag(app, "draw-rejected", o.drawing.rejected, "--draw also the rejected matches, faint");
+  add_option(app, "draw-width", o.drawing.max_width, "--draw scales pictures wider than this "
+             "down")->check(at_least(64));
+  add_option(app, "pairs", o.pairs.pairs_file, "match every pair of this pairs file (name0 "
+             "name1 [rot0 rot1 K0 K1 [T_0to1]] per line) instead of IMG0 IMG1");
+  add_option(app, "images", o.pairs.images, "--pairs: folder of the images (default: <folder of "
+             "PAIRS>/images)");
+  add_option(app, "out", o.pairs.out, "--pairs: folder for one JSON per pair and the summary");
+}
+
+std::optional<CameraPair> cameras_of(const MatchOptions& o) {
+  if (!o.intrinsics.empty()) {
+    if (!o.K0.empty() || !o.K1.empty())
+      throw UsageError("give the intrinsics either as --K0/--K1 or as --intrinsics, not both");
+    return read_intrinsics_file(o.intrinsics);
+  }
+  if (o.K0.empty()) {
+    if (!o.K1.empty()) throw UsageError("--K1 needs --K0 (--K0 alone is used for both images)");
+    return std::nullopt;
+  }
+  CameraPair c;
+  c.K0 = parse_intrinsics_option(o.K0, "--K0");
+  c.K1 = o.K1.empty() ? c.K0 : parse_intrinsics_option(o.K1, "--K1");
+  return c;
+}
+
+void check_mode(const MatchOptions& o) {
+  const bool single = !o.image0.empty() || !o.image1.empty();
+  const bool many = !o.pairs.pairs_file.empty();
+  if (single == many)
+    throw UsageError("give IMG0 IMG1, or --pairs PAIRS.txt --out DIR (see oanet match --help)");
+  if (single && (o.image0.empty() || o.image1.empty()))
+    throw UsageError("oanet match needs two images, IMG0 and IMG1");
+  if (many && o.pairs.out.empty()) throw UsageError("--pairs needs --out DIR");
+  if (many && (!o.K0.empty() || !o.K1.empty() || !o.intrinsics.empty() || !o.json.empty() ||
+               !o.draw.empty()))
+    throw UsageError("--pairs takes the intrinsics from the pairs file and writes into --out; "
+                     "--K0, --K1, --intrinsics, --json and --draw are for one pair");
+}
+
+int match_one_pair(const MatchOptions& o) {
+  const std::optional<CameraPair> cameras = cameras_of(o);
+  const cv::Mat image0 = load_image(o.image0);
+  const cv::Mat image1 = load_image(o.image1);
+  MatchModel model = open_match_model(
+      o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint), o.device, o.use_ratio,
+      o.use_mutual);
+  MatchSettings settings = o.settings;
+  settings.filters = model.filters;
+  const MatchResult result =
+      match_images(*model.backend, image0, image1, cameras, settings, o.image0, o.image1);
+  const MatchContext context{o.image0, o.image1, image0.size(), image1.size(), cameras,
+                             model.checkpoint, model.device, settings};
+  std::fputs(match_summary(result, context).c_str(), stdout);
+  if (!o.json.empty()) {
+    write_match_report(result, context, o.json);
+    std::printf("wrote %s\n", o.json.c_str());
+  }
+  if (!o.draw.empty()) {
+    write_match_drawing(image0, image1, result, o.drawing, o.draw);
+    std::printf("wrote %s\n", o.draw.c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int cmd_match(const Args& args) {
+  CLI::App app("Match two images with OANet: SIFT (as the published dump), nearest neighbours "
+               "with ratio and mutual, the network's per-match logit, weight relu(tanh(logit)) "
+               "and inlier flag (logit > 0), E and F, and R, t by recoverPose (the published "
+               "protocol; --ransac for RANSAC on the inliers). Without intrinsics: fundamental "
+               "mode. --pairs matches every pair of a pairs file and evaluates those with ground "
+               "truth as `oanet eval` does.",
+               "oanet match");
+  configure_command(app);
+  MatchOptions o;
+  declare_options(app, o);
+  if (!parse_command_line(app, args)) return kExitOk;
+  check_mode(o);
+  if (!o.pairs.pairs_file.empty()) {
+    const std::vector<PairEntry> pairs = read_pairs_file_without_ground_truth(o.pairs.pairs_file);
+    MatchModel model = open_match_model(
+        o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint), o.device, o.use_ratio,
+        o.use_mutual);
+    MatchSettings settings = o.settings;
+    settings.filters = model.filters;
+    return match_pairs(o.pairs, pairs, model, settings);
+  }
+  return match_one_pair(o);
+}
+
+}  // namespace oanet::cli
