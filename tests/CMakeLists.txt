@@ -43,6 +43,14 @@ oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
 oanet_test_suite(layers    LABEL vulkan LIBS oanet_layers oanet_reference)
 oanet_test_suite(cli       LABEL cpu    LIBS oanet_cli nlohmann_json::nlohmann_json)
 oanet_test_suite(train     LABEL cpu    LIBS oanet_train oanet_layers)  # Vulkan test skips without a device
+# oanet::Matcher through the shared library, and the installed package built against by
+# examples/ (the install test runs cmake --install on this build tree).
+oanet_test_suite(api       LABEL cpu    LIBS oanet_api oanet_train)
+if(TARGET test_api)
+  add_dependencies(test_api oanet oanet_api)
+  target_compile_definitions(test_api PRIVATE OANET_BUILD_DIR="${CMAKE_BINARY_DIR}"
+    OANET_SOURCE_DIR="${CMAKE_SOURCE_DIR}" OANET_CMAKE_COMMAND="${CMAKE_COMMAND}")
+endif()
 if(TARGET test_train)
   add_dependencies(test_train oanet)  # the kill-at-any-moment checkpoint test runs oanet train
 endif()

@@ -1,0 +1,20 @@
+# `cmake --install`: bin/oanet, lib/liboanet_vk.so, include/oanet/*.h and the CMake package
+# (lib/cmake/oanet_vk), so that find_package(oanet_vk) gives oanet_vk::oanet (examples/).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+install(TARGETS oanet RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS oanet_api EXPORT oanet_vkTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/api/include/oanet DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+set(OANET_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/oanet_vk)
+install(EXPORT oanet_vkTargets NAMESPACE oanet_vk:: DESTINATION ${OANET_PACKAGE_DIR})
+configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/oanet_vkConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/oanet_vkConfig.cmake INSTALL_DESTINATION ${OANET_PACKAGE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/oanet_vkConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/oanet_vkConfig.cmake ${CMAKE_BINARY_DIR}/oanet_vkConfigVersion.cmake
+  DESTINATION ${OANET_PACKAGE_DIR})
