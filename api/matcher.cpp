@@ -55,9 +55,9 @@ std::vector<Point2> public_points(const std::vector<cv::Point2f>& points) {
 }
 
 ImageFeatures image_features(const Features& f, const char* name) {
-  OANET_CHECK(f.descriptor_size > 0 && f.descriptors.size() ==
-                                           f.keypoints.size() * static_cast<std::size_t>(f.descriptor_size),
-              name, ": ", f.descriptors.size(), " descriptor values for ", f.keypoints.size(),
+  const std::size_t expected = f.keypoints.size() * static_cast<std::size_t>(f.descriptor_size);
+  OANET_CHECK(f.descriptor_size > 0 && f.descriptors.size() == expected, name, ": ",
+              f.descriptors.size(), " descriptor values for ", f.keypoints.size(),
               " keypoints of ", f.descriptor_size);
   ImageFeatures out;
   out.points = cv_points(f.keypoints);

@@ -73,7 +73,8 @@ PairEntry parse_line_without_ground_truth(const std::vector<std::string>& tok,
   if (n == kPairsFileTokensWithoutPose) return parse_names_and_intrinsics(tok, where, line);
   OANET_CHECK(n == kPairsFileTokensNamesOnly, where, ": ", n, " fields, expected ",
               kPairsFileTokensNamesOnly, " (name0 name1), ", kPairsFileTokensWithoutPose,
-              " (name0 name1 rot0 rot1 K0 K1) or ", kPairsFileTokens, " (… and T_0to1 as 16 numbers)");
+              " (name0 name1 rot0 rot1 K0 K1) or ", kPairsFileTokens,
+              " (… and T_0to1 as 16 numbers)");
   PairEntry e;
   e.line = line;
   e.image0 = tok[0];

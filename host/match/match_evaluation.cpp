@@ -15,7 +15,8 @@ Sample ground_truth_sample(const MatchResult& r, const std::array<double, 9>& R,
   Sample s;
   s.index = index;
   s.points = static_cast<std::int64_t>(r.used.size());
-  s.xs = r.xs;
+  OANET_CHECK(r.calibrated, "pair ", index, ": evaluating a pose needs the intrinsics");
+  s.xs = r.calibrated_xs;  // the protocol's K-normalized coordinates, also in fundamental mode
   s.ys.resize(r.used.size());
   const std::array<double, 3> unit = {t[0] / length, t[1] / length, t[2] / length};
   episym_labels(s.xs.data(), s.points, unit_essential(R, unit), s.ys.data());

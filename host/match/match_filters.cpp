@@ -34,7 +34,8 @@ DataOptions match_filters(const Checkpoint& checkpoint, int use_ratio, int use_m
   DataOptions o;
   o.use_ratio = use_ratio;
   o.use_mutual = use_mutual;
-  if (o.use_ratio == kFromCheckpoint) o.use_ratio = std::max(0, trained_value(checkpoint, "use_ratio"));
+  if (o.use_ratio == kFromCheckpoint)
+    o.use_ratio = std::max(0, trained_value(checkpoint, "use_ratio"));
   if (o.use_mutual == kFromCheckpoint)
     o.use_mutual = std::max(0, trained_value(checkpoint, "use_mutual"));
   o.validate();

@@ -7,6 +7,7 @@
 #include "host/core/error.h"
 #include "host/data/dump_file.h"
 #include "host/data/real_pair_dump.h"
+#include "host/geometry/fundamental.h"
 
 namespace oanet {
 namespace {
@@ -95,23 +96,49 @@ std::array<double, 9> unit_norm(std::array<double, 9> m) {
   return m;
 }
 
-cv::Matx33d matx(const std::array<double, 9>& a) { return cv::Matx33d(a.data()); }
-
-std::array<double, 9> array_of(const cv::Matx33d& m) {
-  std::array<double, 9> a{};
-  for (int i = 0; i < 9; ++i) a[static_cast<std::size_t>(i)] = m.val[i];
-  return a;
+// Pixel coordinates of the used matches, N×2 per image.
+void pixel_coordinates(const PutativeMatches& m, const std::vector<int>& used,
+                       std::vector<double>& p0, std::vector<double>& p1) {
+  for (const int i : used) {
+    const cv::Point2f a = m.keypoints0[static_cast<std::size_t>(m.index0[i])];
+    const cv::Point2f b = m.keypoints1[static_cast<std::size_t>(m.index1[i])];
+    p0.insert(p0.end(), {a.x, a.y});
+    p1.insert(p1.end(), {b.x, b.y});
+  }
 }
 
-// F = K1⁻ᵀ E K0⁻¹: p1ᵀ F p0 = 0 for pixel points.
-std::array<double, 9> fundamental_from_essential(const std::array<double, 9>& E,
-                                                 const CameraPair& cameras) {
-  const cv::Matx33d K0inv = matx(cameras.K0).inv(), K1inv = matx(cameras.K1).inv();
-  return unit_norm(array_of(K1inv.t() * matx(E) * K0inv));
+// Fundamental mode (§5.3): each image's pixel points Hartley-normalized, x̂ = T·x.
+std::vector<float> hartley_coordinates(const PutativeMatches& m, const std::vector<int>& used,
+                                       PairFrames& frames) {
+  std::vector<double> p0, p1;
+  pixel_coordinates(m, used, p0, p1);
+  const auto n = static_cast<std::int64_t>(used.size());
+  frames.T1 = hartley_normalization(p0.data(), n);
+  frames.T2 = hartley_normalization(p1.data(), n);
+  std::vector<float> xs;
+  xs.reserve(used.size() * 4);
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    const auto a = map_point(frames.T1, p0[2 * i], p0[2 * i + 1]);
+    const auto b = map_point(frames.T2, p1[2 * i], p1[2 * i + 1]);
+    xs.insert(xs.end(), {static_cast<float>(a[0]), static_cast<float>(a[1]),
+                         static_cast<float>(b[0]), static_cast<float>(b[1])});
+  }
+  return xs;
+}
+
+void check_mode(const ModelBackend& model, const std::optional<CameraPair>& cameras,
+                const MatchSettings& settings, const std::string& where) {
+  OANET_CHECK(cameras || model.config().use_fundamental, where,
+              ": no intrinsics, and the model is an essential-mode model, which needs them: give "
+              "--K0/--K1 or --intrinsics (or a pairs line with K0, K1), or use a fundamental-mode "
+              "model (trained with --use_fundamental 1)");
+  OANET_CHECK(cameras || !settings.ransac, where,
+              ": --ransac estimates E and needs the intrinsics (--K0/--K1 or --intrinsics)");
 }
 
 void calibrated_geometry(MatchResult& r, const CameraPair& cameras, const MatchSettings& settings) {
-  const std::vector<double> x(r.xs.begin(), r.xs.end());  // float64 as in the published protocol
+  // float64, as the published protocol computes
+  const std::vector<double> x(r.calibrated_xs.begin(), r.calibrated_xs.end());
   if (settings.ransac) {
     // The published eval_decompose mask: logit ≥ max(0, min logit).
     const double threshold = std::max(0.0, *std::min_element(r.logits.begin(), r.logits.end()));
@@ -124,7 +151,7 @@ void calibrated_geometry(MatchResult& r, const CameraPair& cameras, const MatchS
   } else {
     r.pose = pose_from_network_essential(x, r.logits, r.E);
   }
-  r.F = fundamental_from_essential(r.E, cameras);
+  r.F = fundamental_from_essential(r.E, cameras.K0, cameras.K1);
 }
 
 }  // namespace
@@ -137,15 +164,25 @@ MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
                            const std::optional<CameraPair>& cameras, const MatchSettings& settings,
                            const std::string& where) {
   check_putative_matches(putative, where);
-  OANET_CHECK(cameras.has_value(), where,
-              ": fundamental mode (no intrinsics) needs a fundamental-mode model and the Hartley "
-              "normalization, which this build does not have yet; give the intrinsics "
-              "(--K0/--K1 or --intrinsics)");
+  check_mode(model, cameras, settings, where);
+  const bool fundamental = model.config().use_fundamental;
   MatchResult r;
   r.putative = putative;
-  r.calibrated = true;
+  r.fundamental = fundamental;
+  r.calibrated = cameras.has_value();
   r.used = filter_matches(putative, settings.filters, where);
-  r.xs = normalized_coordinates(putative, r.used, *cameras);
+  if (cameras) r.calibrated_xs = normalized_coordinates(putative, r.used, *cameras);
+  PairFrames frames;
+  if (cameras) frames.K1 = cameras->K0, frames.K2 = cameras->K1;
+  if (fundamental) {
+    try {
+      r.xs = hartley_coordinates(putative, r.used, frames);
+    } catch (const Error& e) {
+      throw Error(where + ": " + e.what());
+    }
+  } else {
+    r.xs = r.calibrated_xs;
+  }
 
   auto start = Clock::now();
   const StageOutput last =
@@ -162,11 +199,18 @@ MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
     r.weights[i] = std::max(0.0, std::tanh(r.logits[i]));
     r.inlier[i] = r.logits[i] > 0;
   }
-  std::copy(last.e_hat.begin(), last.e_hat.end(), r.network_E.begin());
-  r.E = r.network_E;
+  Matrix3x3 e_hat{};
+  std::copy(last.e_hat.begin(), last.e_hat.end(), e_hat.begin());
 
   start = Clock::now();
-  calibrated_geometry(r, *cameras, settings);
+  if (fundamental) {
+    r.F = denormalize_fundamental(e_hat, frames.T1, frames.T2);  // F_n in pixels
+    if (cameras) r.network_E = essential_from_fundamental(r.F, frames.K1, frames.K2);
+  } else {
+    r.network_E = e_hat;
+  }
+  r.E = r.network_E;
+  if (cameras) calibrated_geometry(r, *cameras, settings);
   r.timings.geometry = ms_since(start);
   return r;
 }

@@ -3,7 +3,10 @@
 // by K → OANet (eval mode, batch 1, the last stage) → per-match logit, weight relu(tanh(logit))
 // and inlier flag logit > 0 (§1.8 of the reference doc) → E and, by recoverPose, R and t (the
 // published eval: without RANSAC on the top 10% by logit, with RANSAC on logit ≥ 0).
-// Without intrinsics the pair runs in fundamental mode (CameraPair absent).
+// A fundamental-mode model (ModelConfig::use_fundamental) sees each image's pixel points
+// Hartley-normalized instead (§5.3) and its F_n is taken back to pixels, F = T1ᵀ F_n T0; with
+// the intrinsics, E = K1ᵀ F K0 and the pose follow as above. Without intrinsics (CameraPair
+// absent) only a fundamental-mode model runs, and the result is F alone.
 #pragma once
 #include <array>
 #include <optional>
@@ -38,14 +41,17 @@ struct MatchResult {
   PutativeMatches putative;
   std::vector<int> used;         // the putative matches the network saw (after the filter)
   std::vector<float> xs;         // used×4: the network's input coordinates (x0, y0, x1, y1)
+  std::vector<float> calibrated_xs;  // used×4 normalized by K (empty without intrinsics)
   std::vector<double> logits;    // per used match: last-stage logit
   std::vector<double> weights;   // relu(tanh(logit))
   std::vector<bool> inlier;      // logit > 0
   std::vector<bool> ransac_inlier;  // with MatchSettings::ransac: RANSAC's epipolar inliers
-  bool calibrated = false;       // K known: E, R, t are set
+  bool fundamental = false;      // the model runs in fundamental mode (Hartley frames)
+  bool calibrated = false;       // K known: E, R, t are set (else F alone)
   std::array<double, 9> E{};     // row-major, normalized coordinates, unit norm (RANSAC's with
                                  // MatchSettings::ransac, else network_E)
-  std::array<double, 9> network_E{};  // the network's own E (last stage)
+  std::array<double, 9> network_E{};  // the network's own E (last stage; in fundamental mode
+                                      // K1ᵀ F K0)
   std::array<double, 9> F{};     // row-major, pixels of the original images, unit norm
   PoseEstimate pose;             // R, t (X1 = R X0 + t, unit t); pose.ok false: not recovered
   MatchTimings timings;

@@ -71,7 +71,8 @@ nlohmann::json match_report_json(const MatchResult& r, const MatchContext& c) {
                  image(c.image1, c.size1, c.cameras ? std::optional(c.cameras->K1) : std::nullopt)};
   j["checkpoint"] = c.checkpoint;
   j["device"] = c.device;
-  j["mode"] = r.calibrated ? "essential" : "fundamental";
+  j["mode"] = r.fundamental ? "fundamental" : "essential";
+  j["calibrated"] = r.calibrated;
   j["settings"] = settings(c.settings);
   j["keypoints0"] = points(r.putative.keypoints0);
   j["keypoints1"] = points(r.putative.keypoints1);
@@ -117,6 +118,8 @@ std::string match_summary(const MatchResult& r, const MatchContext& c) {
     out += line;
   } else if (r.calibrated) {
     out += "pose: not recovered (too few points for recoverPose)\n";
+  } else {
+    out += "no intrinsics: fundamental mode, F in pixels (no pose)\n";
   }
   std::snprintf(line, sizeof line, "time: features %.0f ms, matching %.0f ms, network %.0f ms, "
                 "geometry %.0f ms (%s)\n", r.timings.features, r.timings.matching,

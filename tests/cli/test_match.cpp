@@ -58,7 +58,9 @@ class MatchCli : public ::testing::Test {
           s << " " << (r == 3 ? (c == 3 ? 1.0 : 0.0) : c == 3 ? views_.t[r] : views_.R[r * 3 + c]);
     return s.str() + "\n";
   }
-  std::string common() const { return " --checkpoint " + path("model.h5") + " --features 300 --device cpu"; }
+  std::string common() const {
+    return " --checkpoint " + path("model.h5") + " --features 300 --device cpu";
+  }
   std::string match_ab() const {
     return "match " + path("images/a.png") + " " + path("images/b.png") + common();
   }
@@ -203,7 +205,8 @@ TEST_F(MatchCli, BadImagesAndFilesNameWhatIsWrong) {
   expect_bad_input(run_cli("match --pairs " + path("pairs.txt") + " --out " + path("o") + common()),
                    {"pairs.txt, line 2", "5 fields"});
   write_text(path("pairs2.txt"), pairs_line("a.png", "missing.png", false));
-  expect_bad_input(run_cli("match --pairs " + path("pairs2.txt") + " --out " + path("o") + common()),
+  expect_bad_input(run_cli("match --pairs " + path("pairs2.txt") + " --out " + path("o") +
+                           common()),
                    {"pairs2.txt, line 1", "missing.png"});
 }
 
@@ -227,6 +230,39 @@ TEST_F(MatchCli, CheckpointChoiceAndSideChannelsSayWhatToPass) {
                    {"ratio.h5", "1 side channel", "pass --use_ratio 2 --use_mutual 0"});
   // Without the options it uses what the checkpoint was trained with.
   EXPECT_EQ(run_cli(ratio_model).exit_code, 0);
+}
+
+TEST_F(MatchCli, WithoutIntrinsicsAFundamentalModelGivesFInPixels) {
+  expect_bad_input(run_cli(match_ab()), {"no intrinsics", "essential-mode model",
+                                         "--use_fundamental 1"});
+  write_tiny_checkpoint(path("fundamental.h5"), 0, -1, -1, true);
+  const std::string fundamental = match_ab() + " --checkpoint " + path("fundamental.h5");
+  CliResult r = run_cli(fundamental + " --json " + path("f.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("fundamental mode"), std::string::npos) << r.output;
+  nlohmann::json j = read_json(path("f.json"));
+  EXPECT_EQ(j["mode"], "fundamental");
+  EXPECT_FALSE(j["calibrated"].get<bool>());
+  EXPECT_FALSE(j.contains("E"));
+  EXPECT_FALSE(j.contains("pose"));
+  cv::Matx33d F;
+  for (int i = 0; i < 9; ++i) F.val[i] = j["F"][i];
+  EXPECT_NEAR(cv::norm(F), 1, 1e-9);
+  expect_bad_input(run_cli(fundamental + " --ransac"), {"--ransac", "intrinsics"});
+
+  // With the intrinsics as well: E = Kᵀ F K (up to scale and sign) and a pose.
+  r = run_cli(fundamental + " --K0 " + K() + " --json " + path("fk.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  j = read_json(path("fk.json"));
+  EXPECT_TRUE(j["calibrated"].get<bool>());
+  const cv::Matx33d K(views_.fx, 0, views_.cx, 0, views_.fy, views_.cy, 0, 0, 1);
+  cv::Matx33d E;
+  for (int i = 0; i < 9; ++i) E.val[i] = j["E"][i], F.val[i] = j["F"][i];
+  cv::Matx33d expected = K.t() * F * K;
+  expected *= 1 / cv::norm(expected);
+  if (expected.dot(E) < 0) expected *= -1;
+  EXPECT_LT(cv::norm(expected - E), 1e-9);
+  EXPECT_TRUE(j["pose"]["ok"].get<bool>());
 }
 
 TEST_F(MatchCli, HerzJesuPairWhenTheSharedDataIsThere) {

@@ -71,6 +71,8 @@ PairOutcome match_entry(const PairsRun& run, const std::string& images, const Pa
     out.summary["skipped"] = std::string(error.what());
     std::fprintf(stderr, "skipped %s: %s\n", where(run, e).c_str(), error.what());
     return out;
+  } catch (const Error& error) {
+    throw Error(where(run, e) + ": " + error.what());
   }
   const MatchContext context{path0, path1, image0.size(), image1.size(), cameras,
                              model.checkpoint, model.device, settings};
