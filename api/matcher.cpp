@@ -22,12 +22,12 @@ auto translate_errors(F&& f) -> decltype(f()) {
     return f();
   } catch (const MatcherError&) {
     throw;
+  } catch (const rt::DeviceUnavailable& e) {  // an oanet::Error: first
+    throw MatcherError(std::string("no usable Vulkan device: ") + e.what());
   } catch (const Error& e) {
     throw MatcherError(e.what());
   } catch (const cli::UsageError& e) {
     throw MatcherError(e.what());
-  } catch (const rt::DeviceUnavailable& e) {
-    throw MatcherError(std::string("no usable Vulkan device: ") + e.what());
   }
 }
 

@@ -84,8 +84,9 @@ void write_match_drawing(const cv::Mat& image0, const cv::Mat& image1, const Mat
     cv::circle(canvas, b, 2, colour, cv::FILLED, cv::LINE_AA);
   }
   std::vector<unsigned char> png;
-  OANET_CHECK(cv::imencode(".png", canvas, png), "encoding the match picture for ", path,
-              " failed");
+  // Photographs compress poorly: the smallest file is worth the extra milliseconds.
+  OANET_CHECK(cv::imencode(".png", canvas, png, {cv::IMWRITE_PNG_COMPRESSION, 9}),
+              "encoding the match picture for ", path, " failed");
   write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(png.data()),
                                                png.size()));
 }
