@@ -64,7 +64,7 @@ TEST_F(MatcherApi, ImagesAndTheirCorrespondencesGiveTheSameScores) {
 TEST_F(MatcherApi, FeaturesAreMatchedByNearestNeighbour) {
   Matcher matcher(options_);
   Features f0, f1;
-  // Four keypoints each; keypoint i of image 0 has the descriptor of keypoint 3 − i of image 1.
+  // 12 keypoints each; keypoint i of image 0 has the descriptor of keypoint 11 − i of image 1.
   for (int i = 0; i < 12; ++i) {
     f0.keypoints.push_back({static_cast<float>(10 * i), static_cast<float>(5 * i)});
     f1.keypoints.push_back({static_cast<float>(10 * i + 3), static_cast<float>(5 * i + 1)});
