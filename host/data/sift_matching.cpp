@@ -1,6 +1,7 @@
 #include "host/data/sift_matching.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -27,19 +28,27 @@ ImageFeatures extract_sift(const cv::Mat& image, const SiftOptions& options,
   std::vector<cv::KeyPoint> keypoints;
   ImageFeatures f;
   const double s = downscale_factor(image.cols, image.rows, options.max_size);
+  // The exact per-axis factors of the rounded size, so that the mapping is exact at the borders.
+  double sx = 1, sy = 1;
   if (s < 1) {
+    const cv::Size small(std::max(1, static_cast<int>(std::lround(image.cols * s))),
+                         std::max(1, static_cast<int>(std::lround(image.rows * s))));
     cv::Mat smaller;
-    cv::resize(image, smaller, cv::Size(), s, s, cv::INTER_AREA);
+    cv::resize(image, smaller, small, 0, 0, cv::INTER_AREA);
     sift->detectAndCompute(smaller, cv::noArray(), keypoints, f.descriptors);
+    sx = static_cast<double>(small.width) / image.cols;
+    sy = static_cast<double>(small.height) / image.rows;
   } else {
     sift->detectAndCompute(image, cv::noArray(), keypoints, f.descriptors);
   }
-  OANET_CHECK(keypoints.size() >= 2, "image '", name, "': SIFT found ", keypoints.size(),
-              " keypoints, at least 2 are needed to match (is the image blank?)");
+  if (keypoints.size() < 2)
+    throw TooFewMatches(detail::concat("image '", name, "': SIFT found ", keypoints.size(),
+                                       " keypoints, at least 2 are needed to match (is the "
+                                       "image blank?)"));
   f.points.reserve(keypoints.size());
   for (const cv::KeyPoint& k : keypoints)
-    f.points.emplace_back(static_cast<float>(unscale_coordinate(k.pt.x, s)),
-                          static_cast<float>(unscale_coordinate(k.pt.y, s)));
+    f.points.emplace_back(static_cast<float>(unscale_coordinate(k.pt.x, sx)),
+                          static_cast<float>(unscale_coordinate(k.pt.y, sy)));
   return f;
 }
 

@@ -8,7 +8,16 @@
 #include <string>
 #include <vector>
 
+#include "host/core/error.h"
+
 namespace oanet {
+
+// A pair that has too few keypoints or matches to estimate geometry from (a blank or unrelated
+// image): an input error, but one that `oanet match --pairs` reports per pair and skips.
+class TooFewMatches : public Error {
+ public:
+  using Error::Error;
+};
 
 struct SiftOptions {
   int features = 2000;
@@ -28,7 +37,7 @@ struct ImageFeatures {
 cv::Mat load_image(const std::string& path);
 
 // Keypoints are in |image|'s own pixels, whatever options.max_size does. |name| is used in errors
-// (an image with too few keypoints to match).
+// (an image with too few keypoints to match: TooFewMatches).
 ImageFeatures extract_sift(const cv::Mat& image, const SiftOptions& options,
                            const std::string& name);
 

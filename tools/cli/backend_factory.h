@@ -43,7 +43,7 @@ struct BackendSelection {
 // |device|: "cpu" → the CPU reference; "vulkan" → the Vulkan network, or rt::DeviceUnavailable
 // (exit code kExitNoDevice) saying what is missing; "auto" → Vulkan on a GPU, or on the device
 // OANET_DEVICE names; the CPU reference when the only Vulkan device is a CPU one (lavapipe,
-// SwiftShader: the CPU reference trains 3–5× faster on the same cores, docs/PERFORMANCE.md) or
+// SwiftShader: the CPU reference trains ~4× faster on the same cores, docs/PERFORMANCE.md) or
 // there is none, with a note saying why (device.auto_prefers_vulkan: any usable Vulkan device). Anything else, or a precision the device cannot run, is
 // a UsageError. Applies device.threads first.
 BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& config);
