@@ -2,6 +2,9 @@
 #include "host/core/checkpoint.h"
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
 #include <set>
 #include <vector>
 
@@ -98,13 +101,41 @@ void check_group_matches(const Hdf5File& file, const std::string& group,
                              "\nCheck that the model configuration matches the file."));
 }
 
+// Every value of |object| finite and, for a variance, not negative: a NaN weight or a negative
+// running variance loads silently otherwise and every prediction is garbage.
+void check_values(const Hdf5File& file, const std::string& object,
+                  const std::vector<float>& values, bool non_negative) {
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    OANET_CHECK(std::isfinite(values[i]), file.path(), ": tensor '", object, "' element ", i,
+                " is ", values[i], ", not finite (the checkpoint is corrupt or its training "
+                "diverged)");
+    OANET_CHECK(!non_negative || values[i] >= 0, file.path(), ": tensor '", object, "' element ",
+                i, " is ", values[i], ", negative (it is a variance: the checkpoint is corrupt)");
+  }
+}
+
+// Whether a tensor of |table| holds a variance (a BatchNorm running_var, Adam's exp_avg_sq).
+using NonNegative = std::function<bool(const TensorSpec&)>;
+
 void read_table(const Hdf5File& file, const std::string& group, const TensorTable& table,
-                std::vector<float>& arena) {
+                std::vector<float>& arena, const NonNegative& non_negative) {
   arena.assign(table.total_size(), 0.0f);
   for (const TensorSpec& spec : table.specs()) {
-    const HostArray<float> tensor = file.read<float>(group + "/" + spec.name, spec.shape);
+    const std::string object = group + "/" + spec.name;
+    const HostArray<float> tensor = file.read<float>(object, spec.shape);
+    check_values(file, object, tensor.data, non_negative(spec));
     std::copy(tensor.data.begin(), tensor.data.end(), arena.begin() + spec.offset);
   }
+}
+
+bool is_running_variance(const TensorSpec& spec) { return spec.role == TensorRole::kRunningVar; }
+
+// A count the file stores (a step, a number of updates): never negative.
+std::int64_t read_count(const Hdf5File& file, const std::string& object, const char* name) {
+  const std::int64_t value = file.read_attribute_int(object, name);
+  OANET_CHECK(value >= 0, file.path(), ": attribute '", name, "' of '", object, "' is ", value,
+              ", a count must not be negative");
+  return value;
 }
 
 void write_table(Hdf5File& file, const std::string& group, const TensorTable& table,
@@ -129,15 +160,15 @@ AdamState read_optimizer(const Hdf5File& file, const ModelTables& tables) {
   AdamState adam;
   OANET_CHECK(file.has_attribute(kOptimizerGroup, "step"), file.path(),
               ": attribute 'step' of '/optimizer' is missing; the checkpoint is incomplete");
-  adam.step = file.read_attribute_int(kOptimizerGroup, "step");
+  adam.step = read_count(file, kOptimizerGroup, "step");
   const std::string m_group = std::string(kOptimizerGroup) + "/exp_avg";
   const std::string v_group = std::string(kOptimizerGroup) + "/exp_avg_sq";
   if (!file.exists(m_group) && !file.exists(v_group)) return adam;  // no update applied yet
   const std::vector<ExpectedTensor> expected = expected_tensors(tables.parameters);
   check_group_matches(file, m_group, expected, describe_file_config(file));
   check_group_matches(file, v_group, expected, describe_file_config(file));
-  read_table(file, m_group, tables.parameters, adam.m);
-  read_table(file, v_group, tables.parameters, adam.v);
+  read_table(file, m_group, tables.parameters, adam.m, [](const TensorSpec&) { return false; });
+  read_table(file, v_group, tables.parameters, adam.v, [](const TensorSpec&) { return true; });
   return adam;
 }
 
@@ -184,14 +215,22 @@ ModelConfig read_model_config(const Hdf5File& file, const std::string& group) {
   const auto read = [&](const char* name) {
     OANET_CHECK(file.has_attribute(group, name), file.path(), ": attribute '", name, "' of '",
                 group, "' is missing; the model configuration cannot be read");
-    return static_cast<int>(file.read_attribute_int(group, name));
+    const std::int64_t value = file.read_attribute_int(group, name);
+    OANET_CHECK(value >= 0 && value <= std::numeric_limits<int>::max(), file.path(),
+                ": attribute '", name, "' of '", group, "' is ", value,
+                ", out of range for a model size");
+    return static_cast<int>(value);
   };
   config.net_channels = read("net_channels");
   config.clusters = read("clusters");
   config.net_depth = read("net_depth");
   config.iter_num = read("iter_num");
   config.side_channels = read("side_channels");
-  config.validate();
+  try {
+    config.validate();
+  } catch (const Error& e) {
+    throw Error(file.path() + ": '" + group + "': " + e.what());
+  }
   return config;
 }
 
@@ -214,10 +253,13 @@ ModelState<float> read_state_dict(const Hdf5File& file, const std::string& group
   check_group_matches(file, group, expected, describe_file_config(file));
 
   ModelState<float> state;
-  read_table(file, group, tables.parameters, state.parameters);
-  read_table(file, group, tables.buffers, state.buffers);
+  read_table(file, group, tables.parameters, state.parameters,
+             [](const TensorSpec&) { return false; });
+  read_table(file, group, tables.buffers, state.buffers, is_running_variance);
   for (std::size_t i = 0; i < step_names.size(); ++i) {
     const std::int64_t value = file.read<std::int64_t>(group + "/" + step_names[i]).data.at(0);
+    OANET_CHECK(value >= 0, file.path(), ": '", group, "/", step_names[i], "' is ", value,
+                ", a count must not be negative");
     if (i == 0) state.num_batches_tracked = value;
     OANET_CHECK(value == state.num_batches_tracked, file.path(), ": '", group, "/",
                 step_names[i], "' is ", value, " but '", group, "/", step_names[0], "' is ",
@@ -235,11 +277,35 @@ void write_state_dict(Hdf5File& file, const std::string& group, const ModelTable
     file.write<std::int64_t>(group + "/" + name, &state.num_batches_tracked, {});
 }
 
+namespace {
+
+// The header of the closed temporary, read back before it replaces the last good checkpoint:
+// a write HDF5 did not report as failed still has to produce a file that opens.
+void verify_header(const std::string& temporary, const std::string& target,
+                   const Checkpoint& checkpoint) {
+  try {
+    const Hdf5File file(temporary, Hdf5File::Mode::kRead);
+    OANET_CHECK(file.read_attribute_string("/", "format") == kFormatName &&
+                    file.read_attribute_int("/", "format_version") == kCheckpointFormatVersion &&
+                    file.read_attribute_int("/", "global_step") == checkpoint.global_step,
+                "the header differs from what was written");
+    read_model_config(file, kConfigGroup);
+  } catch (const Error& e) {
+    throw Error(detail::concat("cannot write '", target, "': the file written ('", temporary,
+                               "') does not read back (", e.what(), "); '", target,
+                               "' is unchanged"));
+  }
+}
+
+}  // namespace
+
 void save_checkpoint(const std::string& path, const Checkpoint& checkpoint) {
   AtomicFile file(path);
   write_checkpoint_file(file.temporary(), checkpoint);
+  verify_header(file.temporary(), path, checkpoint);
   file.commit();
 }
+
 
 Checkpoint load_checkpoint(const std::string& path) {
   Hdf5File file(path, Hdf5File::Mode::kRead);
@@ -254,7 +320,7 @@ Checkpoint load_checkpoint(const std::string& path) {
   Checkpoint checkpoint;
   checkpoint.config = read_model_config(file, kConfigGroup);
   const ModelTables tables = build_model_tables(checkpoint.config);
-  checkpoint.global_step = file.read_attribute_int("/", "global_step");
+  checkpoint.global_step = read_count(file, "/", "global_step");
   checkpoint.state = read_state_dict(file, kStateDictGroup, tables);
   checkpoint.adam = read_optimizer(file, tables);
   checkpoint.metadata = read_metadata(file);

@@ -3,8 +3,11 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "host/core/error.h"
+#include "host/core/memory_limit.h"
 
 namespace oanet {
 namespace {
@@ -36,6 +39,8 @@ class Handle {
   }
   Handle(const Handle&) = delete;
   Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& other) noexcept : id_(other.id_), close_(other.close_) { other.id_ = -1; }
+  Handle& operator=(Handle&&) = delete;
   hid_t get() const { return id_; }
   bool ok() const { return id_ >= 0; }
 
@@ -53,6 +58,64 @@ void make_parent_groups(hid_t file, const std::string& path) {
     Handle g(H5Gcreate2(file, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
     OANET_CHECK(g.ok(), "cannot create group '", group, "'");
   }
+}
+
+// A name of an object's member (link or attribute) as HDF5 reports it: a negative length is an
+// error of a corrupt file, and a name longer than this is no name this project reads.
+constexpr ssize_t kLongestName = 4096;
+// The longest fixed-length text attribute read (metadata notes, a format name).
+constexpr std::size_t kLongestText = 1 << 20;
+
+std::string checked_name(ssize_t length, const std::string& path, const std::string& object,
+                         hsize_t index, const char* what) {
+  OANET_CHECK(length >= 0 && length <= kLongestName, path, ": the name of ", what, " ", index,
+              " of '", object, "' cannot be read (the file is corrupt)");
+  return std::string(static_cast<std::size_t>(length), '\0');
+}
+
+// The number of values of |shape|, or an error when the product does not fit 64 bits.
+std::uint64_t value_count(const std::vector<std::int64_t>& shape, const std::string& path,
+                          const std::string& dataset) {
+  std::uint64_t n = 1;
+  for (std::int64_t d : shape) {
+    OANET_CHECK(d >= 0 && (d == 0 || n <= std::numeric_limits<std::uint64_t>::max() /
+                                             static_cast<std::uint64_t>(d)),
+                path, ": dataset '", dataset, "' declares the impossible shape ",
+                shape_to_string(shape), " (the file is corrupt)");
+    n *= static_cast<std::uint64_t>(d);
+  }
+  return n;
+}
+
+// A dataset is read only when the file holds what it declares (unless compressed) and the
+// values fit the machine's memory (a 35 KB file can declare 2e9 points).
+void check_declared_size(hid_t dataset, hid_t stored_type, const std::string& path,
+                         const std::string& name, const std::vector<std::int64_t>& shape,
+                         std::size_t value_bytes) {
+  const std::uint64_t n = value_count(shape, path, name);
+  const std::uint64_t limit = physical_memory_bytes();
+  OANET_CHECK(n <= limit / value_bytes, path, ": dataset '", name, "' declares shape ",
+              shape_to_string(shape), " = ", n, " values (", n, " x ", value_bytes,
+              " bytes), more than the ", limit, " bytes of memory of this machine");
+  Handle plist(H5Dget_create_plist(dataset), H5Pclose);
+  OANET_CHECK(plist.ok(), path, ": dataset '", name, "' has no readable creation properties");
+  if (H5Pget_nfilters(plist.get()) != 0) return;  // compressed: any stored size is plausible
+  const std::uint64_t stored_value = H5Tget_size(stored_type);
+  const std::uint64_t stored = H5Dget_storage_size(dataset);
+  OANET_CHECK(stored_value > 0 && stored / stored_value >= n, path, ": dataset '", name,
+              "' declares shape ", shape_to_string(shape), " = ", n, " values (",
+              n * stored_value, " bytes) but the file stores ", stored,
+              " bytes of it (truncated or crafted)");
+}
+
+// An attribute holds one value (a scalar, or a one-element array as h5py may write it):
+// H5Aread writes every element, so reading an array into one value would overflow it.
+void check_single_value(hid_t attribute, const std::string& path, const std::string& object,
+                        const std::string& name) {
+  Handle space(H5Aget_space(attribute), H5Sclose);
+  const hssize_t points = space.ok() ? H5Sget_simple_extent_npoints(space.get()) : -1;
+  OANET_CHECK(points == 1, path, ": attribute '", name, "' of '", object, "' holds ", points,
+              " elements, expected one value");
 }
 
 }  // namespace
@@ -104,15 +167,17 @@ std::vector<std::string> Hdf5File::list(const std::string& group) const {
   Handle g(H5Gopen2(file_, group.c_str(), H5P_DEFAULT), H5Gclose);
   OANET_CHECK(g.ok(), path_, ": '", group, "' is not a group");
   H5G_info_t info;
-  H5Gget_info(g.get(), &info);
+  OANET_CHECK(H5Gget_info(g.get(), &info) >= 0, path_, ": the members of group '", group,
+              "' cannot be read (the file is corrupt)");
   std::vector<std::string> names;
-  names.reserve(info.nlinks);
   for (hsize_t i = 0; i < info.nlinks; ++i) {
-    ssize_t len = H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0,
-                                     H5P_DEFAULT);
-    std::string name(static_cast<std::size_t>(len), '\0');
-    H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), len + 1,
-                       H5P_DEFAULT);
+    const ssize_t len = H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr,
+                                           0, H5P_DEFAULT);
+    std::string name = checked_name(len, path_, group, i, "member");
+    OANET_CHECK(H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(),
+                                   static_cast<std::size_t>(len) + 1, H5P_DEFAULT) == len,
+                path_, ": the name of member ", i, " of '", group,
+                "' cannot be read (the file is corrupt)");
     names.push_back(name);
   }
   return names;
@@ -123,24 +188,37 @@ std::vector<std::int64_t> Hdf5File::shape(const std::string& dataset) const {
   Handle d(H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT), H5Dclose);
   OANET_CHECK(d.ok(), path_, ": '", dataset, "' is not a dataset");
   Handle space(H5Dget_space(d.get()), H5Sclose);
-  int rank = H5Sget_simple_extent_ndims(space.get());
-  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
-  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
-  return std::vector<std::int64_t>(dims.begin(), dims.end());
+  const H5S_class_t kind = space.ok() ? H5Sget_simple_extent_type(space.get()) : H5S_NO_CLASS;
+  OANET_CHECK(kind == H5S_SCALAR || kind == H5S_SIMPLE, path_, ": dataset '", dataset,
+              "' has no readable extent (an empty dataspace, or the file is corrupt)");
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  OANET_CHECK(rank >= 0 && rank <= H5S_MAX_RANK, path_, ": dataset '", dataset,
+              "' has no readable rank (the file is corrupt)");
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  OANET_CHECK(H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) == rank, path_,
+              ": dataset '", dataset, "' has no readable extent (the file is corrupt)");
+  std::vector<std::int64_t> shape;
+  for (hsize_t d : dims) {
+    OANET_CHECK(d <= static_cast<hsize_t>(std::numeric_limits<std::int64_t>::max()), path_,
+                ": dataset '", dataset, "' declares an extent of ", d, " (the file is corrupt)");
+    shape.push_back(static_cast<std::int64_t>(d));
+  }
+  return shape;
 }
 
 template <class T>
 HostArray<T> Hdf5File::read(const std::string& dataset) const {
   HostArray<T> out;
   out.shape = shape(dataset);
-  std::size_t n = 1;
-  for (auto d : out.shape) n *= static_cast<std::size_t>(d);
-  out.data.resize(n);
   Handle d(H5Dopen2(file_, dataset.c_str(), H5P_DEFAULT), H5Dclose);
+  OANET_CHECK(d.ok(), path_, ": '", dataset, "' is not a dataset");
   Handle type(H5Dget_type(d.get()), H5Tclose);
-  H5T_class_t cls = H5Tget_class(type.get());
+  const H5T_class_t cls = type.ok() ? H5Tget_class(type.get()) : H5T_NO_CLASS;
   OANET_CHECK(cls == H5T_FLOAT || cls == H5T_INTEGER, path_, ": dataset '", dataset,
               "' is not numeric");
+  check_declared_size(d.get(), type.get(), path_, dataset, out.shape, sizeof(T));
+  const auto n = static_cast<std::size_t>(value_count(out.shape, path_, dataset));
+  out.data.resize(n);
   if (n > 0) {
     OANET_CHECK(H5Dread(d.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
                         out.data.data()) >= 0,
@@ -184,14 +262,17 @@ std::vector<std::string> Hdf5File::attribute_names(const std::string& object) co
   OANET_CHECK(exists(object), path_, ": '", object, "' is missing");
   Handle obj(H5Oopen(file_, object.c_str(), H5P_DEFAULT), H5Oclose);
   H5O_info_t info;
-  H5Oget_info2(obj.get(), &info, H5O_INFO_NUM_ATTRS);
+  OANET_CHECK(obj.ok() && H5Oget_info2(obj.get(), &info, H5O_INFO_NUM_ATTRS) >= 0, path_,
+              ": the attributes of '", object, "' cannot be read (the file is corrupt)");
   std::vector<std::string> names;
   for (hsize_t i = 0; i < info.num_attrs; ++i) {
-    ssize_t len = H5Aget_name_by_idx(obj.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0,
-                                     H5P_DEFAULT);
-    std::string name(static_cast<std::size_t>(len), '\0');
-    H5Aget_name_by_idx(obj.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), len + 1,
-                       H5P_DEFAULT);
+    const ssize_t len = H5Aget_name_by_idx(obj.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i,
+                                           nullptr, 0, H5P_DEFAULT);
+    std::string name = checked_name(len, path_, object, i, "attribute");
+    OANET_CHECK(H5Aget_name_by_idx(obj.get(), ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(),
+                                   static_cast<std::size_t>(len) + 1, H5P_DEFAULT) == len,
+                path_, ": the name of attribute ", i, " of '", object,
+                "' cannot be read (the file is corrupt)");
     names.push_back(name);
   }
   return names;
@@ -199,16 +280,64 @@ std::vector<std::string> Hdf5File::attribute_names(const std::string& object) co
 
 namespace {
 
-template <class T>
-T read_numeric_attribute(hid_t file, const std::string& path, const std::string& object,
-                         const std::string& name) {
+// The attribute |name| of |object|, open, after checking it holds one value.
+Handle open_single_attribute(hid_t file, const std::string& path, const std::string& object,
+                             const std::string& name) {
   Handle a(H5Aopen_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
            H5Aclose);
   OANET_CHECK(a.ok(), path, ": attribute '", name, "' of '", object, "' is missing");
+  check_single_value(a.get(), path, object, name);
+  return a;
+}
+
+// The class of the stored type of a numeric attribute; anything else is an error.
+H5T_class_t numeric_class(hid_t attribute, const std::string& path, const std::string& object,
+                          const std::string& name) {
+  Handle type(H5Aget_type(attribute), H5Tclose);
+  const H5T_class_t cls = type.ok() ? H5Tget_class(type.get()) : H5T_NO_CLASS;
+  OANET_CHECK(cls == H5T_INTEGER || cls == H5T_FLOAT, path, ": attribute '", name, "' of '",
+              object, "' is not a number");
+  return cls;
+}
+
+template <class T>
+T read_one_value(hid_t attribute, hid_t memory_type, const std::string& path,
+                 const std::string& object, const std::string& name) {
   T value{};
-  OANET_CHECK(H5Aread(a.get(), native_type<T>(), &value) >= 0, path, ": attribute '", name,
-              "' of '", object, "' is not a number");
+  OANET_CHECK(H5Aread(attribute, memory_type, &value) >= 0, path, ": attribute '", name,
+              "' of '", object, "' cannot be read as a number");
   return value;
+}
+
+double read_double_attribute(hid_t file, const std::string& path, const std::string& object,
+                             const std::string& name) {
+  Handle a = open_single_attribute(file, path, object, name);
+  numeric_class(a.get(), path, object, name);
+  return read_one_value<double>(a.get(), H5T_NATIVE_DOUBLE, path, object, name);
+}
+
+// An integer stored as any integer type, or as a float that holds an integer exactly; HDF5's
+// own conversion would truncate 8.7 to 8 and clip 2^64 - 1.
+std::int64_t read_integer_attribute(hid_t file, const std::string& path,
+                                    const std::string& object, const std::string& name) {
+  Handle a = open_single_attribute(file, path, object, name);
+  if (numeric_class(a.get(), path, object, name) == H5T_FLOAT) {
+    const double value = read_one_value<double>(a.get(), H5T_NATIVE_DOUBLE, path, object, name);
+    OANET_CHECK(std::isfinite(value) && value == std::trunc(value) && std::abs(value) < 0x1p63,
+                path, ": attribute '", name, "' of '", object, "' is ", value,
+                ", not an integer");
+    return static_cast<std::int64_t>(value);
+  }
+  Handle type(H5Aget_type(a.get()), H5Tclose);
+  if (H5Tget_sign(type.get()) == H5T_SGN_NONE) {
+    const auto value = read_one_value<std::uint64_t>(a.get(), H5T_NATIVE_UINT64, path, object,
+                                                     name);
+    OANET_CHECK(value <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()),
+                path, ": attribute '", name, "' of '", object, "' is ", value,
+                ", out of the range of a 64-bit integer");
+    return static_cast<std::int64_t>(value);
+  }
+  return read_one_value<std::int64_t>(a.get(), H5T_NATIVE_INT64, path, object, name);
 }
 
 template <class T>
@@ -227,21 +356,19 @@ void write_numeric_attribute(hid_t file, const std::string& path, const std::str
 }  // namespace
 
 double Hdf5File::read_attribute_double(const std::string& object, const std::string& name) const {
-  return read_numeric_attribute<double>(file_, path_, object, name);
+  return read_double_attribute(file_, path_, object, name);
 }
 
 std::int64_t Hdf5File::read_attribute_int(const std::string& object,
                                           const std::string& name) const {
-  return read_numeric_attribute<std::int64_t>(file_, path_, object, name);
+  return read_integer_attribute(file_, path_, object, name);
 }
 
 std::string Hdf5File::read_attribute_string(const std::string& object,
                                             const std::string& name) const {
-  Handle a(H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
-           H5Aclose);
-  OANET_CHECK(a.ok(), path_, ": attribute '", name, "' of '", object, "' is missing");
+  Handle a = open_single_attribute(file_, path_, object, name);
   Handle type(H5Aget_type(a.get()), H5Tclose);
-  OANET_CHECK(H5Tget_class(type.get()) == H5T_STRING, path_, ": attribute '", name, "' of '",
+  OANET_CHECK(type.ok() && H5Tget_class(type.get()) == H5T_STRING, path_, ": attribute '", name, "' of '",
               object, "' is not a string");
   if (H5Tis_variable_str(type.get()) > 0) {
     char* value = nullptr;
@@ -255,8 +382,12 @@ std::string Hdf5File::read_attribute_string(const std::string& object,
     H5free_memory(value);
     return out;
   }
-  std::string out(H5Tget_size(type.get()), '\0');
-  H5Aread(a.get(), type.get(), out.data());
+  const std::size_t size = H5Tget_size(type.get());
+  OANET_CHECK(size > 0 && size <= kLongestText, path_, ": string attribute '", name, "' of '",
+              object, "' declares ", size, " bytes (at most ", kLongestText, " are read)");
+  std::string out(size, '\0');
+  OANET_CHECK(H5Aread(a.get(), type.get(), out.data()) >= 0, path_,
+              ": cannot read string attribute '", name, "' of '", object, "'");
   out.erase(std::find(out.begin(), out.end(), '\0'), out.end());
   return out;
 }

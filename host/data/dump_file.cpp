@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "host/core/error.h"
+#include "host/data/rotation_check.h"
 
 namespace oanet {
 namespace {
@@ -12,9 +13,11 @@ std::string dataset_path(const char* group, std::int64_t index) {
   return std::string("/") + group + "/" + std::to_string(index);
 }
 
+// -1 when the product does not fit (a crafted extent): it then matches no expected count.
 std::int64_t element_count(const std::vector<std::int64_t>& shape) {
   std::int64_t n = 1;
-  for (auto d : shape) n *= d;
+  for (auto d : shape)
+    if (__builtin_mul_overflow(n, d, &n)) return -1;
   return n;
 }
 
@@ -37,7 +40,11 @@ class PairReader {
     const std::vector<std::int64_t> found = shape(group);
     OANET_CHECK(element_count(found) == elements, where(group), ": shape ", shape_to_string(found),
                 ", expected ", expected);
-    return file_.read<float>(dataset_path(group, index_)).data;
+    try {
+      return file_.read<float>(dataset_path(group, index_)).data;
+    } catch (const Error& e) {
+      throw Error(where(group) + ": " + e.what());
+    }
   }
 
   void check_finite(const char* group, const std::vector<float>& values, bool allow_inf) const {
@@ -151,6 +158,8 @@ PairRecord read_pair_record(const Hdf5File& file, std::int64_t index) {
   const std::vector<float> R = r.read("Rs", 9, "3x3");
   r.check_finite("Rs", R, false);
   p.R = to_array<9>(R);
+  const std::string why = why_not_a_rotation({R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8]});
+  OANET_CHECK(why.empty(), r.where("Rs"), ": ", why, " (regenerate this pair)");
   const std::vector<float> t = r.read("ts", 3, "3x1");
   r.check_finite("ts", t, false);
   p.t = to_array<3>(t);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "host/core/error.h"
+#include "host/data/rotation_check.h"
 
 namespace oanet {
 namespace {
@@ -54,6 +55,8 @@ PairEntry parse_line(const std::vector<std::string>& tok, const std::string& whe
     for (int c = 0; c < 3; ++c) e.R[r * 3 + c] = T[r * 4 + c];
     e.t[r] = T[r * 4 + 3];
   }
+  const std::string why = why_not_a_rotation(e.R);
+  OANET_CHECK(why.empty(), where, ": R of T_0to1 (fields 22-24, 26-28, 30-32) is ", why);
   return e;
 }
 

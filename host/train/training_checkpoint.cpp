@@ -1,5 +1,7 @@
 #include "host/train/training_checkpoint.h"
 
+#include <cerrno>
+#include <cmath>
 #include <cstdlib>
 
 #include "host/core/error.h"
@@ -7,15 +9,38 @@
 namespace oanet {
 namespace {
 
+// A finite number of the metadata: NaN or Inf in a resumed state is a corrupt checkpoint.
 double number(const Checkpoint& c, const std::string& key, const std::string& path) {
   const auto it = c.metadata.numbers.find(key);
   OANET_CHECK(it != c.metadata.numbers.end(), path, ": metadata '", key,
               "' is missing; only checkpoints written by `oanet train` can be resumed");
+  OANET_CHECK(std::isfinite(it->second), path, ": metadata '", key, "' is ", it->second,
+              ", not a finite number (the checkpoint is corrupt)");
   return it->second;
 }
 
-std::int64_t integer(const Checkpoint& c, const std::string& key, const std::string& path) {
-  return static_cast<std::int64_t>(number(c, key, path));
+// Counts are stored as doubles, exact up to 2^53; casting a fraction, a NaN or a value beyond
+// int64 would silently (or undefinedly) resume from another state.
+constexpr double kLargestExactCount = 0x1p53;
+
+std::int64_t integer(const Checkpoint& c, const std::string& key, const std::string& path,
+                     double minimum = 0) {
+  const double value = number(c, key, path);
+  OANET_CHECK(value == std::trunc(value) && value >= minimum && value <= kLargestExactCount, path,
+              ": metadata '", key, "' is ", value, ", expected an integer in ", minimum, "..2^53",
+              " (the checkpoint is corrupt)");
+  return static_cast<std::int64_t>(value);
+}
+
+// The seed as put_training_state writes it: decimal digits that fit 64 bits.
+std::uint64_t parse_seed(const std::string& text, const std::string& path) {
+  const bool digits = !text.empty() && text.size() <= 20 &&
+                      text.find_first_not_of("0123456789") == std::string::npos;
+  errno = 0;
+  const unsigned long long value = digits ? std::strtoull(text.c_str(), nullptr, 10) : 0;
+  OANET_CHECK(digits && errno == 0, path, ": metadata 'train_seed' is '", text,
+              "', not a decimal 64-bit seed (the checkpoint is corrupt)");
+  return value;
 }
 
 void check_same(const char* option, double ours, double theirs, const std::string& path) {
@@ -46,13 +71,13 @@ TrainingState get_training_state(const Checkpoint& checkpoint, const std::string
   OANET_CHECK(seed != checkpoint.metadata.text.end(), path,
               ": metadata 'train_seed' is missing; only checkpoints written by `oanet train` "
               "can be resumed");
-  state.sampler.seed = std::strtoull(seed->second.c_str(), nullptr, 10);
+  state.sampler.seed = parse_seed(seed->second, path);
   state.sampler.epoch = integer(checkpoint, "sampler_epoch", path);
   state.sampler.position = integer(checkpoint, "sampler_position", path);
   state.skipped = integer(checkpoint, "skipped_steps", path);
   state.best_score = number(checkpoint, "best_acc", path);
-  state.best_step = integer(checkpoint, "best_step", path);
-  state.batch_size = integer(checkpoint, "train_batch_size", path);
+  state.best_step = integer(checkpoint, "best_step", path, -1);  // -1: no validation yet
+  state.batch_size = integer(checkpoint, "train_batch_size", path, 1);
   state.data.use_ratio = static_cast<int>(integer(checkpoint, "use_ratio", path));
   state.data.use_mutual = static_cast<int>(integer(checkpoint, "use_mutual", path));
   state.data.ratio_threshold = number(checkpoint, "ratio_threshold", path);
