@@ -4,6 +4,14 @@
 
 namespace oanet {
 
+// Upper limits of the topology. They keep every size derived from a configuration (stages,
+// blocks, tensor shapes, parameter counts) far inside int and 64-bit arithmetic, so that no
+// computation on a validated configuration can overflow; the memory a model needs is checked
+// against the machine in validate(). The published models use C 128, K 500, depth 12.
+inline constexpr int kMaxNetChannels = 1 << 16;
+inline constexpr int kMaxClusters = 1 << 20;
+inline constexpr int kMaxNetDepth = 1 << 12;
+
 // Topology. K (clusters) is baked into the weights (BN(K), K×K conv); N is free.
 struct ModelConfig {
   int net_channels = 128;  // C
@@ -22,7 +30,8 @@ struct ModelConfig {
   std::string stage_prefix(int stage) const {
     return stage == 0 ? "weights_init" : "weights_iter." + std::to_string(stage - 1);
   }
-  // Throws oanet::Error naming the field if the configuration cannot describe a network.
+  // Throws oanet::Error naming the field and the reason if the configuration cannot describe a
+  // network, or the network's weights, gradients and Adam moments would not fit this machine.
   void validate() const;
 };
 

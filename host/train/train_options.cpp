@@ -1,5 +1,7 @@
 #include "host/train/train_options.h"
 
+#include <cmath>
+
 #include "host/core/error.h"
 
 namespace oanet {
@@ -20,10 +22,17 @@ void TrainOptions::validate() const {
   OANET_CHECK(val_max_pairs >= 0, "val_max_pairs must be >= 0 (0 = all), got ", val_max_pairs);
   OANET_CHECK(compare_every >= 0, "--compare-cpu must be >= 0 (0 = off), got ", compare_every);
   OANET_CHECK(compare_tolerance > 0, "--compare-tol must be positive, got ", compare_tolerance);
-  OANET_CHECK(adam.lr > 0, "train_lr must be positive, got ", adam.lr);
-  OANET_CHECK(loss.obj_geod_th > 0, "obj_geod_th must be positive, got ", loss.obj_geod_th);
-  OANET_CHECK(loss.geo_loss_margin > 0, "geo_loss_margin must be positive, got ",
-              loss.geo_loss_margin);
+  // Every weight finite: one Inf or NaN makes every step a skipped one, and the run "succeeds".
+  OANET_CHECK(std::isfinite(adam.lr) && adam.lr > 0, "train_lr must be positive and finite, got ",
+              adam.lr);
+  OANET_CHECK(std::isfinite(loss.obj_geod_th) && loss.obj_geod_th > 0,
+              "obj_geod_th must be positive and finite, got ", loss.obj_geod_th);
+  OANET_CHECK(std::isfinite(loss.geo_loss_margin) && loss.geo_loss_margin > 0,
+              "geo_loss_margin must be positive and finite, got ", loss.geo_loss_margin);
+  OANET_CHECK(std::isfinite(loss.loss_classif) && loss.loss_classif >= 0,
+              "loss_classif must be non-negative and finite, got ", loss.loss_classif);
+  OANET_CHECK(std::isfinite(loss.loss_essential) && loss.loss_essential >= 0,
+              "loss_essential must be non-negative and finite, got ", loss.loss_essential);
   OANET_CHECK(loss.loss_essential_init_iter >= 0, "loss_essential_init_iter must be >= 0, got ",
               loss.loss_essential_init_iter);
 }

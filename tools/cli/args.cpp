@@ -1,10 +1,12 @@
 #include "tools/cli/args.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 #include <sstream>
 #include <string>
 
+#include "host/core/error.h"
 #include "tools/cli/version.h"
 
 namespace oanet::cli {
@@ -62,6 +64,54 @@ CLI::Validator at_least(double minimum) {
         return message.str();
       },
       "", "at least");
+}
+
+CLI::Validator finite_number(double minimum, bool exclusive) {
+  return CLI::Validator(
+      [minimum, exclusive](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0') return {};  // CLI11's conversion rejects it
+        std::ostringstream message;
+        if (!std::isfinite(value)) {
+          message << "must be a finite number, got " << text;
+        } else if (exclusive ? !(value > minimum) : !(value >= minimum)) {
+          if (minimum == 0)
+            message << "must be " << (exclusive ? "positive" : "non-negative") << ", got " << text;
+          else
+            message << "must be " << (exclusive ? "above " : "at least ") << minimum << ", got "
+                    << text;
+        }
+        return message.str();
+      },
+      "", "finite number");
+}
+
+CLI::Validator integer_in(long long minimum, long long maximum, const std::string& why) {
+  return CLI::Validator(
+      [minimum, maximum, why](std::string& text) -> std::string {
+        std::size_t used = 0;
+        long long value = 0;
+        try {
+          value = std::stoll(text, &used, 10);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != 0 && used == text.size() && value >= minimum && value <= maximum) return {};
+        std::ostringstream message;
+        message << "must be an integer in " << minimum << ".." << maximum << " (" << why
+                << "), got " << text;
+        return message.str();
+      },
+      "", "integer in range");
+}
+
+void check_options(const std::string& command, const std::function<void()>& check) {
+  try {
+    check();
+  } catch (const Error& e) {
+    throw UsageError(command + ": " + e.what() + " (see --help)");
+  }
 }
 
 void configure_command(CLI::App& app) {

@@ -6,6 +6,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <functional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -27,6 +28,17 @@ CLI::Validator decimal_integer();
 // Rejects a number below |minimum| ("must be at least 1, got 0"); a value that is no number is
 // left to CLI11's conversion to reject.
 CLI::Validator at_least(double minimum);
+
+// A finite number at least |minimum|, or above it when |exclusive| ("must be positive, got 0"):
+// "inf" and "nan" convert to doubles and would otherwise be taken.
+CLI::Validator finite_number(double minimum, bool exclusive);
+
+// An integer in [minimum, maximum]; |why| says where the limit comes from.
+CLI::Validator integer_in(long long minimum, long long maximum, const std::string& why);
+
+// Runs |check| (a validate() of the options) and turns its oanet::Error into a UsageError of
+// |command|: a value out of range is a bad command line, exit 2.
+void check_options(const std::string& command, const std::function<void()>& check);
 
 // What every command and `bench` subcommand has alike: -h/--help (one spelling per option, with
 // its default), --version, and the last of a repeated option winning.

@@ -4,25 +4,36 @@
 
 namespace oanet::cli {
 
+// The limits of host/core/config.h; the memory a combination needs is checked once all are
+// parsed (ModelConfig::validate through check_options).
 void add_model_options(CLI::App& app, ModelConfig& model) {
-  add_option(app, "net_channels", model.net_channels, "channels C", {"channels"});
-  add_option(app, "clusters", model.clusters, "clusters K of the differentiable pooling");
-  add_option(app, "net_depth", model.net_depth, "blocks, split over the iter_num + 1 stages");
-  add_option(app, "iter_num", model.iter_num, "refinement stages after the first");
+  const std::string why = "the limit of host/core/config.h";
+  add_option(app, "net_channels", model.net_channels, "channels C", {"channels"})
+      ->check(integer_in(1, kMaxNetChannels, why));
+  add_option(app, "clusters", model.clusters, "clusters K of the differentiable pooling")
+      ->check(integer_in(1, kMaxClusters, why));
+  add_option(app, "net_depth", model.net_depth, "blocks, split over the iter_num + 1 stages")
+      ->check(integer_in(1, kMaxNetDepth, why + "; the published models use 12"));
+  add_option(app, "iter_num", model.iter_num, "refinement stages after the first")
+      ->check(integer_in(0, kMaxNetDepth - 1, "less than net_depth"));
 }
 
 void add_loss_options(CLI::App& app, LossConfig& loss) {
   add_option(app, "loss_essential_init_iter", loss.loss_essential_init_iter,
              "step from which the geometry loss is on");
-  add_option(app, "loss_classif", loss.loss_classif, "weight of the classification loss");
-  add_option(app, "loss_essential", loss.loss_essential, "weight of the geometry loss");
-  add_option(app, "geo_loss_margin", loss.geo_loss_margin, "clamp of the per-point geometry loss");
+  add_option(app, "loss_classif", loss.loss_classif, "weight of the classification loss")
+      ->check(finite_number(0, false));
+  add_option(app, "loss_essential", loss.loss_essential, "weight of the geometry loss")
+      ->check(finite_number(0, false));
+  add_option(app, "geo_loss_margin", loss.geo_loss_margin, "clamp of the per-point geometry loss")
+      ->check(finite_number(0, true));
   add_inlier_threshold_option(app, loss);
 }
 
 void add_inlier_threshold_option(CLI::App& app, LossConfig& loss) {
   add_option(app, "obj_geod_th", loss.obj_geod_th,
-             "inlier threshold on the ground-truth episym distance", {"geod-th"});
+             "inlier threshold on the ground-truth episym distance", {"geod-th"})
+      ->check(finite_number(0, true));
 }
 
 void add_data_options(CLI::App& app, DataOptions& data) {
@@ -32,7 +43,8 @@ void add_data_options(CLI::App& app, DataOptions& data) {
 }
 
 void add_step_options(CLI::App& app, TrainOptions& options) {
-  add_option(app, "train_lr", options.adam.lr, "Adam learning rate", {"lr"});
+  add_option(app, "train_lr", options.adam.lr, "Adam learning rate", {"lr"})
+      ->check(finite_number(0, true));
   add_option(app, "train_batch_size", options.batch_size, "pairs per step", {"batch"});
   add_option(app, "train_iter", options.iterations, "training steps", {"steps"});
 }

@@ -1,0 +1,77 @@
+// Issue #12, "Why" 4 and 5: options out of range are usage errors (exit 2) that give the reason,
+// before any memory is spent: --net_depth 2147483647 grew memory without bound, --iter_num
+// 2147483647 overflowed (UBSan, config.h), --net_channels 20000 ended in bad_alloc, and
+// --train_lr inf or --loss_classif nan trained a run of skipped steps that exited 0.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "tests/train/train_test_util.h"
+
+namespace oanet {
+namespace {
+
+struct CliRun {
+  int exit_code = -1;
+  std::string output;
+};
+
+// `oanet train` on a tiny data set with |extra| options.
+class TrainOptionRanges : public ::testing::Test {
+ protected:
+  void SetUp() override { test::write_synthetic(dir_.file("s.h5"), 4, 32, 1); }
+  CliRun train(const std::string& extra) const {
+    const std::string log = dir_.file("cli.log");
+    const std::string command = std::string(OANET_CLI_PATH) + " train --device cpu --data " +
+                                dir_.file("s.h5") + " --val " + dir_.file("s.h5") + " --out " +
+                                dir_.file("run") + " --train_iter 1 --val_pairs 1 --net_channels 8 --clusters 4 --net_depth 4 --train_batch_size 2 " + extra + " > " + log +
+                                " 2>&1";
+    const int status = std::system(command.c_str());
+    CliRun r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::stringstream text;
+    text << std::ifstream(log).rdbuf();
+    r.output = text.str();
+    return r;
+  }
+  void expect_usage_error(const std::string& extra, const std::string& reason) const {
+    const CliRun r = train(extra);
+    EXPECT_EQ(r.exit_code, 2) << extra << ": " << r.output;
+    EXPECT_NE(r.output.find(reason), std::string::npos) << extra << ": " << r.output;
+  }
+  test::TempDir dir_;
+};
+
+TEST_F(TrainOptionRanges, ModelSizesBeyondTheirLimitsAreUsageErrors) {
+  expect_usage_error("--net_depth 2147483647", "net_depth");
+  expect_usage_error("--iter_num 2147483647", "iter_num");
+  expect_usage_error("--net_channels 20000", "memory");
+  expect_usage_error("--clusters 2000000000", "clusters");
+  expect_usage_error("--net_channels 0", "net_channels");
+  expect_usage_error("--net_depth 12 --iter_num 6", "net_depth");
+}
+
+TEST_F(TrainOptionRanges, RatesAndWeightsMustBeFiniteAndNonNegative) {
+  expect_usage_error("--train_lr inf", "finite");
+  expect_usage_error("--train_lr nan", "finite");
+  expect_usage_error("--train_lr 0", "positive");
+  expect_usage_error("--loss_classif nan", "finite");
+  expect_usage_error("--loss_essential -1", "non-negative");
+  expect_usage_error("--loss_essential inf", "finite");
+  expect_usage_error("--geo_loss_margin nan", "finite");
+  expect_usage_error("--obj_geod_th 0", "positive");
+  expect_usage_error("--obj_geod_th -1e-4", "positive");
+  expect_usage_error("--obj_geod_th nan", "finite");
+}
+
+TEST_F(TrainOptionRanges, ASmallValidRunStillTrains) {
+  const CliRun r = train("--net_channels 8 --clusters 4 --net_depth 4 --train_batch_size 2");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+}  // namespace
+}  // namespace oanet
