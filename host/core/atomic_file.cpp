@@ -3,8 +3,11 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <array>
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
@@ -12,6 +15,39 @@
 
 namespace oanet {
 namespace {
+
+// The temporaries of the AtomicFiles alive, where a signal handler can reach them: fixed
+// storage (no allocation in a handler), claimed and released with atomics.
+struct PendingTemporary {
+  std::atomic<bool> used{false};
+  char path[4096] = {};
+};
+std::array<PendingTemporary, 8> pending;
+
+int claim_slot(const std::string& path) {
+  if (path.size() >= sizeof(pending[0].path)) return -1;
+  for (std::size_t i = 0; i < pending.size(); ++i) {
+    bool expected = false;
+    if (!pending[i].used.compare_exchange_strong(expected, true)) continue;
+    std::memcpy(pending[i].path, path.c_str(), path.size() + 1);
+    return static_cast<int>(i);
+  }
+  return -1;  // more writers at once than slots: that temporary is not removed by a signal
+}
+
+void release_slot(int slot) {
+  if (slot >= 0) pending[static_cast<std::size_t>(slot)].used.store(false);
+}
+
+// Whether this commit is the one OANET_FAULT_COMMIT names.
+bool injected_fault() {
+  static const long target = [] {
+    const char* value = std::getenv(kFaultCommitVariable);
+    return value ? std::strtol(value, nullptr, 10) : 0L;
+  }();
+  static std::atomic<long> commits{0};
+  return target > 0 && ++commits == target;
+}
 
 // fsync of |path| opened with |flags|: a file's data, or a folder's entries after a rename.
 void sync_to_disk(const std::string& path, int flags, const std::string& target) {
@@ -39,13 +75,18 @@ void write_and_close(const std::string& temporary, std::string_view contents,
 }  // namespace
 
 AtomicFile::AtomicFile(std::string target)
-    : target_(std::move(target)), temporary_(target_ + ".tmp") {}
+    : target_(std::move(target)), temporary_(target_ + ".tmp"), slot_(claim_slot(temporary_)) {}
 
 void AtomicFile::commit() {
+  OANET_CHECK(!injected_fault(), "cannot write '", target_, "': flushing '", temporary_,
+              "' to disk failed: ", std::strerror(ENOSPC), " (injected by ",
+              kFaultCommitVariable, ")");
   sync_to_disk(temporary_, O_RDONLY, target_);
   OANET_CHECK(std::rename(temporary_.c_str(), target_.c_str()) == 0, "cannot write '", target_,
               "': renaming '", temporary_, "' over it failed: ", std::strerror(errno));
   committed_ = true;
+  release_slot(slot_);
+  slot_ = -1;
   // The rename itself is durable once the folder's entry is on disk.
   const std::string folder = std::filesystem::absolute(target_).parent_path().string();
   sync_to_disk(folder, O_RDONLY | O_DIRECTORY, target_);
@@ -53,12 +94,19 @@ void AtomicFile::commit() {
 
 void AtomicFile::abandon() noexcept {
   if (!committed_) std::remove(temporary_.c_str());  // absent when nothing was written yet
+  release_slot(slot_);
+  slot_ = -1;
 }
 
 void write_file_atomically(const std::string& path, std::string_view contents) {
   AtomicFile file(path);
   write_and_close(file.temporary(), contents, path);
   file.commit();
+}
+
+void remove_pending_temporaries() noexcept {
+  for (PendingTemporary& p : pending)
+    if (p.used.load()) ::unlink(p.path);
 }
 
 }  // namespace oanet

@@ -1,6 +1,9 @@
 // Replacing a file whole, so that a reader, or a run killed at any moment, finds the old contents
 // or the new ones and never a torn file: write a temporary in the same folder (where rename is
 // atomic), close it, flush it to disk, rename it over the target, then flush the folder entry.
+// Every step is checked: a full disk (ENOSPC), a read-only file system (EROFS), a folder without
+// write permission (EACCES) or a path under a file (ENOTDIR) is an oanet::Error naming the target
+// and the system's reason, and leaves the target as it was.
 #pragma once
 #include <string>
 #include <string_view>
@@ -30,11 +33,21 @@ class AtomicFile {
  private:
   std::string target_;
   std::string temporary_;
+  int slot_ = -1;  // in the table remove_pending_temporaries() clears
   bool committed_ = false;
 };
 
 // |contents| (text or binary) as the whole of |path|, through an AtomicFile; every write and the
 // close are checked.
 void write_file_atomically(const std::string& path, std::string_view contents);
+
+// Removes the temporary of every AtomicFile alive, for a signal handler that ends the process
+// at once (async-signal-safe: unlink only). Targets are untouched: each is old or new.
+void remove_pending_temporaries() noexcept;
+
+// The fault-injection seam of the durable-write path, for tests where no small file system can
+// be mounted: with OANET_FAULT_COMMIT=K in the environment, the K-th commit() of the process
+// (counting from 1) fails as a full disk would (ENOSPC) before its rename.
+inline constexpr const char* kFaultCommitVariable = "OANET_FAULT_COMMIT";
 
 }  // namespace oanet

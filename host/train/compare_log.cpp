@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 
 #include "host/core/atomic_file.h"
 #include "host/core/error.h"
@@ -26,8 +27,7 @@ CompareLog::CompareLog(std::string path, std::int64_t resume_step) : path_(std::
         contents += line + "\n";
   }
   write_file_atomically(path_, contents);
-  out_.open(path_, std::ios::app);
-  OANET_CHECK(out_.good(), "cannot append to the comparison log ", path_);
+  out_.emplace(path_);
 }
 
 void CompareLog::append(const ComparisonResult& r, double tolerance) {
@@ -36,9 +36,7 @@ void CompareLog::append(const ComparisonResult& r, double tolerance) {
                 static_cast<long long>(r.step), r.losses, r.logits, r.gradients,
                 r.gradients_median, r.weights, r.worst_gradient.c_str(),
                 r.worst_weight.c_str(), r.compared_stages, tolerance);
-  out_ << line;
-  out_.flush();
-  OANET_CHECK(out_.good(), "writing the comparison log ", path_, " failed (disk full?)");
+  out_->append(line);
 }
 
 }  // namespace oanet

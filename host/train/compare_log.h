@@ -2,9 +2,10 @@
 // tolerance they were held to. Kept across --resume like the training log.
 #pragma once
 #include <cstdint>
-#include <fstream>
+#include <optional>
 #include <string>
 
+#include "host/core/append_file.h"
 #include "host/train/backend_comparison.h"
 
 namespace oanet {
@@ -19,7 +20,7 @@ class CompareLog {
 
  private:
   std::string path_;
-  std::ofstream out_;
+  std::optional<AppendFile> out_;  // after the rewrite
 };
 
 }  // namespace oanet

@@ -58,6 +58,10 @@ void Trainer::set_observer(std::function<void(const TrainingProgress&)> observer
   observer_ = std::move(observer);
 }
 
+void Trainer::set_stop_request(std::function<bool()> stop_requested) {
+  stop_requested_ = std::move(stop_requested);
+}
+
 void Trainer::start_fresh() {
   const ModelState<float> initial = initial_model_state(options_.model, options_.seed);
   backend_->set_state(initial);
@@ -140,7 +144,10 @@ StepReport Trainer::train_on(const Batch& batch) {
 }
 
 TrainingSummary Trainer::run() {
-  std::filesystem::create_directories(options_.out_dir);
+  std::error_code folder_error;
+  std::filesystem::create_directories(options_.out_dir, folder_error);
+  OANET_CHECK(!folder_error, "cannot create the output folder '", options_.out_dir,
+              "' (--out): ", folder_error.message());
   if (options_.resume)
     resume_from_checkpoint();
   else
@@ -160,7 +167,9 @@ TrainingSummary Trainer::run() {
   }
 
   const Clock::time_point run_start = Clock::now();
-  while (step_ < options_.iterations) {
+  const auto stop = [&] { return stop_requested_ && stop_requested_(); };
+  bool saved = false;  // checkpoint_last.h5 holds the current step
+  while (step_ < options_.iterations && !stop()) {
     const Batch batch = next_batch();
     const Clock::time_point step_start = Clock::now();
     const StepReport report = train_on(batch);
@@ -186,7 +195,8 @@ TrainingSummary Trainer::run() {
       }
     }
     log.append(row);
-    if (due(step_, options_.save_interval, options_.iterations)) {
+    saved = due(step_, options_.save_interval, options_.iterations);
+    if (saved) {
       write_checkpoint(summary.last_checkpoint);
       write_training_plot(log.rows(), summary.plot_path);
       progress.checkpoint_saved = true;
@@ -206,6 +216,11 @@ TrainingSummary Trainer::run() {
     ++summary.steps_run;
   }
   compare_log_.reset();
+  summary.stopped = step_ < options_.iterations;
+  if (summary.stopped && !saved) {
+    write_checkpoint(summary.last_checkpoint);
+    write_training_plot(log.rows(), summary.plot_path);
+  }
   if (summary.steps_run == 0) write_training_plot(log.rows(), summary.plot_path);
   summary.seconds = seconds_since(run_start);
   summary.skipped = skipped_;

@@ -53,6 +53,7 @@ struct TrainingSummary {
   std::int64_t best_step = -1;  // steps trained when it was reached
   double seconds = 0;
   std::string last_checkpoint, best_checkpoint, log_path, plot_path, compare_path;
+  bool stopped = false;  // the stop request ended the run early (checkpoint_last.h5 written)
 };
 
 class Trainer {
@@ -63,6 +64,10 @@ class Trainer {
           std::unique_ptr<ModelBackend> reference);
 
   void set_observer(std::function<void(const TrainingProgress&)> observer);
+  // Asked between steps (SIGINT/SIGTERM in `oanet train`): when it returns true, run() writes
+  // checkpoint_last.h5 at the step reached, so that --resume continues exactly, and returns
+  // with summary.stopped.
+  void set_stop_request(std::function<bool()> stop_requested);
 
   // Trains to options.iterations, from scratch or (options.resume) from checkpoint_last.h5.
   TrainingSummary run();
@@ -86,6 +91,7 @@ class Trainer {
   std::unique_ptr<ModelBackend> backend_;
   std::unique_ptr<ModelBackend> reference_;
   std::function<void(const TrainingProgress&)> observer_;
+  std::function<bool()> stop_requested_;
   Dataset train_data_;
   Dataset val_data_;
   EpochSampler sampler_;

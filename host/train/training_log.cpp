@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
 
 #include "host/core/atomic_file.h"
@@ -122,16 +123,13 @@ TrainingLog::TrainingLog(std::string path, int stages, std::int64_t resume_step)
   std::string contents = log_header(stages_) + "\n";
   for (const LogRow& row : rows_) contents += format_row(row) + "\n";
   write_file_atomically(path_, contents);
-  out_.open(path_, std::ios::app);
-  OANET_CHECK(out_.good(), "cannot append to the training log ", path_);
+  out_.emplace(path_);
 }
 
 void TrainingLog::append(const LogRow& row) {
   OANET_CHECK(row.stages.size() == static_cast<std::size_t>(stages_), "log row of step ",
               row.step, " has ", row.stages.size(), " stages, the log ", stages_);
-  out_ << format_row(row) << '\n';
-  out_.flush();
-  OANET_CHECK(out_.good(), "writing the training log ", path_, " failed (disk full?)");
+  out_->append(format_row(row) + "\n");
   rows_.push_back(row);
 }
 

@@ -4,11 +4,11 @@
 // will be recomputed identically), the rest kept.
 #pragma once
 #include <cstdint>
-#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "host/core/append_file.h"
 #include "host/core/model_api.h"
 #include "host/train/validation.h"
 
@@ -41,7 +41,7 @@ class TrainingLog {
   std::string path_;
   int stages_;
   std::vector<LogRow> rows_;
-  std::ofstream out_;
+  std::optional<AppendFile> out_;  // after the rewrite
 };
 
 // Reads a log written by TrainingLog (throws oanet::Error naming the file and line when not).

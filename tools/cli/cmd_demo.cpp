@@ -127,7 +127,7 @@ int cmd_demo(const Args& args) {
   // Early enough that the geometry term trains for most of the run, late enough that the
   // classification has found inliers first (the published 20000 of 500000 is 4%).
   o.loss.loss_essential_init_iter = static_cast<int>(o.iterations / 4);
-  o.validate();
+  check_options("oanet demo", [&] { o.validate(); });
 
   std::printf("oanet demo: writing everything to %s\n", out.c_str());
   synthesize(o.train_path, demo.train_pairs, demo.points, o.seed * 3 + 1);
@@ -148,7 +148,10 @@ int cmd_demo(const Args& args) {
   Trainer trainer(o, std::move(selection.backend),
                   o.compare_every > 0 ? make_cpu_backend(o.model) : nullptr);
   TrainingSummary summary;
-  if (const int rc = run_training(trainer, summary); rc != kExitOk) return rc;
+  const std::string restart = "oanet demo with the same options (it trains afresh; the run in " +
+                              o.out_dir + " continues with oanet train --resume and the demo's "
+                              "data and model options)";
+  if (const int rc = run_training(trainer, summary, restart); rc != kExitOk) return rc;
 
   trainer.backend().set_state(load_checkpoint(summary.best_checkpoint).state);
   const EvalReport trained = evaluate(trainer.backend(), test, geod_th, "trained");

@@ -43,6 +43,15 @@ void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device)
   add_data_options(app, options.data);
 }
 
+// The command that continues this run: the same words, with --resume.
+std::string resume_command(const Args& args, bool resuming) {
+  std::string command = "oanet train";
+  for (const std::string& word : args)
+    command += word.find_first_of(" \t'\"") == std::string::npos ? " " + word
+                                                                 : " '" + word + "'";
+  return resuming ? command : command + " --resume";
+}
+
 }  // namespace
 
 int cmd_train(const Args& args) {
@@ -57,14 +66,14 @@ int cmd_train(const Args& args) {
   declare_options(app, options, device);
   if (!parse_command_line(app, args)) return kExitOk;
   options.model.side_channels = options.data.side_channels();
-  options.validate();
+  check_options("oanet train", [&] { options.validate(); });
   BackendSelection selection = make_backend(device, options.model);
   std::printf("training on %s\n", selection.note.c_str());
   std::unique_ptr<ModelBackend> reference;
   if (options.compare_every > 0) reference = make_cpu_backend(options.model);
   Trainer trainer(options, std::move(selection.backend), std::move(reference));
   TrainingSummary summary;
-  return run_training(trainer, summary);
+  return run_training(trainer, summary, resume_command(args, options.resume));
 }
 
 }  // namespace oanet::cli

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "oanet %s: no usable Vulkan device: %s\n", c.name, e.what());
       return kExitNoDevice;
     } catch (const oanet::Error& e) {
+      std::fprintf(stderr, "oanet %s: error: %s\n", c.name, e.what());
+      return kExitBadInput;
+    } catch (const std::filesystem::filesystem_error& e) {
+      // A path the user gave that cannot be made or written (under a file, read-only, full).
       std::fprintf(stderr, "oanet %s: error: %s\n", c.name, e.what());
       return kExitBadInput;
     } catch (const std::exception& e) {

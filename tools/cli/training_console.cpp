@@ -7,6 +7,7 @@
 
 #include "tools/cli/exit_codes.h"
 #include "tools/cli/progress.h"
+#include "tools/cli/stop_signals.h"
 
 namespace oanet::cli {
 
@@ -27,7 +28,9 @@ std::string describe_validation(std::int64_t steps, const ValidationResult& v, d
   return line;
 }
 
-int run_training(Trainer& trainer, TrainingSummary& summary) {
+int run_training(Trainer& trainer, TrainingSummary& summary, const std::string& resume_command) {
+  const StopSignals signals;
+  trainer.set_stop_request([&] { return signals.received() != 0; });
   std::unique_ptr<ProgressBar> bar;
   std::int64_t first = -1;
   trainer.set_observer([&](const TrainingProgress& p) {
@@ -68,7 +71,13 @@ int run_training(Trainer& trainer, TrainingSummary& summary) {
               summary.best_checkpoint.c_str(), summary.log_path.c_str(),
               summary.plot_path.c_str());
   if (!summary.compare_path.empty()) std::printf("       %s\n", summary.compare_path.c_str());
-  return kExitOk;
+  if (!summary.stopped) return kExitOk;
+  std::printf("stopped by %s after step %lld: %s holds it; continue with\n  %s\n",
+              signal_name(signals.received()),
+              static_cast<long long>(summary.first_step + summary.steps_run),
+              summary.last_checkpoint.c_str(), resume_command.c_str());
+  std::fflush(stdout);
+  return 128 + signals.received();
 }
 
 }  // namespace oanet::cli

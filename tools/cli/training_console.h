@@ -14,7 +14,9 @@ void print_above_progress(const std::string& line);
 std::string describe_validation(std::int64_t steps, const ValidationResult& v, double best);
 
 // Runs |trainer| to the end with the progress display and fills |summary|. Returns kExitOk, or
-// kExitFailed after printing why when --compare-cpu exceeded its tolerance.
-int run_training(Trainer& trainer, TrainingSummary& summary);
+// kExitFailed after printing why when --compare-cpu exceeded its tolerance. SIGINT or SIGTERM
+// stops it after the current step (tools/cli/stop_signals.h): checkpoint_last.h5 is written, the
+// files and |resume_command| (how to continue) are printed, and it returns 128 + the signal.
+int run_training(Trainer& trainer, TrainingSummary& summary, const std::string& resume_command);
 
 }  // namespace oanet::cli
