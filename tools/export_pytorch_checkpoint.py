@@ -15,7 +15,12 @@ the C++ build never uses this script, and without torch it cannot run (only --he
 """
 import argparse
 import collections
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from pytorch_checkpoint_checks import (CheckpointError, check_config, check_state_dict,  # noqa
+                                       check_values, run_checked)
 
 
 def parse_args():
@@ -69,6 +74,17 @@ def model_names(config):
     return names
 
 
+def integer_attribute(attributes, name, where):
+    """A non-negative integer attribute, stored as one value."""
+    value = attributes.get(name)
+    if value is None or getattr(value, "shape", ()) not in ((), (1,)):
+        raise CheckpointError(f"{where}: attribute '{name}' is missing or not one value")
+    number = float(value if getattr(value, "shape", ()) == () else value[0])
+    if not number.is_integer() or number < 0:
+        raise CheckpointError(f"{where}: attribute '{name}' is {number}, not a step count")
+    return int(number)
+
+
 def main():
     args = parse_args()
     try:
@@ -83,29 +99,34 @@ def main():
         if isinstance(file_format, bytes):
             file_format = file_format.decode()
         if file_format != "oanet-vk checkpoint":
-            sys.exit(f"{args.checkpoint} is not an oanet-vk checkpoint")
-        config = {k: int(v) for k, v in f["config"].attrs.items()}
+            raise CheckpointError(f"{args.checkpoint} is not an oanet-vk checkpoint")
+        if "config" not in f or "state_dict" not in f or "optimizer" not in f:
+            raise CheckpointError(f"{args.checkpoint}: /config, /state_dict or /optimizer is "
+                                  f"missing; the checkpoint is incomplete")
+        config = check_config(dict(f["config"].attrs), args.checkpoint)
         names = model_names(config)
-        stored = set(f["state_dict"].keys())
-        expected = {name for name, _ in names}
-        if stored != expected:
-            sys.exit(f"{args.checkpoint}: state dict does not match config {config}: missing "
-                     f"{sorted(expected - stored)[:5]}, extra {sorted(stored - expected)[:5]}")
-        def tensor(dataset):  # scalars (num_batches_tracked) become 0-dim tensors
-            return torch.as_tensor(np.asarray(dataset[()]))
+        arrays = {name: np.asarray(f["state_dict"][name][()]) for name in f["state_dict"]}
+        check_state_dict(arrays, [name for name, _ in names], config, args.checkpoint)
 
-        state = collections.OrderedDict((name, tensor(f["state_dict"][name])) for name, _ in names)
+        def tensor(array):  # scalars (num_batches_tracked) become 0-dim tensors
+            return torch.as_tensor(np.asarray(array))
+
+        state = collections.OrderedDict((name, tensor(arrays[name])) for name, _ in names)
         parameters = [name for name, is_parameter in names if is_parameter]
-        step = int(f["optimizer"].attrs["step"])
+        step = integer_attribute(f["optimizer"].attrs, "step", args.checkpoint)
         moments = {}
         if "exp_avg" in f["optimizer"]:
             for i, name in enumerate(parameters):
-                moments[i] = {"step": torch.tensor(float(step)),
-                              "exp_avg": tensor(f["optimizer/exp_avg"][name]),
-                              "exp_avg_sq": tensor(f["optimizer/exp_avg_sq"][name])}
+                m = np.asarray(f["optimizer/exp_avg"][name][()])
+                v = np.asarray(f["optimizer/exp_avg_sq"][name][()])
+                check_values(m, "optimizer/exp_avg/" + name, args.checkpoint)
+                check_values(v, "optimizer/exp_avg_sq/" + name, args.checkpoint,
+                             non_negative=True)
+                moments[i] = {"step": torch.tensor(float(step)), "exp_avg": tensor(m),
+                              "exp_avg_sq": tensor(v)}
         numbers = f["metadata/numbers"].attrs if "metadata/numbers" in f else {}
         best_acc = float(numbers["best_acc"]) if "best_acc" in numbers else -1.0
-        global_step = int(f.attrs["global_step"])
+        global_step = integer_attribute(f.attrs, "global_step", args.checkpoint)
 
     optimizer = {"state": moments,
                  "param_groups": [{"lr": args.lr, "betas": tuple(args.betas), "eps": args.eps,
@@ -118,4 +139,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    run_checked(main, "export_pytorch_checkpoint.py")

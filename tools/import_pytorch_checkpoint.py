@@ -15,8 +15,14 @@ the C++ build never uses this script, and without torch it cannot run (only --he
 """
 import argparse
 import os
+import pickle
 import re
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from export_pytorch_checkpoint import model_names  # noqa: E402  the layout, in one place
+from pytorch_checkpoint_checks import (CheckpointError, check_config, check_state_dict,  # noqa
+                                       check_values, run_checked)
 
 BUFFER_SUFFIXES = (".running_mean", ".running_var", ".num_batches_tracked")
 
@@ -29,8 +35,12 @@ def parse_args():
     return parser.parse_args()
 
 
-def infer_config(state):
+def infer_config(state, where):
     """ModelConfig fields from the state dict's names and shapes."""
+    for name in ("weights_init.conv1.weight", "weights_init.down1.conv.3.weight"):
+        if name not in state or len(getattr(state[name], "shape", ())) != 4:
+            raise CheckpointError(f"{where} holds no OANet state dict ('{name}' is missing or "
+                                  f"not a 4-D tensor)")
     conv1 = state["weights_init.conv1.weight"]
     def indices(pattern):
         return {int(m.group(1)) for m in (re.match(pattern, k) for k in state) if m}
@@ -47,26 +57,32 @@ def infer_config(state):
     }
 
 
-def adam_moments(checkpoint, parameter_names):
+def adam_moments(checkpoint, parameter_names, where):
     """(step, {name: exp_avg}, {name: exp_avg_sq}) from torch.optim.Adam's state_dict."""
     optimizer = checkpoint.get("optimizer")
     if not optimizer or not optimizer.get("state"):
         return 0, {}, {}
     ids = [i for group in optimizer["param_groups"] for i in group["params"]]
     if len(ids) != len(parameter_names):
-        sys.exit(f"optimizer has {len(ids)} parameters but the state dict {len(parameter_names)}")
+        raise CheckpointError(f"{where}: the optimizer has {len(ids)} parameters but the state "
+                              f"dict {len(parameter_names)}")
     steps, exp_avg, exp_avg_sq = set(), {}, {}
     # The optimizer's parameter order is model.parameters(), which is the state dict's order
     # without the buffers.
     for index, name in zip(ids, parameter_names):
         entry = optimizer["state"].get(index)
         if entry is None:
-            sys.exit(f"optimizer state has no entry for parameter {name}; it is incomplete")
+            raise CheckpointError(f"{where}: the optimizer state has no entry for parameter "
+                                  f"{name}; it is incomplete")
         steps.add(int(float(entry["step"])))
         exp_avg[name] = entry["exp_avg"]
         exp_avg_sq[name] = entry["exp_avg_sq"]
-    if len(steps) != 1:
-        sys.exit(f"parameters have different Adam steps {sorted(steps)}; cannot convert")
+        check_values(exp_avg[name].detach().cpu().numpy(), "exp_avg of " + name, where)
+        check_values(exp_avg_sq[name].detach().cpu().numpy(), "exp_avg_sq of " + name, where,
+                     non_negative=True)
+    if len(steps) != 1 or min(steps) < 0:
+        raise CheckpointError(f"{where}: parameters have Adam steps {sorted(steps)}; expected "
+                              f"one non-negative step")
     return steps.pop(), exp_avg, exp_avg_sq
 
 
@@ -87,18 +103,31 @@ def main():
     except ImportError as error:
         sys.exit(f"{error}: this tool needs torch and h5py (Debian: python3-torch python3-h5py)")
 
-    checkpoint = torch.load(args.pth, map_location="cpu")
+    try:
+        checkpoint = torch.load(args.pth, map_location="cpu")
+    except (pickle.UnpicklingError, EOFError, RuntimeError, ValueError) as error:
+        raise CheckpointError(f"{args.pth}: not a PyTorch checkpoint (empty, truncated or "
+                              f"another format: {error})") from None
     wrapped = isinstance(checkpoint, dict) and "state_dict" in checkpoint
     state = checkpoint["state_dict"] if wrapped else checkpoint
+    if not isinstance(state, dict) or not all(isinstance(k, str) for k in state):
+        raise CheckpointError(f"{args.pth} holds a {type(state).__name__}, not a state dict")
     state = {k[len("module."):] if k.startswith("module.") else k: v for k, v in state.items()}
-    if "weights_init.conv1.weight" not in state:
-        sys.exit(f"{args.pth} holds no OANet state dict (no weights_init.conv1.weight)")
-    config = infer_config(state)
+    if not all(isinstance(v, torch.Tensor) for v in state.values()):
+        raise CheckpointError(f"{args.pth}: the state dict holds values that are not tensors")
+    config = check_config(infer_config(state, args.pth), args.pth)
     parameter_names = [k for k in state if not k.endswith(BUFFER_SUFFIXES)]
     missing_counts = [k[: -len(".running_mean")] + ".num_batches_tracked"
                       for k in state if k.endswith(".running_mean")]
-    step, exp_avg, exp_avg_sq = adam_moments(checkpoint if wrapped else {}, parameter_names)
-    epoch = int(checkpoint.get("epoch", 0)) if wrapped else 0
+    epoch = checkpoint.get("epoch", 0) if wrapped else 0
+    if not isinstance(epoch, int) or epoch < 0:
+        raise CheckpointError(f"{args.pth}: 'epoch' is {epoch!r}, not a step count")
+    arrays = {k: v.detach().cpu().numpy() for k, v in state.items()}
+    for name in missing_counts:  # checkpoints older than PyTorch 0.4.1 lack them
+        arrays.setdefault(name, np.int64(epoch))
+    check_state_dict(arrays, [name for name, _ in model_names(config)], config, args.pth)
+    step, exp_avg, exp_avg_sq = adam_moments(checkpoint if wrapped else {}, parameter_names,
+                                             args.pth)
 
     tmp = args.output + ".tmp"
     with h5py.File(tmp, "w") as out:
@@ -134,4 +163,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    run_checked(main, "import_pytorch_checkpoint.py")

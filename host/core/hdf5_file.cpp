@@ -3,7 +3,10 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <limits>
 
 #include "host/core/error.h"
@@ -118,6 +121,31 @@ void check_single_value(hid_t attribute, const std::string& path, const std::str
               " elements, expected one value");
 }
 
+// Growth step of an in-memory file being written.
+constexpr std::size_t kMemoryIncrement = 1 << 20;
+
+// The bytes of the in-memory |file|, everything written so far flushed into them.
+std::vector<char> file_image(hid_t file, const std::string& path) {
+  OANET_CHECK(H5Fflush(file, H5F_SCOPE_GLOBAL) >= 0, "flushing the in-memory HDF5 file for '",
+              path, "' failed");
+  const ssize_t size = H5Fget_file_image(file, nullptr, 0);
+  OANET_CHECK(size > 0, "the in-memory HDF5 file for '", path, "' has no image");
+  std::vector<char> image(static_cast<std::size_t>(size));
+  OANET_CHECK(H5Fget_file_image(file, image.data(), image.size()) == size,
+              "copying the in-memory HDF5 file for '", path, "' failed");
+  return image;
+}
+
+// |image| as the new file |path|; every write and the close checked, the system's reason named
+// (no space left on device, read-only file system, permission denied, not a directory).
+void write_image(const std::string& path, const std::vector<char>& image) {
+  std::FILE* out = std::fopen(path.c_str(), "wb");
+  OANET_CHECK(out, "cannot create '", path, "': ", std::strerror(errno));
+  int error = std::fwrite(image.data(), 1, image.size(), out) == image.size() ? 0 : errno;
+  if (std::fclose(out) != 0 && error == 0) error = errno;
+  OANET_CHECK(error == 0, "cannot write '", path, "': ", std::strerror(error));
+}
+
 }  // namespace
 
 std::string shape_to_string(const std::vector<std::int64_t>& shape) {
@@ -133,9 +161,14 @@ std::string shape_to_string(const std::vector<std::int64_t>& shape) {
 Hdf5File::Hdf5File(const std::string& path, Mode mode) : path_(path) {
   silence_hdf5();
   if (mode == Mode::kTruncate) {
-    file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    OANET_CHECK(file_ >= 0, "cannot create HDF5 file '", path,
-                "': check that the folder exists and is writable");
+    // In memory until close(): HDF5 then never meets a full disk. When its own writes failed
+    // (ENOSPC), its handles stayed open on a torn file and its exit handler crashed.
+    Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    OANET_CHECK(access.ok() && H5Pset_fapl_core(access.get(), kMemoryIncrement, false) >= 0,
+                "cannot set up the in-memory HDF5 file for '", path, "'");
+    file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get());
+    OANET_CHECK(file_ >= 0, "cannot create the in-memory HDF5 file for '", path, "'");
+    in_memory_ = true;
     return;
   }
   OANET_CHECK(H5Fis_hdf5(path.c_str()) > 0, "'", path,
@@ -148,7 +181,8 @@ Hdf5File::~Hdf5File() {
   if (file_ >= 0) H5Fclose(file_);
 }
 
-Hdf5File::Hdf5File(Hdf5File&& other) noexcept : path_(std::move(other.path_)), file_(other.file_) {
+Hdf5File::Hdf5File(Hdf5File&& other) noexcept
+    : path_(std::move(other.path_)), file_(other.file_), in_memory_(other.in_memory_) {
   other.file_ = -1;
 }
 
@@ -429,7 +463,19 @@ void Hdf5File::flush() {
 void Hdf5File::close() {
   const hid_t file = file_;
   file_ = -1;
-  OANET_CHECK(H5Fclose(file) >= 0, "closing HDF5 file '", path_, "' failed (disk full?)");
+  if (!in_memory_) {
+    OANET_CHECK(H5Fclose(file) >= 0, "closing HDF5 file '", path_, "' failed");
+    return;
+  }
+  std::vector<char> image;
+  try {
+    image = file_image(file, path_);
+  } catch (const Error&) {
+    H5Fclose(file);
+    throw;
+  }
+  OANET_CHECK(H5Fclose(file) >= 0, "closing the in-memory HDF5 file for '", path_, "' failed");
+  write_image(path_, image);
 }
 
 template HostArray<float> Hdf5File::read<float>(const std::string&) const;

@@ -16,6 +16,8 @@ struct HostArray {
 
 class Hdf5File {
  public:
+  // kTruncate builds the file in memory and writes it to |path| in close() (checked): nothing
+  // reaches the disk before, and a failed write leaves no HDF5 handle open on a torn file.
   enum class Mode { kRead, kReadWrite, kTruncate };
   Hdf5File(const std::string& path, Mode mode);
   ~Hdf5File();
@@ -55,13 +57,15 @@ class Hdf5File {
                        const std::string& value);
   // Flushes everything written so far to the file; throws oanet::Error naming it if HDF5 cannot.
   void flush();
-  // Closes the file now, reporting what the destructor cannot: a failed final write. Nothing may
-  // be read or written after.
+  // Closes the file now, reporting what the destructor cannot: a failed final write (for
+  // kTruncate, the whole file's, naming the system's reason). Nothing may be read or written
+  // after. A kTruncate file destroyed without close() is discarded: nothing is written.
   void close();
 
  private:
   std::string path_;
   std::int64_t file_ = -1;  // hid_t
+  bool in_memory_ = false;  // kTruncate: written to path_ by close()
 };
 
 std::string shape_to_string(const std::vector<std::int64_t>& shape);

@@ -12,19 +12,47 @@ namespace {
 
 std::vector<float> to_float(const std::vector<double>& v) { return {v.begin(), v.end()}; }
 
+// A fixture's numbers are input: a NaN in it would make a group FAIL (exit 1) as if the model
+// were wrong, an Inf tolerance would make every group pass. Both are a bad file (exit 3).
+const std::vector<double>& finite(const Hdf5File& file, const std::string& object,
+                                  const std::vector<double>& values) {
+  for (std::size_t i = 0; i < values.size(); ++i)
+    OANET_CHECK(std::isfinite(values[i]), file.path(), ": '", object, "' element ", i, " is ",
+                values[i], ", not finite (the fixture is corrupt)");
+  return values;
+}
+
+std::vector<double> read_finite(const Hdf5File& file, const std::string& dataset,
+                                const std::vector<std::int64_t>& shape) {
+  return finite(file, dataset, file.read<double>(dataset, shape).data);
+}
+
+double finite_attribute(const Hdf5File& file, const std::string& object,
+                        const std::string& name) {
+  const double value = file.read_attribute_double(object, name);
+  OANET_CHECK(std::isfinite(value), file.path(), ": attribute '", name, "' of '", object,
+              "' is ", value, ", not finite (the fixture is corrupt)");
+  return value;
+}
+
 Batch read_batch(const Hdf5File& file, const ModelConfig& config, std::int64_t b,
                  std::int64_t n) {
   Batch batch;
   batch.batch = b;
   batch.points = n;
   batch.side_channels = config.side_channels;
-  batch.xs = to_float(file.read<double>("inputs/xs", {b, 1, n, 4}).data);
-  batch.ys = to_float(file.read<double>("inputs/ys", {b, n, 1}).data);
+  batch.xs = to_float(read_finite(file, "inputs/xs", {b, 1, n, 4}));
+  // +Inf is a legal "far" episym label, as in the dumps; NaN is not.
+  const std::vector<double> ys = file.read<double>("inputs/ys", {b, n, 1}).data;
+  for (std::size_t i = 0; i < ys.size(); ++i)
+    OANET_CHECK(!std::isnan(ys[i]), file.path(), ": 'inputs/ys' element ", i,
+                " is NaN (the fixture is corrupt)");
+  batch.ys = to_float(ys);
   if (config.side_channels > 0)
-    batch.sides = to_float(file.read<double>("inputs/sides", {b, n, config.side_channels}).data);
-  batch.Rs = to_float(file.read<double>("inputs/Rs", {b, 3, 3}).data);
-  batch.ts = to_float(file.read<double>("inputs/ts", {b, 3, 1}).data);
-  batch.virt = to_float(file.read<double>("inputs/virtPts", {b, kVirtualPoints, 4}).data);
+    batch.sides = to_float(read_finite(file, "inputs/sides", {b, n, config.side_channels}));
+  batch.Rs = to_float(read_finite(file, "inputs/Rs", {b, 3, 3}));
+  batch.ts = to_float(read_finite(file, "inputs/ts", {b, 3, 1}));
+  batch.virt = to_float(read_finite(file, "inputs/virtPts", {b, kVirtualPoints, 4}));
   return batch;
 }
 
@@ -32,8 +60,8 @@ std::vector<StageOutput> read_outputs(const Hdf5File& file, const std::string& g
                                       std::int64_t b, std::int64_t n) {
   std::vector<StageOutput> out(stages);
   for (int i = 0; i < stages; ++i) {
-    out[i].logits = file.read<double>(group + "/logits_" + std::to_string(i), {b, n}).data;
-    out[i].e_hat = file.read<double>(group + "/e_hat_" + std::to_string(i), {b, 9}).data;
+    out[i].logits = read_finite(file, group + "/logits_" + std::to_string(i), {b, n});
+    out[i].e_hat = read_finite(file, group + "/e_hat_" + std::to_string(i), {b, 9});
   }
   return out;
 }
@@ -43,8 +71,8 @@ std::vector<double> read_arena(const Hdf5File& file, const std::string& group,
                                const TensorTable& table) {
   std::vector<double> arena(table.total_size());
   for (const TensorSpec& spec : table.specs()) {
-    const HostArray<double> t = file.read<double>(group + "/" + spec.name, spec.shape);
-    std::copy(t.data.begin(), t.data.end(), arena.begin() + spec.offset);
+    const std::vector<double> t = read_finite(file, group + "/" + spec.name, spec.shape);
+    std::copy(t.begin(), t.end(), arena.begin() + spec.offset);
   }
   return arena;
 }
@@ -135,34 +163,42 @@ ParityFixture ParityFixture::load(const std::string& path) {
   const Hdf5File file(path, Hdf5File::Mode::kRead);
   const std::int64_t b = file.read_attribute_int("/config", "batch");
   const std::int64_t n = file.read_attribute_int("/config", "points");
-  f.loss.obj_geod_th = file.read_attribute_double("/config", "obj_geod_th");
-  f.loss.geo_loss_margin = file.read_attribute_double("/config", "geo_loss_margin");
-  f.loss.loss_classif = file.read_attribute_double("/config", "loss_classif");
-  f.loss.loss_essential = file.read_attribute_double("/config", "loss_essential");
+  OANET_CHECK(b >= 1 && n >= 1, path, ": /config batch ", b, " and points ", n,
+              " must be positive");
+  f.loss.obj_geod_th = finite_attribute(file, "/config", "obj_geod_th");
+  f.loss.geo_loss_margin = finite_attribute(file, "/config", "geo_loss_margin");
+  f.loss.loss_classif = finite_attribute(file, "/config", "loss_classif");
+  f.loss.loss_essential = finite_attribute(file, "/config", "loss_essential");
   f.step = f.loss.loss_essential_init_iter;
   f.batch = read_batch(file, f.config, b, n);
   f.eval = read_outputs(file, "eval", f.config.stages(), b, n);
   f.train = read_outputs(file, "train", f.config.stages(), b, n);
   for (const std::string& module : kParityActivationModules)
-    f.activations[module] = file.read<double>("train/activations_stage0/" + module).data;
+    f.activations[module] = finite(file, "train/activations_stage0/" + module,
+                                   file.read<double>("train/activations_stage0/" + module).data);
   for (int i = 0; i < f.config.stages(); ++i) {
     const std::string s = std::to_string(i);
     StageLosses l;
-    l.classif = file.read_attribute_double("train", "classif_" + s);
-    l.geo = file.read_attribute_double("train", "geo_" + s);
-    l.l2 = file.read_attribute_double("train", "l2_" + s);
-    l.precision = file.read_attribute_double("train", "precision_" + s);
-    l.recall = file.read_attribute_double("train", "recall_" + s);
-    l.loss = file.read_attribute_double("train", "loss_" + s);
+    l.classif = finite_attribute(file, "train", "classif_" + s);
+    l.geo = finite_attribute(file, "train", "geo_" + s);
+    l.l2 = finite_attribute(file, "train", "l2_" + s);
+    l.precision = finite_attribute(file, "train", "precision_" + s);
+    l.recall = finite_attribute(file, "train", "recall_" + s);
+    l.loss = finite_attribute(file, "train", "loss_" + s);
     f.losses.push_back(l);
   }
-  f.loss_total = file.read_attribute_double("train", "loss_total");
+  f.loss_total = finite_attribute(file, "train", "loss_total");
   const ModelTables tables = build_model_tables(f.config);
   f.gradients = read_arena(file, "train/grads", tables.parameters);
   f.running_after = read_arena(file, "train/running_after", tables.buffers);
   const std::string errors = "float32_error_of_reference_code";
-  for (const std::string& name : file.attribute_names(errors))
-    f.published_float32_error[name] = file.read_attribute_double(errors, name);
+  for (const std::string& name : file.attribute_names(errors)) {
+    // The tolerance is 3x this: an Inf made every group pass, a negative one every group fail.
+    const double error = finite_attribute(file, errors, name);
+    OANET_CHECK(error >= 0, path, ": attribute '", name, "' of '", errors, "' is ", error,
+                ", a relative error cannot be negative (the fixture is corrupt)");
+    f.published_float32_error[name] = error;
+  }
   return f;
 }
 

@@ -164,6 +164,7 @@ TEST(Checkpoint, RejectsMissingTensor) {
     }
     for (const TensorSpec& spec : tables.buffers.specs())
       file.write<float>("/sd/" + spec.name, c.state.buffers.data() + spec.offset, spec.shape);
+    file.close();
   }
   Hdf5File file(path, Hdf5File::Mode::kRead);
   expect_error_naming([&] { read_state_dict(file, "/sd", tables); },

@@ -98,6 +98,7 @@ TEST(DumpFileBadInput, MissingGroupIsNamed) {
     Hdf5File f(file.str(), Hdf5File::Mode::kTruncate);
     f.write("/xs/0", p.xs.data(), {1, p.points, 4});
     f.write("/ys/0", p.ys.data(), {p.points, 1});
+    f.close();
   }
   expect_error_naming([&] { Dataset d(file.str()); }, {file.str(), "'Rs'", "missing"});
   Hdf5File f(file.str(), Hdf5File::Mode::kRead);

@@ -1,0 +1,130 @@
+// Issue #12, "Why" 9: tools/import_pytorch_checkpoint.py and export_pytorch_checkpoint.py check
+// their inputs (tools/pytorch_checkpoint_checks.py): an empty, foreign, partial or missing file,
+// a config that does not match the tensors, NaN values. Each is one line on stderr and exit 3,
+// no traceback. They printed tracebacks, and a 2-tensor dict or a NaN exported with exit 0.
+// Needs python3 with torch and h5py (Debian python3-torch python3-h5py); skipped without, the
+// suite does not depend on them.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "host/core/checkpoint.h"
+#include "host/core/parameters.h"
+#include "tests/support/compare.h"
+#include "tests/support/hdf5_craft.h"
+#include "tests/support/temp_path.h"
+
+namespace oanet {
+namespace {
+
+struct Run {
+  int exit_code = -1;
+  std::string output;
+};
+
+Run shell(const std::string& command, const std::string& log) {
+  const int status = std::system((command + " > " + log + " 2>&1").c_str());
+  Run r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::stringstream text;
+  text << std::ifstream(log).rdbuf();
+  r.output = text.str();
+  return r;
+}
+
+// The first python3 that has torch and h5py, or "".
+std::string python_with_torch(const std::string& log) {
+  for (const char* python : {"/usr/bin/python3", "python3"})
+    if (shell(std::string(python) + " -c 'import torch, h5py'", log).exit_code == 0)
+      return python;
+  return "";
+}
+
+const std::string kTools = std::string(OANET_TEST_DATA_DIR) + "/../../tools/";  // tests/data
+
+class PytorchTools : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    python_ = python_with_torch(log_);
+    if (python_.empty()) GTEST_SKIP() << "no python3 with torch and h5py (python3-torch)";
+    Checkpoint c;
+    c.config.net_channels = 8;
+    c.config.clusters = 4;
+    c.config.net_depth = 4;
+    const ModelTables tables = build_model_tables(c.config);
+    c.state.parameters = test::random_vector<float>(tables.parameters.total_size(), 1);
+    c.state.buffers.assign(tables.buffers.total_size(), 1.0f);
+    c.adam.m.assign(tables.parameters.total_size(), 0.0f);
+    c.adam.v.assign(tables.parameters.total_size(), 0.0f);
+    save_checkpoint(checkpoint_, c);
+    first_parameter_ = tables.parameters.specs().front().name;
+  }
+  Run tool(const std::string& script, const std::string& arguments) {
+    return shell(python_ + " " + kTools + script + " " + arguments, log_);
+  }
+  Run python(const std::string& code) {
+    return shell(python_ + " -c \"import torch\n" + code + "\"", log_);
+  }
+  void expect_one_line_error(const Run& r, const std::string& names) {
+    EXPECT_EQ(r.exit_code, 3) << r.output;
+    EXPECT_EQ(r.output.find("Traceback"), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_NE(r.output.find(names), std::string::npos) << r.output;
+  }
+  std::string python_, first_parameter_;
+  const std::string log_ = test::TempPath(".log").str();
+  const std::string checkpoint_ = test::TempPath(".h5").str(), pth_ = test::TempPath(".pth").str();
+};
+
+TEST_F(PytorchTools, AValidCheckpointRoundTrips) {
+  ASSERT_EQ(tool("export_pytorch_checkpoint.py", checkpoint_ + " " + pth_).exit_code, 0);
+  const Run r = tool("import_pytorch_checkpoint.py", pth_ + " " + checkpoint_);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(load_checkpoint(checkpoint_).config.net_depth, 4);
+}
+
+TEST_F(PytorchTools, ImportRejectsEmptyForeignPartialAndMissingFiles) {
+  std::ofstream(pth_).close();
+  expect_one_line_error(tool("import_pytorch_checkpoint.py", pth_ + " out.h5"), pth_);
+  ASSERT_EQ(python("torch.save([1, 2], '" + pth_ + "')").exit_code, 0);
+  expect_one_line_error(tool("import_pytorch_checkpoint.py", pth_ + " out.h5"), "a list");
+  ASSERT_EQ(python("torch.save({'weights_init.conv1.weight': torch.zeros(8, 4, 1, 1), "
+                   "'weights_init.down1.conv.3.weight': torch.zeros(4, 8, 1, 1)}, '" + pth_ +
+                   "')").exit_code, 0);
+  expect_one_line_error(tool("import_pytorch_checkpoint.py", pth_ + " out.h5"), "net_depth");
+  expect_one_line_error(tool("import_pytorch_checkpoint.py", "/nonexistent.pth out.h5"),
+                        "/nonexistent.pth");
+}
+
+TEST_F(PytorchTools, ImportRejectsAMissingTensorAndNaN) {
+  ASSERT_EQ(tool("export_pytorch_checkpoint.py", checkpoint_ + " " + pth_).exit_code, 0);
+  const std::string load = "c = torch.load('" + pth_ + "')\n";
+  const std::string save = "torch.save(c, '" + pth_ + "')";
+  ASSERT_EQ(python(load + "c['state_dict']['" + first_parameter_ + "'][0] = float('nan')\n" +
+                   save).exit_code, 0);
+  expect_one_line_error(tool("import_pytorch_checkpoint.py", pth_ + " out.h5"),
+                        "'" + first_parameter_ + "' element 0");
+  ASSERT_EQ(tool("export_pytorch_checkpoint.py", checkpoint_ + " " + pth_).exit_code, 0);
+  ASSERT_EQ(python(load + "del c['state_dict']['weights_init.output.bias']\n" + save).exit_code,
+            0);
+  expect_one_line_error(tool("import_pytorch_checkpoint.py", pth_ + " out.h5"), "1 missing");
+}
+
+TEST_F(PytorchTools, ExportRejectsAConfigMismatchAndNaN) {
+  test::set_int_attribute(checkpoint_, "/config", "net_depth", 8);
+  expect_one_line_error(tool("export_pytorch_checkpoint.py", checkpoint_ + " " + pth_),
+                        "does not match config");
+  SetUp();
+  test::set_dataset_element(checkpoint_, "/state_dict/" + first_parameter_, 3, NAN);
+  expect_one_line_error(tool("export_pytorch_checkpoint.py", checkpoint_ + " " + pth_),
+                        "'" + first_parameter_ + "' element 3");
+}
+
+}  // namespace
+}  // namespace oanet
