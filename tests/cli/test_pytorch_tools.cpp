@@ -23,14 +23,14 @@
 namespace oanet {
 namespace {
 
-struct Run {
+struct ToolRun {
   int exit_code = -1;
   std::string output;
 };
 
-Run shell(const std::string& command, const std::string& log) {
+ToolRun shell(const std::string& command, const std::string& log) {
   const int status = std::system((command + " > " + log + " 2>&1").c_str());
-  Run r;
+  ToolRun r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::stringstream text;
   text << std::ifstream(log).rdbuf();
@@ -65,13 +65,13 @@ class PytorchTools : public ::testing::Test {
     save_checkpoint(checkpoint_, c);
     first_parameter_ = tables.parameters.specs().front().name;
   }
-  Run tool(const std::string& script, const std::string& arguments) {
+  ToolRun tool(const std::string& script, const std::string& arguments) {
     return shell(python_ + " " + kTools + script + " " + arguments, log_);
   }
-  Run python(const std::string& code) {
+  ToolRun python(const std::string& code) {
     return shell(python_ + " -c \"import torch\n" + code + "\"", log_);
   }
-  void expect_one_line_error(const Run& r, const std::string& names) {
+  void expect_one_line_error(const ToolRun& r, const std::string& names) {
     EXPECT_EQ(r.exit_code, 3) << r.output;
     EXPECT_EQ(r.output.find("Traceback"), std::string::npos) << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
@@ -84,7 +84,7 @@ class PytorchTools : public ::testing::Test {
 
 TEST_F(PytorchTools, AValidCheckpointRoundTrips) {
   ASSERT_EQ(tool("export_pytorch_checkpoint.py", checkpoint_ + " " + pth_).exit_code, 0);
-  const Run r = tool("import_pytorch_checkpoint.py", pth_ + " " + checkpoint_);
+  const ToolRun r = tool("import_pytorch_checkpoint.py", pth_ + " " + checkpoint_);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(load_checkpoint(checkpoint_).config.net_depth, 4);
 }
