@@ -70,6 +70,15 @@ void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device,
   add_fundamental_option(app, options.data.use_fundamental);
 }
 
+// The command that continues this run: the same words, with --resume.
+std::string resume_command(const Args& args, bool resuming) {
+  std::string command = "oanet train";
+  for (const std::string& word : args)
+    command += word.find_first_of(" \t'\"") == std::string::npos ? " " + word
+                                                                 : " '" + word + "'";
+  return resuming ? command : command + " --resume";
+}
+
 }  // namespace
 
 int cmd_train(const Args& args) {
@@ -89,14 +98,14 @@ int cmd_train(const Args& args) {
   options.lr.decay = parse_lr_decay(text.lr_schedule);
   options.model.side_channels = options.data.side_channels();
   options.model.use_fundamental = options.data.use_fundamental;  // recorded in the checkpoints
-  options.validate();
+  check_options("oanet train", [&] { options.validate(); });
   BackendSelection selection = make_backend(device, options.model);
   std::printf("training on %s\n", selection.note.c_str());
   std::unique_ptr<ModelBackend> reference;
   if (options.compare_every > 0) reference = make_cpu_backend(options.model);
   Trainer trainer(options, std::move(selection.backend), std::move(reference));
   TrainingSummary summary;
-  return run_training(trainer, summary);
+  return run_training(trainer, summary, resume_command(args, options.resume));
 }
 
 }  // namespace oanet::cli
