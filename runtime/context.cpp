@@ -1,5 +1,6 @@
 #include "runtime/context.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -32,10 +33,13 @@ ContextOptions ContextOptions::from_environment() {
   options.validation = env("OANET_VALIDATION") == "1";
   options.echo_validation = options.validation;
   options.device = env("OANET_DEVICE");
+  options.fault = env("OANET_FAULT");
+  options.memory_trace = env("OANET_MEMORY_TRACE") == "1";
   return options;
 }
 
-Context::Context(ContextOptions options) : options_(std::move(options)), instance_(options_.validation) {
+Context::Context(ContextOptions options)
+    : options_(std::move(options)), instance_(options_.validation), faults_(options_.fault) {
   instance_.validation_log().set_echo(options_.echo_validation);
   if (options_.validation && !instance_.validation_active())
     std::fprintf(stderr, "note: validation asked but VK_LAYER_KHRONOS_validation is not installed "
@@ -46,13 +50,17 @@ Context::Context(ContextOptions options) : options_(std::move(options)), instanc
   const std::size_t chosen = select_device(infos, options_.device);
   physical_ = physical[chosen];
   info_ = infos[chosen];
+  if (options_.max_storage_buffer_range)
+    info_.max_storage_buffer_range =
+        std::min(info_.max_storage_buffer_range, options_.max_storage_buffer_range);
   OANET_CHECK(info_.api_version >= VK_API_VERSION_1_1, "Vulkan device ", info_.name, " supports only ",
               api_version_string(info_.api_version), "; the runtime needs Vulkan 1.1");
   create_device();
   AllocatorOptions alloc;
   alloc.block_bytes = options_.block_bytes;
   alloc.force_staging = options_.force_staging;
-  allocator_ = std::make_unique<MemoryAllocator>(physical_, device_, info_, alloc);
+  alloc.trace = options_.memory_trace;
+  allocator_ = std::make_unique<MemoryAllocator>(physical_, device_, info_, alloc, &faults_);
   pipelines_ = std::make_unique<PipelineCache>(device_, info_, push_descriptor_ != nullptr);
 }
 
@@ -117,9 +125,27 @@ void Context::submit_and_wait(VkCommandBuffer cmd) {
   VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &cmd;
-  vk_check(vkQueueSubmit(queue_, 1, &submit, fence_), "vkQueueSubmit");
-  vk_check(vkWaitForFences(device_, 1, &fence_, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  // A lost device stays lost: refuse to run anything more rather than hand out stale results.
+  if (lost_) throw DeviceLost(detail::concat("Vulkan device ", info_.name, " was lost earlier"));
+  const FaultKind fault = faults_.on_submission();
+  if (fault == FaultKind::SubmitFailed)
+    throw VulkanError(detail::concat("vkQueueSubmit failed with VK_ERROR_OUT_OF_HOST_MEMORY (",
+                                     faults_.describe(), ")"));
+  try {
+    vk_check(vkQueueSubmit(queue_, 1, &submit, fence_), "vkQueueSubmit");
+    vk_check(vkWaitForFences(device_, 1, &fence_, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  } catch (const DeviceLost&) {
+    lost_ = true;
+    throw;
+  }
   vk_check(vkResetFences(device_, 1, &fence_), "vkResetFences");
+  // The injected loss happens after the work really finished, so the device is idle and every
+  // handle can be destroyed cleanly while the error unwinds.
+  if (fault == FaultKind::DeviceLost) {
+    lost_ = true;
+    throw DeviceLost(detail::concat("vkWaitForFences failed with VK_ERROR_DEVICE_LOST on ",
+                                    info_.name, " (", faults_.describe(), ")"));
+  }
 }
 
 void Context::copy_through_staging(const Buffer& device_buffer, std::uint64_t offset,

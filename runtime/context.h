@@ -10,7 +10,9 @@
 //
 // Environment: OANET_DEVICE=<index|name substring> picks the device (see `oanet devices`);
 // OANET_VALIDATION=1 turns on VK_LAYER_KHRONOS_validation with synchronization validation (tests
-// set ContextOptions::validation directly).
+// set ContextOptions::validation directly); OANET_FAULT injects a device fault
+// (runtime/fault_injection.h); OANET_MEMORY_TRACE=1 prints the device memory held whenever it
+// grows.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -20,6 +22,7 @@
 
 #include "runtime/buffer.h"
 #include "runtime/device_info.h"
+#include "runtime/fault_injection.h"
 #include "runtime/instance.h"
 #include "runtime/memory_allocator.h"
 #include "runtime/pipeline_cache.h"
@@ -34,8 +37,14 @@ struct ContextOptions {
   bool force_staging = false;  // never map Device buffers (tests the discrete-GPU upload path)
   bool disable_push_descriptors = false;  // use pooled descriptor sets (tests the fallback)
   std::uint64_t block_bytes = 64ull << 20;  // size of each memory block buffers come from
+  // Tests: a maxStorageBufferRange below the device's (0: the device's), so the paths for
+  // bindings too large for a device run on small shapes.
+  std::uint32_t max_storage_buffer_range = 0;
+  bool memory_trace = false;   // OANET_MEMORY_TRACE=1: a stderr line per new memory block
+  std::string fault;           // OANET_FAULT syntax (runtime/fault_injection.h); empty: none
 
-  // validation (echoed to stderr) from OANET_VALIDATION=1, device from OANET_DEVICE.
+  // validation (echoed to stderr) from OANET_VALIDATION=1, device from OANET_DEVICE, fault from
+  // OANET_FAULT, memory_trace from OANET_MEMORY_TRACE=1.
   static ContextOptions from_environment();
 };
 
@@ -90,7 +99,8 @@ class Context {
   PFN_vkCmdPushDescriptorSetKHR push_descriptor_fn() const { return push_descriptor_; }
   VkCommandBuffer allocate_command_buffer();
   void free_command_buffer(VkCommandBuffer cmd);
-  // Submits |cmd| (already ended) and blocks until the device finished it.
+  // Submits |cmd| (already ended) and blocks until the device finished it. Throws DeviceLost
+  // when the device is (or was earlier) lost, VulkanError when the submission fails.
   void submit_and_wait(VkCommandBuffer cmd);
 
  private:
@@ -108,6 +118,8 @@ class Context {
   VkCommandPool command_pool_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;
   PFN_vkCmdPushDescriptorSetKHR push_descriptor_ = nullptr;
+  FaultInjector faults_;
+  bool lost_ = false;
   std::unique_ptr<MemoryAllocator> allocator_;
   std::unique_ptr<PipelineCache> pipelines_;
 };

@@ -36,6 +36,9 @@ void vk_check(VkResult result, const char* what) {
     throw DeviceUnavailable(detail::concat(what, " failed with ", vk_result_name(result),
                                            "; is a Vulkan driver installed? (Debian package "
                                            "mesa-vulkan-drivers provides lavapipe)"));
+  if (result == VK_ERROR_DEVICE_LOST)
+    throw DeviceLost(detail::concat(what, " failed with VK_ERROR_DEVICE_LOST: the device was lost "
+                                          "(a driver reset, a hang, or the GPU went away)"));
   throw VulkanError(detail::concat(what, " failed with ", vk_result_name(result)));
 }
 

@@ -22,6 +22,13 @@ class DeviceUnavailable : public VulkanError {
   using VulkanError::VulkanError;
 };
 
+// The device was lost (VK_ERROR_DEVICE_LOST): nothing more can run on this Context. Unavailable
+// from then on, so the CLI exits as for a missing device.
+class DeviceLost : public DeviceUnavailable {
+ public:
+  using DeviceUnavailable::DeviceUnavailable;
+};
+
 // A device memory allocation failed; the message names the size and the heap.
 class OutOfDeviceMemory : public VulkanError {
  public:

@@ -1,5 +1,6 @@
 #include "runtime/memory_allocator.h"
 
+#include <cstdio>
 #include <numeric>
 
 #include "runtime/errors.h"
@@ -22,8 +23,9 @@ bool is_uma(VkPhysicalDeviceType type) {
 }  // namespace
 
 MemoryAllocator::MemoryAllocator(VkPhysicalDevice physical, VkDevice device,
-                                 const DeviceInfo& info, AllocatorOptions options)
-    : physical_(physical), device_(device), info_(info), options_(options) {
+                                 const DeviceInfo& info, AllocatorOptions options,
+                                 FaultInjector* faults)
+    : physical_(physical), device_(device), info_(info), options_(options), faults_(faults) {
   vkGetPhysicalDeviceMemoryProperties(physical_, &memory_);
   alignment_ = std::lcm(std::lcm<std::uint64_t>(16, info.min_storage_buffer_offset_alignment),
                         info.non_coherent_atom_size);
@@ -86,14 +88,17 @@ std::uint32_t MemoryAllocator::create_block(std::uint64_t bytes, BufferUsage usa
   VkMemoryAllocateInfo alloc{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   alloc.allocationSize = req.size;
   alloc.memoryTypeIndex = type;
-  const VkResult result = vkAllocateMemory(device_, &alloc, nullptr, &block.memory);
+  const bool injected = faults_ && faults_->allocation_fails();
+  const VkResult result = injected ? VK_ERROR_OUT_OF_DEVICE_MEMORY
+                                   : vkAllocateMemory(device_, &alloc, nullptr, &block.memory);
   if (result != VK_SUCCESS) {
     vkDestroyBuffer(device_, block.buffer, nullptr);
     const std::uint32_t heap = memory_.memoryTypes[type].heapIndex;
     throw OutOfDeviceMemory(detail::concat(
         "cannot allocate a memory block of ", req.size, " bytes (for a buffer of ", bytes,
         " bytes) from heap ", heap, " (", memory_.memoryHeaps[heap].size >> 20, " MiB) of ",
-        info_.name, ": ", vk_result_name(result), "; free buffers or use smaller batches"));
+        info_.name, ": ", vk_result_name(result), injected ? " (" + faults_->describe() + ")" : "",
+        "; free buffers or use smaller batches"));
   }
   vk_check(vkBindBufferMemory(device_, block.buffer, block.memory, 0), "vkBindBufferMemory");
   const bool map = (memory_.memoryTypes[type].propertyFlags & kMappable) == kMappable &&
@@ -129,6 +134,12 @@ Buffer MemoryAllocator::allocate(std::uint64_t bytes, BufferUsage usage) {
       return buffer;
     }
   const std::uint32_t b = create_block(size, usage);
+  if (options_.trace) {
+    const AllocatorStats now = stats();
+    std::fprintf(stderr, "oanet-vk memory: new block of %llu bytes; %u blocks, %llu bytes\n",
+                 static_cast<unsigned long long>(blocks_[b].size), now.blocks,
+                 static_cast<unsigned long long>(now.block_bytes));
+  }
   try_place(b, size, &offset);
   Buffer buffer = make_buffer(b, offset, bytes);
   buffer.usage_ = usage;

@@ -14,6 +14,7 @@
 
 #include "runtime/buffer.h"
 #include "runtime/device_info.h"
+#include "runtime/fault_injection.h"
 #include "runtime/vulkan_api.h"
 
 namespace oanet::rt {
@@ -21,6 +22,9 @@ namespace oanet::rt {
 struct AllocatorOptions {
   std::uint64_t block_bytes = 64ull << 20;  // larger requests get a block of their own
   bool force_staging = false;  // Device buffers are never mapped (tests the discrete-GPU path)
+  // One line on stderr per new block with the device memory held in all (tools/soak.sh samples
+  // it: blocks are never returned, so the last line is the current figure).
+  bool trace = false;
 };
 
 struct AllocatorStats {
@@ -32,8 +36,9 @@ struct AllocatorStats {
 
 class MemoryAllocator {
  public:
+  // |faults| (optional, must outlive the allocator) may fail a block allocation on purpose.
   MemoryAllocator(VkPhysicalDevice physical, VkDevice device, const DeviceInfo& info,
-                  AllocatorOptions options);
+                  AllocatorOptions options, FaultInjector* faults = nullptr);
   ~MemoryAllocator();
   MemoryAllocator(const MemoryAllocator&) = delete;
   MemoryAllocator& operator=(const MemoryAllocator&) = delete;
@@ -66,6 +71,7 @@ class MemoryAllocator {
   VkDevice device_;
   DeviceInfo info_;
   AllocatorOptions options_;
+  FaultInjector* faults_ = nullptr;
   VkPhysicalDeviceMemoryProperties memory_{};
   std::uint64_t alignment_ = 16;
   bool device_mapped_ = false;

@@ -61,8 +61,14 @@ int main(int argc, char** argv) {
     } catch (const UsageError& e) {
       std::fprintf(stderr, "%s\n", e.what());
       return kExitUsage;
-    } catch (const oanet::rt::DeviceUnavailable& e) {
+    } catch (const oanet::rt::DeviceUnavailable& e) {  // DeviceLost included
       std::fprintf(stderr, "oanet %s: no usable Vulkan device: %s\n", c.name, e.what());
+      return kExitNoDevice;
+    } catch (const oanet::rt::OutOfDeviceMemory& e) {  // the sizes asked for more than it holds
+      std::fprintf(stderr, "oanet %s: error: out of device memory: %s\n", c.name, e.what());
+      return kExitBadInput;
+    } catch (const oanet::rt::VulkanError& e) {  // the device failed what it was given
+      std::fprintf(stderr, "oanet %s: the Vulkan device failed: %s\n", c.name, e.what());
       return kExitNoDevice;
     } catch (const oanet::Error& e) {
       std::fprintf(stderr, "oanet %s: error: %s\n", c.name, e.what());
