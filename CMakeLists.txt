@@ -19,6 +19,19 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   add_compile_options(-Wno-restrict)
 endif()
 
+# Sanitized builds (tools/sanitize.sh, tools/fuzz.sh): every library instrumented, so a report
+# points into our code and not only at the harness.
+option(OANET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(OANET_FUZZ "Also build the libFuzzer harnesses in fuzz/ (needs clang)" OFF)
+if(OANET_SANITIZE OR OANET_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(OANET_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Threads REQUIRED)
 find_package(Vulkan REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -38,6 +51,9 @@ add_subdirectory(runtime)
 add_subdirectory(host)
 add_subdirectory(layers)
 add_subdirectory(tools)
+if(OANET_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# Fuzzes the readers of untrusted files with libFuzzer under ASan+UBSan, one harness at a time.
+#
+#   bash tools/fuzz.sh [SECONDS] [HARNESS...]   # default 60 s each, every harness
+#   bash tools/fuzz.sh --regress                # only replay fuzz/regressions (seconds, exit 1 on a crash)
+#   FUZZ_NO_BUILD=1 bash tools/fuzz.sh …        # use the harnesses already in build-fuzz/
+#
+# Harnesses (fuzz/*.cpp): fuzz_dump_reader, fuzz_checkpoint_reader, fuzz_pairs_file,
+# fuzz_parity_fixture. Needs clang and libFuzzer (bash tools/setup_fuzz.sh) and the normal build
+# (build/oanet, for the seeds). The sanitized build goes to build-fuzz/, the seeds and the growing
+# corpus to build-fuzz/corpus/<harness>/; a finding is written to build-fuzz/findings/<harness>/ and
+# the run stops with exit 1: fix it, then commit the file under fuzz/regressions/<harness>/.
+# Runs under nice -n 19, so it can share a machine.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+harnesses=(fuzz_dump_reader fuzz_checkpoint_reader fuzz_pairs_file fuzz_parity_fixture)
+regress=0
+seconds=60
+if [ "${1:-}" = --regress ]; then regress=1; shift; fi
+if [[ "${1:-}" =~ ^[0-9]+$ ]]; then seconds=$1; shift; fi
+[ $# -gt 0 ] && harnesses=("$@")
+
+command -v clang++ >/dev/null || { echo "fuzz: clang++ is missing (bash tools/setup_fuzz.sh)" >&2; exit 1; }
+[ -x build/oanet ] || { echo "fuzz: build/oanet is missing; build the project first (README)" >&2; exit 1; }
+
+# FUZZ_NO_BUILD=1 runs the harnesses as built (e.g. while build-fuzz/ builds another one).
+if [ "${FUZZ_NO_BUILD:-0}" != 1 ]; then
+  cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOANET_FUZZ=ON \
+    -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ >/dev/null
+  nice -n 19 cmake --build build-fuzz -j"$(nproc)" --target "${harnesses[@]}"
+fi
+
+# Seeds: what synth and train write, and the shipped fixtures.
+seeds=build-fuzz/seeds
+if [ ! -e "$seeds/done" ]; then
+  rm -rf "$seeds" && mkdir -p "$seeds"/{dump,checkpoint,fixture}
+  build/oanet synth "$seeds/dump/synth.h5" --pairs 2 --points 24 --seed 1 >/dev/null
+  build/oanet synth "$seeds/dump/varied.h5" --pairs 3 --points 40 --min-points 8 --seed 2 >/dev/null
+  build/oanet train --data "$seeds/dump/synth.h5" --val "$seeds/dump/synth.h5" --out "$seeds/run" \
+    --device cpu --net_channels 4 --clusters 2 --net_depth 4 --train_iter 2 --train_batch_size 1 \
+    --val_intv 1 --save_intv 1 >/dev/null
+  cp "$seeds/run/checkpoint_last.h5" "$seeds/checkpoint/trained.h5"
+  cp tests/data/*.h5 "$seeds/fixture/"
+  touch "$seeds/done"
+fi
+seed_dir() {
+  case $1 in
+    fuzz_dump_reader) echo "$seeds/dump" ;;
+    fuzz_checkpoint_reader) echo "$seeds/checkpoint" ;;
+    fuzz_pairs_file) echo fuzz/seeds/pairs_file ;;
+    fuzz_parity_fixture) echo "$seeds/fixture" ;;
+  esac
+}
+
+export TMPDIR=${TMPDIR:-/tmp}
+status=0
+for h in "${harnesses[@]}"; do
+  regressions=fuzz/regressions/$h
+  mkdir -p "$regressions"
+  if [ "$regress" = 1 ]; then
+    files=("$regressions"/*)
+    [ -e "${files[0]}" ] || { echo "fuzz: $h: no regression inputs"; continue; }
+    echo "fuzz: $h: replaying ${#files[@]} regression inputs"
+    build-fuzz/fuzz/"$h" -runs=1 "${files[@]}" >/dev/null 2>"build-fuzz/$h.regress.log" ||
+      { echo "fuzz: $h: a regression input fails (build-fuzz/$h.regress.log)" >&2; status=1; }
+    continue
+  fi
+  corpus=build-fuzz/corpus/$h
+  findings=build-fuzz/findings/$h
+  mkdir -p "$corpus" "$findings"
+  seed=$(seed_dir "$h")
+  max_len=$(find "$seed" "$regressions" -type f -printf '%s\n' | sort -n | tail -1)
+  echo "fuzz: $h for $seconds s (seeds $seed, max_len $max_len)"
+  if ! nice -n 19 build-fuzz/fuzz/"$h" "$corpus" "$seed" "$regressions" \
+      -max_total_time="$seconds" -max_len="$max_len" -timeout=20 -rss_limit_mb=2048 \
+      -artifact_prefix="$findings/" -print_final_stats=1 >"build-fuzz/$h.log" 2>&1; then
+    echo "fuzz: $h: FINDING, see build-fuzz/$h.log and $findings/" >&2
+    status=1
+  else
+    grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "build-fuzz/$h.log" | tr '\n' ' '
+    echo
+  fi
+  rm -f "$TMPDIR"/oanet_fuzz_*
+done
+exit $status
