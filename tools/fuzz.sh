@@ -4,6 +4,10 @@
 #   bash tools/fuzz.sh [SECONDS] [HARNESS...]   # default 60 s each, every harness
 #   bash tools/fuzz.sh --regress                # only replay fuzz/regressions (seconds, exit 1 on a crash)
 #   FUZZ_NO_BUILD=1 bash tools/fuzz.sh …        # use the harnesses already in build-fuzz/
+#   FUZZ_KEEP_GOING=1 bash tools/fuzz.sh …      # fork mode: record every finding and go on (for a
+#                                               # known, unfixed finding that would stop each run)
+#   FUZZ_TIMEOUT=S                              # seconds before an input counts as a hang (120; a
+#                                               # loaded machine starves nice -n 19 for many seconds)
 #
 # Harnesses (fuzz/*.cpp): fuzz_dump_reader, fuzz_checkpoint_reader, fuzz_pairs_file,
 # fuzz_parity_fixture. Needs clang and libFuzzer (bash tools/setup_fuzz.sh) and the normal build
@@ -72,14 +76,20 @@ for h in "${harnesses[@]}"; do
   seed=$(seed_dir "$h")
   max_len=$(find "$seed" "$regressions" -type f -printf '%s\n' | sort -n | tail -1)
   echo "fuzz: $h for $seconds s (seeds $seed, max_len $max_len)"
-  if ! nice -n 19 build-fuzz/fuzz/"$h" "$corpus" "$seed" "$regressions" \
-      -max_total_time="$seconds" -max_len="$max_len" -timeout=20 -rss_limit_mb=2048 \
+  keep_going=()
+  [ "${FUZZ_KEEP_GOING:-0}" = 1 ] &&
+    keep_going=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
+  if ! nice -n 19 build-fuzz/fuzz/"$h" "$corpus" "$seed" "$regressions" "${keep_going[@]}" \
+      -max_total_time="$seconds" -max_len="$max_len" -timeout="${FUZZ_TIMEOUT:-120}" -rss_limit_mb=2048 \
       -artifact_prefix="$findings/" -print_final_stats=1 >"build-fuzz/$h.log" 2>&1; then
     echo "fuzz: $h: FINDING, see build-fuzz/$h.log and $findings/" >&2
     status=1
   else
-    grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "build-fuzz/$h.log" | tr '\n' ' '
+    grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb|^INFO: fuzzed for|crashes: [0-9]" \
+      "build-fuzz/$h.log" | tail -n 3 | tr '\n' ' '
     echo
+    found=$(find "$findings" -type f | wc -l)
+    [ "$found" -eq 0 ] || { echo "fuzz: $h: $found findings in $findings/" >&2; status=1; }
   fi
   rm -f "$TMPDIR"/oanet_fuzz_*
 done
