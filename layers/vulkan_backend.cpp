@@ -4,6 +4,7 @@
 
 #include "host/core/error.h"
 #include "layers/matmul_shapes.h"
+#include "layers/network_footprint.h"
 #include "runtime/matmul_tuner.h"
 
 namespace oanet::layers {
@@ -89,12 +90,26 @@ VulkanNetwork& VulkanBackend::network(std::uint32_t batch, std::uint32_t points)
   return *network_;
 }
 
+std::uint64_t VulkanBackend::available_device_bytes() const {
+  std::uint64_t heap = 0;
+  for (const rt::MemoryHeapInfo& h : context_->device().heaps)
+    if (h.device_local) heap = std::max(heap, h.size_bytes);
+  // What the context holds besides the network about to be replaced (the arenas, a caller's own
+  // buffers) stays allocated.
+  const std::uint64_t held = context_->memory_stats().allocated_bytes -
+                             (network_ ? network_->device_bytes() : 0);
+  return heap > held ? heap - held : 0;
+}
+
 void VulkanBackend::grow(std::uint32_t batch, std::uint32_t points) {
   if (network_) {
     batch = std::max(batch, network_->batch_capacity());
     points = std::max(points, network_->points_capacity());
-    graphs_recorded_before_ += network_->graphs_recorded();
   }
+  // Before anything is freed or allocated: a shape the device cannot hold fails whole, here.
+  check_network_fits(arenas_->config(), batch, points, context_->device(),
+                     available_device_bytes());
+  if (network_) graphs_recorded_before_ += network_->graphs_recorded();
   // The old buffers and the graphs recorded over them go before the larger ones are allocated.
   network_.reset();
   network_ = std::make_unique<VulkanNetwork>(*context_, *arenas_, tuning_, batch, points, options_);

@@ -50,7 +50,11 @@ class VulkanBackend final : public ModelBackend {
   // Rebuilds the network for the largest of its capacity and (batch, points). To the new maximum,
   // not geometrically: memory is what is scarce (a few GiB at B 32, N 2000 of the default model),
   // and a new maximum N is rare once training has run a while.
+  // Throws ShapeTooLarge (layers/network_footprint.h) before touching anything when the device
+  // cannot hold the new capacity.
   void grow(std::uint32_t batch, std::uint32_t points);
+  // The device-local heap minus what the context holds besides the current network.
+  std::uint64_t available_device_bytes() const;
 
   std::unique_ptr<rt::Context> owned_context_;
   rt::Context* context_;

@@ -12,6 +12,15 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A backend cannot run a batch of this shape (B, N) within its device's or the host's memory: thrown
+// before anything is allocated, naming the sizes and the limits. Callers that know which pairs
+// make up the batch rethrow it with the file and the pairs in front (ShapeTooLarge::in).
+class ShapeTooLarge : public Error {
+ public:
+  using Error::Error;
+  ShapeTooLarge in(const std::string& where) const { return ShapeTooLarge(where + ": " + what()); }
+};
+
 namespace detail {
 template <class... Args>
 std::string concat(const Args&... args) {

@@ -25,6 +25,12 @@ std::string in_dir(const std::string& dir, const char* name) {
   return (std::filesystem::path(dir) / name).string();
 }
 
+std::string join(const std::vector<std::int64_t>& values) {
+  std::string text;
+  for (std::int64_t v : values) text += (text.empty() ? "" : ", ") + std::to_string(v);
+  return text;
+}
+
 bool due(std::int64_t steps_done, std::int64_t interval, std::int64_t iterations) {
   return steps_done % interval == 0 || steps_done == iterations;
 }
@@ -110,6 +116,7 @@ Batch Trainer::next_batch() {
   std::vector<Sample> samples;
   samples.reserve(sampled.indices.size());
   for (std::int64_t index : sampled.indices) samples.push_back(train_data_.pair(index));
+  batch_pairs_ = sampled.indices;
   return make_batch(samples, sampled.crop_seed);
 }
 
@@ -163,7 +170,13 @@ TrainingSummary Trainer::run() {
   while (step_ < options_.iterations) {
     const Batch batch = next_batch();
     const Clock::time_point step_start = Clock::now();
-    const StepReport report = train_on(batch);
+    StepReport report;
+    try {
+      report = train_on(batch);
+    } catch (const ShapeTooLarge& e) {
+      throw e.in(detail::concat(options_.train_path, ": the batch of pairs ", join(batch_pairs_),
+                                " (cropped to N = ", batch.points, ")"));
+    }
     const double step_seconds = seconds_since(step_start);
 
     LogRow row;

@@ -19,6 +19,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "host/core/model_api.h"
 #include "host/data/dataset.h"
@@ -89,6 +90,7 @@ class Trainer {
   Dataset train_data_;
   Dataset val_data_;
   EpochSampler sampler_;
+  std::vector<std::int64_t> batch_pairs_;  // the pairs of the batch next_batch() made last
   std::int64_t step_ = 0;
   std::int64_t skipped_ = 0;
   double best_score_ = -1;  // below any score: the first validation always saves a best

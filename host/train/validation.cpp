@@ -1,5 +1,7 @@
 #include "host/train/validation.h"
 
+#include "host/core/error.h"
+
 #include <algorithm>
 #include <array>
 #include <numbers>
@@ -48,7 +50,12 @@ ValidationResult validate_model(ModelBackend& backend, const Dataset& data, doub
   ValidationResult result;
   for (std::int64_t i = 0; i < pairs; ++i) {
     const Sample pair = data.pair(i);
-    const PairPrediction prediction = predict_pair(backend, pair);
+    PairPrediction prediction;
+    try {
+      prediction = predict_pair(backend, pair);
+    } catch (const ShapeTooLarge& e) {
+      throw e.in(detail::concat(data.path(), ": pair ", i));
+    }
     errors_deg.push_back(network_pose_error_deg(pair, prediction));
     const Classification c = classify_pair(prediction.logits, pair.ys, geod_th);
     result.precision += c.precision;

@@ -89,9 +89,13 @@ int cmd_eval(const Args& args) {
   ProgressBar bar("eval", n, "pairs");
   for (std::int64_t i = 0; i < n; ++i) {
     const Sample sample = data.pair(i);
-    if (backend)
-      evaluator.add(sample, predict(*backend, sample));
-    else
+    if (backend) {
+      try {
+        evaluator.add(sample, predict(*backend, sample));
+      } catch (const ShapeTooLarge& e) {
+        throw e.in(oanet::detail::concat(data.path(), ": pair ", i));
+      }
+    } else
       evaluator.add_baseline(sample);
     bar.update(i + 1);
   }
