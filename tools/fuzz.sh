@@ -88,7 +88,9 @@ for h in "${harnesses[@]}"; do
     grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb|^INFO: fuzzed for|crashes: [0-9]" \
       "build-fuzz/$h.log" | tail -n 3 | tr '\n' ' '
     echo
-    found=$(find "$findings" -type f | wc -l)
+    # slow-unit-* files only record the slowest input; they are not findings.
+    found=$(find "$findings" -type f \( -name 'crash-*' -o -name 'timeout-*' -o -name 'oom-*' \
+            -o -name 'leak-*' \) | wc -l)
     [ "$found" -eq 0 ] || { echo "fuzz: $h: $found findings in $findings/" >&2; status=1; }
   fi
   rm -f "$TMPDIR"/oanet_fuzz_*
