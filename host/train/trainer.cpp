@@ -25,6 +25,21 @@ std::string in_dir(const std::string& dir, const char* name) {
   return (std::filesystem::path(dir) / name).string();
 }
 
+// "a.h5 pairs 3, 7; b.h5 pair 2": the pairs of a batch, by file, for errors.
+std::string describe_pairs(const std::vector<MixtureIndex>& pairs,
+                           const std::vector<DataSource>& sources) {
+  std::string text;
+  for (std::size_t source = 0; source < sources.size(); ++source) {
+    std::string indices;
+    for (const MixtureIndex& p : pairs)
+      if (static_cast<std::size_t>(p.source) == source)
+        indices += (indices.empty() ? "" : ", ") + std::to_string(p.index);
+    if (!indices.empty())
+      text += (text.empty() ? "" : "; ") + sources[source].path + " pairs " + indices;
+  }
+  return text;
+}
+
 bool due(std::int64_t steps_done, std::int64_t interval, std::int64_t iterations) {
   return steps_done % interval == 0 || steps_done == iterations;
 }
@@ -146,6 +161,7 @@ Batch Trainer::next_batch() {
   samples.reserve(sampled.pairs.size());
   for (const MixtureIndex& p : sampled.pairs)
     samples.push_back(train_sets_[static_cast<std::size_t>(p.source)].pair(p.index));
+  batch_pairs_ = sampled.pairs;
   return make_batch(samples, sampled.crop_seed);
 }
 
@@ -206,7 +222,13 @@ TrainingSummary Trainer::run() {
   while (step_ < options_.iterations && !stop()) {
     const Batch batch = next_batch();
     const Clock::time_point step_start = Clock::now();
-    const StepReport report = train_on(batch);
+    StepReport report;
+    try {
+      report = train_on(batch);
+    } catch (const ShapeTooLarge& e) {
+      throw e.in(detail::concat("the batch of ", describe_pairs(batch_pairs_, options_.train_sets),
+                                " (cropped to N = ", batch.points, ")"));
+    }
     const double step_seconds = seconds_since(step_start);
 
     LogRow row;

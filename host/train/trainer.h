@@ -19,6 +19,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "host/core/model_api.h"
 #include "host/data/dataset.h"
@@ -97,6 +98,7 @@ class Trainer {
   std::vector<Dataset> train_sets_;
   Dataset val_data_;
   MixtureSampler sampler_;
+  std::vector<MixtureIndex> batch_pairs_;  // the pairs of the batch next_batch() made last
   std::int64_t step_ = 0;
   std::int64_t skipped_ = 0;
   double best_score_ = -1;  // below any score: the first validation always saves a best

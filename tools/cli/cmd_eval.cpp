@@ -110,9 +110,13 @@ int cmd_eval(const Args& args) {
   for (std::int64_t i = 0; i < n; ++i) {
     const Sample sample = data.pair(i);
     if (backend) {
-      const ForwardResult result = backend->forward(single_pair_batch(sample), false);
-      if (writer) writer->append(make_saved_prediction(sample, result));
-      evaluator.add(sample, last_stage_prediction(result));
+      try {
+        const ForwardResult result = backend->forward(single_pair_batch(sample), false);
+        if (writer) writer->append(make_saved_prediction(sample, result));
+        evaluator.add(sample, last_stage_prediction(result));
+      } catch (const ShapeTooLarge& e) {
+        throw e.in(oanet::detail::concat(data.path(), ": pair ", i));
+      }
     } else {
       evaluator.add_baseline(sample);
     }
