@@ -1,4 +1,4 @@
-# `cmake --install`: bin/oanet, lib/liboanet_vk.so, include/oanet/*.h and the CMake package
+# `cmake --install`: bin/oanet, lib/liboanet_vk.so, include/oanet/*.h, share/oanet-vk/models and the CMake package
 # (lib/cmake/oanet_vk), so that find_package(oanet_vk) gives oanet_vk::oanet (examples/).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -9,6 +9,9 @@ install(TARGETS oanet_api EXPORT oanet_vkTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/api/include/oanet DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The shipped model (docs/models.md), the default of `oanet match` and oanet::Matcher.
+install(FILES ${CMAKE_SOURCE_DIR}/models/oanet_strecha_small.h5
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/oanet-vk/models)
 
 set(OANET_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/oanet_vk)
 install(EXPORT oanet_vkTargets NAMESPACE oanet_vk:: DESTINATION ${OANET_PACKAGE_DIR})

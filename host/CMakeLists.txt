@@ -9,3 +9,8 @@ oanet_folder_library(oanet_train host/train DEPS oanet_reference oanet_data oane
 # The match pipeline of `oanet match` and oanet::Matcher (api/): images or correspondences in,
 # per-match scores, E/F and the pose out. It drives any ModelBackend, so it has no Vulkan either.
 oanet_folder_library(oanet_match host/match DEPS oanet_data oanet_eval nlohmann_json::nlohmann_json)
+# Where resolve_checkpoint looks for the shipped model: installed, then this source tree's.
+include(GNUInstallDirs)
+target_compile_definitions(oanet_match PRIVATE
+  OANET_INSTALLED_MODEL="${CMAKE_INSTALL_FULL_DATADIR}/oanet-vk/models/oanet_strecha_small.h5"
+  OANET_SOURCE_MODEL="${CMAKE_SOURCE_DIR}/models/oanet_strecha_small.h5")

@@ -7,8 +7,10 @@
 namespace oanet {
 
 // |given| when set (a .h5 checkpoint of this project); a PyTorch file (.pth, .pt, .tar) is an
-// oanet::Error saying how to convert it. Without |given|: the installed default model — none
-// ships yet, so an oanet::Error saying to pass a checkpoint.
+// oanet::Error saying how to convert it. Without |given|, the shipped model (docs/models.md), the
+// first that exists of: $OANET_MODEL, the installed <prefix>/share/oanet-vk/models/
+// oanet_strecha_small.h5, and this source tree's models/oanet_strecha_small.h5 (a build that was
+// not installed). None: an oanet::Error saying to pass --checkpoint.
 std::string resolve_checkpoint(const std::optional<std::string>& given);
 
 }  // namespace oanet

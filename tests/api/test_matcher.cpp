@@ -82,7 +82,6 @@ TEST_F(MatcherApi, FeaturesAreMatchedByNearestNeighbour) {
 }
 
 TEST_F(MatcherApi, ErrorsAreMatcherErrorsNamingTheInput) {
-  expect_matcher_error([&] { Matcher m(MatcherOptions{}); }, "no --checkpoint given");
   MatcherOptions bad = options_;
   bad.precision = "double";
   expect_matcher_error([&] { Matcher m(bad); }, "--precision double");

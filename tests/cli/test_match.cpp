@@ -217,9 +217,19 @@ TEST_F(MatchCli, TooFewMatchesIsAClearError) {
 }
 
 TEST_F(MatchCli, CheckpointChoiceAndSideChannelsSayWhatToPass) {
-  expect_bad_input(run_cli("match " + path("images/a.png") + " " + path("images/b.png") +
-                           " --K0 " + K()),
-                   {"no --checkpoint given and no default model installed; pass --checkpoint"});
+  // Without --checkpoint: $OANET_MODEL, else the shipped model (here: this source tree's).
+  expect_bad_input(test::run_cli_with_env("OANET_MODEL=" + path("none.h5"),
+                                          "match " + path("images/a.png") + " " +
+                                              path("images/b.png") + " --K0 " + K()),
+                   {"OANET_MODEL=", "none.h5", "is not a file"});
+  const CliResult shipped =
+      run_cli("match " + path("images/a.png") + " " + path("images/b.png") +
+              " --features 300 --device cpu --K0 " + K() + " --json " + path("shipped.json"));
+  ASSERT_EQ(shipped.exit_code, 0) << shipped.output;
+  std::ifstream report(path("shipped.json"));
+  EXPECT_NE(nlohmann::json::parse(report).at("checkpoint").get<std::string>().find(
+                "models/oanet_strecha_small.h5"),
+            std::string::npos);
   expect_bad_input(run_cli(match_ab() + " --K0 " + K() + " --checkpoint model.pth"),
                    {"tools/import_pytorch_checkpoint.py"});
   write_tiny_checkpoint(path("ratio.h5"), 1, 2, 0);
