@@ -10,17 +10,9 @@
 namespace oanet {
 namespace {
 
-// splitmix64: decorrelates the per-file seeds and the per-draw streams.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 // File 0 keeps the run's seed, so that a one-file run is today's single-file order.
 std::uint64_t source_seed(std::uint64_t seed, std::size_t source) {
-  return source == 0 ? seed : mix(seed ^ mix(0xda7a0000ULL + source));
+  return source == 0 ? seed : mix_seed(seed ^ mix_seed(0xda7a0000ULL + source));
 }
 
 }  // namespace
@@ -60,7 +52,7 @@ MixtureSampler::MixtureSampler(const std::vector<std::int64_t>& sizes,
 }
 
 int MixtureSampler::draw_source() {
-  std::mt19937_64 rng(mix(mix(seed_ ^ 0x3a77e5ULL) ^ static_cast<std::uint64_t>(draws_)));
+  std::mt19937_64 rng(mix_seed(mix_seed(seed_ ^ 0x3a77e5ULL) ^ static_cast<std::uint64_t>(draws_)));
   const double u = uniform01(rng);
   int source = 0;
   while (u >= cumulative_[static_cast<std::size_t>(source)]) ++source;
@@ -77,7 +69,7 @@ MixtureBatch MixtureSampler::next(std::int64_t batch_size) {
     return batch;
   }
   OANET_CHECK(batch_size > 0, "batch size must be positive, got ", batch_size);
-  batch.crop_seed = mix(mix(seed_ ^ 0xc209ULL) ^ static_cast<std::uint64_t>(draws_));
+  batch.crop_seed = mix_seed(mix_seed(seed_ ^ 0xc209ULL) ^ static_cast<std::uint64_t>(draws_));
   for (std::int64_t slot = 0; slot < batch_size; ++slot) {
     const int source = draw_source();
     const SampledBatch one = samplers_[static_cast<std::size_t>(source)].next(1);

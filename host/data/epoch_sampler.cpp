@@ -7,17 +7,7 @@
 #include "host/data/seeded_random.h"
 
 namespace oanet {
-namespace {
-
-// splitmix64 finalizer: decorrelates the seeds of consecutive epochs and positions.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 EpochSampler::EpochSampler(std::int64_t dataset_size, std::uint64_t seed) : size_(dataset_size) {
   OANET_CHECK(dataset_size > 0, "the training set is empty: nothing to sample");
@@ -28,7 +18,7 @@ EpochSampler::EpochSampler(std::int64_t dataset_size, std::uint64_t seed) : size
 std::vector<std::int64_t> EpochSampler::epoch_order(std::int64_t epoch) const {
   std::vector<std::int64_t> order(static_cast<std::size_t>(size_));
   std::iota(order.begin(), order.end(), 0);
-  std::mt19937_64 rng(mix(state_.seed ^ mix(static_cast<std::uint64_t>(epoch))));
+  std::mt19937_64 rng(mix_seed(state_.seed ^ mix_seed(static_cast<std::uint64_t>(epoch))));
   // Fisher–Yates written out: std::shuffle's algorithm is implementation-defined and the order
   // must be the same with every standard library.
   for (std::int64_t i = size_ - 1; i > 0; --i)
@@ -45,8 +35,9 @@ SampledBatch EpochSampler::next(std::int64_t batch_size) {
   }
   SampledBatch out;
   out.epoch = state_.epoch;
-  out.crop_seed = mix(mix(state_.seed ^ 0x5eed) ^ mix(static_cast<std::uint64_t>(state_.epoch)) ^
-                      static_cast<std::uint64_t>(state_.position));
+  out.crop_seed =
+      mix_seed(mix_seed(state_.seed ^ 0x5eed) ^ mix_seed(static_cast<std::uint64_t>(state_.epoch)) ^
+               static_cast<std::uint64_t>(state_.position));
   const std::int64_t end = std::min(size_, state_.position + batch_size);
   out.indices.assign(order_.begin() + state_.position, order_.begin() + end);
   state_.position = end;

@@ -9,6 +9,14 @@
 
 namespace oanet {
 
+// The splitmix64 finalizer: decorrelates seeds derived from one another (epochs, positions, files).
+inline std::uint64_t mix_seed(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
 // Uniform in 0..n−1 (n ≥ 1). The modulo bias is below n / 2⁶⁴: negligible for any data set size.
 inline std::int64_t uniform_index(std::mt19937_64& rng, std::int64_t n) {
   return static_cast<std::int64_t>(rng() % static_cast<std::uint64_t>(n));
