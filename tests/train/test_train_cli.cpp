@@ -125,7 +125,7 @@ TEST(TrainCli, SeveralWeightedDataFilesInitAndSchedule) {
   const CliRun bad_weight = run_cli(" --data " + o.train_sets[0].path + ":-2 --val " + o.val_path +
                                         " --out " + dir.file("w") + model,
                                     dir);
-  EXPECT_EQ(bad_weight.exit_code, 3) << bad_weight.output;
+  EXPECT_EQ(bad_weight.exit_code, 2) << bad_weight.output;  // a bad option value
   EXPECT_NE(bad_weight.output.find(":-2"), std::string::npos) << bad_weight.output;
   const CliRun bad_select = run_cli(data + " --val " + o.val_path + " --out " + dir.file("s") +
                                         model + " --select map10",

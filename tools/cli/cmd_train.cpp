@@ -93,7 +93,9 @@ int cmd_train(const Args& args) {
   TextOptions text;
   declare_options(app, options, device, text);
   if (!parse_command_line(app, args)) return kExitOk;
-  for (const std::string& spec : text.data) options.train_sets.push_back(parse_data_source(spec));
+  check_options("oanet train", [&] {
+    for (const std::string& spec : text.data) options.train_sets.push_back(parse_data_source(spec));
+  });
   options.select = parse_selection(text.select);
   options.lr.decay = parse_lr_decay(text.lr_schedule);
   options.model.side_channels = options.data.side_channels();
