@@ -9,6 +9,7 @@ target_compile_definitions(oanet_test_support PUBLIC
   OANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   OANET_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
   OANET_MODELS_DIR="${CMAKE_SOURCE_DIR}/models"
+  OANET_FUZZ_REGRESSIONS_DIR="${CMAKE_SOURCE_DIR}/fuzz/regressions"
   OANET_CLI_PATH="$<TARGET_FILE:oanet>")
 
 set(OANET_TEST_CACHE_DIR ${CMAKE_BINARY_DIR}/test_cache)

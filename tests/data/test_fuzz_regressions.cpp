@@ -1,0 +1,49 @@
+// The inputs the fuzz harnesses once crashed on (fuzz/regressions/, docs/reliability.md), replayed
+// through the normal readers: each is an oanet::Error naming the file, never a crash or an
+// internal error. (`tools/fuzz.sh --regress` replays them under ASan+UBSan, with clang.)
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "host/core/checkpoint.h"
+#include "host/core/error.h"
+#include "host/data/dataset.h"
+
+namespace oanet {
+namespace {
+
+const std::filesystem::path kRegressions = OANET_FUZZ_REGRESSIONS_DIR;
+
+// Runs |read| on every file of fuzz/regressions/|harness| and expects an Error naming it.
+template <typename Read>
+void expect_each_rejected(const std::string& harness, Read read) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kRegressions / harness)) {
+    const std::string path = entry.path().string();
+    ++files;
+    try {
+      read(path);
+      ADD_FAILURE() << path << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(entry.path().filename().string()), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_GT(files, 0) << "no regression inputs in " << (kRegressions / harness);
+}
+
+TEST(FuzzRegressions, DumpReaderInputsAreNamedErrors) {
+  expect_each_rejected("fuzz_dump_reader", [](const std::string& path) {
+    const Dataset data(path);
+    for (std::int64_t i = 0; i < data.size(); ++i) data.pair(i);
+  });
+}
+
+TEST(FuzzRegressions, CheckpointReaderInputsAreNamedErrors) {
+  expect_each_rejected("fuzz_checkpoint_reader",
+                       [](const std::string& path) { load_checkpoint(path); });
+}
+
+}  // namespace
+}  // namespace oanet
