@@ -60,18 +60,6 @@ void sync_to_disk(const std::string& path, int flags, const std::string& target)
               "' to disk failed: ", std::strerror(error));
 }
 
-// Writes |contents| to a new file at |temporary| and closes it; the first failure is reported.
-void write_and_close(const std::string& temporary, std::string_view contents,
-                     const std::string& target) {
-  std::FILE* out = std::fopen(temporary.c_str(), "wb");
-  OANET_CHECK(out, "cannot write '", target, "': creating '", temporary,
-              "' failed: ", std::strerror(errno));
-  int error = std::fwrite(contents.data(), 1, contents.size(), out) == contents.size() ? 0 : errno;
-  if (std::fclose(out) != 0 && error == 0) error = errno;  // fclose flushes the buffer
-  OANET_CHECK(error == 0, "cannot write '", target, "': writing '", temporary,
-              "' failed: ", std::strerror(error));
-}
-
 }  // namespace
 
 AtomicFile::AtomicFile(std::string target)
@@ -79,8 +67,8 @@ AtomicFile::AtomicFile(std::string target)
 
 void AtomicFile::commit() {
   OANET_CHECK(!injected_fault(), "cannot write '", target_, "': flushing '", temporary_,
-              "' to disk failed: ", std::strerror(ENOSPC), " (injected by ",
-              kFaultCommitVariable, ")");
+              "' to disk failed: ", std::strerror(ENOSPC), " (injected by ", kFaultCommitVariable,
+              ")");
   sync_to_disk(temporary_, O_RDONLY, target_);
   OANET_CHECK(std::rename(temporary_.c_str(), target_.c_str()) == 0, "cannot write '", target_,
               "': renaming '", temporary_, "' over it failed: ", std::strerror(errno));
@@ -98,9 +86,20 @@ void AtomicFile::abandon() noexcept {
   slot_ = -1;
 }
 
+void write_new_file(const std::string& temporary, std::string_view contents,
+                    const std::string& target) {
+  std::FILE* out = std::fopen(temporary.c_str(), "wb");
+  OANET_CHECK(out, "cannot write '", target, "': creating '", temporary,
+              "' failed: ", std::strerror(errno));
+  int error = std::fwrite(contents.data(), 1, contents.size(), out) == contents.size() ? 0 : errno;
+  if (std::fclose(out) != 0 && error == 0) error = errno;  // fclose flushes the buffer
+  OANET_CHECK(error == 0, "cannot write '", target, "': writing '", temporary,
+              "' failed: ", std::strerror(error));
+}
+
 void write_file_atomically(const std::string& path, std::string_view contents) {
   AtomicFile file(path);
-  write_and_close(file.temporary(), contents, path);
+  write_new_file(file.temporary(), contents, path);
   file.commit();
 }
 

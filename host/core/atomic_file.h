@@ -37,6 +37,12 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// |contents| as the new file |temporary| (created or truncated), every write and the close
+// checked; errors name |target|, the file being made, and the system's reason (no space left on
+// device, read-only file system, permission denied, not a directory).
+void write_new_file(const std::string& temporary, std::string_view contents,
+                    const std::string& target);
+
 // |contents| (text or binary) as the whole of |path|, through an AtomicFile; every write and the
 // close are checked.
 void write_file_atomically(const std::string& path, std::string_view contents);

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <limits>
 
+#include "host/core/atomic_file.h"
 #include "host/core/error.h"
 #include "host/core/memory_limit.h"
 
@@ -134,16 +135,6 @@ std::vector<char> file_image(hid_t file, const std::string& path) {
   OANET_CHECK(H5Fget_file_image(file, image.data(), image.size()) == size,
               "copying the in-memory HDF5 file for '", path, "' failed");
   return image;
-}
-
-// |image| as the new file |path|; every write and the close checked, the system's reason named
-// (no space left on device, read-only file system, permission denied, not a directory).
-void write_image(const std::string& path, const std::vector<char>& image) {
-  std::FILE* out = std::fopen(path.c_str(), "wb");
-  OANET_CHECK(out, "cannot create '", path, "': ", std::strerror(errno));
-  int error = std::fwrite(image.data(), 1, image.size(), out) == image.size() ? 0 : errno;
-  if (std::fclose(out) != 0 && error == 0) error = errno;
-  OANET_CHECK(error == 0, "cannot write '", path, "': ", std::strerror(error));
 }
 
 }  // namespace
@@ -475,7 +466,7 @@ void Hdf5File::close() {
     throw;
   }
   OANET_CHECK(H5Fclose(file) >= 0, "closing the in-memory HDF5 file for '", path_, "' failed");
-  write_image(path_, image);
+  write_new_file(path_, std::string_view(image.data(), image.size()), path_);
 }
 
 template HostArray<float> Hdf5File::read<float>(const std::string&) const;
