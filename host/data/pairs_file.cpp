@@ -10,25 +10,12 @@
 namespace oanet {
 namespace {
 
-double parse_number(const std::string& token, const std::string& where, int index) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(token, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  OANET_CHECK(used == token.size() && std::isfinite(v), where, ": field ", index, " '", token,
-              "' is not a finite number");
-  return v;
-}
-
 template <std::size_t K>
 std::array<double, K> numbers(const std::vector<std::string>& tok, int first,
                               const std::string& where) {
   std::array<double, K> a{};
   for (std::size_t i = 0; i < K; ++i)
-    a[i] = parse_number(tok[first + i], where, first + static_cast<int>(i));
+    a[i] = parse_finite_number(tok[first + i], where, std::to_string(first + i));
   return a;
 }
 
@@ -46,8 +33,9 @@ PairEntry parse_names_and_intrinsics(const std::vector<std::string>& tok, const 
   e.image0 = tok[0];
   e.image1 = tok[1];
   for (int i = 2; i < 4; ++i)
-    OANET_CHECK(parse_number(tok[i], where, i) == 0, where, ": field ", i, " (EXIF rotation) is ",
-                tok[i], "; only 0 is supported: rotate the image and its K first");
+    OANET_CHECK(parse_finite_number(tok[i], where, std::to_string(i)) == 0, where, ": field ", i,
+                " (EXIF rotation) is ", tok[i],
+                "; only 0 is supported: rotate the image and its K first");
   e.K0 = numbers<9>(tok, 4, where);
   e.K1 = numbers<9>(tok, 13, where);
   check_intrinsics(e.K0, "K0 (fields 4-12)", where);
@@ -105,8 +93,7 @@ std::vector<PairEntry> parse_lines(const std::string& text, const std::string& p
   return pairs;
 }
 
-PairEntry parse_full_line(const std::vector<std::string>& tok, const std::string& where,
-                          int line) {
+PairEntry parse_full_line(const std::vector<std::string>& tok, const std::string& where, int line) {
   OANET_CHECK(static_cast<int>(tok.size()) == kPairsFileTokens, where, ": ", tok.size(),
               " fields, expected ", kPairsFileTokens,
               " (name0 name1 rot0 rot1, K0 and K1 as 9 numbers each, T_0to1 as 16 numbers)");
@@ -122,6 +109,20 @@ std::string read_text(const std::string& path) {
 }
 
 }  // namespace
+
+double parse_finite_number(const std::string& token, const std::string& where,
+                           const std::string& field) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(token, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  OANET_CHECK(!token.empty() && used == token.size() && std::isfinite(v), where, ": field ", field,
+              " '", token, "' is not a finite number");
+  return v;
+}
 
 std::vector<PairEntry> parse_pairs(const std::string& text, const std::string& path) {
   return parse_lines(text, path, parse_full_line);

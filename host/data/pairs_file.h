@@ -29,6 +29,11 @@ struct PairEntry {
 // are skipped. Errors name the file and the line: a wrong number of fields, a token that is not a
 // number, a non-zero EXIF rotation (not supported: rotate the image and K first), a K that cannot
 // be inverted.
+// |token| as a finite number; otherwise an oanet::Error "<where>: field <field> '<token>' is not
+// a finite number" (pairs files, intrinsics strings and files).
+double parse_finite_number(const std::string& token, const std::string& where,
+                           const std::string& field);
+
 std::vector<PairEntry> parse_pairs(const std::string& text, const std::string& path);
 
 // Reads and parses |path|; a file that cannot be read is an oanet::Error naming it.

@@ -14,24 +14,12 @@ namespace {
 
 constexpr const char* kFieldNames[4] = {"fx", "fy", "cx", "cy"};
 
-double parse_field(const std::string& token, const std::string& where, int field) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(token, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  OANET_CHECK(!token.empty() && used == token.size() && std::isfinite(v), where, ": field ",
-              kFieldNames[field], " '", token, "' is not a finite number");
-  return v;
-}
-
 Intrinsics from_fields(const std::vector<std::string>& fields, const std::string& where) {
   OANET_CHECK(fields.size() == 4, where, ": ", fields.size(),
               " values, expected 4 (fx, fy, cx, cy in pixels)");
   double v[4];
-  for (int i = 0; i < 4; ++i) v[i] = parse_field(fields[static_cast<std::size_t>(i)], where, i);
+  for (int i = 0; i < 4; ++i)
+    v[i] = parse_finite_number(fields[static_cast<std::size_t>(i)], where, kFieldNames[i]);
   return make_intrinsics(v[0], v[1], v[2], v[3], where);
 }
 
@@ -54,8 +42,7 @@ CameraPair read_key_lines(const std::vector<std::vector<std::string>>& lines,
     OANET_CHECK(key == "K" || key == "K0" || key == "K1", where, ": '", key,
                 "' is not K, K0 or K1 (lines are 'K0 fx fy cx cy' and 'K1 fx fy cx cy')");
     const Intrinsics K = from_fields({lines[i].begin() + 1, lines[i].end()}, where);
-    OANET_CHECK(!(key != "K1" && K0) && !(key != "K0" && K1), where, ": ", key,
-                " is given twice");
+    OANET_CHECK(!(key != "K1" && K0) && !(key != "K0" && K1), where, ": ", key, " is given twice");
     if (key != "K1") K0 = K;
     if (key != "K0") K1 = K;
   }
