@@ -3,40 +3,27 @@
 // 2147483647 overflowed (UBSan, config.h), --net_channels 20000 ended in bad_alloc, and
 // --train_lr inf or --loss_classif nan trained a run of skipped steps that exited 0.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
 
+#include "tests/support/cli_run.h"
 #include "tests/train/train_test_util.h"
 
 namespace oanet {
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;
-};
+using CliRun = test::CliResult;
 
 // `oanet train` on a tiny data set with |extra| options.
 class TrainOptionRanges : public ::testing::Test {
  protected:
   void SetUp() override { test::write_synthetic(dir_.file("s.h5"), 4, 32, 1); }
   CliRun train(const std::string& extra) const {
-    const std::string log = dir_.file("cli.log");
-    const std::string command = std::string(OANET_CLI_PATH) + " train --device cpu --data " +
-                                dir_.file("s.h5") + " --val " + dir_.file("s.h5") + " --out " +
-                                dir_.file("run") + " --train_iter 1 --val_pairs 1 --net_channels 8 --clusters 4 --net_depth 4 --train_batch_size 2 " + extra + " > " + log +
-                                " 2>&1";
-    const int status = std::system(command.c_str());
-    CliRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::stringstream text;
-    text << std::ifstream(log).rdbuf();
-    r.output = text.str();
-    return r;
+    return test::run_cli("train --device cpu --data " + dir_.file("s.h5") + " --val " +
+                         dir_.file("s.h5") + " --out " + dir_.file("run") +
+                         " --train_iter 1 --val_pairs 1 --net_channels 8 --clusters 4"
+                         " --net_depth 4 --train_batch_size 2 " +
+                         extra);
   }
   void expect_usage_error(const std::string& extra, const std::string& reason) const {
     const CliRun r = train(extra);
