@@ -46,6 +46,13 @@ if(OANET_BUILD_TESTS)
 endif()
 find_package(CLI11 2.1 REQUIRED)          # the oanet command line (tools/cli/args.h)
 find_package(nlohmann_json 3.11 REQUIRED)  # tests parse every JSON output
+# Data-parallel training (`mpirun -np R oanet train`, docs/parallel.md): AUTO uses MPI when found.
+set(OANET_MPI AUTO CACHE STRING "Build with MPI for multi-rank training: ON, OFF or AUTO")
+if(OANET_MPI STREQUAL "ON")
+  find_package(MPI REQUIRED COMPONENTS C)
+elseif(NOT OANET_MPI STREQUAL "OFF")
+  find_package(MPI QUIET COMPONENTS C)
+endif()
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 include(cmake/shaders.cmake)

@@ -12,4 +12,5 @@ target_include_directories(oanet_api PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(oanet_api PUBLIC cxx_std_17)
 target_link_libraries(oanet_api PRIVATE oanet_cli oanet_match)
-target_link_options(oanet_api PRIVATE LINKER:--exclude-libs,ALL LINKER:--no-undefined)
+# --as-needed: the library never starts ranks, so MPI (linked by oanet_cli) stays out of it.
+target_link_options(oanet_api PRIVATE LINKER:--exclude-libs,ALL LINKER:--no-undefined LINKER:--as-needed)

@@ -4,8 +4,11 @@ oanet_folder_library(oanet_geometry host/geometry DEPS oanet_core opencv_core op
 oanet_folder_library(oanet_reference host/reference DEPS oanet_geometry OpenMP::OpenMP_CXX)
 oanet_folder_library(oanet_data host/data DEPS oanet_geometry
   opencv_imgproc opencv_imgcodecs opencv_features2d)
+# The ranks of data-parallel training as an interface (MPI itself is in tools/cli/mpi_ranks.cpp,
+# so that only the oanet tool links it) and the replica that trains one shard.
+oanet_folder_library(oanet_parallel host/parallel DEPS oanet_core)
 oanet_folder_library(oanet_eval host/eval DEPS oanet_geometry opencv_calib3d)
-oanet_folder_library(oanet_train host/train DEPS oanet_reference oanet_data oanet_eval)
+oanet_folder_library(oanet_train host/train DEPS oanet_reference oanet_data oanet_eval oanet_parallel)
 # The match pipeline of `oanet match` and oanet::Matcher (api/): images or correspondences in,
 # per-match scores, E/F and the pose out. It drives any ModelBackend, so it has no Vulkan either.
 oanet_folder_library(oanet_match host/match DEPS oanet_data oanet_eval nlohmann_json::nlohmann_json)

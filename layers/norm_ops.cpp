@@ -2,6 +2,7 @@
 
 #include "host/core/error.h"
 #include "layers/float_pair.h"
+#include "layers/rank_sync_ops.h"
 
 namespace oanet::layers {
 
@@ -38,6 +39,35 @@ rt::BufferRange bn_var_of(const NormChain& chain, const NormStats& stats, bool t
   return training ? rt::whole(stats.bn_var) : chain.bn.running_var;
 }
 
+// Data-parallel training: this rank's batch statistics → the global batch's, then what the
+// statistics kernel left undone (batch_norm_rank_finish.comp): the running statistics and, in the
+// fast mode (|affine|), the chain's affine map.
+void record_rank_finish(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
+                        NormStats& stats, bool affine) {
+  struct Push {
+    std::uint32_t batch, channels;
+    float count, in_eps, bn_eps, momentum;
+  };
+  const std::uint64_t g_count = x.channels;
+  record_global_moments(rec, rt::float_range(stats.bn_mean, 0, 2 * g_count),
+                        rt::float_range(stats.bn_var, 0, 2 * g_count), x.channels,
+                        "BatchNorm statistics of " + std::to_string(x.channels) + " channels");
+  const bool in = affine && chain.instance_norm();
+  const std::uint32_t wg = rec.tuning().elementwise_wg;
+  const double count = double(x.batch) * x.length * rec.rank_sync().ranks->size();
+  rec.graph().dispatch(
+      {ShaderId::batch_norm_rank_finish, {wg, 1, 1}, {affine ? 1u : 0u, in ? 1u : 0u}},
+      {rt::reads(stats.bn_mean), rt::reads(stats.bn_var), rt::read_writes(chain.bn.running_mean),
+       rt::read_writes(chain.bn.running_var), in ? rt::reads(stats.in_mean) : rec.unused(),
+       in ? rt::reads(stats.in_var) : rec.unused(),
+       affine ? rt::reads(chain.bn.gamma) : rec.unused(),
+       affine ? rt::reads(chain.bn.beta) : rec.unused(),
+       affine ? rt::writes(stats.affine) : rec.unused()},
+      Push{x.batch, x.channels, static_cast<float>(count), float(kInstanceNormEpsilon),
+           float(kBatchNormEpsilon), kBatchNormMomentum},
+      {(x.channels + wg - 1) / wg, 1, 1}, "batch_norm_rank_finish");
+}
+
 void record_statistics(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                        NormStats& stats, bool training) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
@@ -50,14 +80,16 @@ void record_statistics(const Recorder& rec, const NormChain& chain, const Featur
   }
   if (!training) return;
   const std::uint32_t pre = chain.instance_norm() ? 1 : 0;
+  const std::uint32_t update_running = rec.synced() ? 0 : 1;  // after the exchange instead
   rec.graph().dispatch(
-      {ShaderId::channel_stats_forward, {wg, 1, 1}, {0, pre, 1}},
+      {ShaderId::channel_stats_forward, {wg, 1, 1}, {0, pre, update_running}},
       {rt::reads(x.range), pre ? rt::reads(stats.in_mean) : rec.unused(),
        pre ? rt::reads(stats.in_var) : rec.unused(), rt::writes(stats.bn_mean),
        rt::writes(stats.bn_var), rt::read_writes(chain.bn.running_mean),
        rt::read_writes(chain.bn.running_var)},
       StatsPush{x.batch, x.channels, x.length, kInEps.hi, kInEps.lo, kBatchNormMomentum},
       {x.channels, 1, 1}, "batch_norm_stats");
+  if (rec.synced()) record_rank_finish(rec, chain, x, stats, /*affine=*/false);
 }
 
 rt::Binding in_mean_binding(const Recorder& rec, const NormChain& chain, const NormStats& s) {
@@ -104,8 +136,11 @@ void record_norm_affine(const Recorder& rec, const NormChain& chain, const Featu
               "norm_affine: statistics allocated for a smaller batch than ", x.batch);
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const bool in = chain.instance_norm();
+  const bool synced = training && rec.synced();
   rec.graph().dispatch(
-      {ShaderId::norm_affine_forward, {wg, 1, 1}, {in ? 1u : 0u, training ? 1u : 0u}},
+      {ShaderId::norm_affine_forward,
+       {wg, 1, 1},
+       {in ? 1u : 0u, training ? 1u : 0u, synced ? 1u : 0u}},
       {rt::reads(x.range), in ? rt::read_writes(stats.in_mean) : rec.unused(),
        in ? rt::read_writes(stats.in_var) : rec.unused(),
        training ? rt::writes(stats.bn_mean) : rec.unused(),
@@ -116,6 +151,7 @@ void record_norm_affine(const Recorder& rec, const NormChain& chain, const Featu
       Push{x.batch, x.channels, x.length, float(kInstanceNormEpsilon), float(kBatchNormEpsilon),
            kBatchNormMomentum},
       {x.channels, 1, 1}, "norm_affine");
+  if (synced) record_rank_finish(rec, chain, x, stats, /*affine=*/true);
 }
 
 void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
@@ -154,6 +190,11 @@ void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, cons
        rt::reads(chain.bn.beta), rt::reads(dy.range), rt::writes(chain.bn.d_gamma),
        rt::writes(chain.bn.d_beta)},
       chain_push(x), {x.channels, 1, 1}, "norm_relu_backward_params");
+  // The input's gradient needs Σ dy and Σ dy·x̂ over the global batch: their mean over the ranks,
+  // each rank's in the units of its own shard's loss (docs/parallel.md).
+  if (rec.synced())
+    record_mean_over_ranks(rec, {chain.bn.d_gamma, chain.bn.d_beta},
+                           "BatchNorm dγ, dβ of " + std::to_string(x.channels) + " channels");
   rec.graph().dispatch(
       {ShaderId::norm_relu_backward_input, {wg, 1, 1}, {has_in, store == Store::kAdd ? 1u : 0u}},
       {rt::reads(x.range), in_mean_binding(rec, chain, stats), in_var_binding(rec, chain, stats),

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "host/parallel/communicator.h"
 #include "layers/precision.h"
 #include "runtime/device_info.h"
 #include "runtime/graph.h"
@@ -40,20 +41,32 @@ struct LayerMarks {
   std::vector<std::pair<std::string, double>> sum(const std::vector<rt::NodeTiming>& t) const;
 };
 
+// Data-parallel training (docs/parallel.md): the ranks whose BatchNorm statistics and gradients a
+// training graph makes global (layers/rank_sync_ops.h), and the HostShared buffer its host steps
+// exchange them through. No ranks, or one: nothing is exchanged.
+struct RankSync {
+  parallel::Communicator* ranks = nullptr;
+  const rt::Buffer* staging = nullptr;
+};
+
 class Recorder {
  public:
   Recorder(rt::Graph& graph, const KernelTuning& tuning, const rt::Buffer& placeholder,
-           Precision precision, LayerMarks* marks = nullptr)
+           Precision precision, LayerMarks* marks = nullptr, RankSync rank_sync = {})
       : graph_(graph),
         tuning_(tuning),
         placeholder_(placeholder),
         precision_(precision),
-        marks_(marks) {}
+        marks_(marks),
+        rank_sync_(rank_sync) {}
 
   rt::Graph& graph() const { return graph_; }
   const KernelTuning& tuning() const { return tuning_; }
   Precision precision() const { return precision_; }
   bool fast() const { return precision_ == Precision::kFast; }
+  const RankSync& rank_sync() const { return rank_sync_; }
+  // Whether training-mode statistics and gradients are exchanged with other ranks.
+  bool synced() const { return rank_sync_.ranks && rank_sync_.ranks->size() > 1; }
   // Bound where a kernel variant ignores a binding (read-only, never written).
   rt::Binding unused() const { return rt::reads(placeholder_); }
 
@@ -77,6 +90,7 @@ class Recorder {
   const rt::Buffer& placeholder_;
   Precision precision_;
   LayerMarks* marks_;
+  RankSync rank_sync_;
 };
 
 }  // namespace oanet::layers

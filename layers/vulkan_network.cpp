@@ -8,6 +8,7 @@
 #include "layers/eight_point_ops.h"
 #include "layers/optimizer_ops.h"
 #include "layers/pointwise_ops.h"
+#include "layers/rank_sync_ops.h"
 
 namespace oanet::layers {
 
@@ -65,6 +66,13 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
   }
   nan_flag_ = context.allocate(sizeof(std::uint32_t), rt::BufferUsage::HostShared);
   adam_hyper_ = allocate_floats(context, 8, rt::BufferUsage::HostShared);
+  if (options_.ranks && options_.ranks->size() > 1) {
+    const int widest_norm = std::max({2 * config.net_channels, config.clusters, 8});
+    rank_staging_ = allocate_floats(
+        context,
+        rank_staging_floats(arenas.parameter_floats(), static_cast<std::uint32_t>(widest_norm)),
+        rt::BufferUsage::HostShared);
+  }
   device_bytes_ = context.memory_stats().allocated_bytes - before;
   current_ = &graphs_.at(batch, points);
 }
@@ -89,6 +97,10 @@ void VulkanNetwork::use_shape(std::uint32_t batch, std::uint32_t points) {
 
 rt::BufferRange VulkanNetwork::packed(const rt::Buffer& buffer, std::uint64_t per_sample) const {
   return rt::float_range(buffer, 0, std::uint64_t(batch_) * per_sample);
+}
+
+RankSync VulkanNetwork::rank_sync() const {
+  return {options_.ranks, rank_staging_.size_bytes() ? &rank_staging_ : nullptr};
 }
 
 std::unique_ptr<rt::Graph> VulkanNetwork::new_graph() {
@@ -168,6 +180,10 @@ void VulkanNetwork::record_train_tail(const Recorder& rec, const LossConfig& los
     st->block->backward(rec, *workspace_, st->input.map(), d_logits, *gradients_);
   }
   const std::uint64_t n = arenas_.parameter_floats();
+  if (rec.synced()) {
+    rec.mark("gradient mean over ranks");
+    record_mean_over_ranks(rec, {rt::float_range(arenas_.gradients(), 0, n)}, "gradients");
+  }
   rec.mark("NaN guard and Adam");
   record_finite_check(rec, rt::whole(arenas_.gradients()), n, rt::whole(nan_flag_));
   record_adam(rec, rt::whole(arenas_.parameters()), rt::whole(arenas_.gradients()),
@@ -237,7 +253,7 @@ ForwardResult VulkanNetwork::forward(const Batch& batch, bool training) {
   std::unique_ptr<rt::Graph>& graph = training ? current_->train_forward : current_->eval;
   if (!graph) {
     graph = new_graph();
-    const Recorder rec(*graph, tuning_, placeholder_, options_.precision);
+    const Recorder rec(*graph, tuning_, placeholder_, options_.precision, nullptr, rank_sync());
     record_forward(rec, training, LastSolve::kAfterGraph);
     ++graphs_recorded_;
   }
@@ -273,7 +289,8 @@ StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,
       g.train_loss.loss_classif != loss.loss_classif) {
     g.train = new_graph();
     g.train_marks = LayerMarks{};
-    const Recorder rec(*g.train, tuning_, placeholder_, options_.precision, &g.train_marks);
+    const Recorder rec(*g.train, tuning_, placeholder_, options_.precision, &g.train_marks,
+                       rank_sync());
     record_forward(rec, true, LastSolve::kWithLosses);
     record_train_tail(rec, loss);
     g.train_loss = loss;

@@ -33,6 +33,9 @@ namespace oanet::layers {
 struct NetworkOptions {
   bool profile = false;  // per-node GPU timestamps (Graph::timings)
   Precision precision = Precision::kFast;
+  // Data-parallel training: the training graphs make the BatchNorm statistics and the gradients
+  // those of the global batch over these ranks (docs/parallel.md). Null: one process.
+  parallel::Communicator* ranks = nullptr;
 };
 
 class VulkanNetwork {
@@ -97,6 +100,7 @@ class VulkanNetwork {
   void host_losses_backward();
   ForwardResult collect_forward();
   std::unique_ptr<rt::Graph> new_graph();
+  RankSync rank_sync() const;
 
   rt::Context& context_;
   ModelArenas& arenas_;
@@ -112,6 +116,7 @@ class VulkanNetwork {
   rt::Buffer xs_, ys_, sides_;  // B×N×4, B×N, B×N×s
   std::vector<std::unique_ptr<Stage>> stages_;
   rt::Buffer nan_flag_, adam_hyper_;  // 1 uint, 6 floats (HostShared)
+  rt::Buffer rank_staging_;           // HostShared, with more than one rank (rank_sync_ops.h)
 
   // Host-step state of the run in progress.
   std::vector<float> virt_, e_gt_;  // B×400×4, B×9

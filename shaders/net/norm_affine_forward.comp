@@ -17,6 +17,9 @@
 // them for the backward kernels, and the running statistics updated as PyTorch does
 // (r ← (1 − m) r + m v, the variance unbiased by M/(M − 1), M = B·L). Otherwise the running
 // statistics are used.
+// RANK_SYNC (with TRAINING, data-parallel training): only the statistics of this rank's shard are
+// written; a host step makes them the global batch's, and batch_norm_rank_finish.comp updates the
+// running statistics and writes the affine map from those.
 // One workgroup per channel g.
 // Bindings:
 //   0 x            B×G×L
@@ -32,6 +35,7 @@
 layout(constant_id = 0) const uint WG = 64;
 layout(constant_id = 3) const uint HAS_IN = 1;
 layout(constant_id = 4) const uint TRAINING = 0;
+layout(constant_id = 5) const uint RANK_SYNC = 0;
 layout(local_size_x_id = 0) in;
 
 layout(set = 0, binding = 0) readonly buffer X { float x[]; };
@@ -103,6 +107,9 @@ void main() {
         bn_mean[G + g] = 0.0;
         bn_var[g] = m.y;
         bn_var[G + g] = 0.0;
+      }
+      if (RANK_SYNC == 1u) return;
+      if (leader) {
         const float count = float(B * pc.len);
         const float unbiased = count > 1.0 ? m.y * count / (count - 1.0) : m.y;
         running_mean[g] = (1.0 - pc.momentum) * running_mean[g] + pc.momentum * m.x;

@@ -52,7 +52,7 @@ TEST(CompareCpu, TwoCpuBackendsAgreeOnEveryQuantity) {
   StepReport report;
   // Step 5: past loss_essential_init_iter, so the geometry term is compared too.
   const ComparisonResult r =
-      compare_training_step(primary, reference, batch, 5, o.loss, o.adam, report);
+      compare_training_step(primary, &reference, batch, 5, o.loss, o.adam, report);
   EXPECT_FALSE(report.skipped);
   EXPECT_GT(report.stages[0].geo, 0);
   // The same code on the same data with the same thread count: identical to the last bit.

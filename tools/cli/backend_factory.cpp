@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <opencv2/core/utility.hpp>
 
+#include "host/parallel/data_parallel_backend.h"
 #include "host/reference/cpu_backend.h"
 #include "layers/vulkan_backend.h"
 #include "runtime/device_info.h"
@@ -17,9 +18,11 @@ namespace {
 
 // Throws rt::DeviceUnavailable (no loader, driver or device; OANET_DEVICE matched nothing).
 std::unique_ptr<ModelBackend> make_vulkan_backend(const ModelConfig& config,
-                                                  layers::Precision precision) {
+                                                  layers::Precision precision,
+                                                  parallel::Communicator* ranks = nullptr) {
   layers::NetworkOptions options;
   options.precision = precision;
+  options.ranks = ranks;
   return std::make_unique<layers::VulkanBackend>(config, options);
 }
 
@@ -100,6 +103,28 @@ BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& con
   } else {
     throw UsageError("--device must be auto, vulkan or cpu, got '" + device.name + "'");
   }
+  return selection;
+}
+
+BackendSelection make_rank_backend(const DeviceChoice& device, const ModelConfig& config,
+                                   parallel::Communicator& ranks) {
+  if (device.name == "cpu")
+    throw UsageError("--device cpu: data-parallel training runs on Vulkan devices; the CPU "
+                     "reference trains as one process (run it without mpirun)");
+  if (device.name != "auto" && device.name != "vulkan")
+    throw UsageError("--device must be auto, vulkan or cpu, got '" + device.name + "'");
+  apply_thread_count(device.threads);
+  const layers::Precision precision = vulkan_precision(device.precision);
+  const char* chosen = std::getenv("OANET_DEVICE");
+  if (!chosen || !*chosen) {  // round-robin: the context reads OANET_DEVICE
+    const std::size_t visible = rt::list_devices().size();  // none: throws DeviceUnavailable
+    if (visible > 0) setenv("OANET_DEVICE", std::to_string(ranks.rank() % visible).c_str(), 1);
+  }
+  BackendSelection selection;
+  selection.backend = std::make_unique<parallel::DataParallelBackend>(
+      make_vulkan_backend(config, precision, &ranks), ranks);
+  selection.note = "rank " + std::to_string(ranks.rank()) + " of " + std::to_string(ranks.size()) +
+                   ": " + vulkan_note(*selection.backend, precision, "data-parallel");
   return selection;
 }
 

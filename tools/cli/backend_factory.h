@@ -8,6 +8,7 @@
 
 #include "host/core/config.h"
 #include "host/core/model_api.h"
+#include "host/parallel/communicator.h"
 #include "layers/precision.h"
 
 namespace oanet::cli {
@@ -47,6 +48,13 @@ struct BackendSelection {
 // there is none, with a note saying why (device.auto_prefers_vulkan: any usable Vulkan device). Anything else, or a precision the device cannot run, is
 // a UsageError. Applies device.threads first.
 BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& config);
+
+// Data-parallel training over |ranks| (more than one; docs/parallel.md): this rank's Vulkan network
+// with its BatchNorm and gradients synchronized, behind a parallel::DataParallelBackend, on the
+// device OANET_DEVICE names or, unset, visible device rank mod count. --device cpu is a
+// UsageError (the CPU reference trains as one process); auto means Vulkan here.
+BackendSelection make_rank_backend(const DeviceChoice& device, const ModelConfig& config,
+                                   parallel::Communicator& ranks);
 
 // The CPU reference (also the --compare-cpu partner of any backend).
 std::unique_ptr<ModelBackend> make_cpu_backend(const ModelConfig& config);

@@ -9,6 +9,7 @@
 #include "tools/cli/args.h"
 #include "tools/cli/backend_factory.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/mpi_ranks.h"
 #include "tools/cli/shared_options.h"
 #include "tools/cli/training_console.h"
 
@@ -26,11 +27,12 @@ struct TextOptions {
   std::vector<std::string> data;
   std::string select = selection_name(kDefaultSelection);
   std::string lr_schedule = lr_decay_name(LrDecay::kConstant);
+  std::string reduction = parallel::reduction_name(parallel::Reduction::kOrdered);
 };
 
 // Every option binds to |options|, |device| or |text|: their initializers are the defaults.
 void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device,
-                     TextOptions& text) {
+                     parallel::RankOptions& rank_options, TextOptions& text) {
   required_path(add_option(app, "data", text.data,
                            "training set in the OANet dump layout, PATH or PATH:WEIGHT; repeat "
                            "it to draw from several files in proportion to their weights"));
@@ -38,6 +40,7 @@ void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device,
   required_path(add_option(app, "out", options.out_dir,
                            "output folder: checkpoints, training_log.csv, training_curves.png"));
   add_device_option(app, device);
+  add_rank_options(app, rank_options, text.reduction);
   add_flag(app, "resume", options.resume,
            "continue the run in --out from checkpoint_last.h5, exactly");
   add_compare_options(app, options);
@@ -90,8 +93,9 @@ int cmd_train(const Args& args) {
   configure_command(app);
   TrainOptions options;
   DeviceChoice device;
+  parallel::RankOptions rank_options;
   TextOptions text;
-  declare_options(app, options, device, text);
+  declare_options(app, options, device, rank_options, text);
   if (!parse_command_line(app, args)) return kExitOk;
   check_options("oanet train", [&] {
     for (const std::string& spec : text.data) options.train_sets.push_back(parse_data_source(spec));
@@ -101,13 +105,21 @@ int cmd_train(const Args& args) {
   options.model.side_channels = options.data.side_channels();
   options.model.use_fundamental = options.data.use_fundamental;  // recorded in the checkpoints
   check_options("oanet train", [&] { options.validate(); });
-  BackendSelection selection = make_backend(device, options.model);
+  rank_options.reduction = parallel::parse_reduction(text.reduction);
+  configure_ranks(rank_options);
+  parallel::Communicator& ranks = world();
+  if (options.batch_size % ranks.size() != 0)
+    throw UsageError(oanet::detail::concat("oanet train: --train_batch_size ", options.batch_size,
+                                    " does not split into ", ranks.size(),
+                                    " equal shards: make it a multiple of the rank count"));
+  BackendSelection selection = ranks.size() > 1 ? make_rank_backend(device, options.model, ranks)
+                                                : make_backend(device, options.model);
   std::printf("training on %s\n", selection.note.c_str());
-  std::unique_ptr<ModelBackend> reference;
-  if (options.compare_every > 0) reference = make_cpu_backend(options.model);
-  Trainer trainer(options, std::move(selection.backend), std::move(reference));
+  std::unique_ptr<ModelBackend> reference;  // rank 0 compares the global step
+  if (options.compare_every > 0 && ranks.root()) reference = make_cpu_backend(options.model);
+  Trainer trainer(options, std::move(selection.backend), std::move(reference), &ranks);
   TrainingSummary summary;
-  return run_training(trainer, summary, resume_command(args, options.resume));
+  return run_training(trainer, summary, resume_command(args, options.resume), ranks.root());
 }
 
 }  // namespace oanet::cli

@@ -12,6 +12,7 @@ enum ExitCode : int {
   kExitBadInput = 3,    // an input file or value was wrong (the message says which), or asked
                         // for more device memory than there is
   kExitNoDevice = 4,    // a Vulkan device was required and none is usable, was lost, or failed
+  kExitRankFailed = 5,  // data-parallel training: another rank died, hung or failed
 };
 
 // A bad command line: exit code kExitUsage, the message on stderr.

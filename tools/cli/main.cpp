@@ -7,9 +7,11 @@
 #include <vector>
 
 #include "host/core/error.h"
+#include "host/parallel/communicator.h"
 #include "runtime/errors.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
+#include "tools/cli/mpi_ranks.h"
 #include "tools/cli/version.h"
 
 namespace {
@@ -44,6 +46,48 @@ void print_usage(std::FILE* out) {
   for (const Command& c : kCommands) std::fprintf(out, "  %-14s %s\n", c.name, c.summary);
 }
 
+// The commands that run as ranks under mpirun (docs/parallel.md); any other would run R times.
+bool runs_as_ranks(const char* command, const oanet::cli::Args& args) {
+  return !std::strcmp(command, "train") ||
+         (!std::strcmp(command, "bench") && !args.empty() && args[0] == "train-parallel");
+}
+
+int run(const Command& c, const oanet::cli::Args& args) {
+  using namespace oanet::cli;
+  try {
+    if (world().size() > 1 && !runs_as_ranks(c.name, args))
+      throw UsageError(std::string("oanet ") + c.name +
+                       " runs as one process; under mpirun only train and bench train-parallel "
+                       "run as ranks");
+    return c.run(args);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return kExitUsage;
+  } catch (const oanet::parallel::RankFailure& e) {
+    std::fprintf(stderr, "oanet %s: error: %s\n", c.name, e.what());
+    return kExitRankFailed;
+  } catch (const oanet::rt::DeviceUnavailable& e) {  // DeviceLost included
+    std::fprintf(stderr, "oanet %s: no usable Vulkan device: %s\n", c.name, e.what());
+    return kExitNoDevice;
+  } catch (const oanet::rt::OutOfDeviceMemory& e) {  // the sizes asked for more than it holds
+    std::fprintf(stderr, "oanet %s: error: out of device memory: %s\n", c.name, e.what());
+    return kExitBadInput;
+  } catch (const oanet::rt::VulkanError& e) {  // the device failed what it was given
+    std::fprintf(stderr, "oanet %s: the Vulkan device failed: %s\n", c.name, e.what());
+    return kExitNoDevice;
+  } catch (const oanet::Error& e) {
+    std::fprintf(stderr, "oanet %s: error: %s\n", c.name, e.what());
+    return kExitBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the user gave that cannot be made or written (under a file, read-only, full).
+    std::fprintf(stderr, "oanet %s: error: %s\n", c.name, e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "oanet %s: internal error: %s\n", c.name, e.what());
+    return kExitFailed;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -60,30 +104,13 @@ int main(int argc, char** argv) {
   for (const Command& c : kCommands) {
     if (std::strcmp(argv[1], c.name) != 0) continue;
     try {
-      return c.run(args);
-    } catch (const UsageError& e) {
-      std::fprintf(stderr, "%s\n", e.what());
-      return kExitUsage;
-    } catch (const oanet::rt::DeviceUnavailable& e) {  // DeviceLost included
-      std::fprintf(stderr, "oanet %s: no usable Vulkan device: %s\n", c.name, e.what());
-      return kExitNoDevice;
-    } catch (const oanet::rt::OutOfDeviceMemory& e) {  // the sizes asked for more than it holds
-      std::fprintf(stderr, "oanet %s: error: out of device memory: %s\n", c.name, e.what());
-      return kExitBadInput;
-    } catch (const oanet::rt::VulkanError& e) {  // the device failed what it was given
-      std::fprintf(stderr, "oanet %s: the Vulkan device failed: %s\n", c.name, e.what());
-      return kExitNoDevice;
+      start_ranks();
     } catch (const oanet::Error& e) {
       std::fprintf(stderr, "oanet %s: error: %s\n", c.name, e.what());
-      return kExitBadInput;
-    } catch (const std::filesystem::filesystem_error& e) {
-      // A path the user gave that cannot be made or written (under a file, read-only, full).
-      std::fprintf(stderr, "oanet %s: error: %s\n", c.name, e.what());
-      return kExitBadInput;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "oanet %s: internal error: %s\n", c.name, e.what());
-      return kExitFailed;
+      return kExitUsage;
     }
+    std::fflush(stdout);
+    return end_ranks(run(c, args));
   }
   std::fprintf(stderr, "oanet: unknown command '%s'\n\n", argv[1]);
   print_usage(stderr);

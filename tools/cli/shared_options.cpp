@@ -76,4 +76,15 @@ void add_device_option(CLI::App& app, DeviceChoice& device) {
       ->check(CLI::Range(0, 1024));
 }
 
+void add_rank_options(CLI::App& app, parallel::RankOptions& options, std::string& reduction) {
+  add_option(app, "reduction", reduction,
+             "how ranks add gradients: ordered (rank order in double, the same bits every run) "
+             "| mpi (MPI_Allreduce, less traffic for many ranks)")
+      ->check(CLI::IsMember({"ordered", "mpi"}));
+  add_option(app, "rank-timeout", options.timeout_seconds,
+             "seconds a rank waits in a collective before naming the ranks that did not come and "
+             "stopping the job (exit 5); must outlast rank 0's validation")
+      ->check(CLI::PositiveNumber);
+}
+
 }  // namespace oanet::cli

@@ -4,6 +4,7 @@
 #pragma once
 #include "host/core/config.h"
 #include "host/data/dataset.h"
+#include "host/parallel/communicator.h"
 #include "host/train/train_options.h"
 #include "tools/cli/backend_factory.h"
 
@@ -41,5 +42,9 @@ void add_compare_options(CLI::App& app, TrainOptions& options);
 // --device auto|vulkan|cpu and --precision fast|exact|float of the commands that run the model
 // (train, eval, demo).
 void add_device_option(CLI::App& app, DeviceChoice& device);
+
+// --reduction ordered|mpi and --rank-timeout of the commands that run as ranks under mpirun
+// (train, bench train-parallel; docs/parallel.md), into |options| and |reduction| (its name).
+void add_rank_options(CLI::App& app, parallel::RankOptions& options, std::string& reduction);
 
 }  // namespace oanet::cli

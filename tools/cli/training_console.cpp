@@ -34,9 +34,14 @@ std::string describe_validation(std::int64_t steps, const ValidationResult& v, d
   return line;
 }
 
-int run_training(Trainer& trainer, TrainingSummary& summary, const std::string& resume_command) {
+int run_training(Trainer& trainer, TrainingSummary& summary, const std::string& resume_command,
+                 bool root) {
   const StopSignals signals;
   trainer.set_stop_request([&] { return signals.received() != 0; });
+  if (!root) {
+    summary = trainer.run();
+    return summary.stopped && signals.received() ? 128 + signals.received() : kExitOk;
+  }
   std::unique_ptr<ProgressBar> bar;
   std::int64_t first = -1;
   trainer.set_observer([&](const TrainingProgress& p) {

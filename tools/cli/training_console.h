@@ -18,6 +18,8 @@ std::string describe_validation(std::int64_t steps, const ValidationResult& v, d
 // kExitFailed after printing why when --compare-cpu exceeded its tolerance. SIGINT or SIGTERM
 // stops it after the current step (tools/cli/stop_signals.h): checkpoint_last.h5 is written, the
 // files and |resume_command| (how to continue) are printed, and it returns 128 + the signal.
-int run_training(Trainer& trainer, TrainingSummary& summary, const std::string& resume_command);
+// Data-parallel ranks other than 0 (|root| false) print nothing.
+int run_training(Trainer& trainer, TrainingSummary& summary, const std::string& resume_command,
+                 bool root = true);
 
 }  // namespace oanet::cli
