@@ -58,6 +58,7 @@ std::string format_eval_table(const EvalReport& rep) {
   std::ostringstream o;
   char line[256];
   o << "Pose estimation on " << rep.data_path << " (" << rep.pairs << " pairs)\n";
+  if (!rep.checkpoint.empty()) o << "Model: " << rep.checkpoint << "\n";
   std::snprintf(line, sizeof line, "%-16s %8s %8s %8s %10s %10s\n", "method", "mAP@5", "mAP@10",
                 "mAP@20", "med.R(°)", "med.t(°)");
   o << line;
@@ -81,7 +82,9 @@ std::string format_eval_table(const EvalReport& rep) {
 
 std::string eval_report_json(const EvalReport& rep) {
   std::ostringstream o;
-  o << "{\n  \"data\": " << json_string(rep.data_path) << ",\n  \"pairs\": " << rep.pairs
+  o << "{\n  \"data\": " << json_string(rep.data_path);
+  if (!rep.checkpoint.empty()) o << ",\n  \"checkpoint\": " << json_string(rep.checkpoint);
+  o << ",\n  \"pairs\": " << rep.pairs
     << ",\n  \"protocol\": {\"ransac_threshold\": 0.001, \"ransac_probability\": 0.999, "
        "\"top_fraction_without_ransac\": 0.1, \"inlier_threshold_episym\": 1e-4},\n"
     << "  \"methods\": [";

@@ -7,10 +7,12 @@
 
 namespace oanet {
 
-// Columns: method, mAP@5°, mAP@10°, mAP@20° (percent), median rotation and translation error
-// (degrees); then precision/recall/F of the network's inlier classification when evaluated.
+// The data set and the checkpoint (when the report names one); columns: method, mAP@5°, mAP@10°,
+// mAP@20° (percent), median rotation and translation error (degrees); then precision/recall/F of
+// the network's inlier classification when evaluated.
 std::string format_eval_table(const EvalReport& report);
 
+// "checkpoint" only when the report names one.
 std::string eval_report_json(const EvalReport& report);
 
 // Writes eval_report_json to |path| atomically (host/core/atomic_file.h); throws oanet::Error

@@ -38,6 +38,7 @@ struct MethodSummary {
 
 struct EvalReport {
   std::string data_path;
+  std::string checkpoint;  // the model evaluated, set by the caller; empty: none named
   std::int64_t pairs = 0;
   std::vector<MethodSummary> methods;  // network methods first (when evaluated), then RANSAC
   bool has_network = false;

@@ -186,6 +186,7 @@ TEST_F(MatchCli, ManyPairsWriteOneReportEachAndEvaluateThoseWithGroundTruth) {
   const nlohmann::json first = read_json(path("out/") + s["pairs"][0]["json"].get<std::string>());
   EXPECT_EQ(first["matches"].size(), first["keypoints0"].size());
   EXPECT_EQ(read_json(path("out/eval_report.json"))["pairs"], 1);
+  EXPECT_EQ(read_json(path("out/eval_report.json"))["checkpoint"], path("model.h5"));
 }
 
 TEST_F(MatchCli, BadImagesAndFilesNameWhatIsWrong) {

@@ -177,7 +177,8 @@ TEST(Evaluator, ReportSummarizesEveryMethodAndWritesJson) {
     const OraclePair p = oracle_pair(0.4, 10 + i);
     ev.add(p.sample, p.prediction);
   }
-  const EvalReport rep = ev.report();
+  EvalReport rep = ev.report();
+  rep.checkpoint = "model \"a\".h5";  // the caller names the model it evaluated
   ASSERT_EQ(rep.methods.size(), 3u);
   EXPECT_EQ(rep.methods[0].name, kMethodNetwork);
   EXPECT_EQ(rep.methods[2].name, kMethodRansac);
@@ -186,8 +187,10 @@ TEST(Evaluator, ReportSummarizesEveryMethodAndWritesJson) {
   const std::string table = format_eval_table(rep);
   EXPECT_NE(table.find("mAP@5"), std::string::npos);
   EXPECT_NE(table.find("100.00"), std::string::npos);
+  EXPECT_NE(table.find("Model: model \"a\".h5\n"), std::string::npos) << table;
   const nlohmann::json json = nlohmann::json::parse(eval_report_json(rep), nullptr, false);
   ASSERT_TRUE(json.is_object()) << eval_report_json(rep);
+  EXPECT_EQ(json.at("checkpoint"), rep.checkpoint);
   ASSERT_EQ(json.at("methods").size(), 3u);
   for (const nlohmann::json& method : json.at("methods"))
     EXPECT_TRUE(method.at("map20").is_number()) << method.dump();
@@ -198,6 +201,7 @@ TEST(Evaluator, ReportSummarizesEveryMethodAndWritesJson) {
   const EvalReport b = baseline.report();
   ASSERT_EQ(b.methods.size(), 1u);
   EXPECT_FALSE(b.has_network);
+  EXPECT_FALSE(nlohmann::json::parse(eval_report_json(b)).contains("checkpoint"));
   baseline.add(oracle_pair(0.4, 11).sample, oracle_pair(0.4, 11).prediction);
   test::expect_error_naming([&] { baseline.report(); }, {"mixes"});
 }

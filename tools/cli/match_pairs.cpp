@@ -122,7 +122,8 @@ int match_pairs(const PairsRun& run, const std::vector<PairEntry>& pairs, MatchM
               static_cast<long long>(pairs.size() - static_cast<std::size_t>(skipped)),
               pairs.size(), static_cast<long long>(skipped), run.out.c_str());
   if (evaluated > 0) {
-    const EvalReport report = evaluator.report();
+    EvalReport report = evaluator.report();
+    report.checkpoint = model.checkpoint;
     std::fputs(format_eval_table(report).c_str(), stdout);
     const std::string eval_path = (fs::path(run.out) / "eval_report.json").string();
     write_eval_report_json(report, eval_path);
