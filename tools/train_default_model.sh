@@ -46,8 +46,10 @@ model=$work/train2/checkpoint_best.h5
 for scene in herzjesu_p8 temple_sparse_ring; do
   "$oanet" eval "$work/$scene.h5" --device cpu --checkpoint "$model" --use_ratio 2 --use_mutual 2 \
     --json "$work/eval_$scene.json" > "$work/eval_$scene.txt"
-  "$oanet" eval "$work/$scene.h5" --json "$work/baseline_$scene.json" > "$work/baseline_$scene.txt"
-  "$oanet" eval "$work/$scene.h5" --use_ratio 1 --json "$work/baseline_ratio_$scene.json" \
+  "$oanet" eval "$work/$scene.h5" --baseline-only --json "$work/baseline_$scene.json" \
+    > "$work/baseline_$scene.txt"
+  "$oanet" eval "$work/$scene.h5" --baseline-only --use_ratio 1 \
+    --json "$work/baseline_ratio_$scene.json" \
     > "$work/baseline_ratio_$scene.txt"
 done
 mkdir -p "$repo/models"

@@ -75,12 +75,14 @@ TEST(EvalPredictions, EssentialModeSavesWhatTheNetworkComputed) { check_saved_pr
 
 TEST(EvalPredictions, FundamentalModeSavesWhatTheNetworkComputed) { check_saved_predictions(true); }
 
-TEST(EvalPredictions, WithoutACheckpointIsAUsageError) {
+TEST(EvalPredictions, WithBaselineOnlyIsAUsageError) {
   Files f;
-  const test::CliResult r =
-      test::run_cli("eval " + f.data.str() + " --save-predictions " + f.predictions.str());
+  const test::CliResult r = test::run_cli("eval " + f.data.str() + " --baseline-only "
+                                          "--save-predictions " + f.predictions.str());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("--save-predictions needs --checkpoint"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--save-predictions needs a model and --baseline-only runs none"),
+            std::string::npos)
+      << r.output;
   EXPECT_FALSE(std::filesystem::exists(f.predictions.str()));
 }
 

@@ -44,16 +44,17 @@ TEST_F(DataCommands, SynthIsReproducibleAndEvalWritesTheBaselineReport) {
   ASSERT_EQ(da.size(), 6);
   for (std::int64_t i = 0; i < 6; ++i) EXPECT_EQ(da.record(i).xs, db.record(i).xs) << i;
 
-  r = run_cli("eval " + a.str() + " --json " + json.str());
+  r = run_cli("eval " + a.str() + " --baseline-only --json " + json.str());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("mAP@5"), std::string::npos) << r.output;
   const nlohmann::json report = read_json(json.str());
   ASSERT_TRUE(report.is_object());
   EXPECT_EQ(report.at("pairs"), 6) << report.dump();
   const nlohmann::json& methods = report.at("methods");
-  ASSERT_EQ(methods.size(), 1u) << report.dump();  // no checkpoint: the baseline alone
+  ASSERT_EQ(methods.size(), 1u) << report.dump();  // --baseline-only: no model
   EXPECT_EQ(methods[0].at("name"), "RANSAC") << report.dump();
   EXPECT_TRUE(methods[0].at("map20").is_number()) << report.dump();
+  EXPECT_FALSE(report.contains("checkpoint")) << report.dump();
   EXPECT_EQ(report.at("per_pair").size(), 6u) << report.dump();
 }
 
@@ -84,7 +85,7 @@ TEST_F(DataCommands, EvalRunsACheckpointThroughTheProtocol) {
   // The model takes no side channel: --use-ratio 2 would feed one.
   r = run_cli("eval " + data.str() + " --checkpoint " + model.str() + " --use-ratio 2");
   EXPECT_EQ(r.exit_code, 3) << r.output;
-  EXPECT_NE(r.output.find("side channels"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("side channel"), std::string::npos) << r.output;
 }
 
 TEST_F(DataCommands, BadInputsGiveExitCode3WithTheFileNamedAndBadUsageExitCode2) {

@@ -115,13 +115,13 @@ TEST_F(FullDisk, TheLastGoodCheckpointSurvivesAndTrainingStopsClearly) {
 TEST_F(FullDisk, SynthAndEvalKeepTheirOldOutputs) {
   const std::string data = disk_.folder() + "/s.h5", json = disk_.folder() + "/r.json";
   ASSERT_EQ(oanet("synth " + data + " --pairs 2 --points 16", log_).exit_code, 0);
-  ASSERT_EQ(oanet("eval " + data + " --json " + json, log_).exit_code, 0);
+  ASSERT_EQ(oanet("eval " + data + " --baseline-only --json " + json, log_).exit_code, 0);
   const auto json_size = std::filesystem::file_size(json);
   disk_.fill(0);
   expect_failed_naming(oanet("synth " + data + " --pairs 40 --points 400", log_), data,
                        "No space left on device");
   EXPECT_EQ(Dataset(data).size(), 2);
-  const CliRun r = oanet("eval " + data + " --json " + json, log_);
+  const CliRun r = oanet("eval " + data + " --baseline-only --json " + json, log_);
   expect_failed_naming(r, json, "No space left on device");
   EXPECT_EQ(r.output.find("wrote"), std::string::npos) << r.output;
   EXPECT_EQ(std::filesystem::file_size(json), json_size);

@@ -1,60 +1,36 @@
-// oanet eval DATA.h5 [--checkpoint CKPT.h5]: the published test protocol — the network without
-// and with RANSAC, and the RANSAC-only baseline on the same pairs — as a table and a JSON report.
+// oanet eval DATA.h5 [--checkpoint CKPT.h5 | --baseline-only]: the published test protocol — the
+// network without and with RANSAC, and the RANSAC-only baseline on the same pairs — as a table and
+// a JSON report. Without --checkpoint the shipped model runs (host/match/default_model.h).
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
 
-#include "host/core/checkpoint.h"
 #include "host/core/error.h"
 #include "host/data/dataset.h"
 #include "host/eval/eval_report.h"
 #include "host/eval/evaluator.h"
 #include "host/eval/prediction_file.h"
+#include "host/match/default_model.h"
+#include "host/match/match_filters.h"
 #include "host/train/validation.h"
 #include "tools/cli/args.h"
-#include "tools/cli/backend_factory.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/match_model.h"
 #include "tools/cli/progress.h"
 #include "tools/cli/shared_options.h"
 
 namespace oanet::cli {
 namespace {
 
-// The data options the model of |checkpoint| needs: its side channels must be the ones the
-// options give, and its mode applies by itself (a checkpoint records use_fundamental), so
-// --use_fundamental only has to agree with it.
-DataOptions options_for_model(const Checkpoint& checkpoint, const std::string& path,
-                              DataOptions filters) {
-  OANET_CHECK(checkpoint.config.side_channels == filters.side_channels(), path,
-              ": the model takes ", checkpoint.config.side_channels,
-              " side channels but --use_ratio ", filters.use_ratio, " --use_mutual ",
-              filters.use_mutual, " give ", filters.side_channels(),
-              ": pass the options the model was trained with");
-  OANET_CHECK(!filters.use_fundamental || checkpoint.config.use_fundamental, path,
-              ": --use_fundamental was given but the model is an essential-mode model "
-              "(/config use_fundamental 0): drop the option");
-  filters.use_fundamental = checkpoint.config.use_fundamental;
-  return filters;
-}
-
-// The model of |checkpoint| on |device| (tools/cli/backend_factory.h).
-std::unique_ptr<ModelBackend> open_backend(const DeviceChoice& device, const std::string& path,
-                                           const Checkpoint& checkpoint) {
-  BackendSelection selection = make_backend(device, checkpoint.config);
-  std::fprintf(stderr, "model %s (step %lld, %s mode) on %s\n", path.c_str(),
-               static_cast<long long>(checkpoint.global_step),
-               checkpoint.config.use_fundamental ? "fundamental" : "essential",
-               selection.note.c_str());
-  selection.backend->set_state(checkpoint.state);
-  return std::move(selection.backend);
-}
-
 // What `oanet eval` is configured by; the initializers are the defaults.
 struct EvalOptions {
   std::string data, checkpoint, json, save_predictions;
+  bool baseline_only = false;
   DeviceChoice device;
-  DataOptions filters;
+  int use_ratio = kFromCheckpoint, use_mutual = kFromCheckpoint;
+  bool use_fundamental = false;
   LossConfig loss;  // obj_geod_th only: the ground-truth inlier threshold
   std::int64_t max_pairs = 0;  // 0: all
 };
@@ -62,16 +38,68 @@ struct EvalOptions {
 void declare_options(CLI::App& app, EvalOptions& o) {
   app.add_option("DATA", o.data, "the .h5 data set")->required();
   add_option(app, "checkpoint", o.checkpoint,
-             "model checkpoint (.h5); empty: RANSAC baseline only");
+             "model checkpoint (.h5); empty: $OANET_MODEL, else the shipped model "
+             "(docs/models.md)");
+  add_flag(app, "baseline-only", o.baseline_only,
+           "run no model: the RANSAC baseline alone (not with --checkpoint or "
+           "--save-predictions)");
   add_device_option(app, o.device);
   add_option(app, "json", o.json, "also write the report as JSON to this path");
   add_option(app, "save-predictions", o.save_predictions,
              "also write every stage's logits and E and the final E/F of each pair to this HDF5 "
-             "file (docs/data.md, 'Predictions'); needs --checkpoint");
-  add_data_options(app, o.filters);
-  add_fundamental_option(app, o.filters.use_fundamental);
+             "file (docs/data.md, 'Predictions')");
+  add_side_channel_options(app, o.use_ratio, o.use_mutual);
+  add_fundamental_option(app, o.use_fundamental);
   add_option(app, "max-pairs", o.max_pairs, "evaluate only the first N pairs (0: all)");
   add_inlier_threshold_option(app, o.loss);
+}
+
+void check_usage(const EvalOptions& o) {
+  if (!o.baseline_only) return;
+  if (!o.checkpoint.empty())
+    throw UsageError("oanet eval: --baseline-only runs no model, --checkpoint names one: drop "
+                     "one of them");
+  if (!o.save_predictions.empty())
+    throw UsageError("oanet eval: --save-predictions needs a model and --baseline-only runs "
+                     "none (the RANSAC baseline predicts nothing): drop one of them");
+}
+
+// --checkpoint, else the shipped model; the error of a missing one also names --baseline-only.
+std::string checkpoint_to_evaluate(const EvalOptions& o) {
+  if (!o.checkpoint.empty()) return resolve_checkpoint(o.checkpoint);
+  try {
+    return resolve_checkpoint(std::nullopt);
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) +
+                "; or pass --checkpoint CKPT.h5, or --baseline-only for the RANSAC baseline "
+                "alone");
+  }
+}
+
+// The model to evaluate with the side channels it needs (match_filters: from its training unless
+// given); its mode applies by itself (a checkpoint records use_fundamental), so --use_fundamental
+// only has to agree with it.
+MatchModel open_model(const EvalOptions& o) {
+  MatchModel model = open_match_model(checkpoint_to_evaluate(o), o.device, o.use_ratio,
+                                      o.use_mutual);
+  const bool fundamental = model.backend->config().use_fundamental;
+  OANET_CHECK(!o.use_fundamental || fundamental, model.checkpoint,
+              ": --use_fundamental was given but the model is an essential-mode model "
+              "(/config use_fundamental 0): drop the option");
+  model.filters.use_fundamental = fundamental;
+  std::fprintf(stderr, "model %s (step %lld, %s mode) on %s\n", model.checkpoint.c_str(),
+               static_cast<long long>(model.step), fundamental ? "fundamental" : "essential",
+               model.device.c_str());
+  return model;
+}
+
+// The data options of the baseline alone: as given, side channels unused.
+DataOptions baseline_filters(const EvalOptions& o) {
+  DataOptions filters;
+  filters.use_ratio = o.use_ratio == kFromCheckpoint ? 0 : o.use_ratio;
+  filters.use_mutual = o.use_mutual == kFromCheckpoint ? 0 : o.use_mutual;
+  filters.use_fundamental = o.use_fundamental;
+  return filters;
 }
 
 }  // namespace
@@ -80,38 +108,33 @@ int cmd_eval(const Args& args) {
   CLI::App app("Evaluate on DATA (published OANet HDF5 layout) with the published protocol: "
                "without RANSAC (network E, top 10% by logit, recoverPose), with RANSAC (logit >= "
                "0, findEssentialMat threshold 0.001, prob 0.999) and the RANSAC-only baseline; "
-               "mAP@5/10/20 and precision/recall/F. Without --checkpoint only the baseline runs.",
+               "mAP@5/10/20 and precision/recall/F. Without --checkpoint: $OANET_MODEL, else the "
+               "shipped model; --baseline-only runs the baseline alone.",
                "oanet eval");
   configure_command(app);
   EvalOptions o;
   declare_options(app, o);
   if (!parse_command_line(app, args)) return kExitOk;
-  if (!o.save_predictions.empty() && o.checkpoint.empty())
-    throw UsageError("oanet eval: --save-predictions needs --checkpoint (the RANSAC baseline "
-                     "predicts nothing)");
-  std::unique_ptr<ModelBackend> backend;
-  DataOptions filters = o.filters;
-  if (!o.checkpoint.empty()) {
-    const Checkpoint checkpoint = load_checkpoint(o.checkpoint);
-    filters = options_for_model(checkpoint, o.checkpoint, o.filters);
-    backend = open_backend(o.device, o.checkpoint, checkpoint);
-  }
-  const Dataset data(o.data, filters);
+  check_usage(o);
+  std::optional<MatchModel> model;
+  if (!o.baseline_only) model.emplace(open_model(o));
+  const Dataset data(o.data, model ? model->filters : baseline_filters(o));
   const std::int64_t n =
       o.max_pairs > 0 ? std::min<std::int64_t>(o.max_pairs, data.size()) : data.size();
 
   std::optional<PredictionWriter> writer;
   if (!o.save_predictions.empty())
     writer.emplace(o.save_predictions,
-                   PredictionFileInfo{data.path(), o.checkpoint, filters.use_fundamental,
-                                      backend->config().stages()});
+                   PredictionFileInfo{data.path(), model->checkpoint,
+                                      model->filters.use_fundamental,
+                                      model->backend->config().stages()});
   Evaluator evaluator(data.path(), o.loss.obj_geod_th);
   ProgressBar bar("eval", n, "pairs");
   for (std::int64_t i = 0; i < n; ++i) {
     const Sample sample = data.pair(i);
-    if (backend) {
+    if (model) {
       try {
-        const ForwardResult result = backend->forward(single_pair_batch(sample), false);
+        const ForwardResult result = model->backend->forward(single_pair_batch(sample), false);
         if (writer) writer->append(make_saved_prediction(sample, result));
         evaluator.add(sample, last_stage_prediction(result));
       } catch (const ShapeTooLarge& e) {
@@ -124,9 +147,10 @@ int cmd_eval(const Args& args) {
   }
   bar.finish();
   if (writer) writer->commit();
-  const EvalReport report = evaluator.report();
+  EvalReport report = evaluator.report();
+  if (model) report.checkpoint = model->checkpoint;
   std::fputs(format_eval_table(report).c_str(), stdout);
-  if (!backend) std::puts("(RANSAC baseline only: pass --checkpoint to evaluate a model)");
+  if (!model) std::puts("(RANSAC baseline only: --baseline-only)");
   if (!o.json.empty()) {
     write_eval_report_json(report, o.json);
     std::printf("wrote %s\n", o.json.c_str());

@@ -48,10 +48,7 @@ void declare_options(CLI::App& app, MatchOptions& o) {
       ->check(at_least(8));
   add_option(app, "max-size", o.settings.sift.max_size, "downscale images to this longer side for "
              "SIFT (0: full size); outputs stay in original pixels")->check(at_least(0));
-  add_option(app, "use_ratio", o.use_ratio, "0: ignore, 1: keep ratio < 0.8, 2: side channel; "
-             "-1: what the checkpoint was trained with");
-  add_option(app, "use_mutual", o.use_mutual, "0: ignore, 1: keep mutual matches, 2: side "
-             "channel; -1: what the checkpoint was trained with");
+  add_side_channel_options(app, o.use_ratio, o.use_mutual);
   add_device_option(app, o.device);
   add_flag(app, "ransac", o.settings.ransac, "E by RANSAC on the network's inliers (logit >= 0) "
            "instead of the network's E");

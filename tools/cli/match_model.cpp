@@ -11,6 +11,7 @@ MatchModel open_match_model(const std::optional<std::string>& checkpoint,
   MatchModel m;
   m.checkpoint = resolve_checkpoint(checkpoint);
   const Checkpoint loaded = load_checkpoint(m.checkpoint);
+  m.step = loaded.global_step;
   m.filters = match_filters(loaded, use_ratio, use_mutual, m.checkpoint);
   BackendSelection selection = make_backend(device, loaded.config);
   selection.backend->set_state(loaded.state);

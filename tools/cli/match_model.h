@@ -1,6 +1,8 @@
-// The model `oanet match` runs: the checkpoint resolve_checkpoint picks, on --device with
-// --precision (tools/cli/backend_factory.h), with the use_ratio/use_mutual its config needs.
+// The model `oanet match` and `oanet eval` run: the checkpoint resolve_checkpoint picks, on
+// --device with --precision (tools/cli/backend_factory.h), with the use_ratio/use_mutual its
+// config needs.
 #pragma once
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,6 +15,7 @@ namespace oanet::cli {
 
 struct MatchModel {
   std::string checkpoint;  // the path it was loaded from
+  std::int64_t step = 0;   // its global_step
   std::unique_ptr<ModelBackend> backend;
   std::string device;   // what runs it (backend_factory's note)
   DataOptions filters;  // what the model's side channels need

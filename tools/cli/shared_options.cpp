@@ -42,6 +42,13 @@ void add_data_options(CLI::App& app, DataOptions& data) {
              "0: ignore, 1: keep mutual matches, 2: side channel");
 }
 
+void add_side_channel_options(CLI::App& app, int& use_ratio, int& use_mutual) {
+  add_option(app, "use_ratio", use_ratio, "0: ignore, 1: keep ratio < 0.8, 2: side channel; -1: "
+             "what the checkpoint was trained with (0 without a model)");
+  add_option(app, "use_mutual", use_mutual, "0: ignore, 1: keep mutual matches, 2: side channel; "
+             "-1: what the checkpoint was trained with (0 without a model)");
+}
+
 void add_fundamental_option(CLI::App& app, bool& use_fundamental) {
   add_flag(app, "use_fundamental", use_fundamental,
            "fundamental mode: points Hartley-normalised per image from pixels (K from the dump's "

@@ -24,8 +24,13 @@ void add_loss_options(CLI::App& app, LossConfig& loss);
 void add_inlier_threshold_option(CLI::App& app, LossConfig& loss);
 
 // --use_ratio, --use_mutual: what the data sets' ratio and mutual side information is used for
-// (train, eval).
+// (train).
 void add_data_options(CLI::App& app, DataOptions& data);
+
+// --use_ratio, --use_mutual of the commands that run a checkpoint (match, eval): as add_data_options,
+// or kFromCheckpoint (-1, the default: what the checkpoint was trained with; host/match/
+// match_filters.h).
+void add_side_channel_options(CLI::App& app, int& use_ratio, int& use_mutual);
 
 // --use_fundamental: the fundamental mode (points Hartley-normalised per image from pixels, the
 // network's E a fundamental matrix; host/geometry/fundamental.h) (train, eval, match).
