@@ -144,22 +144,23 @@ double ComparisonResult::checked_error() const {
   return worst(worst(losses, logits), worst(gradients_median, weights));
 }
 
-ComparisonResult compare_training_step(ModelBackend& primary, ModelBackend& reference,
+ComparisonResult compare_training_step(ModelBackend& primary, ModelBackend* reference_backend,
                                        const Batch& batch, std::int64_t step,
                                        const LossConfig& loss, const AdamConfig& adam,
                                        StepReport& primary_report) {
   const ModelState<float> start = primary.state();
   const AdamState adam_start = primary.adam_state();
+  // Training-mode logits; the forward updates running statistics, so the state is reset after.
+  const ForwardResult forward_primary = primary.forward(batch, /*training=*/true);
+  primary.set_state(start);
+  primary_report = primary.train_step(batch, step, loss, adam);
+  if (!reference_backend) return {};
+
+  ModelBackend& reference = *reference_backend;
   reference.set_state(start);
   reference.set_adam_state(adam_start);
-
-  // Training-mode logits; the forward updates running statistics, so both are reset afterwards.
-  const ForwardResult forward_primary = primary.forward(batch, /*training=*/true);
   const ForwardResult forward_reference = reference.forward(batch, /*training=*/true);
-  primary.set_state(start);
   reference.set_state(start);
-
-  primary_report = primary.train_step(batch, step, loss, adam);
   const StepReport reference_report = reference.train_step(batch, step, loss, adam);
   if (primary_report.skipped != reference_report.skipped)
     throw ComparisonFailure(detail::concat(

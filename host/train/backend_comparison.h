@@ -57,8 +57,9 @@ class ComparisonFailure : public Error {
 // come from a forward of each backend whose effect on the running statistics is undone, so the
 // trajectory of |primary| is the same as without the comparison. |primary_report| receives the
 // primary's StepReport. Throws ComparisonFailure when one backend skipped the step and the other
-// did not.
-ComparisonResult compare_training_step(ModelBackend& primary, ModelBackend& reference,
+// did not. A null |reference| runs only the primary's part and returns an empty result: a
+// data-parallel rank other than 0, whose collectives must follow rank 0's in the same order.
+ComparisonResult compare_training_step(ModelBackend& primary, ModelBackend* reference,
                                        const Batch& batch, std::int64_t step,
                                        const LossConfig& loss, const AdamConfig& adam,
                                        StepReport& primary_report);

@@ -8,6 +8,7 @@
 #include "host/core/checkpoint.h"
 #include "host/core/error.h"
 #include "host/data/batching.h"
+#include "host/parallel/rank_faults.h"
 #include "host/train/parameter_init.h"
 #include "host/train/training_checkpoint.h"
 #include "host/train/training_plot.h"
@@ -81,16 +82,20 @@ std::string best_checkpoint_path(const std::string& out_dir) {
 }
 
 Trainer::Trainer(TrainOptions options, std::unique_ptr<ModelBackend> backend,
-                 std::unique_ptr<ModelBackend> reference)
+                 std::unique_ptr<ModelBackend> reference, parallel::Communicator* ranks)
     : options_(std::move(options)),
       backend_(std::move(backend)),
       reference_(std::move(reference)),
+      ranks_(ranks ? *ranks : single_rank_),
       train_sets_(open_train_sets(options_)),
       val_data_(options_.val_path, options_.data),
       sampler_(sizes_of(train_sets_), weights_of(options_.train_sets), options_.seed) {
   OANET_CHECK(backend_, "no backend to train on");
-  OANET_CHECK(options_.compare_every == 0 || reference_,
+  OANET_CHECK(options_.compare_every == 0 || reference_ || !ranks_.root(),
               "--compare-cpu needs a CPU reference backend");
+  OANET_CHECK(options_.batch_size % ranks_.size() == 0, "--train_batch_size ",
+              options_.batch_size, " does not split into ", ranks_.size(),
+              " equal shards: make it a multiple of the rank count");
   OANET_CHECK(val_data_.size() > 0, "the validation set ", options_.val_path, " has no pairs");
   for (const Dataset& set : train_sets_)
     OANET_CHECK(set.side_channels() == options_.model.side_channels,
@@ -178,7 +183,8 @@ StepReport Trainer::train_on(const Batch& batch) {
   const bool compare = options_.compare_every > 0 && step_ % options_.compare_every == 0;
   if (compare) {
     const ComparisonResult result =
-        compare_training_step(*backend_, *reference_, batch, step_, options_.loss, adam, report);
+        compare_training_step(*backend_, reference_.get(), batch, step_, options_.loss, adam, report);
+    if (!ranks_.root()) return finish_step(report);
     if (compare_log_) compare_log_->append(result, options_.compare_tolerance);
     if (!(result.checked_error() <= options_.compare_tolerance))
       throw ComparisonFailure(describe_comparison(result, backend_->name(), reference_->name()) +
@@ -188,16 +194,23 @@ StepReport Trainer::train_on(const Batch& batch) {
   } else {
     report = backend_->train_step(batch, step_, options_.loss, adam);
   }
+  return finish_step(report);
+}
+
+StepReport Trainer::finish_step(const StepReport& report) {
   if (report.skipped) ++skipped_;
   ++step_;
   return report;
 }
 
 TrainingSummary Trainer::run() {
-  std::error_code folder_error;
-  std::filesystem::create_directories(options_.out_dir, folder_error);
-  OANET_CHECK(!folder_error, "cannot create the output folder '", options_.out_dir,
-              "' (--out): ", folder_error.message());
+  const bool root = ranks_.root();
+  if (root) {
+    std::error_code folder_error;
+    std::filesystem::create_directories(options_.out_dir, folder_error);
+    OANET_CHECK(!folder_error, "cannot create the output folder '", options_.out_dir,
+                "' (--out): ", folder_error.message());
+  }
   if (options_.resume)
     resume_from_checkpoint();
   else
@@ -210,16 +223,21 @@ TrainingSummary Trainer::run() {
   summary.log_path = in_dir(options_.out_dir, "training_log.csv");
   summary.plot_path = in_dir(options_.out_dir, "training_curves.png");
   const std::int64_t resume_step = options_.resume ? step_ : -1;
-  TrainingLog log(summary.log_path, options_.model.stages(), resume_step);
-  if (options_.compare_every > 0) {
+  std::optional<TrainingLog> log;  // rank 0's
+  if (root) log.emplace(summary.log_path, options_.model.stages(), resume_step);
+  if (root && options_.compare_every > 0) {
     summary.compare_path = in_dir(options_.out_dir, "compare_cpu.csv");
     compare_log_.emplace(summary.compare_path, resume_step);
   }
 
   const Clock::time_point run_start = Clock::now();
-  const auto stop = [&] { return stop_requested_ && stop_requested_(); };
+  // Every rank takes the same decision (one collective a step when there are several).
+  const auto stop = [&] {
+    return parallel::any_rank(ranks_, stop_requested_ && stop_requested_(), "stop request");
+  };
   bool saved = false;  // checkpoint_last.h5 holds the current step
   while (step_ < options_.iterations && !stop()) {
+    parallel::inject_rank_fault(ranks_, step_);
     const Batch batch = next_batch();
     const Clock::time_point step_start = Clock::now();
     StepReport report;
@@ -230,6 +248,9 @@ TrainingSummary Trainer::run() {
                                 " (cropped to N = ", batch.points, ")"));
     }
     const double step_seconds = seconds_since(step_start);
+    ++summary.steps_run;
+    saved = due(step_, options_.save_interval, options_.iterations);
+    if (!root) continue;
 
     LogRow row;
     row.step = step_ - 1;
@@ -251,11 +272,10 @@ TrainingSummary Trainer::run() {
         write_checkpoint(summary.best_checkpoint);
       }
     }
-    log.append(row);
-    saved = due(step_, options_.save_interval, options_.iterations);
+    log->append(row);
     if (saved) {
       write_checkpoint(summary.last_checkpoint);
-      write_training_plot(log.rows(), summary.plot_path);
+      write_training_plot(log->rows(), summary.plot_path);
       progress.checkpoint_saved = true;
     }
 
@@ -270,15 +290,14 @@ TrainingSummary Trainer::run() {
       progress.comparison = last_comparison_;
       observer_(progress);
     }
-    ++summary.steps_run;
   }
   compare_log_.reset();
   summary.stopped = step_ < options_.iterations;
-  if (summary.stopped && !saved) {
+  if (root && summary.stopped && !saved) {
     write_checkpoint(summary.last_checkpoint);
-    write_training_plot(log.rows(), summary.plot_path);
+    write_training_plot(log->rows(), summary.plot_path);
   }
-  if (summary.steps_run == 0) write_training_plot(log.rows(), summary.plot_path);
+  if (root && summary.steps_run == 0) write_training_plot(log->rows(), summary.plot_path);
   summary.seconds = seconds_since(run_start);
   summary.skipped = skipped_;
   summary.best_score = best_score_;

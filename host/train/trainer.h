@@ -24,6 +24,7 @@
 #include "host/core/model_api.h"
 #include "host/data/dataset.h"
 #include "host/data/data_mixture.h"
+#include "host/parallel/communicator.h"
 #include "host/train/backend_comparison.h"
 #include "host/train/compare_log.h"
 #include "host/train/train_options.h"
@@ -60,9 +61,12 @@ struct TrainingSummary {
 class Trainer {
  public:
   // |reference| (may be null) is the CPU backend for --compare-cpu; it must be given when
-  // options.compare_every > 0. Validates |options| and opens both data sets.
+  // options.compare_every > 0, on rank 0 only. Validates |options| and opens both data sets.
+  // Data-parallel training (docs/parallel.md): |ranks| are the ranks |backend| trains with
+  // (a parallel::DataParallelBackend); rank 0 alone validates and writes the output folder, and
+  // a stop request on any rank stops every rank after the same step.
   Trainer(TrainOptions options, std::unique_ptr<ModelBackend> backend,
-          std::unique_ptr<ModelBackend> reference);
+          std::unique_ptr<ModelBackend> reference, parallel::Communicator* ranks = nullptr);
 
   void set_observer(std::function<void(const TrainingProgress&)> observer);
   // Asked between steps (SIGINT/SIGTERM in `oanet train`): when it returns true, run() writes
@@ -89,10 +93,13 @@ class Trainer {
   void write_checkpoint(const std::string& path) const;
   Batch next_batch();
   ValidationResult validate();
+  StepReport finish_step(const StepReport& report);  // counts the step (and a skip)
 
   TrainOptions options_;
   std::unique_ptr<ModelBackend> backend_;
   std::unique_ptr<ModelBackend> reference_;
+  parallel::SingleRank single_rank_;
+  parallel::Communicator& ranks_;
   std::function<void(const TrainingProgress&)> observer_;
   std::function<bool()> stop_requested_;
   std::vector<Dataset> train_sets_;
