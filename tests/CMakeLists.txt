@@ -45,6 +45,15 @@ oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
 oanet_test_suite(layers    LABEL vulkan LIBS oanet_layers oanet_reference)
 oanet_test_suite(cli       LABEL cpu    LIBS oanet_cli nlohmann_json::nlohmann_json)
 oanet_test_suite(train     LABEL cpu    LIBS oanet_train oanet_layers nlohmann_json::nlohmann_json)  # Vulkan tests skip without a device; eval JSON parsed
+# Data-parallel training: unit tests, and mpirun-launched oanet train on lavapipe (skipped in a build
+# without MPI).
+oanet_test_suite(parallel  LABEL vulkan LIBS oanet_parallel oanet_data)
+if(TARGET test_parallel)
+  add_dependencies(test_parallel oanet)
+  if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+    target_compile_definitions(test_parallel PRIVATE OANET_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
+endif()
 # oanet::Matcher through the shared library, and the installed package built against by
 # examples/ (the install test runs cmake --install on this build tree).
 oanet_test_suite(api       LABEL cpu    LIBS oanet_api oanet_train)

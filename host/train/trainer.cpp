@@ -246,6 +246,8 @@ TrainingSummary Trainer::run() {
     } catch (const ShapeTooLarge& e) {
       throw e.in(detail::concat("the batch of ", describe_pairs(batch_pairs_, options_.train_sets),
                                 " (cropped to N = ", batch.points, ")"));
+    } catch (const parallel::RankFailure& e) {
+      throw parallel::RankFailure(detail::concat("step ", step_, ": ", e.what()));
     }
     const double step_seconds = seconds_since(step_start);
     ++summary.steps_run;

@@ -22,6 +22,10 @@ CliResult run(const std::string& command) {
 
 }  // namespace
 
+CliResult run_shell(const std::string& command) { return run(command); }
+
+std::string cli_path() { return OANET_CLI_PATH; }
+
 CliResult run_cli(const std::string& arguments) {
   return run(std::string(OANET_CLI_PATH) + " " + arguments + " 2>&1");
 }

@@ -16,6 +16,12 @@ CliResult run_cli(const std::string& arguments);
 // the test's stderr.
 CliResult run_cli_stdout(const std::string& arguments);
 
+// Any shell command line (e.g. `mpirun … oanet …`), with stderr left as the caller redirects it.
+CliResult run_shell(const std::string& command);
+
+// The path of the build's `oanet`.
+std::string cli_path();
+
 // run_cli with shell variable assignments in front (|environment|: "NAME=value …", may be empty).
 CliResult run_cli_with_env(const std::string& environment, const std::string& arguments);
 
