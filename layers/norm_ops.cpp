@@ -62,7 +62,7 @@ void record_rank_finish(const Recorder& rec, const NormChain& chain, const Featu
        in ? rt::reads(stats.in_var) : rec.unused(),
        affine ? rt::reads(chain.bn.gamma) : rec.unused(),
        affine ? rt::reads(chain.bn.beta) : rec.unused(),
-       affine ? rt::writes(stats.affine) : rec.unused()},
+       rt::writes(stats.affine)},  // declared written even where !affine: never the placeholder
       Push{x.batch, x.channels, static_cast<float>(count), float(kInstanceNormEpsilon),
            float(kBatchNormEpsilon), kBatchNormMomentum},
       {(x.channels + wg - 1) / wg, 1, 1}, "batch_norm_rank_finish");

@@ -47,7 +47,7 @@ oanet_test_suite(cli       LABEL cpu    LIBS oanet_cli nlohmann_json::nlohmann_j
 oanet_test_suite(train     LABEL cpu    LIBS oanet_train oanet_layers nlohmann_json::nlohmann_json)  # Vulkan tests skip without a device; eval JSON parsed
 # Data-parallel training: unit tests, and mpirun-launched oanet train on lavapipe (skipped in a build
 # without MPI).
-oanet_test_suite(parallel  LABEL vulkan LIBS oanet_parallel oanet_data)
+oanet_test_suite(parallel  LABEL vulkan LIBS oanet_parallel oanet_data nlohmann_json::nlohmann_json)
 if(TARGET test_parallel)
   add_dependencies(test_parallel oanet)
   if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)

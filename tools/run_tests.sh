@@ -4,7 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup_debian.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOANET_WERROR=ON
+# OANET_MPI=ON: the data-parallel tests (tests/parallel, mpirun on lavapipe) must run, not skip.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DOANET_WERROR=ON -DOANET_MPI=ON
 cmake --build build -j"$(nproc)"
 # The Vulkan side of the run, for the log: shader compiler, driver, validation layer, device limits.
 echo "glslangValidator: $(glslangValidator --version 2>/dev/null | head -n1)"

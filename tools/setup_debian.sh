@@ -9,6 +9,7 @@ packages=(
   libvulkan-dev vulkan-tools vulkan-validationlayers glslang-tools
   libeigen3-dev libopencv-dev libhdf5-dev hdf5-tools
   googletest libgtest-dev libcli11-dev nlohmann-json3-dev
+  libopenmpi-dev openmpi-bin
 )
 [ "${OANET_SKIP_MESA:-0}" = 1 ] || packages+=(mesa-vulkan-drivers)
 missing=()

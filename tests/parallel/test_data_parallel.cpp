@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "host/core/checkpoint.h"
 #include "host/data/synthetic_pairs.h"
 #include "tests/support/cli_run.h"
@@ -76,7 +78,13 @@ class DataParallel : public ::testing::Test {
                (d / "val.h5").string() + " --out " + (d / out).string() +
                " --net_channels 16 --clusters 8 --net_depth 4 --train_batch_size 4"
                " --val_intv 100 --device vulkan --threads 1 " + extra + " 2>&1";
-    return test::run_shell(command);
+    return checked(test::run_shell(command));
+  }
+
+  // Under ctest the ranks run with OANET_VALIDATION=1, which echoes every message: none may come.
+  static CliResult checked(CliResult r) {
+    EXPECT_EQ(r.output.find("vulkan validation"), std::string::npos) << r.output;
+    return r;
   }
 
   // The step, the losses, precision and recall of every row of training_log.csv. Not the logged
@@ -243,6 +251,33 @@ TEST_F(DataParallel, TheCpuReferenceDoesNotRunAsRanks) {
   const CliResult r = train(2, "cpu", " --train_iter 1 --device cpu");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("runs on Vulkan devices"), std::string::npos) << r.output;
+}
+
+// The benchmark's figures: one rank has no collective; two have the expected count: per step one
+// exchange per training-mode BatchNorm forward and one per backward, the gradient and the report.
+TEST_F(DataParallel, BenchTrainParallelReportsTheCollectivesOfAStep) {
+  const std::string bench = test::cli_path() +
+                            " bench train-parallel --batch 2 --points 200 --net_channels 16"
+                            " --clusters 8 --net_depth 4 --steps 1 --json";
+  const CliResult one = checked(test::run_shell(bench));
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const nlohmann::json single = nlohmann::json::parse(one.output);
+  EXPECT_EQ(single["ranks"], 1);
+  EXPECT_EQ(single["collectives_per_step"], 0);
+#ifdef OANET_MPIEXEC
+  const CliResult two = checked(test::run_shell(std::string(OANET_MPIEXEC) +
+                                                " --allow-run-as-root --oversubscribe -np 2 " +
+                                                bench));
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  const nlohmann::json pair = nlohmann::json::parse(two.output);
+  EXPECT_EQ(pair["ranks"], 2);
+  const int norms = static_cast<int>(pair["collectives_per_step"]) - 2;
+  EXPECT_GT(norms, 0);
+  EXPECT_EQ(norms % 2, 0) << "a forward and a backward exchange per BatchNorm";
+  EXPECT_GT(pair["collective_share"], 0.0);
+  EXPECT_LT(pair["collective_share"], 1.0);
+  EXPECT_GT(pair["pairs_per_s"], 0.0);
+#endif
 }
 
 TEST_F(DataParallel, CommandsThatAreNotRanksRefuseMpirun) {

@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "host/core/config.h"
+#include "host/parallel/communicator.h"
+#include "tools/cli/backend_factory.h"
+
 namespace CLI {
 class App;
 }
@@ -37,5 +41,20 @@ struct BenchModelOptions {
 // `bench model`, its options bound to |options| (bench_model.cpp).
 CLI::App* add_bench_model_command(CLI::App& bench, BenchModelOptions& options);
 int run_bench_model(const BenchModelOptions& options);
+
+struct BenchTrainParallelOptions {
+  std::int64_t batch = 8;  // global
+  std::int64_t points = 2000;
+  int steps = 3;
+  DeviceChoice device;
+  parallel::RankOptions ranks;
+  std::string reduction = "ordered";
+  ModelConfig model;  // published defaults
+  bool json = false;
+};
+
+// `bench train-parallel`, its options bound to |options| (bench_train_parallel.cpp).
+CLI::App* add_bench_train_parallel_command(CLI::App& bench, BenchTrainParallelOptions& options);
+int run_bench_train_parallel(BenchTrainParallelOptions options);
 
 }  // namespace oanet::cli

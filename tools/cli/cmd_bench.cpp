@@ -1,4 +1,4 @@
-// `oanet bench matmul|model [options]`: the benchmarks (tools/cli/bench.h) as subcommands.
+// `oanet bench matmul|model|train-parallel [options]`: the benchmarks (tools/cli/bench.h) as subcommands.
 #include "tools/cli/args.h"
 #include "tools/cli/bench.h"
 
@@ -12,10 +12,13 @@ int cmd_bench(const Args& args) {
   app.require_subcommand(1);
   BenchMatmulOptions matmul;
   BenchModelOptions model;
+  BenchTrainParallelOptions parallel;
   const CLI::App* matmul_command = add_bench_matmul_command(app, matmul);
-  add_bench_model_command(app, model);
+  const CLI::App* model_command = add_bench_model_command(app, model);
+  add_bench_train_parallel_command(app, parallel);
   if (!parse_command_line(app, args)) return kExitOk;
-  return matmul_command->parsed() ? run_bench_matmul(matmul) : run_bench_model(model);
+  if (matmul_command->parsed()) return run_bench_matmul(matmul);
+  return model_command->parsed() ? run_bench_model(model) : run_bench_train_parallel(parallel);
 }
 
 }  // namespace oanet::cli
