@@ -224,10 +224,10 @@ TEST_F(DataParallel, CompareCpuChecksTheGlobalStep) {
 }
 
 TEST_F(DataParallel, AHungRankIsNamedAndEveryRankStopsWithExitFive) {
-  const CliResult r = train(2, "hung", " --train_iter 6 --save_intv 2 --rank-timeout 3",
+  const CliResult r = train(2, "hung", " --train_iter 6 --save_intv 2 --rank-timeout 8",
                             "OANET_RANK_FAULT=hang@3:1 timeout 120");
   EXPECT_EQ(r.exit_code, 5) << r.output;
-  EXPECT_NE(r.output.find("no answer from rank 1 within 3 s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no answer from rank 1 within 8 s"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("step 3"), std::string::npos) << r.output;
   EXPECT_EQ(last("hung").global_step, 2);  // the last checkpoint before the hang loads
 }
