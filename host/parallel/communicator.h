@@ -17,7 +17,8 @@ namespace oanet::parallel {
 enum class Reduction {
   kOrdered,  // every rank receives every rank's values and adds them in rank order, in double:
              // the same bits on every rank and in every run with the same rank count
-  kMpi,      // MPI_Allreduce's own algorithm, in float: less traffic for many ranks, order unspecified
+  kMpi,      // MPI_Allreduce's own algorithm, in float: less traffic for many ranks, in an
+             // order MPI chooses
 };
 
 std::string reduction_name(Reduction reduction);

@@ -182,8 +182,8 @@ StepReport Trainer::train_on(const Batch& batch) {
   adam.lr = options_.lr.rate(options_.adam.lr, step_, options_.iterations);
   const bool compare = options_.compare_every > 0 && step_ % options_.compare_every == 0;
   if (compare) {
-    const ComparisonResult result =
-        compare_training_step(*backend_, reference_.get(), batch, step_, options_.loss, adam, report);
+    const ComparisonResult result = compare_training_step(*backend_, reference_.get(), batch,
+                                                          step_, options_.loss, adam, report);
     if (!ranks_.root()) return finish_step(report);
     if (compare_log_) compare_log_->append(result, options_.compare_tolerance);
     if (!(result.checked_error() <= options_.compare_tolerance))
