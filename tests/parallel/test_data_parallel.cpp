@@ -2,6 +2,7 @@
 // against one rank on the same global batch, resume across rank counts, a hung and a killed rank.
 // Skipped where the build has no MPI or mpirun is missing (tools/setup_debian.sh installs it).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -39,7 +40,9 @@ Tolerances tolerances(const std::string& precision) {
 class DataParallel : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::temp_directory_path() / "oanet_data_parallel");
+    // Per process: ctest runs each test in its own process, several at once.
+    dir_ = new fs::path(fs::temp_directory_path() /
+                        ("oanet_data_parallel_" + std::to_string(getpid())));
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
     SynthOptions o;
