@@ -12,11 +12,13 @@
 
 #include <cstring>
 #include <limits>
+#include <span>
 
 #include "host/reference/batch_norm.h"
 #include "host/reference/instance_norm.h"
 #include "host/reference/pointwise.h"
 #include "layers/norm_ops.h"
+#include "layers/rank_sync_ops.h"
 #include "tests/layers/gpu_test_support.h"
 
 namespace oanet::test {
@@ -151,6 +153,108 @@ TEST_P(NormKernels, ForwardBackwardMatchReference) {
     EXPECT_LE(relative_error(host(dg_d), dgamma), 1e-4);
     EXPECT_LE(relative_error(host(db_d), dbeta), 1e-4);
     EXPECT_LE(relative_error(host(dx_d), d), 1e-4);
+  }
+}
+
+// R ranks that all hold this rank's shard: the global batch is R copies of it, so the CPU
+// reference on that batch is what the synchronized chain must compute, including the running
+// update with the global count. The collectives of real ranks run under mpirun in
+// tests/parallel; this communicator gives every rank's values as the ordered exchange does.
+class ReplicatedRanks final : public parallel::Communicator {
+ public:
+  explicit ReplicatedRanks(int ranks) : ranks_(ranks) {}
+  int rank() const override { return 0; }
+  int size() const override { return ranks_; }
+  std::vector<double> allgather(std::span<const double> mine, std::string_view) override {
+    std::vector<double> all;
+    for (int r = 0; r < ranks_; ++r) all.insert(all.end(), mine.begin(), mine.end());
+    return all;
+  }
+  void sum(std::span<float> values, double scale, std::string_view) override {
+    for (float& v : values) v = static_cast<float>(scale * ranks_ * double(v));
+  }
+  parallel::CollectiveStats stats() const override { return {}; }
+
+ private:
+  int ranks_;
+};
+
+template <class T>
+std::vector<T> repeated(const std::vector<T>& v, int times) {
+  std::vector<T> out;
+  for (int i = 0; i < times; ++i) out.insert(out.end(), v.begin(), v.end());
+  return out;
+}
+
+// Kernels of data-parallel training (docs/parallel.md): the statistics kernels without their
+// running update (channel_stats_forward, norm_affine_forward with RANK_SYNC), the exchanges of
+// layers/rank_sync_ops, batch_norm_rank_finish (with and without the affine map), and the
+// backward with dγ, dβ averaged over the ranks; against the CPU reference on the global batch, in
+// both precision modes. Tolerances: exact as above; fast 1e-5 forward (plain-float statistics).
+// dγ, dβ on a rank are the global sums divided by R (each rank works in its own shard's units);
+// dx is the global batch's.
+TEST_P(NormKernels, RankSyncedChainIsTheChainOfTheGlobalBatch) {
+  constexpr int kRanks = 2;
+  const Shape sh = GetParam();
+  const FeatureShape s{sh.batch, sh.channels, sh.length};
+  const FeatureShape global{sh.batch * kRanks, sh.channels, sh.length};
+  const auto x = random_vector<double>(s.size(), 31, -3.0, 5.0);
+  const auto gamma = random_vector<double>(sh.channels, 32, 0.5, 1.5);
+  const auto beta = random_vector<double>(sh.channels, 33, -0.5, 0.5);
+  const auto rm0 = random_vector<double>(sh.channels, 34, -0.2, 0.2);
+  const auto rv0 = random_vector<double>(sh.channels, 35, 0.5, 2.0);
+  const auto dy = random_vector<double>(s.size(), 36);
+
+  std::vector<double> rm = rm0, rv = rv0;
+  const std::vector<double> xg = repeated(x, kRanks);
+  const ReferenceChain ref = reference_forward(xg, global, sh.instance_norm, gamma, beta, rm, rv,
+                                               /*training=*/true);
+  std::vector<double> d = repeated(dy, kRanks), dgamma(sh.channels, 0.0), dbeta(sh.channels, 0.0);
+  reference::relu_backward(d.data(), d.data(), ref.out.data(), global.size());
+  reference::batch_norm_backward(d.data(), dgamma.data(), dbeta.data(), d.data(), ref.xhat.data(),
+                                 ref.bn_rstd.data(), gamma.data(), global, true);
+  if (sh.instance_norm)
+    reference::instance_norm_backward(d.data(), d.data(), ref.normalized.data(),
+                                      ref.in_rstd.data(), global);
+  for (double& v : dgamma) v /= kRanks;
+  for (double& v : dbeta) v /= kRanks;
+
+  for (layers::Precision precision : {layers::Precision::kExact, layers::Precision::kFast}) {
+    SCOPED_TRACE(layers::precision_name(precision));
+    rt::Buffer x_d = device(x), g_d = device(gamma), b_d = device(beta);
+    rt::Buffer rm_d = device(rm0), rv_d = device(rv0), y_d = zeros(s.size());
+    rt::Buffer dg_d = zeros(sh.channels), db_d = zeros(sh.channels);
+    rt::Buffer dy_d = device(dy), dx_d = zeros(s.size());
+    rt::Buffer staging = ctx().allocate(layers::rank_staging_floats(0, sh.channels) * sizeof(float),
+                                        rt::BufferUsage::HostShared);
+    const layers::Norms norms =
+        sh.instance_norm ? layers::Norms::kInstanceAndBatch : layers::Norms::kBatch;
+    layers::NormChain chain{norms,
+                            {rt::whole(g_d), rt::whole(b_d), rt::whole(dg_d), rt::whole(db_d),
+                             rt::whole(rm_d), rt::whole(rv_d)}};
+    layers::NormStats stats = layers::allocate_norm_stats(ctx(), sh.batch, sh.channels, norms);
+    ReplicatedRanks ranks(kRanks);
+    rt::Graph g(ctx());
+    const layers::Recorder r(g, tuning_, placeholder_, precision, nullptr, {&ranks, &staging});
+    ASSERT_TRUE(r.synced());
+    const auto xm = map(x_d, sh.batch, sh.channels, sh.length);
+    layers::record_norm_relu_forward(r, chain, xm, stats, true,
+                                     map(y_d, sh.batch, sh.channels, sh.length));
+    layers::record_norm_relu_backward(r, chain, xm, stats,
+                                      map(dy_d, sh.batch, sh.channels, sh.length),
+                                      map(dx_d, sh.batch, sh.channels, sh.length),
+                                      layers::Store::kOverwrite);
+    g.run();
+    const double forward = precision == layers::Precision::kExact ? kForwardTolerance : 1e-5;
+    const auto shard = [&](const std::vector<double>& v) {  // this rank's copy: the first
+      return std::vector<double>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(s.size()));
+    };
+    EXPECT_LE(relative_error(host(y_d), shard(ref.out)), forward);
+    EXPECT_LE(relative_error(host(rm_d), rm), 2e-5);
+    EXPECT_LE(relative_error(host(rv_d), rv), 2e-5);
+    EXPECT_LE(relative_error(host(dg_d), dgamma), 1e-4);
+    EXPECT_LE(relative_error(host(db_d), dbeta), 1e-4);
+    EXPECT_LE(relative_error(host(dx_d), shard(d)), 1e-4);
   }
 }
 
