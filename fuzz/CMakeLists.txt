@@ -1,6 +1,7 @@
 # libFuzzer harnesses, one per reader of untrusted files (tools/fuzz.sh builds and runs them).
 add_library(oanet_fuzz_input STATIC fuzz_input_file.cpp)
 target_include_directories(oanet_fuzz_input PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(oanet_fuzz_input PUBLIC oanet_core)
 
 function(oanet_fuzzer name)
   add_executable(${name} ${name}.cpp)

@@ -4,6 +4,10 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <string_view>
+
+#include "host/core/atomic_file.h"
+#include "host/core/error.h"
 
 namespace oanet::fuzz {
 
@@ -11,10 +15,13 @@ std::string write_input_file(const std::uint8_t* data, std::size_t size, const c
   const char* dir = std::getenv("TMPDIR");
   const std::string path = std::string(dir && *dir ? dir : "/tmp") + "/oanet_fuzz_" +
                            std::to_string(getpid()) + suffix;
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  // A harness that cannot write its input tests nothing: stop loudly rather than report clean runs.
-  if (!f || std::fwrite(data, 1, size, f) != size || std::fclose(f) != 0) {
-    std::perror(path.c_str());
+  // A scratch input rewritten per run, so the checked write without the rename and fsyncs of
+  // write_file_atomically. A harness that cannot write its input tests nothing: stop loudly
+  // rather than report clean runs.
+  try {
+    write_new_file(path, std::string_view(reinterpret_cast<const char*>(data), size), path);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
     std::abort();
   }
   return path;

@@ -5,17 +5,16 @@
 // Needs python3 with torch and h5py (Debian python3-torch python3-h5py); skipped without, the
 // suite does not depend on them.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "host/core/checkpoint.h"
 #include "host/core/parameters.h"
+#include "tests/support/cli_run.h"
 #include "tests/support/compare.h"
 #include "tests/support/hdf5_craft.h"
 #include "tests/support/temp_path.h"
@@ -23,25 +22,14 @@
 namespace oanet {
 namespace {
 
-struct ToolRun {
-  int exit_code = -1;
-  std::string output;
-};
+using ToolRun = test::CliResult;
 
-ToolRun shell(const std::string& command, const std::string& log) {
-  const int status = std::system((command + " > " + log + " 2>&1").c_str());
-  ToolRun r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::stringstream text;
-  text << std::ifstream(log).rdbuf();
-  r.output = text.str();
-  return r;
-}
+ToolRun shell(const std::string& command) { return test::run_shell(command + " 2>&1"); }
 
 // The first python3 that has torch and h5py, or "".
-std::string python_with_torch(const std::string& log) {
+std::string python_with_torch() {
   for (const char* python : {"/usr/bin/python3", "python3"})
-    if (shell(std::string(python) + " -c 'import torch, h5py'", log).exit_code == 0)
+    if (shell(std::string(python) + " -c 'import torch, h5py'").exit_code == 0)
       return python;
   return "";
 }
@@ -51,7 +39,7 @@ const std::string kTools = std::string(OANET_TEST_DATA_DIR) + "/../../tools/";  
 class PytorchTools : public ::testing::Test {
  protected:
   void SetUp() override {
-    python_ = python_with_torch(log_);
+    python_ = python_with_torch();
     if (python_.empty()) GTEST_SKIP() << "no python3 with torch and h5py (python3-torch)";
     Checkpoint c;
     c.config.net_channels = 8;
@@ -66,10 +54,10 @@ class PytorchTools : public ::testing::Test {
     first_parameter_ = tables.parameters.specs().front().name;
   }
   ToolRun tool(const std::string& script, const std::string& arguments) {
-    return shell(python_ + " " + kTools + script + " " + arguments, log_);
+    return shell(python_ + " " + kTools + script + " " + arguments);
   }
   ToolRun python(const std::string& code) {
-    return shell(python_ + " -c \"import torch\n" + code + "\"", log_);
+    return shell(python_ + " -c \"import torch\n" + code + "\"");
   }
   void expect_one_line_error(const ToolRun& r, const std::string& names) {
     EXPECT_EQ(r.exit_code, 3) << r.output;
@@ -78,7 +66,6 @@ class PytorchTools : public ::testing::Test {
     EXPECT_NE(r.output.find(names), std::string::npos) << r.output;
   }
   std::string python_, first_parameter_;
-  const std::string log_ = test::TempPath(".log").str();
   const std::string checkpoint_ = test::TempPath(".h5").str(), pth_ = test::TempPath(".pth").str();
 };
 

@@ -7,38 +7,25 @@
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 #include <sys/statvfs.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "host/core/checkpoint.h"
 #include "host/data/dataset.h"
 #include "host/train/trainer.h"
+#include "tests/support/cli_run.h"
 #include "tests/train/train_test_util.h"
 
 namespace oanet {
 namespace {
 
-struct CliRun {
-  int exit_code = -1;  // -1: killed by a signal (the old crash)
-  std::string output;
-};
+using test::CliResult;
 
-CliRun oanet(const std::string& arguments, const std::string& log,
-             const std::string& environment = "") {
-  const std::string command =
-      environment + " " + OANET_CLI_PATH + " " + arguments + " > " + log + " 2>&1";
-  const int status = std::system(command.c_str());
-  CliRun r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::stringstream text;
-  text << std::ifstream(log).rdbuf();
-  r.output = text.str();
-  return r;
+CliResult oanet(const std::string& arguments, const std::string& environment = "") {
+  return test::run_cli_with_env(environment, arguments);
 }
 
 std::string train_arguments(const TrainOptions& o, const std::string& out, int steps) {
@@ -52,7 +39,7 @@ void expect_no_temporary(const std::string& folder) {
     EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
 }
 
-void expect_failed_naming(const CliRun& r, const std::string& path, const std::string& reason) {
+void expect_failed_naming(const CliResult& r, const std::string& path, const std::string& reason) {
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find(path), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(reason), std::string::npos) << r.output;
@@ -99,14 +86,13 @@ class FullDisk : public ::testing::Test {
   test::TempDir dir_;
   TrainOptions o_;
   SmallDisk disk_{dir_.file("disk")};
-  const std::string log_ = dir_.file("cli.log");
 };
 
 TEST_F(FullDisk, TheLastGoodCheckpointSurvivesAndTrainingStopsClearly) {
   const std::string out = disk_.folder() + "/run";
-  ASSERT_EQ(oanet(train_arguments(o_, out, 1), log_).exit_code, 0);
+  ASSERT_EQ(oanet(train_arguments(o_, out, 1)).exit_code, 0);
   disk_.fill(48 * 1024);  // the log still fits, a checkpoint does not
-  const CliRun r = oanet(train_arguments(o_, out, 4) + " --resume", log_);
+  const CliResult r = oanet(train_arguments(o_, out, 4) + " --resume");
   expect_failed_naming(r, out, "No space left on device");
   EXPECT_EQ(load_checkpoint(last_checkpoint_path(out)).global_step, 1);
   expect_no_temporary(disk_.folder());
@@ -114,14 +100,14 @@ TEST_F(FullDisk, TheLastGoodCheckpointSurvivesAndTrainingStopsClearly) {
 
 TEST_F(FullDisk, SynthAndEvalKeepTheirOldOutputs) {
   const std::string data = disk_.folder() + "/s.h5", json = disk_.folder() + "/r.json";
-  ASSERT_EQ(oanet("synth " + data + " --pairs 2 --points 16", log_).exit_code, 0);
-  ASSERT_EQ(oanet("eval " + data + " --baseline-only --json " + json, log_).exit_code, 0);
+  ASSERT_EQ(oanet("synth " + data + " --pairs 2 --points 16").exit_code, 0);
+  ASSERT_EQ(oanet("eval " + data + " --baseline-only --json " + json).exit_code, 0);
   const auto json_size = std::filesystem::file_size(json);
   disk_.fill(0);
-  expect_failed_naming(oanet("synth " + data + " --pairs 40 --points 400", log_), data,
+  expect_failed_naming(oanet("synth " + data + " --pairs 40 --points 400"), data,
                        "No space left on device");
   EXPECT_EQ(Dataset(data).size(), 2);
-  const CliRun r = oanet("eval " + data + " --baseline-only --json " + json, log_);
+  const CliResult r = oanet("eval " + data + " --baseline-only --json " + json);
   expect_failed_naming(r, json, "No space left on device");
   EXPECT_EQ(r.output.find("wrote"), std::string::npos) << r.output;
   EXPECT_EQ(std::filesystem::file_size(json), json_size);
@@ -130,9 +116,9 @@ TEST_F(FullDisk, SynthAndEvalKeepTheirOldOutputs) {
 
 TEST_F(FullDisk, AReadOnlyFileSystemIsNamed) {
   disk_.make_read_only();
-  expect_failed_naming(oanet(train_arguments(o_, disk_.folder() + "/run", 1), log_),
+  expect_failed_naming(oanet(train_arguments(o_, disk_.folder() + "/run", 1)),
                        disk_.folder() + "/run", "Read-only file system");
-  expect_failed_naming(oanet("synth " + disk_.folder() + "/s.h5 --pairs 2 --points 16", log_),
+  expect_failed_naming(oanet("synth " + disk_.folder() + "/s.h5 --pairs 2 --points 16"),
                        disk_.folder() + "/s.h5", "Read-only file system");
 }
 
@@ -141,14 +127,13 @@ class FaultInjection : public ::testing::Test {
  protected:
   test::TempDir dir_;
   TrainOptions o_ = test::small_run(dir_, 8, 32);
-  const std::string log_ = dir_.file("cli.log");
 };
 
 // Commits of a run: 1 the log, then per step the checkpoint and the curves; the 4th is the
 // checkpoint of step 2.
 TEST_F(FaultInjection, AFailedCheckpointCommitKeepsTheLastGoodOne) {
   const std::string out = dir_.file("run");
-  const CliRun r = oanet(train_arguments(o_, out, 4), log_, "OANET_FAULT_COMMIT=4");
+  const CliResult r = oanet(train_arguments(o_, out, 4), "OANET_FAULT_COMMIT=4");
   expect_failed_naming(r, last_checkpoint_path(out), "No space left on device");
   EXPECT_EQ(load_checkpoint(last_checkpoint_path(out)).global_step, 1);
   expect_no_temporary(out);
@@ -157,9 +142,9 @@ TEST_F(FaultInjection, AFailedCheckpointCommitKeepsTheLastGoodOne) {
 TEST_F(FaultInjection, APathUnderAFileIsNamed) {
   const std::string file = dir_.file("afile");
   std::ofstream(file) << "x";
-  expect_failed_naming(oanet(train_arguments(o_, file + "/sub", 1), log_), file + "/sub",
+  expect_failed_naming(oanet(train_arguments(o_, file + "/sub", 1)), file + "/sub",
                        "Not a directory");
-  expect_failed_naming(oanet("synth " + file + "/s.h5 --pairs 2 --points 16", log_),
+  expect_failed_naming(oanet("synth " + file + "/s.h5 --pairs 2 --points 16"),
                        file + "/s.h5", "Not a directory");
 }
 
