@@ -29,8 +29,7 @@ ToolRun shell(const std::string& command) { return test::run_shell(command + " 2
 // The first python3 that has torch and h5py, or "".
 std::string python_with_torch() {
   for (const char* python : {"/usr/bin/python3", "python3"})
-    if (shell(std::string(python) + " -c 'import torch, h5py'").exit_code == 0)
-      return python;
+    if (shell(std::string(python) + " -c 'import torch, h5py'").exit_code == 0) return python;
   return "";
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "runtime/context.h"
+#include "runtime/errors.h"
 
 namespace oanet::test {
 
@@ -29,6 +30,17 @@ inline rt::Context& vulkan_context() {
   }();
   (void)noted;
   return context;
+}
+
+// The shared context, or null with |why| set where there is no Vulkan device, for tests that skip
+// then: `if (!context) GTEST_SKIP() << "no Vulkan device: " << why;`.
+inline rt::Context* vulkan_context_if_any(std::string& why) {
+  try {
+    return &vulkan_context();
+  } catch (const rt::DeviceUnavailable& e) {
+    why = e.what();
+    return nullptr;
+  }
 }
 
 // Fails the test when the validation layer reported anything during it.

@@ -144,8 +144,8 @@ TEST_F(FaultInjection, APathUnderAFileIsNamed) {
   std::ofstream(file) << "x";
   expect_failed_naming(oanet(train_arguments(o_, file + "/sub", 1)), file + "/sub",
                        "Not a directory");
-  expect_failed_naming(oanet("synth " + file + "/s.h5 --pairs 2 --points 16"),
-                       file + "/s.h5", "Not a directory");
+  expect_failed_naming(oanet("synth " + file + "/s.h5 --pairs 2 --points 16"), file + "/s.h5",
+                       "Not a directory");
 }
 
 }  // namespace

@@ -12,7 +12,6 @@
 #include "host/train/parameter_init.h"
 #include "host/train/trainer.h"
 #include "layers/vulkan_backend.h"
-#include "runtime/errors.h"
 #include "tests/support/cli_run.h"
 #include "tests/support/expect_error.h"
 #include "tests/support/vulkan_test_context.h"
@@ -134,12 +133,9 @@ TEST(FundamentalTraining, TrainOnADumpWithoutIntrinsicsExitsThreeNamingTheField)
 }
 
 TEST(FundamentalTraining, VulkanAgreesWithTheCpuReferenceAtEveryStep) {
-  rt::Context* context = nullptr;
-  try {
-    context = &test::vulkan_context();
-  } catch (const rt::DeviceUnavailable& e) {
-    GTEST_SKIP() << "no Vulkan device: " << e.what();
-  }
+  std::string why;
+  rt::Context* context = test::vulkan_context_if_any(why);
+  if (!context) GTEST_SKIP() << "no Vulkan device: " << why;
   test::TempDir dir;
   TrainOptions o = fundamental_run(dir);
   o.iterations = 2;

@@ -26,7 +26,6 @@
 #include "host/train/training_log.h"
 #include "host/train/validation.h"
 #include "layers/vulkan_backend.h"
-#include "runtime/errors.h"
 #include "tests/support/vulkan_test_context.h"
 #include "tests/train/train_test_util.h"
 
@@ -113,12 +112,9 @@ std::vector<double> train_in_mode(TrainOptions o, layers::Precision precision,
 }
 
 TEST(PrecisionTraining, FastAndExactRunsReachTheSameValidationMap) {
-  rt::Context* context = nullptr;
-  try {
-    context = &test::vulkan_context();
-  } catch (const rt::DeviceUnavailable& e) {
-    GTEST_SKIP() << "no Vulkan device: " << e.what();
-  }
+  std::string why;
+  rt::Context* context = test::vulkan_context_if_any(why);
+  if (!context) GTEST_SKIP() << "no Vulkan device: " << why;
   test::TempDir dir;
   const TrainOptions o = demo_run(dir);
   const Dataset val(o.val_path);

@@ -24,8 +24,8 @@ TEST(TrainCli, MissingRequiredOptionIsAUsageError) {
 TEST(TrainCli, MissingDataFileIsBadInputNamingTheFile) {
   test::TempDir dir;
   const std::string missing = dir.file("nope.h5");
-  const CliResult r = train_cli(
-      "--device cpu --data " + missing + " --val " + missing + " --out " + dir.file("run"));
+  const CliResult r = train_cli("--device cpu --data " + missing + " --val " + missing + " --out " +
+                                dir.file("run"));
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("nope.h5"), std::string::npos) << r.output;
 }
@@ -36,8 +36,8 @@ TEST(TrainCli, PrecisionTheDeviceCannotRunIsAUsageError) {
   for (const std::string combination :
        {"--device cpu --precision exact", "--device cpu --precision fast",
         "--device vulkan --precision double"}) {
-    const CliResult r = train_cli(
-        combination + " --data " + o.train_sets[0].path + " --val " + o.val_path + " --out " + o.out_dir);
+    const CliResult r = train_cli(combination + " --data " + o.train_sets[0].path + " --val " +
+                                  o.val_path + " --out " + o.out_dir);
     EXPECT_EQ(r.exit_code, 2) << combination << ": " << r.output;
     EXPECT_NE(r.output.find("--precision"), std::string::npos) << r.output;
   }
@@ -49,11 +49,12 @@ TEST(TrainCli, VulkanRunInEachPrecisionPassesCompareCpu) {
   for (const std::string mode : {"fast", "exact"}) {
     test::TempDir dir;
     const TrainOptions o = test::small_run(dir);
-    const CliResult r = train_cli("--device vulkan --precision " + mode + " --data " + o.train_sets[0].path +
-                                 " --val " + o.val_path + " --out " + o.out_dir +
-                                 " --net_channels 16 --clusters 8 --net_depth 4"
-                                 " --train_batch_size 4 --train_iter 4 --val_intv 2 --save_intv 2"
-                                 " --loss_essential_init_iter 1 --compare-cpu 1");
+    const CliResult r =
+        train_cli("--device vulkan --precision " + mode + " --data " + o.train_sets[0].path +
+                  " --val " + o.val_path + " --out " + o.out_dir +
+                  " --net_channels 16 --clusters 8 --net_depth 4"
+                  " --train_batch_size 4 --train_iter 4 --val_intv 2 --save_intv 2"
+                  " --loss_essential_init_iter 1 --compare-cpu 1");
     if (r.exit_code == 4) GTEST_SKIP() << r.output;
     EXPECT_EQ(r.exit_code, 0) << mode << ": " << r.output;
     EXPECT_NE(r.output.find("precision " + mode), std::string::npos) << r.output;
@@ -63,11 +64,11 @@ TEST(TrainCli, VulkanRunInEachPrecisionPassesCompareCpu) {
 TEST(TrainCli, ShortRunWithCompareCpuWritesEveryFile) {
   test::TempDir dir;
   const TrainOptions o = test::small_run(dir);
-  const CliResult r = train_cli("--device cpu --data " + o.train_sets[0].path + " --val " + o.val_path +
-                               " --out " + o.out_dir +
-                               " --net_channels 16 --clusters 8 --net_depth 4 --train_batch_size 4"
-                               " --train_iter 4 --val_intv 2 --save_intv 2"
-                               " --loss_essential_init_iter 1 --compare-cpu 2");
+  const CliResult r = train_cli("--device cpu --data " + o.train_sets[0].path + " --val " +
+                                o.val_path + " --out " + o.out_dir +
+                                " --net_channels 16 --clusters 8 --net_depth 4 --train_batch_size 4"
+                                " --train_iter 4 --val_intv 2 --save_intv 2"
+                                " --loss_essential_init_iter 1 --compare-cpu 2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("compare cpu vs cpu at step 0"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("validation after 4 steps"), std::string::npos) << r.output;
@@ -85,26 +86,26 @@ TEST(TrainCli, SeveralWeightedDataFilesInitAndSchedule) {
                             " --train_iter 2 --val_intv 2 --save_intv 2 --device cpu --threads 1";
   const std::string data = " --data " + o.train_sets[0].path + ":3 --data " + second + ":1";
   const CliResult first = train_cli(data + " --val " + o.val_path + " --out " + o.out_dir + model +
-                                   " --select f1 --lr_schedule cosine --lr_min 1e-4");
+                                    " --select f1 --lr_schedule cosine --lr_min 1e-4");
   ASSERT_EQ(first.exit_code, 0) << first.output;
   EXPECT_NE(first.output.find("best validation f1"), std::string::npos) << first.output;
 
-  const CliResult init = train_cli(data + " --val " + o.val_path + " --out " + dir.file("ft") + model +
-                                  " --init " + o.out_dir + "/checkpoint_last.h5");
+  const CliResult init = train_cli(data + " --val " + o.val_path + " --out " + dir.file("ft") +
+                                   model + " --init " + o.out_dir + "/checkpoint_last.h5");
   EXPECT_EQ(init.exit_code, 0) << init.output;
   const CliResult mismatch =
       train_cli(data + " --val " + o.val_path + " --out " + dir.file("bad") + model +
-                  " --use_ratio 2 --init " + o.out_dir + "/checkpoint_last.h5");
+                " --use_ratio 2 --init " + o.out_dir + "/checkpoint_last.h5");
   EXPECT_EQ(mismatch.exit_code, 3) << mismatch.output;
   EXPECT_NE(mismatch.output.find("--init: side channels is 1"), std::string::npos)
       << mismatch.output;
 
-  const CliResult bad_weight = train_cli(" --data " + o.train_sets[0].path + ":-2 --val " + o.val_path +
-                                        " --out " + dir.file("w") + model);
+  const CliResult bad_weight = train_cli(" --data " + o.train_sets[0].path + ":-2 --val " +
+                                         o.val_path + " --out " + dir.file("w") + model);
   EXPECT_EQ(bad_weight.exit_code, 2) << bad_weight.output;  // a bad option value
   EXPECT_NE(bad_weight.output.find(":-2"), std::string::npos) << bad_weight.output;
   const CliResult bad_select = train_cli(data + " --val " + o.val_path + " --out " + dir.file("s") +
-                                        model + " --select map10");
+                                         model + " --select map10");
   EXPECT_EQ(bad_select.exit_code, 2) << bad_select.output;
 }
 

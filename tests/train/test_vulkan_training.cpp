@@ -8,7 +8,6 @@
 
 #include "host/train/trainer.h"
 #include "layers/vulkan_backend.h"
-#include "runtime/errors.h"
 #include "tests/support/vulkan_test_context.h"
 #include "tests/train/train_test_util.h"
 
@@ -16,12 +15,9 @@ namespace oanet {
 namespace {
 
 TEST(VulkanTraining, AgreesWithTheCpuReferenceAtEveryStep) {
-  rt::Context* context = nullptr;
-  try {
-    context = &test::vulkan_context();
-  } catch (const rt::DeviceUnavailable& e) {
-    GTEST_SKIP() << "no Vulkan device: " << e.what();
-  }
+  std::string why;
+  rt::Context* context = test::vulkan_context_if_any(why);
+  if (!context) GTEST_SKIP() << "no Vulkan device: " << why;
   test::TempDir dir;
   TrainOptions o = test::small_run(dir);
   o.iterations = 4;
