@@ -67,7 +67,10 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
   nan_flag_ = context.allocate(sizeof(std::uint32_t), rt::BufferUsage::HostShared);
   adam_hyper_ = allocate_floats(context, 8, rt::BufferUsage::HostShared);
   if (options_.ranks && options_.ranks->size() > 1) {
-    const int widest_norm = std::max({2 * config.net_channels, config.clusters, 8});
+    // The widest normalized tensor: a concatenation of two C-channel maps, the K clusters of an
+    // OAFilter, or the last stage's input.
+    const int widest_norm = std::max({2 * config.net_channels, config.clusters,
+                                      config.stage_input_channels(config.stages() - 1)});
     rank_staging_ = allocate_floats(
         context,
         rank_staging_floats(arenas.parameter_floats(), static_cast<std::uint32_t>(widest_norm)),

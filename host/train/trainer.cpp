@@ -93,9 +93,6 @@ Trainer::Trainer(TrainOptions options, std::unique_ptr<ModelBackend> backend,
   OANET_CHECK(backend_, "no backend to train on");
   OANET_CHECK(options_.compare_every == 0 || reference_ || !ranks_.root(),
               "--compare-cpu needs a CPU reference backend");
-  OANET_CHECK(options_.batch_size % ranks_.size() == 0, "--train_batch_size ",
-              options_.batch_size, " does not split into ", ranks_.size(),
-              " equal shards: make it a multiple of the rank count");
   OANET_CHECK(val_data_.size() > 0, "the validation set ", options_.val_path, " has no pairs");
   for (const Dataset& set : train_sets_)
     OANET_CHECK(set.side_channels() == options_.model.side_channels,

@@ -106,8 +106,9 @@ BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& con
   return selection;
 }
 
-BackendSelection make_rank_backend(const DeviceChoice& device, const ModelConfig& config,
-                                   parallel::Communicator& ranks) {
+BackendSelection make_backend_for_ranks(const DeviceChoice& device, const ModelConfig& config,
+                                        parallel::Communicator& ranks) {
+  if (ranks.size() == 1) return make_backend(device, config);
   if (device.name == "cpu")
     throw UsageError("--device cpu: data-parallel training runs on Vulkan devices; the CPU "
                      "reference trains as one process (run it without mpirun)");

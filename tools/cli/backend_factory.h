@@ -49,12 +49,13 @@ struct BackendSelection {
 // a UsageError. Applies device.threads first.
 BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& config);
 
-// Data-parallel training over |ranks| (more than one; docs/parallel.md): this rank's Vulkan network
-// with its BatchNorm and gradients synchronized, behind a parallel::DataParallelBackend, on the
-// device OANET_DEVICE names or, unset, visible device rank mod count. --device cpu is a
-// UsageError (the CPU reference trains as one process); auto means Vulkan here.
-BackendSelection make_rank_backend(const DeviceChoice& device, const ModelConfig& config,
-                                   parallel::Communicator& ranks);
+// The backend of a command that trains as ranks: make_backend with one rank; with more
+// (docs/parallel.md), this rank's Vulkan network with its BatchNorm and gradients synchronized,
+// behind a parallel::DataParallelBackend, on the device OANET_DEVICE names or, unset, visible
+// device rank mod count. There --device cpu is a UsageError (the CPU reference trains as one
+// process) and auto means Vulkan.
+BackendSelection make_backend_for_ranks(const DeviceChoice& device, const ModelConfig& config,
+                                        parallel::Communicator& ranks);
 
 // The CPU reference (also the --compare-cpu partner of any backend).
 std::unique_ptr<ModelBackend> make_cpu_backend(const ModelConfig& config);

@@ -69,15 +69,10 @@ CLI::App* add_bench_train_parallel_command(CLI::App& bench, BenchTrainParallelOp
 }
 
 int run_bench_train_parallel(BenchTrainParallelOptions o) {
-  o.ranks.reduction = parallel::parse_reduction(o.reduction);
-  configure_ranks(o.ranks);
-  parallel::Communicator& ranks = world();
-  if (o.batch % ranks.size() != 0)
-    throw UsageError("oanet bench train-parallel: --batch " + std::to_string(o.batch) +
-                     " does not split into " + std::to_string(ranks.size()) + " equal shards");
+  parallel::Communicator& ranks =
+      ranks_for("oanet bench train-parallel", o.ranks, o.reduction, o.batch, "--batch");
   if (o.device.name == "auto") o.device.name = "vulkan";  // the point is the Vulkan path
-  BackendSelection selection = ranks.size() > 1 ? make_rank_backend(o.device, o.model, ranks)
-                                                : make_backend(o.device, o.model);
+  BackendSelection selection = make_backend_for_ranks(o.device, o.model, ranks);
   ModelBackend& backend = *selection.backend;
   const ModelState<float> state = initial_model_state(o.model, 0);
   backend.set_state(state);

@@ -105,15 +105,9 @@ int cmd_train(const Args& args) {
   options.model.side_channels = options.data.side_channels();
   options.model.use_fundamental = options.data.use_fundamental;  // recorded in the checkpoints
   check_options("oanet train", [&] { options.validate(); });
-  rank_options.reduction = parallel::parse_reduction(text.reduction);
-  configure_ranks(rank_options);
-  parallel::Communicator& ranks = world();
-  if (options.batch_size % ranks.size() != 0)
-    throw UsageError(oanet::detail::concat("oanet train: --train_batch_size ", options.batch_size,
-                                    " does not split into ", ranks.size(),
-                                    " equal shards: make it a multiple of the rank count"));
-  BackendSelection selection = ranks.size() > 1 ? make_rank_backend(device, options.model, ranks)
-                                                : make_backend(device, options.model);
+  parallel::Communicator& ranks = ranks_for("oanet train", rank_options, text.reduction,
+                                            options.batch_size, "--train_batch_size");
+  BackendSelection selection = make_backend_for_ranks(device, options.model, ranks);
   std::printf("training on %s\n", selection.note.c_str());
   std::unique_ptr<ModelBackend> reference;  // rank 0 compares the global step
   if (options.compare_every > 0 && ranks.root()) reference = make_cpu_backend(options.model);

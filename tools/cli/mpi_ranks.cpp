@@ -13,6 +13,8 @@
 #include <mpi.h>
 #endif
 
+#include "tools/cli/exit_codes.h"
+
 namespace oanet::cli {
 
 using namespace parallel;
@@ -182,6 +184,21 @@ std::unique_ptr<MpiCommunicator>& mpi_world() {
 
 }  // namespace
 
+Communicator& ranks_for(const std::string& command, RankOptions options,
+                        const std::string& reduction, std::int64_t batch,
+                        const std::string& batch_option) {
+  options.reduction = parse_reduction(reduction);
+  OANET_CHECK(options.timeout_seconds > 0, "--rank-timeout must be positive, not ",
+              options.timeout_seconds);
+  configure_ranks(options);
+  Communicator& ranks = world();
+  if (batch % ranks.size() != 0)
+    throw UsageError(detail::concat(command, ": ", batch_option, " ", batch,
+                                    " does not split into ", ranks.size(),
+                                    " equal shards: make it a multiple of the rank count"));
+  return ranks;
+}
+
 bool launched_by_mpi() {
   return has_env("OMPI_COMM_WORLD_SIZE") || has_env("PMI_SIZE") || has_env("PMIX_RANK");
 }
@@ -204,8 +221,6 @@ Communicator& world() {
 }
 
 void configure_ranks(const RankOptions& options) {
-  OANET_CHECK(options.timeout_seconds > 0, "--rank-timeout must be positive, not ",
-              options.timeout_seconds);
   if (mpi_world()) mpi_world()->configure(options);
 }
 
@@ -234,10 +249,7 @@ void start_ranks() {
 
 Communicator& world() { return single_rank(); }
 
-void configure_ranks(const RankOptions& options) {
-  OANET_CHECK(options.timeout_seconds > 0, "--rank-timeout must be positive, not ",
-              options.timeout_seconds);
-}
+void configure_ranks(const RankOptions&) {}
 
 int end_ranks(int exit_code) { return exit_code; }
 

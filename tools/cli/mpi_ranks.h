@@ -4,6 +4,9 @@
 //
 // main() calls start_ranks() first and end_ranks() last; the commands use world().
 #pragma once
+#include <cstdint>
+#include <string>
+
 #include "host/parallel/communicator.h"
 
 namespace oanet::cli {
@@ -22,6 +25,13 @@ void start_ranks();
 Communicator& world();
 // Sets the reduction and the timeout of world() (the --reduction and --rank-timeout options).
 void configure_ranks(const RankOptions& options);
+// The ranks of `train` and `bench train-parallel`: world() configured with |options| and the
+// --reduction name |reduction|; a UsageError naming |command| and |batch_option| when the global
+// batch |batch| does not split into equal shards.
+Communicator& ranks_for(const std::string& command, RankOptions options,
+                        const std::string& reduction, std::int64_t batch,
+                        const std::string& batch_option);
+
 // The end of main(): with MPI, MPI_Finalize after success or a stop by a signal (128 + it); after
 // a failure with more than one rank, MPI_Abort, so that no rank waits for this one forever.
 // Returns |exit_code|.
