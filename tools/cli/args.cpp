@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -11,6 +12,19 @@
 
 namespace oanet::cli {
 namespace {
+
+// |text| as a whole base-10 integer within long long, or nothing.
+std::optional<long long> whole_decimal(const std::string& text) {
+  std::size_t used = 0;
+  long long value = 0;
+  try {
+    value = std::stoll(text, &used, 10);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used == 0 || used != text.size()) return std::nullopt;
+  return value;
+}
 
 // CLI11 lists every name of an option in --help; the first is the documented spelling.
 class DocumentedNameFormatter : public CLI::Formatter {
@@ -39,15 +53,9 @@ std::string option_names(const std::string& name, const std::vector<std::string>
 CLI::Validator decimal_integer() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        std::size_t used = 0;
-        long long value = 0;
-        try {
-          value = std::stoll(text, &used, 10);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != text.size()) return "expects an integer, got '" + text + "'";
-        text = std::to_string(value);
+        const std::optional<long long> value = whole_decimal(text);
+        if (!value) return "expects an integer, got '" + text + "'";
+        text = std::to_string(*value);
         return {};
       },
       "", "decimal integer");
@@ -90,14 +98,8 @@ CLI::Validator finite_number(double minimum, bool exclusive) {
 CLI::Validator integer_in(long long minimum, long long maximum, const std::string& why) {
   return CLI::Validator(
       [minimum, maximum, why](std::string& text) -> std::string {
-        std::size_t used = 0;
-        long long value = 0;
-        try {
-          value = std::stoll(text, &used, 10);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != 0 && used == text.size() && value >= minimum && value <= maximum) return {};
+        const std::optional<long long> value = whole_decimal(text);
+        if (value && *value >= minimum && *value <= maximum) return {};
         std::ostringstream message;
         message << "must be an integer in " << minimum << ".." << maximum << " (" << why
                 << "), got " << text;
