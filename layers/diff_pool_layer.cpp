@@ -53,8 +53,9 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
       rt::float_range(ws.normalizer, 0, 2 * std::uint64_t(x.batch) * k);
   record_diff_pool_softmax(rec, embed, assignment_.map(), normalizer, e_lo);
   // out_b (C×K) = x_b (C×N) · E_bᵀ (N×K) / normalizer: the same as x_b · S_bᵀ, but from E in
-  // twice float's precision, divided once after a compensated sum (rounding S, or E, first costs
-  // the accuracy later stages need).
+  // twice float's precision, divided once after a compensated sum (exact mode) or a sum compensated
+  // between chunks of points (fast mode): rounding S, or E, first costs the accuracy later stages
+  // need.
   rt::MatmulOp op;
   op.m = x.channels;
   op.n = k;

@@ -57,7 +57,7 @@ void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureM
       rt::float_range(ws.normalizer, 0, 2 * std::uint64_t(x_up.batch) * n);
   record_diff_unpool_softmax(rec, embed, assignment_.map(), normalizer, e_lo);
   // out_b[offset:offset+C] (C×N) = x_down_b (C×K) · E_b (K×N) / normalizer, divided once after a
-  // compensated sum (why: diff_pool_layer.cpp).
+  // compensated sum, or one compensated between chunks in fast mode (why: diff_pool_layer.cpp).
   rt::MatmulOp op;
   op.m = c;
   op.n = n;

@@ -21,6 +21,9 @@ struct FeatureMap {
   std::uint32_t channels = 0;  // C
   std::uint32_t length = 0;    // L
   std::uint64_t count() const { return std::uint64_t(batch) * channels * length; }
+  // Whether every row may be read as aligned quads (L a multiple of 4, the range 16-byte
+  // aligned): the QUADS specialization of the row kernels, a quarter of the loads.
+  bool rows_in_quads() const { return length % 4 == 0 && range.offset % 16 == 0; }
 };
 
 // A device buffer holding one B×C×L map packed at its start. It is allocated for the largest

@@ -140,7 +140,7 @@ void record_norm_affine(const Recorder& rec, const NormChain& chain, const Featu
   rec.graph().dispatch(
       {ShaderId::norm_affine_forward,
        {wg, 1, 1},
-       {in ? 1u : 0u, training ? 1u : 0u, synced ? 1u : 0u}},
+       {in ? 1u : 0u, training ? 1u : 0u, synced ? 1u : 0u, x.rows_in_quads() ? 1u : 0u}},
       {rt::reads(x.range), in ? rt::read_writes(stats.in_mean) : rec.unused(),
        in ? rt::read_writes(stats.in_var) : rec.unused(),
        training ? rt::writes(stats.bn_mean) : rec.unused(),
@@ -184,7 +184,9 @@ void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, cons
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const std::uint32_t has_in = chain.instance_norm() ? 1 : 0;
   rec.graph().dispatch(
-      {ShaderId::norm_relu_backward_params, {wg, 1, 1}, {has_in}},
+      {ShaderId::norm_relu_backward_params,
+       {wg, 1, 1},
+       {has_in, x.rows_in_quads() && dy.rows_in_quads() ? 1u : 0u}},
       {rt::reads(x.range), in_mean_binding(rec, chain, stats), in_var_binding(rec, chain, stats),
        rt::reads(stats.bn_mean), rt::reads(stats.bn_var), rt::reads(chain.bn.gamma),
        rt::reads(chain.bn.beta), rt::reads(dy.range), rt::writes(chain.bn.d_gamma),
@@ -196,7 +198,10 @@ void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, cons
     record_mean_over_ranks(rec, {chain.bn.d_gamma, chain.bn.d_beta},
                            "BatchNorm dγ, dβ of " + std::to_string(x.channels) + " channels");
   rec.graph().dispatch(
-      {ShaderId::norm_relu_backward_input, {wg, 1, 1}, {has_in, store == Store::kAdd ? 1u : 0u}},
+      {ShaderId::norm_relu_backward_input,
+       {wg, 1, 1},
+       {has_in, store == Store::kAdd ? 1u : 0u,
+        x.rows_in_quads() && dy.rows_in_quads() && dx.rows_in_quads() ? 1u : 0u}},
       {rt::reads(x.range), in_mean_binding(rec, chain, stats), in_var_binding(rec, chain, stats),
        rt::reads(stats.bn_mean), rt::reads(stats.bn_var), rt::reads(chain.bn.gamma),
        rt::reads(chain.bn.beta), rt::reads(dy.range), rt::reads(chain.bn.d_gamma),

@@ -65,6 +65,7 @@ std::vector<std::uint32_t> matmul_constants(const MatmulOp& op, const MatmulPush
       b_aligned && (registers ? (op.transpose_b ? subgroup > 0 : op.n % 4 == 0 && c.tn % 4 == 0)
                               : (op.transpose_b ? c.bk : c.wg_x * c.tn) % 4 == 0);
   const bool quads_c = registers && quads_b && !op.transpose_b && !op.compensated &&
+                       !op.column_divisor &&
                        quad_aligned(p.ldc, p.offset_c, p.stride_c, out);
   return {c.tm, c.tn, op.transpose_a, op.transpose_b, c.bk, quads_a, quads_b, quads_c, subgroup};
 }
@@ -74,8 +75,9 @@ ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup) {
   using S = ShaderId;
   if (op.b_affine_relu)
     return subgroup ? S::matmul_bias_affine_relu_subgroup : S::matmul_bias_affine_relu;
-  if (op.column_divisor)
+  if (op.column_divisor && op.compensated)
     return subgroup ? S::matmul_compensated_divided_subgroup : S::matmul_compensated_divided;
+  if (op.column_divisor) return subgroup ? S::matmul_divided_subgroup : S::matmul_divided;
   if (op.compensated && bias)
     return subgroup ? S::matmul_compensated_bias_subgroup : S::matmul_compensated_bias;
   if (op.compensated) return subgroup ? S::matmul_compensated_subgroup : S::matmul_compensated;
@@ -113,11 +115,12 @@ MatmulConfig fitted(MatmulConfig c, const DeviceInfo& d) {
   return c;
 }
 
-// The capped tile of compensated accumulation: about 17 flops per term make it compute-bound, and
-// a larger register tile only lengthens the pipeline compile (32x16 outputs: about a minute on
-// lavapipe, once per specialization).
+// The capped tile of compensated and chunked accumulation: about 17 flops per term make the first
+// compute-bound, B's low half doubles the loads of both, and a larger register tile only lengthens
+// the pipeline compile (32x16 outputs: one to two minutes on lavapipe, once per specialization;
+// the chunked one gained under 10% from 16x8 or 16x16, docs/PERFORMANCE.md).
 MatmulConfig for_accumulation(MatmulConfig c, const MatmulOp& op) {
-  if (op.compensated && c.bk == 0) {
+  if ((op.compensated || op.column_divisor) && c.bk == 0) {
     c.tm = std::min(c.tm, 8u);
     c.tn = std::min(c.tn, 8u);
   }
@@ -179,9 +182,8 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   const MatmulPush push{op.m,       op.n,       op.k,        lda,         ldb,
                         ldc,        op.batch_stride_a, op.batch_stride_b, stride_c,
                         op.offset_a, op.offset_b, op.offset_c, op.offset_bias, op.beta};
-  OANET_CHECK(!op.column_divisor == !op.b_lo && (!op.column_divisor || (op.compensated && !bias)),
-              "matmul: a column divisor comes with B's low half, compensated accumulation and no "
-              "bias");
+  OANET_CHECK(!op.column_divisor == !op.b_lo && (!op.column_divisor || !bias),
+              "matmul: a column divisor comes with B's low half and no bias");
   if (op.column_divisor) {
     check_fits("column divisor", 0, 2 * op.n, op.batch, 2 * op.n, *op.column_divisor);
     check_fits("B low half", op.offset_b, op.batch_stride_b, op.batch, extent(b_rows, b_cols, ldb),

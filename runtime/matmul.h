@@ -30,10 +30,12 @@ struct MatmulOp {
   // beta·C inside the sum, rounded once: close to a double dot product), for results whose
   // rounding later computations amplify.
   bool compensated = false;
-  // A ratio of float pairs, both or neither (compensated, no bias): B given as an unevaluated pair
-  // B + B_lo (|b_lo| laid out like B), and batch × N float pairs d (hi, lo) dividing column n of
-  // entry b after the accumulation: C = op(A)·op(B + B_lo) / d, rounded once. For operands
-  // carried in twice float's precision whose normalizer is applied after the product.
+  // A ratio of float pairs, both or neither (no bias): B given as an unevaluated pair B + B_lo
+  // (|b_lo| laid out like B), and batch × N float pairs d (hi, lo) dividing column n of entry b
+  // after the accumulation: C = op(A)·op(B + B_lo) / d, rounded once. For operands carried in twice
+  // float's precision whose normalizer is applied after the product. With |compensated|, every
+  // term is compensated (matmul_compensated_divided); without, terms are summed by fma in chunks of
+  // at most a subgroup's size and the chunks by TwoSum (matmul_divided: about 3 flops per term).
   const BufferRange* b_lo = nullptr;
   const BufferRange* column_divisor = nullptr;
   // Optional (plain accumulation, with a bias): B is read as relu(scale·B + shift), the scale and
@@ -50,7 +52,8 @@ MatmulOp matmul_op(std::uint32_t m, std::uint32_t k, std::uint32_t n, bool trans
 // The tile configuration; see shaders/runtime/matmul.comp. bk = 0 is register-blocked: where the
 // device has subgroup ballot, vote and shuffle and wg_x is a multiple of its subgroup size (4 to
 // 16), A is shared across each subgroup (the matmul*_subgroup modules); compensated accumulation
-// caps its tile at 8x8 per invocation (compute-bound, and larger tiles only lengthen the compile).
+// and the divided variants cap their tile at 8x8 per invocation (compute- or load-bound, and larger
+// tiles only lengthen the compile).
 // Operands are read as quads wherever their alignment allows; record_matmul decides per op.
 struct MatmulConfig {
   std::uint32_t wg_x = 16, wg_y = 8;  // invocations per workgroup

@@ -15,7 +15,8 @@ endforeach()
 set(matmul_source ${CMAKE_CURRENT_SOURCE_DIR}/runtime/matmul.comp)
 oanet_add_shader(matmul_subgroup ${matmul_source} DEFINES SUBGROUP_A=1)
 foreach(variant IN ITEMS "bias;HAS_BIAS=1" "bias_affine_relu;HAS_BIAS=1;B_AFFINE_RELU=1"
-                         "compensated;COMPENSATED=1" "compensated_divided;COMPENSATED=1;COL_DIVISOR=1"
+                         "compensated;COMPENSATED=1" "divided;COL_DIVISOR=1"
+                         "compensated_divided;COMPENSATED=1;COL_DIVISOR=1"
                          "compensated_bias;COMPENSATED=1;HAS_BIAS=1")
   list(POP_FRONT variant suffix)
   oanet_add_shader(matmul_${suffix} ${matmul_source} DEFINES ${variant})

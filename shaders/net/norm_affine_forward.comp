@@ -7,8 +7,8 @@
 // is an affine map of x per (sample b, channel g) followed by a ReLU: y = relu(a[b,g]·x + s[b,g]).
 // This kernel computes the statistics and writes a and s, which the next convolution applies as it loads its operand (matmul_bias_affine_relu), so t and y are never
 // stored.
-// The statistics in two passes over each group (the mean, then the centered squares), both in one
-// dispatch: one-pass alternatives (shifted sums, Welford with Chan's merge) cost the tiny parity
+// The statistics in two passes over each group (the mean, then the centered squares, compensated
+// sums), both in one dispatch: one-pass alternatives (shifted sums, Welford with Chan's merge) cost the tiny parity
 // fixture's second-stage gradients up to 1.4× its rule (docs/numerics.md).
 // With the InstanceNorm first, the BatchNorm statistics of t follow from the per-sample ones:
 // every row of t has mean 0 and variance σ²_b/(σ²_b + ε_in), so μ_bn = 0 and
@@ -20,7 +20,8 @@
 // RANK_SYNC (with TRAINING, data-parallel training): only the statistics of this rank's shard are
 // written; a host step makes them the global batch's, and batch_norm_rank_finish.comp updates the
 // running statistics and writes the affine map from those.
-// One workgroup per channel g.
+// One workgroup per channel g. QUADS = 1 (L a multiple of 4, x 16-byte aligned; the host checks):
+// x is read as quads.
 // Bindings:
 //   0 x            B×G×L
 //   1 in_mean      2×B×G   output when HAS_IN (hi, then lo = 0)
@@ -36,9 +37,11 @@ layout(constant_id = 0) const uint WG = 64;
 layout(constant_id = 3) const uint HAS_IN = 1;
 layout(constant_id = 4) const uint TRAINING = 0;
 layout(constant_id = 5) const uint RANK_SYNC = 0;
+layout(constant_id = 6) const uint QUADS = 0;
 layout(local_size_x_id = 0) in;
 
 layout(set = 0, binding = 0) readonly buffer X { float x[]; };
+layout(set = 0, binding = 0) readonly buffer X4 { vec4 x4[]; };
 layout(set = 0, binding = 1) buffer InMean { float in_mean[]; };  // read back by its writer
 layout(set = 0, binding = 2) buffer InVar { float in_var[]; };
 layout(set = 0, binding = 3) writeonly buffer BnMean { float bn_mean[]; };
@@ -60,23 +63,46 @@ layout(push_constant) uniform Push {
 
 
 // Mean and biased variance of x[row0 + j·stride + i], j < rows, i < L (rows = 1: one sample's row;
-// rows = B: channel g over the batch), two passes (the mean, then Σ(x − mean)²) through the
-// deterministic tree; the group is small enough to be read twice from cache.
+// rows = B: channel g over the batch), two passes (the mean, then Σ(x − mean)²), each sum
+// compensated (a float pair per invocation, through the error-free tree): plain float sums made
+// the statistics depend on how the elements are split among the invocations, and a split into
+// quads quadrupled the tiny parity fixture's second-stage gradient error (docs/numerics.md). The
+// group is small enough to be read twice from cache; the kernel is bound by its loads, not by the
+// few extra flops.
 vec2 moments(uint row0, uint rows, uint stride) {
   const uint lid = gl_LocalInvocationID.x;
   const float n = float(rows * pc.len);
-  float partial = 0.0;
-  for (uint j = 0u; j < rows; ++j)
-    for (uint i = lid; i < pc.len; i += WG) partial += x[row0 + j * stride + i];
-  const float mean = workgroup_sum(vec4(partial, 0.0, 0.0, 0.0)).x / n;
-  partial = 0.0;
+  vec2 partial = vec2(0.0);
   for (uint j = 0u; j < rows; ++j) {
-    for (uint i = lid; i < pc.len; i += WG) {
-      const float d = x[row0 + j * stride + i] - mean;
-      partial = fma(d, d, partial);
+    const uint first = row0 + j * stride;
+    if (QUADS == 1u) {
+      for (uint q = first / 4u + lid; q < (first + pc.len) / 4u; q += WG) {
+        const vec4 v = x4[q];
+        for (uint e = 0u; e < 4u; ++e) partial = dot2_add(partial, vec2(v[e], 0.0));
+      }
+    } else {
+      for (uint i = lid; i < pc.len; i += WG) partial = dot2_add(partial, vec2(x[first + i], 0.0));
     }
   }
-  return vec2(mean, workgroup_sum(vec4(partial, 0.0, 0.0, 0.0)).x / n);
+  vec2 total = workgroup_sum_pair(partial);
+  const float mean = (total.x + total.y) / n;
+  partial = vec2(0.0);
+  for (uint j = 0u; j < rows; ++j) {
+    const uint first = row0 + j * stride;
+    if (QUADS == 1u) {
+      for (uint q = first / 4u + lid; q < (first + pc.len) / 4u; q += WG) {
+        const vec4 d = x4[q] - mean;
+        for (uint e = 0u; e < 4u; ++e) partial = dot2_add(partial, vec2(d[e] * d[e], 0.0));
+      }
+    } else {
+      for (uint i = lid; i < pc.len; i += WG) {
+        const float d = x[first + i] - mean;
+        partial = dot2_add(partial, vec2(d * d, 0.0));
+      }
+    }
+  }
+  total = workgroup_sum_pair(partial);
+  return vec2(mean, (total.x + total.y) / n);
 }
 
 void main() {

@@ -10,7 +10,9 @@
 //   InstanceNorm:  dx = (dt − mean_i dt − t · mean_i(dt · t)) / √(σ²_in + ε_in)   (HAS_IN; else dx = dt)
 // with the means over the L positions of the row. ACCUMULATE = 1 adds into dx (the input also
 // feeds a residual path); otherwise dx is overwritten.
-// One workgroup per row (b, g); deterministic tree sums.
+// One workgroup per row (b, g); deterministic tree sums. QUADS = 1 (L a multiple of 4, the maps
+// 16-byte aligned; the host checks): x, dy and dx are read and written as quads, a quarter of the
+// loads (each a loop over the lanes on CPU devices).
 // Bindings:
 //   0 x        B×G×L
 //   1 in_mean  B×G (HAS_IN)
@@ -26,9 +28,11 @@
 layout(constant_id = 0) const uint WG = 64;
 layout(constant_id = 3) const uint HAS_IN = 1;
 layout(constant_id = 4) const uint ACCUMULATE = 0;
+layout(constant_id = 5) const uint QUADS = 0;
 layout(local_size_x_id = 0) in;
 
 layout(set = 0, binding = 0) readonly buffer X { float x[]; };
+layout(set = 0, binding = 0) readonly buffer X4 { vec4 x4[]; };
 layout(set = 0, binding = 1) readonly buffer InMean { float in_mean[]; };
 layout(set = 0, binding = 2) readonly buffer InVar { float in_var[]; };
 layout(set = 0, binding = 3) readonly buffer BnMean { float bn_mean[]; };
@@ -36,9 +40,11 @@ layout(set = 0, binding = 4) readonly buffer BnVar { float bn_var[]; };
 layout(set = 0, binding = 5) readonly buffer Gamma { float gamma[]; };
 layout(set = 0, binding = 6) readonly buffer Beta { float beta[]; };
 layout(set = 0, binding = 7) readonly buffer Dy { float dy[]; };
+layout(set = 0, binding = 7) readonly buffer Dy4 { vec4 dy4[]; };
 layout(set = 0, binding = 8) readonly buffer DGamma { float d_gamma[]; };
 layout(set = 0, binding = 9) readonly buffer DBeta { float d_beta[]; };
 layout(set = 0, binding = 10) buffer Dx { float dx[]; };
+layout(set = 0, binding = 10) buffer Dx4 { vec4 dx4[]; };
 
 layout(push_constant) uniform Push {
   uint batch;     // B
@@ -52,16 +58,37 @@ layout(push_constant) uniform Push {
 
 float in_rstd(uint row) { return 1.0 / sqrt(in_var[row] + pc.in_eps); }
 
-// t (the BatchNorm input) and dt at position i of row (b, g).
-vec2 t_and_dt(uint row, uint g, uint i) {
-  const uint idx = row * pc.len + i;
-  float t = x[idx];
-  if (HAS_IN == 1u) t = (t - in_mean[row]) * in_rstd(row);
+// The constants of row (b, g), loaded once: inside a loop every storage-buffer load is a loop over
+// the lanes on CPU devices, and the compiler may not hoist one past the stores to dx.
+struct RowConstants {
+  float in_mean, in_rstd;  // HAS_IN
+  float bn_mean, bn_rstd, gamma, beta;
+  float scale;                   // γ/√(σ²_bn + ε_bn)
+  float d_beta_m, d_gamma_m;     // dβ/M, dγ/M
+};
+
+RowConstants row_constants(uint row, uint g) {
+  RowConstants r;
+  r.in_mean = HAS_IN == 1u ? in_mean[row] : 0.0;
+  r.in_rstd = HAS_IN == 1u ? in_rstd(row) : 1.0;
   const float inv_m = 1.0 / float(pc.batch * pc.len);
-  const float bn_rstd = 1.0 / sqrt(bn_var[g] + pc.bn_eps);
-  const float t_hat = (t - bn_mean[g]) * bn_rstd;
-  const float du = gamma[g] * t_hat + beta[g] > 0.0 ? dy[idx] : 0.0;
-  const float dt = gamma[g] * bn_rstd * (du - d_beta[g] * inv_m - t_hat * (d_gamma[g] * inv_m));
+  r.bn_mean = bn_mean[g];
+  r.bn_rstd = 1.0 / sqrt(bn_var[g] + pc.bn_eps);
+  r.gamma = gamma[g];
+  r.beta = beta[g];
+  r.scale = r.gamma * r.bn_rstd;
+  r.d_beta_m = d_beta[g] * inv_m;
+  r.d_gamma_m = d_gamma[g] * inv_m;
+  return r;
+}
+
+// t (the BatchNorm input) and dt of an element x of the row with output gradient g.
+vec2 t_and_dt(RowConstants r, float xv, float g) {
+  float t = xv;
+  if (HAS_IN == 1u) t = (t - r.in_mean) * r.in_rstd;
+  const float t_hat = (t - r.bn_mean) * r.bn_rstd;
+  const float du = r.gamma * t_hat + r.beta > 0.0 ? g : 0.0;
+  const float dt = r.scale * (du - r.d_beta_m - t_hat * r.d_gamma_m);
   return vec2(t, dt);
 }
 
@@ -73,27 +100,62 @@ void store(uint idx, float v) {
   }
 }
 
+void store4(uint q, vec4 v) {
+  if (ACCUMULATE == 1u) {
+    dx4[q] += v;
+  } else {
+    dx4[q] = v;
+  }
+}
+
+// dx of the row with the IN's means of dt and dt·t (0 without an IN), scalars or quads.
+void write_dx(RowConstants r, uint first, uint end, float mean_dt, float mean_dt_t) {
+  const uint lid = gl_LocalInvocationID.x;
+  if (QUADS == 1u) {
+    for (uint q = first / 4u + lid; q < end / 4u; q += WG) {
+      const vec4 xq = x4[q], gq = dy4[q];
+      vec4 out_q;
+      for (uint e = 0u; e < 4u; ++e) {
+        const vec2 v = t_and_dt(r, xq[e], gq[e]);
+        out_q[e] = HAS_IN == 1u ? (v.y - mean_dt - v.x * mean_dt_t) * r.in_rstd : v.y;
+      }
+      store4(q, out_q);
+    }
+  } else {
+    for (uint idx = first + lid; idx < end; idx += WG) {
+      const vec2 v = t_and_dt(r, x[idx], dy[idx]);
+      store(idx, HAS_IN == 1u ? (v.y - mean_dt - v.x * mean_dt_t) * r.in_rstd : v.y);
+    }
+  }
+}
+
 void main() {
   const uint row = gl_WorkGroupID.x;  // b·G + g
-  const uint g = row % pc.channels;
   const uint lid = gl_LocalInvocationID.x;
+  const RowConstants r = row_constants(row, row % pc.channels);
+  const uint first = row * pc.len, end = first + pc.len;
   if (HAS_IN == 0u) {
-    for (uint i = lid; i < pc.len; i += WG) store(row * pc.len + i, t_and_dt(row, g, i).y);
+    write_dx(r, first, end, 0.0, 0.0);
     return;
   }
   float s_dt = 0.0, s_dt_t = 0.0;
-  for (uint i = lid; i < pc.len; i += WG) {
-    const vec2 v = t_and_dt(row, g, i);
-    s_dt += v.y;
-    s_dt_t += v.y * v.x;
+  if (QUADS == 1u) {
+    for (uint q = first / 4u + lid; q < end / 4u; q += WG) {
+      const vec4 xq = x4[q], gq = dy4[q];
+      for (uint e = 0u; e < 4u; ++e) {
+        const vec2 v = t_and_dt(r, xq[e], gq[e]);
+        s_dt += v.y;
+        s_dt_t += v.y * v.x;
+      }
+    }
+  } else {
+    for (uint idx = first + lid; idx < end; idx += WG) {
+      const vec2 v = t_and_dt(r, x[idx], dy[idx]);
+      s_dt += v.y;
+      s_dt_t += v.y * v.x;
+    }
   }
   const vec4 total = workgroup_sum(vec4(s_dt, s_dt_t, 0, 0));
   const float inv_l = 1.0 / float(pc.len);
-  const float mean_dt = total.x * inv_l;
-  const float mean_dt_t = total.y * inv_l;
-  const float rstd = in_rstd(row);
-  for (uint i = lid; i < pc.len; i += WG) {
-    const vec2 v = t_and_dt(row, g, i);
-    store(row * pc.len + i, (v.y - mean_dt - v.x * mean_dt_t) * rstd);
-  }
+  write_dx(r, first, end, total.x * inv_l, total.y * inv_l);
 }

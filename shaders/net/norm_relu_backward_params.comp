@@ -6,7 +6,8 @@
 // are also the two channel sums the input gradient needs (training mode, batch statistics):
 //   t̂ = (t − μ_bn) / √(σ²_bn + ε_bn), u = γ t̂ + β, du = dy · [u > 0]
 //   dβ_g = Σ_{b,i} du,   dγ_g = Σ_{b,i} du · t̂          (t recomputed from x as in the forward)
-// One workgroup per channel g; deterministic tree sums.
+// One workgroup per channel g; deterministic tree sums. QUADS = 1 (L a multiple of 4, the maps
+// 16-byte aligned; the host checks): x and dy are read as quads.
 // Bindings:
 //   0 x        B×G×L   the chain's input
 //   1 in_mean  B×G (HAS_IN)
@@ -20,9 +21,11 @@
 //   9 d_beta   G       output (overwritten)
 layout(constant_id = 0) const uint WG = 64;
 layout(constant_id = 3) const uint HAS_IN = 1;
+layout(constant_id = 4) const uint QUADS = 0;
 layout(local_size_x_id = 0) in;
 
 layout(set = 0, binding = 0) readonly buffer X { float x[]; };
+layout(set = 0, binding = 0) readonly buffer X4 { vec4 x4[]; };
 layout(set = 0, binding = 1) readonly buffer InMean { float in_mean[]; };
 layout(set = 0, binding = 2) readonly buffer InVar { float in_var[]; };
 layout(set = 0, binding = 3) readonly buffer BnMean { float bn_mean[]; };
@@ -30,6 +33,7 @@ layout(set = 0, binding = 4) readonly buffer BnVar { float bn_var[]; };
 layout(set = 0, binding = 5) readonly buffer Gamma { float gamma[]; };
 layout(set = 0, binding = 6) readonly buffer Beta { float beta[]; };
 layout(set = 0, binding = 7) readonly buffer Dy { float dy[]; };
+layout(set = 0, binding = 7) readonly buffer Dy4 { vec4 dy4[]; };
 layout(set = 0, binding = 8) writeonly buffer DGamma { float d_gamma[]; };
 layout(set = 0, binding = 9) writeonly buffer DBeta { float d_beta[]; };
 
@@ -43,24 +47,47 @@ layout(push_constant) uniform Push {
 
 #include "net/workgroup_sum.glsl"
 
+// The constants of channel g, and of its row in one sample.
+struct Constants {
+  float mean, sd;  // the IN's, HAS_IN
+  float mu, bn_rstd, gamma, beta;
+};
+
+// (du, du·t̂) of an element x with output gradient g.
+vec2 terms(Constants k, float xv, float g) {
+  float t = xv;
+  if (HAS_IN == 1u) t = (t - k.mean) / k.sd;
+  const float t_hat = (t - k.mu) * k.bn_rstd;
+  const float du = k.gamma * t_hat + k.beta > 0.0 ? g : 0.0;
+  return vec2(du, du * t_hat);
+}
+
 void main() {
   const uint g = gl_WorkGroupID.x;
   const uint lid = gl_LocalInvocationID.x;
-  const uint m = pc.batch * pc.len;
-  const float bn_rstd = 1.0 / sqrt(bn_var[g] + pc.bn_eps);
-  float s_du = 0.0, s_du_t = 0.0;
-  for (uint j = lid; j < m; j += WG) {
-    const uint b = j / pc.len;
+  // Every per-channel and per-row value is loaded outside the element loops: inside a loop every
+  // storage-buffer load is a loop over the lanes on CPU devices.
+  Constants k;
+  k.bn_rstd = 1.0 / sqrt(bn_var[g] + pc.bn_eps);
+  k.mu = bn_mean[g];
+  k.gamma = gamma[g];
+  k.beta = beta[g];
+  vec2 sums = vec2(0.0);  // Σ du, Σ du·t̂
+  for (uint b = 0; b < pc.batch; ++b) {
     const uint row = b * pc.channels + g;
-    const uint idx = row * pc.len + (j - b * pc.len);
-    float t = x[idx];
-    if (HAS_IN == 1u) t = (t - in_mean[row]) / sqrt(in_var[row] + pc.in_eps);
-    const float t_hat = (t - bn_mean[g]) * bn_rstd;
-    const float du = gamma[g] * t_hat + beta[g] > 0.0 ? dy[idx] : 0.0;
-    s_du += du;
-    s_du_t += du * t_hat;
+    k.mean = HAS_IN == 1u ? in_mean[row] : 0.0;
+    k.sd = HAS_IN == 1u ? sqrt(in_var[row] + pc.in_eps) : 1.0;
+    const uint first = row * pc.len, end = first + pc.len;
+    if (QUADS == 1u) {
+      for (uint q = first / 4u + lid; q < end / 4u; q += WG) {
+        const vec4 xq = x4[q], gq = dy4[q];
+        for (uint e = 0u; e < 4u; ++e) sums += terms(k, xq[e], gq[e]);
+      }
+    } else {
+      for (uint idx = first + lid; idx < end; idx += WG) sums += terms(k, x[idx], dy[idx]);
+    }
   }
-  const vec4 total = workgroup_sum(vec4(s_du, s_du_t, 0, 0));
+  const vec4 total = workgroup_sum(vec4(sums, 0, 0));
   if (lid == 0u) {
     d_beta[g] = total.x;
     d_gamma[g] = total.y;

@@ -14,9 +14,12 @@
 // sum's (TwoSum) are carried in a second float, the bias starts the sum and beta·C joins it, and the
 // output is rounded once, so the dot products are nearly as accurate as in double (about 17
 // flops per term instead of 1 fma), for products whose rounding later computations amplify.
-// COL_DIVISOR (matmul_compensated_divided): B is a float pair, B + B_lo, and the result's column n
-// of batch entry b is divided by the float pair divisor[2(b·N + n)] + divisor[2(b·N + n) + 1]:
-// a ratio of float pairs, rounded once.
+// COL_DIVISOR (matmul_compensated_divided, matmul_divided): B is a float pair, B + B_lo, and the
+// result's column n of batch entry b is divided by the float pair divisor[2(b·N + n)] +
+// divisor[2(b·N + n) + 1]: a ratio of float pairs, rounded once. Without COMPENSATED (matmul_divided,
+// CHUNKED_SUMS) the terms are summed by fma within each chunk of k (a subgroup's chunk in the
+// register family, a single k elsewhere) and each chunk's sum joins the running sum by TwoSum:
+// the error is that of a sum of at most SG terms, not of K (about 3 flops per term instead of 17).
 // B_AFFINE_RELU (matmul_bias_affine_relu): B is read as relu(scale·B + shift), with a scale and a
 // shift per (batch entry b, row k of op(B)): a normalization and activation applied as the
 // operand is loaded, so its result is never stored.
@@ -27,8 +30,8 @@
 //   1 b     op(B) storage, batch × (K×N or N×K)
 //   2 c     batch × M×N   output (overwritten, or beta-accumulated)
 //   3 bias  M             (matmul_bias only)
-//   3 divisor batch × N × 2 (matmul_compensated_divided only)
-//   4 b_lo  like b        (matmul_compensated_divided only)
+//   3 divisor batch × N × 2 (the divided variants only)
+//   4 b_lo  like b        (the divided variants only)
 //   4 b_affine  2 × batch × K: the scales, then the shifts (matmul_bias_affine_relu only)
 // Workgroup: WG_X × WG_Y invocations, each computing TM×TN outputs, so a workgroup covers
 // (WG_Y·TM)×(WG_X·TN). Two families, picked per device by the host (runtime/matmul.cpp):
@@ -102,9 +105,19 @@ shared float b_tile[BK * B_ROW + 1];  // [k][n], BK×BN
 shared float b_lo_tile[BK * B_ROW + 1];  // [k][n], BK×BN
 #endif
 
+#if defined(COL_DIVISOR) && !defined(COMPENSATED)
+#define CHUNKED_SUMS
+#endif
+#if defined(COMPENSATED) || defined(COL_DIVISOR)
+#define CARRIES_ERROR
+#endif
+
 float acc[TM][TN];
+#ifdef CARRIES_ERROR
+float acc_err[TM][TN];  // the accumulated rounding errors of acc, and the sum over B_lo
+#endif
+
 #ifdef COMPENSATED
-float acc_err[TM][TN];  // the accumulated rounding errors of acc
 
 // acc[i][j] += av[i]·bv[j] for the whole register tile, each product's rounding error
 // (TwoProduct by Veltkamp splitting, each operand split once per k; not fma, which Vulkan may
@@ -127,6 +140,27 @@ void accumulate_tile(float av[TM], float bv[TN]) {
     }
   }
 }
+#elif defined(CHUNKED_SUMS)
+// acc[i][j] += sum into its running compensated sum (TwoSum: the addition's error is kept).
+void add_chunk(uint i, uint j, float sum) {
+  const vec2 s = two_sum(acc[i][j], sum);
+  acc[i][j] = s.x;
+  acc_err[i][j] += s.y;
+}
+
+// One k as a chunk of its own.
+void accumulate_tile(float av[TM], float bv[TN]) {
+  for (uint i = 0; i < TM; ++i)
+    for (uint j = 0; j < TN; ++j) add_chunk(i, j, av[i] * bv[j]);
+}
+#else
+void accumulate_tile(float av[TM], float bv[TN]) {
+  for (uint i = 0; i < TM; ++i)
+    for (uint j = 0; j < TN; ++j) acc[i][j] = fma(av[i], bv[j], acc[i][j]);
+}
+#endif
+
+#ifdef CARRIES_ERROR
 
 // The stored value of sum + err (+ beta·C, / divisor), rounded once: beta·C joins the compensated
 // sum by TwoSum, and the quotient gets one correction step, q + (v − q·d)/d with the exact
@@ -149,11 +183,6 @@ float compensated_result(float sum, float err, uint at, uint divisor_at) {
 #else
   return v;
 #endif
-}
-#else
-void accumulate_tile(float av[TM], float bv[TN]) {
-  for (uint i = 0; i < TM; ++i)
-    for (uint j = 0; j < TN; ++j) acc[i][j] = fma(av[i], bv[j], acc[i][j]);
 }
 #endif
 
@@ -291,9 +320,15 @@ void multiply_chunk(uint base_a, uint base_b, uint m0, uint rows[TM], uint cols[
 #else
   for (uint i = 0; i < TM; ++i)
     for (uint j = 0; j < TN; ++j) {
+#ifdef CHUNKED_SUMS
+      float sum = 0.0;
+      for (uint kk = 0; kk < KC; ++kk) sum = fma(av[kk][i], bv[kk][j], sum);
+      add_chunk(i, j, sum);
+#else
       float sum = acc[i][j];
       for (uint kk = 0; kk < KC; ++kk) sum = fma(av[kk][i], bv[kk][j], sum);
       acc[i][j] = sum;
+#endif
     }
 #endif
 #ifdef COL_DIVISOR
@@ -430,7 +465,7 @@ void store(uint base_c, uint m0, uint n0) {
 #else
     const float row_bias = 0.0;  // (the compensated sum started from the bias)
 #endif
-#ifndef COMPENSATED
+#ifndef CARRIES_ERROR
     if (BK == 0 && QUADS_C != 0) {
       // Column quads of a row of C (N, ldc and the offsets are multiples of 4).
       for (uint q = 0; q < TN / 4; ++q) {
@@ -449,7 +484,7 @@ void store(uint base_c, uint m0, uint n0) {
       const uint n = out_col(n0, j);
       if (n >= pc.N) break;
       const uint at = base_c + m * pc.ldc + n;
-#ifdef COMPENSATED
+#ifdef CARRIES_ERROR
       c[at] = compensated_result(acc[i][j], acc_err[i][j], at, gl_WorkGroupID.z * pc.N + n);
 #else
       c[at] = plain_result(i, j, pc.beta != 0.0 ? c[at] : 0.0, row_bias);
@@ -477,7 +512,7 @@ void main() {
   for (uint i = 0; i < TM; ++i)
     for (uint j = 0; j < TN; ++j) acc[i][j] = 0.0;
 #endif
-#ifdef COMPENSATED
+#ifdef CARRIES_ERROR
   for (uint i = 0; i < TM; ++i)
     for (uint j = 0; j < TN; ++j) acc_err[i][j] = 0.0;
 #endif

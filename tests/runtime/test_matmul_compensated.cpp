@@ -1,14 +1,18 @@
-// The compensated matmul variants (matmul_compensated, _bias, _divided) against an exact
-// reference: every output must be the float nearest to the exact result, up to a small excess,
-// where plain float32 accumulation is several ulp off. On odd shapes (nothing a multiple of any
-// tile), batched, with a bias and beta accumulation, with B as a float pair and a pair divisor,
-// in every tile family.
+// The compensated matmul variants (matmul_compensated, _bias, _divided) and the chunked one
+// (matmul_divided) against an exact reference: every output must be the float nearest to the exact
+// result, up to a small excess, where plain float32 accumulation is several ulp off. On odd shapes
+// (nothing a multiple of any tile), batched, with a bias and beta accumulation, with B as a float
+// pair and a pair divisor, in every tile family.
 //
 // Tolerance: 0.55 ulp of each output (correct rounding is 0.5). Dot2-style accumulation rounds
 // once plus an error of about (K·2⁻²⁴)²·Σ|terms|, which for these random products is < 0.01 ulp
 // except for outputs that cancel to almost nothing; the division's correction step adds < 0.01
 // ulp. Measured on lavapipe: 0.4998 at worst. The plain kernel on the same data is ~10³ ulp off
 // (an output near zero), and must exceed 1 ulp, so the bound tells compensated from plain.
+// Chunked sums (matmul_divided) are held on positive terms, the pooling's regime (the exponentials
+// are positive): a sum of at most 16 terms per chunk errs by about 16·2⁻²⁴ of its own size, a
+// few hundredths of an ulp of a total over K = 2000, so 0.6 ulp; plain float32 accumulation over
+// the same K drifts by several ulp and must exceed 2.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,6 +26,7 @@ namespace oanet::test {
 namespace {
 
 constexpr double kUlpTolerance = 0.55;
+constexpr double kChunkedUlpTolerance = 0.6;
 
 // |value − exact| in units of the last place of the float nearest to |exact|.
 double ulp_error(float value, long double exact) {
@@ -34,6 +39,7 @@ double ulp_error(float value, long double exact) {
 struct Problem {
   std::uint32_t m = 13, n = 37, k = 129, batch = 2;
   bool bias = false, beta = false, divided = false;
+  bool positive = false;  // A and B in [1/64, 1] instead of [-1, 1]
 };
 
 struct Operands {
@@ -42,8 +48,9 @@ struct Operands {
 
 Operands draw(const Problem& p, std::uint32_t seed) {
   Operands o;
-  o.a = random_vector<float>(std::size_t(p.batch) * p.m * p.k, seed, -1.0, 1.0);
-  o.b = random_vector<float>(std::size_t(p.batch) * p.k * p.n, seed + 1, -1.0, 1.0);
+  const double low = p.positive ? 1.0 / 64 : -1.0;
+  o.a = random_vector<float>(std::size_t(p.batch) * p.m * p.k, seed, low, 1.0);
+  o.b = random_vector<float>(std::size_t(p.batch) * p.k * p.n, seed + 1, low, 1.0);
   o.c0 = random_vector<float>(std::size_t(p.batch) * p.m * p.n, seed + 2, -1.0, 1.0);
   o.bias = random_vector<float>(p.m, seed + 3, -1.0, 1.0);
   // B's low half below half an ulp of B, the divisor's likewise: what a float pair looks like.
@@ -79,7 +86,8 @@ std::vector<long double> exact(const Problem& p, const Operands& o) {
   return out;
 }
 
-// The largest ulp error of the device's result for |p| with |compensated| accumulation.
+// The largest ulp error of the device's result for |p| with |compensated| accumulation (chunked
+// where |p| is divided and not compensated).
 double run_max_ulp_error(rt::Context& ctx, const Problem& p, bool compensated,
                          const rt::MatmulConfig* config, std::uint32_t seed) {
   const Operands o = draw(p, seed);
@@ -150,6 +158,17 @@ TEST_P(CompensatedMatmul, PairOperandAndPairDivisor) {
   p.divided = true;
   p.k = 200;
   EXPECT_LE(run_max_ulp_error(ctx(), p, true, GetParam(), 3), kUlpTolerance);
+}
+
+// Kernels: matmul_divided (the fast mode's pooling products), matmul (the plain contrast).
+TEST_P(CompensatedMatmul, ChunkedPairProductOfPositiveTerms) {
+  Problem p;
+  p.divided = p.positive = true;
+  p.k = 2000;
+  EXPECT_LE(run_max_ulp_error(ctx(), p, false, GetParam(), 4), kChunkedUlpTolerance);
+  p.divided = false;
+  EXPECT_GT(run_max_ulp_error(ctx(), p, false, GetParam(), 4), 2.0)
+      << "plain float32 accumulation is this accurate: the data no longer tests chunking";
 }
 
 INSTANTIATE_TEST_SUITE_P(Tiles, CompensatedMatmul,

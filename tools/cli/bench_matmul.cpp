@@ -107,6 +107,7 @@ std::vector<VariantRow> variant_rows() {
           {"matmul_bias_affine_relu", rt::matmul_op(128, 128, 2000), true, true},
           {"matmul_compensated", compensated},
           {"matmul_compensated_bias", compensated, true},
+          {"matmul_divided", rt::matmul_op(128, 128, 2000), false, false, true},
           {"matmul_compensated_divided", compensated, false, false, true},
           {"matmul At*B (dX = Wt*dY)", rt::matmul_op(128, 128, 2000, true, false)},
           {"matmul A*Bt (dW = dY*Xt)", rt::matmul_op(128, 2000, 128, false, true)}};
