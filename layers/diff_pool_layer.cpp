@@ -64,7 +64,7 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   op.transpose_b = true;  // S_b stored K×N
   op.batch_stride_a = x.channels * x.length;
   op.batch_stride_b = k * x.length;
-  op.compensated = true;
+  op.compensated = !rec.fast();
   op.b_lo = &e_lo.range;
   op.column_divisor = &normalizer;
   rec.matmul(op, x.range, embed.range, out.range);

@@ -67,7 +67,7 @@ void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureM
   op.batch_stride_b = k * n;
   op.batch_stride_c = out.channels * n;
   op.offset_c = out_offset * n;
-  op.compensated = true;
+  op.compensated = !rec.fast();
   op.b_lo = &e_lo.range;
   op.column_divisor = &normalizer;
   rec.matmul(op, x_down.range, embed.range, out.range);

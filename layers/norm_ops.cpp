@@ -161,10 +161,12 @@ void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const F
     struct Push {
       std::uint32_t rows, length;
     };
-    rec.graph().dispatch({ShaderId::norm_relu_affine_forward, {wg, 1, 1}},
+    const bool quads = x.rows_in_quads() && y.rows_in_quads();
+    rec.graph().dispatch({ShaderId::norm_relu_affine_forward, {wg, 1, 1}, {quads ? 1u : 0u}},
                          {rt::reads(x.range), rt::reads(stats.affine), rt::writes(y.range)},
                          Push{x.batch * x.channels, x.length},
-                         Recorder::fold_groups(x.count(), wg), "norm_relu_affine");
+                         Recorder::fold_groups(x.count() / (quads ? 4 : 1), wg),
+                         "norm_relu_affine");
     return;
   }
   rec.graph().dispatch(

@@ -36,10 +36,11 @@ void record_channel_copy(const Recorder& rec, const FeatureMap& src, std::uint32
     std::uint32_t batch, channels, length, src_channels, src_offset, dst_channels, dst_offset;
   };
   const std::uint32_t wg = rec.tuning().elementwise_wg;
-  const std::uint64_t n = std::uint64_t(src.batch) * channels * src.length;
+  const bool quads = src.rows_in_quads() && dst.rows_in_quads();
+  const std::uint64_t n = std::uint64_t(src.batch) * channels * src.length / (quads ? 4 : 1);
   const bool add = store == Store::kAdd;
   rec.graph().dispatch(
-      {ShaderId::concat_forward, {wg, 1, 1}, {add ? 1u : 0u}},
+      {ShaderId::concat_forward, {wg, 1, 1}, {add ? 1u : 0u, quads ? 1u : 0u}},
       {rt::reads(src.range), add ? rt::read_writes(dst.range) : rt::writes(dst.range)},
       Push{src.batch, channels, src.length, src.channels, src_offset, dst.channels, dst_offset},
       Recorder::fold_groups(n, wg), add ? "channel_add" : "channel_copy");

@@ -32,11 +32,19 @@ namespace {
 // Stage 0, then the later stages (see the file comment), per precision mode.
 struct ModelTolerances {
   double logits[2], gradients[2];
+  double adam_m, adam_v;  // the whole moment vectors after the first step
 };
-constexpr ModelTolerances kExactTolerances{{1e-5, 1e-4}, {2e-4, 1e-3}};
-// Fast mode (plain float32 convolutions and statistics; measured up to 3.1e-6 and 1.6e-4
-// for the logits, 2.1e-3 for a later-stage gradient): about 2–3× the worst measured.
-constexpr ModelTolerances kFastTolerances{{1e-5, 5e-4}, {1e-3, 5e-3}};
+constexpr ModelTolerances kExactTolerances{{1e-5, 1e-4}, {2e-4, 1e-3}, 5e-3, 1e-2};
+// Fast mode (plain float32 convolutions, float statistics, pooling products summed in chunks):
+// measured up to 3.1e-6 and 1.6e-4 for the logits, about 2–3× below these bounds; gradients 2.1e-3
+// in later stages at B 1, and 3.4e-2 at B 2. That one is this random model's sensitivity, not a
+// kernel's error: the chunked pooling sums are within 2.2·2⁻²⁴ of their terms' size
+// (CompensatedMatmul.ChunkedPairProduct*), and replacing them by exact mode's compensated ones,
+// all else equal, moves the later-stage gradients by 0.9% of the largest gradient, where that GPU
+// run is within 0.03% of the CPU. The published weights keep every later-stage gradient group
+// inside the fixtures' 3× rule in fast mode (docs/numerics.md). The Adam moments follow: m within
+// 0.92% (2e-2), v = g² within twice that (4e-2).
+constexpr ModelTolerances kFastTolerances{{1e-5, 5e-4}, {1e-3, 7e-2}, 2e-2, 4e-2};
 const ModelTolerances& tolerances(layers::Precision precision) {
   return precision == layers::Precision::kExact ? kExactTolerances : kFastTolerances;
 }
@@ -149,8 +157,10 @@ TEST_P(ModelTest, TrainStepMatchesCpu) {
   EXPECT_LE(worst, 1e-2 * adam.lr) << "Adam update differs by more than 1% of lr";
   const AdamState ga = gpu_->adam_state(), ca = cpu_->adam_state();
   EXPECT_EQ(ga.step, ca.step);
-  EXPECT_LE(relative_error(ga.m, ca.m, 1e-3 * largest * 0.1), 5e-3);  // m = 0.1 g
-  EXPECT_LE(relative_error(ga.v, ca.v, 1e-6 * largest * largest * 0.001), 1e-2);  // v = 0.001 g²
+  const ModelTolerances& tolerance = tolerances(GetParam().precision);
+  EXPECT_LE(relative_error(ga.m, ca.m, 1e-3 * largest * 0.1), tolerance.adam_m);  // m = 0.1 g
+  EXPECT_LE(relative_error(ga.v, ca.v, 1e-6 * largest * largest * 0.001),  // v = 0.001 g²
+            tolerance.adam_v);
   EXPECT_LE(relative_error(gpu_->state().buffers, cpu_->state().buffers), 1e-4);
 }
 

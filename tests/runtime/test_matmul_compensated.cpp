@@ -27,6 +27,7 @@ namespace {
 
 constexpr double kUlpTolerance = 0.55;
 constexpr double kChunkedUlpTolerance = 0.6;
+constexpr double kChunkedTermsTolerance = 17.0;  // in 2⁻²⁴ Σ|terms|, below
 
 // |value − exact| in units of the last place of the float nearest to |exact|.
 double ulp_error(float value, long double exact) {
@@ -39,7 +40,8 @@ double ulp_error(float value, long double exact) {
 struct Problem {
   std::uint32_t m = 13, n = 37, k = 129, batch = 2;
   bool bias = false, beta = false, divided = false;
-  bool positive = false;  // A and B in [1/64, 1] instead of [-1, 1]
+  bool positive = false;     // A and B in [1/64, 1] instead of [-1, 1]
+  bool transpose_b = false;  // B stored N×K, as the pooling's assignment is
 };
 
 struct Operands {
@@ -64,32 +66,56 @@ Operands draw(const Problem& p, std::uint32_t seed) {
   return o;
 }
 
-std::vector<long double> exact(const Problem& p, const Operands& o) {
-  std::vector<long double> out(std::size_t(p.batch) * p.m * p.n);
+// The exact results, and the size of each one's terms: Σ|terms| (bias and beta·C included), over
+// the divisor where divided.
+struct Exact {
+  std::vector<long double> value, terms;
+};
+
+Exact exact(const Problem& p, const Operands& o) {
+  Exact out;
+  out.value.resize(std::size_t(p.batch) * p.m * p.n);
+  out.terms.resize(out.value.size());
   for (std::uint32_t b = 0; b < p.batch; ++b)
     for (std::uint32_t m = 0; m < p.m; ++m)
       for (std::uint32_t n = 0; n < p.n; ++n) {
         long double sum = p.bias ? o.bias[m] : 0.0L;
+        long double terms = std::abs(sum);
         for (std::uint32_t k = 0; k < p.k; ++k) {
-          const std::size_t bi = (std::size_t(b) * p.k + k) * p.n + n;
+          const std::size_t bi = p.transpose_b ? (std::size_t(b) * p.n + n) * p.k + k
+                                               : (std::size_t(b) * p.k + k) * p.n + n;
           const long double bv = p.divided ? (long double)o.b[bi] + o.b_lo[bi] : o.b[bi];
-          sum += (long double)o.a[(std::size_t(b) * p.m + m) * p.k + k] * bv;
+          const long double term = (long double)o.a[(std::size_t(b) * p.m + m) * p.k + k] * bv;
+          sum += term;
+          terms += std::abs(term);
         }
         const std::size_t ci = (std::size_t(b) * p.m + m) * p.n + n;
-        if (p.beta) sum += o.c0[ci];
+        if (p.beta) {
+          sum += o.c0[ci];
+          terms += std::abs((long double)o.c0[ci]);
+        }
         if (p.divided) {
           const std::size_t di = 2 * (std::size_t(b) * p.n + n);
-          sum /= (long double)o.divisor[di] + o.divisor[di + 1];
+          const long double d = (long double)o.divisor[di] + o.divisor[di + 1];
+          sum /= d;
+          terms /= d;
         }
-        out[ci] = sum;
+        out.value[ci] = sum;
+        out.terms[ci] = terms;
       }
   return out;
 }
 
-// The largest ulp error of the device's result for |p| with |compensated| accumulation (chunked
-// where |p| is divided and not compensated).
-double run_max_ulp_error(rt::Context& ctx, const Problem& p, bool compensated,
-                         const rt::MatmulConfig* config, std::uint32_t seed) {
+// The largest errors of a result: in ulp of each output, and in units of 2⁻²⁴ of its terms' size
+// (what a sum's rounding costs whatever the cancellation).
+struct Errors {
+  double ulp = 0, of_terms = 0;
+};
+
+// The errors of the device's result for |p| with |compensated| accumulation (chunked where |p| is
+// divided and not compensated).
+Errors run_errors(rt::Context& ctx, const Problem& p, bool compensated,
+                  const rt::MatmulConfig* config, std::uint32_t seed) {
   const Operands o = draw(p, seed);
   rt::Buffer a = ctx.allocate_array<float>(o.a.size()), b = ctx.allocate_array<float>(o.b.size());
   rt::Buffer b_lo = ctx.allocate_array<float>(o.b_lo.size());
@@ -109,6 +135,7 @@ double run_max_ulp_error(rt::Context& ctx, const Problem& p, bool compensated,
   op.batch = p.batch;
   op.batch_stride_a = p.m * p.k;
   op.batch_stride_b = p.k * p.n;
+  op.transpose_b = p.transpose_b;
   op.beta = p.beta ? 1.0f : 0.0f;
   op.compensated = compensated;
   const rt::BufferRange bias_range = rt::whole(bias), b_lo_range = rt::whole(b_lo);
@@ -122,9 +149,13 @@ double run_max_ulp_error(rt::Context& ctx, const Problem& p, bool compensated,
                     p.bias ? &bias_range : nullptr, config);
   g.run();
   const auto out = ctx.download<float>(c);
-  const auto ref = exact(p, o);
-  double worst = 0;
-  for (std::size_t i = 0; i < ref.size(); ++i) worst = std::max(worst, ulp_error(out[i], ref[i]));
+  const Exact ref = exact(p, o);
+  Errors worst;
+  for (std::size_t i = 0; i < ref.value.size(); ++i) {
+    worst.ulp = std::max(worst.ulp, ulp_error(out[i], ref.value[i]));
+    const long double error = std::abs(static_cast<long double>(out[i]) - ref.value[i]);
+    worst.of_terms = std::max(worst.of_terms, static_cast<double>(error / (ref.terms[i] * 0x1p-24L)));
+  }
   return worst;
 }
 
@@ -140,8 +171,8 @@ class CompensatedMatmul : public VulkanTest,
 // Kernels: matmul_compensated, matmul (the uncompensated contrast).
 TEST_P(CompensatedMatmul, RoundsOnce) {
   const Problem p;
-  EXPECT_LE(run_max_ulp_error(ctx(), p, true, GetParam(), 1), kUlpTolerance);
-  EXPECT_GT(run_max_ulp_error(ctx(), p, false, GetParam(), 1), 1.0)
+  EXPECT_LE(run_errors(ctx(), p, true, GetParam(), 1).ulp, kUlpTolerance);
+  EXPECT_GT(run_errors(ctx(), p, false, GetParam(), 1).ulp, 1.0)
       << "plain float32 accumulation is this accurate: the data no longer tests compensation";
 }
 
@@ -149,7 +180,7 @@ TEST_P(CompensatedMatmul, RoundsOnce) {
 TEST_P(CompensatedMatmul, BiasAndResidualJoinTheSum) {
   Problem p;
   p.bias = p.beta = true;
-  EXPECT_LE(run_max_ulp_error(ctx(), p, true, GetParam(), 2), kUlpTolerance);
+  EXPECT_LE(run_errors(ctx(), p, true, GetParam(), 2).ulp, kUlpTolerance);
 }
 
 // Kernels: matmul_compensated_divided (the pooling products).
@@ -157,7 +188,7 @@ TEST_P(CompensatedMatmul, PairOperandAndPairDivisor) {
   Problem p;
   p.divided = true;
   p.k = 200;
-  EXPECT_LE(run_max_ulp_error(ctx(), p, true, GetParam(), 3), kUlpTolerance);
+  EXPECT_LE(run_errors(ctx(), p, true, GetParam(), 3).ulp, kUlpTolerance);
 }
 
 // Kernels: matmul_divided (the fast mode's pooling products), matmul (the plain contrast).
@@ -165,10 +196,30 @@ TEST_P(CompensatedMatmul, ChunkedPairProductOfPositiveTerms) {
   Problem p;
   p.divided = p.positive = true;
   p.k = 2000;
-  EXPECT_LE(run_max_ulp_error(ctx(), p, false, GetParam(), 4), kChunkedUlpTolerance);
+  EXPECT_LE(run_errors(ctx(), p, false, GetParam(), 4).ulp, kChunkedUlpTolerance);
   p.divided = false;
-  EXPECT_GT(run_max_ulp_error(ctx(), p, false, GetParam(), 4), 2.0)
+  EXPECT_GT(run_errors(ctx(), p, false, GetParam(), 4).ulp, 2.0)
       << "plain float32 accumulation is this accurate: the data no longer tests chunking";
+}
+
+// Kernels: matmul_divided on mixed signs, in the shapes of the pooling products: DiffPool's x·Eᵀ
+// (B transposed, a sum over N = 83 points) and DiffUnpool's x·E (a sum over K = 9 clusters). A
+// chunk of c terms rounds by at most about c·2⁻²⁴ of its terms' size and the result once more, so
+// with c ≤ 16 every output is within 17·2⁻²⁴ Σ|terms| / d (measured 2.2); a misplaced operand or
+// divisor is off by the size of the result itself, 2²⁴ times more.
+TEST_P(CompensatedMatmul, ChunkedPairProductWithinItsTermsOnPoolingShapes) {
+  Problem pool;
+  pool.divided = pool.transpose_b = true;
+  pool.m = 16;
+  pool.n = 9;
+  pool.k = 83;
+  EXPECT_LE(run_errors(ctx(), pool, false, GetParam(), 5).of_terms, kChunkedTermsTolerance);
+  Problem unpool;
+  unpool.divided = true;
+  unpool.m = 16;
+  unpool.n = 83;
+  unpool.k = 9;
+  EXPECT_LE(run_errors(ctx(), unpool, false, GetParam(), 6).of_terms, kChunkedTermsTolerance);
 }
 
 INSTANTIATE_TEST_SUITE_P(Tiles, CompensatedMatmul,
