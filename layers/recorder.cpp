@@ -19,9 +19,14 @@ KernelTuning tuning_for(const rt::DeviceInfo& device) {
   const std::uint32_t invocations = std::max<std::uint32_t>(device.max_workgroup_invocations, 64);
   const std::uint32_t max_x = std::max<std::uint32_t>(device.max_workgroup_size[0], 64);
   const std::uint32_t limit = floor_power_of_two(std::min(invocations, max_x));
-  // Reductions: 64 keeps two sums of a vec4 tree in 1 KiB of shared memory and gives enough
-  // parallel rows on wide GPUs; larger groups only help very long rows.
-  t.reduce_wg = std::min<std::uint32_t>(64, limit);
+  // Reductions: on GPUs 64 keeps two sums of a vec4 tree in 1 KiB of shared memory and gives
+  // enough parallel rows; larger groups only help very long rows. On CPU devices one subgroup:
+  // there a barrier switches between the subgroups of a workgroup, and the reduction kernels ran
+  // 2-3x faster at 8 (lavapipe's subgroup) than at 64 (docs/PERFORMANCE.md).
+  const std::uint32_t s = device.subgroup_size;
+  const bool one_subgroup = device.type == VK_PHYSICAL_DEVICE_TYPE_CPU && s >= 4 && s <= 64 &&
+                            (s & (s - 1)) == 0;
+  t.reduce_wg = std::min<std::uint32_t>(one_subgroup ? s : 64, limit);
   t.elementwise_wg = std::min<std::uint32_t>(256, limit);
   t.transpose_tile = 16;
   while (t.transpose_tile * t.transpose_tile > invocations) t.transpose_tile /= 2;

@@ -31,9 +31,16 @@ using reference::FeatureShape;
 struct Shape {
   std::uint32_t batch, channels, length;
   bool instance_norm;
+  std::uint32_t reduce_wg = 0;  // the reduction workgroup; 0: the device's (tuning_for)
 };
 
-class NormKernels : public GpuLayerTest, public ::testing::WithParamInterface<Shape> {};
+class NormKernels : public GpuLayerTest, public ::testing::WithParamInterface<Shape> {
+ protected:
+  void SetUp() override {
+    GpuLayerTest::SetUp();
+    if (GetParam().reduce_wg != 0) tuning_.reduce_wg = GetParam().reduce_wg;
+  }
+};
 
 struct ReferenceChain {
   std::vector<double> normalized, in_rstd, xhat, bn_rstd, out;
@@ -261,7 +268,8 @@ TEST_P(NormKernels, RankSyncedChainIsTheChainOfTheGlobalBatch) {
 INSTANTIATE_TEST_SUITE_P(Shapes, NormKernels,
                          ::testing::Values(Shape{1, 8, 37, true}, Shape{2, 13, 200, true},
                                            Shape{2, 16, 5, true}, Shape{2, 11, 24, false},
-                                           Shape{1, 5, 129, false}));
+                                           Shape{1, 5, 129, false}, Shape{2, 13, 200, true, 64},
+                                           Shape{1, 5, 129, false, 64}));
 
 // The input-gradient kernel adds into dx when asked (a block input that also feeds a shortcut).
 TEST_F(GpuLayerTest, NormBackwardAccumulates) {

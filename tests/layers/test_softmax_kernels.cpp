@@ -20,6 +20,7 @@ namespace {
 
 struct Layout {
   std::uint32_t batch, groups, length;  // B, softmax axis and the other one (see each test)
+  std::uint32_t reduce_wg = 0;          // the reduction workgroup; 0: the device's (tuning_for)
 };
 
 std::vector<float> spread_logits(std::size_t n, std::uint32_t seed) {
@@ -61,6 +62,10 @@ class SoftmaxKernels : public GpuLayerTest, public ::testing::WithParamInterface
   template <class Record, class Index>
   void check(Record record, std::size_t count, std::size_t len, Index index, std::uint32_t seed) {
     const Layout l = GetParam();
+    if (l.reduce_wg != 0) {
+      tuning_.reduce_wg = l.reduce_wg;
+      use_precision(layers::Precision::kExact);
+    }
     const std::size_t n = std::size_t(l.batch) * l.groups * l.length;
     const std::vector<float> z = spread_logits(n, seed);
     rt::Buffer z_d = device(z), s_d = zeros(n), lo_d = zeros(n), norm_d = zeros(2 * count);
@@ -92,7 +97,8 @@ TEST_P(SoftmaxKernels, OverTheClusters) {
 
 INSTANTIATE_TEST_SUITE_P(Shapes, SoftmaxKernels,
                          ::testing::Values(Layout{1, 3, 37}, Layout{2, 7, 1000},
-                                           Layout{2, 500, 5}));
+                                           Layout{2, 500, 5}, Layout{2, 7, 1000, 64},
+                                           Layout{1, 3, 37, 64}));
 
 }  // namespace
 }  // namespace oanet::test
