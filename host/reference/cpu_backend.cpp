@@ -4,12 +4,21 @@
 #include <cmath>
 
 #include "host/reference/adam.h"
+#include "host/reference/reference_footprint.h"
 
 namespace oanet::reference {
 
 CpuBackend::CpuBackend(const ModelConfig& config) : model_(config) {}
 
+void CpuBackend::reserve(const Batch& batch, bool training) {
+  check_reference_fits(config(), batch.batch, batch.points, training, held_bytes_,
+                       available_host_memory());
+  held_bytes_ = std::max(held_bytes_,
+                         reference_peak_bytes(config(), batch.batch, batch.points, training));
+}
+
 ForwardResult CpuBackend::forward(const Batch& batch, bool training) {
+  reserve(batch, false);
   model_.forward(ModelInputs<float>::from_batch(batch), training);
   ForwardResult result;
   for (const StageSaved<float>& stage : model_.stages())
@@ -21,6 +30,7 @@ ForwardResult CpuBackend::forward(const Batch& batch, bool training) {
 
 StepReport CpuBackend::train_step(const Batch& batch, std::int64_t step, const LossConfig& loss,
                                   const AdamConfig& adam) {
+  reserve(batch, true);
   const auto inputs = ModelInputs<float>::from_batch(batch);
   model_.forward(inputs, true);
   StepReport report;

@@ -5,6 +5,8 @@
 // skipped (StepReport::skipped) when any gradient is NaN or Inf, as the published NaN guard does.
 // Samples whose eight-point problem is degenerate (host/geometry/eight_point.h) get a defined
 // e_hat and a zero eight-point gradient, and are counted in degenerate_samples.
+// A shape whose activations would not fit the host's available memory is refused with
+// ShapeTooLarge before anything is allocated (host/reference/reference_footprint.h).
 #pragma once
 #include "host/core/model_api.h"
 #include "host/reference/oanet_model.h"
@@ -32,8 +34,12 @@ class CpuBackend final : public ModelBackend {
   const OanetModel<float>& model() const { return model_; }
 
  private:
+  // Throws ShapeTooLarge unless |batch| fits beside what the largest shape so far holds.
+  void reserve(const Batch& batch, bool training);
+
   OanetModel<float> model_;
   AdamState adam_;
+  std::uint64_t held_bytes_ = 0;  // the peak bytes of the largest shape run so far
 };
 
 }  // namespace oanet::reference

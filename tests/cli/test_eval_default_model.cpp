@@ -124,5 +124,25 @@ TEST_F(EvalDefaultModel, AnOanetModelNamingNoFileIsTheResolutionError) {
                         "--baseline-only"});
 }
 
+// The CPU reference checks a pair's shape against the host memory before it allocates
+// (host/reference/reference_footprint.h); $OANET_HOST_MEMORY_MIB caps that memory.
+TEST_F(EvalDefaultModel, APairBeyondTheHostMemoryIsRefusedNamingTheFileAndPair) {
+  const CliResult r = run_cli_with_env("OANET_MODEL=" + kShippedModel + " OANET_HOST_MEMORY_MIB=0",
+                                       "eval " + path("data.h5") + " --device cpu");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find(path("data.h5") + ": pair 0: N = "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("MiB of host memory for the CPU reference's forward, but 0 MiB are "
+                          "available"),
+            std::string::npos)
+      << r.output;
+  const CliResult malformed = run_cli_with_env(
+      "OANET_MODEL=" + kShippedModel + " OANET_HOST_MEMORY_MIB=4G",
+      "eval " + path("data.h5") + " --device cpu");
+  EXPECT_EQ(malformed.exit_code, 3) << malformed.output;
+  EXPECT_NE(malformed.output.find("OANET_HOST_MEMORY_MIB must be a whole number of MiB, got '4G'"),
+            std::string::npos)
+      << malformed.output;
+}
+
 }  // namespace
 }  // namespace oanet::test

@@ -2,7 +2,9 @@
 // Vulkan one is bench_model_vulkan.cpp): forward and forward+backward time of the model (default
 // configuration) at B = 1 and B = 8 with N = 2000, medians of a few repeats after one warm-up,
 // with the analytic FLOPs of each pass (host/reference/flop_count.h), the achieved GFLOP/s and
-// the peak resident memory of the process.
+// the peak resident memory of the process beside what the reference's footprint says a training
+// step needs (host/reference/reference_footprint.h), which is checked against the available
+// memory before anything is allocated.
 #include <omp.h>
 #include <sys/resource.h>
 
@@ -17,6 +19,7 @@
 #include "host/reference/flop_count.h"
 #include "host/train/parameter_init.h"
 #include "host/reference/oanet_model.h"
+#include "host/reference/reference_footprint.h"
 #include "tools/cli/args.h"
 #include "tools/cli/bench.h"
 #include "tools/cli/bench_inputs.h"
@@ -31,6 +34,7 @@ struct ModelTiming {
   double forward_cpu_s = 0, train_cpu_s = 0;  // the same passes' process CPU time (all threads)
   reference::ModelFlops flops;
   double peak_rss_mib = 0;               // of the process so far (getrusage ru_maxrss)
+  double need_mib = 0;                   // reference_peak_bytes of a training step
 };
 
 double peak_rss_mib() {
@@ -40,6 +44,7 @@ double peak_rss_mib() {
 }
 
 ModelTiming time_model(const ModelConfig& config, std::int64_t b, std::int64_t n, int repeats) {
+  reference::check_reference_fits(config, b, n, true, 0, reference::available_host_memory());
   reference::OanetModel<float> model(config);
   model.set_state(initial_model_state(config, 0));
   const auto inputs = reference::ModelInputs<float>::from_batch(bench_batch(b, n, 1));
@@ -59,6 +64,7 @@ ModelTiming time_model(const ModelConfig& config, std::int64_t b, std::int64_t n
   t.train_s = train.wall_s;
   t.train_cpu_s = train.cpu_s;
   t.peak_rss_mib = peak_rss_mib();
+  t.need_mib = reference::reference_peak_bytes(config, b, n, true) / 1048576.0;
   return t;
 }
 
@@ -83,11 +89,12 @@ int run_bench_model_cpu(const BenchModelOptions& o) {
                   "\"forward_cpu_s\": %.6f, \"forward_gflop\": %.4f, \"forward_gflops\": %.3f, "
                   "\"forward_backward_s\": %.6f, \"forward_backward_cpu_s\": %.6f, "
                   "\"forward_backward_gflop\": %.4f, \"forward_backward_gflops\": %.3f, "
-                  "\"peak_rss_mib\": %.1f}",
+                  "\"peak_rss_mib\": %.1f, \"activations_mib\": %.1f}",
                   i ? "," : "", static_cast<long long>(t.batch), static_cast<long long>(t.points),
                   t.forward_s, t.forward_cpu_s, t.flops.forward * 1e-9,
                   t.flops.forward * 1e-9 / t.forward_s, t.train_s, t.train_cpu_s,
-                  train_flops * 1e-9, train_flops * 1e-9 / t.train_s, t.peak_rss_mib);
+                  train_flops * 1e-9, train_flops * 1e-9 / t.train_s, t.peak_rss_mib,
+                  t.need_mib);
     }
     std::printf("\n]}\n");
     return kExitOk;
@@ -96,20 +103,21 @@ int run_bench_model_cpu(const BenchModelOptions& o) {
               "%d threads; median of %d after a warm-up\n\n",
               config.net_channels, config.clusters, config.net_depth, config.iter_num,
               used_threads, repeats);
-  std::printf("%5s %6s  %-17s %9s %9s %9s %9s  %14s\n", "B", "N", "pass", "wall (s)",
-              "CPU (s)", "GFLOP", "GFLOP/s", "peak RSS (MiB)");
+  std::printf("%5s %6s  %-17s %9s %9s %9s %9s  %14s  %16s\n", "B", "N", "pass", "wall (s)",
+              "CPU (s)", "GFLOP", "GFLOP/s", "peak RSS (MiB)", "activations (MiB)");
   for (const ModelTiming& t : timings) {
     const double train_flops = t.flops.forward + t.flops.backward;
-    std::printf("%5lld %6lld  %-17s %9.3f %9.3f %9.2f %9.2f  %14.0f\n",
+    std::printf("%5lld %6lld  %-17s %9.3f %9.3f %9.2f %9.2f  %14.0f  %16.0f\n",
                 static_cast<long long>(t.batch), static_cast<long long>(t.points), "forward (eval)",
                 t.forward_s, t.forward_cpu_s, t.flops.forward * 1e-9,
-                t.flops.forward * 1e-9 / t.forward_s, t.peak_rss_mib);
+                t.flops.forward * 1e-9 / t.forward_s, t.peak_rss_mib, t.need_mib);
     std::printf("%5s %6s  %-17s %9.3f %9.3f %9.2f %9.2f\n", "", "", "forward+backward",
                 t.train_s, t.train_cpu_s, train_flops * 1e-9, train_flops * 1e-9 / t.train_s);
   }
   std::printf("\nGFLOP/s: analytic FLOPs (host/reference/flop_count.h) / median wall time; CPU: "
               "median process CPU time of the pass (all threads); peak RSS: of the process up "
-              "to that row (getrusage)\n");
+              "to that row (getrusage); activations: what a training step's saved and transient "
+              "maps take (host/reference/reference_footprint.h)\n");
   return kExitOk;
 }
 
