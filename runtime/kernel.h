@@ -4,7 +4,8 @@
 //   constant_id 0, 1, 2 = local_size_x, y, z (layout(local_size_x_id = 0, ...) in the shader);
 //   constant_id 3 + i   = constants[i] (tile sizes, transposes, op selectors: see the shader).
 // Shapes go in push constants, never in specialization constants, so one pipeline serves every
-// shape.
+// shape; the most a shape selects is an alignment class (e.g. QUADS: rows a multiple of 4), so a
+// kernel has at most a few pipelines whatever the shapes.
 #pragma once
 #include <array>
 #include <cstdint>

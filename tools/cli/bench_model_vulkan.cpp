@@ -49,7 +49,28 @@ struct Row {
   std::map<std::string, double> kernel_ms;  // --profile: GPU time per kernel label, one step
   std::vector<std::pair<std::string, double>> layer_ms;  // --profile: per layer, one step
   double profiled_ms = 0;
+  std::map<std::string, double> forward_kernel_ms;  // --profile: the same, one eval forward
+  double forward_profiled_ms = 0;
 };
+
+// GPU time per kernel label of the graph |net| ran last, and their total.
+double sum_kernel_times(const layers::VulkanNetwork& net, std::map<std::string, double>& ms) {
+  double total = 0;
+  for (const rt::NodeTiming& t : net.last_timings()) {
+    ms[t.label] += t.milliseconds;
+    total += t.milliseconds;
+  }
+  return total;
+}
+
+// |kernel_ms| as a table, the largest first.
+void print_kernel_times(const std::map<std::string, double>& kernel_ms, double total_ms) {
+  std::vector<std::pair<double, std::string>> sorted;
+  for (const auto& [label, ms] : kernel_ms) sorted.push_back({ms, label});
+  std::sort(sorted.rbegin(), sorted.rend());
+  for (const auto& [ms, label] : sorted)
+    std::printf("  %-32s %10.2f ms %6.1f%%\n", label.c_str(), ms, 100.0 * ms / total_ms);
+}
 
 }  // namespace
 
@@ -86,10 +107,9 @@ Row time_row(const BenchModelOptions& options, layers::Precision precision, std:
     const layers::VulkanNetwork& net =
         backend.network(std::uint32_t(b), std::uint32_t(options.points));
     r.layer_ms = net.train_step_layer_times();
-    for (const rt::NodeTiming& t : net.last_timings()) {
-      r.kernel_ms[t.label] += t.milliseconds;
-      r.profiled_ms += t.milliseconds;
-    }
+    r.profiled_ms = sum_kernel_times(net, r.kernel_ms);
+    backend.forward(batch, false);
+    r.forward_profiled_ms = sum_kernel_times(net, r.forward_kernel_ms);
   }
   r.matmul_gflops = matmul_rate(backend.context(), std::uint32_t(b), std::uint32_t(options.points),
                                 options.repeats);
@@ -164,11 +184,12 @@ int run_bench_model_vulkan(const BenchModelOptions& options) {
           "\nGPU time per kernel, one train step, %s, B %lld N %lld (%.1f ms on the GPU):\n",
           r.precision.c_str(), static_cast<long long>(r.batch), static_cast<long long>(r.points),
           r.profiled_ms);
-      std::vector<std::pair<double, std::string>> sorted;
-      for (const auto& [label, ms] : r.kernel_ms) sorted.push_back({ms, label});
-      std::sort(sorted.rbegin(), sorted.rend());
-      for (const auto& [ms, label] : sorted)
-        std::printf("  %-32s %10.2f ms %6.1f%%\n", label.c_str(), ms, 100.0 * ms / r.profiled_ms);
+      print_kernel_times(r.kernel_ms, r.profiled_ms);
+      std::printf(
+          "\nGPU time per kernel, one eval forward, %s, B %lld N %lld (%.1f ms on the GPU):\n",
+          r.precision.c_str(), static_cast<long long>(r.batch), static_cast<long long>(r.points),
+          r.forward_profiled_ms);
+      print_kernel_times(r.forward_kernel_ms, r.forward_profiled_ms);
     }
   }
   return kExitOk;
