@@ -128,13 +128,14 @@ std::vector<LogRow> read_training_log(const std::string& path, int stages) {
 
 TrainingLog::TrainingLog(std::string path, int stages, std::int64_t resume_step)
     : path_(std::move(path)), stages_(stages) {
+  std::vector<LogRow> kept;
   if (resume_step >= 0) {
     for (LogRow& row : read_training_log(path_, stages_))
-      if (row.step < resume_step) rows_.push_back(std::move(row));
+      if (row.step < resume_step) kept.push_back(std::move(row));
   }
   // Rewritten atomically: a run killed here still has the log it resumes from.
   std::string contents = log_header(stages_) + "\n";
-  for (const LogRow& row : rows_) contents += format_row(row) + "\n";
+  for (const LogRow& row : kept) contents += format_row(row) + "\n";
   write_file_atomically(path_, contents);
   out_.emplace(path_);
 }
@@ -143,7 +144,8 @@ void TrainingLog::append(const LogRow& row) {
   OANET_CHECK(row.stages.size() == static_cast<std::size_t>(stages_), "log row of step ",
               row.step, " has ", row.stages.size(), " stages, the log ", stages_);
   out_->append(format_row(row) + "\n");
-  rows_.push_back(row);
 }
+
+std::vector<LogRow> TrainingLog::rows() const { return read_training_log(path_, stages_); }
 
 }  // namespace oanet

@@ -34,13 +34,14 @@ class TrainingLog {
   TrainingLog(std::string path, int stages, std::int64_t resume_step);
 
   void append(const LogRow& row);  // written and flushed at once
-  const std::vector<LogRow>& rows() const { return rows_; }
+  // Every row so far, read back from the file: the log keeps no history in memory, so a long
+  // run's memory stays flat (tools/soak.sh), and the curves are drawn from what is on disk.
+  std::vector<LogRow> rows() const;
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
   int stages_;
-  std::vector<LogRow> rows_;
   std::optional<AppendFile> out_;  // after the rewrite
 };
 
