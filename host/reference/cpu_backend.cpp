@@ -11,10 +11,11 @@ namespace oanet::reference {
 CpuBackend::CpuBackend(const ModelConfig& config) : model_(config) {}
 
 void CpuBackend::reserve(const Batch& batch, bool training) {
+  const std::uint64_t need = reference_peak_bytes(config(), batch.batch, batch.points, training);
+  if (need <= held_bytes_) return;  // nothing new to allocate: the host need not be asked
   check_reference_fits(config(), batch.batch, batch.points, training, held_bytes_,
                        available_host_memory());
-  held_bytes_ = std::max(held_bytes_,
-                         reference_peak_bytes(config(), batch.batch, batch.points, training));
+  held_bytes_ = need;
 }
 
 ForwardResult CpuBackend::forward(const Batch& batch, bool training) {
