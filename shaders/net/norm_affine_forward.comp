@@ -8,8 +8,8 @@
 // This kernel computes the statistics and writes a and s, which the next convolution applies as it loads its operand (matmul_bias_affine_relu), so t and y are never
 // stored.
 // The statistics in two passes over each group (the mean, then the centered squares, compensated
-// sums), both in one dispatch: one-pass alternatives (shifted sums, Welford with Chan's merge) cost the tiny parity
-// fixture's second-stage gradients up to 1.4× its rule (docs/numerics.md).
+// sums), both in one dispatch: one-pass alternatives (shifted sums, Welford with Chan's merge)
+// cost the tiny parity fixture's second-stage gradients up to 1.4× its rule (docs/numerics.md).
 // With the InstanceNorm first, the BatchNorm statistics of t follow from the per-sample ones:
 // every row of t has mean 0 and variance σ²_b/(σ²_b + ε_in), so μ_bn = 0 and
 // σ²_bn = mean_b σ²_b/(σ²_b + ε_in), exactly what the batch statistics of t are in exact arithmetic.
@@ -62,6 +62,29 @@ layout(push_constant) uniform Push {
 #include "net/workgroup_sum.glsl"
 
 
+// Σ (x − center)^power (power 1 or 2) over the group of moments() as a float pair: each
+// invocation's compensated partial, then the error-free tree.
+vec2 group_sum(uint row0, uint rows, uint stride, float center, uint power) {
+  const uint lid = gl_LocalInvocationID.x;
+  vec2 partial = vec2(0.0);
+  for (uint j = 0u; j < rows; ++j) {
+    const uint first = row0 + j * stride;
+    if (QUADS == 1u) {
+      for (uint q = first / 4u + lid; q < (first + pc.len) / 4u; q += WG) {
+        const vec4 d = x4[q] - center;
+        for (uint e = 0u; e < 4u; ++e)
+          partial = dot2_add(partial, vec2(power == 2u ? d[e] * d[e] : d[e], 0.0));
+      }
+    } else {
+      for (uint i = lid; i < pc.len; i += WG) {
+        const float d = x[first + i] - center;
+        partial = dot2_add(partial, vec2(power == 2u ? d * d : d, 0.0));
+      }
+    }
+  }
+  return workgroup_sum_pair(partial);
+}
+
 // Mean and biased variance of x[row0 + j·stride + i], j < rows, i < L (rows = 1: one sample's row;
 // rows = B: channel g over the batch), two passes (the mean, then Σ(x − mean)²), each sum
 // compensated (a float pair per invocation, through the error-free tree): plain float sums made
@@ -70,39 +93,11 @@ layout(push_constant) uniform Push {
 // group is small enough to be read twice from cache; the kernel is bound by its loads, not by the
 // few extra flops.
 vec2 moments(uint row0, uint rows, uint stride) {
-  const uint lid = gl_LocalInvocationID.x;
   const float n = float(rows * pc.len);
-  vec2 partial = vec2(0.0);
-  for (uint j = 0u; j < rows; ++j) {
-    const uint first = row0 + j * stride;
-    if (QUADS == 1u) {
-      for (uint q = first / 4u + lid; q < (first + pc.len) / 4u; q += WG) {
-        const vec4 v = x4[q];
-        for (uint e = 0u; e < 4u; ++e) partial = dot2_add(partial, vec2(v[e], 0.0));
-      }
-    } else {
-      for (uint i = lid; i < pc.len; i += WG) partial = dot2_add(partial, vec2(x[first + i], 0.0));
-    }
-  }
-  vec2 total = workgroup_sum_pair(partial);
-  const float mean = (total.x + total.y) / n;
-  partial = vec2(0.0);
-  for (uint j = 0u; j < rows; ++j) {
-    const uint first = row0 + j * stride;
-    if (QUADS == 1u) {
-      for (uint q = first / 4u + lid; q < (first + pc.len) / 4u; q += WG) {
-        const vec4 d = x4[q] - mean;
-        for (uint e = 0u; e < 4u; ++e) partial = dot2_add(partial, vec2(d[e] * d[e], 0.0));
-      }
-    } else {
-      for (uint i = lid; i < pc.len; i += WG) {
-        const float d = x[first + i] - mean;
-        partial = dot2_add(partial, vec2(d * d, 0.0));
-      }
-    }
-  }
-  total = workgroup_sum_pair(partial);
-  return vec2(mean, (total.x + total.y) / n);
+  const vec2 sum = group_sum(row0, rows, stride, 0.0, 1u);
+  const float mean = (sum.x + sum.y) / n;
+  const vec2 squares = group_sum(row0, rows, stride, mean, 2u);
+  return vec2(mean, (squares.x + squares.y) / n);
 }
 
 void main() {
