@@ -42,6 +42,22 @@ class NormKernels : public GpuLayerTest, public ::testing::WithParamInterface<Sh
   }
 };
 
+// A chain's operands for shape |s| from seeds |seed|, |seed| + 1, …: the input offset and scaled
+// so the statistics are not trivially 0 and 1, γ, β, the running statistics and the output
+// gradient.
+struct ChainOperands {
+  std::vector<double> x, gamma, beta, running_mean, running_var, dy;
+};
+
+ChainOperands draw_chain(const FeatureShape& s, std::uint32_t seed) {
+  return {random_vector<double>(s.size(), seed, -3.0, 5.0),
+          random_vector<double>(s.channels, seed + 1, 0.5, 1.5),
+          random_vector<double>(s.channels, seed + 2, -0.5, 0.5),
+          random_vector<double>(s.channels, seed + 3, -0.2, 0.2),
+          random_vector<double>(s.channels, seed + 4, 0.5, 2.0),
+          random_vector<double>(s.size(), seed + 5)};
+}
+
 struct ReferenceChain {
   std::vector<double> normalized, in_rstd, xhat, bn_rstd, out;
 };
@@ -101,13 +117,7 @@ std::int64_t max_ulp_distance(const std::vector<float>& a, const std::vector<flo
 TEST_P(NormKernels, ForwardBackwardMatchReference) {
   const Shape sh = GetParam();
   const FeatureShape s{sh.batch, sh.channels, sh.length};
-  // Offset and scale the input so the statistics are not trivially 0 and 1.
-  const auto x = random_vector<double>(s.size(), 11, -3.0, 5.0);
-  const auto gamma = random_vector<double>(sh.channels, 12, 0.5, 1.5);
-  const auto beta = random_vector<double>(sh.channels, 13, -0.5, 0.5);
-  const auto rm0 = random_vector<double>(sh.channels, 14, -0.2, 0.2);
-  const auto rv0 = random_vector<double>(sh.channels, 15, 0.5, 2.0);
-  const auto dy = random_vector<double>(s.size(), 16);
+  const auto& [x, gamma, beta, rm0, rv0, dy] = draw_chain(s, 11);
 
   for (bool training : {false, true}) {
     SCOPED_TRACE(training ? "training" : "eval");
@@ -197,7 +207,7 @@ std::vector<T> repeated(const std::vector<T>& v, int times) {
 // running update (channel_stats_forward, norm_affine_forward with RANK_SYNC), the exchanges of
 // layers/rank_sync_ops, batch_norm_rank_finish (with and without the affine map), and the
 // backward with dγ, dβ averaged over the ranks; against the CPU reference on the global batch, in
-// both precision modes. Tolerances: exact as above; fast 1e-5 forward (plain-float statistics).
+// both precision modes. Tolerances: exact as above; fast 1e-5 forward (float statistics).
 // dγ, dβ on a rank are the global sums divided by R (each rank works in its own shard's units);
 // dx is the global batch's.
 TEST_P(NormKernels, RankSyncedChainIsTheChainOfTheGlobalBatch) {
@@ -205,12 +215,7 @@ TEST_P(NormKernels, RankSyncedChainIsTheChainOfTheGlobalBatch) {
   const Shape sh = GetParam();
   const FeatureShape s{sh.batch, sh.channels, sh.length};
   const FeatureShape global{sh.batch * kRanks, sh.channels, sh.length};
-  const auto x = random_vector<double>(s.size(), 31, -3.0, 5.0);
-  const auto gamma = random_vector<double>(sh.channels, 32, 0.5, 1.5);
-  const auto beta = random_vector<double>(sh.channels, 33, -0.5, 0.5);
-  const auto rm0 = random_vector<double>(sh.channels, 34, -0.2, 0.2);
-  const auto rv0 = random_vector<double>(sh.channels, 35, 0.5, 2.0);
-  const auto dy = random_vector<double>(s.size(), 36);
+  const auto& [x, gamma, beta, rm0, rv0, dy] = draw_chain(s, 31);
 
   std::vector<double> rm = rm0, rv = rv0;
   const std::vector<double> xg = repeated(x, kRanks);
