@@ -1,10 +1,11 @@
 // Every layer of the network on the GPU (layers/*_layer) against the CPU reference's layer of the
 // same name in double precision, forward in eval and training mode (output and running
 // statistics) and backward in training mode (input gradient and every parameter gradient of the
-// layer), on small odd shapes: C = 12, K = 7 clusters (not a power of two), N = 37 and 70 points
-// (not multiples of any workgroup size), B = 1 and 2, in both precision modes (fast: plain
-// matmuls with the norm chain fused into the operand load, plain-float statistics; exact:
-// compensated). Each test draws its inputs and upstream gradient into a LayerRun
+// layer), on small odd shapes: C = 12, K = 7 clusters (not a power of two), N = 37, 70 and 36
+// points (not multiples of any workgroup size; 36 is a multiple of 4, so the row kernels read and
+// write quads: 9 per row), B = 1 and 2, in both precision modes (fast: plain matmuls with the norm
+// chain fused into the operand load, float statistics from compensated sums, chunked pooling
+// sums; exact: compensated). Each test draws its inputs and upstream gradient into a LayerRun
 // (LayerTest::start_run), calls the reference and records the GPU layer on its tensors, and
 // LayerTest::expect_run_matches runs the graph and makes every comparison.
 //
@@ -338,7 +339,8 @@ TEST_P(LayerTest, OaFilter) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, LayerTest,
-                         ::testing::Values(LayerShape{1, 37}, LayerShape{2, 70}));
+                         ::testing::Values(LayerShape{1, 37}, LayerShape{2, 70},
+                                           LayerShape{2, 36}));
 
 }  // namespace
 }  // namespace oanet::test
