@@ -12,7 +12,7 @@ namespace oanet::rt {
 class DescriptorArena {
  public:
   static constexpr std::uint32_t kSetsPerPool = 64;
-  static constexpr std::uint32_t kBuffersPerPool = kSetsPerPool * 8;
+  static constexpr std::uint32_t kBuffersPerPool = kSetsPerPool * 8;  // of each descriptor type
 
   explicit DescriptorArena(VkDevice device) : device_(device) {}
   ~DescriptorArena();

@@ -100,6 +100,11 @@ DeviceInfo query_device_info(VkPhysicalDevice device, std::uint32_t index) {
   info.max_storage_buffer_range = limits.maxStorageBufferRange;
   info.max_memory_allocation_bytes = maintenance3.maxMemoryAllocationSize;
   info.min_storage_buffer_offset_alignment = limits.minStorageBufferOffsetAlignment;
+  VkFormatProperties quads{};
+  vkGetPhysicalDeviceFormatProperties(device, VK_FORMAT_R32G32B32A32_SFLOAT, &quads);
+  info.max_texel_buffer_elements =
+      (quads.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT) ? limits.maxTexelBufferElements : 0;
+  info.min_texel_buffer_offset_alignment = limits.minTexelBufferOffsetAlignment;
   info.non_coherent_atom_size = limits.nonCoherentAtomSize;
   const bool timestamps =
       limits.timestampComputeAndGraphics || compute_queue_has_timestamps(device);

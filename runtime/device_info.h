@@ -34,6 +34,10 @@ struct DeviceInfo {
   std::uint32_t max_storage_buffer_range = 0;
   std::uint64_t max_memory_allocation_bytes = 0;
   std::uint64_t min_storage_buffer_offset_alignment = 1;
+  // Uniform texel buffers of RGBA32F quads (the texel operands of runtime/matmul.h): 0 elements
+  // when the format cannot be read so.
+  std::uint32_t max_texel_buffer_elements = 0;
+  std::uint64_t min_texel_buffer_offset_alignment = 1;
   std::uint64_t non_coherent_atom_size = 1;
   float timestamp_period_ns = 0.0f;  // 0: no compute timestamps
   bool push_descriptors = false;     // VK_KHR_push_descriptor

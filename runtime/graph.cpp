@@ -32,6 +32,7 @@ Graph::Graph(Context& context, GraphOptions options) : context_(context), option
 
 Graph::~Graph() {
   for (Segment& s : segments_) context_.free_command_buffer(s.cmd);
+  for (VkBufferView view : texel_views_) vkDestroyBufferView(context_.vk_device(), view, nullptr);
   if (query_pool_) vkDestroyQueryPool(context_.vk_device(), query_pool_, nullptr);
 }
 
@@ -44,6 +45,32 @@ void Graph::check_storage_binding(const Resolved& b, const char* what) const {
   OANET_CHECK(b.size <= d.max_storage_buffer_range, what, ": binding of ", b.size,
               " bytes exceeds maxStorageBufferRange (", d.max_storage_buffer_range, " on ", d.name,
               "); split the tensor");
+}
+
+// The allocator aligns every buffer's offset and size to 16 bytes (runtime/memory_allocator.cpp),
+// so a range rounded up to whole quads stays inside its buffer's allocation; hazards are then
+// tracked on the rounded range, which is what the view exposes.
+void Graph::create_texel_view(Resolved& b, const char* what, std::uint32_t binding) {
+  const DeviceInfo& d = context_.device();
+  OANET_CHECK(b.access == Access::Read, what, ": binding ", binding,
+              " is a uniform texel buffer, which a kernel can only read");
+  OANET_CHECK(d.max_texel_buffer_elements > 0, what, ": ", d.name,
+              " cannot read RGBA32F uniform texel buffers");
+  OANET_CHECK(b.offset % d.min_texel_buffer_offset_alignment == 0, what, ": texel binding offset ",
+              b.offset, " is not a multiple of the device's minTexelBufferOffsetAlignment (",
+              d.min_texel_buffer_offset_alignment, ")");
+  constexpr std::uint64_t kQuadBytes = 16;
+  b.size = (b.size + kQuadBytes - 1) / kQuadBytes * kQuadBytes;
+  OANET_CHECK(b.size / kQuadBytes <= d.max_texel_buffer_elements, what, ": texel binding of ",
+              b.size / kQuadBytes, " quads exceeds maxTexelBufferElements (",
+              d.max_texel_buffer_elements, " on ", d.name, ")");
+  VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
+  info.buffer = b.buffer;
+  info.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  info.offset = b.offset;
+  info.range = b.size;
+  vk_check(vkCreateBufferView(context_.vk_device(), &info, nullptr, &b.texels), "vkCreateBufferView");
+  texel_views_.push_back(b.texels);
 }
 
 std::vector<Graph::Resolved> Graph::resolve(const std::vector<Binding>& bindings, const char* what) {
@@ -68,7 +95,10 @@ void Graph::dispatch_bytes(const KernelSpec& kernel, std::vector<Binding> bindin
   OANET_CHECK(bindings.size() == pipeline.binding_count, "kernel ", pipeline.name, " declares ",
               pipeline.binding_count, " bindings but the dispatch passes ", bindings.size());
   std::vector<Resolved> resolved = resolve(bindings, pipeline.name);
-  for (const Resolved& b : resolved) check_storage_binding(b, pipeline.name);
+  for (std::uint32_t i = 0; i < resolved.size(); ++i) {
+    if (pipeline.texel_bindings >> i & 1u) create_texel_view(resolved[i], pipeline.name, i);
+    else check_storage_binding(resolved[i], pipeline.name);
+  }
   OANET_CHECK(push_bytes % 4 == 0 && push_bytes <= context_.pipelines().push_constant_bytes(),
               "kernel ", pipeline.name, ": push constants of ", push_bytes,
               " bytes must be a multiple of 4 and at most ",
@@ -148,8 +178,9 @@ void Graph::bind_descriptors(VkCommandBuffer cmd, const Node& node) {
     writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[i].dstBinding = i;
     writes[i].descriptorCount = 1;
-    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    writes[i].pBufferInfo = &infos[i];
+    writes[i].descriptorType = descriptor_type(node.pipeline->texel_bindings, i);
+    if (node.bindings[i].texels) writes[i].pTexelBufferView = &node.bindings[i].texels;
+    else writes[i].pBufferInfo = &infos[i];
   }
   const auto count = static_cast<std::uint32_t>(writes.size());
   if (context_.uses_push_descriptors()) {

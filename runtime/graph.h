@@ -40,7 +40,9 @@ namespace oanet::rt {
 
 enum class Access { Read, Write, ReadWrite };
 
-// One storage-buffer binding (binding = its position in the list) or host-step access.
+// One binding (binding = its position in the list) or host-step access. A kernel declares each of
+// its bindings a storage buffer or a uniform texel buffer of RGBA32F quads (read-only; see
+// Graph::dispatch); the caller passes buffer ranges either way.
 struct Binding {
   BufferRange range;
   Access access = Access::Read;
@@ -75,7 +77,8 @@ class Graph {
   // Records a dispatch of |kernel| with |bindings| (binding i = bindings[i]; their count must match
   // the shader's) and |push| (a trivially copyable struct laid out like the shader's push-constant
   // block, at most 128 bytes). Checks binding alignment and size, push size and group counts
-  // against the device limits now, and creates (or reuses) the pipeline now.
+  // against the device limits now, and creates (or reuses) the pipeline now. A texel binding gets
+  // a buffer view, created now and kept with the graph, over its range rounded up to whole quads.
   template <class Push>
   void dispatch(const KernelSpec& kernel, std::vector<Binding> bindings, const Push& push,
                 Groups groups, std::string label = {}) {
@@ -112,6 +115,7 @@ class Graph {
     VkBuffer buffer = VK_NULL_HANDLE;
     std::uint64_t offset = 0, size = 0;
     Access access = Access::Read;
+    VkBufferView texels = VK_NULL_HANDLE;  // a texel binding's view (owned by the graph)
   };
   struct Node {
     Kind kind = Kind::Dispatch;
@@ -130,6 +134,7 @@ class Graph {
   };
 
   void check_storage_binding(const Resolved& b, const char* what) const;
+  void create_texel_view(Resolved& b, const char* what, std::uint32_t binding);
   static std::vector<Resolved> resolve(const std::vector<Binding>& bindings, const char* what);
   void record();
   void record_node(VkCommandBuffer cmd, const Node& node, std::uint32_t* query);
@@ -145,6 +150,7 @@ class Graph {
   std::size_t hazard_barriers_ = 0;
   HazardTracker hazards_;
   std::unique_ptr<DescriptorArena> descriptors_;
+  std::vector<VkBufferView> texel_views_;
   VkQueryPool query_pool_ = VK_NULL_HANDLE;
   std::vector<std::string> timed_labels_;
 };

@@ -1,6 +1,7 @@
 #include "runtime/matmul.h"
 
 #include <algorithm>
+#include <array>
 
 #include "runtime/errors.h"
 
@@ -70,19 +71,27 @@ std::vector<std::uint32_t> matmul_constants(const MatmulOp& op, const MatmulPush
   return {c.tm, c.tn, op.transpose_a, op.transpose_b, c.bk, quads_a, quads_b, quads_c, subgroup};
 }
 
-// The module of |op|'s variant, or of its subgroup-sharing twin.
-ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup) {
+// Whether |r| can be bound as a uniform texel buffer of quads on |d| (runtime/graph.h).
+bool texel_bindable(const BufferRange& r, const DeviceInfo& d) {
+  return d.max_texel_buffer_elements > 0 &&
+         (r.buffer->block_offset() + r.offset) % d.min_texel_buffer_offset_alignment == 0 &&
+         (r.size + 15) / 16 <= d.max_texel_buffer_elements;
+}
+
+// The module of |op|'s variant, or of its subgroup-sharing or texel twins.
+ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup, bool texels) {
   using S = ShaderId;
-  if (op.b_affine_relu)
-    return subgroup ? S::matmul_bias_affine_relu_subgroup : S::matmul_bias_affine_relu;
-  if (op.column_divisor && op.compensated)
-    return subgroup ? S::matmul_compensated_divided_subgroup : S::matmul_compensated_divided;
-  if (op.column_divisor) return subgroup ? S::matmul_divided_subgroup : S::matmul_divided;
-  if (op.compensated && bias)
-    return subgroup ? S::matmul_compensated_bias_subgroup : S::matmul_compensated_bias;
-  if (op.compensated) return subgroup ? S::matmul_compensated_subgroup : S::matmul_compensated;
-  if (bias) return subgroup ? S::matmul_bias_subgroup : S::matmul_bias;
-  return subgroup ? S::matmul_subgroup : S::matmul;
+  const int twin = (subgroup ? 1 : 0) + (texels ? 2 : 0);
+#define OANET_MATMUL_TWINS(v) \
+  std::array<S, 4> { S::v, S::v##_subgroup, S::v##_texel, S::v##_subgroup_texel }
+  if (op.b_affine_relu) return OANET_MATMUL_TWINS(matmul_bias_affine_relu)[twin];
+  if (op.column_divisor && op.compensated) return OANET_MATMUL_TWINS(matmul_compensated_divided)[twin];
+  if (op.column_divisor) return OANET_MATMUL_TWINS(matmul_divided)[twin];
+  if (op.compensated && bias) return OANET_MATMUL_TWINS(matmul_compensated_bias)[twin];
+  if (op.compensated) return OANET_MATMUL_TWINS(matmul_compensated)[twin];
+  if (bias) return OANET_MATMUL_TWINS(matmul_bias)[twin];
+  return OANET_MATMUL_TWINS(matmul)[twin];
+#undef OANET_MATMUL_TWINS
 }
 
 }  // namespace
@@ -90,7 +99,8 @@ ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup) {
 std::string MatmulConfig::describe() const {
   return detail::concat(bk == 0 ? "register-blocked" : "shared-memory tiled", ", workgroup ", wg_x,
                         "x", wg_y, ", ", tm, "x", tn, " outputs per invocation",
-                        bk == 0 ? "" : detail::concat(", K tile ", bk));
+                        bk == 0 ? "" : detail::concat(", K tile ", bk),
+                        texels ? ", texel operands" : "");
 }
 
 void check_matmul_config(const MatmulConfig& c, const DeviceInfo& d) {
@@ -131,7 +141,8 @@ MatmulConfig for_accumulation(MatmulConfig c, const MatmulOp& op) {
 
 MatmulConfig register_blocked_config(const DeviceInfo& d) {
   const std::uint32_t lanes = d.subgroup_size >= 8 && d.subgroup_size <= 16 ? d.subgroup_size : 8;
-  return fitted({lanes, 1, 32, 16, 0}, d);
+  const bool texels = d.max_texel_buffer_elements > 0;
+  return fitted(texels ? MatmulConfig{lanes, 1, 16, 8, 0, true} : MatmulConfig{lanes, 1, 32, 16, 0}, d);
 }
 
 MatmulConfig shared_tiled_config(const DeviceInfo& d) {
@@ -198,9 +209,12 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
                 "matmul: the affine-ReLU operand comes with plain accumulation and a bias");
     check_fits("B affine", 0, 0, 1, 2ull * op.batch * op.k, *op.b_affine_relu);
   }
-  const std::uint32_t subgroup = sharing_subgroup(cfg, graph.context().device());
-  const KernelSpec kernel(matmul_shader(op, bias != nullptr, subgroup > 0), {cfg.wg_x, cfg.wg_y, 1},
-                          matmul_constants(op, push, cfg, subgroup, a, b, c));
+  const DeviceInfo& device = graph.context().device();
+  const std::uint32_t subgroup = sharing_subgroup(cfg, device);
+  const bool texels = cfg.texels && texel_bindable(a, device) && texel_bindable(b, device) &&
+                      (!op.b_lo || texel_bindable(*op.b_lo, device));
+  const KernelSpec kernel(matmul_shader(op, bias != nullptr, subgroup > 0, texels),
+                          {cfg.wg_x, cfg.wg_y, 1}, matmul_constants(op, push, cfg, subgroup, a, b, c));
   std::vector<Binding> bindings = {reads(a), reads(b),
                                    op.beta != 0.0f ? read_writes(c) : writes(c)};
   if (bias) bindings.push_back(reads(*bias));

@@ -59,7 +59,13 @@ struct MatmulConfig {
   std::uint32_t wg_x = 16, wg_y = 8;  // invocations per workgroup
   std::uint32_t tm = 4, tn = 4;       // outputs per invocation
   std::uint32_t bk = 0;               // K depth of the shared-memory tiles, 0 = none
-  std::string describe() const;       // "register-blocked 16x8 wg, 4x4 per thread"
+  // A and B (and B's low half) read through uniform texel buffers of quads (the matmul*_texel
+  // modules) wherever the device can bind them so; else, and for C, storage buffers. On CPU
+  // devices a texel fetch is a vector gather and a storage-buffer load in a loop a loop over the
+  // lanes (docs/PERFORMANCE.md).
+  bool texels = false;
+  std::string describe() const;       // "register-blocked, workgroup 8x1, 32x16 outputs per invocation"
+  bool operator==(const MatmulConfig&) const = default;
 };
 
 // The configuration for |device| without measuring (runtime/matmul_tuner.h measures):
@@ -68,7 +74,8 @@ struct MatmulConfig {
 // Both are shrunk to the device's workgroup and shared-memory limits.
 MatmulConfig matmul_config_for(const DeviceInfo& device);
 // The two families, each fitted to |device|.
-// One row of 8 lanes (or of one subgroup of 8 to 16), 32x16 outputs each: lavapipe's best.
+// One row of 8 lanes (or of one subgroup of 8 to 16): 16x8 outputs each with texel operands where
+// the device has them, else 32x16 (fewer, costlier loads): lavapipe's best of each.
 MatmulConfig register_blocked_config(const DeviceInfo& device);
 // 16x16 invocations, 4x4 outputs each, and the deepest K tile of 32, 16 or 8 whose tiles (all three
 // of the divided variant) take at most half the shared memory. Unmeasured: no GPU here yet.

@@ -132,17 +132,30 @@ void choose(MatmulTuning& t, const std::string& device_name) {
 
 std::vector<MatmulConfig> matmul_candidates(const DeviceInfo& d) {
   std::vector<MatmulConfig> candidates;
+  const bool texels = d.max_texel_buffer_elements > 0;
   if (d.type == VK_PHYSICAL_DEVICE_TYPE_CPU) {
-    // Lanes along N sharing rows; 32 rows is the most NIR unrolls (more falls off a cliff).
+    // Lanes along N sharing rows; 32 rows is the most NIR unrolls (more falls off a cliff). With
+    // texel operands loads are cheap enough for smaller tiles (fewer spilled accumulators) to
+    // compete; the storage-buffer kernel stays as the reference.
     const MatmulConfig best = register_blocked_config(d);
-    candidates = {best, {best.wg_x, 1, 32, 8, 0}, {2 * best.wg_x, 1, 32, 16, 0}};
+    const std::uint32_t lanes = best.wg_x;
+    candidates = {best,
+                  {lanes, 1, 32, 8, 0, texels},
+                  {lanes, 1, 32, 16, 0, texels},
+                  {lanes, 1, 32, 16, 0, false}};
   } else {
     const MatmulConfig base = shared_tiled_config(d);
     candidates = {base,
                   {16, 16, 8, 8, std::max(base.bk / 2, 8u)},
                   {16, 8, 4, 8, base.bk},
-                  {8, 8, 4, 4, base.bk}};
+                  {8, 8, 4, 4, base.bk},
+                  {base.wg_x, base.wg_y, base.tm, base.tn, base.bk, texels}};
   }
+  // Duplicates (a texel twin where the device has no texel buffers) are timed once.
+  std::vector<MatmulConfig> unique;
+  for (const MatmulConfig& c : candidates)
+    if (std::find(unique.begin(), unique.end(), c) == unique.end()) unique.push_back(c);
+  candidates = std::move(unique);
   std::erase_if(candidates, [&](const MatmulConfig& c) {
     try {
       check_matmul_config(c, d);

@@ -18,7 +18,7 @@ namespace oanet::rt {
 namespace {
 
 using Json = nlohmann::json;
-constexpr int kFormat = 1;
+constexpr int kFormat = 2;  // 2: configurations say whether operands are texels
 
 std::string env(const char* name) {
   const char* value = std::getenv(name);
@@ -26,13 +26,14 @@ std::string env(const char* name) {
 }
 
 Json to_json(const MatmulConfig& c) {
-  return {{"wg_x", c.wg_x}, {"wg_y", c.wg_y}, {"tm", c.tm}, {"tn", c.tn}, {"bk", c.bk}};
+  return {{"wg_x", c.wg_x}, {"wg_y", c.wg_y}, {"tm", c.tm},
+          {"tn", c.tn},     {"bk", c.bk},     {"texels", c.texels}};
 }
 
 MatmulConfig config_from(const Json& j) {
   return {j.at("wg_x").get<std::uint32_t>(), j.at("wg_y").get<std::uint32_t>(),
-          j.at("tm").get<std::uint32_t>(), j.at("tn").get<std::uint32_t>(),
-          j.at("bk").get<std::uint32_t>()};
+          j.at("tm").get<std::uint32_t>(),   j.at("tn").get<std::uint32_t>(),
+          j.at("bk").get<std::uint32_t>(),   j.at("texels").get<bool>()};
 }
 
 Json to_json(const MatmulTuningKey& k) {

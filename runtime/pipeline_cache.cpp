@@ -1,6 +1,7 @@
 #include "runtime/pipeline_cache.h"
 
 #include <algorithm>
+#include <map>
 #include <tuple>
 
 #include "runtime/errors.h"
@@ -8,27 +9,42 @@
 namespace oanet::rt {
 namespace {
 
-// SPIR-V: OpDecorate = 71, decoration Binding = 33. Bindings are dense from 0 in our shaders.
-std::uint32_t count_bindings(const std::uint32_t* words, std::size_t count) {
-  std::uint32_t bindings = 0;
+// SPIR-V: OpDecorate = 71 (target, decoration, value), decoration Binding = 33; OpVariable = 59
+// (type, id, storage class), storage class UniformConstant = 0. Bindings are dense from 0 in our
+// shaders, and their only UniformConstant variables are texel buffers.
+ShaderBindings read_bindings(const std::uint32_t* words, std::size_t count) {
+  std::map<std::uint32_t, std::uint32_t> binding_of;  // variable id -> binding
+  std::map<std::uint32_t, std::uint32_t> class_of;    // variable id -> storage class
   for (std::size_t i = 5; i < count;) {
     const std::uint32_t op = words[i] & 0xffffu, length = words[i] >> 16;
-    if (length == 0) break;
-    if (op == 71 && length >= 4 && words[i + 2] == 33) bindings = std::max(bindings, words[i + 3] + 1);
+    if (length == 0 || i + length > count) break;
+    if (op == 71 && length >= 4 && words[i + 2] == 33) binding_of[words[i + 1]] = words[i + 3];
+    if (op == 59 && length >= 4) class_of[words[i + 2]] = words[i + 3];
     i += length;
+  }
+  ShaderBindings bindings;
+  for (const auto& [variable, binding] : binding_of) {
+    bindings.count = std::max(bindings.count, binding + 1);
+    const auto storage = class_of.find(variable);
+    if (storage != class_of.end() && storage->second == 0 && binding < 32)
+      bindings.texel_mask |= 1u << binding;
   }
   return bindings;
 }
 
+ShaderBindings read_bindings(const shaders::ShaderBinary& binary) {
+  return read_bindings(binary.words, binary.size_bytes / 4);
+}
+
 }  // namespace
+
+VkDescriptorType descriptor_type(std::uint32_t texel_mask, std::uint32_t binding) {
+  return (texel_mask >> binding & 1u) ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
+                                                : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+}
 
 bool PipelineCache::KeyLess::operator()(const KernelSpec& a, const KernelSpec& b) const {
   return std::tie(a.shader, a.local_size, a.constants) < std::tie(b.shader, b.local_size, b.constants);
-}
-
-std::uint32_t PipelineCache::binding_count(ShaderId shader) {
-  const auto& binary = shaders::shader_binary(shader);
-  return count_bindings(binary.words, binary.size_bytes / 4);
 }
 
 PipelineCache::PipelineCache(VkDevice device, const DeviceInfo& info, bool push_descriptors)
@@ -45,15 +61,15 @@ PipelineCache::~PipelineCache() {
   }
 }
 
-const PipelineCache::Layout& PipelineCache::layout_for(std::uint32_t bindings) {
+const PipelineCache::Layout& PipelineCache::layout_for(ShaderBindings bindings) {
   auto found = layouts_.find(bindings);
   if (found != layouts_.end()) return found->second;
-  std::vector<VkDescriptorSetLayoutBinding> entries(bindings);
-  for (std::uint32_t b = 0; b < bindings; ++b)
-    entries[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
+  std::vector<VkDescriptorSetLayoutBinding> entries(bindings.count);
+  for (std::uint32_t b = 0; b < bindings.count; ++b)
+    entries[b] = {b, descriptor_type(bindings.texel_mask, b), 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
   VkDescriptorSetLayoutCreateInfo set_info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   set_info.flags = push_descriptors_ ? VK_DESCRIPTOR_SET_LAYOUT_CREATE_PUSH_DESCRIPTOR_BIT_KHR : 0;
-  set_info.bindingCount = bindings;
+  set_info.bindingCount = bindings.count;
   set_info.pBindings = entries.data();
   Layout layout;
   vk_check(vkCreateDescriptorSetLayout(device_, &set_info, nullptr, &layout.set_layout),
@@ -84,8 +100,10 @@ const Pipeline& PipelineCache::get(const KernelSpec& spec) {
 
   Pipeline p;
   p.name = binary.name;
-  p.binding_count = count_bindings(binary.words, binary.size_bytes / 4);
-  const Layout& layout = layout_for(p.binding_count);
+  const ShaderBindings bindings = read_bindings(binary);
+  p.binding_count = bindings.count;
+  p.texel_bindings = bindings.texel_mask;
+  const Layout& layout = layout_for(bindings);
   p.layout = layout.layout;
   p.set_layout = layout.set_layout;
 

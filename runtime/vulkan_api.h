@@ -15,6 +15,7 @@
   X(vkEnumeratePhysicalDevices) X(vkGetPhysicalDeviceProperties)                               \
   X(vkGetPhysicalDeviceProperties2) X(vkGetPhysicalDeviceMemoryProperties)                     \
   X(vkGetPhysicalDeviceQueueFamilyProperties) X(vkEnumerateDeviceExtensionProperties)          \
+  X(vkGetPhysicalDeviceFormatProperties) X(vkCreateBufferView) X(vkDestroyBufferView)           \
   X(vkCreateDevice) X(vkGetDeviceProcAddr) X(vkDestroyDevice) X(vkGetDeviceQueue)              \
   X(vkQueueSubmit) X(vkDeviceWaitIdle) X(vkAllocateMemory) X(vkFreeMemory) X(vkMapMemory)      \
   X(vkUnmapMemory) X(vkFlushMappedMemoryRanges) X(vkInvalidateMappedMemoryRanges)              \

@@ -10,17 +10,25 @@ foreach(owner IN ITEMS runtime net)
   endforeach()
 endforeach()
 
-# matmul: each variant, and its twin for the register-blocked family that shares A through subgroup
-# shuffles (matmul*_subgroup: needs subgroup ballot, vote and shuffle, so a separate module).
+# matmul: each variant, its twin for the register-blocked family that shares A through subgroup
+# shuffles (matmul*_subgroup: needs subgroup ballot, vote and shuffle, so a separate module), and
+# the texel twins of both (matmul*_texel: operands bound as uniform texel buffers).
 set(matmul_source ${CMAKE_CURRENT_SOURCE_DIR}/runtime/matmul.comp)
-oanet_add_shader(matmul_subgroup ${matmul_source} DEFINES SUBGROUP_A=1)
-foreach(variant IN ITEMS "bias;HAS_BIAS=1" "bias_affine_relu;HAS_BIAS=1;B_AFFINE_RELU=1"
+foreach(variant IN ITEMS "" "bias;HAS_BIAS=1" "bias_affine_relu;HAS_BIAS=1;B_AFFINE_RELU=1"
                          "compensated;COMPENSATED=1" "divided;COL_DIVISOR=1"
                          "compensated_divided;COMPENSATED=1;COL_DIVISOR=1"
                          "compensated_bias;COMPENSATED=1;HAS_BIAS=1")
+  set(suffix "")
   list(POP_FRONT variant suffix)
-  oanet_add_shader(matmul_${suffix} ${matmul_source} DEFINES ${variant})
-  oanet_add_shader(matmul_${suffix}_subgroup ${matmul_source} DEFINES ${variant} SUBGROUP_A=1)
+  set(name matmul)
+  if(suffix)
+    set(name matmul_${suffix})
+    oanet_add_shader(${name} ${matmul_source} DEFINES ${variant})
+  endif()
+  oanet_add_shader(${name}_subgroup ${matmul_source} DEFINES ${variant} SUBGROUP_A=1)
+  oanet_add_shader(${name}_texel ${matmul_source} DEFINES ${variant} TEXEL_OPERANDS=1)
+  oanet_add_shader(${name}_subgroup_texel ${matmul_source}
+                   DEFINES ${variant} SUBGROUP_A=1 TEXEL_OPERANDS=1)
 endforeach()
 
 oanet_write_shader_registry()

@@ -205,6 +205,31 @@ TEST_F(GraphTest, WrongBindingCountOrOversizedPushIsAnError) {
                oanet::Error);
 }
 
+// A texel binding (the matmul*_texel modules' operands) is read-only, and its view covers its
+// range rounded up to whole quads: a write to the rest of the last quad needs a barrier, which
+// synchronization validation would report missing.
+TEST_F(GraphTest, TexelBindingsAreReadOnlyAndTrackedOnWholeQuads) {
+  if (ctx().device().max_texel_buffer_elements == 0)
+    GTEST_SKIP() << ctx().device().name << " cannot read RGBA32F uniform texel buffers";
+  rt::Buffer a = ctx().allocate_array<float>(8), b = ctx().allocate_array<float>(8),
+             c = ctx().allocate_array<float>(8);
+  const rt::KernelSpec texel_matmul(ShaderId::matmul_texel, {1, 1, 1});
+  rt::MatmulPush push{};
+  rt::Graph refused(ctx());
+  EXPECT_THROW(refused.dispatch(texel_matmul, {rt::writes(a), rt::reads(b), rt::writes(c)}, push,
+                                {1}),
+               oanet::Error);
+
+  rt::MatmulConfig texels{8, 1, 16, 8, 0, true};
+  rt::Graph g(ctx());
+  // op(A) 1×5: A's range is 5 floats, its view the 8 floats of two quads.
+  rt::record_matmul(g, rt::matmul_op(1, 5, 1), rt::float_range(a, 0, 5), rt::whole(b),
+                    rt::float_range(c, 0, 1), nullptr, &texels);
+  g.fill(rt::float_range(a, 5, 3), 0);  // inside the view's last quad, outside the range
+  g.run();
+  EXPECT_EQ(g.hazard_barrier_count(), 1u);
+}
+
 TEST_F(GraphTest, PipelinesAreCreatedOncePerSpecialization) {
   rt::Buffer y = ctx().allocate_array<float>(256);
   rt::Graph first(ctx());

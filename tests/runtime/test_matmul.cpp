@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "host/core/error.h"
+#include "runtime/graph.h"
 #include "runtime/matmul.h"
 #include "tests/support/vulkan_test_context.h"
 #include "tests/support/compare.h"
@@ -111,8 +112,15 @@ const rt::MatmulConfig kOddTiles{8, 4, 3, 5, 7};  // nothing divides anything
 const rt::MatmulConfig kRegistersUnshared{6, 2, 4, 4, 0};
 // lavapipe's measured best (docs/PERFORMANCE.md): A shared across subgroups, quads of B and C.
 const rt::MatmulConfig kRegistersWide{8, 1, 32, 16, 0};
-const rt::MatmulConfig* const kEveryFamily[] = {&kRegisterBlocked, &kSharedTiled, &kOddTiles,
-                                                 &kRegistersUnshared, &kRegistersWide};
+// The texel twins (operands bound as uniform texel buffers): quads and single elements through
+// texel fetches in both families, A shared and not.
+const rt::MatmulConfig kRegistersWideTexels{8, 1, 32, 16, 0, true};
+const rt::MatmulConfig kRegistersUnsharedTexels{6, 2, 4, 4, 0, true};
+const rt::MatmulConfig kOddTilesTexels{8, 4, 3, 5, 7, true};
+const rt::MatmulConfig* const kEveryFamily[] = {
+    &kRegisterBlocked, &kSharedTiled,         &kOddTiles,
+    &kRegistersUnshared, &kRegistersWide,     &kRegistersWideTexels,
+    &kRegistersUnsharedTexels, &kOddTilesTexels};
 
 class MatmulTest : public VulkanTest {};
 
@@ -203,6 +211,25 @@ TEST_F(MatmulTest, BetaAccumulatesLeadingDimensionsAndOffsets) {
   for (const rt::MatmulConfig* config : kEveryFamily) check_case(ctx(), {op, true}, config, 80);
   op.beta = 0.5f;
   check_case(ctx(), {op}, nullptr, 81);
+}
+
+// A texel configuration binds A and B as texel buffers (the matmul*_texel modules) where the
+// device has them, and the storage-buffer modules otherwise.
+TEST_F(MatmulTest, TexelConfigurationsRunTheTexelModules) {
+  rt::Buffer a = ctx().allocate_array<float>(64), b = ctx().allocate_array<float>(64),
+             c = ctx().allocate_array<float>(64);
+  rt::Graph graph(ctx(), {.profile = true});
+  rt::record_matmul(graph, matmul_op(8, 8, 8), rt::whole(a), rt::whole(b), rt::whole(c), nullptr,
+                    &kRegistersWideTexels);
+  rt::record_matmul(graph, matmul_op(8, 8, 8), rt::whole(a), rt::whole(b), rt::whole(c), nullptr,
+                    &kRegistersWide);
+  graph.run();
+  const std::vector<rt::NodeTiming> nodes = graph.timings();
+  if (nodes.empty()) GTEST_SKIP() << "no timestamps on " << ctx().device().name;
+  ASSERT_EQ(nodes.size(), 2u);
+  const bool texels = ctx().device().max_texel_buffer_elements > 0;
+  EXPECT_EQ(nodes[0].label.ends_with("_texel"), texels) << nodes[0].label;
+  EXPECT_FALSE(nodes[1].label.ends_with("_texel")) << nodes[1].label;
 }
 
 TEST_F(MatmulTest, ConfigForThisDeviceFitsItsLimits) {

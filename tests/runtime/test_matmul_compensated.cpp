@@ -164,6 +164,8 @@ const rt::MatmulConfig kSharedTiled{16, 16, 4, 4, 16};
 const rt::MatmulConfig kOddTiles{8, 4, 3, 5, 7};
 const rt::MatmulConfig kRegistersUnshared{6, 2, 4, 4, 0};  // A not shared across a subgroup
 const rt::MatmulConfig kRegistersWide{8, 1, 32, 16, 0};    // capped to 8x8 per invocation
+const rt::MatmulConfig kRegistersWideTexels{8, 1, 32, 16, 0, true};  // operands as texel buffers
+const rt::MatmulConfig kOddTilesTexels{8, 4, 3, 5, 7, true};
 
 class CompensatedMatmul : public VulkanTest,
                           public ::testing::WithParamInterface<const rt::MatmulConfig*> {};
@@ -224,7 +226,8 @@ TEST_P(CompensatedMatmul, ChunkedPairProductWithinItsTermsOnPoolingShapes) {
 
 INSTANTIATE_TEST_SUITE_P(Tiles, CompensatedMatmul,
                          ::testing::Values(&kRegisterBlocked, &kSharedTiled, &kOddTiles,
-                                           &kRegistersUnshared, &kRegistersWide));
+                                           &kRegistersUnshared, &kRegistersWide,
+                                           &kRegistersWideTexels, &kOddTilesTexels));
 
 }  // namespace
 }  // namespace oanet::test

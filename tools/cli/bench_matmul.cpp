@@ -243,9 +243,14 @@ void print_text(const rt::Context& ctx, const rt::MatmulConfig& config, const rt
 
 rt::MatmulConfig parse_tiles(const std::string& text) {
   rt::MatmulConfig c;
-  if (std::sscanf(text.c_str(), "%u,%u,%u,%u,%u", &c.wg_x, &c.wg_y, &c.tm, &c.tn, &c.bk) != 5)
-    throw UsageError("oanet bench matmul: --tiles wants wg_x,wg_y,tm,tn,bk (e.g. 16,8,4,4,0), got '" +
-                     text + "'");
+  unsigned texels = 0;
+  int used = 0;
+  const int fields = std::sscanf(text.c_str(), "%u,%u,%u,%u,%u%n,%u%n", &c.wg_x, &c.wg_y, &c.tm,
+                                 &c.tn, &c.bk, &used, &texels, &used);
+  if (fields < 5 || texels > 1 || static_cast<std::size_t>(used) != text.size())
+    throw UsageError("oanet bench matmul: --tiles wants wg_x,wg_y,tm,tn,bk[,texels] (e.g. "
+                     "16,8,4,4,0 or 8,1,32,16,0,1), got '" + text + "'");
+  c.texels = texels == 1;
   return c;
 }
 
@@ -260,7 +265,8 @@ CLI::App* add_bench_matmul_command(CLI::App& bench, BenchMatmulOptions& o) {
   add_option(app, "repeats", o.repeats, "timed runs per measurement (after one warm-up)")
       ->check(at_least(1));
   add_option(app, "tiles", o.tiles,
-             "matmul tile configuration wg_x,wg_y,tm,tn,bk (bk 0 = register-blocked), or auto");
+             "matmul tile configuration wg_x,wg_y,tm,tn,bk[,texels] (bk 0 = register-blocked; "
+             "texels 1 = operands read as uniform texel buffers), or auto");
   add_flag(app, "profile", o.profile, "also time the matmul dispatch alone with GPU timestamps");
   add_flag(app, "json", o.json, "print JSON instead of text");
   return &app;
