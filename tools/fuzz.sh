@@ -58,6 +58,8 @@ seed_dir() {
 }
 
 export TMPDIR=${TMPDIR:-/tmp}
+# HDF5's own leak on corrupt object headers (fuzz/hdf5_lsan.supp says which and why).
+export LSAN_OPTIONS=suppressions=$root/fuzz/hdf5_lsan.supp:print_suppressions=0
 status=0
 for h in "${harnesses[@]}"; do
   regressions=fuzz/regressions/$h
