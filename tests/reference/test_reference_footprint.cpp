@@ -38,6 +38,9 @@ double kept_by_forward(const ModelConfig& config, std::int64_t batch, std::int64
 }
 
 TEST(ReferenceFootprint, SavedBytesAreWhatTheForwardKeeps) {
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "AddressSanitizer replaces glibc's allocator, whose mallinfo2 this test reads";
+#endif
   ModelConfig published;  // C 128, K 500, depth 12, 2 stages
   ModelConfig small = test::tiny_config();
   small.iter_num = 2;  // three stages, the later ones with the residual channels
