@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "host/core/error.h"
+
 namespace oanet::layers {
 
 void record_finite_check(const Recorder& rec, rt::BufferRange gradients, std::uint64_t count,
@@ -19,10 +21,15 @@ void record_adam(const Recorder& rec, rt::BufferRange parameters, rt::BufferRang
                  rt::BufferRange m, rt::BufferRange v, rt::BufferRange hyper,
                  rt::BufferRange flag, std::uint64_t count) {
   const std::uint32_t wg = rec.tuning().elementwise_wg;
+  for (const rt::BufferRange& arena : {parameters, gradients, m, v})
+    OANET_CHECK(arena.offset % 16 == 0, "adam: the arenas are read in quads and must be 16-byte "
+                "aligned; one starts at byte ", arena.offset);
+  // One invocation per quad, and one more for the elements past the last quad.
+  const std::uint64_t invocations = count / 4 + 1;
   rec.graph().dispatch({rt::ShaderId::adam_step, {wg, 1, 1}, {}},
                        {rt::read_writes(parameters), rt::reads(gradients), rt::read_writes(m),
                         rt::read_writes(v), rt::reads(hyper), rt::reads(flag)},
-                       static_cast<std::uint32_t>(count), Recorder::fold_groups(count, wg),
+                       static_cast<std::uint32_t>(count), Recorder::fold_groups(invocations, wg),
                        "adam");
 }
 

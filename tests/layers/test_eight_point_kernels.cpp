@@ -186,28 +186,57 @@ TEST_P(EightPointKernels, StageInputAndTranspose) {
 
 INSTANTIATE_TEST_SUITE_P(Sizes, EightPointKernels, ::testing::Values(Size{1, 37}, Size{3, 200}));
 
-// Kernels: adam_step, finite_check_forward.
+// Kernels: adam_step (in quads, with 0 and 3 elements past the last quad, at offset 0 and at an
+// offset of a quad), finite_check_forward.
 TEST_F(GpuLayerTest, AdamStepMatchesReference) {
-  const std::size_t n = 1000;
-  const auto p = random_vector<float>(n, 111), g = random_vector<float>(n, 112);
-  const auto m = random_vector<float>(n, 113, -0.1, 0.1), v = random_vector<float>(n, 114, 0.0, 0.01);
+  struct Case {
+    std::size_t n;
+    std::uint64_t skip;  // floats before each arena in its buffer
+  };
+  struct Arenas {
+    rt::Buffer p, g, m, v;
+    std::vector<float> p_ref;
+    AdamState state;
+  };
   AdamConfig config;
-  AdamState state{m, v, 4};
-  std::vector<float> p_ref = p;
-  adam_update(config, g.data(), n, p_ref.data(), state);
   const double t = 5;
   const std::vector<float> hyper = {float(config.lr), float(config.beta1), float(config.beta2),
                                     float(config.eps), float(1 - std::pow(config.beta1, t)),
                                     float(std::sqrt(1 - std::pow(config.beta2, t)))};
-  rt::Buffer p_d = device(p), g_d = device(g), m_d = device(m), v_d = device(v);
   rt::Buffer h_d = device(hyper), flag = ctx().allocate(4);
-  layers::record_finite_check(rec(), rt::whole(g_d), n, rt::whole(flag));
-  layers::record_adam(rec(), rt::whole(p_d), rt::whole(g_d), rt::whole(m_d), rt::whole(v_d),
-                      rt::whole(h_d), rt::whole(flag), n);
+  const Case cases[] = {{1000, 0}, {1003, 0}, {1003, 4}};
+  std::vector<Arenas> arenas;
+  for (const Case& c : cases) {
+    auto padded = [&](std::vector<float> values) {
+      values.insert(values.begin(), c.skip, 0.0f);
+      return device(values);
+    };
+    const auto p = random_vector<float>(c.n, 111), g = random_vector<float>(c.n, 112);
+    const auto m = random_vector<float>(c.n, 113, -0.1, 0.1);
+    const auto v = random_vector<float>(c.n, 114, 0.0, 0.01);
+    Arenas a{padded(p), padded(g), padded(m), padded(v), p, AdamState{m, v, 4}};
+    adam_update(config, g.data(), c.n, a.p_ref.data(), a.state);
+    arenas.push_back(std::move(a));
+  }
+  for (std::size_t i = 0; i < arenas.size(); ++i) {
+    const Arenas& a = arenas[i];
+    auto arena = [&](const rt::Buffer& b) { return rt::float_range(b, cases[i].skip, cases[i].n); };
+    if (i == 0) layers::record_finite_check(rec(), arena(a.g), cases[i].n, rt::whole(flag));
+    layers::record_adam(rec(), arena(a.p), arena(a.g), arena(a.m), arena(a.v), rt::whole(h_d),
+                        rt::whole(flag), cases[i].n);
+  }
   run();
-  EXPECT_LE(relative_error(host(p_d), p_ref), 1e-6);
-  EXPECT_LE(relative_error(host(m_d), state.m), 1e-6);
-  EXPECT_LE(relative_error(host(v_d), state.v), 4e-6);  // float32, other operation order
+  for (std::size_t i = 0; i < arenas.size(); ++i) {
+    SCOPED_TRACE("n " + std::to_string(cases[i].n) + ", offset " + std::to_string(cases[i].skip));
+    auto result = [&](const rt::Buffer& b) {
+      const std::vector<float> all = host(b);
+      return std::vector<float>(all.begin() + cases[i].skip, all.end());
+    };
+    EXPECT_LE(relative_error(result(arenas[i].p), arenas[i].p_ref), 1e-6);
+    EXPECT_LE(relative_error(result(arenas[i].m), arenas[i].state.m), 1e-6);
+    // float32, other operation order
+    EXPECT_LE(relative_error(result(arenas[i].v), arenas[i].state.v), 4e-6);
+  }
 }
 
 }  // namespace
