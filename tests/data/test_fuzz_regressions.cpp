@@ -1,6 +1,6 @@
-// The inputs the fuzz harnesses once crashed on (fuzz/regressions/, docs/reliability.md), replayed
-// through the normal readers: each is an oanet::Error naming the file, never a crash or an
-// internal error. (`tools/fuzz.sh --regress` replays them under ASan+UBSan, with clang.)
+// The inputs the fuzz harnesses once crashed or leaked on (fuzz/regressions/,
+// docs/reliability.md), replayed through the normal readers: each is an oanet::Error naming the
+// file, never a crash or an internal error. (`tools/fuzz.sh --regress` replays them under ASan+UBSan, with clang.)
 #include <gtest/gtest.h>
 
 #include <filesystem>
