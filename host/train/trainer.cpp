@@ -274,7 +274,7 @@ TrainingSummary Trainer::run() {
     log->append(row);
     if (saved) {
       write_checkpoint(summary.last_checkpoint);
-      write_training_plot(log->rows(), summary.plot_path);
+      write_training_plot(log->path(), options_.model.stages(), summary.plot_path);
       progress.checkpoint_saved = true;
     }
 
@@ -294,9 +294,10 @@ TrainingSummary Trainer::run() {
   summary.stopped = step_ < options_.iterations;
   if (root && summary.stopped && !saved) {
     write_checkpoint(summary.last_checkpoint);
-    write_training_plot(log->rows(), summary.plot_path);
+    write_training_plot(log->path(), options_.model.stages(), summary.plot_path);
   }
-  if (root && summary.steps_run == 0) write_training_plot(log->rows(), summary.plot_path);
+  if (root && summary.steps_run == 0)
+    write_training_plot(log->path(), options_.model.stages(), summary.plot_path);
   summary.seconds = seconds_since(run_start);
   summary.skipped = skipped_;
   summary.best_score = best_score_;

@@ -110,7 +110,8 @@ std::string log_header(int stages) {
   return header.str();
 }
 
-std::vector<LogRow> read_training_log(const std::string& path, int stages) {
+void visit_training_log(const std::string& path, int stages,
+                        const std::function<void(const LogRow&)>& visit) {
   std::ifstream in(path);
   OANET_CHECK(in.good(), "cannot read the training log ", path,
               " (--resume needs the log of the run it continues)");
@@ -118,11 +119,15 @@ std::vector<LogRow> read_training_log(const std::string& path, int stages) {
   std::getline(in, line);
   OANET_CHECK(line == log_header(stages), path, ": the header does not match a ", stages,
               "-stage model's log");
-  std::vector<LogRow> rows;
   for (int number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
-    rows.push_back(parse_row(line, stages, path + " line " + std::to_string(number)));
+    visit(parse_row(line, stages, path + " line " + std::to_string(number)));
   }
+}
+
+std::vector<LogRow> read_training_log(const std::string& path, int stages) {
+  std::vector<LogRow> rows;
+  visit_training_log(path, stages, [&](const LogRow& row) { rows.push_back(row); });
   return rows;
 }
 
@@ -146,6 +151,5 @@ void TrainingLog::append(const LogRow& row) {
   out_->append(format_row(row) + "\n");
 }
 
-std::vector<LogRow> TrainingLog::rows() const { return read_training_log(path_, stages_); }
 
 }  // namespace oanet

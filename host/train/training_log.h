@@ -4,6 +4,7 @@
 // will be recomputed identically), the rest kept.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,9 +35,8 @@ class TrainingLog {
   TrainingLog(std::string path, int stages, std::int64_t resume_step);
 
   void append(const LogRow& row);  // written and flushed at once
-  // Every row so far, read back from the file: the log keeps no history in memory, so a long
-  // run's memory stays flat (tools/soak.sh), and the curves are drawn from what is on disk.
-  std::vector<LogRow> rows() const;
+  // The log keeps no history in memory, so that a long run's memory stays flat (tools/soak.sh):
+  // its rows are read back from the file (visit_training_log, read_training_log).
   const std::string& path() const { return path_; }
 
  private:
@@ -45,7 +45,11 @@ class TrainingLog {
   std::optional<AppendFile> out_;  // after the rewrite
 };
 
-// Reads a log written by TrainingLog (throws oanet::Error naming the file and line when not).
+// Calls |visit| on each row of a log written by TrainingLog, in order, one row in memory at a time
+// (throws oanet::Error naming the file and line when it is not such a log).
+void visit_training_log(const std::string& path, int stages,
+                        const std::function<void(const LogRow&)>& visit);
+// Every row of such a log.
 std::vector<LogRow> read_training_log(const std::string& path, int stages);
 
 }  // namespace oanet

@@ -134,9 +134,9 @@ TEST(Resume, WithoutACheckpointSaysHowToStart) {
 namespace oanet {
 namespace {
 
-// The log keeps no rows in memory (a long run's memory stays flat, tools/soak.sh), so rows() reads
-// them back from the file: what was appended comes back through the CSV unchanged (the values are
-// exact in binary), validation rows included, and a resumed log keeps the rows before its step.
+// The log keeps no rows in memory (a long run's memory stays flat, tools/soak.sh): what was
+// appended comes back from the file unchanged (the values are exact in binary), validation rows
+// included, and a resumed log keeps the rows before its step.
 TEST(TrainingLogFile, RowsAreReadBackFromTheFile) {
   const test::TempPath dir("");
   std::filesystem::create_directories(dir.str());
@@ -150,7 +150,7 @@ TEST(TrainingLogFile, RowsAreReadBackFromTheFile) {
     if (step == 2) row.validation = ValidationResult{0.125, 0, 0, 0, 0, 0, 4};
     log.append(row);
   }
-  const std::vector<LogRow> rows = log.rows();
+  const std::vector<LogRow> rows = read_training_log(log.path(), 2);
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(rows[1].step, 1);
   EXPECT_EQ(rows[2].loss, 2.5);
@@ -159,7 +159,7 @@ TEST(TrainingLogFile, RowsAreReadBackFromTheFile) {
   EXPECT_EQ(rows[2].validation->map20, 0.125);
   EXPECT_FALSE(rows[1].validation.has_value());
   const TrainingLog resumed(path, 2, 2);
-  EXPECT_EQ(resumed.rows().size(), 2u);
+  EXPECT_EQ(read_training_log(resumed.path(), 2).size(), 2u);
 }
 
 }  // namespace
