@@ -58,8 +58,11 @@ seed_dir() {
 }
 
 export TMPDIR=${TMPDIR:-/tmp}
-# HDF5's own leak on corrupt object headers (fuzz/hdf5_lsan.supp says which and why).
+# HDF5's own leak on corrupt object headers (fuzz/hdf5_lsan.supp says which and why). The
+# suppression names an HDF5 function, so allocation stacks must be unwound through HDF5, which has
+# no frame pointers: the slow unwinder (fewer executions per second, but a leak's stack is whole).
 export LSAN_OPTIONS=suppressions=$root/fuzz/hdf5_lsan.supp:print_suppressions=0
+export ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}fast_unwind_on_malloc=0
 status=0
 for h in "${harnesses[@]}"; do
   regressions=fuzz/regressions/$h
