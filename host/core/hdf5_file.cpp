@@ -398,11 +398,11 @@ std::string Hdf5File::read_attribute_string(const std::string& object,
   if (H5Tis_variable_str(type.get()) > 0) {
     char* value = nullptr;
     Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(mem.get(), H5T_VARIABLE);
     // h5py writes UTF-8; HDF5 has no conversion between character sets, so match the file's.
-    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
-    OANET_CHECK(H5Aread(a.get(), mem.get(), &value) >= 0, path_, ": cannot read string attribute '",
-                name, "' of '", object, "'");
+    OANET_CHECK(mem.ok() && H5Tset_size(mem.get(), H5T_VARIABLE) >= 0 &&
+                    H5Tset_cset(mem.get(), H5Tget_cset(type.get())) >= 0 &&
+                    H5Aread(a.get(), mem.get(), &value) >= 0,
+                path_, ": cannot read string attribute '", name, "' of '", object, "'");
     std::string out = value ? value : "";
     H5free_memory(value);
     return out;
