@@ -185,8 +185,11 @@ void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, cons
                                Store store) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const std::uint32_t has_in = chain.instance_norm() ? 1 : 0;
+  const rt::DeviceInfo& device = rec.graph().context().device();
+  const bool texels = rec.tuning().texels && rt::texel_bindable(x.range, device) &&
+                      rt::texel_bindable(dy.range, device);
   rec.graph().dispatch(
-      {ShaderId::norm_relu_backward_params,
+      {texels ? ShaderId::norm_relu_backward_params_texel : ShaderId::norm_relu_backward_params,
        {wg, 1, 1},
        {has_in, x.rows_in_quads() && dy.rows_in_quads() ? 1u : 0u}},
       {rt::reads(x.range), in_mean_binding(rec, chain, stats), in_var_binding(rec, chain, stats),
@@ -200,7 +203,7 @@ void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, cons
     record_mean_over_ranks(rec, {chain.bn.d_gamma, chain.bn.d_beta},
                            "BatchNorm dγ, dβ of " + std::to_string(x.channels) + " channels");
   rec.graph().dispatch(
-      {ShaderId::norm_relu_backward_input,
+      {texels ? ShaderId::norm_relu_backward_input_texel : ShaderId::norm_relu_backward_input,
        {wg, 1, 1},
        {has_in, store == Store::kAdd ? 1u : 0u,
         x.rows_in_quads() && dy.rows_in_quads() && dx.rows_in_quads() ? 1u : 0u}},

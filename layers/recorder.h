@@ -24,6 +24,10 @@ struct KernelTuning {
   std::uint32_t elementwise_wg = 256; // one invocation per element
   std::uint32_t transpose_tile = 16;  // TILE×TILE workgroups
   std::uint32_t gram_wg = 64;         // the 45-entry Gram reduction (shared memory bound)
+  // The row kernels' texel twins (the maps their loops read as texel buffers, where they fit): on
+  // CPU devices, where a texel fetch is a vector gather and a storage-buffer load in a loop a loop
+  // over the lanes; GPUs keep storage buffers (unmeasured there).
+  bool texels = false;
   // The matmul configurations measured on this device for the network's products
   // (runtime/matmul_tuner.h); null: the device class's default (rt::matmul_config_for).
   std::shared_ptr<const rt::MatmulTuning> matmul;

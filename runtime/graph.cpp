@@ -47,6 +47,12 @@ void Graph::check_storage_binding(const Resolved& b, const char* what) const {
               "); split the tensor");
 }
 
+bool texel_bindable(const BufferRange& r, const DeviceInfo& d) {
+  return d.max_texel_buffer_elements > 0 &&
+         (r.buffer->block_offset() + r.offset) % d.min_texel_buffer_offset_alignment == 0 &&
+         (r.size + 15) / 16 <= d.max_texel_buffer_elements;
+}
+
 // The allocator aligns every buffer's offset and size to 16 bytes (runtime/memory_allocator.cpp),
 // so a range rounded up to whole quads stays inside its buffer's allocation; hazards are then
 // tracked on the rounded range, which is what the view exposes.

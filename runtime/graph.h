@@ -48,6 +48,11 @@ struct Binding {
   Access access = Access::Read;
 };
 
+// Whether |r| can be bound as a uniform texel buffer of quads on |d| (what Graph::dispatch checks
+// for a texel binding): the device reads RGBA32F texel buffers, the range's start is aligned to
+// minTexelBufferOffsetAlignment, and its quads fit maxTexelBufferElements.
+bool texel_bindable(const BufferRange& r, const DeviceInfo& d);
+
 inline Binding reads(const Buffer& b) { return {whole(b), Access::Read}; }
 inline Binding writes(const Buffer& b) { return {whole(b), Access::Write}; }
 inline Binding read_writes(const Buffer& b) { return {whole(b), Access::ReadWrite}; }

@@ -71,13 +71,6 @@ std::vector<std::uint32_t> matmul_constants(const MatmulOp& op, const MatmulPush
   return {c.tm, c.tn, op.transpose_a, op.transpose_b, c.bk, quads_a, quads_b, quads_c, subgroup};
 }
 
-// Whether |r| can be bound as a uniform texel buffer of quads on |d| (runtime/graph.h).
-bool texel_bindable(const BufferRange& r, const DeviceInfo& d) {
-  return d.max_texel_buffer_elements > 0 &&
-         (r.buffer->block_offset() + r.offset) % d.min_texel_buffer_offset_alignment == 0 &&
-         (r.size + 15) / 16 <= d.max_texel_buffer_elements;
-}
-
 // The module of |op|'s variant, or of its subgroup-sharing or texel twins.
 ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup, bool texels) {
   using S = ShaderId;

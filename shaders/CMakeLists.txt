@@ -31,6 +31,11 @@ foreach(variant IN ITEMS "" "bias;HAS_BIAS=1" "bias_affine_relu;HAS_BIAS=1;B_AFF
                    DEFINES ${variant} SUBGROUP_A=1 TEXEL_OPERANDS=1)
 endforeach()
 
+# The row kernels whose loops read maps: texel twins (TEXEL_OPERANDS, common/read_only_map.glsl).
+foreach(stem IN ITEMS norm_relu_backward_input norm_relu_backward_params)
+  oanet_add_shader(${stem}_texel ${CMAKE_CURRENT_SOURCE_DIR}/net/${stem}.comp DEFINES TEXEL_OPERANDS=1)
+endforeach()
+
 oanet_write_shader_registry()
 get_property(shader_headers GLOBAL PROPERTY OANET_SHADER_HEADERS)
 add_library(oanet_shaders STATIC ${OANET_SHADER_GEN_DIR}/shader_registry.cpp ${shader_headers})

@@ -13,6 +13,7 @@
 // One workgroup per row (b, g); deterministic tree sums. QUADS = 1 (L a multiple of 4, the maps
 // 16-byte aligned; the host checks): x, dy and dx are read and written as quads, a quarter of the
 // loads (each a loop over the lanes on CPU devices).
+// The _texel twin reads x and dy as texel buffers (common/read_only_map.glsl).
 // Bindings:
 //   0 x        B×G×L
 //   1 in_mean  B×G (HAS_IN)
@@ -31,16 +32,16 @@ layout(constant_id = 4) const uint ACCUMULATE = 0;
 layout(constant_id = 5) const uint QUADS = 0;
 layout(local_size_x_id = 0) in;
 
-layout(set = 0, binding = 0) readonly buffer X { float x[]; };
-layout(set = 0, binding = 0) readonly buffer X4 { vec4 x4[]; };
+#include "common/read_only_map.glsl"
+
+READ_ONLY_MAP(x, 0)
 layout(set = 0, binding = 1) readonly buffer InMean { float in_mean[]; };
 layout(set = 0, binding = 2) readonly buffer InVar { float in_var[]; };
 layout(set = 0, binding = 3) readonly buffer BnMean { float bn_mean[]; };
 layout(set = 0, binding = 4) readonly buffer BnVar { float bn_var[]; };
 layout(set = 0, binding = 5) readonly buffer Gamma { float gamma[]; };
 layout(set = 0, binding = 6) readonly buffer Beta { float beta[]; };
-layout(set = 0, binding = 7) readonly buffer Dy { float dy[]; };
-layout(set = 0, binding = 7) readonly buffer Dy4 { vec4 dy4[]; };
+READ_ONLY_MAP(dy, 7)
 layout(set = 0, binding = 8) readonly buffer DGamma { float d_gamma[]; };
 layout(set = 0, binding = 9) readonly buffer DBeta { float d_beta[]; };
 layout(set = 0, binding = 10) buffer Dx { float dx[]; };
@@ -113,7 +114,7 @@ void write_dx(RowConstants r, uint first, uint end, float mean_dt, float mean_dt
   const uint lid = gl_LocalInvocationID.x;
   if (QUADS == 1u) {
     for (uint q = first / 4u + lid; q < end / 4u; q += WG) {
-      const vec4 xq = x4[q], gq = dy4[q];
+      const vec4 xq = QUAD(x, q), gq = QUAD(dy, q);
       vec4 out_q;
       for (uint e = 0u; e < 4u; ++e) {
         const vec2 v = t_and_dt(r, xq[e], gq[e]);
@@ -123,7 +124,7 @@ void write_dx(RowConstants r, uint first, uint end, float mean_dt, float mean_dt
     }
   } else {
     for (uint idx = first + lid; idx < end; idx += WG) {
-      const vec2 v = t_and_dt(r, x[idx], dy[idx]);
+      const vec2 v = t_and_dt(r, ELEMENT(x, idx), ELEMENT(dy, idx));
       store(idx, HAS_IN == 1u ? (v.y - mean_dt - v.x * mean_dt_t) * r.in_rstd : v.y);
     }
   }
@@ -141,7 +142,7 @@ void main() {
   float s_dt = 0.0, s_dt_t = 0.0;
   if (QUADS == 1u) {
     for (uint q = first / 4u + lid; q < end / 4u; q += WG) {
-      const vec4 xq = x4[q], gq = dy4[q];
+      const vec4 xq = QUAD(x, q), gq = QUAD(dy, q);
       for (uint e = 0u; e < 4u; ++e) {
         const vec2 v = t_and_dt(r, xq[e], gq[e]);
         s_dt += v.y;
@@ -150,7 +151,7 @@ void main() {
     }
   } else {
     for (uint idx = first + lid; idx < end; idx += WG) {
-      const vec2 v = t_and_dt(r, x[idx], dy[idx]);
+      const vec2 v = t_and_dt(r, ELEMENT(x, idx), ELEMENT(dy, idx));
       s_dt += v.y;
       s_dt_t += v.y * v.x;
     }

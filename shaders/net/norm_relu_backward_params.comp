@@ -8,6 +8,7 @@
 //   dβ_g = Σ_{b,i} du,   dγ_g = Σ_{b,i} du · t̂          (t recomputed from x as in the forward)
 // One workgroup per channel g; deterministic tree sums. QUADS = 1 (L a multiple of 4, the maps
 // 16-byte aligned; the host checks): x and dy are read as quads.
+// The _texel twin reads x and dy as texel buffers (common/read_only_map.glsl).
 // Bindings:
 //   0 x        B×G×L   the chain's input
 //   1 in_mean  B×G (HAS_IN)
@@ -24,16 +25,16 @@ layout(constant_id = 3) const uint HAS_IN = 1;
 layout(constant_id = 4) const uint QUADS = 0;
 layout(local_size_x_id = 0) in;
 
-layout(set = 0, binding = 0) readonly buffer X { float x[]; };
-layout(set = 0, binding = 0) readonly buffer X4 { vec4 x4[]; };
+#include "common/read_only_map.glsl"
+
+READ_ONLY_MAP(x, 0)
 layout(set = 0, binding = 1) readonly buffer InMean { float in_mean[]; };
 layout(set = 0, binding = 2) readonly buffer InVar { float in_var[]; };
 layout(set = 0, binding = 3) readonly buffer BnMean { float bn_mean[]; };
 layout(set = 0, binding = 4) readonly buffer BnVar { float bn_var[]; };
 layout(set = 0, binding = 5) readonly buffer Gamma { float gamma[]; };
 layout(set = 0, binding = 6) readonly buffer Beta { float beta[]; };
-layout(set = 0, binding = 7) readonly buffer Dy { float dy[]; };
-layout(set = 0, binding = 7) readonly buffer Dy4 { vec4 dy4[]; };
+READ_ONLY_MAP(dy, 7)
 layout(set = 0, binding = 8) writeonly buffer DGamma { float d_gamma[]; };
 layout(set = 0, binding = 9) writeonly buffer DBeta { float d_beta[]; };
 
@@ -80,11 +81,11 @@ void main() {
     const uint first = row * pc.len, end = first + pc.len;
     if (QUADS == 1u) {
       for (uint q = first / 4u + lid; q < end / 4u; q += WG) {
-        const vec4 xq = x4[q], gq = dy4[q];
+        const vec4 xq = QUAD(x, q), gq = QUAD(dy, q);
         for (uint e = 0u; e < 4u; ++e) sums += terms(k, xq[e], gq[e]);
       }
     } else {
-      for (uint idx = first + lid; idx < end; idx += WG) sums += terms(k, x[idx], dy[idx]);
+      for (uint idx = first + lid; idx < end; idx += WG) sums += terms(k, ELEMENT(x, idx), ELEMENT(dy, idx));
     }
   }
   const vec4 total = workgroup_sum(vec4(sums, 0, 0));

@@ -69,29 +69,17 @@ layout(constant_id = 10) const uint QUADS_C = 0;
 layout(constant_id = 11) const uint SG = 0;  // subgroup size sharing A (SUBGROUP_A), 0: none
 
 #include "common/matmul_indexing.glsl"
+#include "common/read_only_map.glsl"
 #include "common/compensated.glsl"
 
-// Operand loads: A1/B1/B_LO1(i) element i, A4/B4/B_LO4(q) the aligned quad q of the bound range.
-#ifdef TEXEL_OPERANDS
-// The operands as uniform texel buffers of RGBA32F quads (the host binds them so): on CPU devices
-// a texel fetch is a vector gather, where a storage-buffer load inside a loop is a loop over the
-// lanes with a bounds check per lane (~5x the cost on lavapipe, docs/PERFORMANCE.md).
-layout(set = 0, binding = 0) uniform samplerBuffer a_texels;
-layout(set = 0, binding = 1) uniform samplerBuffer b_texels;
-#define A4(q) texelFetch(a_texels, int(q))
-#define B4(q) texelFetch(b_texels, int(q))
-#define A1(i) A4((i) / 4u)[(i) % 4u]
-#define B1(i) B4((i) / 4u)[(i) % 4u]
-#else
-layout(set = 0, binding = 0) readonly buffer A { float a[]; };
-layout(set = 0, binding = 0) readonly buffer A4s { vec4 a4[]; };
-layout(set = 0, binding = 1) readonly buffer B { float b[]; };
-layout(set = 0, binding = 1) readonly buffer B4s { vec4 b4[]; };
-#define A4(q) a4[q]
-#define B4(q) b4[q]
-#define A1(i) a[i]
-#define B1(i) b[i]
-#endif
+// Operand loads (common/read_only_map.glsl: storage buffers, or texel buffers in the
+// matmul*_texel twins): A1/B1/B_LO1(i) element i, A4/B4/B_LO4(q) the aligned quad q.
+READ_ONLY_MAP(a, 0)
+READ_ONLY_MAP(b, 1)
+#define A1(i) ELEMENT(a, i)
+#define A4(q) QUAD(a, q)
+#define B1(i) ELEMENT(b, i)
+#define B4(q) QUAD(b, q)
 layout(set = 0, binding = 2) buffer C { float c[]; };
 layout(set = 0, binding = 2) buffer C4 { vec4 c4[]; };
 #ifdef HAS_BIAS
@@ -102,16 +90,9 @@ layout(set = 0, binding = 4) readonly buffer BAffine { float b_affine[]; };
 #endif
 #ifdef COL_DIVISOR
 layout(set = 0, binding = 3) readonly buffer Divisor { float divisor[]; };
-#ifdef TEXEL_OPERANDS
-layout(set = 0, binding = 4) uniform samplerBuffer b_lo_texels;
-#define B_LO4(q) texelFetch(b_lo_texels, int(q))
-#define B_LO1(i) B_LO4((i) / 4u)[(i) % 4u]
-#else
-layout(set = 0, binding = 4) readonly buffer BLow { float b_lo[]; };
-layout(set = 0, binding = 4) readonly buffer BLow4 { vec4 b_lo4[]; };
-#define B_LO4(q) b_lo4[q]
-#define B_LO1(i) b_lo[i]
-#endif
+READ_ONLY_MAP(b_lo, 4)
+#define B_LO1(i) ELEMENT(b_lo, i)
+#define B_LO4(q) QUAD(b_lo, q)
 #endif
 
 layout(push_constant) uniform Push {

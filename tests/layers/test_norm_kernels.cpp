@@ -32,6 +32,7 @@ struct Shape {
   std::uint32_t batch, channels, length;
   bool instance_norm;
   std::uint32_t reduce_wg = 0;  // the reduction workgroup; 0: the device's (tuning_for)
+  bool storage = false;         // the storage-buffer modules even where the device's are texels
 };
 
 class NormKernels : public GpuLayerTest, public ::testing::WithParamInterface<Shape> {
@@ -39,6 +40,7 @@ class NormKernels : public GpuLayerTest, public ::testing::WithParamInterface<Sh
   void SetUp() override {
     GpuLayerTest::SetUp();
     if (GetParam().reduce_wg != 0) tuning_.reduce_wg = GetParam().reduce_wg;
+    if (GetParam().storage) tuning_.texels = false;
   }
 };
 
@@ -274,7 +276,9 @@ INSTANTIATE_TEST_SUITE_P(Shapes, NormKernels,
                          ::testing::Values(Shape{1, 8, 37, true}, Shape{2, 13, 200, true},
                                            Shape{2, 16, 5, true}, Shape{2, 11, 24, false},
                                            Shape{1, 5, 129, false}, Shape{2, 13, 200, true, 64},
-                                           Shape{1, 5, 129, false, 64}));
+                                           Shape{1, 5, 129, false, 64},
+                                           Shape{2, 13, 200, true, 0, true},
+                                           Shape{2, 16, 5, true, 0, true}));
 
 // The input-gradient kernel adds into dx when asked (a block input that also feeds a shortcut).
 TEST_F(GpuLayerTest, NormBackwardAccumulates) {
