@@ -137,8 +137,10 @@ void record_norm_affine(const Recorder& rec, const NormChain& chain, const Featu
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const bool in = chain.instance_norm();
   const bool synced = training && rec.synced();
+  const ShaderId shader = rec.texels_for({x.range}) ? ShaderId::norm_affine_forward_texel
+                                                    : ShaderId::norm_affine_forward;
   rec.graph().dispatch(
-      {ShaderId::norm_affine_forward,
+      {shader,
        {wg, 1, 1},
        {in ? 1u : 0u, training ? 1u : 0u, synced ? 1u : 0u, x.rows_in_quads() ? 1u : 0u}},
       {rt::reads(x.range), in ? rt::read_writes(stats.in_mean) : rec.unused(),
@@ -185,9 +187,7 @@ void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, cons
                                Store store) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const std::uint32_t has_in = chain.instance_norm() ? 1 : 0;
-  const rt::DeviceInfo& device = rec.graph().context().device();
-  const bool texels = rec.tuning().texels && rt::texel_bindable(x.range, device) &&
-                      rt::texel_bindable(dy.range, device);
+  const bool texels = rec.texels_for({x.range, dy.range});
   rec.graph().dispatch(
       {texels ? ShaderId::norm_relu_backward_params_texel : ShaderId::norm_relu_backward_params,
        {wg, 1, 1},

@@ -69,7 +69,9 @@ void record_conv_bias_gradient(const Recorder& rec, const FeatureMap& d_out,
     std::uint32_t batch, channels, length;
   };
   const std::uint32_t wg = rec.tuning().reduce_wg;
-  rec.graph().dispatch({ShaderId::conv_backward_bias, {wg, 1, 1}, {d_out.rows_in_quads() ? 1u : 0u}},
+  const ShaderId shader = rec.texels_for({d_out.range}) ? ShaderId::conv_backward_bias_texel
+                                                        : ShaderId::conv_backward_bias;
+  rec.graph().dispatch({shader, {wg, 1, 1}, {d_out.rows_in_quads() ? 1u : 0u}},
                        {rt::reads(d_out.range), rt::writes(d_bias)},
                        Push{d_out.batch, d_out.channels, d_out.length}, {d_out.channels, 1, 1},
                        "conv_bias_gradient");

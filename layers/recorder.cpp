@@ -45,6 +45,13 @@ void Recorder::matmul(const rt::MatmulOp& op, rt::BufferRange a, rt::BufferRange
                     tuning_.matmul ? &tuning_.matmul->config_for(op) : nullptr);
 }
 
+bool Recorder::texels_for(std::initializer_list<rt::BufferRange> maps) const {
+  const rt::DeviceInfo& device = graph_.context().device();
+  return tuning_.texels && std::all_of(maps.begin(), maps.end(), [&](const rt::BufferRange& m) {
+           return rt::texel_bindable(m, device);
+         });
+}
+
 rt::Groups Recorder::fold_groups(std::uint64_t n, std::uint32_t wg) {
   const std::uint64_t groups = std::max<std::uint64_t>(1, (n + wg - 1) / wg);
   const std::uint64_t x = std::min<std::uint64_t>(groups, 65535);

@@ -73,6 +73,9 @@ class Recorder {
   bool synced() const { return rank_sync_.ranks && rank_sync_.ranks->size() > 1; }
   // Bound where a kernel variant ignores a binding (read-only, never written).
   rt::Binding unused() const { return rt::reads(placeholder_); }
+  // Whether a kernel's texel twin may read |maps| (KernelTuning::texels, and each map fits the
+  // device's texel buffers); else its storage-buffer module runs.
+  bool texels_for(std::initializer_list<rt::BufferRange> maps) const;
 
   // rt::record_matmul with the configuration tuned for |op|'s class, where there is a tuning.
   void matmul(const rt::MatmulOp& op, rt::BufferRange a, rt::BufferRange b, rt::BufferRange c,

@@ -6,6 +6,7 @@
 //   d_bias[c] = Σ_{b,i} d_out[b, c, i]
 // One workgroup per output channel; deterministic tree sum. Overwrites d_bias. QUADS = 1 (L a
 // multiple of 4, d_out 16-byte aligned; the host checks): d_out is read as quads.
+// The _texel twin reads d_out as a texel buffer (common/read_only_map.glsl).
 // Bindings:
 //   0 d_out   B×C×L
 //   1 d_bias  C   output
@@ -13,8 +14,9 @@ layout(constant_id = 0) const uint WG = 64;
 layout(constant_id = 3) const uint QUADS = 0;
 layout(local_size_x_id = 0) in;
 
-layout(set = 0, binding = 0) readonly buffer DOut { float d_out[]; };
-layout(set = 0, binding = 0) readonly buffer DOut4 { vec4 d_out4[]; };
+#include "common/read_only_map.glsl"
+
+READ_ONLY_MAP(d_out, 0)
 layout(set = 0, binding = 1) writeonly buffer DBias { float d_bias[]; };
 
 layout(push_constant) uniform Push {
@@ -33,11 +35,11 @@ void main() {
     const uint first = (b * pc.channels + c) * pc.len, end = first + pc.len;
     if (QUADS == 1u) {
       for (uint q = first / 4u + lid; q < end / 4u; q += WG) {
-        const vec4 v = d_out4[q];
+        const vec4 v = QUAD(d_out, q);
         s += (v.x + v.y) + (v.z + v.w);
       }
     } else {
-      for (uint i = first + lid; i < end; i += WG) s += d_out[i];
+      for (uint i = first + lid; i < end; i += WG) s += ELEMENT(d_out, i);
     }
   }
   s = workgroup_sum(vec4(s, 0, 0, 0)).x;

@@ -22,6 +22,7 @@
 // running statistics and writes the affine map from those.
 // One workgroup per channel g. QUADS = 1 (L a multiple of 4, x 16-byte aligned; the host checks):
 // x is read as quads.
+// The _texel twin reads x as a texel buffer (common/read_only_map.glsl).
 // Bindings:
 //   0 x            B×G×L
 //   1 in_mean      2×B×G   output when HAS_IN (hi, then lo = 0)
@@ -40,8 +41,9 @@ layout(constant_id = 5) const uint RANK_SYNC = 0;
 layout(constant_id = 6) const uint QUADS = 0;
 layout(local_size_x_id = 0) in;
 
-layout(set = 0, binding = 0) readonly buffer X { float x[]; };
-layout(set = 0, binding = 0) readonly buffer X4 { vec4 x4[]; };
+#include "common/read_only_map.glsl"
+
+READ_ONLY_MAP(x, 0)
 layout(set = 0, binding = 1) buffer InMean { float in_mean[]; };  // read back by its writer
 layout(set = 0, binding = 2) buffer InVar { float in_var[]; };
 layout(set = 0, binding = 3) writeonly buffer BnMean { float bn_mean[]; };
@@ -71,13 +73,13 @@ vec2 group_sum(uint row0, uint rows, uint stride, float center, uint power) {
     const uint first = row0 + j * stride;
     if (QUADS == 1u) {
       for (uint q = first / 4u + lid; q < (first + pc.len) / 4u; q += WG) {
-        const vec4 d = x4[q] - center;
+        const vec4 d = QUAD(x, q) - center;
         for (uint e = 0u; e < 4u; ++e)
           partial = dot2_add(partial, vec2(power == 2u ? d[e] * d[e] : d[e], 0.0));
       }
     } else {
       for (uint i = lid; i < pc.len; i += WG) {
-        const float d = x[first + i] - center;
+        const float d = ELEMENT(x, first + i) - center;
         partial = dot2_add(partial, vec2(power == 2u ? d * d : d, 0.0));
       }
     }

@@ -38,6 +38,7 @@ constexpr double kGradientTolerance = 1e-3;
 
 struct LayerShape {
   std::uint32_t batch, points;
+  bool storage = false;  // the storage-buffer modules even where the device's are texels
 };
 
 ModelConfig small_config() {
@@ -104,6 +105,7 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
  protected:
   void SetUp() override {
     GpuLayerTest::SetUp();
+    if (GetParam().storage) tuning_.texels = false;
     reset_state();
   }
   // Fresh arenas and reference state (each case of a test starts from the drawn model).
@@ -340,7 +342,7 @@ TEST_P(LayerTest, OaFilter) {
 
 INSTANTIATE_TEST_SUITE_P(Shapes, LayerTest,
                          ::testing::Values(LayerShape{1, 37}, LayerShape{2, 70},
-                                           LayerShape{2, 36}));
+                                           LayerShape{2, 36}, LayerShape{2, 36, true}));
 
 }  // namespace
 }  // namespace oanet::test
