@@ -102,8 +102,8 @@ DeviceInfo query_device_info(VkPhysicalDevice device, std::uint32_t index) {
   info.min_storage_buffer_offset_alignment = limits.minStorageBufferOffsetAlignment;
   VkFormatProperties quads{};
   vkGetPhysicalDeviceFormatProperties(device, VK_FORMAT_R32G32B32A32_SFLOAT, &quads);
-  info.max_texel_buffer_elements =
-      (quads.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT) ? limits.maxTexelBufferElements : 0;
+  const bool texel_quads = quads.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT;
+  info.max_texel_buffer_elements = texel_quads ? limits.maxTexelBufferElements : 0;
   info.min_texel_buffer_offset_alignment = limits.minTexelBufferOffsetAlignment;
   info.non_coherent_atom_size = limits.nonCoherentAtomSize;
   const bool timestamps =

@@ -75,7 +75,8 @@ void Graph::create_texel_view(Resolved& b, const char* what, std::uint32_t bindi
   info.format = VK_FORMAT_R32G32B32A32_SFLOAT;
   info.offset = b.offset;
   info.range = b.size;
-  vk_check(vkCreateBufferView(context_.vk_device(), &info, nullptr, &b.texels), "vkCreateBufferView");
+  vk_check(vkCreateBufferView(context_.vk_device(), &info, nullptr, &b.texels),
+           "vkCreateBufferView");
   texel_views_.push_back(b.texels);
 }
 

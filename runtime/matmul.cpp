@@ -78,7 +78,8 @@ ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup, bool texels
 #define OANET_MATMUL_TWINS(v) \
   std::array<S, 4> { S::v, S::v##_subgroup, S::v##_texel, S::v##_subgroup_texel }
   if (op.b_affine_relu) return OANET_MATMUL_TWINS(matmul_bias_affine_relu)[twin];
-  if (op.column_divisor && op.compensated) return OANET_MATMUL_TWINS(matmul_compensated_divided)[twin];
+  if (op.column_divisor && op.compensated)
+    return OANET_MATMUL_TWINS(matmul_compensated_divided)[twin];
   if (op.column_divisor) return OANET_MATMUL_TWINS(matmul_divided)[twin];
   if (op.compensated && bias) return OANET_MATMUL_TWINS(matmul_compensated_bias)[twin];
   if (op.compensated) return OANET_MATMUL_TWINS(matmul_compensated)[twin];
@@ -134,8 +135,8 @@ MatmulConfig for_accumulation(MatmulConfig c, const MatmulOp& op) {
 
 MatmulConfig register_blocked_config(const DeviceInfo& d) {
   const std::uint32_t lanes = d.subgroup_size >= 8 && d.subgroup_size <= 16 ? d.subgroup_size : 8;
-  const bool texels = d.max_texel_buffer_elements > 0;
-  return fitted(texels ? MatmulConfig{lanes, 1, 16, 8, 0, true} : MatmulConfig{lanes, 1, 32, 16, 0}, d);
+  if (d.max_texel_buffer_elements > 0) return fitted({lanes, 1, 16, 8, 0, true}, d);
+  return fitted({lanes, 1, 32, 16, 0}, d);
 }
 
 MatmulConfig shared_tiled_config(const DeviceInfo& d) {

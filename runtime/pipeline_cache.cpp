@@ -40,7 +40,7 @@ ShaderBindings read_bindings(const shaders::ShaderBinary& binary) {
 
 VkDescriptorType descriptor_type(std::uint32_t texel_mask, std::uint32_t binding) {
   return (texel_mask >> binding & 1u) ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
-                                                : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+                                      : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
 }
 
 bool PipelineCache::KeyLess::operator()(const KernelSpec& a, const KernelSpec& b) const {
