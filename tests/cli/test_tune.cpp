@@ -27,13 +27,14 @@ class TuneCli : public ::testing::Test {
     setenv("OANET_CACHE_DIR", folder_.str().c_str(), 1);
   }
   void TearDown() override { unsetenv("OANET_CACHE_DIR"); }
-  // The selected device's "matmul_tuned" of `oanet devices --json`.
-  json selected_tuning() {
+  // The selected device of `oanet devices --json`.
+  json selected_device() {
     const auto r = test::run_cli_stdout("devices --json");
     EXPECT_EQ(r.exit_code, 0) << r.output;
     const json devices = json::parse(r.output);
-    return devices.at("devices").at(devices.at("selected").get<std::size_t>()).at("matmul_tuned");
+    return devices.at("devices").at(devices.at("selected").get<std::size_t>());
   }
+  json selected_tuning() { return selected_device().at("matmul_tuned"); }
   std::string cache_file() const { return folder_.str() + "/matmul_tuning.json"; }
   test::TempPath folder_{"cache"};
 };
@@ -49,7 +50,14 @@ TEST_F(TuneCli, TuneWritesTheChoiceThatDevicesShows) {
   ASSERT_TRUE(report.at("chosen").is_string()) << r.output;
   EXPECT_EQ(report.at("shapes").size(), 4u) << r.output;
   ASSERT_FALSE(report.at("candidates").empty()) << r.output;
-  for (const json& c : report.at("candidates")) EXPECT_EQ(c.at("gflops").size(), 4u) << c.dump();
+  bool texel_candidate = false;
+  for (const json& c : report.at("candidates")) {
+    EXPECT_EQ(c.at("gflops").size(), 4u) << c.dump();
+    texel_candidate |= c.dump().find("texel operands") != std::string::npos;
+  }
+  // Where the device reads texel buffers, texel operands are among the candidates.
+  EXPECT_EQ(texel_candidate, selected_device().at("max_texel_buffer_quads").get<long>() > 0)
+      << r.output;
   EXPECT_TRUE(std::filesystem::exists(cache_file()));
   EXPECT_EQ(selected_tuning(), report.at("chosen"));
 }

@@ -35,6 +35,10 @@ void print_text(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
                 d.max_workgroup_count[1], d.max_workgroup_count[2]);
     std::printf("     push constants      %u bytes\n", d.max_push_constants_bytes);
     std::printf("     storage binding     %u bytes max\n", d.max_storage_buffer_range);
+    if (d.max_texel_buffer_elements > 0)
+      std::printf("     texel buffers       RGBA32F, %u quads max\n", d.max_texel_buffer_elements);
+    else
+      std::printf("     texel buffers       none (RGBA32F cannot be read as a texel buffer)\n");
     std::printf("     push descriptors    %s\n", d.push_descriptors ? "yes" : "no");
     std::printf("     timestamps          %s\n", d.timestamp_period_ns > 0 ? "yes" : "no");
     for (std::size_t h = 0; h < d.heaps.size(); ++h)
@@ -67,7 +71,7 @@ void print_json(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
                 "\"max_shared_memory_bytes\": %u, \"max_workgroup_size\": [%u, %u, %u], "
                 "\"max_workgroup_invocations\": %u, \"max_workgroup_count\": [%u, %u, %u], "
                 "\"max_push_constants_bytes\": %u, \"max_storage_buffer_range\": %u, "
-                "\"push_descriptors\": %s, \"timestamps\": %s, \"matmul_tuned\": %s, "
+                "\"max_texel_buffer_quads\": %u, \"push_descriptors\": %s, \"timestamps\": %s, \"matmul_tuned\": %s, "
                 "\"heaps\": [",
                 i ? "," : "", d.index, json_string(d.name).c_str(),
                 json_string(rt::device_type_name(d.type)).c_str(),
@@ -76,7 +80,8 @@ void print_json(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
                 d.max_shared_memory_bytes, d.max_workgroup_size[0], d.max_workgroup_size[1],
                 d.max_workgroup_size[2], d.max_workgroup_invocations, d.max_workgroup_count[0],
                 d.max_workgroup_count[1], d.max_workgroup_count[2], d.max_push_constants_bytes,
-                d.max_storage_buffer_range, d.push_descriptors ? "true" : "false",
+                d.max_storage_buffer_range, d.max_texel_buffer_elements,
+                d.push_descriptors ? "true" : "false",
                 d.timestamp_period_ns > 0 ? "true" : "false", json_tuned_matmul(d).c_str());
     for (std::size_t h = 0; h < d.heaps.size(); ++h)
       std::printf("%s{\"size_bytes\": %llu, \"device_local\": %s}", h ? ", " : "",
