@@ -34,7 +34,8 @@ endforeach()
 # The row kernels whose loops read maps: texel twins (TEXEL_OPERANDS, common/read_only_map.glsl).
 foreach(stem IN ITEMS norm_relu_backward_input norm_relu_backward_params norm_affine_forward
                      conv_backward_bias)
-  oanet_add_shader(${stem}_texel ${CMAKE_CURRENT_SOURCE_DIR}/net/${stem}.comp DEFINES TEXEL_OPERANDS=1)
+  oanet_add_shader(${stem}_texel ${CMAKE_CURRENT_SOURCE_DIR}/net/${stem}.comp
+                   DEFINES TEXEL_OPERANDS=1)
 endforeach()
 
 oanet_write_shader_registry()
