@@ -21,7 +21,8 @@ nice -n 19 cmake --build build-sanitize -j"$(nproc)" --target oanet test_core te
 drivers=$(sed -n 's/.*"library_path": *"\([^"]*\)".*/\1/p' /usr/share/vulkan/icd.d/*.json 2>/dev/null |
           while read -r lib; do [ -e "$lib" ] || [[ "$lib" != */* ]] && echo "$lib"; done | paste -sd:)
 [ -n "$drivers" ] && export LD_PRELOAD=$drivers
-export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:verify_asan_link_order=0
+export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1
+ASAN_OPTIONS+=:check_initialization_order=1:verify_asan_link_order=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$(pwd)/tools/sanitize_lsan.supp:print_suppressions=0
 args=(-L cpu --output-on-failure -j1)

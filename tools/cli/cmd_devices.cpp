@@ -71,7 +71,8 @@ void print_json(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
                 "\"max_shared_memory_bytes\": %u, \"max_workgroup_size\": [%u, %u, %u], "
                 "\"max_workgroup_invocations\": %u, \"max_workgroup_count\": [%u, %u, %u], "
                 "\"max_push_constants_bytes\": %u, \"max_storage_buffer_range\": %u, "
-                "\"max_texel_buffer_quads\": %u, \"push_descriptors\": %s, \"timestamps\": %s, \"matmul_tuned\": %s, "
+                "\"max_texel_buffer_quads\": %u, \"push_descriptors\": %s, \"timestamps\": %s, "
+                "\"matmul_tuned\": %s, "
                 "\"heaps\": [",
                 i ? "," : "", d.index, json_string(d.name).c_str(),
                 json_string(rt::device_type_name(d.type)).c_str(),
