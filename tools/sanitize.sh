@@ -14,11 +14,14 @@ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DOANET_SANITIZE=
   -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache >/dev/null
 nice -n 19 cmake --build build-sanitize -j"$(nproc)" --target oanet test_core test_geometry \
   test_reference test_data test_eval test_cli test_train
-# The Vulkan drivers stay loaded to the end: the loader unloads a driver with the last instance,
-# and LeakSanitizer then cannot name the module its leaks came from ("<unknown module>"), so the
-# driver suppressions below would miss them (a test that trains on Vulkan in-process showed it).
-# Preloading them needs ASan's link-order check off (its runtime is then not first).
-drivers=$(sed -n 's/.*"library_path": *"\([^"]*\)".*/\1/p' /usr/share/vulkan/icd.d/*.json 2>/dev/null |
+# The Vulkan drivers and layers stay loaded to the end: the loader unloads them with the last
+# instance, and LeakSanitizer then cannot name the module their leaks came from ("<unknown
+# module>"), so the suppressions below would miss them (the tests that train on Vulkan in-process
+# showed it). Preloading them needs ASan's link-order check off (its runtime is then not first).
+vulkan=/usr/share/vulkan
+drivers=$(cat "$vulkan"/icd.d/*.json "$vulkan"/implicit_layer.d/*.json \
+              "$vulkan"/explicit_layer.d/VkLayer_khronos_validation.json 2>/dev/null |
+          sed -n 's/.*"library_path": *"\([^"]*\)".*/\1/p' |
           while read -r lib; do [ -e "$lib" ] || [[ "$lib" != */* ]] && echo "$lib"; done | paste -sd:)
 [ -n "$drivers" ] && export LD_PRELOAD=$drivers
 export ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=1
