@@ -23,6 +23,20 @@ void device_barrier(VkCommandBuffer cmd, VkPipelineStageFlags dst_stages, VkAcce
   vkCmdPipelineBarrier(cmd, kDeviceStages, dst_stages, 0, 1, &barrier, 0, nullptr, 0, nullptr);
 }
 
+constexpr std::uint64_t kQuadBytes = 16;  // one RGBA32F texel
+
+// The whole quads that cover |bytes|.
+std::uint64_t quads_covering(std::uint64_t bytes) { return (bytes + kQuadBytes - 1) / kQuadBytes; }
+
+// The two rules of a texel binding on |d|: its start (in its VkBuffer) aligned, its quads within
+// maxTexelBufferElements.
+bool texel_offset_aligned(std::uint64_t offset, const DeviceInfo& d) {
+  return offset % d.min_texel_buffer_offset_alignment == 0;
+}
+bool texel_quads_fit(std::uint64_t bytes, const DeviceInfo& d) {
+  return quads_covering(bytes) <= d.max_texel_buffer_elements;
+}
+
 }  // namespace
 
 Graph::Graph(Context& context, GraphOptions options) : context_(context), options_(options) {
@@ -49,8 +63,7 @@ void Graph::check_storage_binding(const Resolved& b, const char* what) const {
 
 bool texel_bindable(const BufferRange& r, const DeviceInfo& d) {
   return d.max_texel_buffer_elements > 0 &&
-         (r.buffer->block_offset() + r.offset) % d.min_texel_buffer_offset_alignment == 0 &&
-         (r.size + 15) / 16 <= d.max_texel_buffer_elements;
+         texel_offset_aligned(r.buffer->block_offset() + r.offset, d) && texel_quads_fit(r.size, d);
 }
 
 // The allocator aligns every buffer's offset and size to 16 bytes (runtime/memory_allocator.cpp),
@@ -62,14 +75,14 @@ void Graph::create_texel_view(Resolved& b, const char* what, std::uint32_t bindi
               " is a uniform texel buffer, which a kernel can only read");
   OANET_CHECK(d.max_texel_buffer_elements > 0, what, ": ", d.name,
               " cannot read RGBA32F uniform texel buffers");
-  OANET_CHECK(b.offset % d.min_texel_buffer_offset_alignment == 0, what, ": texel binding offset ",
-              b.offset, " is not a multiple of the device's minTexelBufferOffsetAlignment (",
-              d.min_texel_buffer_offset_alignment, ")");
-  constexpr std::uint64_t kQuadBytes = 16;
-  b.size = (b.size + kQuadBytes - 1) / kQuadBytes * kQuadBytes;
-  OANET_CHECK(b.size / kQuadBytes <= d.max_texel_buffer_elements, what, ": texel binding of ",
-              b.size / kQuadBytes, " quads exceeds maxTexelBufferElements (",
-              d.max_texel_buffer_elements, " on ", d.name, ")");
+  OANET_CHECK(texel_offset_aligned(b.offset, d), what, ": texel binding offset ", b.offset,
+              " is not a multiple of the device's minTexelBufferOffsetAlignment (",
+              d.min_texel_buffer_offset_alignment,
+              "); where rt::texel_bindable says no, record the kernel's storage-buffer module");
+  OANET_CHECK(texel_quads_fit(b.size, d), what, ": texel binding of ", quads_covering(b.size),
+              " quads exceeds maxTexelBufferElements (", d.max_texel_buffer_elements, " on ",
+              d.name, "); where rt::texel_bindable says no, record the storage-buffer module");
+  b.size = quads_covering(b.size) * kQuadBytes;
   VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
   info.buffer = b.buffer;
   info.format = VK_FORMAT_R32G32B32A32_SFLOAT;
