@@ -85,7 +85,8 @@ void main() {
         for (uint e = 0u; e < 4u; ++e) sums += terms(k, xq[e], gq[e]);
       }
     } else {
-      for (uint idx = first + lid; idx < end; idx += WG) sums += terms(k, ELEMENT(x, idx), ELEMENT(dy, idx));
+      for (uint idx = first + lid; idx < end; idx += WG)
+        sums += terms(k, ELEMENT(x, idx), ELEMENT(dy, idx));
     }
   }
   const vec4 total = workgroup_sum(vec4(sums, 0, 0));

@@ -72,14 +72,10 @@ layout(constant_id = 11) const uint SG = 0;  // subgroup size sharing A (SUBGROU
 #include "common/read_only_map.glsl"
 #include "common/compensated.glsl"
 
-// Operand loads (common/read_only_map.glsl: storage buffers, or texel buffers in the
-// matmul*_texel twins): A1/B1/B_LO1(i) element i, A4/B4/B_LO4(q) the aligned quad q.
+// The operands (common/read_only_map.glsl: storage buffers, or texel buffers in the
+// matmul*_texel twins), read by ELEMENT(a, i) and QUAD(a, q).
 READ_ONLY_MAP(a, 0)
 READ_ONLY_MAP(b, 1)
-#define A1(i) ELEMENT(a, i)
-#define A4(q) QUAD(a, q)
-#define B1(i) ELEMENT(b, i)
-#define B4(q) QUAD(b, q)
 layout(set = 0, binding = 2) buffer C { float c[]; };
 layout(set = 0, binding = 2) buffer C4 { vec4 c4[]; };
 #ifdef HAS_BIAS
@@ -91,8 +87,6 @@ layout(set = 0, binding = 4) readonly buffer BAffine { float b_affine[]; };
 #ifdef COL_DIVISOR
 layout(set = 0, binding = 3) readonly buffer Divisor { float divisor[]; };
 READ_ONLY_MAP(b_lo, 4)
-#define B_LO1(i) ELEMENT(b_lo, i)
-#define B_LO4(q) QUAD(b_lo, q)
 #endif
 
 layout(push_constant) uniform Push {
@@ -206,7 +200,9 @@ float affine_relu(uint k, float v) {
 }
 
 // Element (k, n) of op(B) of this workgroup's batch entry, as the product reads it.
-float load_b(uint base_b, uint k, uint n) { return affine_relu(k, B1(b_index(base_b, k, n, pc.ldb))); }
+float load_b(uint base_b, uint k, uint n) {
+  return affine_relu(k, ELEMENT(b, b_index(base_b, k, n, pc.ldb)));
+}
 
 // ---- Register-blocked family (BK = 0) ----
 
@@ -220,11 +216,11 @@ uint reg_col(uint n0, uint j) {
 // One k: every invocation loads its own operands (the K tail, and subgroups that cannot share).
 void multiply_step(uint base_a, uint base_b, uint rows[TM], uint cols[TN], uint k) {
   float av[TM], bv[TN];
-  for (uint i = 0; i < TM; ++i) av[i] = A1(a_index(base_a, rows[i], k, pc.lda));
+  for (uint i = 0; i < TM; ++i) av[i] = ELEMENT(a, a_index(base_a, rows[i], k, pc.lda));
   for (uint j = 0; j < TN; ++j) bv[j] = load_b(base_b, k, cols[j]);
   accumulate_tile(av, bv);
 #ifdef COL_DIVISOR
-  for (uint j = 0; j < TN; ++j) bv[j] = B_LO1(b_index(base_b, k, cols[j], pc.ldb));
+  for (uint j = 0; j < TN; ++j) bv[j] = ELEMENT(b_lo, b_index(base_b, k, cols[j], pc.ldb));
   for (uint i = 0; i < TM; ++i)
     for (uint j = 0; j < TN; ++j) acc_err[i][j] = fma(av[i], bv[j], acc_err[i][j]);
 #endif
@@ -247,7 +243,7 @@ void load_a_chunk(uint base_a, uint m0, uint rows[TM], uint k0, out float av[KC]
     // Four rows per pass; lane s loads the quad s % KQ along k of row s / KQ.
     for (uint p = 0; p < TM / 4; ++p) {
       const uint row = min(reg_row(m0, 4 * p + lane / KQ), pc.M - 1);
-      const vec4 q = A4((base_a + row * pc.lda + k0) / 4 + lane % KQ);
+      const vec4 q = QUAD(a, (base_a + row * pc.lda + k0) / 4 + lane % KQ);
       for (uint kk = 0; kk < KC; ++kk)
         for (uint r = 0; r < 4; ++r) av[kk][4 * p + r] = subgroupShuffle(q[kk % 4], r * KQ + kk / 4);
     }
@@ -255,13 +251,13 @@ void load_a_chunk(uint base_a, uint m0, uint rows[TM], uint k0, out float av[KC]
     // op(A) transposed: lane s loads four consecutive rows at k0 + s (M is a multiple of 4).
     for (uint p = 0; p < TM / 4; ++p) {
       const uint row = min(reg_row(m0, 4 * p), pc.M - 4);
-      const vec4 q = A4((base_a + (k0 + lane) * pc.lda + row) / 4);
+      const vec4 q = QUAD(a, (base_a + (k0 + lane) * pc.lda + row) / 4);
       for (uint kk = 0; kk < KC; ++kk)
         for (uint r = 0; r < 4; ++r) av[kk][4 * p + r] = subgroupShuffle(q[r], kk);
     }
   } else {
     for (uint i = 0; i < TM; ++i) {
-      const float v = A1(a_index(base_a, rows[i], k0 + lane, pc.lda));
+      const float v = ELEMENT(a, a_index(base_a, rows[i], k0 + lane, pc.lda));
       for (uint kk = 0; kk < KC; ++kk) av[kk][i] = subgroupShuffle(v, kk);
     }
   }
@@ -279,20 +275,20 @@ void load_affine_chunk(uint k0, out vec2 affine[KC]) {
 }
 
 // bv[kk][j] = op(S)(k0 + kk, cols[j]) for S = B (affine-mapped) or its low half.
-#define LOAD_B_CHUNK(NAME, SCALARS, QUADS, MAP)                                                 \
+#define LOAD_B_CHUNK(NAME, S, MAP)                                                             \
   void NAME(uint base_b, uint cols[TN], uint k0, vec2 affine[KC], out float bv[KC][TN]) {      \
     if (QUADS_B != 0 && TRANS_B == 0) {                                                       \
       for (uint kk = 0; kk < KC; ++kk) {                                                       \
         const uint row = (base_b + (k0 + kk) * pc.ldb) / 4;                                    \
         for (uint q = 0; q < TN / 4; ++q) {                                                    \
-          const vec4 v = QUADS(row + cols[4 * q] / 4);                                         \
+          const vec4 v = QUAD(S, row + cols[4 * q] / 4);                                        \
           for (uint e = 0; e < 4; ++e) bv[kk][4 * q + e] = MAP(v[e]);                          \
         }                                                                                      \
       }                                                                                        \
     } else if (QUADS_B != 0) {                                                                 \
       for (uint j = 0; j < TN; ++j)                                                            \
         for (uint q = 0; q < KQ; ++q) {                                                        \
-          const vec4 v = QUADS((base_b + cols[j] * pc.ldb + k0) / 4 + q);                      \
+          const vec4 v = QUAD(S, (base_b + cols[j] * pc.ldb + k0) / 4 + q);                     \
           for (uint e = 0; e < 4; ++e) {                                                       \
             const uint kk = 4 * q + e;                                                         \
             bv[kk][j] = MAP(v[e]);                                                             \
@@ -301,7 +297,7 @@ void load_affine_chunk(uint k0, out vec2 affine[KC]) {
     } else {                                                                                   \
       for (uint kk = 0; kk < KC; ++kk)                                                         \
         for (uint j = 0; j < TN; ++j) {                                                        \
-          const float v = SCALARS(b_index(base_b, k0 + kk, cols[j], pc.ldb));                  \
+          const float v = ELEMENT(S, b_index(base_b, k0 + kk, cols[j], pc.ldb));                 \
           bv[kk][j] = MAP(v);                                                                  \
         }                                                                                      \
     }                                                                                          \
@@ -309,12 +305,12 @@ void load_affine_chunk(uint k0, out vec2 affine[KC]) {
 #define AFFINE_RELU_MAP(v) max(fma(affine[kk].x, (v), affine[kk].y), 0.0)
 #define IDENTITY_MAP(v) (v)
 #ifdef B_AFFINE_RELU
-LOAD_B_CHUNK(load_b_chunk, B1, B4, AFFINE_RELU_MAP)
+LOAD_B_CHUNK(load_b_chunk, b, AFFINE_RELU_MAP)
 #else
-LOAD_B_CHUNK(load_b_chunk, B1, B4, IDENTITY_MAP)
+LOAD_B_CHUNK(load_b_chunk, b, IDENTITY_MAP)
 #endif
 #ifdef COL_DIVISOR
-LOAD_B_CHUNK(load_b_lo_chunk, B_LO1, B_LO4, IDENTITY_MAP)
+LOAD_B_CHUNK(load_b_lo_chunk, b_lo, IDENTITY_MAP)
 #endif
 
 // KC values of k: each output is read and written once per chunk, summed in k order.
@@ -366,7 +362,7 @@ void multiply_registers(uint base_a, uint base_b, uint m0, uint n0) {
 
 // Element (m, k) of op(A) for the tile, 0 outside the matrix.
 float a_or_zero(uint base_a, uint m, uint k) {
-  return (m < pc.M && k < pc.K) ? A1(a_index(base_a, m, k, pc.lda)) : 0.0;
+  return (m < pc.M && k < pc.K) ? ELEMENT(a, a_index(base_a, m, k, pc.lda)) : 0.0;
 }
 
 // The K tile from k0 of op(A) into a_tile[kk][mm]: consecutive lanes read consecutive addresses of
@@ -381,7 +377,7 @@ void stage_a(uint base_a, uint m0, uint k0) {
     const uint m = m0 + mm, k = k0 + kk;
     const bool whole = TRANS_A != 0 ? (k < pc.K && m + 3 < pc.M) : (m < pc.M && k + 3 < pc.K);
     if (QUADS_A != 0 && whole) {
-      const vec4 v = A4(a_index(base_a, m, k, pc.lda) / 4);
+      const vec4 v = QUAD(a, a_index(base_a, m, k, pc.lda) / 4);
       for (uint s = 0; s < 4; ++s) {
         if (TRANS_A != 0) a_tile[kk * A_ROW + mm + s] = v[s];
         else a_tile[(kk + s) * A_ROW + mm] = v[s];
@@ -397,7 +393,7 @@ void stage_a(uint base_a, uint m0, uint k0) {
 
 // The K tile from k0 of op(S) (S = B, affine-mapped, or its low half) into TILE[kk][nn], as
 // stage_a: consecutive lanes read consecutive addresses of the stored operand.
-#define STAGE_B(NAME, TILE, SCALARS, QUADS, MAP)                                                 \
+#define STAGE_B(NAME, TILE, S, MAP)                                                             \
   void NAME(uint base_b, uint n0, uint k0) {                                                    \
     const uint lane = gl_LocalInvocationIndex, lanes = WG_X * WG_Y;                             \
     const uint run = TRANS_B != 0 ? BK : BN;                                                    \
@@ -409,11 +405,11 @@ void stage_a(uint base_a, uint m0, uint k0) {
       const bool whole = TRANS_B != 0 ? (n < pc.N && k + 3 < pc.K) : (k < pc.K && n + 3 < pc.N); \
       vec4 v = vec4(0.0);                                                                       \
       if (QUADS_B != 0 && whole) {                                                              \
-        v = QUADS(b_index(base_b, k, n, pc.ldb) / 4);                                           \
+        v = QUAD(S, b_index(base_b, k, n, pc.ldb) / 4);                                          \
       } else {                                                                                  \
         for (uint s = 0; s < step; ++s) {                                                       \
           const uint ks = TRANS_B != 0 ? k + s : k, ns = TRANS_B != 0 ? n : n + s;              \
-          if (ks < pc.K && ns < pc.N) v[s] = SCALARS(b_index(base_b, ks, ns, pc.ldb));          \
+          if (ks < pc.K && ns < pc.N) v[s] = ELEMENT(S, b_index(base_b, ks, ns, pc.ldb));         \
         }                                                                                       \
       }                                                                                         \
       for (uint s = 0; s < step; ++s) {                                                         \
@@ -423,9 +419,9 @@ void stage_a(uint base_a, uint m0, uint k0) {
     }                                                                                           \
   }
 #define IDENTITY_AT(k, v) (v)
-STAGE_B(stage_b, b_tile, B1, B4, affine_relu)
+STAGE_B(stage_b, b_tile, b, affine_relu)
 #ifdef COL_DIVISOR
-STAGE_B(stage_b_lo, b_lo_tile, B_LO1, B_LO4, IDENTITY_AT)
+STAGE_B(stage_b_lo, b_lo_tile, b_lo, IDENTITY_AT)
 #endif
 
 void multiply_through_shared(uint base_a, uint base_b, uint m0, uint n0) {
