@@ -133,14 +133,13 @@ std::vector<LogRow> read_training_log(const std::string& path, int stages) {
 
 TrainingLog::TrainingLog(std::string path, int stages, std::int64_t resume_step)
     : path_(std::move(path)), stages_(stages) {
-  std::vector<LogRow> kept;
-  if (resume_step >= 0) {
-    for (LogRow& row : read_training_log(path_, stages_))
-      if (row.step < resume_step) kept.push_back(std::move(row));
-  }
   // Rewritten atomically: a run killed here still has the log it resumes from.
   std::string contents = log_header(stages_) + "\n";
-  for (const LogRow& row : kept) contents += format_row(row) + "\n";
+  if (resume_step >= 0) {
+    visit_training_log(path_, stages_, [&](const LogRow& row) {
+      if (row.step < resume_step) contents += format_row(row) + "\n";
+    });
+  }
   write_file_atomically(path_, contents);
   out_.emplace(path_);
 }
@@ -150,6 +149,5 @@ void TrainingLog::append(const LogRow& row) {
               row.step, " has ", row.stages.size(), " stages, the log ", stages_);
   out_->append(format_row(row) + "\n");
 }
-
 
 }  // namespace oanet

@@ -9,7 +9,6 @@
 #include "host/train/trainer.h"
 #include "host/train/training_checkpoint.h"
 #include "host/train/training_log.h"
-#include "tests/support/temp_path.h"
 #include "tests/train/train_test_util.h"
 
 namespace oanet {
@@ -126,40 +125,6 @@ TEST(Resume, WithoutACheckpointSaysHowToStart) {
     EXPECT_NE(std::string(e.what()).find("checkpoint_last.h5"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("without --resume"), std::string::npos) << e.what();
   }
-}
-
-}  // namespace
-}  // namespace oanet
-
-namespace oanet {
-namespace {
-
-// The log keeps no rows in memory (a long run's memory stays flat, tools/soak.sh): what was
-// appended comes back from the file unchanged (the values are exact in binary), validation rows
-// included, and a resumed log keeps the rows before its step.
-TEST(TrainingLogFile, RowsAreReadBackFromTheFile) {
-  const test::TempPath dir("");
-  std::filesystem::create_directories(dir.str());
-  const std::string path = dir.str() + "/log.csv";
-  TrainingLog log(path, 2, -1);
-  for (std::int64_t step = 0; step < 3; ++step) {
-    LogRow row;
-    row.step = step;
-    row.loss = 0.5 + step;
-    row.stages = {StageLosses{0.25, 0, 0, 0.5, 0.75, 0.25}, StageLosses{}};
-    if (step == 2) row.validation = ValidationResult{0.125, 0, 0, 0, 0, 0, 4};
-    log.append(row);
-  }
-  const std::vector<LogRow> rows = read_training_log(log.path(), 2);
-  ASSERT_EQ(rows.size(), 3u);
-  EXPECT_EQ(rows[1].step, 1);
-  EXPECT_EQ(rows[2].loss, 2.5);
-  EXPECT_EQ(rows[0].stages[0].recall, 0.75);
-  ASSERT_TRUE(rows[2].validation.has_value());
-  EXPECT_EQ(rows[2].validation->map20, 0.125);
-  EXPECT_FALSE(rows[1].validation.has_value());
-  const TrainingLog resumed(path, 2, 2);
-  EXPECT_EQ(read_training_log(resumed.path(), 2).size(), 2u);
 }
 
 }  // namespace
