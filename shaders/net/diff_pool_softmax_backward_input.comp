@@ -4,16 +4,22 @@
 //   host/reference/diff_pool.cpp; docs/derivations/diff_pool.md.
 // Backward of diff_pool_softmax_forward: dz[r, i] = s[r, i] · (ds[r, i] − Σ_j s[r, j] ds[r, j]).
 // One workgroup per row; deterministic tree sum. Overwrites dz.
+// QUADS = 1: every invocation takes quads (L a multiple of 4, every map 16-byte aligned; the host
+// checks).
 // Bindings:
 //   0 s   R×L   the forward output
 //   1 ds  R×L
 //   2 dz  R×L   output
 layout(constant_id = 0) const uint WG = 64;
+layout(constant_id = 3) const uint QUADS = 0;
 layout(local_size_x_id = 0) in;
 
 layout(set = 0, binding = 0) readonly buffer S { float s[]; };
+layout(set = 0, binding = 0) readonly buffer S4 { vec4 s4[]; };
 layout(set = 0, binding = 1) readonly buffer Ds { float ds[]; };
+layout(set = 0, binding = 1) readonly buffer Ds4 { vec4 ds4[]; };
 layout(set = 0, binding = 2) writeonly buffer Dz { float dz[]; };
+layout(set = 0, binding = 2) writeonly buffer Dz4 { vec4 dz4[]; };
 
 layout(push_constant) uniform Push {
   uint len;     // L
@@ -22,12 +28,19 @@ layout(push_constant) uniform Push {
 #include "net/workgroup_sum.glsl"
 
 void main() {
-  const uint base = gl_WorkGroupID.x * pc.len;
   const uint lid = gl_LocalInvocationID.x;
+  const uint len = QUADS == 1u ? pc.len / 4u : pc.len;  // in elements or quads
+  const uint base = gl_WorkGroupID.x * len;
   float dot_sds = 0.0;
-  for (uint i = lid; i < pc.len; i += WG) dot_sds += s[base + i] * ds[base + i];
+  for (uint i = lid; i < len; i += WG) {
+    dot_sds += QUADS == 1u ? dot(s4[base + i], ds4[base + i]) : s[base + i] * ds[base + i];
+  }
   dot_sds = workgroup_sum(vec4(dot_sds, 0, 0, 0)).x;
-  for (uint i = lid; i < pc.len; i += WG) {
-    dz[base + i] = s[base + i] * (ds[base + i] - dot_sds);
+  for (uint i = lid; i < len; i += WG) {
+    if (QUADS == 1u) {
+      dz4[base + i] = s4[base + i] * (ds4[base + i] - dot_sds);
+    } else {
+      dz[base + i] = s[base + i] * (ds[base + i] - dot_sds);
+    }
   }
 }

@@ -9,19 +9,26 @@
 // once, e is also returned as a float pair, z ← hi and e_lo ← lo (exp_of_difference: e to about
 // 2⁻²⁹), with the normalizer Σ e as a float pair too (compensated): rounding s = e/Σe, or e itself,
 // before multiplying costs the accuracy later stages need (docs/numerics.md). s is what the
-// backward uses.
+// backward uses. Each e is computed once: the summing pass stores it, and the last pass reads it
+// back (each invocation its own elements, so no barrier).
+// QUADS = 1: every invocation takes quads (L a multiple of 4, every map 16-byte aligned; the host
+// checks), a quarter of the load and store loops on CPU devices.
 // Bindings:
 //   0 z     R×L (R = B·K rows, contiguous); hi of e on return
 //   1 s     R×L   output
 //   2 norm  R×2   output, Σ_i e[r, i] as hi, lo
 //   3 e_lo  R×L   output, lo of e
 layout(constant_id = 0) const uint WG = 64;
+layout(constant_id = 3) const uint QUADS = 0;
 layout(local_size_x_id = 0) in;
 
 layout(set = 0, binding = 0) buffer Z { float z[]; };
+layout(set = 0, binding = 0) buffer Z4 { vec4 z4[]; };
 layout(set = 0, binding = 1) writeonly buffer S { float s[]; };
+layout(set = 0, binding = 1) writeonly buffer S4 { vec4 s4[]; };
 layout(set = 0, binding = 2) writeonly buffer Norm { float norm[]; };
 layout(set = 0, binding = 3) writeonly buffer ELow { float e_lo[]; };
+layout(set = 0, binding = 3) writeonly buffer ELow4 { vec4 e_lo4[]; };
 
 #include "net/activations.glsl"
 
@@ -32,23 +39,50 @@ layout(push_constant) uniform Push {
 #include "net/workgroup_sum.glsl"
 
 void main() {
-  const uint base = gl_WorkGroupID.x * pc.len;
   const uint lid = gl_LocalInvocationID.x;
+  const uint len = QUADS == 1u ? pc.len / 4u : pc.len;  // in elements or quads
+  const uint base = gl_WorkGroupID.x * len;
   float m = -3.402823466e38;
-  for (uint i = lid; i < pc.len; i += WG) m = max(m, z[base + i]);
+  for (uint i = lid; i < len; i += WG) {
+    if (QUADS == 1u) {
+      const vec4 v = z4[base + i];
+      m = max(m, max(max(v.x, v.y), max(v.z, v.w)));
+    } else {
+      m = max(m, z[base + i]);
+    }
+  }
   m = workgroup_max(m);
   // Compensated partial sums (sum, accumulated error) of the pairs; both go through the
   // error-free tree.
   vec2 sum = vec2(0.0);
-  for (uint i = lid; i < pc.len; i += WG) sum = dot2_add(sum, exp_of_difference(z[base + i], m));
+  for (uint i = lid; i < len; i += WG) {
+    if (QUADS == 1u) {
+      const vec4 v = z4[base + i];
+      vec4 hi, lo;
+      for (uint q = 0u; q < 4u; ++q) {
+        const vec2 e = exp_of_difference(v[q], m);
+        sum = dot2_add(sum, e);
+        hi[q] = e.x;
+        lo[q] = e.y;
+      }
+      z4[base + i] = hi;
+      e_lo4[base + i] = lo;
+    } else {
+      const vec2 e = exp_of_difference(z[base + i], m);
+      sum = dot2_add(sum, e);
+      z[base + i] = e.x;
+      e_lo[base + i] = e.y;
+    }
+  }
   const vec2 total = workgroup_sum_pair(sum);
   const vec2 full = fast_two_sum(total.x, total.y);
   const float inv = 1.0 / full.x;
-  for (uint i = lid; i < pc.len; i += WG) {
-    const vec2 e = exp_of_difference(z[base + i], m);
-    s[base + i] = e.x * inv;
-    z[base + i] = e.x;
-    e_lo[base + i] = e.y;
+  for (uint i = lid; i < len; i += WG) {
+    if (QUADS == 1u) {
+      s4[base + i] = z4[base + i] * inv;
+    } else {
+      s[base + i] = z[base + i] * inv;
+    }
   }
   if (lid == 0u) {
     norm[2u * gl_WorkGroupID.x] = full.x;

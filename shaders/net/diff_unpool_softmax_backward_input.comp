@@ -3,16 +3,22 @@
 //   host/reference/diff_unpool.cpp; docs/derivations/diff_unpool.md.
 // Backward of diff_unpool_softmax_forward: dz[b, k, n] = s[b, k, n] · (ds[b, k, n] − Σ_j s[b, j, n] ds[b, j, n]).
 // One invocation per column (b, n), summing over k in order (deterministic). Overwrites dz.
+// QUADS = 1: one invocation per quad of columns, each summed in the same order (N a multiple of 4,
+// every map 16-byte aligned; the host checks).
 // Bindings:
 //   0 s   B×K×N
 //   1 ds  B×K×N
 //   2 dz  B×K×N   output
 layout(constant_id = 0) const uint WG = 64;
+layout(constant_id = 3) const uint QUADS = 0;
 layout(local_size_x_id = 0) in;
 
 layout(set = 0, binding = 0) readonly buffer S { float s[]; };
+layout(set = 0, binding = 0) readonly buffer S4 { vec4 s4[]; };
 layout(set = 0, binding = 1) readonly buffer Ds { float ds[]; };
+layout(set = 0, binding = 1) readonly buffer Ds4 { vec4 ds4[]; };
 layout(set = 0, binding = 2) writeonly buffer Dz { float dz[]; };
+layout(set = 0, binding = 2) writeonly buffer Dz4 { vec4 dz4[]; };
 
 layout(push_constant) uniform Push {
   uint batch;     // B
@@ -21,10 +27,22 @@ layout(push_constant) uniform Push {
 } pc;
 
 void main() {
-  const uint col = gl_GlobalInvocationID.x;
+  const uint col = gl_GlobalInvocationID.x * (QUADS == 1u ? 4u : 1u);
   if (col >= pc.batch * pc.points) return;
   const uint b = col / pc.points;
   const uint base = b * pc.clusters * pc.points + (col - b * pc.points);
+  if (QUADS == 1u) {
+    const uint base4 = base / 4u, step = pc.points / 4u;
+    vec4 dot_sds = vec4(0.0);
+    for (uint k = 0u; k < pc.clusters; ++k) {
+      dot_sds += s4[base4 + k * step] * ds4[base4 + k * step];
+    }
+    for (uint k = 0u; k < pc.clusters; ++k) {
+      const uint idx = base4 + k * step;
+      dz4[idx] = s4[idx] * (ds4[idx] - dot_sds);
+    }
+    return;
+  }
   float dot_sds = 0.0;
   for (uint k = 0u; k < pc.clusters; ++k) {
     dot_sds += s[base + k * pc.points] * ds[base + k * pc.points];

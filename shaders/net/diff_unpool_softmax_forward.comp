@@ -6,20 +6,27 @@
 //   s[b, k, n] = e[b, k, n] / Σ_k e[b, k, n],   e[b, k, n] = exp(z[b, k, n] − max_k z[b, ·, n])
 // One invocation per column (b, n), looping over k in order (deterministic); neighbouring
 // invocations read neighbouring addresses, so every step of the loop is a coalesced load.
-// As in diff_pool_softmax_forward.comp (and why), e is also returned as hi (in z) + lo (e_lo), with the
-// compensated normalizer Σ_k e as a float pair, for the unpooling product to divide once.
+// As in diff_pool_softmax_forward.comp (and why), e is also returned as hi (in z) + lo (e_lo), with
+// the compensated normalizer Σ_k e as a float pair, for the unpooling product to divide once; each
+// e is computed once, stored by the summing loop and read back by the last.
+// QUADS = 1: one invocation per quad of columns, each column summed as above (N a multiple of 4,
+// every map 16-byte aligned; the host checks): a quarter of the load and store loops on CPU devices.
 // Bindings:
 //   0 z     B×K×N; hi of e on return
 //   1 s     B×K×N   output
 //   2 norm  B×N×2   output, Σ_k e[b, k, n] as hi, lo
 //   3 e_lo  B×K×N   output, lo of e
 layout(constant_id = 0) const uint WG = 64;
+layout(constant_id = 3) const uint QUADS = 0;
 layout(local_size_x_id = 0) in;
 
 layout(set = 0, binding = 0) buffer Z { float z[]; };
+layout(set = 0, binding = 0) buffer Z4 { vec4 z4[]; };
 layout(set = 0, binding = 1) writeonly buffer S { float s[]; };
+layout(set = 0, binding = 1) writeonly buffer S4 { vec4 s4[]; };
 layout(set = 0, binding = 2) writeonly buffer Norm { float norm[]; };
 layout(set = 0, binding = 3) writeonly buffer ELow { float e_lo[]; };
+layout(set = 0, binding = 3) writeonly buffer ELow4 { vec4 e_lo4[]; };
 
 #include "net/activations.glsl"
 
@@ -29,24 +36,60 @@ layout(push_constant) uniform Push {
   uint points;    // N
 } pc;
 
-void main() {
-  const uint col = gl_GlobalInvocationID.x;
-  if (col >= pc.batch * pc.points) return;
+void column(uint col) {
   const uint b = col / pc.points;
   const uint base = b * pc.clusters * pc.points + (col - b * pc.points);
   float m = -3.402823466e38;
   for (uint k = 0u; k < pc.clusters; ++k) m = max(m, z[base + k * pc.points]);
   vec2 sum = vec2(0.0);  // compensated (sum, accumulated error) of the pairs
-  for (uint k = 0u; k < pc.clusters; ++k)
-    sum = dot2_add(sum, exp_of_difference(z[base + k * pc.points], m));
-  const vec2 full = fast_two_sum(sum.x, sum.y);
-  const float inv = 1.0 / full.x;
   for (uint k = 0u; k < pc.clusters; ++k) {
     const vec2 e = exp_of_difference(z[base + k * pc.points], m);
-    s[base + k * pc.points] = e.x * inv;
+    sum = dot2_add(sum, e);
     z[base + k * pc.points] = e.x;
     e_lo[base + k * pc.points] = e.y;
   }
+  const vec2 full = fast_two_sum(sum.x, sum.y);
+  const float inv = 1.0 / full.x;
+  for (uint k = 0u; k < pc.clusters; ++k) s[base + k * pc.points] = z[base + k * pc.points] * inv;
   norm[2u * col] = full.x;
   norm[2u * col + 1u] = full.y;
+}
+
+// Columns col .. col + 3 (col a multiple of 4), each exactly as column() sums it.
+void column_quad(uint col) {
+  const uint b = col / pc.points;
+  const uint base = (b * pc.clusters * pc.points + (col - b * pc.points)) / 4u, step = pc.points / 4u;
+  vec4 m = vec4(-3.402823466e38);
+  for (uint k = 0u; k < pc.clusters; ++k) m = max(m, z4[base + k * step]);
+  vec2 sum[4] = vec2[4](vec2(0.0), vec2(0.0), vec2(0.0), vec2(0.0));
+  for (uint k = 0u; k < pc.clusters; ++k) {
+    const vec4 v = z4[base + k * step];
+    vec4 hi, lo;
+    for (uint q = 0u; q < 4u; ++q) {
+      const vec2 e = exp_of_difference(v[q], m[q]);
+      sum[q] = dot2_add(sum[q], e);
+      hi[q] = e.x;
+      lo[q] = e.y;
+    }
+    z4[base + k * step] = hi;
+    e_lo4[base + k * step] = lo;
+  }
+  vec4 inv;
+  for (uint q = 0u; q < 4u; ++q) {
+    const vec2 full = fast_two_sum(sum[q].x, sum[q].y);
+    inv[q] = 1.0 / full.x;
+    norm[2u * (col + q)] = full.x;
+    norm[2u * (col + q) + 1u] = full.y;
+  }
+  for (uint k = 0u; k < pc.clusters; ++k) s4[base + k * step] = z4[base + k * step] * inv;
+}
+
+void main() {
+  const uint col = gl_GlobalInvocationID.x * (QUADS == 1u ? 4u : 1u);
+  if (col >= pc.batch * pc.points) return;
+  if (QUADS == 1u) {
+    column_quad(col);
+  } else {
+    column(col);
+  }
 }

@@ -1,7 +1,8 @@
 // The pooling softmaxes (layers/pointwise_ops: over the points for DiffPool, over the clusters for
 // DiffUnpool) against exact exponentials: the split e = hi + lo and the normalizer pair the
 // pooling products take, and the rounded s the backward takes. Logits spread over [−30, 30] with
-// some far below the maximum (e underflows), on lengths that are not multiples of the workgroup.
+// some far below the maximum (e underflows), on lengths that are not multiples of the workgroup,
+// in quads (lengths a multiple of 4) and in elements.
 //
 // Tolerances (relative, per element): e = hi + lo 2e-9 (exp_of_difference: ~2⁻²⁹, where plain
 // float e^(z − m) errs by up to |z − m|·2⁻²⁴ ≈ 4e-6 here); normalizer 1e-9; s 2.5e-7 (hi·(1/Σ),
@@ -97,7 +98,7 @@ TEST_P(SoftmaxKernels, OverTheClusters) {
 
 INSTANTIATE_TEST_SUITE_P(Shapes, SoftmaxKernels,
                          ::testing::Values(Layout{1, 3, 37}, Layout{2, 7, 1000},
-                                           Layout{2, 500, 5}, Layout{2, 7, 1000, 64},
+                                           Layout{2, 500, 5}, Layout{3, 9, 44}, Layout{2, 7, 1000, 64},
                                            Layout{1, 3, 37, 64}));
 
 }  // namespace
