@@ -48,7 +48,8 @@ void record_conv_forward_affine_relu(const Recorder& rec, const ConvViews& conv,
 
 void record_conv_backward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
                           const FeatureMap& dy, const FeatureMap* dx, Store store_dx,
-                          Workspace& workspace) {
+                          Workspace& workspace, const rt::BufferRange* x_affine) {
+  OANET_CHECK(!x_affine || rec.fast(), "conv: the fused norm operand is a fast-mode kernel");
   // dW_b = dY_b (C_out×L) · X_bᵀ (L×C_in).
   rt::MatmulOp w;
   w.m = conv.c_out;
@@ -58,6 +59,7 @@ void record_conv_backward(const Recorder& rec, const ConvViews& conv, const Feat
   w.transpose_b = true;  // X_b is stored C_in×L = N×K
   w.batch_stride_a = conv.c_out * x.length;
   w.batch_stride_b = conv.c_in * x.length;
+  w.b_affine_relu = x_affine;
   const std::uint64_t size = std::uint64_t(conv.c_out) * conv.c_in;
   if (x.batch == 1) {
     rec.matmul(w, dy.range, x.range, conv.d_weight);

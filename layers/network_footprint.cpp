@@ -57,14 +57,16 @@ void block(Tally& t, const ModelConfig& config, std::uint64_t b, std::uint64_t n
 }  // namespace
 
 NetworkFootprint network_footprint(const ModelConfig& config, std::uint32_t batch,
-                                   std::uint32_t points) {
+                                   std::uint32_t points, Precision precision) {
   NetworkFootprint f;
   Tally t(&f);
   const std::uint64_t b = batch, n = points, c = config.net_channels, k = config.clusters;
   const std::uint64_t cin = config.stage_input_channels(config.iter_num);
   t.add(4, "placeholder");
   // Workspace (layers/workspace.cpp: workspace_sizes).
-  for (int i = 0; i < 2; ++i) t.add(b * std::max(2 * c * n, c * k), "the norm-chain scratch (B·2C·N floats)");
+  const std::uint64_t chain = b * std::max(2 * c * n, c * k);
+  t.add(precision == Precision::kExact ? chain : 1, "the norm-chain scratch (B·2C·N floats)");
+  t.add(chain, "the norm-chain gradient scratch (B·2C·N floats)");
   t.add(b * std::max({2 * c * c, k * k, k * c, c * cin}), "the weight-gradient scratch");
   t.add(2 * b * std::max(k, n), "the softmax normalizers");
   t.add(b * c * n, "a B·C·N feature map");
@@ -90,10 +92,11 @@ NetworkFootprint network_footprint(const ModelConfig& config, std::uint32_t batc
 }
 
 void check_network_fits(const ModelConfig& config, std::uint32_t batch, std::uint32_t points,
-                        const rt::DeviceInfo& device, std::uint64_t available_bytes) {
-  const NetworkFootprint f = network_footprint(config, batch, points);
+                        Precision precision, const rt::DeviceInfo& device,
+                        std::uint64_t available_bytes) {
+  const NetworkFootprint f = network_footprint(config, batch, points, precision);
   const auto fits = [&](std::uint32_t n) {
-    const NetworkFootprint g = network_footprint(config, batch, n);
+    const NetworkFootprint g = network_footprint(config, batch, n, precision);
     return g.largest_buffer_bytes <= device.max_storage_buffer_range &&
            g.largest_buffer_bytes <= device.max_memory_allocation_bytes &&
            g.device_bytes <= available_bytes;

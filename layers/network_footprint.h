@@ -9,6 +9,7 @@
 
 #include "host/core/config.h"
 #include "host/core/error.h"
+#include "layers/precision.h"
 #include "runtime/device_info.h"
 
 namespace oanet::layers {
@@ -22,12 +23,13 @@ struct NetworkFootprint {
 // Mirrors the allocations of VulkanNetwork and its layers (tests/layers/test_network_footprint
 // holds it to the real figure).
 NetworkFootprint network_footprint(const ModelConfig& config, std::uint32_t batch,
-                                   std::uint32_t points);
+                                   std::uint32_t points, Precision precision);
 
 // Throws ShapeTooLarge (host/core/error.h) when the largest buffer exceeds maxStorageBufferRange or
 // maxMemoryAllocationSize, or the footprint exceeds |available_bytes|. The message names the
 // shape, each size and the largest N that would fit at this batch.
 void check_network_fits(const ModelConfig& config, std::uint32_t batch, std::uint32_t points,
-                        const rt::DeviceInfo& device, std::uint64_t available_bytes);
+                        Precision precision, const rt::DeviceInfo& device,
+                        std::uint64_t available_bytes);
 
 }  // namespace oanet::layers

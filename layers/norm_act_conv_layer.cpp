@@ -24,10 +24,15 @@ void NormActConvLayer::forward(const Recorder& rec, Workspace& ws, const Feature
 
 void NormActConvLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& x,
                                 const FeatureMap& dy, const FeatureMap& dx, Store store_dx) {
-  const FeatureMap act = Workspace::view(ws.activated, x.batch, x.channels, x.length);
   const FeatureMap d_act = Workspace::view(ws.d_activated, x.batch, x.channels, x.length);
-  record_norm_relu_apply(rec, chain_, x, stats_, training_, act);
-  record_conv_backward(rec, conv_, act, dy, &d_act, Store::kOverwrite, ws);
+  if (rec.fast()) {  // the chain as the dW product's operand load, as in the forward
+    const rt::BufferRange affine = rt::whole(stats_.affine);
+    record_conv_backward(rec, conv_, x, dy, &d_act, Store::kOverwrite, ws, &affine);
+  } else {
+    const FeatureMap act = Workspace::view(ws.activated, x.batch, x.channels, x.length);
+    record_norm_relu_apply(rec, chain_, x, stats_, training_, act);
+    record_conv_backward(rec, conv_, act, dy, &d_act, Store::kOverwrite, ws);
+  }
   record_norm_relu_backward(rec, chain_, x, stats_, d_act, dx, store_dx);
 }
 

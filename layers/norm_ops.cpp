@@ -118,11 +118,7 @@ void record_norm_relu_forward(const Recorder& rec, const NormChain& chain, const
                               NormStats& stats, bool training, const FeatureMap& y) {
   OANET_CHECK(x.count() == y.count(), "norm_relu: output of ", y.count(),
               " values for an input of ", x.count());
-  if (rec.fast()) {
-    record_norm_affine(rec, chain, x, stats, training);
-  } else {
-    record_statistics(rec, chain, x, stats, training);
-  }
+  record_statistics(rec, chain, x, stats, training);
   record_norm_relu_apply(rec, chain, x, stats, training, y);
 }
 
@@ -158,19 +154,8 @@ void record_norm_affine(const Recorder& rec, const NormChain& chain, const Featu
 
 void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                             const NormStats& stats, bool training, const FeatureMap& y) {
+  OANET_CHECK(!rec.fast(), "norm_relu: the fast mode applies the chain in the convolutions");
   const std::uint32_t wg = rec.tuning().elementwise_wg;
-  if (rec.fast()) {
-    struct Push {
-      std::uint32_t rows, length;
-    };
-    const bool quads = x.rows_in_quads() && y.rows_in_quads();
-    rec.graph().dispatch({ShaderId::norm_relu_affine_forward, {wg, 1, 1}, {quads ? 1u : 0u}},
-                         {rt::reads(x.range), rt::reads(stats.affine), rt::writes(y.range)},
-                         Push{x.batch * x.channels, x.length},
-                         Recorder::fold_groups(x.count() / (quads ? 4 : 1), wg),
-                         "norm_relu_affine");
-    return;
-  }
   rec.graph().dispatch(
       {ShaderId::norm_relu_forward,
        {wg, 1, 1},

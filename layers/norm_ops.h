@@ -1,6 +1,7 @@
 // Recording of the pre-activation chain [InstanceNorm →] BatchNorm → ReLU (shaders
 // channel_stats_forward, norm_relu_forward, norm_relu_backward_params, norm_relu_backward_input;
-// in the fast precision mode norm_affine_forward and norm_relu_affine_forward).
+// in the fast precision mode norm_affine_forward, whose affine map the convolutions apply as they
+// load their operand, forward and backward).
 // Only the statistics are kept for backward (B×G + G values per chain): the normalized and
 // activated maps are recomputed from the chain's input, which the previous layer keeps anyway.
 #pragma once
@@ -43,16 +44,16 @@ struct NormChain {
   BatchNormViews bn;
 };
 
-// Statistics (training: batch statistics + running update; eval: running statistics are used),
-// then y = relu(bn(in(x))). |y| has the shape of |x|.
+// Exact mode: statistics (training: batch statistics + running update; eval: running statistics
+// are used), then y = relu(bn(in(x))). |y| has the shape of |x|.
 void record_norm_relu_forward(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                               NormStats& stats, bool training, const FeatureMap& y);
 // Fast mode: the statistics (plain float, one dispatch: norm_affine_forward) and |stats|.affine,
 // without applying them.
 void record_norm_affine(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                         NormStats& stats, bool training);
-// Only the elementwise apply (the statistics of an earlier forward are reused): backward's
-// recomputation of the activated map.
+// Exact mode, only the elementwise apply (the statistics of an earlier forward are reused):
+// backward's recomputation of the activated map.
 void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                             const NormStats& stats, bool training, const FeatureMap& y);
 // Training-mode backward: dγ, dβ (overwritten) and dx (stored by |store|)

@@ -107,7 +107,7 @@ void VulkanBackend::grow(std::uint32_t batch, std::uint32_t points) {
     points = std::max(points, network_->points_capacity());
   }
   // Before anything is freed or allocated: a shape the device cannot hold fails whole, here.
-  check_network_fits(arenas_->config(), batch, points, context_->device(),
+  check_network_fits(arenas_->config(), batch, points, options_.precision, context_->device(),
                      available_device_bytes());
   if (network_) graphs_recorded_before_ += network_->graphs_recorded();
   // The old buffers and the graphs recorded over them go before the larger ones are allocated.

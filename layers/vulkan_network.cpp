@@ -41,7 +41,8 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
   const ModelConfig& config = arenas.config();
   OANET_CHECK(batch > 0 && points > 0, "a Vulkan network needs at least one pair and one point");
   placeholder_ = allocate_floats(context, 4);
-  workspace_ = std::make_unique<Workspace>(context, workspace_sizes(config, batch, points));
+  workspace_ = std::make_unique<Workspace>(
+      context, workspace_sizes(config, batch, points, options.precision));
   gradients_ = std::make_unique<BlockGradients>(context, config, batch, points);
   const std::uint64_t bn = std::uint64_t(batch) * points;
   xs_ = allocate_floats(context, bn * 4);

@@ -6,13 +6,14 @@
 
 namespace oanet::layers {
 
-WorkspaceSizes workspace_sizes(const ModelConfig& config, std::uint32_t batch,
-                               std::uint32_t points) {
+WorkspaceSizes workspace_sizes(const ModelConfig& config, std::uint32_t batch, std::uint32_t points,
+                               Precision precision) {
   const std::uint64_t b = batch, n = points, c = config.net_channels, k = config.clusters;
   const std::uint64_t cin =
       static_cast<std::uint64_t>(config.stage_input_channels(config.iter_num));
   WorkspaceSizes s;
   s.activation = b * std::max(2 * c * n, c * k);
+  s.activated = precision == Precision::kExact ? s.activation : 1;
   s.weight_grad = b * std::max({2 * c * c, k * k, k * c, c * cin});
   s.embed = b * k * n;
   s.normalizer = 2 * b * std::max(k, n);
@@ -22,7 +23,7 @@ WorkspaceSizes workspace_sizes(const ModelConfig& config, std::uint32_t batch,
 }
 
 Workspace::Workspace(rt::Context& context, const WorkspaceSizes& sizes) {
-  activated = allocate_floats(context, sizes.activation);
+  activated = allocate_floats(context, sizes.activated);
   d_activated = allocate_floats(context, sizes.activation);
   d_weight = allocate_floats(context, sizes.weight_grad);
   normalizer = allocate_floats(context, sizes.normalizer);

@@ -8,11 +8,13 @@
 
 #include "host/core/config.h"
 #include "layers/feature_map.h"
+#include "layers/precision.h"
 
 namespace oanet::layers {
 
 struct WorkspaceSizes {
   std::uint64_t activation = 1;   // floats: the largest norm-chain input, B·max(2C·N, C·K)
+  std::uint64_t activated = 1;    // the same, or 1 in fast mode (whose convs apply the chain)
   std::uint64_t weight_grad = 1;  // B · the largest C_out·C_in
   std::uint64_t embed = 1;        // B·K·N
   std::uint64_t normalizer = 1;   // 2·B·max(K, N): a pooling softmax's normalizers (hi, lo)
@@ -20,9 +22,9 @@ struct WorkspaceSizes {
   std::uint64_t cluster = 1;      // B·C·K
 };
 
-// The sizes the OANet of |config| needs at batch |batch| and |points| points.
-WorkspaceSizes workspace_sizes(const ModelConfig& config, std::uint32_t batch,
-                               std::uint32_t points);
+// The sizes the OANet of |config| needs at batch |batch| and |points| points in |precision|.
+WorkspaceSizes workspace_sizes(const ModelConfig& config, std::uint32_t batch, std::uint32_t points,
+                               Precision precision);
 
 struct Workspace {
   Workspace(rt::Context& context, const WorkspaceSizes& sizes);
@@ -30,7 +32,8 @@ struct Workspace {
   static FeatureMap view(const rt::Buffer& buffer, std::uint32_t batch, std::uint32_t channels,
                          std::uint32_t length);
 
-  rt::Buffer activated, d_activated;  // norm-chain output = conv input, and its gradient
+  // The norm-chain output = conv input (exact mode only), and its gradient.
+  rt::Buffer activated, d_activated;
   rt::Buffer d_weight;                // B×C_out×C_in, summed over B into the gradient arena
   rt::Buffer normalizer;              // B×K×2 (pool) or B×N×2 (unpool) softmax normalizers
   rt::Buffer d_hidden;                // B×C×N, PointCN's inner gradient

@@ -77,7 +77,8 @@ ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup, bool texels
   const int twin = (subgroup ? 1 : 0) + (texels ? 2 : 0);
 #define OANET_MATMUL_TWINS(v) \
   std::array<S, 4> { S::v, S::v##_subgroup, S::v##_texel, S::v##_subgroup_texel }
-  if (op.b_affine_relu) return OANET_MATMUL_TWINS(matmul_bias_affine_relu)[twin];
+  if (op.b_affine_relu && bias) return OANET_MATMUL_TWINS(matmul_bias_affine_relu)[twin];
+  if (op.b_affine_relu) return OANET_MATMUL_TWINS(matmul_affine_relu)[twin];
   if (op.column_divisor && op.compensated)
     return OANET_MATMUL_TWINS(matmul_compensated_divided)[twin];
   if (op.column_divisor) return OANET_MATMUL_TWINS(matmul_divided)[twin];
@@ -199,9 +200,10 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
                 graph.context().device().max_shared_memory_bytes);
   }
   if (op.b_affine_relu) {
-    OANET_CHECK(!op.compensated && bias && !op.column_divisor,
-                "matmul: the affine-ReLU operand comes with plain accumulation and a bias");
-    check_fits("B affine", 0, 0, 1, 2ull * op.batch * op.k, *op.b_affine_relu);
+    OANET_CHECK(!op.compensated && !op.column_divisor,
+                "matmul: the affine-ReLU operand comes with plain accumulation");
+    check_fits("B affine", 0, 0, 1, 2ull * op.batch * (op.transpose_b ? op.n : op.k),
+               *op.b_affine_relu);
   }
   const DeviceInfo& device = graph.context().device();
   const std::uint32_t subgroup = sharing_subgroup(cfg, device);

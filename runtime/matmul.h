@@ -38,9 +38,10 @@ struct MatmulOp {
   // at most a subgroup's size and the chunks by TwoSum (matmul_divided: about 3 flops per term).
   const BufferRange* b_lo = nullptr;
   const BufferRange* column_divisor = nullptr;
-  // Optional (plain accumulation, with a bias): B is read as relu(scale·B + shift), the scale and
-  // shift per (batch entry b, row k of op(B)), 2 × batch × K floats (the scales, then the shifts):
-  // a per-row affine map and ReLU fused into the operand load (matmul_bias_affine_relu).
+  // Optional (plain accumulation): B is read as relu(scale·B + shift), the scale and shift per
+  // (batch entry b, stored row of B: row k of op(B), or column n with transpose_b), 2 × batch × K
+  // (or N) floats, the scales then the shifts: a per-channel affine map and ReLU fused into the
+  // operand load (matmul_affine_relu, matmul_bias_affine_relu with a bias).
   const BufferRange* b_affine_relu = nullptr;
 };
 

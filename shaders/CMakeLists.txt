@@ -14,7 +14,8 @@ endforeach()
 # shuffles (matmul*_subgroup: needs subgroup ballot, vote and shuffle, so a separate module), and
 # the texel twins of both (matmul*_texel: operands bound as uniform texel buffers).
 set(matmul_source ${CMAKE_CURRENT_SOURCE_DIR}/runtime/matmul.comp)
-foreach(variant IN ITEMS "" "bias;HAS_BIAS=1" "bias_affine_relu;HAS_BIAS=1;B_AFFINE_RELU=1"
+foreach(variant IN ITEMS "" "bias;HAS_BIAS=1" "affine_relu;B_AFFINE_RELU=1"
+                         "bias_affine_relu;HAS_BIAS=1;B_AFFINE_RELU=1"
                          "compensated;COMPENSATED=1" "divided;COL_DIVISOR=1"
                          "compensated_divided;COMPENSATED=1;COL_DIVISOR=1"
                          "compensated_bias;COMPENSATED=1;HAS_BIAS=1")

@@ -20,9 +20,10 @@
 // CHUNKED_SUMS) the terms are summed by fma within each chunk of k (a subgroup's chunk in the
 // register family, a single k elsewhere) and each chunk's sum joins the running sum by TwoSum:
 // the error is that of a sum of at most SG terms, not of K (about 3 flops per term instead of 17).
-// B_AFFINE_RELU (matmul_bias_affine_relu): B is read as relu(scale·B + shift), with a scale and a
-// shift per (batch entry b, row k of op(B)): a normalization and activation applied as the
-// operand is loaded, so its result is never stored.
+// B_AFFINE_RELU (matmul_affine_relu, matmul_bias_affine_relu): B is read as relu(scale·B + shift),
+// with a scale and a shift per (batch entry b, stored row of B: row k of op(B), or column n with
+// TRANS_B): a normalization and activation applied as the operand is loaded, so its result is
+// never stored (the conv forward's input, and the same input in the backward's dW = dY·Xᵀ).
 // SUBGROUP_A (the matmul*_subgroup variants): the register-blocked family shares A through
 // subgroup shuffles (below); needs subgroup ballot, vote and shuffle.
 // TEXEL_OPERANDS (the matmul*_texel twins): A, B and B_lo are uniform texel buffers of RGBA32F
@@ -35,7 +36,8 @@
 //   3 bias  M             (matmul_bias only)
 //   3 divisor batch × N × 2 (the divided variants only)
 //   4 b_lo  like b        (the divided variants only)
-//   4 b_affine  2 × batch × K: the scales, then the shifts (matmul_bias_affine_relu only)
+//   4 b_affine  2 × batch × (K, or N with TRANS_B): the scales, then the shifts (the affine_relu
+//               variants only; binding 3 in matmul_affine_relu, which has no bias)
 // Workgroup: WG_X × WG_Y invocations, each computing TM×TN outputs, so a workgroup covers
 // (WG_Y·TM)×(WG_X·TN). Two families, picked per device by the host (runtime/matmul.cpp):
 // BK > 0, shared-memory tiles (GPUs): operands staged through shared memory in K tiles of BK, each
@@ -81,8 +83,10 @@ layout(set = 0, binding = 2) buffer C4 { vec4 c4[]; };
 #ifdef HAS_BIAS
 layout(set = 0, binding = 3) readonly buffer Bias { float bias[]; };
 #endif
-#ifdef B_AFFINE_RELU
+#if defined(B_AFFINE_RELU) && defined(HAS_BIAS)
 layout(set = 0, binding = 4) readonly buffer BAffine { float b_affine[]; };
+#elif defined(B_AFFINE_RELU)
+layout(set = 0, binding = 3) readonly buffer BAffine { float b_affine[]; };
 #endif
 #ifdef COL_DIVISOR
 layout(set = 0, binding = 3) readonly buffer Divisor { float divisor[]; };
@@ -189,11 +193,22 @@ float compensated_result(float sum, float err, uint at, uint divisor_at) {
 }
 #endif
 
-// Row k of op(B), batch entry of this workgroup: relu(scale·v + shift) under B_AFFINE_RELU.
-float affine_relu(uint k, float v) {
+// The B_AFFINE_RELU scale and shift of stored row |row| of B, this workgroup's batch entry.
+vec2 b_affine_of(uint row) {
 #ifdef B_AFFINE_RELU
-  const uint row = gl_WorkGroupID.z * pc.K + k;
-  return max(fma(b_affine[row], v, b_affine[gl_NumWorkGroups.z * pc.K + row]), 0.0);
+  const uint rows = TRANS_B != 0 ? pc.N : pc.K;
+  const uint at = gl_WorkGroupID.z * rows + row;
+  return vec2(b_affine[at], b_affine[gl_NumWorkGroups.z * rows + at]);
+#else
+  return vec2(1.0, 0.0);
+#endif
+}
+
+// Element (k, n) of op(B) as the product reads it: relu(scale·v + shift) under B_AFFINE_RELU.
+float affine_relu(uint k, uint n, float v) {
+#ifdef B_AFFINE_RELU
+  const vec2 affine = b_affine_of(TRANS_B != 0 ? n : k);
+  return max(fma(affine.x, v, affine.y), 0.0);
 #else
   return v;
 #endif
@@ -201,7 +216,7 @@ float affine_relu(uint k, float v) {
 
 // Element (k, n) of op(B) of this workgroup's batch entry, as the product reads it.
 float load_b(uint base_b, uint k, uint n) {
-  return affine_relu(k, ELEMENT(b, b_index(base_b, k, n, pc.ldb)));
+  return affine_relu(k, n, ELEMENT(b, b_index(base_b, k, n, pc.ldb)));
 }
 
 // ---- Register-blocked family (BK = 0) ----
@@ -263,26 +278,30 @@ void load_a_chunk(uint base_a, uint m0, uint rows[TM], uint k0, out float av[KC]
   }
 }
 
-// The B_AFFINE_RELU scale and shift of row k0 + kk of op(B), loaded once per chunk.
+// The B_AFFINE_RELU scale and shift of row k0 + kk of op(B), loaded once per chunk (rows of the
+// stored B along k; with TRANS_B they are per column: affine_cols).
 void load_affine_chunk(uint k0, out vec2 affine[KC]) {
 #ifdef B_AFFINE_RELU
-  const uint row = gl_WorkGroupID.z * pc.K + k0 + gl_SubgroupInvocationID;
-  const vec2 mine = vec2(b_affine[row], b_affine[gl_NumWorkGroups.z * pc.K + row]);
-  for (uint kk = 0; kk < KC; ++kk) affine[kk] = subgroupShuffle(mine, kk);
-#else
-  for (uint kk = 0; kk < KC; ++kk) affine[kk] = vec2(1.0, 0.0);
+  if (TRANS_B == 0) {
+    const vec2 mine = b_affine_of(k0 + gl_SubgroupInvocationID);
+    for (uint kk = 0; kk < KC; ++kk) affine[kk] = subgroupShuffle(mine, kk);
+    return;
+  }
 #endif
+  for (uint kk = 0; kk < KC; ++kk) affine[kk] = vec2(1.0, 0.0);
 }
 
-// bv[kk][j] = op(S)(k0 + kk, cols[j]) for S = B (affine-mapped) or its low half.
+// bv[kk][j] = op(S)(k0 + kk, cols[j]) for S = B (affine-mapped: per k from |affine|, or per column
+// from |affine_cols| with TRANS_B) or its low half.
 #define LOAD_B_CHUNK(NAME, S, MAP)                                                             \
-  void NAME(uint base_b, uint cols[TN], uint k0, vec2 affine[KC], out float bv[KC][TN]) {      \
+  void NAME(uint base_b, uint cols[TN], uint k0, vec2 affine[KC], vec2 affine_cols[TN],        \
+            out float bv[KC][TN]) {                                                            \
     if (QUADS_B != 0 && TRANS_B == 0) {                                                       \
       for (uint kk = 0; kk < KC; ++kk) {                                                       \
         const uint row = (base_b + (k0 + kk) * pc.ldb) / 4;                                    \
         for (uint q = 0; q < TN / 4; ++q) {                                                    \
           const vec4 v = QUAD(S, row + cols[4 * q] / 4);                                        \
-          for (uint e = 0; e < 4; ++e) bv[kk][4 * q + e] = MAP(v[e]);                          \
+          for (uint e = 0; e < 4; ++e) bv[kk][4 * q + e] = MAP(v[e], kk, 4 * q + e);           \
         }                                                                                      \
       }                                                                                        \
     } else if (QUADS_B != 0) {                                                                 \
@@ -291,19 +310,21 @@ void load_affine_chunk(uint k0, out vec2 affine[KC]) {
           const vec4 v = QUAD(S, (base_b + cols[j] * pc.ldb + k0) / 4 + q);                     \
           for (uint e = 0; e < 4; ++e) {                                                       \
             const uint kk = 4 * q + e;                                                         \
-            bv[kk][j] = MAP(v[e]);                                                             \
+            bv[kk][j] = MAP(v[e], kk, j);                                                      \
           }                                                                                    \
         }                                                                                      \
     } else {                                                                                   \
       for (uint kk = 0; kk < KC; ++kk)                                                         \
         for (uint j = 0; j < TN; ++j) {                                                        \
           const float v = ELEMENT(S, b_index(base_b, k0 + kk, cols[j], pc.ldb));                 \
-          bv[kk][j] = MAP(v);                                                                  \
+          bv[kk][j] = MAP(v, kk, j);                                                           \
         }                                                                                      \
     }                                                                                          \
   }
-#define AFFINE_RELU_MAP(v) max(fma(affine[kk].x, (v), affine[kk].y), 0.0)
-#define IDENTITY_MAP(v) (v)
+#define AFFINE_RELU_MAP(v, kk, j)                                                  \
+  (TRANS_B != 0 ? max(fma(affine_cols[j].x, (v), affine_cols[j].y), 0.0)       \
+                : max(fma(affine[kk].x, (v), affine[kk].y), 0.0))
+#define IDENTITY_MAP(v, kk, j) (v)
 #ifdef B_AFFINE_RELU
 LOAD_B_CHUNK(load_b_chunk, b, AFFINE_RELU_MAP)
 #else
@@ -314,12 +335,13 @@ LOAD_B_CHUNK(load_b_lo_chunk, b_lo, IDENTITY_MAP)
 #endif
 
 // KC values of k: each output is read and written once per chunk, summed in k order.
-void multiply_chunk(uint base_a, uint base_b, uint m0, uint rows[TM], uint cols[TN], uint k0) {
+void multiply_chunk(uint base_a, uint base_b, uint m0, uint rows[TM], uint cols[TN],
+                    vec2 affine_cols[TN], uint k0) {
   float av[KC][TM], bv[KC][TN];
   vec2 affine[KC];
   load_a_chunk(base_a, m0, rows, k0, av);
   load_affine_chunk(k0, affine);
-  load_b_chunk(base_b, cols, k0, affine, bv);
+  load_b_chunk(base_b, cols, k0, affine, affine_cols, bv);
 #ifdef COMPENSATED
   for (uint kk = 0; kk < KC; ++kk) accumulate_tile(av[kk], bv[kk]);
 #else
@@ -337,7 +359,7 @@ void multiply_chunk(uint base_a, uint base_b, uint m0, uint rows[TM], uint cols[
     }
 #endif
 #ifdef COL_DIVISOR
-  load_b_lo_chunk(base_b, cols, k0, affine, bv);
+  load_b_lo_chunk(base_b, cols, k0, affine, affine_cols, bv);
   for (uint kk = 0; kk < KC; ++kk)
     for (uint i = 0; i < TM; ++i)
       for (uint j = 0; j < TN; ++j) acc_err[i][j] = fma(av[kk][i], bv[kk][j], acc_err[i][j]);
@@ -352,8 +374,10 @@ void multiply_registers(uint base_a, uint base_b, uint m0, uint n0) {
   for (uint j = 0; j < TN; ++j) cols[j] = min(reg_col(n0, j), pc.N - 1);
   uint k = 0;
 #ifdef SUBGROUP_A
+  vec2 affine_cols[TN];  // B_AFFINE_RELU with TRANS_B: constant along k, loaded once
+  for (uint j = 0; j < TN; ++j) affine_cols[j] = TRANS_B != 0 ? b_affine_of(cols[j]) : vec2(1.0, 0.0);
   if (subgroup_shares_rows())
-    for (; k + KC <= pc.K; k += KC) multiply_chunk(base_a, base_b, m0, rows, cols, k);
+    for (; k + KC <= pc.K; k += KC) multiply_chunk(base_a, base_b, m0, rows, cols, affine_cols, k);
 #endif
   for (; k < pc.K; ++k) multiply_step(base_a, base_b, rows, cols, k);
 }
@@ -414,11 +438,12 @@ void stage_a(uint base_a, uint m0, uint k0) {
       }                                                                                         \
       for (uint s = 0; s < step; ++s) {                                                         \
         const uint ks = TRANS_B != 0 ? kk + s : kk, ns = TRANS_B != 0 ? nn : nn + s;            \
-        TILE[ks * B_ROW + ns] = (k0 + ks < pc.K && n0 + ns < pc.N) ? MAP(k0 + ks, v[s]) : 0.0;  \
+        const bool inside = k0 + ks < pc.K && n0 + ns < pc.N;                                   \
+        TILE[ks * B_ROW + ns] = inside ? MAP(k0 + ks, n0 + ns, v[s]) : 0.0;                     \
       }                                                                                         \
     }                                                                                           \
   }
-#define IDENTITY_AT(k, v) (v)
+#define IDENTITY_AT(k, n, v) (v)
 STAGE_B(stage_b, b_tile, b, affine_relu)
 #ifdef COL_DIVISOR
 STAGE_B(stage_b_lo, b_lo_tile, b_lo, IDENTITY_AT)

@@ -118,7 +118,8 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
     arenas_->upload_running(model_.buffers_f());
     shape_ = GetParam();
     ws_ = std::make_unique<layers::Workspace>(
-        ctx(), layers::workspace_sizes(model_.config, shape_.batch, shape_.points));
+        ctx(), layers::workspace_sizes(model_.config, shape_.batch, shape_.points,
+                                       layers::Precision::kExact));  // both modes' scratch
     ref_gradients_.assign(model_.parameters.size(), 0.0);
     ref_buffers_ = model_.buffers;
   }
@@ -243,7 +244,7 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
 
 // Kernels: matmul, matmul_bias, conv_backward_bias, batch_sum_forward (weight gradient over B).
 // In the fast mode (every case runs in both): norm_affine_forward, matmul_bias_affine_relu and, in
-// backward, norm_relu_affine_forward, against the double reference on N = 37 and 70 points, no
+// backward, matmul_affine_relu (dW), against the double reference on N = 37 and 70 points, no
 // multiple of any workgroup size.
 TEST_P(LayerTest, PointCnIdentityAndConvShortcut) {
   const std::uint32_t B = shape_.batch, N = shape_.points, C = 12;

@@ -18,27 +18,36 @@ namespace {
 
 class NetworkFootprintTest : public VulkanTest {};
 
+constexpr layers::Precision kFast = layers::Precision::kFast;
+
 TEST_F(NetworkFootprintTest, EqualsWhatTheNetworkAllocates) {
-  for (int side : {0, 2}) {
-    const ModelConfig config = small_model_config(side);
-    for (auto [b, n] : {std::pair{2u, 300u}, std::pair{3u, 37u}, std::pair{1u, 5u}}) {
-      layers::VulkanBackend gpu(config, ctx());  // a fresh one: a network keeps its capacity
-      const std::uint64_t actual = gpu.network(b, n).device_bytes();
-      const std::uint64_t estimate = layers::network_footprint(config, b, n).device_bytes;
-      // The allocator rounds each of the network's (< 600) buffers up to its alignment (< 256
-      // bytes); nothing else may differ.
-      constexpr std::uint64_t kRounding = 600 * 256;
-      EXPECT_LE(estimate, actual) << b << "×" << n << " side " << side;
-      EXPECT_LE(actual - estimate, kRounding)
-          << b << "×" << n << " side " << side << ": estimate " << estimate << ", actual "
-          << actual;
+  // The fast mode has no norm-chain output scratch (its convolutions apply the chain).
+  for (layers::Precision precision : {layers::Precision::kFast, layers::Precision::kExact}) {
+    layers::NetworkOptions options;
+    options.precision = precision;
+    for (int side : {0, 2}) {
+      const ModelConfig config = small_model_config(side);
+      for (auto [b, n] : {std::pair{2u, 300u}, std::pair{3u, 37u}, std::pair{1u, 5u}}) {
+        layers::VulkanBackend gpu(config, ctx(), options);  // fresh: a network keeps its capacity
+        const std::uint64_t actual = gpu.network(b, n).device_bytes();
+        const std::uint64_t estimate =
+            layers::network_footprint(config, b, n, precision).device_bytes;
+        // The allocator rounds each of the network's (< 600) buffers up to its alignment (< 256
+        // bytes); nothing else may differ.
+        constexpr std::uint64_t kRounding = 600 * 256;
+        const std::string what =
+            detail::concat(b, "×", n, " side ", side, " ", layers::precision_name(precision));
+        EXPECT_LE(estimate, actual) << what;
+        EXPECT_LE(actual - estimate, kRounding)
+            << what << ": estimate " << estimate << ", actual " << actual;
+      }
     }
   }
 }
 
 TEST_F(NetworkFootprintTest, TheLargestBufferIsThePoolingMapsOrTheConcatenation) {
   ModelConfig config;  // published defaults: C 128, K 500
-  const layers::NetworkFootprint f = layers::network_footprint(config, 1, 200000);
+  const layers::NetworkFootprint f = layers::network_footprint(config, 1, 200000, kFast);
   EXPECT_EQ(f.largest_buffer_bytes, 400000000u) << f.largest_buffer;  // the 400 MB binding
   EXPECT_NE(f.largest_buffer.find("B·K·N"), std::string::npos) << f.largest_buffer;
 }
@@ -47,19 +56,19 @@ TEST_F(NetworkFootprintTest, EachLimitIsCheckedAndNamed) {
   const ModelConfig config = small_model_config();  // C 16: the largest map is B·2C·N floats
   rt::DeviceInfo device = ctx().device();
   device.max_storage_buffer_range = 64 << 10;  // 2·32·256 floats fit, 2·32·257 do not
-  EXPECT_NO_THROW(layers::check_network_fits(config, 2, 256, device, 1ull << 40));
-  expect_error_naming([&] { layers::check_network_fits(config, 2, 300, device, 1ull << 40); },
+  EXPECT_NO_THROW(layers::check_network_fits(config, 2, 256, kFast, device, 1ull << 40));
+  expect_error_naming([&] { layers::check_network_fits(config, 2, 300, kFast, device, 1ull << 40); },
                       {"N = 300", "batch size 2", "maxStorageBufferRange", "65536",
                        "N up to 256 fits"});
   device.max_storage_buffer_range = 1u << 31;
   device.max_memory_allocation_bytes = 64 << 10;
-  expect_error_naming([&] { layers::check_network_fits(config, 2, 300, device, 1ull << 40); },
+  expect_error_naming([&] { layers::check_network_fits(config, 2, 300, kFast, device, 1ull << 40); },
                       {"N = 300", "maxMemoryAllocationSize", "N up to 256 fits"});
   device.max_memory_allocation_bytes = 1ull << 40;
-  const std::uint64_t need = layers::network_footprint(config, 2, 300).device_bytes;
-  expect_error_naming([&] { layers::check_network_fits(config, 2, 300, device, need - 1); },
+  const std::uint64_t need = layers::network_footprint(config, 2, 300, kFast).device_bytes;
+  expect_error_naming([&] { layers::check_network_fits(config, 2, 300, kFast, device, need - 1); },
                       {"N = 300", "MiB of device memory", "available"});
-  EXPECT_NO_THROW(layers::check_network_fits(config, 2, 300, device, need));
+  EXPECT_NO_THROW(layers::check_network_fits(config, 2, 300, kFast, device, need));
 }
 
 // Through the runtime's test hook: the backend refuses the shape before it allocates anything.

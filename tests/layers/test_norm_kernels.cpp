@@ -198,6 +198,20 @@ class ReplicatedRanks final : public parallel::Communicator {
   int ranks_;
 };
 
+// y = relu(a·x + s) per (b, channel) from the fast mode's affine map (2×B×C: a, then s), as the
+// convolutions that take it apply it to their operand.
+std::vector<double> affine_applied(const std::vector<double>& x, const std::vector<float>& affine,
+                                   const FeatureShape& s) {
+  std::vector<double> y(s.size());
+  const std::size_t rows = std::size_t(s.batch) * s.channels, len = std::size_t(s.points);
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t l = 0; l < len; ++l) {
+      const float v = std::fma(affine[r], float(x[r * len + l]), affine[rows + r]);
+      y[r * len + l] = std::max(v, 0.0f);
+    }
+  return y;
+}
+
 template <class T>
 std::vector<T> repeated(const std::vector<T>& v, int times) {
   std::vector<T> out;
@@ -252,8 +266,13 @@ TEST_P(NormKernels, RankSyncedChainIsTheChainOfTheGlobalBatch) {
     const layers::Recorder r(g, tuning_, placeholder_, precision, nullptr, {&ranks, &staging});
     ASSERT_TRUE(r.synced());
     const auto xm = map(x_d, sh.batch, sh.channels, sh.length);
-    layers::record_norm_relu_forward(r, chain, xm, stats, true,
-                                     map(y_d, sh.batch, sh.channels, sh.length));
+    const bool fast = precision == layers::Precision::kFast;
+    if (fast) {  // the statistics as the affine map the convolutions apply
+      layers::record_norm_affine(r, chain, xm, stats, true);
+    } else {
+      layers::record_norm_relu_forward(r, chain, xm, stats, true,
+                                       map(y_d, sh.batch, sh.channels, sh.length));
+    }
     layers::record_norm_relu_backward(r, chain, xm, stats,
                                       map(dy_d, sh.batch, sh.channels, sh.length),
                                       map(dx_d, sh.batch, sh.channels, sh.length),
@@ -263,7 +282,9 @@ TEST_P(NormKernels, RankSyncedChainIsTheChainOfTheGlobalBatch) {
     const auto shard = [&](const std::vector<double>& v) {  // this rank's copy: the first
       return std::vector<double>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(s.size()));
     };
-    EXPECT_LE(relative_error(host(y_d), shard(ref.out)), forward);
+    const double y_error = fast ? relative_error(affine_applied(x, host(stats.affine), s), shard(ref.out))
+                                : relative_error(host(y_d), shard(ref.out));
+    EXPECT_LE(y_error, forward);
     EXPECT_LE(relative_error(host(rm_d), rm), 2e-5);
     EXPECT_LE(relative_error(host(rv_d), rv), 2e-5);
     EXPECT_LE(relative_error(host(dg_d), dgamma), 1e-4);

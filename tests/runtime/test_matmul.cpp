@@ -1,6 +1,6 @@
 // The matmul kernel against Eigen (double) on aligned and odd shapes, every transpose, both tile
 // variants, batching with a shared operand, bias, beta accumulation, leading dimensions and offsets,
-// and the affine-ReLU operand (matmul_bias_affine_relu).
+// and the affine-ReLU operand (matmul_bias_affine_relu; matmul_affine_relu transposed, for dW).
 //
 // Tolerance: relative error max|gpu − ref| / max|ref| ≤ 1e-5. Float32 accumulation of K terms
 // errs by about √K·2⁻²⁴ relative to the largest output (≈ 3e-6 at K = 2000), so 1e-5 leaves a
@@ -35,7 +35,8 @@ RowMatrix stored(const std::vector<float>& v, std::size_t base, std::size_t rows
 struct Case {
   rt::MatmulOp op;
   bool with_bias = false;
-  bool with_affine = false;  // B read as relu(scale·B + shift) per (batch entry, row k of op(B))
+  // B read as relu(scale·B + shift) per (batch entry, stored row of B: k, or n when transposed).
+  bool with_affine = false;
 };
 
 // Runs |c| on the device and checks every output element (and that padding is untouched).
@@ -53,7 +54,8 @@ void check_case(rt::Context& ctx, const Case& c, const rt::MatmulConfig* config,
   const auto b = random_vector<float>(b_size, seed + 1);
   const auto c0 = random_vector<float>(c_size, seed + 2);
   const auto bias = random_vector<float>(op.offset_bias + op.m, seed + 3);
-  const auto affine = random_vector<float>(2 * std::size_t(op.batch) * op.k, seed + 4);
+  const std::size_t affine_rows = std::size_t(op.batch) * (op.transpose_b ? op.n : op.k);
+  const auto affine = random_vector<float>(2 * affine_rows, seed + 4);
 
   rt::Buffer a_buf = ctx.allocate_array<float>(a_size), b_buf = ctx.allocate_array<float>(b_size);
   rt::Buffer c_buf = ctx.allocate_array<float>(c_size);
@@ -81,11 +83,10 @@ void check_case(rt::Context& ctx, const Case& c, const rt::MatmulConfig* config,
     if (op.transpose_a) A.transposeInPlace();
     if (op.transpose_b) B.transposeInPlace();
     if (c.with_affine) {
-      const std::size_t rows = std::size_t(op.batch) * op.k;
       for (std::size_t k = 0; k < op.k; ++k)
         for (std::size_t n = 0; n < op.n; ++n) {
-          const std::size_t r = batch * op.k + k;
-          B(k, n) = std::max(double(affine[r]) * B(k, n) + affine[rows + r], 0.0);
+          const std::size_t r = op.transpose_b ? batch * op.n + n : batch * op.k + k;
+          B(k, n) = std::max(double(affine[r]) * B(k, n) + affine[affine_rows + r], 0.0);
         }
     }
     const RowMatrix C = A * B;
@@ -192,6 +193,22 @@ TEST_F(MatmulTest, AffineReluOperandBatchedWithBiasAndResidual) {
   }
   rt::MatmulOp wide = matmul_op(128, 128, 2000);
   check_case(ctx(), {wide, true, true}, nullptr, seed++);
+}
+
+// The fast conv backward's dW_b = dY_b·relu(scale·X_b + shift)ᵀ: the affine per (sample, input
+// channel) is per column of op(B) = Xᵀ, without a bias, batched, on every tile family and shapes no
+// tile divides (the K tail of the subgroup chunks included: K = 101).
+TEST_F(MatmulTest, AffineReluTransposedOperandBatched) {
+  std::uint32_t seed = 120;
+  for (const rt::MatmulConfig* config : kEveryFamily) {
+    rt::MatmulOp op = matmul_op(24, 101, 13, false, true);
+    op.batch = 3;
+    op.batch_stride_a = 24 * 101;
+    op.batch_stride_b = 13 * 101;
+    check_case(ctx(), {op, false, true}, config, seed++);
+  }
+  rt::MatmulOp d_w = matmul_op(128, 2000, 128, false, true);
+  check_case(ctx(), {d_w, false, true}, nullptr, seed++);
 }
 
 TEST_F(MatmulTest, BetaAccumulatesLeadingDimensionsAndOffsets) {

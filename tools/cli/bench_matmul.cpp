@@ -110,7 +110,9 @@ std::vector<VariantRow> variant_rows() {
           {"matmul_divided", rt::matmul_op(128, 128, 2000), false, false, true},
           {"matmul_compensated_divided", compensated, false, false, true},
           {"matmul At*B (dX = Wt*dY)", rt::matmul_op(128, 128, 2000, true, false)},
-          {"matmul A*Bt (dW = dY*Xt)", rt::matmul_op(128, 2000, 128, false, true)}};
+          {"matmul A*Bt (dW = dY*Xt)", rt::matmul_op(128, 2000, 128, false, true)},
+          {"matmul_affine_relu A*Bt (dW)", rt::matmul_op(128, 2000, 128, false, true),
+           false, true}};
 }
 
 // The products the tuner measures: both benchmark shapes and the backward products.
@@ -128,13 +130,14 @@ double variant_gflops(rt::Context& ctx, const VariantRow& row, const rt::MatmulC
   rt::Buffer b_lo = ctx.allocate_array<float>(bn);
   rt::Buffer c = ctx.allocate_array<float>(std::uint64_t{shape.m} * shape.n);
   rt::Buffer bias = ctx.allocate_array<float>(shape.m);
-  rt::Buffer affine = ctx.allocate_array<float>(2ull * shape.k);
+  const std::uint64_t affine_rows = shape.transpose_b ? shape.n : shape.k;
+  rt::Buffer affine = ctx.allocate_array<float>(2 * affine_rows);
   rt::Buffer divisor = ctx.allocate_array<float>(2ull * shape.n);
   ctx.upload(a, std::vector<float>(ab, 0.5f));
   ctx.upload(b, std::vector<float>(bn, 0.25f));
   ctx.upload(b_lo, std::vector<float>(bn, 0.0f));
   ctx.upload(bias, std::vector<float>(shape.m, 0.125f));
-  ctx.upload(affine, std::vector<float>(2ull * shape.k, 0.5f));
+  ctx.upload(affine, std::vector<float>(2 * affine_rows, 0.5f));
   ctx.upload(divisor, std::vector<float>(2ull * shape.n, 1.0f));
   const rt::BufferRange bias_range = rt::whole(bias), affine_range = rt::whole(affine);
   const rt::BufferRange b_lo_range = rt::whole(b_lo), divisor_range = rt::whole(divisor);
