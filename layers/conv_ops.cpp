@@ -39,10 +39,15 @@ void record_conv_forward(const Recorder& rec, const ConvViews& conv, const Featu
 
 void record_conv_forward_affine_relu(const Recorder& rec, const ConvViews& conv,
                                      const FeatureMap& x, const rt::BufferRange& affine,
-                                     const FeatureMap& y, Store store) {
+                                     const FeatureMap& y, const FeatureMap* residual) {
   OANET_CHECK(rec.fast(), "conv: the fused norm operand is a fast-mode kernel");
-  rt::MatmulOp op = conv_forward_op(conv, x, y, store);
+  OANET_CHECK(!residual || (residual->batch == y.batch && residual->channels == y.channels &&
+                            residual->length == y.length),
+              "conv: a residual of ", residual ? residual->channels : 0, " channels for an output of ",
+              y.channels);
+  rt::MatmulOp op = conv_forward_op(conv, x, y, Store::kOverwrite);
   op.b_affine_relu = &affine;
+  if (residual) op.addend = &residual->range;
   rec.matmul(op, conv.weight, x.range, y.range, &conv.bias);
 }
 

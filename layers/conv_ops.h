@@ -14,11 +14,11 @@ namespace oanet::layers {
 
 void record_conv_forward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
                          const FeatureMap& y, Store store);
-// Fast mode: y = W·relu(a ⊙ x + s) + b, the norm chain's affine (2×B×C_in, NormStats::affine)
-// applied as x is loaded.
+// Fast mode: y = W·relu(a ⊙ x + s) + b (+ |residual|, a map shaped like y, added in the same
+// epilogue), the norm chain's affine (2×B×C_in, NormStats::affine) applied as x is loaded.
 void record_conv_forward_affine_relu(const Recorder& rec, const ConvViews& conv,
                                      const FeatureMap& x, const rt::BufferRange& affine,
-                                     const FeatureMap& y, Store store);
+                                     const FeatureMap& y, const FeatureMap* residual);
 // Weight and bias gradients (overwritten); dX (stored by |store_dx|) when |dx| is non-null.
 // |x_affine| (fast mode, optional): the conv's input is relu(a ⊙ x + s), the norm chain's affine
 // applied as x is loaded by the dW product (matmul_affine_relu), so it is never stored.

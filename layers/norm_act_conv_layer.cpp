@@ -1,5 +1,7 @@
 #include "layers/norm_act_conv_layer.h"
 
+#include "layers/pointwise_ops.h"
+
 namespace oanet::layers {
 
 NormActConvLayer::NormActConvLayer(rt::Context& context, const ModelArenas& arenas,
@@ -10,16 +12,17 @@ NormActConvLayer::NormActConvLayer(rt::Context& context, const ModelArenas& aren
 }
 
 void NormActConvLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& x,
-                               bool training, const FeatureMap& y, Store store) {
+                               bool training, const FeatureMap& y, const FeatureMap* residual) {
   training_ = training;
   if (rec.fast()) {  // the chain as the convolution's operand load: its output is never stored
     record_norm_affine(rec, chain_, x, stats_, training);
-    record_conv_forward_affine_relu(rec, conv_, x, rt::whole(stats_.affine), y, store);
+    record_conv_forward_affine_relu(rec, conv_, x, rt::whole(stats_.affine), y, residual);
     return;
   }
   const FeatureMap act = Workspace::view(ws.activated, x.batch, x.channels, x.length);
   record_norm_relu_forward(rec, chain_, x, stats_, training, act);
-  record_conv_forward(rec, conv_, act, y, store);
+  record_conv_forward(rec, conv_, act, y, Store::kOverwrite);
+  if (residual) record_channel_copy(rec, *residual, 0, y, 0, y.channels, Store::kAdd);
 }
 
 void NormActConvLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& x,

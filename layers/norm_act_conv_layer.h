@@ -18,9 +18,10 @@ class NormActConvLayer {
   std::uint32_t c_in() const { return conv_.c_in; }
   std::uint32_t c_out() const { return conv_.c_out; }
 
-  // y = conv(relu(bn(in(x)))), y B×C_out×L (stored by |store|).
+  // y = conv(relu(bn(in(x)))) (+ |residual|, a B×C_out×L map: the residual block's sum, in the
+  // conv's epilogue in fast mode), y B×C_out×L.
   void forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,
-               const FeatureMap& y, Store store = Store::kOverwrite);
+               const FeatureMap& y, const FeatureMap* residual = nullptr);
   // Parameter gradients, and dx (stored by |store_dx|) from dy.
   void backward(const Recorder& rec, Workspace& ws, const FeatureMap& x, const FeatureMap& dy,
                 const FeatureMap& dx, Store store_dx);

@@ -27,11 +27,10 @@ void OaFilterLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   unit1_.forward(rec, ws, x, training, h_.map());
   record_transpose(rec, h_.map(), t_.map(), Store::kOverwrite);
   const FeatureMap t2 = ws.oafilter_t2(b, c, k);
-  unit2_.forward(rec, ws, t_.map(), training, t2);
-  record_channel_copy(rec, t_.map(), 0, t2, 0, k, Store::kAdd);
+  const FeatureMap t = t_.map();
+  unit2_.forward(rec, ws, t, training, t2, &t);  // t2 = t + unit2(t)
   record_transpose(rec, t2, v_.map(), Store::kOverwrite);
-  unit3_.forward(rec, ws, v_.map(), training, out);
-  record_channel_copy(rec, x, 0, out, 0, c, Store::kAdd);
+  unit3_.forward(rec, ws, v_.map(), training, out, &x);  // out = x + unit3(v)
 }
 
 void OaFilterLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& x,

@@ -18,12 +18,8 @@ PointCnLayer::PointCnLayer(rt::Context& context, const ModelArenas& arenas, cons
 void PointCnLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,
                            const FeatureMap& out) {
   first_.forward(rec, ws, x, training, hidden_.map());
-  second_.forward(rec, ws, hidden_.map(), training, out);
-  if (shortcut_) {
-    record_conv_forward(rec, *shortcut_, x, out, Store::kAdd);
-  } else {
-    record_channel_copy(rec, x, 0, out, 0, x.channels, Store::kAdd);
-  }
+  second_.forward(rec, ws, hidden_.map(), training, out, shortcut_ ? nullptr : &x);
+  if (shortcut_) record_conv_forward(rec, *shortcut_, x, out, Store::kAdd);
 }
 
 void PointCnLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& x,

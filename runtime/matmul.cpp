@@ -66,8 +66,8 @@ std::vector<std::uint32_t> matmul_constants(const MatmulOp& op, const MatmulPush
       b_aligned && (registers ? (op.transpose_b ? subgroup > 0 : op.n % 4 == 0 && c.tn % 4 == 0)
                               : (op.transpose_b ? c.bk : c.wg_x * c.tn) % 4 == 0);
   const bool quads_c = registers && quads_b && !op.transpose_b && !op.compensated &&
-                       !op.column_divisor &&
-                       quad_aligned(p.ldc, p.offset_c, p.stride_c, out);
+                       !op.column_divisor && quad_aligned(p.ldc, p.offset_c, p.stride_c, out) &&
+                       (!op.addend || op.addend->offset % 16 == 0);
   return {c.tm, c.tn, op.transpose_a, op.transpose_b, c.bk, quads_a, quads_b, quads_c, subgroup};
 }
 
@@ -77,6 +77,7 @@ ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup, bool texels
   const int twin = (subgroup ? 1 : 0) + (texels ? 2 : 0);
 #define OANET_MATMUL_TWINS(v) \
   std::array<S, 4> { S::v, S::v##_subgroup, S::v##_texel, S::v##_subgroup_texel }
+  if (op.addend) return OANET_MATMUL_TWINS(matmul_bias_affine_relu_residual)[twin];
   if (op.b_affine_relu && bias) return OANET_MATMUL_TWINS(matmul_bias_affine_relu)[twin];
   if (op.b_affine_relu) return OANET_MATMUL_TWINS(matmul_affine_relu)[twin];
   if (op.column_divisor && op.compensated)
@@ -205,6 +206,11 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
     check_fits("B affine", 0, 0, 1, 2ull * op.batch * (op.transpose_b ? op.n : op.k),
                *op.b_affine_relu);
   }
+  if (op.addend) {
+    OANET_CHECK(op.b_affine_relu && bias && op.beta == 0.0f,
+                "matmul: an addend comes with the affine-ReLU operand, a bias and beta = 0");
+    check_fits("addend", op.offset_c, stride_c, op.batch, extent(op.m, op.n, ldc), *op.addend);
+  }
   const DeviceInfo& device = graph.context().device();
   const std::uint32_t subgroup = sharing_subgroup(cfg, device);
   const bool texels = cfg.texels && texel_bindable(a, device) && texel_bindable(b, device) &&
@@ -215,6 +221,7 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
                                    op.beta != 0.0f ? read_writes(c) : writes(c)};
   if (bias) bindings.push_back(reads(*bias));
   if (op.b_affine_relu) bindings.push_back(reads(*op.b_affine_relu));
+  if (op.addend) bindings.push_back(reads(*op.addend));
   if (op.column_divisor) {
     bindings.push_back(reads(*op.column_divisor));
     bindings.push_back(reads(*op.b_lo));

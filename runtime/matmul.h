@@ -43,6 +43,10 @@ struct MatmulOp {
   // (or N) floats, the scales then the shifts: a per-channel affine map and ReLU fused into the
   // operand load (matmul_affine_relu, matmul_bias_affine_relu with a bias).
   const BufferRange* b_affine_relu = nullptr;
+  // Optional, with |b_affine_relu|, a bias and beta = 0: C = op(A)·op(B) + bias + R, R laid out
+  // like C (the same offsets and strides, in its own range), added last
+  // (matmul_bias_affine_relu_residual): a residual block's sum in the conv's epilogue.
+  const BufferRange* addend = nullptr;
 };
 
 // An M×K·K×N product (packed operands, batch 1) with the given transposes: the shape of a product

@@ -16,6 +16,7 @@ endforeach()
 set(matmul_source ${CMAKE_CURRENT_SOURCE_DIR}/runtime/matmul.comp)
 foreach(variant IN ITEMS "" "bias;HAS_BIAS=1" "affine_relu;B_AFFINE_RELU=1"
                          "bias_affine_relu;HAS_BIAS=1;B_AFFINE_RELU=1"
+                         "bias_affine_relu_residual;HAS_BIAS=1;B_AFFINE_RELU=1;ADDEND=1"
                          "compensated;COMPENSATED=1" "divided;COL_DIVISOR=1"
                          "compensated_divided;COMPENSATED=1;COL_DIVISOR=1"
                          "compensated_bias;COMPENSATED=1;HAS_BIAS=1")

@@ -24,6 +24,9 @@
 // with a scale and a shift per (batch entry b, stored row of B: row k of op(B), or column n with
 // TRANS_B): a normalization and activation applied as the operand is loaded, so its result is
 // never stored (the conv forward's input, and the same input in the backward's dW = dY·Xᵀ).
+// ADDEND (matmul_bias_affine_relu_residual): C = op(A)·op(B) + bias + R, with R laid out like C
+// (same offsets, strides and leading dimension) and added after the bias, as a separate residual
+// add would: the fast conv of a residual block, whose sum is never stored twice.
 // SUBGROUP_A (the matmul*_subgroup variants): the register-blocked family shares A through
 // subgroup shuffles (below); needs subgroup ballot, vote and shuffle.
 // TEXEL_OPERANDS (the matmul*_texel twins): A, B and B_lo are uniform texel buffers of RGBA32F
@@ -38,6 +41,7 @@
 //   4 b_lo  like b        (the divided variants only)
 //   4 b_affine  2 × batch × (K, or N with TRANS_B): the scales, then the shifts (the affine_relu
 //               variants only; binding 3 in matmul_affine_relu, which has no bias)
+//   5 addend  like c (matmul_bias_affine_relu_residual only)
 // Workgroup: WG_X × WG_Y invocations, each computing TM×TN outputs, so a workgroup covers
 // (WG_Y·TM)×(WG_X·TN). Two families, picked per device by the host (runtime/matmul.cpp):
 // BK > 0, shared-memory tiles (GPUs): operands staged through shared memory in K tiles of BK, each
@@ -87,6 +91,10 @@ layout(set = 0, binding = 3) readonly buffer Bias { float bias[]; };
 layout(set = 0, binding = 4) readonly buffer BAffine { float b_affine[]; };
 #elif defined(B_AFFINE_RELU)
 layout(set = 0, binding = 3) readonly buffer BAffine { float b_affine[]; };
+#endif
+#ifdef ADDEND
+layout(set = 0, binding = 5) readonly buffer Addend { float addend[]; };
+layout(set = 0, binding = 5) readonly buffer Addend4 { vec4 addend4[]; };
 #endif
 #ifdef COL_DIVISOR
 layout(set = 0, binding = 3) readonly buffer Divisor { float divisor[]; };
@@ -479,11 +487,15 @@ void multiply_through_shared(uint base_a, uint base_b, uint m0, uint n0) {
 uint out_row(uint m0, uint i) { return BK == 0 ? reg_row(m0, i) : m0 + gl_LocalInvocationID.y + i * WG_Y; }
 uint out_col(uint n0, uint j) { return BK == 0 ? reg_col(n0, j) : n0 + gl_LocalInvocationID.x + j * WG_X; }
 
-// acc[i][j] (+ beta·C, + bias) as stored; plain accumulation.
-float plain_result(uint i, uint j, float old, float row_bias) {
+// acc[i][j] (+ beta·C, + bias, + the addend) as stored; plain accumulation.
+float plain_result(uint i, uint j, float old, float row_bias, float extra) {
   float value = acc[i][j];
   if (pc.beta != 0.0) value = fma(pc.beta, old, value);
+#ifdef ADDEND
+  return (value + row_bias) + extra;
+#else
   return value + row_bias;
+#endif
 }
 
 void store(uint base_c, uint m0, uint n0) {
@@ -503,8 +515,15 @@ void store(uint base_c, uint m0, uint n0) {
         if (n >= pc.N) break;
         const uint at = (base_c + m * pc.ldc + n) / 4;
         const vec4 old = pc.beta != 0.0 ? c4[at] : vec4(0.0);
+#ifdef ADDEND
+        const vec4 extra = addend4[at];
+#else
+        const vec4 extra = vec4(0.0);
+#endif
         vec4 value;
-        for (uint e = 0; e < 4; ++e) value[e] = plain_result(i, 4 * q + e, old[e], row_bias);
+        for (uint e = 0; e < 4; ++e) {
+          value[e] = plain_result(i, 4 * q + e, old[e], row_bias, extra[e]);
+        }
         c4[at] = value;
       }
       continue;
@@ -517,7 +536,12 @@ void store(uint base_c, uint m0, uint n0) {
 #ifdef CARRIES_ERROR
       c[at] = compensated_result(acc[i][j], acc_err[i][j], at, gl_WorkGroupID.z * pc.N + n);
 #else
-      c[at] = plain_result(i, j, pc.beta != 0.0 ? c[at] : 0.0, row_bias);
+#ifdef ADDEND
+      const float extra = addend[at];
+#else
+      const float extra = 0.0;
+#endif
+      c[at] = plain_result(i, j, pc.beta != 0.0 ? c[at] : 0.0, row_bias, extra);
 #endif
     }
   }

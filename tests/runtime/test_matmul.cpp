@@ -1,6 +1,7 @@
 // The matmul kernel against Eigen (double) on aligned and odd shapes, every transpose, both tile
 // variants, batching with a shared operand, bias, beta accumulation, leading dimensions and offsets,
-// and the affine-ReLU operand (matmul_bias_affine_relu; matmul_affine_relu transposed, for dW).
+// the affine-ReLU operand (matmul_bias_affine_relu; matmul_affine_relu transposed, for dW) and the
+// residual addend (matmul_bias_affine_relu_residual).
 //
 // Tolerance: relative error max|gpu − ref| / max|ref| ≤ 1e-5. Float32 accumulation of K terms
 // errs by about √K·2⁻²⁴ relative to the largest output (≈ 3e-6 at K = 2000), so 1e-5 leaves a
@@ -37,6 +38,7 @@ struct Case {
   bool with_bias = false;
   // B read as relu(scale·B + shift) per (batch entry, stored row of B: k, or n when transposed).
   bool with_affine = false;
+  bool with_addend = false;  // + R, laid out like C
 };
 
 // Runs |c| on the device and checks every output element (and that padding is untouched).
@@ -54,6 +56,7 @@ void check_case(rt::Context& ctx, const Case& c, const rt::MatmulConfig* config,
   const auto b = random_vector<float>(b_size, seed + 1);
   const auto c0 = random_vector<float>(c_size, seed + 2);
   const auto bias = random_vector<float>(op.offset_bias + op.m, seed + 3);
+  const auto addend = random_vector<float>(c_size, seed + 5);
   const std::size_t affine_rows = std::size_t(op.batch) * (op.transpose_b ? op.n : op.k);
   const auto affine = random_vector<float>(2 * affine_rows, seed + 4);
 
@@ -67,8 +70,12 @@ void check_case(rt::Context& ctx, const Case& c, const rt::MatmulConfig* config,
   rt::Buffer affine_buf = ctx.allocate_array<float>(affine.size());
   ctx.upload(affine_buf, affine);
   const rt::BufferRange affine_range = rt::whole(affine_buf);
+  rt::Buffer addend_buf = ctx.allocate_array<float>(c_size);
+  ctx.upload(addend_buf, addend);
+  const rt::BufferRange addend_range = rt::whole(addend_buf);
   rt::MatmulOp recorded = op;
   if (c.with_affine) recorded.b_affine_relu = &affine_range;
+  if (c.with_addend) recorded.addend = &addend_range;
   rt::Graph g(ctx);
   const rt::BufferRange bias_range = rt::whole(bias_buf);
   rt::record_matmul(g, recorded, rt::whole(a_buf), rt::whole(b_buf), rt::whole(c_buf),
@@ -95,6 +102,7 @@ void check_case(rt::Context& ctx, const Case& c, const rt::MatmulConfig* config,
       for (std::size_t n = 0; n < op.n; ++n) {
         double value = C(m, n) + op.beta * double(c0[base + m * ldc + n]);
         if (c.with_bias) value += bias[op.offset_bias + m];
+        if (c.with_addend) value += addend[base + m * ldc + n];
         expected[base + m * ldc + n] = value;
       }
   }
@@ -193,6 +201,24 @@ TEST_F(MatmulTest, AffineReluOperandBatchedWithBiasAndResidual) {
   }
   rt::MatmulOp wide = matmul_op(128, 128, 2000);
   check_case(ctx(), {wide, true, true}, nullptr, seed++);
+}
+
+// The fast conv of a residual block: relu(scale·X + shift) as X is loaded, the bias, then the
+// residual R, batched, on every tile family, with shapes no tile divides and with C (and so R) at
+// an offset with a leading dimension and batch stride of its own.
+TEST_F(MatmulTest, AffineReluOperandWithResidualAddend) {
+  std::uint32_t seed = 140;
+  for (const rt::MatmulConfig* config : kEveryFamily) {
+    rt::MatmulOp op = matmul_op(24, 13, 101);
+    op.batch = 3;
+    op.batch_stride_b = 13 * 101;
+    check_case(ctx(), {op, true, true, true}, config, seed++);
+    op.ldc = 104;
+    op.offset_c = 4;
+    op.batch_stride_c = 24 * 104 + 8;
+    check_case(ctx(), {op, true, true, true}, config, seed++);
+  }
+  check_case(ctx(), {matmul_op(128, 128, 2000), true, true, true}, nullptr, seed++);
 }
 
 // The fast conv backward's dW_b = dY_b·relu(scale·X_b + shift)ᵀ: the affine per (sample, input
