@@ -12,11 +12,26 @@ void record_transpose(const Recorder& rec, const FeatureMap& x, const FeatureMap
   OANET_CHECK(y.channels == x.length && y.length == x.channels && y.batch == x.batch,
               "transpose: output ", y.channels, "×", y.length, " for an input ", x.channels, "×",
               x.length);
+  const bool add = store == Store::kAdd;
+  if (rec.tuning().transpose_blocks && x.channels % 4 == 0 && x.rows_in_quads() &&
+      y.rows_in_quads()) {
+    struct Push {
+      std::uint32_t rows, cols, batch;
+    };
+    const std::uint32_t wg = rec.tuning().elementwise_wg;
+    const ShaderId shader = rec.texels_for({x.range}) ? ShaderId::transpose_blocks_forward_texel
+                                                      : ShaderId::transpose_blocks_forward;
+    rec.graph().dispatch({shader, {wg, 1, 1}, {add ? 1u : 0u}},
+                         {rt::reads(x.range), add ? rt::read_writes(y.range) : rt::writes(y.range)},
+                         Push{x.channels, x.length, x.batch},
+                         Recorder::fold_groups(x.count() / 16, wg),
+                         add ? "transpose_add" : "transpose");
+    return;
+  }
   struct Push {
     std::uint32_t rows, cols;
   };
   const std::uint32_t tile = rec.tuning().transpose_tile;
-  const bool add = store == Store::kAdd;
   rec.graph().dispatch({ShaderId::transpose_forward, {tile, tile, 1}, {add ? 1u : 0u}},
                        {rt::reads(x.range), add ? rt::read_writes(y.range) : rt::writes(y.range)},
                        Push{x.channels, x.length},

@@ -30,6 +30,7 @@ KernelTuning tuning_for(const rt::DeviceInfo& device) {
   t.elementwise_wg = std::min<std::uint32_t>(256, limit);
   t.texels = device.type == VK_PHYSICAL_DEVICE_TYPE_CPU && device.max_texel_buffer_elements > 0;
   t.transpose_tile = 16;
+  t.transpose_blocks = device.type == VK_PHYSICAL_DEVICE_TYPE_CPU;
   while (t.transpose_tile * t.transpose_tile > invocations) t.transpose_tile /= 2;
   const std::uint32_t per_invocation = 45 * 8 + 4;  // 45 float pairs and a count
   t.gram_wg = std::min<std::uint32_t>(64, limit);

@@ -23,6 +23,10 @@ struct KernelTuning {
   std::uint32_t reduce_wg = 64;       // one workgroup per row / channel / sample
   std::uint32_t elementwise_wg = 256; // one invocation per element
   std::uint32_t transpose_tile = 16;  // TILE×TILE workgroups
+  // Transposes of maps with both axes multiples of 4 as 4×4 blocks in registers
+  // (transpose_blocks_forward): on CPU devices, where the shared-memory tile's loads and barrier
+  // are the slow part; GPUs keep the tile (coalesced stores).
+  bool transpose_blocks = false;
   std::uint32_t gram_wg = 64;         // the 45-entry Gram reduction (shared memory bound)
   // The row kernels' texel twins (the maps their loops read as texel buffers, where they fit): on
   // CPU devices, where a texel fetch is a vector gather and a storage-buffer load in a loop a loop
