@@ -26,7 +26,8 @@ void NormActConvLayer::forward(const Recorder& rec, Workspace& ws, const Feature
 }
 
 void NormActConvLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& x,
-                                const FeatureMap& dy, const FeatureMap& dx, Store store_dx) {
+                                const FeatureMap& dy, const FeatureMap& dx, Store store_dx,
+                                const FeatureMap* residual) {
   const FeatureMap d_act = Workspace::view(ws.d_activated, x.batch, x.channels, x.length);
   if (rec.fast()) {  // the chain as the dW product's operand load, as in the forward
     const rt::BufferRange affine = rt::whole(stats_.affine);
@@ -36,7 +37,7 @@ void NormActConvLayer::backward(const Recorder& rec, Workspace& ws, const Featur
     record_norm_relu_apply(rec, chain_, x, stats_, training_, act);
     record_conv_backward(rec, conv_, act, dy, &d_act, Store::kOverwrite, ws);
   }
-  record_norm_relu_backward(rec, chain_, x, stats_, d_act, dx, store_dx);
+  record_norm_relu_backward(rec, chain_, x, stats_, d_act, dx, store_dx, residual);
 }
 
 }  // namespace oanet::layers

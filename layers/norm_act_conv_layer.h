@@ -22,9 +22,10 @@ class NormActConvLayer {
   // conv's epilogue in fast mode), y B×C_out×L.
   void forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,
                const FeatureMap& y, const FeatureMap* residual = nullptr);
-  // Parameter gradients, and dx (stored by |store_dx|) from dy.
+  // Parameter gradients, and dx (stored by |store_dx|) from dy, plus |residual| (the gradient of
+  // a residual block's identity path, shaped like dx) where given.
   void backward(const Recorder& rec, Workspace& ws, const FeatureMap& x, const FeatureMap& dy,
-                const FeatureMap& dx, Store store_dx);
+                const FeatureMap& dx, Store store_dx, const FeatureMap* residual = nullptr);
 
  private:
   NormChain chain_;

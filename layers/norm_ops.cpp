@@ -169,10 +169,15 @@ void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const F
 
 void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                                const NormStats& stats, const FeatureMap& dy, const FeatureMap& dx,
-                               Store store) {
+                               Store store, const FeatureMap* residual) {
+  OANET_CHECK(!residual || residual->count() == dx.count(), "norm_relu_backward: a residual of ",
+              residual ? residual->count() : 0, " values for a gradient of ", dx.count());
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const std::uint32_t has_in = chain.instance_norm() ? 1 : 0;
   const bool texels = rec.texels_for({x.range, dy.range});
+  const bool input_texels = texels && (!residual || rec.texels_for({residual->range}));
+  const bool input_quads = x.rows_in_quads() && dy.rows_in_quads() && dx.rows_in_quads() &&
+                           (!residual || residual->rows_in_quads());
   rec.graph().dispatch(
       {texels ? ShaderId::norm_relu_backward_params_texel : ShaderId::norm_relu_backward_params,
        {wg, 1, 1},
@@ -188,15 +193,16 @@ void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, cons
     record_mean_over_ranks(rec, {chain.bn.d_gamma, chain.bn.d_beta},
                            "BatchNorm dγ, dβ of " + std::to_string(x.channels) + " channels");
   rec.graph().dispatch(
-      {texels ? ShaderId::norm_relu_backward_input_texel : ShaderId::norm_relu_backward_input,
+      {input_texels ? ShaderId::norm_relu_backward_input_texel
+                    : ShaderId::norm_relu_backward_input,
        {wg, 1, 1},
-       {has_in, store == Store::kAdd ? 1u : 0u,
-        x.rows_in_quads() && dy.rows_in_quads() && dx.rows_in_quads() ? 1u : 0u}},
+       {has_in, store == Store::kAdd ? 1u : 0u, input_quads ? 1u : 0u, residual ? 1u : 0u}},
       {rt::reads(x.range), in_mean_binding(rec, chain, stats), in_var_binding(rec, chain, stats),
        rt::reads(stats.bn_mean), rt::reads(stats.bn_var), rt::reads(chain.bn.gamma),
        rt::reads(chain.bn.beta), rt::reads(dy.range), rt::reads(chain.bn.d_gamma),
        rt::reads(chain.bn.d_beta),
-       store == Store::kAdd ? rt::read_writes(dx.range) : rt::writes(dx.range)},
+       store == Store::kAdd ? rt::read_writes(dx.range) : rt::writes(dx.range),
+       residual ? rt::reads(residual->range) : rec.unused()},
       chain_push(x), {x.batch * x.channels, 1, 1}, "norm_relu_backward_input");
 }
 

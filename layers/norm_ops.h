@@ -56,10 +56,11 @@ void record_norm_affine(const Recorder& rec, const NormChain& chain, const Featu
 // backward's recomputation of the activated map.
 void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                             const NormStats& stats, bool training, const FeatureMap& y);
-// Training-mode backward: dγ, dβ (overwritten) and dx (stored by |store|)
-// from dy, the gradient of y.
+// Training-mode backward: dγ, dβ (overwritten) and dx (stored by |store|) from dy, the gradient
+// of y; plus |residual| (a map shaped like dx) where given: a residual block's identity-path
+// gradient, summed by the same kernel.
 void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                                const NormStats& stats, const FeatureMap& dy, const FeatureMap& dx,
-                               Store store);
+                               Store store, const FeatureMap* residual = nullptr);
 
 }  // namespace oanet::layers

@@ -42,11 +42,9 @@ void OaFilterLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMa
   const FeatureMap dh = ws.oafilter_d_h(b, c, k);
   unit3_.backward(rec, ws, v_.map(), d_out, dv, Store::kOverwrite);
   record_transpose(rec, dv, dt2, Store::kOverwrite);
-  unit2_.backward(rec, ws, t_.map(), dt2, dt, Store::kOverwrite);
-  record_channel_copy(rec, dt2, 0, dt, 0, k, Store::kAdd);  // the residual t2 = t + unit2(t)
+  unit2_.backward(rec, ws, t_.map(), dt2, dt, Store::kOverwrite, &dt2);  // t2 = t + unit2(t)
   record_transpose(rec, dt, dh, Store::kOverwrite);
-  unit1_.backward(rec, ws, x, dh, dx, Store::kOverwrite);
-  record_channel_copy(rec, d_out, 0, dx, 0, c, Store::kAdd);  // out = unit3(v) + x
+  unit1_.backward(rec, ws, x, dh, dx, Store::kOverwrite, &d_out);  // out = unit3(v) + x
 }
 
 }  // namespace oanet::layers

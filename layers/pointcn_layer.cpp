@@ -1,7 +1,5 @@
 #include "layers/pointcn_layer.h"
 
-#include "layers/pointwise_ops.h"
-
 namespace oanet::layers {
 
 PointCnLayer::PointCnLayer(rt::Context& context, const ModelArenas& arenas, const std::string& name,
@@ -26,12 +24,8 @@ void PointCnLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap
                             const FeatureMap& d_out, const FeatureMap& dx) {
   const FeatureMap d_hidden = Workspace::view(ws.d_hidden, x.batch, first_.c_out(), x.length);
   second_.backward(rec, ws, hidden_.map(), d_out, d_hidden, Store::kOverwrite);
-  first_.backward(rec, ws, x, d_hidden, dx, Store::kOverwrite);
-  if (shortcut_) {
-    record_conv_backward(rec, *shortcut_, x, d_out, &dx, Store::kAdd, ws);
-  } else {
-    record_channel_copy(rec, d_out, 0, dx, 0, d_out.channels, Store::kAdd);
-  }
+  first_.backward(rec, ws, x, d_hidden, dx, Store::kOverwrite, shortcut_ ? nullptr : &d_out);
+  if (shortcut_) record_conv_backward(rec, *shortcut_, x, d_out, &dx, Store::kAdd, ws);
 }
 
 }  // namespace oanet::layers

@@ -9,11 +9,13 @@
 //   BatchNorm:     dt = γ/√(σ²_bn + ε_bn) · (du − dβ/M − t̂ · dγ/M)
 //   InstanceNorm:  dx = (dt − mean_i dt − t · mean_i(dt · t)) / √(σ²_in + ε_in)   (HAS_IN; else dx = dt)
 // with the means over the L positions of the row. ACCUMULATE = 1 adds into dx (the input also
-// feeds a residual path); otherwise dx is overwritten.
+// feeds a residual path); otherwise dx is overwritten. RESIDUAL = 1 adds a map r shaped like dx
+// as well, dx (+)= dx_chain + r: the gradient of a residual block's identity path, summed here
+// instead of by a separate pass.
 // One workgroup per row (b, g); deterministic tree sums. QUADS = 1 (L a multiple of 4, the maps
 // 16-byte aligned; the host checks): x, dy and dx are read and written as quads, a quarter of the
 // loads (each a loop over the lanes on CPU devices).
-// The _texel twin reads x and dy as texel buffers (common/read_only_map.glsl).
+// The _texel twin reads x, dy and r as texel buffers (common/read_only_map.glsl).
 // Bindings:
 //   0 x        B×G×L
 //   1 in_mean  B×G (HAS_IN)
@@ -26,10 +28,12 @@
 //   8 d_gamma  G       from norm_relu_backward_params
 //   9 d_beta   G
 //  10 dx       B×G×L   output
+//  11 r        B×G×L   (RESIDUAL)
 layout(constant_id = 0) const uint WG = 64;
 layout(constant_id = 3) const uint HAS_IN = 1;
 layout(constant_id = 4) const uint ACCUMULATE = 0;
 layout(constant_id = 5) const uint QUADS = 0;
+layout(constant_id = 6) const uint RESIDUAL = 0;
 layout(local_size_x_id = 0) in;
 
 #include "common/read_only_map.glsl"
@@ -46,6 +50,7 @@ layout(set = 0, binding = 8) readonly buffer DGamma { float d_gamma[]; };
 layout(set = 0, binding = 9) readonly buffer DBeta { float d_beta[]; };
 layout(set = 0, binding = 10) buffer Dx { float dx[]; };
 layout(set = 0, binding = 10) buffer Dx4 { vec4 dx4[]; };
+READ_ONLY_MAP(r, 11)
 
 layout(push_constant) uniform Push {
   uint batch;     // B
@@ -94,6 +99,7 @@ vec2 t_and_dt(RowConstants r, float xv, float g) {
 }
 
 void store(uint idx, float v) {
+  if (RESIDUAL == 1u) v += ELEMENT(r, idx);
   if (ACCUMULATE == 1u) {
     dx[idx] += v;
   } else {
@@ -102,6 +108,7 @@ void store(uint idx, float v) {
 }
 
 void store4(uint q, vec4 v) {
+  if (RESIDUAL == 1u) v += QUAD(r, q);
   if (ACCUMULATE == 1u) {
     dx4[q] += v;
   } else {

@@ -301,31 +301,44 @@ INSTANTIATE_TEST_SUITE_P(Shapes, NormKernels,
                                            Shape{2, 13, 200, true, 0, true},
                                            Shape{2, 16, 5, true, 0, true}));
 
-// The input-gradient kernel adds into dx when asked (a block input that also feeds a shortcut).
-TEST_F(GpuLayerTest, NormBackwardAccumulates) {
-  const std::uint32_t B = 2, C = 3, L = 41;
-  const auto x = random_vector<double>(B * C * L, 21);
-  const auto dy = random_vector<double>(B * C * L, 22);
-  const auto base = random_vector<double>(B * C * L, 23);
-  rt::Buffer x_d = device(x), dy_d = device(dy), g_d = device(std::vector<float>(C, 1.0f));
-  rt::Buffer b_d = device(std::vector<float>(C, 0.1f)), rm = zeros(C), rv = zeros(C);
-  rt::Buffer dg = zeros(C), db = zeros(C), dx1 = zeros(B * C * L), dx2 = device(base);
-  rt::Buffer y = zeros(B * C * L);
-  layers::NormChain chain{layers::Norms::kInstanceAndBatch,
-                          {rt::whole(g_d), rt::whole(b_d), rt::whole(dg), rt::whole(db),
-                           rt::whole(rm), rt::whole(rv)}};
-  layers::NormStats stats =
-      layers::allocate_norm_stats(ctx(), B, C, layers::Norms::kInstanceAndBatch);
-  layers::record_norm_relu_forward(rec(), chain, map(x_d, B, C, L), stats, true, map(y, B, C, L));
-  layers::record_norm_relu_backward(rec(), chain, map(x_d, B, C, L), stats, map(dy_d, B, C, L),
-                                    map(dx1, B, C, L), layers::Store::kOverwrite);
-  layers::record_norm_relu_backward(rec(), chain, map(x_d, B, C, L), stats, map(dy_d, B, C, L),
-                                    map(dx2, B, C, L), layers::Store::kAdd);
-  run();
-  const auto a = host(dx1), b = host(dx2);
-  std::vector<double> expected(a.size());
-  for (std::size_t i = 0; i < a.size(); ++i) expected[i] = double(a[i]) + base[i];
-  EXPECT_LE(relative_error(b, expected), 1e-6);
+// The input-gradient kernel adds into dx when asked (a block input that also feeds a shortcut),
+// and adds a residual map (a block's identity-path gradient), on rows that are and are not quads,
+// through the storage and the texel module.
+TEST_F(GpuLayerTest, NormBackwardAccumulatesAndAddsTheResidual) {
+  const std::uint32_t B = 2, C = 3;
+  for (const bool texels : {false, true})
+    for (const std::uint32_t L : {41u, 44u}) {
+      SCOPED_TRACE(detail::concat("L ", L, texels ? ", texels" : ", storage"));
+      tuning_.texels = texels;
+      use_precision(layers::Precision::kExact);
+      const auto x = random_vector<double>(B * C * L, 21);
+      const auto dy = random_vector<double>(B * C * L, 22);
+      const auto base = random_vector<double>(B * C * L, 23);
+      rt::Buffer x_d = device(x), dy_d = device(dy), g_d = device(std::vector<float>(C, 1.0f));
+      rt::Buffer b_d = device(std::vector<float>(C, 0.1f)), rm = zeros(C), rv = zeros(C);
+      rt::Buffer dg = zeros(C), db = zeros(C), dx1 = zeros(B * C * L), dx2 = device(base);
+      rt::Buffer dx3 = zeros(B * C * L), residual = device(base), y = zeros(B * C * L);
+      layers::NormChain chain{layers::Norms::kInstanceAndBatch,
+                              {rt::whole(g_d), rt::whole(b_d), rt::whole(dg), rt::whole(db),
+                               rt::whole(rm), rt::whole(rv)}};
+      layers::NormStats stats =
+          layers::allocate_norm_stats(ctx(), B, C, layers::Norms::kInstanceAndBatch);
+      const auto m = [&](const rt::Buffer& buffer) { return map(buffer, B, C, L); };
+      layers::record_norm_relu_forward(rec(), chain, m(x_d), stats, true, m(y));
+      layers::record_norm_relu_backward(rec(), chain, m(x_d), stats, m(dy_d), m(dx1),
+                                        layers::Store::kOverwrite);
+      layers::record_norm_relu_backward(rec(), chain, m(x_d), stats, m(dy_d), m(dx2),
+                                        layers::Store::kAdd);
+      const layers::FeatureMap r = m(residual);
+      layers::record_norm_relu_backward(rec(), chain, m(x_d), stats, m(dy_d), m(dx3),
+                                        layers::Store::kOverwrite, &r);
+      run();
+      const auto a = host(dx1);
+      std::vector<double> expected(a.size());
+      for (std::size_t i = 0; i < a.size(); ++i) expected[i] = double(a[i]) + float(base[i]);
+      EXPECT_LE(relative_error(host(dx2), expected), 1e-6);
+      EXPECT_LE(relative_error(host(dx3), expected), 1e-6);
+    }
 }
 
 }  // namespace
