@@ -15,14 +15,17 @@ struct LengthPush {
 
 }  // namespace
 
-void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
+void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap* s,
                               const rt::BufferRange& normalizer, const FeatureMap& e_lo) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
   OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.channels * sizeof(float),
               "diff_pool_softmax: the normalizer range is shorter than B·K float pairs");
-  const bool quads = z.rows_in_quads() && s.rows_in_quads() && e_lo.rows_in_quads();
-  rec.graph().dispatch({ShaderId::diff_pool_softmax_forward, {wg, 1, 1}, {quads ? 1u : 0u}},
-                       {rt::read_writes(z.range), rt::writes(s.range), rt::writes(normalizer),
+  const bool quads = z.rows_in_quads() && (!s || s->rows_in_quads()) && e_lo.rows_in_quads();
+  rec.graph().dispatch({ShaderId::diff_pool_softmax_forward,
+                        {wg, 1, 1},
+                        {quads ? 1u : 0u, s ? 1u : 0u}},
+                       {rt::read_writes(z.range), s ? rt::writes(s->range) : rec.unused(),
+                        rt::writes(normalizer),
                         rt::writes(e_lo.range)},
                        LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "diff_pool_softmax");
 }
@@ -53,7 +56,8 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   const FeatureMap e_lo = ws.pool_exp_lo(x.batch, k, x.length);
   const rt::BufferRange normalizer =
       rt::float_range(ws.normalizer, 0, 2 * std::uint64_t(x.batch) * k);
-  record_diff_pool_softmax(rec, embed, assignment_.map(), normalizer, e_lo);
+  const FeatureMap assignment = assignment_.map();  // S, for the backward only
+  record_diff_pool_softmax(rec, embed, training ? &assignment : nullptr, normalizer, e_lo);
   // out_b (C×K) = x_b (C×N) · E_bᵀ (N×K) / normalizer: the same as x_b · S_bᵀ, but from E in
   // twice float's precision, divided once after a compensated sum (exact mode) or a sum compensated
   // between chunks of points (fast mode): rounding S, or E, first costs the accuracy later stages

@@ -15,14 +15,17 @@ struct ColumnsPush {
 
 }  // namespace
 
-void record_diff_unpool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
+void record_diff_unpool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap* s,
                                 const rt::BufferRange& normalizer, const FeatureMap& e_lo) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
   OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.length * sizeof(float),
               "diff_unpool_softmax: the normalizer range is shorter than B·N float pairs");
-  const bool quads = z.rows_in_quads() && s.rows_in_quads() && e_lo.rows_in_quads();
-  rec.graph().dispatch({ShaderId::diff_unpool_softmax_forward, {wg, 1, 1}, {quads ? 1u : 0u}},
-                       {rt::read_writes(z.range), rt::writes(s.range), rt::writes(normalizer),
+  const bool quads = z.rows_in_quads() && (!s || s->rows_in_quads()) && e_lo.rows_in_quads();
+  rec.graph().dispatch({ShaderId::diff_unpool_softmax_forward,
+                        {wg, 1, 1},
+                        {quads ? 1u : 0u, s ? 1u : 0u}},
+                       {rt::read_writes(z.range), s ? rt::writes(s->range) : rec.unused(),
+                        rt::writes(normalizer),
                         rt::writes(e_lo.range)},
                        ColumnsPush{z.batch, z.channels, z.length},
                        {rt::groups_for(std::uint64_t(z.batch) * z.length / (quads ? 4 : 1), wg), 1, 1},
@@ -57,7 +60,8 @@ void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureM
   const FeatureMap e_lo = ws.pool_exp_lo(x_up.batch, k, n);
   const rt::BufferRange normalizer =
       rt::float_range(ws.normalizer, 0, 2 * std::uint64_t(x_up.batch) * n);
-  record_diff_unpool_softmax(rec, embed, assignment_.map(), normalizer, e_lo);
+  const FeatureMap assignment = assignment_.map();  // S, for the backward only
+  record_diff_unpool_softmax(rec, embed, training ? &assignment : nullptr, normalizer, e_lo);
   // out_b[offset:offset+C] (C×N) = x_down_b (C×K) · E_b (K×N) / normalizer, divided once after a
   // compensated sum, or one compensated between chunks in fast mode (why: diff_pool_layer.cpp).
   rt::MatmulOp op;

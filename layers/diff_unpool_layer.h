@@ -10,8 +10,9 @@ namespace oanet::layers {
 
 // S = softmax over the clusters (K) of each column of z (B×K×N), and its backward (shaders
 // diff_unpool_softmax_forward, diff_unpool_softmax_backward_input). z becomes the hi and |e_lo|
-// the lo of exp(z − column max), |normalizer| (B·N float pairs) each column's Σ e.
-void record_diff_unpool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap& s,
+// the lo of exp(z − column max), |normalizer| (B·N float pairs) each column's Σ e. |s| null: S is
+// not stored (an eval forward).
+void record_diff_unpool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap* s,
                                 const rt::BufferRange& normalizer, const FeatureMap& e_lo);
 void record_diff_unpool_softmax_backward(const Recorder& rec, const FeatureMap& s,
                                          const FeatureMap& ds, const FeatureMap& dz);

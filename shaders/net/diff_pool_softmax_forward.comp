@@ -11,6 +11,8 @@
 // before multiplying costs the accuracy later stages need (docs/numerics.md). s is what the
 // backward uses. Each e is computed once: the summing pass stores it, and the last pass reads it
 // back (each invocation its own elements, so no barrier).
+// STORE_S = 0 (an eval forward, whose backward never runs): s is not computed, and binding 1 is
+// unused.
 // QUADS = 1: every invocation takes quads (L a multiple of 4, every map 16-byte aligned; the host
 // checks), a quarter of the load and store loops on CPU devices.
 // Bindings:
@@ -20,6 +22,7 @@
 //   3 e_lo  R×L   output, lo of e
 layout(constant_id = 0) const uint WG = 64;
 layout(constant_id = 3) const uint QUADS = 0;
+layout(constant_id = 4) const uint STORE_S = 1;
 layout(local_size_x_id = 0) in;
 
 layout(set = 0, binding = 0) buffer Z { float z[]; };
@@ -77,7 +80,7 @@ void main() {
   const vec2 total = workgroup_sum_pair(sum);
   const vec2 full = fast_two_sum(total.x, total.y);
   const float inv = 1.0 / full.x;
-  for (uint i = lid; i < len; i += WG) {
+  for (uint i = lid; STORE_S == 1u && i < len; i += WG) {
     if (QUADS == 1u) {
       s4[base + i] = z4[base + i] * inv;
     } else {

@@ -9,6 +9,8 @@
 // As in diff_pool_softmax_forward.comp (and why), e is also returned as hi (in z) + lo (e_lo), with
 // the compensated normalizer Σ_k e as a float pair, for the unpooling product to divide once; each
 // e is computed once, stored by the summing loop and read back by the last.
+// STORE_S = 0 (an eval forward, whose backward never runs): s is not computed, and binding 1 is
+// unused.
 // QUADS = 1: one invocation per quad of columns, each column summed as above (N a multiple of 4,
 // every map 16-byte aligned; the host checks): a quarter of the load and store loops on CPU devices.
 // Bindings:
@@ -18,6 +20,7 @@
 //   3 e_lo  B×K×N   output, lo of e
 layout(constant_id = 0) const uint WG = 64;
 layout(constant_id = 3) const uint QUADS = 0;
+layout(constant_id = 4) const uint STORE_S = 1;
 layout(local_size_x_id = 0) in;
 
 layout(set = 0, binding = 0) buffer Z { float z[]; };
@@ -50,7 +53,9 @@ void column(uint col) {
   }
   const vec2 full = fast_two_sum(sum.x, sum.y);
   const float inv = 1.0 / full.x;
-  for (uint k = 0u; k < pc.clusters; ++k) s[base + k * pc.points] = z[base + k * pc.points] * inv;
+  for (uint k = 0u; STORE_S == 1u && k < pc.clusters; ++k) {
+    s[base + k * pc.points] = z[base + k * pc.points] * inv;
+  }
   norm[2u * col] = full.x;
   norm[2u * col + 1u] = full.y;
 }
@@ -81,7 +86,9 @@ void column_quad(uint col) {
     norm[2u * (col + q)] = full.x;
     norm[2u * (col + q) + 1u] = full.y;
   }
-  for (uint k = 0u; k < pc.clusters; ++k) s4[base + k * step] = z4[base + k * step] * inv;
+  for (uint k = 0u; STORE_S == 1u && k < pc.clusters; ++k) {
+    s4[base + k * step] = z4[base + k * step] * inv;
+  }
 }
 
 void main() {

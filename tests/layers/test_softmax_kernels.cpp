@@ -1,5 +1,5 @@
-// The pooling softmaxes (layers/pointwise_ops: over the points for DiffPool, over the clusters for
-// DiffUnpool) against exact exponentials: the split e = hi + lo and the normalizer pair the
+// The pooling softmaxes (layers/diff_pool_layer.h: over the points; layers/diff_unpool_layer.h: over
+// the clusters) against exact exponentials: the split e = hi + lo and the normalizer pair the
 // pooling products take, and the rounded s the backward takes. Logits spread over [−30, 30] with
 // some far below the maximum (e underflows), on lengths that are not multiples of the workgroup,
 // in quads (lengths a multiple of 4) and in elements.
@@ -7,7 +7,7 @@
 // Tolerances (relative, per element): e = hi + lo 2e-9 (exp_of_difference: ~2⁻²⁹, where plain
 // float e^(z − m) errs by up to |z − m|·2⁻²⁴ ≈ 4e-6 here); normalizer 1e-9; s 2.5e-7 (hi·(1/Σ),
 // two roundings). Where the exact e is below 1e-30 only |hi + lo| ≤ 1e-30 is asked (the float
-// range ends there).
+// range ends there). Without S (an eval forward), e and the normalizers are the same bits.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -69,12 +69,19 @@ class SoftmaxKernels : public GpuLayerTest, public ::testing::WithParamInterface
     }
     const std::size_t n = std::size_t(l.batch) * l.groups * l.length;
     const std::vector<float> z = spread_logits(n, seed);
+    const auto m = [&](const rt::Buffer& b) { return map(b, l.batch, l.groups, l.length); };
     rt::Buffer z_d = device(z), s_d = zeros(n), lo_d = zeros(n), norm_d = zeros(2 * count);
-    record(rec(), map(z_d, l.batch, l.groups, l.length), map(s_d, l.batch, l.groups, l.length),
-           rt::whole(norm_d), map(lo_d, l.batch, l.groups, l.length));
+    const layers::FeatureMap s_map = m(s_d);
+    record(rec(), m(z_d), &s_map, rt::whole(norm_d), m(lo_d));
+    // An eval forward's: without S, the same e and normalizers.
+    rt::Buffer z2_d = device(z), lo2_d = zeros(n), norm2_d = zeros(2 * count);
+    record(rec(), m(z2_d), nullptr, rt::whole(norm2_d), m(lo2_d));
     run();
     expect_exact(z, head(host(z_d), n), head(host(lo_d), n), head(host(s_d), n), host(norm_d),
                  count, len, index);
+    EXPECT_EQ(host(z2_d), host(z_d));
+    EXPECT_EQ(host(lo2_d), host(lo_d));
+    EXPECT_EQ(host(norm2_d), host(norm_d));
   }
 };
 
