@@ -214,7 +214,8 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   const DeviceInfo& device = graph.context().device();
   const std::uint32_t subgroup = sharing_subgroup(cfg, device);
   const bool texels = cfg.texels && texel_bindable(a, device) && texel_bindable(b, device) &&
-                      (!op.b_lo || texel_bindable(*op.b_lo, device));
+                      (!op.b_lo || texel_bindable(*op.b_lo, device)) &&
+                      (!op.addend || texel_bindable(*op.addend, device));
   const KernelSpec kernel(matmul_shader(op, bias != nullptr, subgroup > 0, texels),
                           {cfg.wg_x, cfg.wg_y, 1}, matmul_constants(op, push, cfg, subgroup, a, b, c));
   std::vector<Binding> bindings = {reads(a), reads(b),

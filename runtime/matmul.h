@@ -64,10 +64,10 @@ struct MatmulConfig {
   std::uint32_t wg_x = 16, wg_y = 8;  // invocations per workgroup
   std::uint32_t tm = 4, tn = 4;       // outputs per invocation
   std::uint32_t bk = 0;               // K depth of the shared-memory tiles, 0 = none
-  // A and B (and B's low half) read through uniform texel buffers of quads (the matmul*_texel
-  // modules) wherever the device can bind them so; else, and for C, storage buffers. On CPU
-  // devices a texel fetch is a vector gather and a storage-buffer load in a loop a loop over the
-  // lanes (docs/PERFORMANCE.md).
+  // A and B (and B's low half, the addend) read through uniform texel buffers of quads (the
+  // matmul*_texel modules) wherever the device can bind them so; else, and for C, storage buffers.
+  // On CPU devices a texel fetch is a vector gather and a storage-buffer load in a loop a loop over
+  // the lanes (docs/PERFORMANCE.md).
   bool texels = false;
   std::string describe() const;       // "register-blocked, workgroup 8x1, 32x16 outputs per invocation"
   bool operator==(const MatmulConfig&) const = default;

@@ -29,9 +29,9 @@
 // add would: the fast conv of a residual block, whose sum is never stored twice.
 // SUBGROUP_A (the matmul*_subgroup variants): the register-blocked family shares A through
 // subgroup shuffles (below); needs subgroup ballot, vote and shuffle.
-// TEXEL_OPERANDS (the matmul*_texel twins): A, B and B_lo are uniform texel buffers of RGBA32F
-// quads instead of storage buffers (same bindings, same element offsets); the host picks the twin
-// where the device can bind them so (runtime/matmul.cpp).
+// TEXEL_OPERANDS (the matmul*_texel twins): A, B, B_lo and the addend are uniform texel buffers of
+// RGBA32F quads instead of storage buffers (same bindings, same element offsets); the host picks
+// the twin where the device can bind them so (runtime/matmul.cpp).
 // Bindings:
 //   0 a     op(A) storage, batch × (M×K or K×M)
 //   1 b     op(B) storage, batch × (K×N or N×K)
@@ -93,8 +93,7 @@ layout(set = 0, binding = 4) readonly buffer BAffine { float b_affine[]; };
 layout(set = 0, binding = 3) readonly buffer BAffine { float b_affine[]; };
 #endif
 #ifdef ADDEND
-layout(set = 0, binding = 5) readonly buffer Addend { float addend[]; };
-layout(set = 0, binding = 5) readonly buffer Addend4 { vec4 addend4[]; };
+READ_ONLY_MAP(addend, 5)
 #endif
 #ifdef COL_DIVISOR
 layout(set = 0, binding = 3) readonly buffer Divisor { float divisor[]; };
@@ -516,7 +515,7 @@ void store(uint base_c, uint m0, uint n0) {
         const uint at = (base_c + m * pc.ldc + n) / 4;
         const vec4 old = pc.beta != 0.0 ? c4[at] : vec4(0.0);
 #ifdef ADDEND
-        const vec4 extra = addend4[at];
+        const vec4 extra = QUAD(addend, at);
 #else
         const vec4 extra = vec4(0.0);
 #endif
@@ -537,7 +536,7 @@ void store(uint base_c, uint m0, uint n0) {
       c[at] = compensated_result(acc[i][j], acc_err[i][j], at, gl_WorkGroupID.z * pc.N + n);
 #else
 #ifdef ADDEND
-      const float extra = addend[at];
+      const float extra = ELEMENT(addend, at);
 #else
       const float extra = 0.0;
 #endif
