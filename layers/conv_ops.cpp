@@ -43,8 +43,8 @@ void record_conv_forward_affine_relu(const Recorder& rec, const ConvViews& conv,
   OANET_CHECK(rec.fast(), "conv: the fused norm operand is a fast-mode kernel");
   OANET_CHECK(!residual || (residual->batch == y.batch && residual->channels == y.channels &&
                             residual->length == y.length),
-              "conv: a residual of ", residual ? residual->channels : 0, " channels for an output of ",
-              y.channels);
+              "conv: a residual of ", residual ? residual->channels : 0,
+              " channels for an output of ", y.channels);
   rt::MatmulOp op = conv_forward_op(conv, x, y, Store::kOverwrite);
   op.b_affine_relu = &affine;
   if (residual) op.addend = &residual->range;

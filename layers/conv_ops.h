@@ -3,7 +3,8 @@
 //             exact mode compensated (matmul_compensated_bias) and rounded once, fast mode plain
 //             (matmul_bias, or matmul_bias_affine_relu with the norm chain fused into the load)
 //   backward: dW = Σ_b dY[b] · X[b]ᵀ (one batched A·Bᵀ into scratch, then a deterministic sum over
-//             b; in fast mode with the norm chain fused into X's load), d_bias = Σ_{b,l} dY (conv_backward_bias), dX = Wᵀ · dY (Aᵀ·B).
+//             b; in fast mode with the norm chain fused into X's load), d_bias = Σ_{b,l} dY
+//             (conv_backward_bias), dX = Wᵀ · dY (Aᵀ·B).
 #pragma once
 #include "layers/feature_map.h"
 #include "layers/model_arenas.h"

@@ -21,20 +21,21 @@ void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const Fe
   OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.channels * sizeof(float),
               "diff_pool_softmax: the normalizer range is shorter than B·K float pairs");
   const bool quads = z.rows_in_quads() && (!s || s->rows_in_quads()) && e_lo.rows_in_quads();
-  rec.graph().dispatch({ShaderId::diff_pool_softmax_forward,
-                        {wg, 1, 1},
-                        {quads ? 1u : 0u, s ? 1u : 0u}},
-                       {rt::read_writes(z.range), s ? rt::writes(s->range) : rec.unused(),
-                        rt::writes(normalizer),
-                        rt::writes(e_lo.range)},
-                       LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "diff_pool_softmax");
+  rec.graph().dispatch(
+      {ShaderId::diff_pool_softmax_forward, {wg, 1, 1}, {quads ? 1u : 0u, s ? 1u : 0u}},
+      {rt::read_writes(z.range), s ? rt::writes(s->range) : rec.unused(), rt::writes(normalizer),
+       rt::writes(e_lo.range)},
+      LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "diff_pool_softmax");
 }
 
 void record_diff_pool_softmax_backward(const Recorder& rec, const FeatureMap& s,
                                        const FeatureMap& ds, const FeatureMap& dz) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const bool quads = s.rows_in_quads() && ds.rows_in_quads() && dz.rows_in_quads();
-  rec.graph().dispatch({ShaderId::diff_pool_softmax_backward_input, {wg, 1, 1}, {quads ? 1u : 0u}},
+  const ShaderId shader = rec.texels_for({s.range, ds.range})
+                              ? ShaderId::diff_pool_softmax_backward_input_texel
+                              : ShaderId::diff_pool_softmax_backward_input;
+  rec.graph().dispatch({shader, {wg, 1, 1}, {quads ? 1u : 0u}},
                        {rt::reads(s.range), rt::reads(ds.range), rt::writes(dz.range)},
                        LengthPush{s.length}, {s.batch * s.channels, 1, 1},
                        "diff_pool_softmax_backward");

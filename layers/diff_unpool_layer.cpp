@@ -21,26 +21,28 @@ void record_diff_unpool_softmax(const Recorder& rec, const FeatureMap& z, const 
   OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.length * sizeof(float),
               "diff_unpool_softmax: the normalizer range is shorter than B·N float pairs");
   const bool quads = z.rows_in_quads() && (!s || s->rows_in_quads()) && e_lo.rows_in_quads();
-  rec.graph().dispatch({ShaderId::diff_unpool_softmax_forward,
-                        {wg, 1, 1},
-                        {quads ? 1u : 0u, s ? 1u : 0u}},
-                       {rt::read_writes(z.range), s ? rt::writes(s->range) : rec.unused(),
-                        rt::writes(normalizer),
-                        rt::writes(e_lo.range)},
-                       ColumnsPush{z.batch, z.channels, z.length},
-                       {rt::groups_for(std::uint64_t(z.batch) * z.length / (quads ? 4 : 1), wg), 1, 1},
-                       "diff_unpool_softmax");
+  rec.graph().dispatch(
+      {ShaderId::diff_unpool_softmax_forward, {wg, 1, 1}, {quads ? 1u : 0u, s ? 1u : 0u}},
+      {rt::read_writes(z.range), s ? rt::writes(s->range) : rec.unused(), rt::writes(normalizer),
+       rt::writes(e_lo.range)},
+      ColumnsPush{z.batch, z.channels, z.length},
+      {rt::groups_for(std::uint64_t(z.batch) * z.length / (quads ? 4 : 1), wg), 1, 1},
+      "diff_unpool_softmax");
 }
 
 void record_diff_unpool_softmax_backward(const Recorder& rec, const FeatureMap& s,
                                          const FeatureMap& ds, const FeatureMap& dz) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const bool quads = s.rows_in_quads() && ds.rows_in_quads() && dz.rows_in_quads();
-  rec.graph().dispatch({ShaderId::diff_unpool_softmax_backward_input, {wg, 1, 1}, {quads ? 1u : 0u}},
-                       {rt::reads(s.range), rt::reads(ds.range), rt::writes(dz.range)},
-                       ColumnsPush{s.batch, s.channels, s.length},
-                       {rt::groups_for(std::uint64_t(s.batch) * s.length / (quads ? 4 : 1), wg), 1, 1},
-                       "diff_unpool_softmax_backward");
+  const ShaderId shader = rec.texels_for({s.range, ds.range})
+                              ? ShaderId::diff_unpool_softmax_backward_input_texel
+                              : ShaderId::diff_unpool_softmax_backward_input;
+  rec.graph().dispatch(
+      {shader, {wg, 1, 1}, {quads ? 1u : 0u}},
+      {rt::reads(s.range), rt::reads(ds.range), rt::writes(dz.range)},
+      ColumnsPush{s.batch, s.channels, s.length},
+      {rt::groups_for(std::uint64_t(s.batch) * s.length / (quads ? 4 : 1), wg), 1, 1},
+      "diff_unpool_softmax_backward");
 }
 
 DiffUnpoolLayer::DiffUnpoolLayer(rt::Context& context, const ModelArenas& arenas,

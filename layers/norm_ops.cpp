@@ -193,8 +193,7 @@ void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, cons
     record_mean_over_ranks(rec, {chain.bn.d_gamma, chain.bn.d_beta},
                            "BatchNorm dγ, dβ of " + std::to_string(x.channels) + " channels");
   rec.graph().dispatch(
-      {input_texels ? ShaderId::norm_relu_backward_input_texel
-                    : ShaderId::norm_relu_backward_input,
+      {input_texels ? ShaderId::norm_relu_backward_input_texel : ShaderId::norm_relu_backward_input,
        {wg, 1, 1},
        {has_in, store == Store::kAdd ? 1u : 0u, input_quads ? 1u : 0u, residual ? 1u : 0u}},
       {rt::reads(x.range), in_mean_binding(rec, chain, stats), in_var_binding(rec, chain, stats),

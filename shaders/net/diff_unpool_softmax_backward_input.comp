@@ -1,8 +1,10 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // Layer: DiffUnpool (diff_unpool): layers/diff_unpool_layer.cpp; CPU reference
 //   host/reference/diff_unpool.cpp; docs/derivations/diff_unpool.md.
 // Backward of diff_unpool_softmax_forward: dz[b, k, n] = s[b, k, n] · (ds[b, k, n] − Σ_j s[b, j, n] ds[b, j, n]).
 // One invocation per column (b, n), summing over k in order (deterministic). Overwrites dz.
+// The _texel twin reads s and ds as texel buffers (common/read_only_map.glsl).
 // QUADS = 1: one invocation per quad of columns, each summed in the same order (N a multiple of 4,
 // every map 16-byte aligned; the host checks).
 // Bindings:
@@ -13,10 +15,10 @@ layout(constant_id = 0) const uint WG = 64;
 layout(constant_id = 3) const uint QUADS = 0;
 layout(local_size_x_id = 0) in;
 
-layout(set = 0, binding = 0) readonly buffer S { float s[]; };
-layout(set = 0, binding = 0) readonly buffer S4 { vec4 s4[]; };
-layout(set = 0, binding = 1) readonly buffer Ds { float ds[]; };
-layout(set = 0, binding = 1) readonly buffer Ds4 { vec4 ds4[]; };
+#include "common/read_only_map.glsl"
+
+READ_ONLY_MAP(s, 0)
+READ_ONLY_MAP(ds, 1)
 layout(set = 0, binding = 2) writeonly buffer Dz { float dz[]; };
 layout(set = 0, binding = 2) writeonly buffer Dz4 { vec4 dz4[]; };
 
@@ -35,20 +37,20 @@ void main() {
     const uint base4 = base / 4u, step = pc.points / 4u;
     vec4 dot_sds = vec4(0.0);
     for (uint k = 0u; k < pc.clusters; ++k) {
-      dot_sds += s4[base4 + k * step] * ds4[base4 + k * step];
+      dot_sds += QUAD(s, base4 + k * step) * QUAD(ds, base4 + k * step);
     }
     for (uint k = 0u; k < pc.clusters; ++k) {
       const uint idx = base4 + k * step;
-      dz4[idx] = s4[idx] * (ds4[idx] - dot_sds);
+      dz4[idx] = QUAD(s, idx) * (QUAD(ds, idx) - dot_sds);
     }
     return;
   }
   float dot_sds = 0.0;
   for (uint k = 0u; k < pc.clusters; ++k) {
-    dot_sds += s[base + k * pc.points] * ds[base + k * pc.points];
+    dot_sds += ELEMENT(s, base + k * pc.points) * ELEMENT(ds, base + k * pc.points);
   }
   for (uint k = 0u; k < pc.clusters; ++k) {
     const uint idx = base + k * pc.points;
-    dz[idx] = s[idx] * (ds[idx] - dot_sds);
+    dz[idx] = ELEMENT(s, idx) * (ELEMENT(ds, idx) - dot_sds);
   }
 }

@@ -12,7 +12,8 @@
 // STORE_S = 0 (an eval forward, whose backward never runs): s is not computed, and binding 1 is
 // unused.
 // QUADS = 1: one invocation per quad of columns, each column summed as above (N a multiple of 4,
-// every map 16-byte aligned; the host checks): a quarter of the load and store loops on CPU devices.
+// every map 16-byte aligned; the host checks): a quarter of the load and store loops on CPU
+// devices.
 // Bindings:
 //   0 z     B×K×N; hi of e on return
 //   1 s     B×K×N   output
@@ -63,7 +64,8 @@ void column(uint col) {
 // Columns col .. col + 3 (col a multiple of 4), each exactly as column() sums it.
 void column_quad(uint col) {
   const uint b = col / pc.points;
-  const uint base = (b * pc.clusters * pc.points + (col - b * pc.points)) / 4u, step = pc.points / 4u;
+  const uint base = (b * pc.clusters * pc.points + (col - b * pc.points)) / 4u;
+  const uint step = pc.points / 4u;  // quads between clusters
   vec4 m = vec4(-3.402823466e38);
   for (uint k = 0u; k < pc.clusters; ++k) m = max(m, z4[base + k * step]);
   vec2 sum[4] = vec2[4](vec2(0.0), vec2(0.0), vec2(0.0), vec2(0.0));

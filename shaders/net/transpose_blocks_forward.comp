@@ -5,8 +5,8 @@
 // Batched transpose, as transpose_forward.comp, y[b, q, r] (+)= x[b, r, q], for maps whose both
 // axes are multiples of 4 (and 16-byte aligned; the host checks): each invocation reads a 4×4
 // block as four quads of x's rows, transposes it in registers and writes four quads of y's rows.
-// No shared memory and no barrier: on CPU devices, where shared-memory loads and stores are per-lane
-// loops and a barrier switches between subgroups, the tiled kernel is the slow one.
+// No shared memory and no barrier: on CPU devices, where shared-memory loads and stores are
+// per-lane loops and a barrier switches between subgroups, the tiled kernel is the slow one.
 // Consecutive invocations take consecutive blocks along Q (x's rows read contiguously).
 // ACCUMULATE = 1 adds into y.
 // Bindings:

@@ -382,7 +382,9 @@ void multiply_registers(uint base_a, uint base_b, uint m0, uint n0) {
   uint k = 0;
 #ifdef SUBGROUP_A
   vec2 affine_cols[TN];  // B_AFFINE_RELU with TRANS_B: constant along k, loaded once
-  for (uint j = 0; j < TN; ++j) affine_cols[j] = TRANS_B != 0 ? b_affine_of(cols[j]) : vec2(1.0, 0.0);
+  for (uint j = 0; j < TN; ++j) {
+    affine_cols[j] = TRANS_B != 0 ? b_affine_of(cols[j]) : vec2(1.0, 0.0);
+  }
   if (subgroup_shares_rows())
     for (; k + KC <= pc.K; k += KC) multiply_chunk(base_a, base_b, m0, rows, cols, affine_cols, k);
 #endif

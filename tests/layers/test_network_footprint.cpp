@@ -57,13 +57,14 @@ TEST_F(NetworkFootprintTest, EachLimitIsCheckedAndNamed) {
   rt::DeviceInfo device = ctx().device();
   device.max_storage_buffer_range = 64 << 10;  // 2·32·256 floats fit, 2·32·257 do not
   EXPECT_NO_THROW(layers::check_network_fits(config, 2, 256, kFast, device, 1ull << 40));
-  expect_error_naming([&] { layers::check_network_fits(config, 2, 300, kFast, device, 1ull << 40); },
-                      {"N = 300", "batch size 2", "maxStorageBufferRange", "65536",
-                       "N up to 256 fits"});
+  expect_error_naming(
+      [&] { layers::check_network_fits(config, 2, 300, kFast, device, 1ull << 40); },
+      {"N = 300", "batch size 2", "maxStorageBufferRange", "65536", "N up to 256 fits"});
   device.max_storage_buffer_range = 1u << 31;
   device.max_memory_allocation_bytes = 64 << 10;
-  expect_error_naming([&] { layers::check_network_fits(config, 2, 300, kFast, device, 1ull << 40); },
-                      {"N = 300", "maxMemoryAllocationSize", "N up to 256 fits"});
+  expect_error_naming(
+      [&] { layers::check_network_fits(config, 2, 300, kFast, device, 1ull << 40); },
+      {"N = 300", "maxMemoryAllocationSize", "N up to 256 fits"});
   device.max_memory_allocation_bytes = 1ull << 40;
   const std::uint64_t need = layers::network_footprint(config, 2, 300, kFast).device_bytes;
   expect_error_naming([&] { layers::check_network_fits(config, 2, 300, kFast, device, need - 1); },

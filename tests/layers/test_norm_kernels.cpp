@@ -282,8 +282,9 @@ TEST_P(NormKernels, RankSyncedChainIsTheChainOfTheGlobalBatch) {
     const auto shard = [&](const std::vector<double>& v) {  // this rank's copy: the first
       return std::vector<double>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(s.size()));
     };
-    const double y_error = fast ? relative_error(affine_applied(x, host(stats.affine), s), shard(ref.out))
-                                : relative_error(host(y_d), shard(ref.out));
+    const double y_error =
+        fast ? relative_error(affine_applied(x, host(stats.affine), s), shard(ref.out))
+             : relative_error(host(y_d), shard(ref.out));
     EXPECT_LE(y_error, forward);
     EXPECT_LE(relative_error(host(rm_d), rm), 2e-5);
     EXPECT_LE(relative_error(host(rv_d), rv), 2e-5);

@@ -1,5 +1,5 @@
-// The pooling softmaxes (layers/diff_pool_layer.h: over the points; layers/diff_unpool_layer.h: over
-// the clusters) against exact exponentials: the split e = hi + lo and the normalizer pair the
+// The pooling softmaxes (layers/diff_pool_layer.h: over the points; layers/diff_unpool_layer.h:
+// over the clusters) against exact exponentials: the split e = hi + lo and the normalizer pair the
 // pooling products take, and the rounded s the backward takes. Logits spread over [−30, 30] with
 // some far below the maximum (e underflows), on lengths that are not multiples of the workgroup,
 // in quads (lengths a multiple of 4) and in elements.
@@ -104,8 +104,8 @@ TEST_P(SoftmaxKernels, OverTheClusters) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, SoftmaxKernels,
-                         ::testing::Values(Layout{1, 3, 37}, Layout{2, 7, 1000},
-                                           Layout{2, 500, 5}, Layout{3, 9, 44}, Layout{2, 7, 1000, 64},
+                         ::testing::Values(Layout{1, 3, 37}, Layout{2, 7, 1000}, Layout{2, 500, 5},
+                                           Layout{3, 9, 44}, Layout{2, 7, 1000, 64},
                                            Layout{1, 3, 37, 64}));
 
 }  // namespace

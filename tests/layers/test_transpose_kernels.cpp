@@ -43,8 +43,8 @@ TEST_P(TransposeKernels, MatchesTheReferenceOverwritingAndAdding) {
     run();
     const std::vector<float> y = host(y_d);
     for (std::size_t i = 0; i < n; ++i) {
-      const float want = store == layers::Store::kAdd ? float(expected[i]) + base[i]
-                                                      : float(expected[i]);
+      const float want =
+          store == layers::Store::kAdd ? float(expected[i]) + base[i] : float(expected[i]);
       ASSERT_EQ(y[i], want) << "element " << i;
     }
   }

@@ -1,7 +1,7 @@
 // The matmul kernel against Eigen (double) on aligned and odd shapes, every transpose, both tile
-// variants, batching with a shared operand, bias, beta accumulation, leading dimensions and offsets,
-// the affine-ReLU operand (matmul_bias_affine_relu; matmul_affine_relu transposed, for dW) and the
-// residual addend (matmul_bias_affine_relu_residual).
+// variants, batching with a shared operand, bias, beta accumulation, leading dimensions and
+// offsets, the affine-ReLU operand (matmul_bias_affine_relu; matmul_affine_relu transposed, for dW)
+// and the residual addend (matmul_bias_affine_relu_residual).
 //
 // Tolerance: relative error max|gpu − ref| / max|ref| ≤ 1e-5. Float32 accumulation of K terms
 // errs by about √K·2⁻²⁴ relative to the largest output (≈ 3e-6 at K = 2000), so 1e-5 leaves a
@@ -187,14 +187,20 @@ TEST_F(MatmulTest, BatchedConvForwardWithBias) {
   check_case(ctx(), {op, true}, &kSharedTiled, 71);
 }
 
+// A batched conv forward that no tile divides: 3 samples, 13 → 24 channels over 101 points.
+rt::MatmulOp batched_conv_op() {
+  rt::MatmulOp op = matmul_op(24, 13, 101);
+  op.batch = 3;
+  op.batch_stride_b = 13 * 101;
+  return op;
+}
+
 // The fast conv forward: relu(scale·X + shift) per (sample, input channel) as X is loaded, with a
 // bias and a residual (beta), on every tile family and shapes no tile divides.
 TEST_F(MatmulTest, AffineReluOperandBatchedWithBiasAndResidual) {
   std::uint32_t seed = 90;
   for (const rt::MatmulConfig* config : kEveryFamily) {
-    rt::MatmulOp op = matmul_op(24, 13, 101);
-    op.batch = 3;
-    op.batch_stride_b = 13 * 101;
+    rt::MatmulOp op = batched_conv_op();
     check_case(ctx(), {op, true, true}, config, seed++);
     op.beta = 1.0f;
     check_case(ctx(), {op, true, true}, config, seed++);
@@ -209,9 +215,7 @@ TEST_F(MatmulTest, AffineReluOperandBatchedWithBiasAndResidual) {
 TEST_F(MatmulTest, AffineReluOperandWithResidualAddend) {
   std::uint32_t seed = 140;
   for (const rt::MatmulConfig* config : kEveryFamily) {
-    rt::MatmulOp op = matmul_op(24, 13, 101);
-    op.batch = 3;
-    op.batch_stride_b = 13 * 101;
+    rt::MatmulOp op = batched_conv_op();
     check_case(ctx(), {op, true, true, true}, config, seed++);
     op.ldc = 104;
     op.offset_c = 4;

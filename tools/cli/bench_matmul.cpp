@@ -102,17 +102,17 @@ struct VariantRow {
 std::vector<VariantRow> variant_rows() {
   rt::MatmulOp compensated = rt::matmul_op(128, 128, 2000);
   compensated.compensated = true;
-  return {{"matmul (A*B)", rt::matmul_op(128, 128, 2000)},
-          {"matmul_bias", rt::matmul_op(128, 128, 2000), true},
-          {"matmul_bias_affine_relu", rt::matmul_op(128, 128, 2000), true, true},
-          {"matmul_compensated", compensated},
-          {"matmul_compensated_bias", compensated, true},
-          {"matmul_divided", rt::matmul_op(128, 128, 2000), false, false, true},
-          {"matmul_compensated_divided", compensated, false, false, true},
-          {"matmul At*B (dX = Wt*dY)", rt::matmul_op(128, 128, 2000, true, false)},
-          {"matmul A*Bt (dW = dY*Xt)", rt::matmul_op(128, 2000, 128, false, true)},
-          {"matmul_affine_relu A*Bt (dW)", rt::matmul_op(128, 2000, 128, false, true),
-           false, true}};
+  return {
+      {"matmul (A*B)", rt::matmul_op(128, 128, 2000)},
+      {"matmul_bias", rt::matmul_op(128, 128, 2000), true},
+      {"matmul_bias_affine_relu", rt::matmul_op(128, 128, 2000), true, true},
+      {"matmul_compensated", compensated},
+      {"matmul_compensated_bias", compensated, true},
+      {"matmul_divided", rt::matmul_op(128, 128, 2000), false, false, true},
+      {"matmul_compensated_divided", compensated, false, false, true},
+      {"matmul At*B (dX = Wt*dY)", rt::matmul_op(128, 128, 2000, true, false)},
+      {"matmul A*Bt (dW = dY*Xt)", rt::matmul_op(128, 2000, 128, false, true)},
+      {"matmul_affine_relu A*Bt (dW)", rt::matmul_op(128, 2000, 128, false, true), false, true}};
 }
 
 // The products the tuner measures: both benchmark shapes and the backward products.
