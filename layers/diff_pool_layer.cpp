@@ -21,11 +21,13 @@ void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const Fe
   OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.channels * sizeof(float),
               "diff_pool_softmax: the normalizer range is shorter than B·K float pairs");
   const bool quads = z.rows_in_quads() && (!s || s->rows_in_quads()) && e_lo.rows_in_quads();
-  rec.graph().dispatch(
-      {ShaderId::diff_pool_softmax_forward, {wg, 1, 1}, {quads ? 1u : 0u, s ? 1u : 0u}},
-      {rt::read_writes(z.range), s ? rt::writes(s->range) : rec.unused(), rt::writes(normalizer),
-       rt::writes(e_lo.range)},
-      LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "diff_pool_softmax");
+  const ShaderId shader = rec.texels_for({z.range}) ? ShaderId::diff_pool_softmax_forward_texel
+                                                    : ShaderId::diff_pool_softmax_forward;
+  // z twice: read (binding 0), and overwritten by e's high half (binding 4).
+  rec.graph().dispatch({shader, {wg, 1, 1}, {quads ? 1u : 0u, s ? 1u : 0u}},
+                       {rt::reads(z.range), s ? rt::writes(s->range) : rec.unused(),
+                        rt::writes(normalizer), rt::writes(e_lo.range), rt::read_writes(z.range)},
+                       LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "diff_pool_softmax");
 }
 
 void record_diff_pool_softmax_backward(const Recorder& rec, const FeatureMap& s,

@@ -21,10 +21,13 @@ void record_diff_unpool_softmax(const Recorder& rec, const FeatureMap& z, const 
   OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.length * sizeof(float),
               "diff_unpool_softmax: the normalizer range is shorter than B·N float pairs");
   const bool quads = z.rows_in_quads() && (!s || s->rows_in_quads()) && e_lo.rows_in_quads();
+  const ShaderId shader = rec.texels_for({z.range}) ? ShaderId::diff_unpool_softmax_forward_texel
+                                                    : ShaderId::diff_unpool_softmax_forward;
+  // z twice: read (binding 0), and overwritten by e's high half (binding 4).
   rec.graph().dispatch(
-      {ShaderId::diff_unpool_softmax_forward, {wg, 1, 1}, {quads ? 1u : 0u, s ? 1u : 0u}},
-      {rt::read_writes(z.range), s ? rt::writes(s->range) : rec.unused(), rt::writes(normalizer),
-       rt::writes(e_lo.range)},
+      {shader, {wg, 1, 1}, {quads ? 1u : 0u, s ? 1u : 0u}},
+      {rt::reads(z.range), s ? rt::writes(s->range) : rec.unused(), rt::writes(normalizer),
+       rt::writes(e_lo.range), rt::read_writes(z.range)},
       ColumnsPush{z.batch, z.channels, z.length},
       {rt::groups_for(std::uint64_t(z.batch) * z.length / (quads ? 4 : 1), wg), 1, 1},
       "diff_unpool_softmax");

@@ -33,10 +33,11 @@ foreach(variant IN ITEMS "" "bias;HAS_BIAS=1" "affine_relu;B_AFFINE_RELU=1"
                    DEFINES ${variant} SUBGROUP_A=1 TEXEL_OPERANDS=1)
 endforeach()
 
-# The row kernels whose loops read maps, the block transpose and the softmax backwards: texel twins
+# The row kernels whose loops read maps, the block transpose and the pooling softmaxes: texel twins
 # (TEXEL_OPERANDS, common/read_only_map.glsl).
 foreach(stem IN ITEMS norm_relu_backward_input norm_relu_backward_params norm_affine_forward
-                     conv_backward_bias transpose_blocks_forward diff_pool_softmax_backward_input
+                     conv_backward_bias transpose_blocks_forward diff_pool_softmax_forward
+                     diff_pool_softmax_backward_input diff_unpool_softmax_forward
                      diff_unpool_softmax_backward_input)
   oanet_add_shader(${stem}_texel ${CMAKE_CURRENT_SOURCE_DIR}/net/${stem}.comp
                    DEFINES TEXEL_OPERANDS=1)

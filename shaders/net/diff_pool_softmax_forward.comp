@@ -11,22 +11,30 @@
 // before multiplying costs the accuracy later stages need (docs/numerics.md). s is what the
 // backward uses. Each e is computed once: the summing pass stores it, and the last pass reads it
 // back (each invocation its own elements, so no barrier).
+// z is bound twice: read-only at binding 0 (a texel buffer in the _texel twin), and as e_hi at
+// binding 4, where e's high half is written over it. Every element is read through binding 0 only
+// before it is written, and only by the invocation that writes it (the max pass ends at the
+// workgroup's barrier), so the two views never disagree about a value that is read.
 // STORE_S = 0 (an eval forward, whose backward never runs): s is not computed, and binding 1 is
 // unused.
 // QUADS = 1: every invocation takes quads (L a multiple of 4, every map 16-byte aligned; the host
 // checks), a quarter of the load and store loops on CPU devices.
 // Bindings:
-//   0 z     R×L (R = B·K rows, contiguous); hi of e on return
+//   0 z     R×L (R = B·K rows, contiguous), read
 //   1 s     R×L   output
 //   2 norm  R×2   output, Σ_i e[r, i] as hi, lo
 //   3 e_lo  R×L   output, lo of e
+//   4 e_hi  the range of z: hi of e on return
 layout(constant_id = 0) const uint WG = 64;
 layout(constant_id = 3) const uint QUADS = 0;
 layout(constant_id = 4) const uint STORE_S = 1;
 layout(local_size_x_id = 0) in;
 
-layout(set = 0, binding = 0) buffer Z { float z[]; };
-layout(set = 0, binding = 0) buffer Z4 { vec4 z4[]; };
+#include "common/read_only_map.glsl"
+
+READ_ONLY_MAP(z, 0)
+layout(set = 0, binding = 4) buffer EHigh { float e_hi[]; };
+layout(set = 0, binding = 4) buffer EHigh4 { vec4 e_hi4[]; };
 layout(set = 0, binding = 1) writeonly buffer S { float s[]; };
 layout(set = 0, binding = 1) writeonly buffer S4 { vec4 s4[]; };
 layout(set = 0, binding = 2) writeonly buffer Norm { float norm[]; };
@@ -48,10 +56,10 @@ void main() {
   float m = -3.402823466e38;
   for (uint i = lid; i < len; i += WG) {
     if (QUADS == 1u) {
-      const vec4 v = z4[base + i];
+      const vec4 v = QUAD(z, base + i);
       m = max(m, max(max(v.x, v.y), max(v.z, v.w)));
     } else {
-      m = max(m, z[base + i]);
+      m = max(m, ELEMENT(z, base + i));
     }
   }
   m = workgroup_max(m);
@@ -60,7 +68,7 @@ void main() {
   vec2 sum = vec2(0.0);
   for (uint i = lid; i < len; i += WG) {
     if (QUADS == 1u) {
-      const vec4 v = z4[base + i];
+      const vec4 v = QUAD(z, base + i);
       vec4 hi, lo;
       for (uint q = 0u; q < 4u; ++q) {
         const vec2 e = exp_of_difference(v[q], m);
@@ -68,12 +76,12 @@ void main() {
         hi[q] = e.x;
         lo[q] = e.y;
       }
-      z4[base + i] = hi;
+      e_hi4[base + i] = hi;
       e_lo4[base + i] = lo;
     } else {
-      const vec2 e = exp_of_difference(z[base + i], m);
+      const vec2 e = exp_of_difference(ELEMENT(z, base + i), m);
       sum = dot2_add(sum, e);
-      z[base + i] = e.x;
+      e_hi[base + i] = e.x;
       e_lo[base + i] = e.y;
     }
   }
@@ -82,9 +90,9 @@ void main() {
   const float inv = 1.0 / full.x;
   for (uint i = lid; STORE_S == 1u && i < len; i += WG) {
     if (QUADS == 1u) {
-      s4[base + i] = z4[base + i] * inv;
+      s4[base + i] = e_hi4[base + i] * inv;
     } else {
-      s[base + i] = z[base + i] * inv;
+      s[base + i] = e_hi[base + i] * inv;
     }
   }
   if (lid == 0u) {

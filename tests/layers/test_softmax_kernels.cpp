@@ -2,7 +2,7 @@
 // over the clusters) against exact exponentials: the split e = hi + lo and the normalizer pair the
 // pooling products take, and the rounded s the backward takes. Logits spread over [−30, 30] with
 // some far below the maximum (e underflows), on lengths that are not multiples of the workgroup,
-// in quads (lengths a multiple of 4) and in elements.
+// in quads (lengths a multiple of 4) and in elements, through the texel and the storage modules.
 //
 // Tolerances (relative, per element): e = hi + lo 2e-9 (exp_of_difference: ~2⁻²⁹, where plain
 // float e^(z − m) errs by up to |z − m|·2⁻²⁴ ≈ 4e-6 here); normalizer 1e-9; s 2.5e-7 (hi·(1/Σ),
@@ -22,6 +22,7 @@ namespace {
 struct Layout {
   std::uint32_t batch, groups, length;  // B, softmax axis and the other one (see each test)
   std::uint32_t reduce_wg = 0;          // the reduction workgroup; 0: the device's (tuning_for)
+  bool storage = false;                 // the storage-buffer modules even where texels are used
 };
 
 std::vector<float> spread_logits(std::size_t n, std::uint32_t seed) {
@@ -63,10 +64,9 @@ class SoftmaxKernels : public GpuLayerTest, public ::testing::WithParamInterface
   template <class Record, class Index>
   void check(Record record, std::size_t count, std::size_t len, Index index, std::uint32_t seed) {
     const Layout l = GetParam();
-    if (l.reduce_wg != 0) {
-      tuning_.reduce_wg = l.reduce_wg;
-      use_precision(layers::Precision::kExact);
-    }
+    if (l.reduce_wg != 0) tuning_.reduce_wg = l.reduce_wg;
+    if (l.storage) tuning_.texels = false;
+    use_precision(layers::Precision::kExact);
     const std::size_t n = std::size_t(l.batch) * l.groups * l.length;
     const std::vector<float> z = spread_logits(n, seed);
     const auto m = [&](const rt::Buffer& b) { return map(b, l.batch, l.groups, l.length); };
@@ -105,8 +105,8 @@ TEST_P(SoftmaxKernels, OverTheClusters) {
 
 INSTANTIATE_TEST_SUITE_P(Shapes, SoftmaxKernels,
                          ::testing::Values(Layout{1, 3, 37}, Layout{2, 7, 1000}, Layout{2, 500, 5},
-                                           Layout{3, 9, 44}, Layout{2, 7, 1000, 64},
-                                           Layout{1, 3, 37, 64}));
+                                           Layout{3, 9, 44}, Layout{3, 9, 44, 0, true},
+                                           Layout{2, 7, 1000, 64}, Layout{1, 3, 37, 64}));
 
 }  // namespace
 }  // namespace oanet::test
