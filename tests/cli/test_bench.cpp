@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "tests/support/cli_run.h"
@@ -60,6 +61,8 @@ TEST(Bench, ModelProfileAndJson) {
   EXPECT_NE(r.output.find("GPU time per kernel, one eval forward"), std::string::npos) << r.output;
   // The modes record different kernels (layers/precision.h).
   EXPECT_NE(r.output.find("matmul_bias_affine_relu"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("matmul_bias_affine_relu_residual"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("matmul_affine_relu"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("matmul_compensated_bias"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("matmul_divided"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("matmul_compensated_divided"), std::string::npos) << r.output;
@@ -101,6 +104,16 @@ TEST(Bench, MatmulAgainstItsCeiling) {
                             "fraction_of_ceiling", "vulkan_over_eigen"})
       expect_positive_number(shape, key);
   }
+  // Every kernel variant the network records has a row, timed.
+  std::set<std::string> names;
+  for (const json& v : report.at("variants")) {
+    names.insert(v.at("name").get<std::string>());
+    expect_positive_number(v, "tuned_gflops");
+  }
+  for (const char* name : {"matmul_bias_affine_relu", "matmul_bias_affine_relu_residual",
+                           "matmul_affine_relu A*Bt (dW)", "matmul_divided",
+                           "matmul_compensated_divided", "matmul_compensated_bias"})
+    EXPECT_TRUE(names.count(name)) << name << " in " << r.output;
 }
 
 TEST(Bench, UsageErrors) {

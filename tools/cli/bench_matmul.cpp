@@ -95,7 +95,7 @@ rt::MatmulConfig other_variant(const rt::MatmulConfig& chosen, const rt::DeviceI
 struct VariantRow {
   const char* name;
   rt::MatmulOp op;
-  bool bias = false, affine = false, divided = false;
+  bool bias = false, affine = false, divided = false, residual = false;
   double default_gflops = 0.0, tuned_gflops = 0.0;
 };
 
@@ -106,6 +106,7 @@ std::vector<VariantRow> variant_rows() {
       {"matmul (A*B)", rt::matmul_op(128, 128, 2000)},
       {"matmul_bias", rt::matmul_op(128, 128, 2000), true},
       {"matmul_bias_affine_relu", rt::matmul_op(128, 128, 2000), true, true},
+      {"matmul_bias_affine_relu_residual", rt::matmul_op(128, 128, 2000), true, true, false, true},
       {"matmul_compensated", compensated},
       {"matmul_compensated_bias", compensated, true},
       {"matmul_divided", rt::matmul_op(128, 128, 2000), false, false, true},
@@ -128,7 +129,8 @@ double variant_gflops(rt::Context& ctx, const VariantRow& row, const rt::MatmulC
   const std::uint64_t ab = std::uint64_t{shape.m} * shape.k, bn = std::uint64_t{shape.k} * shape.n;
   rt::Buffer a = ctx.allocate_array<float>(ab), b = ctx.allocate_array<float>(bn);
   rt::Buffer b_lo = ctx.allocate_array<float>(bn);
-  rt::Buffer c = ctx.allocate_array<float>(std::uint64_t{shape.m} * shape.n);
+  const std::uint64_t mn = std::uint64_t{shape.m} * shape.n;
+  rt::Buffer c = ctx.allocate_array<float>(mn), addend = ctx.allocate_array<float>(mn);
   rt::Buffer bias = ctx.allocate_array<float>(shape.m);
   const std::uint64_t affine_rows = shape.transpose_b ? shape.n : shape.k;
   rt::Buffer affine = ctx.allocate_array<float>(2 * affine_rows);
@@ -139,10 +141,13 @@ double variant_gflops(rt::Context& ctx, const VariantRow& row, const rt::MatmulC
   ctx.upload(bias, std::vector<float>(shape.m, 0.125f));
   ctx.upload(affine, std::vector<float>(2 * affine_rows, 0.5f));
   ctx.upload(divisor, std::vector<float>(2ull * shape.n, 1.0f));
+  ctx.upload(addend, std::vector<float>(mn, 1.0f));
   const rt::BufferRange bias_range = rt::whole(bias), affine_range = rt::whole(affine);
   const rt::BufferRange b_lo_range = rt::whole(b_lo), divisor_range = rt::whole(divisor);
+  const rt::BufferRange addend_range = rt::whole(addend);
   rt::MatmulOp op = shape;
   if (row.affine) op.b_affine_relu = &affine_range;
+  if (row.residual) op.addend = &addend_range;
   if (row.divided) {
     op.b_lo = &b_lo_range;
     op.column_divisor = &divisor_range;
@@ -196,10 +201,10 @@ void print_variants_text(const rt::MatmulTuning& tuning, double seconds, double 
       std::printf("  for %s: %s\n", rt::transpose_class_name(cls),
                   tuning.per_class[cls]->describe().c_str());
   std::printf("device FMA ceiling measured again before these rows: %.2f GFLOP/s\n", ceiling);
-  std::printf("\n%-28s %18s %18s\n", "variant (M x K x N)", "default", "tuned");
+  std::printf("\n%-32s %18s %18s\n", "variant (M x K x N)", "default", "tuned");
   for (const VariantRow& r : rows) {
     const std::string shape = oanet::detail::concat(r.op.m, "x", r.op.k, "x", r.op.n);
-    std::printf("%-28s %7.2f GF/s %5.1f%% %7.2f GF/s %5.1f%%   %s\n", r.name, r.default_gflops,
+    std::printf("%-32s %7.2f GF/s %5.1f%% %7.2f GF/s %5.1f%%   %s\n", r.name, r.default_gflops,
                 100.0 * r.default_gflops / ceiling, r.tuned_gflops,
                 100.0 * r.tuned_gflops / ceiling, shape.c_str());
   }
