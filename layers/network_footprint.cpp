@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "layers/eight_point_ops.h"
+#include "layers/workspace.h"
 
 namespace oanet::layers {
 namespace {
@@ -61,17 +62,16 @@ NetworkFootprint network_footprint(const ModelConfig& config, std::uint32_t batc
   NetworkFootprint f;
   Tally t(&f);
   const std::uint64_t b = batch, n = points, c = config.net_channels, k = config.clusters;
-  const std::uint64_t cin = config.stage_input_channels(config.iter_num);
   t.add(4, "placeholder");
-  // Workspace (layers/workspace.cpp: workspace_sizes).
-  const std::uint64_t chain = b * std::max(2 * c * n, c * k);
-  t.add(precision == Precision::kExact ? chain : 1, "the norm-chain scratch (B·2C·N floats)");
-  t.add(chain, "the norm-chain gradient scratch (B·2C·N floats)");
-  t.add(b * std::max({2 * c * c, k * k, k * c, c * cin}), "the weight-gradient scratch");
-  t.add(2 * b * std::max(k, n), "the softmax normalizers");
-  t.add(b * c * n, "a B·C·N feature map");
-  for (int i = 0; i < 2; ++i) t.add(b * k * n, "the pooling scratch (B·K·N floats)");
-  for (int i = 0; i < 4; ++i) t.add(b * c * k, "a B·C·K cluster map");
+  // Workspace: the buffers of its constructor, in its sizes.
+  const WorkspaceSizes w = workspace_sizes(config, batch, points, precision);
+  t.add(w.activated, "the norm-chain scratch (B·2C·N floats)");
+  t.add(w.activation, "the norm-chain gradient scratch (B·2C·N floats)");
+  t.add(w.weight_grad, "the weight-gradient scratch");
+  t.add(w.normalizer, "the softmax normalizers");
+  t.add(w.point_grad, "a B·C·N feature map");
+  for (int i = 0; i < 2; ++i) t.add(w.embed, "the pooling scratch (B·K·N floats)");
+  for (int i = 0; i < 4; ++i) t.add(w.cluster, "a B·C·K cluster map");
   // BlockGradients.
   for (int i = 0; i < 2; ++i) t.add(b * 2 * c * n, "the gradient scratch (B·2C·N floats)");
   t.add(b * c * n, "a B·C·N feature map");
