@@ -99,6 +99,28 @@ rt::Binding in_var_binding(const Recorder& rec, const NormChain& chain, const No
   return chain.instance_norm() ? rt::reads(s.in_var) : rec.unused();
 }
 
+// norm_affine_forward's binding of an InstanceNorm statistic: none, read (computed by
+// instance_norm_moments_forward) or written (computed by itself).
+rt::Binding in_stats(const Recorder& rec, bool in, bool from_rows, const rt::Buffer& statistic) {
+  if (!in) return rec.unused();
+  return from_rows ? rt::reads(statistic) : rt::read_writes(statistic);
+}
+
+// The fast mode's InstanceNorm statistics of x into |stats|, one workgroup per (b, g) row.
+void record_instance_norm_moments(const Recorder& rec, const FeatureMap& x, NormStats& stats,
+                                  bool texels) {
+  struct Push {
+    std::uint32_t rows, length;
+  };
+  const std::uint32_t rows = x.batch * x.channels;
+  rec.graph().dispatch({texels ? ShaderId::instance_norm_moments_forward_texel
+                               : ShaderId::instance_norm_moments_forward,
+                        {rec.tuning().reduce_wg, 1, 1},
+                        {x.rows_in_quads() ? 1u : 0u}},
+                       {rt::reads(x.range), rt::writes(stats.in_mean), rt::writes(stats.in_var)},
+                       Push{rows, x.length}, {rows, 1, 1}, "instance_norm_moments");
+}
+
 }  // namespace
 
 NormStats allocate_norm_stats(rt::Context& context, std::uint32_t batch, std::uint32_t channels,
@@ -133,14 +155,20 @@ void record_norm_affine(const Recorder& rec, const NormChain& chain, const Featu
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const bool in = chain.instance_norm();
   const bool synced = training && rec.synced();
-  const ShaderId shader = rec.texels_for({x.range}) ? ShaderId::norm_affine_forward_texel
-                                                    : ShaderId::norm_affine_forward;
+  const bool texels = rec.texels_for({x.range});
+  // With one sample the kernel's workgroup per channel is one per row already: the rows' own
+  // dispatch would only add a dispatch (docs/PERFORMANCE.md).
+  const bool in_from_rows = in && x.batch > 1;
+  if (in_from_rows) record_instance_norm_moments(rec, x, stats, texels);
+  const ShaderId shader =
+      texels ? ShaderId::norm_affine_forward_texel : ShaderId::norm_affine_forward;
   rec.graph().dispatch(
       {shader,
        {wg, 1, 1},
-       {in ? 1u : 0u, training ? 1u : 0u, synced ? 1u : 0u, x.rows_in_quads() ? 1u : 0u}},
-      {rt::reads(x.range), in ? rt::read_writes(stats.in_mean) : rec.unused(),
-       in ? rt::read_writes(stats.in_var) : rec.unused(),
+       {in ? 1u : 0u, training ? 1u : 0u, synced ? 1u : 0u, x.rows_in_quads() ? 1u : 0u,
+        in_from_rows ? 1u : 0u}},
+      {rt::reads(x.range), in_stats(rec, in, in_from_rows, stats.in_mean),
+       in_stats(rec, in, in_from_rows, stats.in_var),
        training ? rt::writes(stats.bn_mean) : rec.unused(),
        training ? rt::writes(stats.bn_var) : rec.unused(),
        training ? rt::read_writes(chain.bn.running_mean) : rt::reads(chain.bn.running_mean),

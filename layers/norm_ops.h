@@ -1,7 +1,7 @@
 // Recording of the pre-activation chain [InstanceNorm →] BatchNorm → ReLU (shaders
 // channel_stats_forward, norm_relu_forward, norm_relu_backward_params, norm_relu_backward_input;
-// in the fast precision mode norm_affine_forward, whose affine map the convolutions apply as they
-// load their operand, forward and backward).
+// in the fast precision mode instance_norm_moments_forward and norm_affine_forward, whose affine
+// map the convolutions apply as they load their operand, forward and backward).
 // Only the statistics are kept for backward (B×G + G values per chain): the normalized and
 // activated maps are recomputed from the chain's input, which the previous layer keeps anyway.
 #pragma once
@@ -48,8 +48,9 @@ struct NormChain {
 // are used), then y = relu(bn(in(x))). |y| has the shape of |x|.
 void record_norm_relu_forward(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                               NormStats& stats, bool training, const FeatureMap& y);
-// Fast mode: the statistics (plain float, one dispatch: norm_affine_forward) and |stats|.affine,
-// without applying them.
+// Fast mode: the statistics (plain float: instance_norm_moments_forward over the B·G rows where
+// the chain has an InstanceNorm and B > 1, then norm_affine_forward over the G channels) and
+// |stats|.affine, without applying them.
 void record_norm_affine(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                         NormStats& stats, bool training);
 // Exact mode, only the elementwise apply (the statistics of an earlier forward are reused):

@@ -36,6 +36,7 @@ endforeach()
 # The row kernels whose loops read maps, the block transpose and the pooling softmaxes: texel twins
 # (TEXEL_OPERANDS, common/read_only_map.glsl).
 foreach(stem IN ITEMS norm_relu_backward_input norm_relu_backward_params norm_affine_forward
+                     instance_norm_moments_forward
                      conv_backward_bias transpose_blocks_forward diff_pool_softmax_forward
                      diff_pool_softmax_backward_input diff_unpool_softmax_forward
                      diff_unpool_softmax_backward_input)

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # One check of a GPU machine (Debian or Ubuntu with a vendor Vulkan driver), in under 8 minutes:
-# installs what is missing, builds, runs the Vulkan tests, `oanet devices` and the benchmarks, and
-# writes every log into one folder with summary.tsv (each step's exit code and seconds; 124 = it ran
-# out of time, "skipped" = no time was left for it). A failing step does not stop the later ones.
+# installs what is missing, builds, runs the Vulkan tests, `oanet devices`, the benchmarks and a
+# profile of the fast mode, and writes every log into one folder with summary.tsv (each step's exit
+# code and seconds; 124 = it ran out of time, "skipped" = no time was left for it). A failing step
+# does not stop the later ones.
 #
 #   bash tools/gpu_check.sh [OUTPUT_DIR]   # default: $OUT if set, else ./gpu-check-<UTC date>
 #
@@ -24,10 +25,12 @@ if [ "${GPU_CHECK_QUICK:-0}" = 1 ]; then
   ctest_args=(-R '^(DeviceInfoTest|MatmulTest|PeakFmaTest)\.')
   matmul_args=(--repeats 1)
   model_args=(--batches 1 --points 256 --repeats 1)
+  profile_args=(--batches 2 --points 256)
 else
   ctest_args=()
   matmul_args=()
   model_args=(--batches "1,32")
+  profile_args=(--batches 32)
 fi
 
 printf 'step\texit_code\tseconds\tlog\n' >"$out/summary.tsv"
@@ -107,6 +110,10 @@ step ctest-vulkan 180 ctest.log ctest --test-dir "$build" -L vulkan "${ctest_arg
 step bench-matmul 60 bench_matmul.txt "$build/oanet" bench matmul "${matmul_args[@]}"
 step bench-model 150 bench_model.txt "$build/oanet" bench model --device vulkan \
   --precision fast,exact "${model_args[@]}"
+# Where a fast step's GPU time goes, per layer and per kernel: what the next kernels are designed
+# from.
+step profile-fast 60 profile_fast.txt "$build/oanet" bench model --device vulkan \
+  --precision fast --profile --repeats 1 "${profile_args[@]}"
 
 echo
 column -t -s $'\t' "$out/summary.tsv" 2>/dev/null || cat "$out/summary.tsv"

@@ -5,11 +5,15 @@
 //   batch_norm.md.
 // The chain y = relu(γ (t − μ_bn) / √(σ²_bn + ε_bn) + β), t = HAS_IN ? (x − μ_b) / √(σ²_b + ε_in) : x,
 // is an affine map of x per (sample b, channel g) followed by a ReLU: y = relu(a[b,g]·x + s[b,g]).
-// This kernel computes the statistics and writes a and s, which the next convolution applies as it loads its operand (matmul_bias_affine_relu), so t and y are never
-// stored.
+// This kernel writes a and s, which the next convolution applies as it loads its operand
+// (matmul_bias_affine_relu), so t and y are never stored.
 // The statistics in two passes over each group (the mean, then the centered squares, compensated
-// sums), both in one dispatch: one-pass alternatives (shifted sums, Welford with Chan's merge)
+// sums; net/group_moments.glsl): one-pass alternatives (shifted sums, Welford with Chan's merge)
 // cost the tiny parity fixture's second-stage gradients up to 1.4× its rule (docs/numerics.md).
+// HAS_IN: the InstanceNorm statistics of every (b, g) row, computed here (IN_FROM_ROWS = 0: in a
+// loop over b, the batch of 1 where one workgroup per channel is one per row) or read from
+// instance_norm_moments_forward.comp (IN_FROM_ROWS = 1), which spreads a larger batch over B·G
+// workgroups dispatched before this kernel instead of that loop. Both compute the same floats.
 // With the InstanceNorm first, the BatchNorm statistics of t follow from the per-sample ones:
 // every row of t has mean 0 and variance σ²_b/(σ²_b + ε_in), so μ_bn = 0 and
 // σ²_bn = mean_b σ²_b/(σ²_b + ε_in), exactly what the batch statistics of t are in exact arithmetic.
@@ -25,8 +29,8 @@
 // The _texel twin reads x as a texel buffer (common/read_only_map.glsl).
 // Bindings:
 //   0 x            B×G×L
-//   1 in_mean      2×B×G   output when HAS_IN (hi, then lo = 0)
-//   2 in_var       2×B×G   output when HAS_IN, biased
+//   1 in_mean      2×B×G   when HAS_IN: the InstanceNorm statistics, hi then lo = 0: output, or
+//   2 in_var       2×B×G   read with IN_FROM_ROWS
 //   3 bn_mean      2×G     output when TRAINING
 //   4 bn_var       2×G     output when TRAINING, biased
 //   5 running_mean G       read, updated when TRAINING
@@ -39,6 +43,7 @@ layout(constant_id = 3) const uint HAS_IN = 1;
 layout(constant_id = 4) const uint TRAINING = 0;
 layout(constant_id = 5) const uint RANK_SYNC = 0;
 layout(constant_id = 6) const uint QUADS = 0;
+layout(constant_id = 7) const uint IN_FROM_ROWS = 0;
 layout(local_size_x_id = 0) in;
 
 #include "common/read_only_map.glsl"
@@ -61,46 +66,7 @@ layout(push_constant) uniform Push {
   float in_eps, bn_eps, momentum;
 } pc;
 
-#include "net/workgroup_sum.glsl"
-
-
-// Σ (x − center)^power (power 1 or 2) over the group of moments() as a float pair: each
-// invocation's compensated partial, then the error-free tree.
-vec2 group_sum(uint row0, uint rows, uint stride, float center, uint power) {
-  const uint lid = gl_LocalInvocationID.x;
-  vec2 partial = vec2(0.0);
-  for (uint j = 0u; j < rows; ++j) {
-    const uint first = row0 + j * stride;
-    if (QUADS == 1u) {
-      for (uint q = first / 4u + lid; q < (first + pc.len) / 4u; q += WG) {
-        const vec4 d = QUAD(x, q) - center;
-        for (uint e = 0u; e < 4u; ++e)
-          partial = dot2_add(partial, vec2(power == 2u ? d[e] * d[e] : d[e], 0.0));
-      }
-    } else {
-      for (uint i = lid; i < pc.len; i += WG) {
-        const float d = ELEMENT(x, first + i) - center;
-        partial = dot2_add(partial, vec2(power == 2u ? d * d : d, 0.0));
-      }
-    }
-  }
-  return workgroup_sum_pair(partial);
-}
-
-// Mean and biased variance of x[row0 + j·stride + i], j < rows, i < L (rows = 1: one sample's row;
-// rows = B: channel g over the batch), two passes (the mean, then Σ(x − mean)²), each sum
-// compensated (a float pair per invocation, through the error-free tree): plain float sums made
-// the statistics depend on how the elements are split among the invocations, and a split into
-// quads quadrupled the tiny parity fixture's second-stage gradient error (docs/numerics.md). The
-// group is small enough to be read twice from cache; the kernel is bound by its loads, not by the
-// few extra flops.
-vec2 moments(uint row0, uint rows, uint stride) {
-  const float n = float(rows * pc.len);
-  const vec2 sum = group_sum(row0, rows, stride, 0.0, 1u);
-  const float mean = (sum.x + sum.y) / n;
-  const vec2 squares = group_sum(row0, rows, stride, mean, 2u);
-  return vec2(mean, (squares.x + squares.y) / n);
-}
+#include "net/group_moments.glsl"
 
 void main() {
   const uint g = gl_WorkGroupID.x, G = pc.channels, B = pc.batch;
@@ -110,14 +76,20 @@ void main() {
     float normalized_var_sum = 0.0;  // Σ_b σ²_b/(σ²_b + ε_in), in sample order
     if (HAS_IN == 1u) {
       for (uint b = 0u; b < B; ++b) {
-        const vec2 m = moments((b * G + g) * pc.len, 1u, 0u);
-        normalized_var_sum += m.y / (m.y + pc.in_eps);
-        if (leader) {
-          in_mean[b * G + g] = m.x;
-          in_mean[B * G + b * G + g] = 0.0;
-          in_var[b * G + g] = m.y;
-          in_var[B * G + b * G + g] = 0.0;
+        float v;
+        if (IN_FROM_ROWS == 1u) {
+          v = in_var[b * G + g];
+        } else {
+          const vec2 m = moments((b * G + g) * pc.len, 1u, 0u);
+          v = m.y;
+          if (leader) {
+            in_mean[b * G + g] = m.x;
+            in_mean[B * G + b * G + g] = 0.0;
+            in_var[b * G + g] = m.y;
+            in_var[B * G + b * G + g] = 0.0;
+          }
         }
+        normalized_var_sum += v / (v + pc.in_eps);
       }
     }
     if (TRAINING == 1u) {

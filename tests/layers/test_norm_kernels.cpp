@@ -294,6 +294,88 @@ TEST_P(NormKernels, RankSyncedChainIsTheChainOfTheGlobalBatch) {
   }
 }
 
+// The fast mode's statistics (instance_norm_moments_forward, norm_affine_forward) against double
+// statistics of the same float input, in eval and training mode: the InstanceNorm mean within
+// 2 ulps and the variance within 4 (float statistics from compensated two-pass sums, max|Δ| /
+// max|ref|), the affine map applied within 1e-5 of the double chain (float statistics, as in the
+// rank-synced test) and the running statistics within 2e-5.
+TEST_P(NormKernels, FastStatisticsMatchReference) {
+  constexpr double kUlp = 1.0 / (1 << 24);
+  const Shape sh = GetParam();
+  const FeatureShape s{sh.batch, sh.channels, sh.length};
+  const auto& [x, gamma, beta, rm0, rv0, dy] = draw_chain(s, 51);
+  std::vector<double> row_mean, row_var;  // per (b, g) row, two passes in double
+  for (std::size_t r = 0; r < std::size_t(sh.batch) * sh.channels; ++r) {
+    const auto row = std::span(x).subspan(r * sh.length, sh.length);
+    double sum = 0.0, squares = 0.0;
+    for (double v : row) sum += float(v);
+    const double mean = sum / sh.length;
+    for (double v : row) squares += (float(v) - mean) * (float(v) - mean);
+    row_mean.push_back(mean);
+    row_var.push_back(squares / sh.length);
+  }
+  for (bool training : {false, true}) {
+    SCOPED_TRACE(training ? "training" : "eval");
+    std::vector<double> rm = rm0, rv = rv0;
+    const ReferenceChain ref =
+        reference_forward(x, s, sh.instance_norm, gamma, beta, rm, rv, training);
+    rt::Buffer x_d = device(x), g_d = device(gamma), b_d = device(beta);
+    rt::Buffer rm_d = device(rm0), rv_d = device(rv0);
+    const layers::Norms norms =
+        sh.instance_norm ? layers::Norms::kInstanceAndBatch : layers::Norms::kBatch;
+    const layers::NormChain chain{
+        norms, {rt::whole(g_d), rt::whole(b_d), {}, {}, rt::whole(rm_d), rt::whole(rv_d)}};
+    layers::NormStats stats = layers::allocate_norm_stats(ctx(), sh.batch, sh.channels, norms);
+    use_precision(layers::Precision::kFast);
+    layers::record_norm_affine(rec(), chain, map(x_d, sh.batch, sh.channels, sh.length), stats,
+                               training);
+    run();
+    const std::size_t rows = std::size_t(sh.batch) * sh.channels;
+    if (sh.instance_norm) {
+      EXPECT_LE(relative_error(head(host(stats.in_mean), rows), row_mean), 2 * kUlp);
+      EXPECT_LE(relative_error(head(host(stats.in_var), rows), row_var), 4 * kUlp);
+    }
+    EXPECT_LE(relative_error(affine_applied(x, host(stats.affine), s), ref.out), 1e-5);
+    EXPECT_LE(relative_error(host(rm_d), rm), 2e-5);
+    EXPECT_LE(relative_error(host(rv_d), rv), 2e-5);
+  }
+}
+
+// The InstanceNorm statistics are the same floats whether norm_affine_forward computes them (a
+// batch of 1) or instance_norm_moments_forward does (a larger batch): sample 0 of a batch of 2
+// against that sample alone, rows that are and are not quads, storage and texel modules.
+TEST_F(GpuLayerTest, InstanceNormStatisticsAreTheSameFloatsFromEitherKernel) {
+  const std::uint32_t C = 5;
+  for (const bool texels : {false, true})
+    for (const std::uint32_t L : {37u, 44u}) {
+      SCOPED_TRACE(detail::concat("L ", L, texels ? ", texels" : ", storage"));
+      tuning_.texels = texels;
+      rt::Buffer x_d = device(random_vector<double>(2 * C * L, 61, -2.0, 3.0));
+      rt::Buffer g_d = device(std::vector<float>(C, 1.0f)), b_d = zeros(C);
+      rt::Buffer rm_d = zeros(C), rv_d = device(std::vector<float>(C, 1.0f));
+      const layers::NormChain chain{
+          layers::Norms::kInstanceAndBatch,
+          {rt::whole(g_d), rt::whole(b_d), {}, {}, rt::whole(rm_d), rt::whole(rv_d)}};
+      std::vector<std::vector<float>> means, variances;
+      for (const std::uint32_t batch : {2u, 1u}) {
+        use_precision(layers::Precision::kFast);
+        layers::NormStats stats =
+            layers::allocate_norm_stats(ctx(), batch, C, layers::Norms::kInstanceAndBatch);
+        const layers::FeatureMap x{rt::float_range(x_d, 0, batch * C * L), batch, C, L};
+        layers::record_norm_affine(rec(), chain, x, stats, /*training=*/false);
+        run();
+        const auto sample0 = [&](const rt::Buffer& b) {
+          const std::vector<float> v = host(b);
+          return std::vector<float>(v.begin(), v.begin() + C);
+        };
+        means.push_back(sample0(stats.in_mean));
+        variances.push_back(sample0(stats.in_var));
+      }
+      EXPECT_EQ(means[0], means[1]);
+      EXPECT_EQ(variances[0], variances[1]);
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Shapes, NormKernels,
                          ::testing::Values(Shape{1, 8, 37, true}, Shape{2, 13, 200, true},
                                            Shape{2, 16, 5, true}, Shape{2, 11, 24, false},

@@ -1,0 +1,40 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Layer: instance_norm → batch_norm → relu, fast precision mode: layers/norm_ops.cpp; CPU
+//   reference host/reference/instance_norm.cpp; docs/derivations/instance_norm.md.
+// The InstanceNorm statistics of the fast mode's chain: the mean and biased variance of each row
+// r = b·G + g of x, two passes with compensated sums (net/group_moments.glsl), stored as float
+// statistics in the pair layout of channel_stats_forward.comp (hi at [r], lo = 0 at [B·G + r]) for
+// norm_affine_forward.comp and the backward kernels. One workgroup per row.
+// QUADS = 1 (L a multiple of 4, x 16-byte aligned; the host checks): x is read as quads.
+// The _texel twin reads x as a texel buffer (common/read_only_map.glsl).
+// Bindings:
+//   0 x        B×G×L
+//   1 in_mean  2×B×G   output
+//   2 in_var   2×B×G   output
+layout(constant_id = 0) const uint WG = 64;
+layout(constant_id = 3) const uint QUADS = 0;
+layout(local_size_x_id = 0) in;
+
+#include "common/read_only_map.glsl"
+
+READ_ONLY_MAP(x, 0)
+layout(set = 0, binding = 1) writeonly buffer InMean { float in_mean[]; };
+layout(set = 0, binding = 2) writeonly buffer InVar { float in_var[]; };
+
+layout(push_constant) uniform Push {
+  uint rows;  // B·G
+  uint len;   // L
+} pc;
+
+#include "net/group_moments.glsl"
+
+void main() {
+  const uint r = gl_WorkGroupID.x;
+  const vec2 m = moments(r * pc.len, 1u, 0u);
+  if (gl_LocalInvocationID.x != 0u) return;
+  in_mean[r] = m.x;
+  in_mean[pc.rows + r] = 0.0;
+  in_var[r] = m.y;
+  in_var[pc.rows + r] = 0.0;
+}
