@@ -36,8 +36,8 @@ vec2 group_sum(uint row0, uint rows, uint stride, float center, uint power) {
 // compensated (a float pair per invocation, through the error-free tree): plain float sums made
 // the statistics depend on how the elements are split among the invocations, and a split into
 // quads quadrupled the tiny parity fixture's second-stage gradient error (docs/numerics.md). The
-// group is small enough to be read twice from cache; the kernel is bound by its loads, not by the
-// few extra flops.
+// group is small enough to be read twice from cache; on lavapipe neither that read nor the extra
+// flops set the kernels' time, their barrier trees and dispatches do (docs/PERFORMANCE.md).
 vec2 moments(uint row0, uint rows, uint stride) {
   const float n = float(rows * pc.len);
   const vec2 sum = group_sum(row0, rows, stride, 0.0, 1u);
