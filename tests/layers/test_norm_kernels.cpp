@@ -35,6 +35,8 @@ struct Shape {
   bool storage = false;         // the storage-buffer modules even where the device's are texels
 };
 
+struct ReferenceChain;
+
 class NormKernels : public GpuLayerTest, public ::testing::WithParamInterface<Shape> {
  protected:
   void SetUp() override {
@@ -42,6 +44,17 @@ class NormKernels : public GpuLayerTest, public ::testing::WithParamInterface<Sh
     if (GetParam().reduce_wg != 0) tuning_.reduce_wg = GetParam().reduce_wg;
     if (GetParam().storage) tuning_.texels = false;
   }
+  // The fast mode's statistics of x (instance_norm_moments_forward, norm_affine_forward) against
+  // double ones of the same float input and the double chain |ref| (whose running statistics
+  // became |rm|, |rv|): the InstanceNorm mean within 2 ulps and the variance within 4 (float
+  // statistics from compensated two-pass sums, max|Δ| / max|ref|), the affine map applied within
+  // 1e-5 of the chain (float statistics, as in the rank-synced test below), the running
+  // statistics within 2e-5.
+  void expect_fast_statistics(const std::vector<double>& x, const std::vector<double>& gamma,
+                              const std::vector<double>& beta, const std::vector<double>& rm0,
+                              const std::vector<double>& rv0, const ReferenceChain& ref,
+                              const std::vector<double>& rm, const std::vector<double>& rv,
+                              bool training);
 };
 
 // A chain's operands for shape |s| from seeds |seed|, |seed| + 1, …: the input offset and scaled
@@ -114,6 +127,59 @@ std::int64_t max_ulp_distance(const std::vector<float>& a, const std::vector<flo
   return worst;
 }
 
+// y = relu(a·x + s) per (b, channel) from the fast mode's affine map (2×B×C: a, then s), as the
+// convolutions that take it apply it to their operand.
+std::vector<double> affine_applied(const std::vector<double>& x, const std::vector<float>& affine,
+                                   const FeatureShape& s) {
+  std::vector<double> y(s.size());
+  const std::size_t rows = std::size_t(s.batch) * s.channels, len = std::size_t(s.points);
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t l = 0; l < len; ++l) {
+      const float v = std::fma(affine[r], float(x[r * len + l]), affine[rows + r]);
+      y[r * len + l] = std::max(v, 0.0f);
+    }
+  return y;
+}
+
+void NormKernels::expect_fast_statistics(
+    const std::vector<double>& x, const std::vector<double>& gamma, const std::vector<double>& beta,
+    const std::vector<double>& rm0, const std::vector<double>& rv0, const ReferenceChain& ref,
+    const std::vector<double>& rm, const std::vector<double>& rv, bool training) {
+  SCOPED_TRACE("fast statistics");
+  constexpr double kUlp = 1.0 / (1 << 24);
+  const Shape sh = GetParam();
+  const FeatureShape s{sh.batch, sh.channels, sh.length};
+  const std::size_t rows = std::size_t(sh.batch) * sh.channels;
+  std::vector<double> row_mean, row_var;  // two passes in double
+  for (std::size_t r = 0; r < rows; ++r) {
+    const auto row = std::span(x).subspan(r * sh.length, sh.length);
+    double sum = 0.0, squares = 0.0;
+    for (double v : row) sum += float(v);
+    const double mean = sum / sh.length;
+    for (double v : row) squares += (float(v) - mean) * (float(v) - mean);
+    row_mean.push_back(mean);
+    row_var.push_back(squares / sh.length);
+  }
+  rt::Buffer x_d = device(x), g_d = device(gamma), b_d = device(beta);
+  rt::Buffer rm_d = device(rm0), rv_d = device(rv0);
+  const layers::Norms norms =
+      sh.instance_norm ? layers::Norms::kInstanceAndBatch : layers::Norms::kBatch;
+  const layers::NormChain chain{
+      norms, {rt::whole(g_d), rt::whole(b_d), {}, {}, rt::whole(rm_d), rt::whole(rv_d)}};
+  layers::NormStats stats = layers::allocate_norm_stats(ctx(), sh.batch, sh.channels, norms);
+  use_precision(layers::Precision::kFast);
+  layers::record_norm_affine(rec(), chain, map(x_d, sh.batch, sh.channels, sh.length), stats,
+                             training);
+  run();
+  if (sh.instance_norm) {
+    EXPECT_LE(relative_error(head(host(stats.in_mean), rows), row_mean), 2 * kUlp);
+    EXPECT_LE(relative_error(head(host(stats.in_var), rows), row_var), 4 * kUlp);
+  }
+  EXPECT_LE(relative_error(affine_applied(x, host(stats.affine), s), ref.out), 1e-5);
+  EXPECT_LE(relative_error(host(rm_d), rm), 2e-5);
+  EXPECT_LE(relative_error(host(rv_d), rv), 2e-5);
+}
+
 // Kernels: channel_stats_forward, norm_relu_forward, norm_relu_backward_input,
 // norm_relu_backward_params.
 TEST_P(NormKernels, ForwardBackwardMatchReference) {
@@ -159,6 +225,7 @@ TEST_P(NormKernels, ForwardBackwardMatchReference) {
     EXPECT_LE(max_ulp_distance(y, y_cpu), 1);
     EXPECT_LE(relative_error(host(rm_d), rm), 2e-5);
     EXPECT_LE(relative_error(host(rv_d), rv), 2e-5);
+    expect_fast_statistics(x, gamma, beta, rm0, rv0, ref, rm, rv, training);
     if (!training) continue;
 
     std::vector<double> d = dy, dgamma(sh.channels, 0.0), dbeta(sh.channels, 0.0);
@@ -197,20 +264,6 @@ class ReplicatedRanks final : public parallel::Communicator {
  private:
   int ranks_;
 };
-
-// y = relu(a·x + s) per (b, channel) from the fast mode's affine map (2×B×C: a, then s), as the
-// convolutions that take it apply it to their operand.
-std::vector<double> affine_applied(const std::vector<double>& x, const std::vector<float>& affine,
-                                   const FeatureShape& s) {
-  std::vector<double> y(s.size());
-  const std::size_t rows = std::size_t(s.batch) * s.channels, len = std::size_t(s.points);
-  for (std::size_t r = 0; r < rows; ++r)
-    for (std::size_t l = 0; l < len; ++l) {
-      const float v = std::fma(affine[r], float(x[r * len + l]), affine[rows + r]);
-      y[r * len + l] = std::max(v, 0.0f);
-    }
-  return y;
-}
 
 template <class T>
 std::vector<T> repeated(const std::vector<T>& v, int times) {
@@ -291,53 +344,6 @@ TEST_P(NormKernels, RankSyncedChainIsTheChainOfTheGlobalBatch) {
     EXPECT_LE(relative_error(host(dg_d), dgamma), 1e-4);
     EXPECT_LE(relative_error(host(db_d), dbeta), 1e-4);
     EXPECT_LE(relative_error(host(dx_d), shard(d)), 1e-4);
-  }
-}
-
-// The fast mode's statistics (instance_norm_moments_forward, norm_affine_forward) against double
-// statistics of the same float input, in eval and training mode: the InstanceNorm mean within
-// 2 ulps and the variance within 4 (float statistics from compensated two-pass sums, max|Δ| /
-// max|ref|), the affine map applied within 1e-5 of the double chain (float statistics, as in the
-// rank-synced test) and the running statistics within 2e-5.
-TEST_P(NormKernels, FastStatisticsMatchReference) {
-  constexpr double kUlp = 1.0 / (1 << 24);
-  const Shape sh = GetParam();
-  const FeatureShape s{sh.batch, sh.channels, sh.length};
-  const auto& [x, gamma, beta, rm0, rv0, dy] = draw_chain(s, 51);
-  std::vector<double> row_mean, row_var;  // per (b, g) row, two passes in double
-  for (std::size_t r = 0; r < std::size_t(sh.batch) * sh.channels; ++r) {
-    const auto row = std::span(x).subspan(r * sh.length, sh.length);
-    double sum = 0.0, squares = 0.0;
-    for (double v : row) sum += float(v);
-    const double mean = sum / sh.length;
-    for (double v : row) squares += (float(v) - mean) * (float(v) - mean);
-    row_mean.push_back(mean);
-    row_var.push_back(squares / sh.length);
-  }
-  for (bool training : {false, true}) {
-    SCOPED_TRACE(training ? "training" : "eval");
-    std::vector<double> rm = rm0, rv = rv0;
-    const ReferenceChain ref =
-        reference_forward(x, s, sh.instance_norm, gamma, beta, rm, rv, training);
-    rt::Buffer x_d = device(x), g_d = device(gamma), b_d = device(beta);
-    rt::Buffer rm_d = device(rm0), rv_d = device(rv0);
-    const layers::Norms norms =
-        sh.instance_norm ? layers::Norms::kInstanceAndBatch : layers::Norms::kBatch;
-    const layers::NormChain chain{
-        norms, {rt::whole(g_d), rt::whole(b_d), {}, {}, rt::whole(rm_d), rt::whole(rv_d)}};
-    layers::NormStats stats = layers::allocate_norm_stats(ctx(), sh.batch, sh.channels, norms);
-    use_precision(layers::Precision::kFast);
-    layers::record_norm_affine(rec(), chain, map(x_d, sh.batch, sh.channels, sh.length), stats,
-                               training);
-    run();
-    const std::size_t rows = std::size_t(sh.batch) * sh.channels;
-    if (sh.instance_norm) {
-      EXPECT_LE(relative_error(head(host(stats.in_mean), rows), row_mean), 2 * kUlp);
-      EXPECT_LE(relative_error(head(host(stats.in_var), rows), row_var), 4 * kUlp);
-    }
-    EXPECT_LE(relative_error(affine_applied(x, host(stats.affine), s), ref.out), 1e-5);
-    EXPECT_LE(relative_error(host(rm_d), rm), 2e-5);
-    EXPECT_LE(relative_error(host(rv_d), rv), 2e-5);
   }
 }
 
