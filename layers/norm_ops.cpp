@@ -157,8 +157,11 @@ void record_norm_affine(const Recorder& rec, const NormChain& chain, const Featu
   const bool synced = training && rec.synced();
   const bool texels = rec.texels_for({x.range});
   // With one sample the kernel's workgroup per channel is one per row already: the rows' own
-  // dispatch would only add a dispatch (docs/PERFORMANCE.md).
-  const bool in_from_rows = in && x.batch > 1;
+  // dispatch would only add a dispatch (docs/PERFORMANCE.md). Past the device's group count the
+  // kernel's loop over the samples takes them.
+  const bool in_from_rows =
+      in && x.batch > 1 &&
+      std::uint64_t(x.batch) * x.channels <= rec.graph().context().device().max_workgroup_count[0];
   if (in_from_rows) record_instance_norm_moments(rec, x, stats, texels);
   const ShaderId shader =
       texels ? ShaderId::norm_affine_forward_texel : ShaderId::norm_affine_forward;

@@ -10,6 +10,7 @@
 // more decimal digit than the forward's 2e-5 of float32 statistics).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <span>
@@ -380,6 +381,38 @@ TEST_F(GpuLayerTest, InstanceNormStatisticsAreTheSameFloatsFromEitherKernel) {
       EXPECT_EQ(means[0], means[1]);
       EXPECT_EQ(variances[0], variances[1]);
     }
+}
+
+// More (b, g) rows than the device's workgroup count: norm_affine_forward's own loop over the
+// samples computes the InstanceNorm statistics, within 2 ulps of the mean and 4 of the variance
+// of double statistics (as ForwardBackwardMatchReference holds them).
+TEST_F(GpuLayerTest, InstanceNormStatisticsPastTheGroupCountLimit) {
+  const std::uint32_t limit = ctx().device().max_workgroup_count[0];
+  if (limit > (1u << 20))
+    GTEST_SKIP() << "a group-count limit of " << limit << " needs too big a map";
+  const std::uint32_t B = 2, C = limit / 2 + 1, L = 4;
+  const std::vector<double> x = random_vector<double>(std::size_t(B) * C * L, 71, -2.0, 3.0);
+  std::vector<double> mean, var;
+  for (std::size_t r = 0; r < std::size_t(B) * C; ++r) {
+    double sum = 0.0, squares = 0.0;
+    for (std::size_t i = 0; i < L; ++i) sum += float(x[r * L + i]);
+    for (std::size_t i = 0; i < L; ++i) squares += std::pow(float(x[r * L + i]) - sum / L, 2);
+    mean.push_back(sum / L);
+    var.push_back(squares / L);
+  }
+  rt::Buffer x_d = device(x), g_d = device(std::vector<float>(C, 1.0f)), b_d = zeros(C);
+  rt::Buffer rm_d = zeros(C), rv_d = device(std::vector<float>(C, 1.0f));
+  const layers::NormChain chain{
+      layers::Norms::kInstanceAndBatch,
+      {rt::whole(g_d), rt::whole(b_d), {}, {}, rt::whole(rm_d), rt::whole(rv_d)}};
+  layers::NormStats stats =
+      layers::allocate_norm_stats(ctx(), B, C, layers::Norms::kInstanceAndBatch);
+  use_precision(layers::Precision::kFast);
+  layers::record_norm_affine(rec(), chain, map(x_d, B, C, L), stats, /*training=*/false);
+  run();
+  constexpr double kUlp = 1.0 / (1 << 24);
+  EXPECT_LE(relative_error(head(host(stats.in_mean), mean.size()), mean), 2 * kUlp);
+  EXPECT_LE(relative_error(head(host(stats.in_var), var.size()), var), 4 * kUlp);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, NormKernels,
