@@ -26,6 +26,7 @@ namespace oanet::test {
 namespace {
 
 constexpr double kForwardTolerance = 1e-6;
+constexpr double kUlp = 1.0 / (1 << 24);  // float's relative spacing at 1
 
 using reference::FeatureShape;
 
@@ -142,25 +143,34 @@ std::vector<double> affine_applied(const std::vector<double>& x, const std::vect
   return y;
 }
 
+// The mean and biased variance of each of the |rows| rows of |length| values of |x| rounded to
+// float, two passes in double: what the fast mode's float statistics are held to.
+struct RowMoments {
+  std::vector<double> mean, var;
+};
+RowMoments double_row_moments(const std::vector<double>& x, std::size_t rows, std::size_t length) {
+  RowMoments m;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const auto row = std::span(x).subspan(r * length, length);
+    double sum = 0.0, squares = 0.0;
+    for (double v : row) sum += float(v);
+    const double mean = sum / double(length);
+    for (double v : row) squares += (float(v) - mean) * (float(v) - mean);
+    m.mean.push_back(mean);
+    m.var.push_back(squares / double(length));
+  }
+  return m;
+}
+
 void NormKernels::expect_fast_statistics(
     const std::vector<double>& x, const std::vector<double>& gamma, const std::vector<double>& beta,
     const std::vector<double>& rm0, const std::vector<double>& rv0, const ReferenceChain& ref,
     const std::vector<double>& rm, const std::vector<double>& rv, bool training) {
   SCOPED_TRACE("fast statistics");
-  constexpr double kUlp = 1.0 / (1 << 24);
   const Shape sh = GetParam();
   const FeatureShape s{sh.batch, sh.channels, sh.length};
   const std::size_t rows = std::size_t(sh.batch) * sh.channels;
-  std::vector<double> row_mean, row_var;  // two passes in double
-  for (std::size_t r = 0; r < rows; ++r) {
-    const auto row = std::span(x).subspan(r * sh.length, sh.length);
-    double sum = 0.0, squares = 0.0;
-    for (double v : row) sum += float(v);
-    const double mean = sum / sh.length;
-    for (double v : row) squares += (float(v) - mean) * (float(v) - mean);
-    row_mean.push_back(mean);
-    row_var.push_back(squares / sh.length);
-  }
+  const RowMoments expected = double_row_moments(x, rows, sh.length);
   rt::Buffer x_d = device(x), g_d = device(gamma), b_d = device(beta);
   rt::Buffer rm_d = device(rm0), rv_d = device(rv0);
   const layers::Norms norms =
@@ -173,8 +183,8 @@ void NormKernels::expect_fast_statistics(
                              training);
   run();
   if (sh.instance_norm) {
-    EXPECT_LE(relative_error(head(host(stats.in_mean), rows), row_mean), 2 * kUlp);
-    EXPECT_LE(relative_error(head(host(stats.in_var), rows), row_var), 4 * kUlp);
+    EXPECT_LE(relative_error(head(host(stats.in_mean), rows), expected.mean), 2 * kUlp);
+    EXPECT_LE(relative_error(head(host(stats.in_var), rows), expected.var), 4 * kUlp);
   }
   EXPECT_LE(relative_error(affine_applied(x, host(stats.affine), s), ref.out), 1e-5);
   EXPECT_LE(relative_error(host(rm_d), rm), 2e-5);
@@ -392,14 +402,8 @@ TEST_F(GpuLayerTest, InstanceNormStatisticsPastTheGroupCountLimit) {
     GTEST_SKIP() << "a group-count limit of " << limit << " needs too big a map";
   const std::uint32_t B = 2, C = limit / 2 + 1, L = 4;
   const std::vector<double> x = random_vector<double>(std::size_t(B) * C * L, 71, -2.0, 3.0);
-  std::vector<double> mean, var;
-  for (std::size_t r = 0; r < std::size_t(B) * C; ++r) {
-    double sum = 0.0, squares = 0.0;
-    for (std::size_t i = 0; i < L; ++i) sum += float(x[r * L + i]);
-    for (std::size_t i = 0; i < L; ++i) squares += std::pow(float(x[r * L + i]) - sum / L, 2);
-    mean.push_back(sum / L);
-    var.push_back(squares / L);
-  }
+  const std::size_t rows = std::size_t(B) * C;
+  const RowMoments expected = double_row_moments(x, rows, L);
   rt::Buffer x_d = device(x), g_d = device(std::vector<float>(C, 1.0f)), b_d = zeros(C);
   rt::Buffer rm_d = zeros(C), rv_d = device(std::vector<float>(C, 1.0f));
   const layers::NormChain chain{
@@ -410,9 +414,8 @@ TEST_F(GpuLayerTest, InstanceNormStatisticsPastTheGroupCountLimit) {
   use_precision(layers::Precision::kFast);
   layers::record_norm_affine(rec(), chain, map(x_d, B, C, L), stats, /*training=*/false);
   run();
-  constexpr double kUlp = 1.0 / (1 << 24);
-  EXPECT_LE(relative_error(head(host(stats.in_mean), mean.size()), mean), 2 * kUlp);
-  EXPECT_LE(relative_error(head(host(stats.in_var), var.size()), var), 4 * kUlp);
+  EXPECT_LE(relative_error(head(host(stats.in_mean), rows), expected.mean), 2 * kUlp);
+  EXPECT_LE(relative_error(head(host(stats.in_var), rows), expected.var), 4 * kUlp);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, NormKernels,
