@@ -39,7 +39,20 @@ BufferRange range(const Buffer& buffer, std::uint64_t offset, std::uint64_t size
 }
 
 BufferRange float_range(const Buffer& buffer, std::uint64_t first, std::uint64_t count) {
-  return range(buffer, first * sizeof(float), count * sizeof(float));
+  return element_range(buffer, Element::kFloat32, first, count);
+}
+
+BufferRange element_range(const Buffer& buffer, Element element, std::uint64_t first,
+                          std::uint64_t count) {
+  BufferRange r = range(buffer, first * element_bytes(element), count * element_bytes(element));
+  r.element = element;
+  return r;
+}
+
+std::uint32_t element_bytes(Element element) { return element == Element::kFloat16 ? 2 : 4; }
+
+const char* element_name(Element element) {
+  return element == Element::kFloat16 ? "float16" : "float32";
 }
 
 }  // namespace oanet::rt

@@ -51,11 +51,20 @@ class Buffer {
   void* mapped_ = nullptr;
 };
 
+// How a range's bytes are read as numbers: float32, or float16 (IEEE binary16, the stored maps of
+// --precision half). A texel binding's view format follows it (RGBA32F or RGBA16F quads), and a
+// storage binding must declare the same element type (runtime/graph.h checks both).
+enum class Element : std::uint8_t { kFloat32, kFloat16 };
+std::uint32_t element_bytes(Element element);  // 4 or 2
+const char* element_name(Element element);     // "float32" or "float16"
+
 // Bytes [offset, offset + size) of a Buffer: what a kernel binding or a copy sees.
 struct BufferRange {
   const Buffer* buffer = nullptr;
   std::uint64_t offset = 0;
   std::uint64_t size = 0;
+  Element element = Element::kFloat32;
+  std::uint64_t count() const { return size / element_bytes(element); }  // whole elements
 };
 
 // The whole buffer, or |size| bytes from |offset|.
@@ -63,5 +72,8 @@ BufferRange whole(const Buffer& buffer);
 BufferRange range(const Buffer& buffer, std::uint64_t offset, std::uint64_t size);
 // |count| floats from float index |first| (a convenience for float tensors).
 BufferRange float_range(const Buffer& buffer, std::uint64_t first, std::uint64_t count);
+// |count| elements of |element| from element index |first|.
+BufferRange element_range(const Buffer& buffer, Element element, std::uint64_t first,
+                          std::uint64_t count);
 
 }  // namespace oanet::rt

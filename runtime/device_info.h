@@ -38,6 +38,14 @@ struct DeviceInfo {
   // when the format cannot be read so.
   std::uint32_t max_texel_buffer_elements = 0;
   std::uint64_t min_texel_buffer_offset_alignment = 1;
+  // --precision half's two needs: float16 elements in storage buffers (storageBuffer16BitAccess,
+  // enabled on the device when present) and RGBA16F uniform texel buffers (the same limits as
+  // RGBA32F's). Both: supports_half().
+  bool storage_16bit = false;
+  bool half_texels = false;
+  bool supports_half() const { return half_missing().empty(); }
+  // What --precision half needs and this device lacks ("" when nothing).
+  std::string half_missing() const;
   std::uint64_t non_coherent_atom_size = 1;
   float timestamp_period_ns = 0.0f;  // 0: no compute timestamps
   bool push_descriptors = false;     // VK_KHR_push_descriptor

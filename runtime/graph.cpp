@@ -23,18 +23,24 @@ void device_barrier(VkCommandBuffer cmd, VkPipelineStageFlags dst_stages, VkAcce
   vkCmdPipelineBarrier(cmd, kDeviceStages, dst_stages, 0, 1, &barrier, 0, nullptr, 0, nullptr);
 }
 
-constexpr std::uint64_t kQuadBytes = 16;  // one RGBA32F texel
+// One texel of a map's view: four elements (RGBA32F or RGBA16F).
+std::uint64_t quad_bytes(Element element) { return 4 * element_bytes(element); }
 
 // The whole quads that cover |bytes|.
-std::uint64_t quads_covering(std::uint64_t bytes) { return (bytes + kQuadBytes - 1) / kQuadBytes; }
+std::uint64_t quads_covering(std::uint64_t bytes, Element element) {
+  return (bytes + quad_bytes(element) - 1) / quad_bytes(element);
+}
 
-// The two rules of a texel binding on |d|: its start (in its VkBuffer) aligned, its quads within
-// maxTexelBufferElements.
+// The rules of a texel binding on |d|: its format readable, its start (in its VkBuffer) aligned,
+// its quads within maxTexelBufferElements.
+bool texel_format_readable(Element element, const DeviceInfo& d) {
+  return d.max_texel_buffer_elements > 0 && (element == Element::kFloat32 || d.half_texels);
+}
 bool texel_offset_aligned(std::uint64_t offset, const DeviceInfo& d) {
   return offset % d.min_texel_buffer_offset_alignment == 0;
 }
-bool texel_quads_fit(std::uint64_t bytes, const DeviceInfo& d) {
-  return quads_covering(bytes) <= d.max_texel_buffer_elements;
+bool texel_quads_fit(std::uint64_t bytes, Element element, const DeviceInfo& d) {
+  return quads_covering(bytes, element) <= d.max_texel_buffer_elements;
 }
 
 }  // namespace
@@ -50,8 +56,14 @@ Graph::~Graph() {
   if (query_pool_) vkDestroyQueryPool(context_.vk_device(), query_pool_, nullptr);
 }
 
-void Graph::check_storage_binding(const Resolved& b, const char* what) const {
+void Graph::check_storage_binding(const Resolved& b, const char* what, std::uint32_t binding,
+                                  bool declared_half) const {
   const DeviceInfo& d = context_.device();
+  const Element declared = declared_half ? Element::kFloat16 : Element::kFloat32;
+  OANET_CHECK(b.element == declared, what, ": binding ", binding, " is a storage buffer of ",
+              element_name(declared), " but the range bound to it holds ", element_name(b.element),
+              "; record the kernel's variant for ", element_name(b.element),
+              " maps, or its texel twin");
   OANET_CHECK(b.offset % d.min_storage_buffer_offset_alignment == 0, what, ": binding offset ",
               b.offset, " is not a multiple of the device's minStorageBufferOffsetAlignment (",
               d.min_storage_buffer_offset_alignment,
@@ -62,8 +74,9 @@ void Graph::check_storage_binding(const Resolved& b, const char* what) const {
 }
 
 bool texel_bindable(const BufferRange& r, const DeviceInfo& d) {
-  return d.max_texel_buffer_elements > 0 &&
-         texel_offset_aligned(r.buffer->block_offset() + r.offset, d) && texel_quads_fit(r.size, d);
+  return texel_format_readable(r.element, d) &&
+         texel_offset_aligned(r.buffer->block_offset() + r.offset, d) &&
+         texel_quads_fit(r.size, r.element, d);
 }
 
 // The allocator aligns every buffer's offset and size to 16 bytes (runtime/memory_allocator.cpp),
@@ -73,19 +86,21 @@ void Graph::create_texel_view(Resolved& b, const char* what, std::uint32_t bindi
   const DeviceInfo& d = context_.device();
   OANET_CHECK(b.access == Access::Read, what, ": binding ", binding,
               " is a uniform texel buffer, which a kernel can only read");
-  OANET_CHECK(d.max_texel_buffer_elements > 0, what, ": ", d.name,
-              " cannot read RGBA32F uniform texel buffers");
+  const bool half = b.element == Element::kFloat16;
+  OANET_CHECK(texel_format_readable(b.element, d), what, ": ", d.name, " cannot read ",
+              half ? "RGBA16F" : "RGBA32F", " uniform texel buffers");
   OANET_CHECK(texel_offset_aligned(b.offset, d), what, ": texel binding offset ", b.offset,
               " is not a multiple of the device's minTexelBufferOffsetAlignment (",
               d.min_texel_buffer_offset_alignment,
               "); where rt::texel_bindable says no, record the kernel's storage-buffer module");
-  OANET_CHECK(texel_quads_fit(b.size, d), what, ": texel binding of ", quads_covering(b.size),
-              " quads exceeds maxTexelBufferElements (", d.max_texel_buffer_elements, " on ",
-              d.name, "); where rt::texel_bindable says no, record the storage-buffer module");
-  b.size = quads_covering(b.size) * kQuadBytes;
+  OANET_CHECK(texel_quads_fit(b.size, b.element, d), what, ": texel binding of ",
+              quads_covering(b.size, b.element), " quads exceeds maxTexelBufferElements (",
+              d.max_texel_buffer_elements, " on ", d.name,
+              "); where rt::texel_bindable says no, record the storage-buffer module");
+  b.size = quads_covering(b.size, b.element) * quad_bytes(b.element);
   VkBufferViewCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO};
   info.buffer = b.buffer;
-  info.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  info.format = half ? VK_FORMAT_R16G16B16A16_SFLOAT : VK_FORMAT_R32G32B32A32_SFLOAT;
   info.offset = b.offset;
   info.range = b.size;
   vk_check(vkCreateBufferView(context_.vk_device(), &info, nullptr, &b.texels),
@@ -100,8 +115,9 @@ std::vector<Graph::Resolved> Graph::resolve(const std::vector<Binding>& bindings
     OANET_CHECK(b.range.size > 0 && b.range.offset + b.range.size <= b.range.buffer->size_bytes(),
                 what, ": range [", b.range.offset, ", ", b.range.offset + b.range.size,
                 ") is empty or outside its buffer of ", b.range.buffer->size_bytes(), " bytes");
-    resolved.push_back({b.range.buffer->vk_buffer(), b.range.buffer->block_offset() + b.range.offset,
-                        b.range.size, b.access});
+    resolved.push_back({b.range.buffer->vk_buffer(),
+                        b.range.buffer->block_offset() + b.range.offset, b.range.size, b.access,
+                        b.range.element});
   }
   return resolved;
 }
@@ -117,7 +133,8 @@ void Graph::dispatch_bytes(const KernelSpec& kernel, std::vector<Binding> bindin
   std::vector<Resolved> resolved = resolve(bindings, pipeline.name);
   for (std::uint32_t i = 0; i < resolved.size(); ++i) {
     if (pipeline.texel_bindings >> i & 1u) create_texel_view(resolved[i], pipeline.name, i);
-    else check_storage_binding(resolved[i], pipeline.name);
+    else
+      check_storage_binding(resolved[i], pipeline.name, i, pipeline.half_bindings >> i & 1u);
   }
   OANET_CHECK(push_bytes % 4 == 0 && push_bytes <= context_.pipelines().push_constant_bytes(),
               "kernel ", pipeline.name, ": push constants of ", push_bytes,

@@ -41,16 +41,19 @@ namespace oanet::rt {
 enum class Access { Read, Write, ReadWrite };
 
 // One binding (binding = its position in the list) or host-step access. A kernel declares each of
-// its bindings a storage buffer or a uniform texel buffer of RGBA32F quads (read-only; see
-// Graph::dispatch); the caller passes buffer ranges either way.
+// its bindings a storage buffer (of float32 or float16 elements) or a uniform texel buffer of quads
+// (read-only; see Graph::dispatch); the caller passes buffer ranges either way. A texel binding's
+// view is RGBA32F or RGBA16F as the range's element says; a storage binding must declare the
+// range's element.
 struct Binding {
   BufferRange range;
   Access access = Access::Read;
 };
 
 // Whether |r| can be bound as a uniform texel buffer of quads on |d| (what Graph::dispatch checks
-// for a texel binding): the device reads RGBA32F texel buffers, the range's start is aligned to
-// minTexelBufferOffsetAlignment, and its quads fit maxTexelBufferElements.
+// for a texel binding): the device reads texel buffers of the range's format (RGBA32F, or RGBA16F
+// for float16), the range's start is aligned to minTexelBufferOffsetAlignment, and its quads fit
+// maxTexelBufferElements.
 bool texel_bindable(const BufferRange& r, const DeviceInfo& d);
 
 inline Binding reads(const Buffer& b) { return {whole(b), Access::Read}; }
@@ -120,6 +123,7 @@ class Graph {
     VkBuffer buffer = VK_NULL_HANDLE;
     std::uint64_t offset = 0, size = 0;
     Access access = Access::Read;
+    Element element = Element::kFloat32;
     VkBufferView texels = VK_NULL_HANDLE;  // a texel binding's view (owned by the graph)
   };
   struct Node {
@@ -138,7 +142,8 @@ class Graph {
     std::uint32_t first_query = 0;  // its first timestamp query (profiling)
   };
 
-  void check_storage_binding(const Resolved& b, const char* what) const;
+  void check_storage_binding(const Resolved& b, const char* what, std::uint32_t binding,
+                             bool declared_half) const;
   void create_texel_view(Resolved& b, const char* what, std::uint32_t binding);
   static std::vector<Resolved> resolve(const std::vector<Binding>& bindings, const char* what);
   void record();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <vector>
 
 #include "runtime/errors.h"
 
@@ -24,8 +25,8 @@ std::uint64_t extent(std::uint64_t rows, std::uint64_t cols, std::uint64_t ld) {
 void check_fits(const char* name, std::uint64_t offset, std::uint64_t stride, std::uint32_t batch,
                 std::uint64_t per_entry, const BufferRange& range) {
   const std::uint64_t needed = offset + std::uint64_t{batch - 1} * stride + per_entry;
-  OANET_CHECK(needed * sizeof(float) <= range.size, "matmul: operand ", name, " needs ",
-              needed, " floats but its range holds ", range.size / sizeof(float));
+  OANET_CHECK(needed <= range.count(), "matmul: operand ", name, " needs ", needed, " ",
+              element_name(range.element), " elements but its range holds ", range.count());
 }
 
 // The subgroup operations of the matmul*_subgroup modules.
@@ -71,9 +72,24 @@ std::vector<std::uint32_t> matmul_constants(const MatmulOp& op, const MatmulPush
   return {c.tm, c.tn, op.transpose_a, op.transpose_b, c.bk, quads_a, quads_b, quads_c, subgroup};
 }
 
-// The module of |op|'s variant, or of its subgroup-sharing or texel twins.
-ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup, bool texels) {
+// The module writing a float16 C (texel operands only: record_matmul checks).
+ShaderId half_matmul_shader(const MatmulOp& op, bool bias, bool subgroup) {
   using S = ShaderId;
+#define OANET_MATMUL_HALF(v) (subgroup ? S::v##_half_subgroup_texel : S::v##_half_texel)
+  if (op.addend) return OANET_MATMUL_HALF(matmul_bias_affine_relu_residual);
+  if (op.b_affine_relu && bias) return OANET_MATMUL_HALF(matmul_bias_affine_relu);
+  if (op.column_divisor && !op.compensated) return OANET_MATMUL_HALF(matmul_divided);
+  OANET_CHECK(bias && !op.b_affine_relu && !op.compensated,
+              "matmul: a float16 C is written by the fast forward variants only (bias, "
+              "bias + affine-ReLU (+ addend), divided)");
+  return OANET_MATMUL_HALF(matmul_bias);
+#undef OANET_MATMUL_HALF
+}
+
+// The module of |op|'s variant, or of its subgroup-sharing or texel twins.
+ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup, bool texels, bool half_c) {
+  using S = ShaderId;
+  if (half_c) return half_matmul_shader(op, bias, subgroup);
   const int twin = (subgroup ? 1 : 0) + (texels ? 2 : 0);
 #define OANET_MATMUL_TWINS(v) \
   std::array<S, 4> { S::v, S::v##_subgroup, S::v##_texel, S::v##_subgroup_texel }
@@ -213,11 +229,26 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   }
   const DeviceInfo& device = graph.context().device();
   const std::uint32_t subgroup = sharing_subgroup(cfg, device);
-  const bool texels = cfg.texels && texel_bindable(a, device) && texel_bindable(b, device) &&
-                      (!op.b_lo || texel_bindable(*op.b_lo, device)) &&
-                      (!op.addend || texel_bindable(*op.addend, device));
-  const KernelSpec kernel(matmul_shader(op, bias != nullptr, subgroup > 0, texels),
-                          {cfg.wg_x, cfg.wg_y, 1}, matmul_constants(op, push, cfg, subgroup, a, b, c));
+  // Float16 operands and a float16 C need the texel twins (RGBA16F views; only C is a storage
+  // buffer, of float16); float32 ones take them where the configuration says.
+  std::vector<const BufferRange*> operands = {&a, &b, op.b_lo, op.addend};
+  std::erase(operands, nullptr);
+  const bool half_c = c.element == Element::kFloat16;
+  const bool needs_texels = half_c || std::any_of(operands.begin(), operands.end(), [](auto* r) {
+                              return r->element == Element::kFloat16;
+                            });
+  const bool texels = (cfg.texels || needs_texels) &&
+                      std::all_of(operands.begin(), operands.end(),
+                                  [&](auto* r) { return texel_bindable(*r, device); });
+  OANET_CHECK(texels || !needs_texels,
+              "matmul: float16 operands are read as RGBA16F texel "
+              "buffers, which ",
+              device.name,
+              " cannot bind for this product (format, alignment "
+              "or maxTexelBufferElements)");
+  const KernelSpec kernel(matmul_shader(op, bias != nullptr, subgroup > 0, texels, half_c),
+                          {cfg.wg_x, cfg.wg_y, 1},
+                          matmul_constants(op, push, cfg, subgroup, a, b, c));
   std::vector<Binding> bindings = {reads(a), reads(b),
                                    op.beta != 0.0f ? read_writes(c) : writes(c)};
   if (bias) bindings.push_back(reads(*bias));

@@ -1,7 +1,10 @@
 // Recording the batched matmul kernel (shaders/runtime/matmul.comp, matmul_bias with a bias):
 //   C[b] = op(A[b]) · op(B[b]) + beta · C[b]  (+ bias[m]),   b < batch
-// with op(A) M×K, op(B) K×N, C M×N, row-major, float32. A 1×1 convolution of a batch of samples is
-// one call: A = W (C_out×C_in, batch_stride_a = 0), B = X (C_in×N per sample), C = Y.
+// with op(A) M×K, op(B) K×N, C M×N, row-major, float32 accumulation. Operands and C are float32,
+// or float16 where their range says so (rt::Element; --precision half): float16 operands are read
+// through RGBA16F texel views, and a float16 C (the fast forward variants only) is rounded once.
+// A 1×1 convolution of a batch of samples is one call: A = W (C_out×C_in, batch_stride_a = 0),
+// B = X (C_in×N per sample), C = Y.
 // Backward: dX = Wᵀ·dY (transpose_a), dW_b = dY_b·X_bᵀ (transpose_b; then sum over b).
 #pragma once
 #include <cstdint>

@@ -36,6 +36,42 @@ ShaderBindings read_bindings(const shaders::ShaderBinary& binary) {
   return read_bindings(binary.words, binary.size_bytes / 4);
 }
 
+// The bindings whose buffer block holds 16-bit floats (float16_t or f16vec* runtime arrays, the
+// half maps' storage modules): variable -> pointer (OpTypePointer = 32: id, class, type) -> block
+// (OpTypeStruct = 30) -> its first member, a runtime array (OpTypeRuntimeArray = 29) of floats
+// (OpTypeFloat = 22: id, width) or of float vectors (OpTypeVector = 23: id, component, count).
+std::uint32_t read_half_bindings(const shaders::ShaderBinary& binary) {
+  const std::uint32_t* words = binary.words;
+  const std::size_t count = binary.size_bytes / 4;
+  std::map<std::uint32_t, std::uint32_t> binding_of, type_of, pointee, first_member, array_of,
+      component_of, float_width;
+  for (std::size_t i = 5; i < count;) {
+    const std::uint32_t op = words[i] & 0xffffu, length = words[i] >> 16;
+    if (length == 0 || i + length > count) break;
+    const std::uint32_t* w = words + i;
+    if (op == 71 && length >= 4 && w[2] == 33) binding_of[w[1]] = w[3];
+    if (op == 59 && length >= 4) type_of[w[2]] = w[1];
+    if (op == 32 && length >= 4) pointee[w[1]] = w[3];
+    if (op == 30 && length >= 3) first_member[w[1]] = w[2];
+    if (op == 29 && length >= 3) array_of[w[1]] = w[2];
+    if (op == 23 && length >= 4) component_of[w[1]] = w[2];
+    if (op == 22 && length >= 3) float_width[w[1]] = w[2];
+    i += length;
+  }
+  const auto at = [](const std::map<std::uint32_t, std::uint32_t>& m, std::uint32_t key) {
+    const auto it = m.find(key);
+    return it == m.end() ? 0u : it->second;
+  };
+  std::uint32_t mask = 0;
+  for (const auto& [variable, binding] : binding_of) {
+    const std::uint32_t array = at(first_member, at(pointee, at(type_of, variable)));
+    std::uint32_t element = at(array_of, array);
+    if (component_of.count(element)) element = component_of[element];
+    if (binding < 32 && at(float_width, element) == 16) mask |= 1u << binding;
+  }
+  return mask;
+}
+
 }  // namespace
 
 VkDescriptorType descriptor_type(std::uint32_t texel_mask, std::uint32_t binding) {
@@ -103,6 +139,7 @@ const Pipeline& PipelineCache::get(const KernelSpec& spec) {
   const ShaderBindings bindings = read_bindings(binary);
   p.binding_count = bindings.count;
   p.texel_bindings = bindings.texel_mask;
+  p.half_bindings = read_half_bindings(binary);
   const Layout& layout = layout_for(bindings);
   p.layout = layout.layout;
   p.set_layout = layout.set_layout;

@@ -33,6 +33,18 @@ foreach(variant IN ITEMS "" "bias;HAS_BIAS=1" "affine_relu;B_AFFINE_RELU=1"
                    DEFINES ${variant} SUBGROUP_A=1 TEXEL_OPERANDS=1)
 endforeach()
 
+# The writers of --precision half's float16 maps (HALF_C: the forward convs and pooling products),
+# texel twins only: half mode reads every float16 operand through RGBA16F views.
+foreach(variant IN ITEMS "bias;HAS_BIAS=1" "bias_affine_relu;HAS_BIAS=1;B_AFFINE_RELU=1"
+                         "bias_affine_relu_residual;HAS_BIAS=1;B_AFFINE_RELU=1;ADDEND=1"
+                         "divided;COL_DIVISOR=1")
+  list(POP_FRONT variant suffix)
+  oanet_add_shader(matmul_${suffix}_half_texel ${matmul_source}
+                   DEFINES ${variant} HALF_C=1 TEXEL_OPERANDS=1)
+  oanet_add_shader(matmul_${suffix}_half_subgroup_texel ${matmul_source}
+                   DEFINES ${variant} HALF_C=1 SUBGROUP_A=1 TEXEL_OPERANDS=1)
+endforeach()
+
 # The row kernels whose loops read maps, the block transpose and the pooling softmaxes: texel twins
 # (TEXEL_OPERANDS, common/read_only_map.glsl).
 foreach(stem IN ITEMS norm_relu_backward_input norm_relu_backward_params norm_affine_forward
@@ -42,6 +54,11 @@ foreach(stem IN ITEMS norm_relu_backward_input norm_relu_backward_params norm_af
                      diff_unpool_softmax_backward_input)
   oanet_add_shader(${stem}_texel ${CMAKE_CURRENT_SOURCE_DIR}/net/${stem}.comp
                    DEFINES TEXEL_OPERANDS=1)
+endforeach()
+
+# The copies of --precision half's float16 maps (HALF_MAPS, common/map_element.glsl).
+foreach(stem IN ITEMS transpose_forward transpose_blocks_forward concat_forward)
+  oanet_add_shader(${stem}_half ${CMAKE_CURRENT_SOURCE_DIR}/net/${stem}.comp DEFINES HALF_MAPS=1)
 endforeach()
 
 oanet_write_shader_registry()

@@ -1,5 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#ifdef HALF_MAPS
+#extension GL_EXT_shader_16bit_storage : require
+#endif
 // Layer: OAFilter (oafilter): layers/pointwise_ops.cpp, layers/oafilter_layer.cpp; CPU reference
 //   host/reference/oafilter.cpp; docs/derivations/oafilter.md.
 // Batched transpose, as transpose_forward.comp, y[b, q, r] (+)= x[b, r, q], for maps whose both
@@ -8,7 +11,7 @@
 // No shared memory and no barrier: on CPU devices, where shared-memory loads and stores are
 // per-lane loops and a barrier switches between subgroups, the tiled kernel is the slow one.
 // Consecutive invocations take consecutive blocks along Q (x's rows read contiguously).
-// ACCUMULATE = 1 adds into y.
+// ACCUMULATE = 1 adds into y. HALF_MAPS (transpose_blocks_forward_half): x and y float16 storage.
 // Bindings:
 //   0 x  B×R×Q   (common/read_only_map.glsl: a texel buffer in the _texel twin)
 //   1 y  B×Q×R   output
@@ -19,7 +22,7 @@ layout(local_size_x_id = 0) in;
 #include "common/read_only_map.glsl"
 
 READ_ONLY_MAP(x, 0)
-layout(set = 0, binding = 1) buffer Y4 { vec4 y4[]; };
+layout(set = 0, binding = 1) buffer Y4 { map4_t y4[]; };
 
 layout(push_constant) uniform Push {
   uint rows;   // R, a multiple of 4
@@ -40,6 +43,6 @@ void main() {
   for (uint j = 0u; j < 4u; ++j) {
     const uint at = base + (4u * qb + j) * row_quads + rb;
     const vec4 column = vec4(block[0][j], block[1][j], block[2][j], block[3][j]);
-    y4[at] = ACCUMULATE == 1u ? y4[at] + column : column;
+    y4[at] = map4_t(ACCUMULATE == 1u ? vec4(y4[at]) + column : column);
   }
 }

@@ -1,5 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+#ifdef HALF_C
+#extension GL_EXT_shader_16bit_storage : require
+#endif
 #ifdef SUBGROUP_A
 #extension GL_KHR_shader_subgroup_ballot : require
 #extension GL_KHR_shader_subgroup_shuffle : require
@@ -31,7 +34,10 @@
 // subgroup shuffles (below); needs subgroup ballot, vote and shuffle.
 // TEXEL_OPERANDS (the matmul*_texel twins): A, B, B_lo and the addend are uniform texel buffers of
 // RGBA32F quads instead of storage buffers (same bindings, same element offsets); the host picks
-// the twin where the device can bind them so (runtime/matmul.cpp).
+// the twin where the device can bind them so (runtime/matmul.cpp). The host views float16 operands
+// as RGBA16F quads, which the same code reads as floats.
+// HALF_C (matmul*_half_*texel): C is stored as float16 (rounded once from the float32 result; read
+// as float where beta != 0), the --precision half maps; texel operands only.
 // Bindings:
 //   0 a     op(A) storage, batch × (M×K or K×M)
 //   1 b     op(B) storage, batch × (K×N or N×K)
@@ -82,8 +88,21 @@ layout(constant_id = 11) const uint SG = 0;  // subgroup size sharing A (SUBGROU
 // matmul*_texel twins), read by ELEMENT(a, i) and QUAD(a, q).
 READ_ONLY_MAP(a, 0)
 READ_ONLY_MAP(b, 1)
+#ifdef HALF_C
+layout(set = 0, binding = 2) buffer C { float16_t c[]; };
+layout(set = 0, binding = 2) buffer C4 { f16vec4 c4[]; };
+#define C_ELEMENT(at) float(c[at])
+#define C_QUAD(at) vec4(c4[at])
+#define STORE_C(at, v) c[at] = float16_t(v)
+#define STORE_C4(at, v) c4[at] = f16vec4(v)
+#else
 layout(set = 0, binding = 2) buffer C { float c[]; };
 layout(set = 0, binding = 2) buffer C4 { vec4 c4[]; };
+#define C_ELEMENT(at) c[at]
+#define C_QUAD(at) c4[at]
+#define STORE_C(at, v) c[at] = (v)
+#define STORE_C4(at, v) c4[at] = (v)
+#endif
 #ifdef HAS_BIAS
 layout(set = 0, binding = 3) readonly buffer Bias { float bias[]; };
 #endif
@@ -181,7 +200,7 @@ void accumulate_tile(float av[TM], float bv[TN]) {
 // remainder and the divisor's low half, so dividing adds no rounding of its own.
 float compensated_result(float sum, float err, uint at, uint divisor_at) {
   if (pc.beta != 0.0) {
-    const vec2 s = two_sum(sum, pc.beta * c[at]);
+    const vec2 s = two_sum(sum, pc.beta * C_ELEMENT(at));
     err += s.y;
     sum = s.x;
   }
@@ -515,7 +534,7 @@ void store(uint base_c, uint m0, uint n0) {
         const uint n = out_col(n0, 4 * q);
         if (n >= pc.N) break;
         const uint at = (base_c + m * pc.ldc + n) / 4;
-        const vec4 old = pc.beta != 0.0 ? c4[at] : vec4(0.0);
+        const vec4 old = pc.beta != 0.0 ? C_QUAD(at) : vec4(0.0);
 #ifdef ADDEND
         const vec4 extra = QUAD(addend, at);
 #else
@@ -525,7 +544,7 @@ void store(uint base_c, uint m0, uint n0) {
         for (uint e = 0; e < 4; ++e) {
           value[e] = plain_result(i, 4 * q + e, old[e], row_bias, extra[e]);
         }
-        c4[at] = value;
+        STORE_C4(at, value);
       }
       continue;
     }
@@ -535,14 +554,14 @@ void store(uint base_c, uint m0, uint n0) {
       if (n >= pc.N) break;
       const uint at = base_c + m * pc.ldc + n;
 #ifdef CARRIES_ERROR
-      c[at] = compensated_result(acc[i][j], acc_err[i][j], at, gl_WorkGroupID.z * pc.N + n);
+      STORE_C(at, compensated_result(acc[i][j], acc_err[i][j], at, gl_WorkGroupID.z * pc.N + n));
 #else
 #ifdef ADDEND
       const float extra = ELEMENT(addend, at);
 #else
       const float extra = 0.0;
 #endif
-      c[at] = plain_result(i, j, pc.beta != 0.0 ? c[at] : 0.0, row_bias, extra);
+      STORE_C(at, plain_result(i, j, pc.beta != 0.0 ? C_ELEMENT(at) : 0.0, row_bias, extra));
 #endif
     }
   }

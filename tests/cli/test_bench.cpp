@@ -114,12 +114,21 @@ TEST(Bench, MatmulAgainstItsCeiling) {
                            "matmul_affine_relu A*Bt (dW)", "matmul_divided",
                            "matmul_compensated_divided", "matmul_compensated_bias"})
     EXPECT_TRUE(names.count(name)) << name << " in " << r.output;
+  // --precision half's float16 variants, where the selected device runs it.
+  const auto devices = run_cli_stdout("devices --json");
+  ASSERT_EQ(devices.exit_code, 0) << devices.output;
+  const json listed = parse_json(devices.output);
+  const bool half =
+      listed.at("devices").at(listed.at("selected").get<std::size_t>()).at("precision_half");
+  for (const char* name : {"matmul_bias_affine_relu_half", "matmul_bias_affine_relu_residual_half",
+                           "matmul_divided_half"})
+    EXPECT_EQ(names.count(name), half ? 1u : 0u) << name << " in " << r.output;
 }
 
 TEST(Bench, UsageErrors) {
   EXPECT_EQ(run_cli("bench model --device gpu").exit_code, 2);
   EXPECT_EQ(run_cli("bench model --batches 0").exit_code, 2);
-  EXPECT_EQ(run_cli("bench model --precision half").exit_code, 2);
+  EXPECT_EQ(run_cli("bench model --precision quarter").exit_code, 2);
   EXPECT_EQ(run_cli("bench model --precision double").exit_code, 2);
   EXPECT_EQ(run_cli("bench matmul --tiles 1,2,3").exit_code, 2);
   EXPECT_EQ(run_cli("bench nothing").exit_code, 2);

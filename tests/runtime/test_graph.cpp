@@ -230,6 +230,25 @@ TEST_F(GraphTest, TexelBindingsAreReadOnlyAndTrackedOnWholeQuads) {
   EXPECT_EQ(g.hazard_barrier_count(), 1u);
 }
 
+// A storage binding takes ranges of the element type its shader declares (read from the SPIR-V):
+// float16 bits read as floats, or floats written as float16, are refused when recorded.
+TEST_F(GraphTest, StorageBindingsTakeTheirDeclaredElementOnly) {
+  rt::Buffer y = ctx().allocate(64);
+  rt::Graph g(ctx());
+  const rt::BufferRange half = rt::element_range(y, rt::Element::kFloat16, 0, 32);
+  EXPECT_THROW(g.dispatch(peak_fma_kernel(), {rt::writes(half)}, PeakFmaPush{1, 0.0f}, {1}),
+               oanet::Error);
+  const rt::KernelSpec half_c(ShaderId::matmul_bias_half_texel, {8, 1, 1},
+                              {1, 1, 0, 0, 0, 0, 0, 0, 0});
+  rt::Buffer a = ctx().allocate_array<float>(8);
+  const std::vector<rt::Binding> floats_to_half = {rt::reads(a), rt::reads(a), rt::writes(y),
+                                                   rt::reads(a)};
+  if (ctx().device().supports_half()) {
+    EXPECT_THROW(g.dispatch(half_c, floats_to_half, rt::MatmulPush{}, {1}), oanet::Error);
+  }
+  EXPECT_NO_THROW(g.dispatch(peak_fma_kernel(), {rt::writes(y)}, PeakFmaPush{1, 0.0f}, {1}));
+}
+
 TEST_F(GraphTest, PipelinesAreCreatedOncePerSpecialization) {
   rt::Buffer y = ctx().allocate_array<float>(256);
   rt::Graph first(ctx());

@@ -4,8 +4,9 @@
 // ceiling (shaders/runtime/peak_fma.comp) and the fraction of it the matmul reaches.
 // Times are wall clock around Graph::run (submit + wait, ~50 µs, included), after one warm-up.
 // Then one row per kernel variant (plain, bias, affine-ReLU operand, the compensated ones, and the
-// backward products Aᵀ·B and A·Bᵀ) on 128×128×2000, with the default configuration and with the
-// tuned one (runtime/matmul_tuner.h: read from the cache, or measured now and cached).
+// backward products Aᵀ·B and A·Bᵀ, and the *_half rows of --precision half's float16 maps where
+// the device supports them) on 128×128×2000, with the default configuration and with the tuned
+// one (runtime/matmul_tuner.h: read from the cache, or measured now and cached).
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "host/core/error.h"
+#include "host/core/float16.h"
 #include "host/core/json_text.h"
 #include "runtime/context.h"
 #include "runtime/graph.h"
@@ -96,6 +98,9 @@ struct VariantRow {
   const char* name;
   rt::MatmulOp op;
   bool bias = false, affine = false, divided = false, residual = false;
+  // --precision half's maps: the map operand (B, or A of the divided product), the addend and C
+  // stored as float16 (rows shown only where the device supports it).
+  bool half = false;
   double default_gflops = 0.0, tuned_gflops = 0.0;
 };
 
@@ -113,7 +118,25 @@ std::vector<VariantRow> variant_rows() {
       {"matmul_compensated_divided", compensated, false, false, true},
       {"matmul At*B (dX = Wt*dY)", rt::matmul_op(128, 128, 2000, true, false)},
       {"matmul A*Bt (dW = dY*Xt)", rt::matmul_op(128, 2000, 128, false, true)},
-      {"matmul_affine_relu A*Bt (dW)", rt::matmul_op(128, 2000, 128, false, true), false, true}};
+      {"matmul_affine_relu A*Bt (dW)", rt::matmul_op(128, 2000, 128, false, true), false, true},
+      {"matmul_bias_affine_relu_half", rt::matmul_op(128, 128, 2000), true, true, false, false,
+       true},
+      {"matmul_bias_affine_relu_residual_half", rt::matmul_op(128, 128, 2000), true, true, false,
+       true, true},
+      {"matmul_divided_half", rt::matmul_op(128, 128, 2000), false, false, true, false, true}};
+}
+
+// |count| elements of |element|, each |value|.
+rt::Buffer constant_array(rt::Context& ctx, std::uint64_t count, float value,
+                          rt::Element element = rt::Element::kFloat32) {
+  rt::Buffer buffer = ctx.allocate((count * rt::element_bytes(element) + 15) / 16 * 16);
+  if (element == rt::Element::kFloat32) {
+    ctx.upload(buffer, std::vector<float>(count, value));
+  } else {
+    const std::vector<std::uint16_t> bits(count, float_to_float16(value));
+    ctx.upload(buffer, bits.data(), count * 2);
+  }
+  return buffer;
 }
 
 // The products the tuner measures: both benchmark shapes and the backward products.
@@ -127,24 +150,22 @@ double variant_gflops(rt::Context& ctx, const VariantRow& row, const rt::MatmulC
                       int repeats) {
   const rt::MatmulOp& shape = row.op;
   const std::uint64_t ab = std::uint64_t{shape.m} * shape.k, bn = std::uint64_t{shape.k} * shape.n;
-  rt::Buffer a = ctx.allocate_array<float>(ab), b = ctx.allocate_array<float>(bn);
-  rt::Buffer b_lo = ctx.allocate_array<float>(bn);
   const std::uint64_t mn = std::uint64_t{shape.m} * shape.n;
-  rt::Buffer c = ctx.allocate_array<float>(mn), addend = ctx.allocate_array<float>(mn);
-  rt::Buffer bias = ctx.allocate_array<float>(shape.m);
   const std::uint64_t affine_rows = shape.transpose_b ? shape.n : shape.k;
-  rt::Buffer affine = ctx.allocate_array<float>(2 * affine_rows);
-  rt::Buffer divisor = ctx.allocate_array<float>(2ull * shape.n);
-  ctx.upload(a, std::vector<float>(ab, 0.5f));
-  ctx.upload(b, std::vector<float>(bn, 0.25f));
-  ctx.upload(b_lo, std::vector<float>(bn, 0.0f));
-  ctx.upload(bias, std::vector<float>(shape.m, 0.125f));
-  ctx.upload(affine, std::vector<float>(2 * affine_rows, 0.5f));
-  ctx.upload(divisor, std::vector<float>(2ull * shape.n, 1.0f));
-  ctx.upload(addend, std::vector<float>(mn, 1.0f));
+  const rt::Element map = row.half ? rt::Element::kFloat16 : rt::Element::kFloat32;
+  const rt::Element a_element = row.divided ? map : rt::Element::kFloat32;
+  const rt::Element b_element = row.divided ? rt::Element::kFloat32 : map;
+  const rt::Buffer a = constant_array(ctx, ab, 0.5f, a_element);
+  const rt::Buffer b = constant_array(ctx, bn, 0.25f, b_element);
+  const rt::Buffer b_lo = constant_array(ctx, bn, 0.0f);
+  const rt::Buffer c = constant_array(ctx, mn, 0.0f, map),
+                   addend = constant_array(ctx, mn, 1.0f, map);
+  const rt::Buffer bias = constant_array(ctx, shape.m, 0.125f);
+  const rt::Buffer affine = constant_array(ctx, 2 * affine_rows, 0.5f);
+  const rt::Buffer divisor = constant_array(ctx, 2ull * shape.n, 1.0f);
   const rt::BufferRange bias_range = rt::whole(bias), affine_range = rt::whole(affine);
   const rt::BufferRange b_lo_range = rt::whole(b_lo), divisor_range = rt::whole(divisor);
-  const rt::BufferRange addend_range = rt::whole(addend);
+  const rt::BufferRange addend_range = rt::element_range(addend, map, 0, mn);
   rt::MatmulOp op = shape;
   if (row.affine) op.b_affine_relu = &affine_range;
   if (row.residual) op.addend = &addend_range;
@@ -153,7 +174,8 @@ double variant_gflops(rt::Context& ctx, const VariantRow& row, const rt::MatmulC
     op.column_divisor = &divisor_range;
   }
   rt::Graph g(ctx);
-  rt::record_matmul(g, op, rt::whole(a), rt::whole(b), rt::whole(c),
+  rt::record_matmul(g, op, rt::element_range(a, a_element, 0, ab),
+                    rt::element_range(b, b_element, 0, bn), rt::element_range(c, map, 0, mn),
                     row.bias ? &bias_range : nullptr, &config);
   return rt::matmul_flops(op) * 1e-9 / median_seconds(repeats, [&] { g.run(); });
 }
@@ -162,6 +184,7 @@ double variant_gflops(rt::Context& ctx, const VariantRow& row, const rt::MatmulC
 void time_variants(rt::Context& ctx, const rt::MatmulTuning& tuning, int repeats,
                    std::vector<VariantRow>& rows) {
   const rt::MatmulConfig fallback = rt::matmul_config_for(ctx.device());
+  std::erase_if(rows, [&](const VariantRow& r) { return r.half && !ctx.device().supports_half(); });
   for (VariantRow& row : rows) {
     const rt::MatmulConfig& tuned = tuning.config_for(row.op);
     row.default_gflops = variant_gflops(ctx, row, fallback, repeats);
@@ -201,10 +224,10 @@ void print_variants_text(const rt::MatmulTuning& tuning, double seconds, double 
       std::printf("  for %s: %s\n", rt::transpose_class_name(cls),
                   tuning.per_class[cls]->describe().c_str());
   std::printf("device FMA ceiling measured again before these rows: %.2f GFLOP/s\n", ceiling);
-  std::printf("\n%-32s %18s %18s\n", "variant (M x K x N)", "default", "tuned");
+  std::printf("\n%-38s %18s %18s\n", "variant (M x K x N)", "default", "tuned");
   for (const VariantRow& r : rows) {
     const std::string shape = oanet::detail::concat(r.op.m, "x", r.op.k, "x", r.op.n);
-    std::printf("%-32s %7.2f GF/s %5.1f%% %7.2f GF/s %5.1f%%   %s\n", r.name, r.default_gflops,
+    std::printf("%-38s %7.2f GF/s %5.1f%% %7.2f GF/s %5.1f%%   %s\n", r.name, r.default_gflops,
                 100.0 * r.default_gflops / ceiling, r.tuned_gflops,
                 100.0 * r.tuned_gflops / ceiling, shape.c_str());
   }

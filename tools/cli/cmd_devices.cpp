@@ -21,6 +21,11 @@ std::string tuned_matmul(const rt::DeviceInfo& d) {
   return t ? t->overall.describe() : "not tuned yet (the first run tunes; oanet tune re-measures)";
 }
 
+// Whether |d| runs --precision half, or what it lacks.
+std::string half_support(const rt::DeviceInfo& d) {
+  return d.supports_half() ? "yes (--precision half)" : "no (lacks " + d.half_missing() + ")";
+}
+
 void print_text(const std::vector<rt::DeviceInfo>& devices, std::size_t selected, bool validation) {
   for (const rt::DeviceInfo& d : devices) {
     std::printf("%s%u: %s\n", d.index == selected ? "* " : "  ", d.index, d.name.c_str());
@@ -39,6 +44,7 @@ void print_text(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
       std::printf("     texel buffers       RGBA32F, %u quads max\n", d.max_texel_buffer_elements);
     else
       std::printf("     texel buffers       none (RGBA32F cannot be read as a texel buffer)\n");
+    std::printf("     float16 maps        %s\n", half_support(d).c_str());
     std::printf("     push descriptors    %s\n", d.push_descriptors ? "yes" : "no");
     std::printf("     timestamps          %s\n", d.timestamp_period_ns > 0 ? "yes" : "no");
     for (std::size_t h = 0; h < d.heaps.size(); ++h)
@@ -66,24 +72,26 @@ void print_json(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
               json_string(rt::matmul_tuning_cache_path()).c_str());
   for (std::size_t i = 0; i < devices.size(); ++i) {
     const rt::DeviceInfo& d = devices[i];
-    std::printf("%s\n  {\"index\": %u, \"name\": %s, \"type\": %s, \"driver\": %s, "
-                "\"driver_info\": %s, \"api_version\": %s, \"subgroup_size\": %u, "
-                "\"max_shared_memory_bytes\": %u, \"max_workgroup_size\": [%u, %u, %u], "
-                "\"max_workgroup_invocations\": %u, \"max_workgroup_count\": [%u, %u, %u], "
-                "\"max_push_constants_bytes\": %u, \"max_storage_buffer_range\": %u, "
-                "\"max_texel_buffer_quads\": %u, \"push_descriptors\": %s, \"timestamps\": %s, "
-                "\"matmul_tuned\": %s, "
-                "\"heaps\": [",
-                i ? "," : "", d.index, json_string(d.name).c_str(),
-                json_string(rt::device_type_name(d.type)).c_str(),
-                json_string(d.driver_name).c_str(), json_string(d.driver_info).c_str(),
-                json_string(rt::api_version_string(d.api_version)).c_str(), d.subgroup_size,
-                d.max_shared_memory_bytes, d.max_workgroup_size[0], d.max_workgroup_size[1],
-                d.max_workgroup_size[2], d.max_workgroup_invocations, d.max_workgroup_count[0],
-                d.max_workgroup_count[1], d.max_workgroup_count[2], d.max_push_constants_bytes,
-                d.max_storage_buffer_range, d.max_texel_buffer_elements,
-                d.push_descriptors ? "true" : "false",
-                d.timestamp_period_ns > 0 ? "true" : "false", json_tuned_matmul(d).c_str());
+    std::printf(
+        "%s\n  {\"index\": %u, \"name\": %s, \"type\": %s, \"driver\": %s, "
+        "\"driver_info\": %s, \"api_version\": %s, \"subgroup_size\": %u, "
+        "\"max_shared_memory_bytes\": %u, \"max_workgroup_size\": [%u, %u, %u], "
+        "\"max_workgroup_invocations\": %u, \"max_workgroup_count\": [%u, %u, %u], "
+        "\"max_push_constants_bytes\": %u, \"max_storage_buffer_range\": %u, "
+        "\"max_texel_buffer_quads\": %u, \"precision_half\": %s, "
+        "\"push_descriptors\": %s, \"timestamps\": %s, "
+        "\"matmul_tuned\": %s, "
+        "\"heaps\": [",
+        i ? "," : "", d.index, json_string(d.name).c_str(),
+        json_string(rt::device_type_name(d.type)).c_str(), json_string(d.driver_name).c_str(),
+        json_string(d.driver_info).c_str(),
+        json_string(rt::api_version_string(d.api_version)).c_str(), d.subgroup_size,
+        d.max_shared_memory_bytes, d.max_workgroup_size[0], d.max_workgroup_size[1],
+        d.max_workgroup_size[2], d.max_workgroup_invocations, d.max_workgroup_count[0],
+        d.max_workgroup_count[1], d.max_workgroup_count[2], d.max_push_constants_bytes,
+        d.max_storage_buffer_range, d.max_texel_buffer_elements,
+        d.supports_half() ? "true" : "false", d.push_descriptors ? "true" : "false",
+        d.timestamp_period_ns > 0 ? "true" : "false", json_tuned_matmul(d).c_str());
     for (std::size_t h = 0; h < d.heaps.size(); ++h)
       std::printf("%s{\"size_bytes\": %llu, \"device_local\": %s}", h ? ", " : "",
                   static_cast<unsigned long long>(d.heaps[h].size_bytes),

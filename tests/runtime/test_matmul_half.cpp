@@ -1,0 +1,298 @@
+// The matmul with float16 maps (--precision half): float16 operands read through RGBA16F texel
+// views and a float16 C written by the matmul*_half modules, on every tile family (the storage
+// configurations included: a float16 map forces the texel twin), shapes no tile divides, batches,
+// offsets and strides, against a double product of the same (float16) inputs.
+//
+// Tolerance, per element: |out − ref| ≤ 2⁻¹⁰·|ref| + 1e-5·max|ref|. The first term is the one
+// rounding of C to float16 (2⁻¹¹ relative when rounded to nearest; 2⁻¹⁰ allows a device that
+// rounds toward zero, which Vulkan permits), the second the float32 accumulation as in
+// test_matmul.cpp. Reading float16 bits as float32, a wrong element offset or a lost conversion
+// errs by orders of magnitude more.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "host/core/error.h"
+#include "host/core/float16.h"
+#include "runtime/graph.h"
+#include "runtime/matmul.h"
+#include "tests/support/compare.h"
+#include "tests/support/vulkan_test_context.h"
+
+namespace oanet::test {
+namespace {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using rt::Element;
+using rt::matmul_op;
+
+// A device array of float32 or float16 elements with the host's copy of its values (already
+// rounded to float16 where it is float16).
+struct Array {
+  rt::Buffer buffer;
+  Element element = Element::kFloat32;
+  std::vector<double> values;
+
+  rt::BufferRange range() const { return rt::element_range(buffer, element, 0, values.size()); }
+  std::vector<double> download(rt::Context& ctx) const {
+    std::vector<double> out(values.size());
+    if (element == Element::kFloat32) {
+      const auto v = ctx.download<float>(buffer);
+      std::copy_n(v.begin(), out.size(), out.begin());
+    } else {
+      std::vector<std::uint16_t> v(values.size());
+      ctx.download(buffer, v.data(), v.size() * 2);
+      for (std::size_t i = 0; i < v.size(); ++i) out[i] = float16_to_float(v[i]);
+    }
+    return out;
+  }
+};
+
+Array make_array(rt::Context& ctx, std::size_t n, Element element, std::uint32_t seed) {
+  Array a;
+  a.element = element;
+  const auto v = random_vector<float>(n, seed);
+  a.buffer = ctx.allocate((n * rt::element_bytes(element) + 15) / 16 * 16);
+  if (element == Element::kFloat32) {
+    ctx.upload(a.buffer, v);
+    a.values.assign(v.begin(), v.end());
+  } else {
+    std::vector<std::uint16_t> bits(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      bits[i] = float_to_float16(v[i]);
+      a.values.push_back(float16_to_float(bits[i]));
+    }
+    ctx.upload(a.buffer, bits.data(), n * 2);
+  }
+  return a;
+}
+
+RowMatrix stored(const std::vector<double>& v, std::size_t base, std::size_t rows, std::size_t cols,
+                 std::size_t ld) {
+  RowMatrix m(rows, cols);
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t c = 0; c < cols; ++c) m(r, c) = v[base + r * ld + c];
+  return m;
+}
+
+struct HalfCase {
+  rt::MatmulOp op;
+  Element a = Element::kFloat32, b = Element::kFloat16, c = Element::kFloat16;
+  bool bias = true, affine = false, addend = false;
+  bool divided = false;  // the pooling product: B + B_lo, column n divided by a float pair
+};
+
+void check_half_case(rt::Context& ctx, const HalfCase& hc, const rt::MatmulConfig* config,
+                     std::uint32_t seed) {
+  const rt::MatmulOp& op = hc.op;
+  const std::size_t a_rows = op.transpose_a ? op.k : op.m, a_cols = op.transpose_a ? op.m : op.k;
+  const std::size_t b_rows = op.transpose_b ? op.n : op.k, b_cols = op.transpose_b ? op.k : op.n;
+  const std::size_t lda = op.lda ? op.lda : a_cols, ldb = op.ldb ? op.ldb : b_cols;
+  const std::size_t ldc = op.ldc ? op.ldc : op.n;
+  const std::size_t stride_c = op.batch_stride_c ? op.batch_stride_c : op.m * ldc;
+  const std::size_t c_size = op.offset_c + (op.batch - 1) * stride_c + op.m * ldc;
+  const Array a =
+      make_array(ctx, op.offset_a + (op.batch - 1) * op.batch_stride_a + a_rows * lda, hc.a, seed);
+  const Array b = make_array(ctx, op.offset_b + (op.batch - 1) * op.batch_stride_b + b_rows * ldb,
+                             hc.b, seed + 1);
+  const Array c = make_array(ctx, c_size, hc.c, seed + 2);
+  const Array bias = make_array(ctx, op.m, Element::kFloat32, seed + 3);
+  const std::size_t affine_rows = std::size_t(op.batch) * (op.transpose_b ? op.n : op.k);
+  const Array affine = make_array(ctx, 2 * affine_rows, Element::kFloat32, seed + 4);
+  const Array addend = make_array(ctx, c_size, hc.c, seed + 5);
+  Array b_lo = make_array(ctx, b.values.size(), Element::kFloat32, seed + 6);
+  Array divisor = make_array(ctx, 2 * std::size_t(op.batch) * op.n, Element::kFloat32, seed + 7);
+  for (std::size_t i = 0; i < divisor.values.size(); ++i)  // hi in [1.5, 2.5), lo ~1e-8 of it
+    divisor.values[i] = i % 2 ? 1e-8 * divisor.values[i] : 2.0 + 0.5 * divisor.values[i];
+  for (double& v : b_lo.values) v *= 1e-8;
+  const std::vector<float> lo(b_lo.values.begin(), b_lo.values.end()),
+      d(divisor.values.begin(), divisor.values.end());
+  ctx.upload(b_lo.buffer, lo);
+  ctx.upload(divisor.buffer, d);
+  const rt::BufferRange bias_range = bias.range(), affine_range = affine.range(),
+                        addend_range = addend.range(), b_lo_range = b_lo.range(),
+                        divisor_range = divisor.range();
+  rt::MatmulOp recorded = op;
+  if (hc.affine) recorded.b_affine_relu = &affine_range;
+  if (hc.addend) recorded.addend = &addend_range;
+  if (hc.divided) {
+    recorded.b_lo = &b_lo_range;
+    recorded.column_divisor = &divisor_range;
+  }
+  rt::Graph g(ctx);
+  rt::record_matmul(g, recorded, a.range(), b.range(), c.range(), hc.bias ? &bias_range : nullptr,
+                    config);
+  g.run();
+  const std::vector<double> out = c.download(ctx);
+
+  std::vector<double> expected = c.values;  // untouched padding stays as it was
+  for (std::uint32_t e = 0; e < op.batch; ++e) {
+    RowMatrix A = stored(a.values, op.offset_a + e * op.batch_stride_a, a_rows, a_cols, lda);
+    RowMatrix B = stored(b.values, op.offset_b + e * op.batch_stride_b, b_rows, b_cols, ldb);
+    if (hc.divided)
+      B += stored(b_lo.values, op.offset_b + e * op.batch_stride_b, b_rows, b_cols, ldb);
+    if (op.transpose_a) A.transposeInPlace();
+    if (op.transpose_b) B.transposeInPlace();
+    if (hc.affine)
+      for (std::size_t k = 0; k < op.k; ++k)
+        for (std::size_t n = 0; n < op.n; ++n) {
+          const std::size_t r = op.transpose_b ? e * op.n + n : e * op.k + k;
+          B(k, n) = std::max(affine.values[r] * B(k, n) + affine.values[affine_rows + r], 0.0);
+        }
+    const RowMatrix C = A * B;
+    const std::size_t base = op.offset_c + e * stride_c;
+    for (std::size_t m = 0; m < op.m; ++m)
+      for (std::size_t n = 0; n < op.n; ++n) {
+        const std::size_t at = base + m * ldc + n;
+        double v = C(m, n) + op.beta * c.values[at];
+        if (hc.bias) v += bias.values[m];
+        if (hc.addend) v += addend.values[at];
+        const std::size_t column = 2 * (std::size_t(e) * op.n + n);
+        if (hc.divided) v /= divisor.values[column] + divisor.values[column + 1];
+        expected[at] = v;
+      }
+  }
+  double scale = 0;
+  for (const double v : expected) scale = std::max(scale, std::fabs(v));
+  const double rounding = hc.c == Element::kFloat16 ? 0x1p-10 : 0.0;
+  std::size_t bad = 0;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (!(std::fabs(out[i] - expected[i]) <= rounding * std::fabs(expected[i]) + 1e-5 * scale))
+      ++bad;
+  EXPECT_EQ(bad, 0u) << "M=" << op.m << " N=" << op.n << " K=" << op.k << " batch=" << op.batch
+                     << " transB=" << op.transpose_b << " A " << rt::element_name(hc.a) << " B "
+                     << rt::element_name(hc.b) << " C " << rt::element_name(hc.c)
+                     << (config ? " config " + config->describe() : std::string());
+}
+
+const rt::MatmulConfig kRegisterBlocked{16, 8, 4, 4, 0};
+const rt::MatmulConfig kSharedTiled{16, 16, 4, 4, 16};
+const rt::MatmulConfig kOddTiles{8, 4, 3, 5, 7};
+const rt::MatmulConfig kRegistersWideTexels{8, 1, 16, 8, 0, true};
+const rt::MatmulConfig kRegistersUnsharedTexels{6, 2, 4, 4, 0, true};
+const rt::MatmulConfig* const kFamilies[] = {
+    nullptr,    &kRegisterBlocked,     &kSharedTiled,
+    &kOddTiles, &kRegistersWideTexels, &kRegistersUnsharedTexels};
+
+class MatmulHalfTest : public VulkanTest {
+ protected:
+  void SetUp() override {
+    VulkanTest::SetUp();
+    if (!ctx().device().supports_half())
+      GTEST_SKIP() << ctx().device().name << " lacks " << ctx().device().half_missing();
+  }
+};
+
+// A batched conv forward no tile divides: 3 samples, 13 → 24 channels over 101 points.
+rt::MatmulOp batched_conv_op() {
+  rt::MatmulOp op = matmul_op(24, 13, 101);
+  op.batch = 3;
+  op.batch_stride_b = 13 * 101;
+  return op;
+}
+
+// The half mode's forward convs: W float32, X and Y float16 (conv1 reads a float32 input), with
+// the norm chain fused into the load, a residual addend, or beta = 1 (the shortcut's sum).
+TEST_F(MatmulHalfTest, ConvForwardWritesFloat16) {
+  std::uint32_t seed = 10;
+  for (const rt::MatmulConfig* config : kFamilies) {
+    check_half_case(ctx(), {batched_conv_op()}, config, seed++);
+    check_half_case(ctx(), {batched_conv_op(), Element::kFloat32, Element::kFloat32}, config,
+                    seed++);
+    check_half_case(
+        ctx(),
+        {batched_conv_op(), Element::kFloat32, Element::kFloat16, Element::kFloat16, true, true},
+        config, seed++);
+    check_half_case(ctx(),
+                    {batched_conv_op(), Element::kFloat32, Element::kFloat16, Element::kFloat16,
+                     true, true, true},
+                    config, seed++);
+    rt::MatmulOp accumulate = batched_conv_op();
+    accumulate.beta = 1.0f;
+    check_half_case(ctx(), {accumulate}, config, seed++);
+  }
+  check_half_case(ctx(),
+                  {matmul_op(128, 128, 2000), Element::kFloat32, Element::kFloat16,
+                   Element::kFloat16, true, true, true},
+                  nullptr, seed++);
+}
+
+// The backward products of half mode read float16 maps into float32 results: dW = dY·Xᵀ (X
+// float16, transposed, with and without the norm chain) and dS = d_outᵀ·X.
+TEST_F(MatmulHalfTest, BackwardProductsReadFloat16) {
+  std::uint32_t seed = 60;
+  for (const rt::MatmulConfig* config : kFamilies) {
+    rt::MatmulOp d_w = matmul_op(24, 101, 13, false, true);
+    d_w.batch = 3;
+    d_w.batch_stride_a = 24 * 101;
+    d_w.batch_stride_b = 13 * 101;
+    check_half_case(ctx(), {d_w, Element::kFloat32, Element::kFloat16, Element::kFloat32, false},
+                    config, seed++);
+    check_half_case(ctx(),
+                    {d_w, Element::kFloat32, Element::kFloat16, Element::kFloat32, false, true},
+                    config, seed++);
+    rt::MatmulOp d_s = matmul_op(17, 24, 101, true, false);
+    check_half_case(ctx(), {d_s, Element::kFloat32, Element::kFloat16, Element::kFloat32, false},
+                    config, seed++);
+  }
+}
+
+// C at an element offset inside a wider map (DiffUnpool writes the second half of the
+// concatenation), with a leading dimension and batch stride of its own, and float16 A.
+TEST_F(MatmulHalfTest, OffsetsStridesAndFloat16A) {
+  rt::MatmulOp op = matmul_op(9, 11, 13);
+  op.ldc = 16;
+  op.offset_c = 7;
+  op.offset_a = 3;
+  op.batch = 2;
+  op.batch_stride_a = 9 * 11 + 1;
+  op.batch_stride_b = 11 * 13;
+  op.batch_stride_c = 9 * 16 + 3;
+  std::uint32_t seed = 90;
+  for (const rt::MatmulConfig* config : kFamilies)
+    check_half_case(ctx(), {op, Element::kFloat16, Element::kFloat16, Element::kFloat16}, config,
+                    seed++);
+}
+
+// The pooling products of half mode: DiffPool's out = X·Eᵀ / normalizer (X float16, transposed
+// E) and DiffUnpool's out = X_down·E / normalizer into the concatenation at an offset, float16
+// results from chunked sums.
+TEST_F(MatmulHalfTest, PoolingProductsReadAndWriteFloat16) {
+  std::uint32_t seed = 120;
+  for (const rt::MatmulConfig* config : kFamilies) {
+    rt::MatmulOp pool = matmul_op(24, 101, 13, false, true);
+    pool.batch = 3;
+    pool.batch_stride_a = 24 * 101;
+    pool.batch_stride_b = 13 * 101;
+    check_half_case(
+        ctx(),
+        {pool, Element::kFloat16, Element::kFloat32, Element::kFloat16, false, false, false, true},
+        config, seed++);
+    rt::MatmulOp unpool = matmul_op(24, 13, 101);
+    unpool.batch = 2;
+    unpool.batch_stride_a = 24 * 13;
+    unpool.batch_stride_b = 13 * 101;
+    unpool.batch_stride_c = 48 * 101;
+    unpool.offset_c = 24 * 101;
+    check_half_case(ctx(),
+                    {unpool, Element::kFloat16, Element::kFloat32, Element::kFloat16, false, false,
+                     false, true},
+                    config, seed++);
+  }
+}
+
+// A float16 C is written by the fast forward variants only.
+TEST_F(MatmulHalfTest, CompensatedFloat16OutputIsAnError) {
+  const Array a = make_array(ctx(), 16, Element::kFloat32, 1);
+  const Array c = make_array(ctx(), 16, Element::kFloat16, 2);
+  rt::MatmulOp op = matmul_op(4, 4, 4);
+  op.compensated = true;
+  rt::Graph g(ctx());
+  EXPECT_THROW(rt::record_matmul(g, op, a.range(), a.range(), c.range()), oanet::Error);
+}
+
+}  // namespace
+}  // namespace oanet::test
