@@ -5,18 +5,20 @@
 namespace oanet::layers {
 
 void FeatureBuffer::reshape(std::uint32_t new_batch, std::uint32_t new_length) {
-  const std::uint64_t floats = std::uint64_t(new_batch) * channels * new_length;
-  OANET_CHECK(floats * sizeof(float) <= buffer.size_bytes(), "feature map: a ", new_batch, "×",
-              channels, "×", new_length, " map does not fit its buffer of ", buffer.size_bytes(),
-              " bytes; build the network for the larger shape");
+  const std::uint64_t count = std::uint64_t(new_batch) * channels * new_length;
+  OANET_CHECK(count * rt::element_bytes(element) <= buffer.size_bytes(), "feature map: a ",
+              new_batch, "×", channels, "×", new_length, " map does not fit its buffer of ",
+              buffer.size_bytes(), " bytes; build the network for the larger shape");
   batch = new_batch;
   length = new_length;
 }
 
 FeatureBuffer allocate_feature(rt::Context& context, std::uint32_t batch, std::uint32_t channels,
-                               std::uint32_t length) {
+                               std::uint32_t length, rt::Element element) {
   FeatureBuffer f;
-  f.buffer = allocate_floats(context, std::uint64_t(batch) * channels * length);
+  f.buffer =
+      context.allocate(std::uint64_t(batch) * channels * length * rt::element_bytes(element));
+  f.element = element;
   f.batch = batch;
   f.channels = channels;
   f.length = length;

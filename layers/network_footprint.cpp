@@ -12,8 +12,8 @@ namespace {
 class Tally {
  public:
   explicit Tally(NetworkFootprint* f) : f_(f) {}
-  void add(std::uint64_t floats, const char* what) {
-    const std::uint64_t bytes = floats * sizeof(float);
+  void add(std::uint64_t count, const char* what, rt::Element element = rt::Element::kFloat32) {
+    const std::uint64_t bytes = count * rt::element_bytes(element);
     f_->device_bytes += bytes;
     if (bytes > f_->largest_buffer_bytes) {
       f_->largest_buffer_bytes = bytes;
@@ -31,27 +31,29 @@ class Tally {
   NetworkFootprint* f_;
 };
 
-void block(Tally& t, const ModelConfig& config, std::uint64_t b, std::uint64_t n) {
+// |maps|: the element of the stored maps (map_element of the precision).
+void block(Tally& t, const ModelConfig& config, std::uint64_t b, std::uint64_t n,
+           rt::Element maps) {
   const std::uint64_t c = config.net_channels, k = config.clusters;
-  t.add(b * c * n, "a B·C·N feature map");  // conv1 output
+  t.add(b * c * n, "a B·C·N feature map", maps);  // conv1 output
   for (int i = 0; i < config.blocks_per_part(); ++i) {
     for (int pointcn = 0; pointcn < 2; ++pointcn) {  // l1_1, l1_2: two chains, hidden, output
       t.norm_stats(b, c, true);
       t.norm_stats(b, c, true);
-      t.add(b * c * n, "a B·C·N feature map");
-      t.add(b * c * n, "a B·C·N feature map");
+      t.add(b * c * n, "a B·C·N feature map", maps);
+      t.add(b * c * n, "a B·C·N feature map", maps);
     }
     t.norm_stats(b, c, true);  // OAFilter units 1..3, then h, t, v and the output
     t.norm_stats(b, k, false);
     t.norm_stats(b, c, true);
-    for (int m = 0; m < 4; ++m) t.add(b * c * k, "a B·C·K cluster map");
+    for (int m = 0; m < 4; ++m) t.add(b * c * k, "a B·C·K cluster map", maps);
   }
   for (int pool = 0; pool < 2; ++pool) {  // down1, up1: embedding chain and assignment B·K·N
     t.norm_stats(b, c, true);
     t.add(b * k * n, "the pooling assignments (B·K·N floats)");
   }
-  t.add(b * c * k, "a B·C·K cluster map");  // down1 output
-  t.add(b * 2 * c * n, "the concatenation (B·2C·N floats)");
+  t.add(b * c * k, "a B·C·K cluster map", maps);  // down1 output
+  t.add(b * 2 * c * n, "the concatenation (B·2C·N elements)", maps);
   t.add(b * n, "the logits");
 }
 
@@ -81,7 +83,7 @@ NetworkFootprint network_footprint(const ModelConfig& config, std::uint32_t batc
   t.add(b * n, "the labels");
   t.add(std::max<std::uint64_t>(b * n * config.side_channels, 1), "the side channels");
   for (int s = 0; s < config.stages(); ++s) {
-    block(t, config, b, n);
+    block(t, config, b, n, map_element(precision));
     t.add(b * config.stage_input_channels(s) * n, "a stage input");
     for (int i = 0; i < 4; ++i) t.add(b * n, "per-point weights");  // weights, residual, d_logits, host logits
     t.add(b * kGramValues, "Gram matrices");

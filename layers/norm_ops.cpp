@@ -206,7 +206,8 @@ void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, cons
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const std::uint32_t has_in = chain.instance_norm() ? 1 : 0;
   const bool texels = rec.texels_for({x.range, dy.range});
-  const bool input_texels = texels && (!residual || rec.texels_for({residual->range}));
+  const bool input_texels =
+      residual ? rec.texels_for({x.range, dy.range, residual->range}) : texels;
   const bool input_quads = x.rows_in_quads() && dy.rows_in_quads() && dx.rows_in_quads() &&
                            (!residual || residual->rows_in_quads());
   rec.graph().dispatch(

@@ -5,16 +5,16 @@
 namespace oanet::layers {
 
 OaFilterLayer::OaFilterLayer(rt::Context& context, const ModelArenas& arenas,
-                             const std::string& name, std::uint32_t batch)
+                             const std::string& name, std::uint32_t batch, rt::Element maps)
     : unit1_(context, arenas, name + ".conv1.1", name + ".conv1.3", Norms::kInstanceAndBatch,
              batch),
       unit2_(context, arenas, name + ".conv2.0", name + ".conv2.2", Norms::kBatch, batch),
       unit3_(context, arenas, name + ".conv3.2", name + ".conv3.4", Norms::kInstanceAndBatch,
              batch) {
   const std::uint32_t c = unit1_.c_in(), k = unit2_.c_in();
-  h_ = allocate_feature(context, batch, c, k);
-  t_ = allocate_feature(context, batch, k, c);
-  v_ = allocate_feature(context, batch, c, k);
+  h_ = allocate_feature(context, batch, c, k, maps);
+  t_ = allocate_feature(context, batch, k, c, maps);
+  v_ = allocate_feature(context, batch, c, k, maps);
 }
 
 void OaFilterLayer::set_batch(std::uint32_t batch) {

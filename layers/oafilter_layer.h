@@ -12,7 +12,7 @@ namespace oanet::layers {
 class OaFilterLayer {
  public:
   OaFilterLayer(rt::Context& context, const ModelArenas& arenas, const std::string& name,
-                std::uint32_t batch);
+                std::uint32_t batch, rt::Element maps);
 
   // Record at batch |batch| from now on (at most the batch it was built for).
   void set_batch(std::uint32_t batch);

@@ -16,7 +16,7 @@ BlockGradients::BlockGradients(rt::Context& context, const ModelConfig& config, 
 }
 
 OanBlockLayer::OanBlockLayer(rt::Context& context, const ModelArenas& arenas, int stage,
-                             std::uint32_t batch, std::uint32_t points)
+                             std::uint32_t batch, std::uint32_t points, rt::Element maps)
     : name_("stage" + std::to_string(stage)),
       batch_(batch),
       points_(points),
@@ -26,22 +26,22 @@ OanBlockLayer::OanBlockLayer(rt::Context& context, const ModelArenas& arenas, in
   const int half = arenas.config().blocks_per_part();
   conv1_ = arenas.conv(p + "conv1");
   output_ = arenas.conv(p + "output");
-  conv1_out_ = allocate_feature(context, batch, channels_, points);
+  conv1_out_ = allocate_feature(context, batch, channels_, points, maps);
   for (int i = 0; i < half; ++i) {
     l1_1_.push_back(std::make_unique<PointCnLayer>(context, arenas, p + "l1_1." + std::to_string(i),
-                                                   batch, points));
-    l1_1_out_.push_back(allocate_feature(context, batch, channels_, points));
-    l2_.push_back(
-        std::make_unique<OaFilterLayer>(context, arenas, p + "l2." + std::to_string(i), batch));
-    l2_out_.push_back(allocate_feature(context, batch, channels_, clusters_));
+                                                   batch, points, maps));
+    l1_1_out_.push_back(allocate_feature(context, batch, channels_, points, maps));
+    l2_.push_back(std::make_unique<OaFilterLayer>(context, arenas, p + "l2." + std::to_string(i),
+                                                  batch, maps));
+    l2_out_.push_back(allocate_feature(context, batch, channels_, clusters_, maps));
     l1_2_.push_back(std::make_unique<PointCnLayer>(context, arenas, p + "l1_2." + std::to_string(i),
-                                                   batch, points));
-    l1_2_out_.push_back(allocate_feature(context, batch, channels_, points));
+                                                   batch, points, maps));
+    l1_2_out_.push_back(allocate_feature(context, batch, channels_, points, maps));
   }
   down1_ = std::make_unique<DiffPoolLayer>(context, arenas, p + "down1", batch, points);
-  down_out_ = allocate_feature(context, batch, channels_, clusters_);
+  down_out_ = allocate_feature(context, batch, channels_, clusters_, maps);
   up1_ = std::make_unique<DiffUnpoolLayer>(context, arenas, p + "up1", batch, points);
-  concat_ = allocate_feature(context, batch, 2 * channels_, points);
+  concat_ = allocate_feature(context, batch, 2 * channels_, points, maps);
   logits_ = allocate_feature(context, batch, 1, points);
 }
 

@@ -27,8 +27,9 @@ struct BlockGradients {
 
 class OanBlockLayer {
  public:
+  // |maps|: the element of its stored maps (map_element of the precision).
   OanBlockLayer(rt::Context& context, const ModelArenas& arenas, int stage, std::uint32_t batch,
-                std::uint32_t points);
+                std::uint32_t points, rt::Element maps);
 
   // Record at (batch, points) from now on, at most the capacity it was built for: every map it
   // keeps becomes the packed map of that shape at the start of its buffer.

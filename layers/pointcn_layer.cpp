@@ -3,14 +3,14 @@
 namespace oanet::layers {
 
 PointCnLayer::PointCnLayer(rt::Context& context, const ModelArenas& arenas, const std::string& name,
-                           std::uint32_t batch, std::uint32_t length)
+                           std::uint32_t batch, std::uint32_t length, rt::Element maps)
     : first_(context, arenas, name + ".conv.1", name + ".conv.3", Norms::kInstanceAndBatch, batch),
       second_(context, arenas, name + ".conv.5", name + ".conv.7", Norms::kInstanceAndBatch,
               batch) {
   if (arenas.tables().parameters.find(name + ".shot_cut.weight")) {
     shortcut_ = arenas.conv(name + ".shot_cut");
   }
-  hidden_ = allocate_feature(context, batch, first_.c_out(), length);
+  hidden_ = allocate_feature(context, batch, first_.c_out(), length, maps);
 }
 
 void PointCnLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,

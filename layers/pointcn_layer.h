@@ -11,7 +11,7 @@ namespace oanet::layers {
 class PointCnLayer {
  public:
   PointCnLayer(rt::Context& context, const ModelArenas& arenas, const std::string& name,
-               std::uint32_t batch, std::uint32_t length);
+               std::uint32_t batch, std::uint32_t length, rt::Element maps);
 
   std::uint32_t c_in() const { return first_.c_in(); }
   std::uint32_t c_out() const { return second_.c_out(); }

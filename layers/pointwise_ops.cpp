@@ -8,19 +8,33 @@ namespace oanet::layers {
 
 using rt::ShaderId;
 
+namespace {
+
+// Whether both maps of a copy are float16 (its *_half kernel) or both float32; a copy never
+// converts.
+bool same_element(const FeatureMap& from, const FeatureMap& to, const char* what) {
+  OANET_CHECK(from.half() == to.half(), what, ": a ", rt::element_name(from.range.element),
+              " map into a ", rt::element_name(to.range.element), " one");
+  return from.half();
+}
+
+}  // namespace
+
 void record_transpose(const Recorder& rec, const FeatureMap& x, const FeatureMap& y, Store store) {
   OANET_CHECK(y.channels == x.length && y.length == x.channels && y.batch == x.batch,
               "transpose: output ", y.channels, "×", y.length, " for an input ", x.channels, "×",
               x.length);
   const bool add = store == Store::kAdd;
+  const bool half = same_element(x, y, "transpose");
   if (rec.tuning().transpose_blocks && x.channels % 4 == 0 && x.rows_in_quads() &&
       y.rows_in_quads()) {
     struct Push {
       std::uint32_t rows, cols, batch;
     };
     const std::uint32_t wg = rec.tuning().elementwise_wg;
-    const ShaderId shader = rec.texels_for({x.range}) ? ShaderId::transpose_blocks_forward_texel
-                                                      : ShaderId::transpose_blocks_forward;
+    const ShaderId shader = half                        ? ShaderId::transpose_blocks_forward_half
+                            : rec.texels_for({x.range}) ? ShaderId::transpose_blocks_forward_texel
+                                                        : ShaderId::transpose_blocks_forward;
     rec.graph().dispatch({shader, {wg, 1, 1}, {add ? 1u : 0u}},
                          {rt::reads(x.range), add ? rt::read_writes(y.range) : rt::writes(y.range)},
                          Push{x.channels, x.length, x.batch},
@@ -32,7 +46,9 @@ void record_transpose(const Recorder& rec, const FeatureMap& x, const FeatureMap
     std::uint32_t rows, cols;
   };
   const std::uint32_t tile = rec.tuning().transpose_tile;
-  rec.graph().dispatch({ShaderId::transpose_forward, {tile, tile, 1}, {add ? 1u : 0u}},
+  rec.graph().dispatch({half ? ShaderId::transpose_forward_half : ShaderId::transpose_forward,
+                        {tile, tile, 1},
+                        {add ? 1u : 0u}},
                        {rt::reads(x.range), add ? rt::read_writes(y.range) : rt::writes(y.range)},
                        Push{x.channels, x.length},
                        {rt::groups_for(x.length, tile), rt::groups_for(x.channels, tile), x.batch},
@@ -54,8 +70,11 @@ void record_channel_copy(const Recorder& rec, const FeatureMap& src, std::uint32
   const bool quads = src.rows_in_quads() && dst.rows_in_quads();
   const std::uint64_t n = std::uint64_t(src.batch) * channels * src.length / (quads ? 4 : 1);
   const bool add = store == Store::kAdd;
+  const bool half = same_element(src, dst, "channel copy");
   rec.graph().dispatch(
-      {ShaderId::concat_forward, {wg, 1, 1}, {add ? 1u : 0u, quads ? 1u : 0u}},
+      {half ? ShaderId::concat_forward_half : ShaderId::concat_forward,
+       {wg, 1, 1},
+       {add ? 1u : 0u, quads ? 1u : 0u}},
       {rt::reads(src.range), add ? rt::read_writes(dst.range) : rt::writes(dst.range)},
       Push{src.batch, channels, src.length, src.channels, src_offset, dst.channels, dst_offset},
       Recorder::fold_groups(n, wg), add ? "channel_add" : "channel_copy");

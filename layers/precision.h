@@ -7,6 +7,12 @@
 //          The pooling softmaxes and the products' pair operand and single division stay as in
 //          exact mode: rounding the assignment S to float before its product over the points
 //          tripled the default parity fixture's later-stage errors (docs/numerics.md).
+//   half:  the fast mode with the stored maps (every convolution's and pooling product's output,
+//          the transposes and the concatenation: what docs/architecture.md calls the network's
+//          maps) in float16, rounded once as they are stored and read back as float through
+//          RGBA16F texel views; weights, statistics, logits, softmaxes, gradients and every sum
+//          stay float32. Half the bytes of the maps, for GPUs where moving them costs more than the
+//          arithmetic; optional, on devices with 16-bit storage and RGBA16F texel buffers.
 //   exact: the forward rounds where the CPU reference's float path rounds (compensated convolution
 //          and pooling sums, statistics and exponentials as float pairs): for parity checks.
 // The backward kernels, the pooling softmaxes, the eight-point kernels and the losses are the same
@@ -16,12 +22,29 @@
 #include <string>
 #include <string_view>
 
+#include "host/core/error.h"
+#include "runtime/buffer.h"
+#include "runtime/device_info.h"
+
 namespace oanet::layers {
 
-enum class Precision { kFast, kExact };
+enum class Precision { kFast, kExact, kHalf };
 
-std::string precision_name(Precision precision);  // "fast", "exact"
-// "fast" or "exact"; nullopt for anything else (the CLI adds its aliases and errors).
+std::string precision_name(Precision precision);  // "fast", "exact", "half"
+// "fast", "exact" or "half"; nullopt for anything else (the CLI adds its aliases and errors).
 std::optional<Precision> parse_precision(std::string_view name);
+// The element of the network's stored maps in |precision|: float16 in half mode, else float32.
+rt::Element map_element(Precision precision);
+// Why |device| cannot run |precision|, naming both ("" when it can): half mode needs float16
+// storage buffers and RGBA16F uniform texel buffers.
+std::string precision_unsupported(Precision precision, const rt::DeviceInfo& device);
+
+// A mode the device cannot run (the CLI's exit 2: a combination the user asked for).
+class PrecisionUnsupported : public Error {
+ public:
+  using Error::Error;
+};
+// Throws PrecisionUnsupported with precision_unsupported's reason.
+void check_precision_runs(Precision precision, const rt::DeviceInfo& device);
 
 }  // namespace oanet::layers

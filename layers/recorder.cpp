@@ -48,9 +48,12 @@ void Recorder::matmul(const rt::MatmulOp& op, rt::BufferRange a, rt::BufferRange
 
 bool Recorder::texels_for(std::initializer_list<rt::BufferRange> maps) const {
   const rt::DeviceInfo& device = graph_.context().device();
-  return tuning_.texels && std::all_of(maps.begin(), maps.end(), [&](const rt::BufferRange& m) {
-           return rt::texel_bindable(m, device);
-         });
+  const bool half = std::any_of(maps.begin(), maps.end(), [](const rt::BufferRange& m) {
+    return m.element == rt::Element::kFloat16;
+  });
+  return (tuning_.texels || half) &&
+         std::all_of(maps.begin(), maps.end(),
+                     [&](const rt::BufferRange& m) { return rt::texel_bindable(m, device); });
 }
 
 rt::Groups Recorder::fold_groups(std::uint64_t n, std::uint32_t wg) {

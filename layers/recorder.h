@@ -71,14 +71,16 @@ class Recorder {
   rt::Graph& graph() const { return graph_; }
   const KernelTuning& tuning() const { return tuning_; }
   Precision precision() const { return precision_; }
-  bool fast() const { return precision_ == Precision::kFast; }
+  // The fast kernels (fast and half mode).
+  bool fast() const { return precision_ != Precision::kExact; }
   const RankSync& rank_sync() const { return rank_sync_; }
   // Whether training-mode statistics and gradients are exchanged with other ranks.
   bool synced() const { return rank_sync_.ranks && rank_sync_.ranks->size() > 1; }
   // Bound where a kernel variant ignores a binding (read-only, never written).
   rt::Binding unused() const { return rt::reads(placeholder_); }
-  // Whether a kernel's texel twin may read |maps| (KernelTuning::texels, and each map fits the
-  // device's texel buffers); else its storage-buffer module runs.
+  // Whether a kernel's texel twin may read |maps| (KernelTuning::texels or a float16 map among
+  // them, which only texel views read, and each map fits the device's texel buffers); else its
+  // storage-buffer module runs (which refuses a float16 map when the graph records it).
   bool texels_for(std::initializer_list<rt::BufferRange> maps) const;
 
   // rt::record_matmul with the configuration tuned for |op|'s class, where there is a tuning.

@@ -31,6 +31,7 @@ VulkanBackend::VulkanBackend(const ModelConfig& config, NetworkOptions options)
     : owned_context_(std::make_unique<rt::Context>()),
       context_(owned_context_.get()),
       options_(options) {
+  check_precision_runs(options.precision, context_->device());
   tuning_ = tuned_kernels(*context_, config);
   const std::uint64_t before = context_->memory_stats().allocated_bytes;
   arenas_ = std::make_unique<ModelArenas>(*context_, config);
@@ -40,6 +41,7 @@ VulkanBackend::VulkanBackend(const ModelConfig& config, NetworkOptions options)
 VulkanBackend::VulkanBackend(const ModelConfig& config, rt::Context& context,
                              NetworkOptions options)
     : context_(&context), options_(options) {
+  check_precision_runs(options.precision, context_->device());
   tuning_ = tuned_kernels(*context_, config);
   const std::uint64_t before = context_->memory_stats().allocated_bytes;
   arenas_ = std::make_unique<ModelArenas>(*context_, config);

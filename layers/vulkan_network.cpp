@@ -1,8 +1,10 @@
 #include "layers/vulkan_network.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "host/core/error.h"
+#include "host/core/float16.h"
 #include "host/geometry/fundamental.h"
 #include "host/geometry/geometry_loss.h"
 #include "layers/eight_point_ops.h"
@@ -40,9 +42,11 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
   const std::uint64_t before = context.memory_stats().allocated_bytes;
   const ModelConfig& config = arenas.config();
   OANET_CHECK(batch > 0 && points > 0, "a Vulkan network needs at least one pair and one point");
+  check_precision_runs(options.precision, context.device());
   placeholder_ = allocate_floats(context, 4);
+  const rt::Element maps = map_element(options.precision);
   workspace_ = std::make_unique<Workspace>(
-      context, workspace_sizes(config, batch, points, options.precision));
+      context, workspace_sizes(config, batch, points, options.precision), maps);
   gradients_ = std::make_unique<BlockGradients>(context, config, batch, points);
   const std::uint64_t bn = std::uint64_t(batch) * points;
   xs_ = allocate_floats(context, bn * 4);
@@ -51,7 +55,7 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
   const std::uint64_t gram_bytes = std::uint64_t(batch) * kGramValues * 4;
   for (int s = 0; s < config.stages(); ++s) {
     auto st = std::make_unique<Stage>();
-    st->block = std::make_unique<OanBlockLayer>(context, arenas, s, batch, points);
+    st->block = std::make_unique<OanBlockLayer>(context, arenas, s, batch, points, maps);
     st->input = allocate_feature(
         context, batch, static_cast<std::uint32_t>(config.stage_input_channels(s)), points);
     st->weights = allocate_floats(context, bn);
@@ -356,7 +360,13 @@ std::vector<float> VulkanNetwork::activation(int stage, const std::string& modul
   const OanBlockLayer& block = *stages_.at(static_cast<std::size_t>(stage))->block;
   auto get = [&](const FeatureBuffer& f) {  // the current shape's map, not the whole capacity
     std::vector<float> values(f.map().count());
-    context_.download(f.buffer, values.data(), values.size() * sizeof(float));
+    if (!f.map().half()) {
+      context_.download(f.buffer, values.data(), values.size() * sizeof(float));
+      return values;
+    }
+    std::vector<std::uint16_t> bits(values.size());
+    context_.download(f.buffer, bits.data(), bits.size() * sizeof(std::uint16_t));
+    std::transform(bits.begin(), bits.end(), values.begin(), float16_to_float);
     return values;
   };
   if (module == "conv1") return get(block.conv1());

@@ -22,7 +22,8 @@ WorkspaceSizes workspace_sizes(const ModelConfig& config, std::uint32_t batch, s
   return s;
 }
 
-Workspace::Workspace(rt::Context& context, const WorkspaceSizes& sizes) {
+Workspace::Workspace(rt::Context& context, const WorkspaceSizes& sizes, rt::Element maps)
+    : maps_(maps) {
   activated = allocate_floats(context, sizes.activated);
   d_activated = allocate_floats(context, sizes.activation);
   d_weight = allocate_floats(context, sizes.weight_grad);
@@ -35,12 +36,12 @@ Workspace::Workspace(rt::Context& context, const WorkspaceSizes& sizes) {
 }
 
 FeatureMap Workspace::view(const rt::Buffer& buffer, std::uint32_t batch, std::uint32_t channels,
-                           std::uint32_t length) {
+                           std::uint32_t length, rt::Element element) {
   const std::uint64_t n = std::uint64_t(batch) * channels * length;
-  OANET_CHECK(n * sizeof(float) <= buffer.size_bytes(), "workspace: a ", batch, "×", channels, "×",
-              length, " map does not fit its scratch buffer of ", buffer.size_bytes(),
-              " bytes (workspace_sizes is too small for this layer)");
-  return {rt::float_range(buffer, 0, n), batch, channels, length};
+  OANET_CHECK(n * rt::element_bytes(element) <= buffer.size_bytes(), "workspace: a ", batch, "×",
+              channels, "×", length, " map does not fit its scratch buffer of ",
+              buffer.size_bytes(), " bytes (workspace_sizes is too small for this layer)");
+  return {rt::element_range(buffer, element, 0, n), batch, channels, length};
 }
 
 FeatureMap Workspace::pool_logits(std::uint32_t b, std::uint32_t k, std::uint32_t n) const {
@@ -57,7 +58,7 @@ FeatureMap Workspace::pool_d_logits(std::uint32_t b, std::uint32_t k, std::uint3
 }
 
 FeatureMap Workspace::oafilter_t2(std::uint32_t b, std::uint32_t c, std::uint32_t k) const {
-  return view(oafilter_first_, b, k, c);
+  return view(oafilter_first_, b, k, c, maps_);
 }
 FeatureMap Workspace::oafilter_d_v(std::uint32_t b, std::uint32_t c, std::uint32_t k) const {
   return view(oafilter_first_, b, c, k);

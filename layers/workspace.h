@@ -27,10 +27,13 @@ WorkspaceSizes workspace_sizes(const ModelConfig& config, std::uint32_t batch, s
                                Precision precision);
 
 struct Workspace {
-  Workspace(rt::Context& context, const WorkspaceSizes& sizes);
+  // |maps|: the element of the network's stored maps (float16 in half mode), which the forward's
+  // mixed map t2 takes.
+  Workspace(rt::Context& context, const WorkspaceSizes& sizes,
+            rt::Element maps = rt::Element::kFloat32);
   // A B×C×L view of the start of |buffer| (checked against its size).
   static FeatureMap view(const rt::Buffer& buffer, std::uint32_t batch, std::uint32_t channels,
-                         std::uint32_t length);
+                         std::uint32_t length, rt::Element element = rt::Element::kFloat32);
 
   // The norm-chain output = conv input (exact mode only), and its gradient.
   rt::Buffer activated, d_activated;
@@ -58,6 +61,7 @@ struct Workspace {
  private:
   rt::Buffer pool_first_, pool_second_;           // pool_logits / pool_d_logits, pool_exp_lo / dS
   rt::Buffer oafilter_first_, oafilter_maps_[3];  // t2 / d_v, then d_t2, d_t, d_h
+  rt::Element maps_;
 };
 
 }  // namespace oanet::layers

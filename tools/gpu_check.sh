@@ -108,8 +108,8 @@ step devices 30 devices.txt "$build/oanet" devices
 step ctest-vulkan 180 ctest.log ctest --test-dir "$build" -L vulkan "${ctest_args[@]}" \
   --output-on-failure -j"$jobs" --output-junit "$out/ctest.xml"
 step bench-matmul 60 bench_matmul.txt "$build/oanet" bench matmul "${matmul_args[@]}"
-step bench-model 150 bench_model.txt "$build/oanet" bench model --device vulkan \
-  --precision fast,exact "${model_args[@]}"
+# Its default modes: fast, exact, and half where the device has float16 maps.
+step bench-model 150 bench_model.txt "$build/oanet" bench model --device vulkan "${model_args[@]}"
 # Where a fast step's GPU time goes, per layer and per kernel: what the next kernels are designed
 # from.
 step profile-fast 60 profile_fast.txt "$build/oanet" bench model --device vulkan \

@@ -224,9 +224,11 @@ std::vector<ParityGroup> compare_parity(const ParityFixture& fixture, const Pari
     g.error = error;
     const auto it = fixture.published_float32_error.find(name);
     g.published_float32_error = it == fixture.published_float32_error.end() ? NAN : it->second;
-    g.tolerance = precision == ParityPrecision::kDouble
-                      ? kParityDoubleTolerance
-                      : std::max(kParityFloatFactor * g.published_float32_error, kParityFloatFloor);
+    const double float_rule =
+        std::max(kParityFloatFactor * g.published_float32_error, kParityFloatFloor);
+    g.tolerance = precision == ParityPrecision::kDouble ? kParityDoubleTolerance
+                  : precision == ParityPrecision::kHalf ? kParityHalfScale * float_rule
+                                                        : float_rule;
     g.compared = compared;
     // A group the fixture has no published error for cannot be judged in float: it fails.
     g.passed = !compared || (error <= g.tolerance);

@@ -53,11 +53,18 @@ struct ParityRun {
   std::vector<double> running_after;  // BatchNorm buffers after it
 };
 
-enum class ParityPrecision { kFloat, kDouble };
+// kHalf: an implementation that stores its maps in float16 (the Vulkan network's half mode).
+enum class ParityPrecision { kFloat, kDouble, kHalf };
 
 inline constexpr double kParityFloatFactor = 3.0;     // × the published code's float32 error
 inline constexpr double kParityFloatFloor = 1e-6;     // never require better in float
 inline constexpr double kParityDoubleTolerance = 1e-7;
+// Float16 storage: the float rule scaled by the ratio of the unit roundoffs, 2⁻¹¹ / 2⁻²⁴. A
+// rounding error propagates in proportion to its unit roundoff, and an implementation that
+// rounds only its stored maps to float16 (and computes in float32) rounds at no more places than
+// the published float32 code; where the scaled rule exceeds 1 the group's conditioning leaves
+// float16 nothing to promise (docs/numerics.md).
+inline constexpr double kParityHalfScale = 8192.0;
 
 struct ParityGroup {
   std::string name;                // the fixture's group name ("train/grads/weights_init:median")

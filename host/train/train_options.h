@@ -41,6 +41,9 @@ struct TrainOptions {
 
   std::int64_t compare_every = 0;      // --compare-cpu K (0 = off)
   double compare_tolerance = 0.1;      // --compare-tol; see docs/training.md for why
+  // --compare-tol's default in Vulkan half mode, whose float16 maps put the median gradient ~3×
+  // below it (docs/training.md).
+  static constexpr double kHalfCompareTolerance = 0.3;
   bool resume = false;                 // continue from <out_dir>/checkpoint_last.h5
   // Throws oanet::Error naming the option that is out of range.
   void validate() const;

@@ -92,6 +92,20 @@ TEST(CheckParity, VulkanPrecisionModes) {
   }
 }
 
+// Half mode (float16 maps) is judged by the float rule × 8192 and passes it; a device without
+// float16 maps refuses it, saying what it lacks.
+TEST(CheckParity, VulkanHalfModeHasItsOwnRule) {
+  const Result r = run_cli("check-parity " + kTiny + " --device vulkan --precision half");
+  if (r.exit_code == 4) GTEST_SKIP() << r.output;
+  if (r.exit_code == 2) {
+    EXPECT_NE(r.output.find("precision half needs"), std::string::npos) << r.output;
+    return;
+  }
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("precision half; tolerance 8192"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("all 11 groups pass"), std::string::npos) << r.output;
+}
+
 // --noise-floor adds each group's one-ulp floor: a column in the table, a number in the JSON.
 TEST(CheckParity, NoiseFloorIsReported) {
   const Result table = run_cli("check-parity " + kTiny + " --noise-floor 1");

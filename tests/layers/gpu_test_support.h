@@ -7,11 +7,12 @@
 #include <memory>
 #include <vector>
 
+#include "host/core/float16.h"
 #include "layers/feature_map.h"
 #include "layers/recorder.h"
 #include "runtime/graph.h"
-#include "tests/support/vulkan_test_context.h"
 #include "tests/support/compare.h"
+#include "tests/support/vulkan_test_context.h"
 
 namespace oanet::test {
 
@@ -44,6 +45,25 @@ class GpuLayerTest : public VulkanTest {
   }
   rt::Buffer zeros(std::size_t n) { return device(std::vector<float>(n, 0.0f)); }
   std::vector<float> host(const rt::Buffer& b) { return ctx().download<float>(b); }
+  // Float16 maps (--precision half): |values| rounded to float16 in place and uploaded as such;
+  // the first |n| elements of a float16 buffer as floats.
+  rt::Buffer device_half(std::vector<double>& values) {
+    std::vector<std::uint16_t> bits(std::max<std::size_t>(values.size(), 1));
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      bits[i] = float_to_float16(static_cast<float>(values[i]));
+      values[i] = float16_to_float(bits[i]);
+    }
+    rt::Buffer b = ctx().allocate((bits.size() * 2 + 15) / 16 * 16);
+    ctx().upload(b, bits.data(), bits.size() * 2);
+    return b;
+  }
+  std::vector<float> host_half(const rt::Buffer& b, std::size_t n) {
+    std::vector<std::uint16_t> bits(n);
+    ctx().download(b, bits.data(), n * 2);
+    std::vector<float> out(n);
+    for (std::size_t i = 0; i < n; ++i) out[i] = float16_to_float(bits[i]);
+    return out;
+  }
   static layers::FeatureMap map(const rt::Buffer& b, std::uint32_t batch, std::uint32_t channels,
                                 std::uint32_t length) {
     return {rt::whole(b), batch, channels, length};

@@ -3,9 +3,11 @@
 // statistics) and backward in training mode (input gradient and every parameter gradient of the
 // layer), on small odd shapes: C = 12, K = 7 clusters (not a power of two), N = 37, 70 and 36
 // points (not multiples of any workgroup size; 36 is a multiple of 4, so the row kernels read and
-// write quads: 9 per row), B = 1 and 2, in both precision modes (fast: plain matmuls with the norm
+// write quads: 9 per row), B = 1 and 2, in every precision mode (fast: plain matmuls with the norm
 // chain fused into the operand load, float statistics from compensated sums, chunked pooling
-// sums; exact: compensated). Each test draws its inputs and upstream gradient into a LayerRun
+// sums; exact: compensated; half: fast with the layer's input, output and inner maps in float16,
+// the reference given the same float16-rounded inputs). Each test draws its inputs and upstream
+// gradient into a LayerRun
 // (LayerTest::start_run), calls the reference and records the GPU layer on its tensors, and
 // LayerTest::expect_run_matches runs the graph and makes every comparison.
 //
@@ -13,7 +15,10 @@
 // statistics err by ~1e-6 per layer, amplified by the normalizations of a unit chain by ≲ 10²;
 // gradients 1e-3 — backward goes through twice the number of normalizations (three mean
 // subtractions each). A gradient whose exact value is ~0 (a conv bias feeding an InstanceNorm) is
-// measured against 1e-3 of the layer's largest gradient, as the parity fixtures do.
+// measured against 1e-3 of the layer's largest gradient, as the parity fixtures do. Half mode:
+// forward 2e-3 = 4·2⁻¹¹ (the output and the inner maps are each rounded to float16, 2⁻¹¹
+// relative, and the inner ones pass through a normalization) and gradients 3e-3; the largest
+// measured on lavapipe were 5.1e-4 (forward), 8.8e-4 (gradients) and 6.2e-5 (running statistics).
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -35,6 +40,8 @@ namespace {
 
 constexpr double kForwardTolerance = 1e-4;
 constexpr double kGradientTolerance = 1e-3;
+constexpr double kHalfForwardTolerance = 2e-3;
+constexpr double kHalfGradientTolerance = 3e-3;
 
 struct LayerShape {
   std::uint32_t batch, points;
@@ -75,21 +82,29 @@ class LayerRun {
   const double* d_out() const { return d_out_.data(); }                      // B×C×L
   // GPU side. The maps name the buffers where they are now (a graph resolves them as it records).
   const layers::Recorder& rec() const { return *recorder_; }
-  layers::FeatureMap x_map(std::size_t i) const { return input_map(x_d_[i], i); }
-  layers::FeatureMap dx_map(std::size_t i) const { return input_map(dx_d_[i], i); }  // zeroed
-  layers::FeatureMap out_map() const { return output_map(out_d_); }  // B×total×L, zeroed
-  layers::FeatureMap d_out_map() const { return output_map(d_out_d_); }  // B×total×L
+  // The inputs and the output are stored maps (float16 in half mode); gradients are float32.
+  layers::FeatureMap x_map(std::size_t i) const { return input_map(x_d_[i], i, maps_); }
+  layers::FeatureMap dx_map(std::size_t i) const {  // zeroed
+    return input_map(dx_d_[i], i, rt::Element::kFloat32);
+  }
+  layers::FeatureMap out_map() const { return output_map(out_d_, maps_); }  // B×total×L, zeroed
+  layers::FeatureMap d_out_map() const {                                    // B×total×L
+    return output_map(d_out_d_, rt::Element::kFloat32);
+  }
 
  private:
   friend class LayerTest;
-  layers::FeatureMap input_map(const rt::Buffer& b, std::size_t i) const {
-    return {rt::whole(b), batch_, inputs_[i].channels, inputs_[i].length};
+  layers::FeatureMap input_map(const rt::Buffer& b, std::size_t i, rt::Element element) const {
+    return {rt::element_range(b, element, 0, inputs_[i].values.size()), batch_, inputs_[i].channels,
+            inputs_[i].length};
   }
-  layers::FeatureMap output_map(const rt::Buffer& b) const {
-    return {rt::whole(b), batch_, spec_.total(), spec_.length};
+  layers::FeatureMap output_map(const rt::Buffer& b, rt::Element element) const {
+    return {rt::element_range(b, element, 0, std::uint64_t(batch_) * spec_.total() * spec_.length),
+            batch_, spec_.total(), spec_.length};
   }
 
   std::uint32_t batch_ = 0;
+  rt::Element maps_ = rt::Element::kFloat32;
   std::vector<HostInput> inputs_;
   OutputSpec spec_{};
   std::vector<std::vector<double>> dx_;  // reference input gradients, like inputs_
@@ -118,8 +133,10 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
     arenas_->upload_running(model_.buffers_f());
     shape_ = GetParam();
     ws_ = std::make_unique<layers::Workspace>(
-        ctx(), layers::workspace_sizes(model_.config, shape_.batch, shape_.points,
-                                       layers::Precision::kExact));  // both modes' scratch
+        ctx(),
+        layers::workspace_sizes(model_.config, shape_.batch, shape_.points,
+                                layers::Precision::kExact),  // every mode's scratch
+        layers::map_element(precision_));
     ref_gradients_.assign(model_.parameters.size(), 0.0);
     ref_buffers_ = model_.buffers;
   }
@@ -133,10 +150,12 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
     return {model_.parameters.data(), ref_gradients_.data(), ref_buffers_.data()};
   }
 
-  // |body|(training) in eval, then in training mode, each from a fresh state, in both precision
-  // modes (start_run records with precision_).
+  // |body|(training) in eval, then in training mode, each from a fresh state, in every precision
+  // mode the device runs (start_run records with precision_).
   void for_each_mode(const std::function<void(bool)>& body) {
-    for (layers::Precision precision : {layers::Precision::kExact, layers::Precision::kFast}) {
+    for (layers::Precision precision :
+         {layers::Precision::kExact, layers::Precision::kFast, layers::Precision::kHalf}) {
+      if (precision == layers::Precision::kHalf && !ctx().device().supports_half()) continue;
       for (bool training : {false, true}) {
         SCOPED_TRACE(layers::precision_name(precision) + (training ? ", training" : ", eval"));
         precision_ = precision;
@@ -156,9 +175,11 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
     run.spec_ = spec;
     run.out_.resize(B * spec.channels * L);
     run.d_out_ = channel_range(d_out, spec);
-    for (const HostInput& input : inputs) {
+    run.maps_ = layers::map_element(precision_);
+    for (HostInput& input : inputs) {
       run.dx_.emplace_back(input.values.size());
-      run.x_d_.push_back(device(input.values));
+      run.x_d_.push_back(run.maps_ == rt::Element::kFloat16 ? device_half(input.values)
+                                                            : device(input.values));
       run.dx_d_.push_back(zeros(input.values.size()));
     }
     run.inputs_ = std::move(inputs);
@@ -175,17 +196,20 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
   // of layer |name|, and in training every input gradient and the layer's parameter gradients.
   void expect_run_matches(LayerRun& run, const std::string& name, bool training) {
     run.graph_->run();
-    const auto gpu_out = host(run.out_d_);
-    const std::vector<double> wide(gpu_out.begin(), gpu_out.end());
-    EXPECT_LE(relative_error(channel_range(wide, run.spec_), run.out_), kForwardTolerance);
+    const bool half = run.maps_ == rt::Element::kFloat16;
+    const double forward = half ? kHalfForwardTolerance : kForwardTolerance;
+    const double gradient = half ? kHalfGradientTolerance : kGradientTolerance;
+    const std::size_t out_count = std::size_t(shape_.batch) * run.spec_.total() * run.spec_.length;
+    const auto gpu_out = half ? host_half(run.out_d_, out_count) : host(run.out_d_);
+    const std::vector<double> wide(gpu_out.begin(), gpu_out.begin() + out_count);
+    EXPECT_LE(relative_error(channel_range(wide, run.spec_), run.out_), forward);
     EXPECT_EQ(largest_outside(wide, run.spec_), 0.0) << "the layer wrote outside its channel range";
-    expect_running_match(name);
+    expect_running_match(name, forward);
     if (!training) return;
     for (std::size_t i = 0; i < run.inputs_.size(); ++i) {
-      EXPECT_LE(relative_error(host(run.dx_d_[i]), run.dx_[i]), kGradientTolerance)
-          << "input " << i;
+      EXPECT_LE(relative_error(host(run.dx_d_[i]), run.dx_[i]), gradient) << "input " << i;
     }
-    expect_tensors_match(name);
+    expect_tensors_match(name, gradient);
   }
 
   // The layer's channels of the B×total×length map |v|, as a B×channels×length map.
@@ -210,7 +234,7 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
   }
 
   // Every parameter gradient and running statistic whose name starts with |prefix|.
-  void expect_tensors_match(const std::string& prefix) {
+  void expect_tensors_match(const std::string& prefix, double tolerance) {
     const auto grads = arenas_->download_gradients();
     double largest = 0;
     for (double g : ref_gradients_) largest = std::max(largest, std::abs(g));
@@ -219,10 +243,10 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
       const std::vector<double> gpu(grads.begin() + s.offset, grads.begin() + s.offset + s.size);
       const std::vector<double> ref(ref_gradients_.begin() + s.offset,
                                     ref_gradients_.begin() + s.offset + s.size);
-      EXPECT_LE(relative_error(gpu, ref, 1e-3 * largest), kGradientTolerance) << s.name;
+      EXPECT_LE(relative_error(gpu, ref, 1e-3 * largest), tolerance) << s.name;
     }
   }
-  void expect_running_match(const std::string& prefix) {
+  void expect_running_match(const std::string& prefix, double tolerance) {
     const auto running = arenas_->download_running();
     for (const TensorSpec& s : model_.tables.buffers.specs()) {
       if (s.name.rfind(prefix, 0) != 0) continue;
@@ -230,7 +254,7 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
                                     running.begin() + s.offset + s.size);
       const std::vector<double> ref(ref_buffers_.begin() + s.offset,
                                     ref_buffers_.begin() + s.offset + s.size);
-      EXPECT_LE(relative_error(gpu, ref), kForwardTolerance) << s.name;
+      EXPECT_LE(relative_error(gpu, ref), tolerance) << s.name;
     }
   }
 
@@ -258,7 +282,7 @@ TEST_P(LayerTest, PointCnIdentityAndConvShortcut) {
       reference::PointCNSaved<double> saved;
       reference::pointcn_forward(run.out(), run.x(0), ref_layer, ref_arenas(), B, N, training,
                                  saved);
-      layers::PointCnLayer layer(ctx(), *arenas_, name, B, N);
+      layers::PointCnLayer layer(ctx(), *arenas_, name, B, N, layers::map_element(precision_));
       layer.forward(run.rec(), *ws_, run.x_map(0), training, run.out_map());
       if (training) {
         reference::pointcn_backward(run.dx(0), run.d_out(), run.x(0), ref_layer, ref_arenas(), B,
@@ -331,7 +355,7 @@ TEST_P(LayerTest, OaFilter) {
     const auto ref_layer = reference::OAFilter::find(model_.tables, name);
     reference::OAFilterSaved<double> saved;
     reference::oafilter_forward(run.out(), run.x(0), ref_layer, ref_arenas(), B, training, saved);
-    layers::OaFilterLayer layer(ctx(), *arenas_, name, B);
+    layers::OaFilterLayer layer(ctx(), *arenas_, name, B, layers::map_element(precision_));
     layer.forward(run.rec(), *ws_, run.x_map(0), training, run.out_map());
     if (training) {
       reference::oafilter_backward(run.dx(0), run.d_out(), ref_layer, ref_arenas(), B, saved);

@@ -21,8 +21,11 @@ class NetworkFootprintTest : public VulkanTest {};
 constexpr layers::Precision kFast = layers::Precision::kFast;
 
 TEST_F(NetworkFootprintTest, EqualsWhatTheNetworkAllocates) {
-  // The fast mode has no norm-chain output scratch (its convolutions apply the chain).
-  for (layers::Precision precision : {layers::Precision::kFast, layers::Precision::kExact}) {
+  // The fast mode has no norm-chain output scratch (its convolutions apply the chain); the half
+  // mode's stored maps take half the bytes.
+  for (layers::Precision precision :
+       {layers::Precision::kFast, layers::Precision::kExact, layers::Precision::kHalf}) {
+    if (!layers::precision_unsupported(precision, ctx().device()).empty()) continue;
     layers::NetworkOptions options;
     options.precision = precision;
     for (int side : {0, 2}) {

@@ -16,6 +16,9 @@
 // The fast precision mode (plain float32 convolutions and statistics, layers/precision.h) is held
 // to the same bounds: the tiny fixture's strict rule in every group, the default fixture's rule or
 // noise floor (eval/e_hat lands at 3.3e-5, 1.4× the rule, inside the floor; docs/numerics.md).
+// The half mode (float16 maps) is held to the float rule scaled by 2⁻¹¹ / 2⁻²⁴ = 8192
+// (host/reference/parity.h), strictly, on both fixtures: its largest error is 0.24× that rule
+// (default fixture, eval/e_hat 4.5e-2; docs/numerics.md).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -52,7 +55,9 @@ void check_fixture(rt::Context& context, const std::string& path, bool strict,
     activations[module] = std::vector<double>(a.begin(), a.end());
   }
   run.activations = activations;
-  const auto groups = compare_parity(fixture, run, ParityPrecision::kFloat);
+  const bool half = precision == layers::Precision::kHalf;
+  const auto groups =
+      compare_parity(fixture, run, half ? ParityPrecision::kHalf : ParityPrecision::kFloat);
   EXPECT_EQ(groups.size(), 6u + 2u * fixture.config.stages() + 1u);  // outputs, grads, running
   const ParityNoiseFloor floor =
       strict ? ParityNoiseFloor{} : parity_noise_floor(fixture, kNoiseFloorDraws);
@@ -87,6 +92,19 @@ TEST_F(VulkanTest, ParityDefaultFixtureFastWhenShared) {
   const std::string path = shared_path("fixtures/oanet-parity/default_seed0_B2_N1000.h5");
   if (path.empty()) GTEST_SKIP() << "../shared is not present";
   check_fixture(ctx(), path, false, layers::Precision::kFast);
+}
+
+TEST_F(VulkanTest, ParityTinyFixtureHalf) {
+  if (!ctx().device().supports_half()) GTEST_SKIP() << ctx().device().half_missing();
+  check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
+                layers::Precision::kHalf);
+}
+
+TEST_F(VulkanTest, ParityDefaultFixtureHalfWhenShared) {
+  const std::string path = shared_path("fixtures/oanet-parity/default_seed0_B2_N1000.h5");
+  if (path.empty()) GTEST_SKIP() << "../shared is not present";
+  if (!ctx().device().supports_half()) GTEST_SKIP() << ctx().device().half_missing();
+  check_fixture(ctx(), path, true, layers::Precision::kHalf);
 }
 
 }  // namespace

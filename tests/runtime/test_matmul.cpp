@@ -8,31 +8,20 @@
 // margin of 3 while catching any indexing error (which gives errors of order 1).
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <vector>
 
 #include "host/core/error.h"
 #include "runtime/graph.h"
 #include "runtime/matmul.h"
-#include "tests/support/vulkan_test_context.h"
+#include "tests/runtime/matmul_test_cases.h"
 #include "tests/support/compare.h"
+#include "tests/support/vulkan_test_context.h"
 
 namespace oanet::test {
 namespace {
 
 constexpr double kTolerance = 1e-5;
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-// The stored (possibly transposed) operand as a row-major rows×cols matrix with leading dim ld.
-RowMatrix stored(const std::vector<float>& v, std::size_t base, std::size_t rows, std::size_t cols,
-                 std::size_t ld) {
-  RowMatrix m(rows, cols);
-  for (std::size_t r = 0; r < rows; ++r)
-    for (std::size_t c = 0; c < cols; ++c) m(r, c) = v[base + r * ld + c];
-  return m;
-}
-
 struct Case {
   rt::MatmulOp op;
   bool with_bias = false;
@@ -114,23 +103,6 @@ void check_case(rt::Context& ctx, const Case& c, const rt::MatmulConfig* config,
 
 using rt::matmul_op;
 
-const rt::MatmulConfig kRegisterBlocked{16, 8, 4, 4, 0};
-const rt::MatmulConfig kSharedTiled{16, 16, 4, 4, 16};
-const rt::MatmulConfig kOddTiles{8, 4, 3, 5, 7};  // nothing divides anything
-// Register-blocked with rows of 6 lanes: never whole subgroups, so A is not shared.
-const rt::MatmulConfig kRegistersUnshared{6, 2, 4, 4, 0};
-// lavapipe's measured best (docs/PERFORMANCE.md): A shared across subgroups, quads of B and C.
-const rt::MatmulConfig kRegistersWide{8, 1, 32, 16, 0};
-// The texel twins (operands bound as uniform texel buffers): quads and single elements through
-// texel fetches in both families, A shared and not.
-const rt::MatmulConfig kRegistersWideTexels{8, 1, 32, 16, 0, true};
-const rt::MatmulConfig kRegistersUnsharedTexels{6, 2, 4, 4, 0, true};
-const rt::MatmulConfig kOddTilesTexels{8, 4, 3, 5, 7, true};
-const rt::MatmulConfig* const kEveryFamily[] = {
-    &kRegisterBlocked, &kSharedTiled,         &kOddTiles,
-    &kRegistersUnshared, &kRegistersWide,     &kRegistersWideTexels,
-    &kRegistersUnsharedTexels, &kOddTilesTexels};
-
 class MatmulTest : public VulkanTest {};
 
 TEST_F(MatmulTest, OneByOne) { check_case(ctx(), {matmul_op(1, 1, 1)}, nullptr, 1); }
@@ -185,14 +157,6 @@ TEST_F(MatmulTest, BatchedConvForwardWithBias) {
   op.batch_stride_b = 12 * 101;
   check_case(ctx(), {op, true}, nullptr, 70);
   check_case(ctx(), {op, true}, &kSharedTiled, 71);
-}
-
-// A batched conv forward that no tile divides: 3 samples, 13 → 24 channels over 101 points.
-rt::MatmulOp batched_conv_op() {
-  rt::MatmulOp op = matmul_op(24, 13, 101);
-  op.batch = 3;
-  op.batch_stride_b = 13 * 101;
-  return op;
 }
 
 // The fast conv forward: relu(scale·X + shift) per (sample, input channel) as X is loaded, with a

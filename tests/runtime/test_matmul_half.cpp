@@ -10,7 +10,6 @@
 // errs by orders of magnitude more.
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -19,13 +18,13 @@
 #include "host/core/float16.h"
 #include "runtime/graph.h"
 #include "runtime/matmul.h"
+#include "tests/runtime/matmul_test_cases.h"
 #include "tests/support/compare.h"
 #include "tests/support/vulkan_test_context.h"
 
 namespace oanet::test {
 namespace {
 
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using rt::Element;
 using rt::matmul_op;
 
@@ -68,14 +67,6 @@ Array make_array(rt::Context& ctx, std::size_t n, Element element, std::uint32_t
     ctx.upload(a.buffer, bits.data(), n * 2);
   }
   return a;
-}
-
-RowMatrix stored(const std::vector<double>& v, std::size_t base, std::size_t rows, std::size_t cols,
-                 std::size_t ld) {
-  RowMatrix m(rows, cols);
-  for (std::size_t r = 0; r < rows; ++r)
-    for (std::size_t c = 0; c < cols; ++c) m(r, c) = v[base + r * ld + c];
-  return m;
 }
 
 struct HalfCase {
@@ -168,14 +159,11 @@ void check_half_case(rt::Context& ctx, const HalfCase& hc, const rt::MatmulConfi
                      << (config ? " config " + config->describe() : std::string());
 }
 
-const rt::MatmulConfig kRegisterBlocked{16, 8, 4, 4, 0};
-const rt::MatmulConfig kSharedTiled{16, 16, 4, 4, 16};
-const rt::MatmulConfig kOddTiles{8, 4, 3, 5, 7};
-const rt::MatmulConfig kRegistersWideTexels{8, 1, 16, 8, 0, true};
-const rt::MatmulConfig kRegistersUnsharedTexels{6, 2, 4, 4, 0, true};
+// Every family, the storage-buffer configurations included (a float16 map forces the texel twin);
+// nullptr: the device's default.
 const rt::MatmulConfig* const kFamilies[] = {
-    nullptr,    &kRegisterBlocked,     &kSharedTiled,
-    &kOddTiles, &kRegistersWideTexels, &kRegistersUnsharedTexels};
+    nullptr,    &kRegisterBlocked,         &kSharedTiled,
+    &kOddTiles, &kRegistersUnsharedTexels, &kOddTilesTexels};
 
 class MatmulHalfTest : public VulkanTest {
  protected:
@@ -185,14 +173,6 @@ class MatmulHalfTest : public VulkanTest {
       GTEST_SKIP() << ctx().device().name << " lacks " << ctx().device().half_missing();
   }
 };
-
-// A batched conv forward no tile divides: 3 samples, 13 → 24 channels over 101 points.
-rt::MatmulOp batched_conv_op() {
-  rt::MatmulOp op = matmul_op(24, 13, 101);
-  op.batch = 3;
-  op.batch_stride_b = 13 * 101;
-  return op;
-}
 
 // The half mode's forward convs: W float32, X and Y float16 (conv1 reads a float32 input), with
 // the norm chain fused into the load, a residual addend, or beta = 1 (the shortcut's sum).

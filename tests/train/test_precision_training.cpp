@@ -1,7 +1,8 @@
 // On the demo's data (oanet demo's generator, 96–128 correspondences, 10–95% outliers) and its
 // model (C 32, K 16, depth 12, two stages, batch 8, lr 3e-3), a Vulkan training run in fast mode
 // and one in exact mode from the same seed reach the same validation mAP@20 within 2 points, and
-// both clearly beat the untrained model. The schedule is the demo's, shortened to fit lavapipe.
+// both clearly beat the untrained model; so does a run in half mode (float16 maps), against the
+// fast one, where the device supports it. The schedule is the demo's, shortened to fit lavapipe.
 //
 // The two runs do not follow the same trajectory: the modes round differently, and a sample whose
 // stage-0 weights have fewer than 8 positives has an arbitrary E (docs/training.md), so from the
@@ -111,7 +112,7 @@ std::vector<double> train_in_mode(TrainOptions o, layers::Precision precision,
   return scores;
 }
 
-TEST(PrecisionTraining, FastAndExactRunsReachTheSameValidationMap) {
+TEST(PrecisionTraining, FastExactAndHalfRunsReachTheSameValidationMap) {
   std::string why;
   rt::Context* context = test::vulkan_context_if_any(why);
   if (!context) GTEST_SKIP() << "no Vulkan device: " << why;
@@ -137,6 +138,18 @@ TEST(PrecisionTraining, FastAndExactRunsReachTheSameValidationMap) {
   EXPECT_LE(std::abs(level_fast - level_exact), kTolerance);
   EXPECT_GT(level_fast, before + kLearnedMargin);
   EXPECT_GT(level_exact, before + kLearnedMargin);
+  if (context->device().supports_half()) {
+    const std::vector<double> half = train_in_mode(o, layers::Precision::kHalf, dir, *context);
+    ASSERT_EQ(half.size(), validations);
+    const double level_half = mean(half);
+    std::printf("[ mAP@20   ] mean: half %.2f, fast %.2f, difference %.2f points\n",
+                100 * level_half, 100 * level_fast, 100 * std::abs(level_half - level_fast));
+    EXPECT_LE(std::abs(level_half - level_fast), kTolerance);
+    EXPECT_GT(level_half, before + kLearnedMargin);
+  } else {
+    std::printf("[ mAP@20   ] half: not run, %s lacks %s\n", context->device().name.c_str(),
+                context->device().half_missing().c_str());
+  }
   test::expect_no_validation_messages(*context);
 }
 

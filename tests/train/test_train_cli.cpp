@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tests/support/cli_run.h"
 #include "tests/train/train_test_util.h"
@@ -43,10 +46,21 @@ TEST(TrainCli, PrecisionTheDeviceCannotRunIsAUsageError) {
   }
 }
 
+// The tolerance column of the first comparison in |run_dir|'s compare_cpu.csv.
+std::string logged_tolerance(const std::string& run_dir) {
+  std::ifstream csv(run_dir + "/compare_cpu.csv");
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  return row.substr(row.rfind(',') + 1);
+}
+
 // A short Vulkan run in each precision mode, every step checked against the CPU reference with
-// the default --compare-tol.
+// the mode's default --compare-tol (0.1; 0.3 in half mode, docs/training.md), which the log
+// records. Half mode is skipped where the device lacks float16 maps (exit 2, saying so).
 TEST(TrainCli, VulkanRunInEachPrecisionPassesCompareCpu) {
-  for (const std::string mode : {"fast", "exact"}) {
+  for (const auto& [mode, tolerance] : std::vector<std::pair<std::string, std::string>>{
+           {"fast", "1.000e-01"}, {"exact", "1.000e-01"}, {"half", "3.000e-01"}}) {
     test::TempDir dir;
     const TrainOptions o = test::small_run(dir);
     const CliResult r =
@@ -56,8 +70,12 @@ TEST(TrainCli, VulkanRunInEachPrecisionPassesCompareCpu) {
                   " --train_batch_size 4 --train_iter 4 --val_intv 2 --save_intv 2"
                   " --loss_essential_init_iter 1 --compare-cpu 1");
     if (r.exit_code == 4) GTEST_SKIP() << r.output;
+    if (mode == "half" && r.exit_code == 2 &&
+        r.output.find("precision half needs") != std::string::npos)
+      continue;
     EXPECT_EQ(r.exit_code, 0) << mode << ": " << r.output;
     EXPECT_NE(r.output.find("precision " + mode), std::string::npos) << r.output;
+    EXPECT_EQ(logged_tolerance(o.out_dir), tolerance) << mode;
   }
 }
 

@@ -31,7 +31,7 @@ void check_cpu_precision(const std::string& precision) {
   if (!precision.empty() && precision != "float")
     throw UsageError("--precision " + precision +
                      " does not run on the CPU reference (--device cpu computes in float); "
-                     "fast and exact are the Vulkan modes");
+                     "fast, exact and half are the Vulkan modes");
 }
 
 std::string vulkan_note(const ModelBackend& backend, layers::Precision precision,
@@ -69,9 +69,10 @@ std::unique_ptr<ModelBackend> make_cpu_backend(const ModelConfig& config) {
 layers::Precision vulkan_precision(const std::string& name) {
   if (name.empty() || name == "fast") return layers::Precision::kFast;
   if (name == "exact" || name == "float") return layers::Precision::kExact;
+  if (name == "half") return layers::Precision::kHalf;
   throw UsageError("--precision " + name +
-                   " does not run on Vulkan (its modes are fast and exact; double is the CPU "
-                   "reference's, in check-parity)");
+                   " does not run on Vulkan (its modes are fast, exact and half; double is the "
+                   "CPU reference's, in check-parity)");
 }
 
 BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& config) {

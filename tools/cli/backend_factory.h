@@ -14,9 +14,11 @@
 namespace oanet::cli {
 
 inline const std::vector<std::string> kDeviceChoices = {"auto", "vulkan", "cpu"};
-// Vulkan: fast (its default) and exact, "float" meaning exact (its name before 0.2.0); the CPU
-// reference: float (its default), and double where a command computes in double (check-parity).
-inline const std::vector<std::string> kPrecisionChoices = {"fast", "exact", "float", "double"};
+// Vulkan: fast (its default), exact and half, "float" meaning exact (its name before 0.2.0); the
+// CPU reference: float (its default), and double where a command computes in double
+// (check-parity).
+inline const std::vector<std::string> kPrecisionChoices = {"fast", "exact", "half", "float",
+                                                           "double"};
 
 // --device and --precision of the commands that run the model (tools/cli/shared_options.h).
 struct DeviceChoice {

@@ -30,7 +30,8 @@ int run_bench_matmul(const BenchMatmulOptions& options);
 struct BenchModelOptions {
   std::string device = "cpu";  // cpu | vulkan | all
   std::vector<std::int64_t> batches{1, 8};
-  std::vector<std::string> precisions{"fast", "exact"};  // the Vulkan rows' modes
+  // The Vulkan rows' modes; empty: fast, exact, and half where the device supports it.
+  std::vector<std::string> precisions;
   std::int64_t points = 2000;
   int repeats = 3;
   int threads = 0;       // OpenMP/Eigen threads, 0: all cores

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 
@@ -10,6 +11,7 @@
 #include "host/reference/flop_count.h"
 #include "host/train/parameter_init.h"
 #include "layers/vulkan_backend.h"
+#include "runtime/device_info.h"
 #include "runtime/matmul.h"
 #include "tools/cli/backend_factory.h"
 #include "tools/cli/bench_inputs.h"
@@ -116,6 +118,17 @@ Row time_row(const BenchModelOptions& options, layers::Precision precision, std:
   return r;
 }
 
+// --precision as given, or its default: fast, exact, and half where the device OANET_DEVICE (or
+// the type preference) selects supports it.
+std::vector<std::string> precisions_to_time(const BenchModelOptions& options) {
+  if (!options.precisions.empty()) return options.precisions;
+  const char* chosen = std::getenv("OANET_DEVICE");
+  const std::vector<rt::DeviceInfo> devices = rt::list_devices();
+  const rt::DeviceInfo& d = devices[rt::select_device(devices, chosen ? chosen : "")];
+  if (d.supports_half()) return {"fast", "exact", "half"};
+  return {"fast", "exact"};
+}
+
 }  // namespace
 
 int run_bench_model_vulkan(const BenchModelOptions& options) {
@@ -123,7 +136,7 @@ int run_bench_model_vulkan(const BenchModelOptions& options) {
   std::vector<Row> rows;
   std::string device;
   double ceiling = 0;
-  for (const std::string& name : options.precisions) {
+  for (const std::string& name : precisions_to_time(options)) {
     const layers::Precision precision = vulkan_precision(name);
     for (std::int64_t b : options.batches)
       rows.push_back(time_row(options, precision, b, device, ceiling));

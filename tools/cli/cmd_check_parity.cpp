@@ -32,6 +32,17 @@ double floor_of(const reference::ParityNoiseFloor& floor, const std::string& gro
   return it == floor.largest.end() ? NAN : it->second;
 }
 
+// The rule each group is judged by in |precision| (host/reference/parity.h), in words.
+std::string tolerance_rule(const std::string& precision) {
+  using namespace reference;  // NOLINT: the kParity* constants
+  if (precision == "double") return oanet::detail::concat(kParityDoubleTolerance, " relative");
+  const std::string rule =
+      oanet::detail::concat(kParityFloatFactor, " x the published code's float32 error, at least ");
+  if (precision != "half") return oanet::detail::concat(rule, kParityFloatFloor);
+  return oanet::detail::concat(kParityHalfScale, " (2^-11 / 2^-24) x ", rule,
+                               kParityHalfScale * kParityFloatFloor);
+}
+
 void print_table(const reference::ParityFixture& f, const std::string& device,
                  const std::string& precision, const std::vector<ParityGroup>& groups,
                  const reference::ParityNoiseFloor& floor) {
@@ -42,9 +53,7 @@ void print_table(const reference::ParityFixture& f, const std::string& device,
               c.net_depth, c.iter_num, c.net_channels, c.clusters, c.side_channels,
               static_cast<long long>(f.batch.batch), static_cast<long long>(f.batch.points));
   std::printf("run       device %s, precision %s; tolerance %s\n\n", device.c_str(),
-              precision.c_str(),
-              precision == "double" ? "1e-7 relative"
-                                    : "3 x the published code's float32 error, at least 1e-6");
+              precision.c_str(), tolerance_rule(precision).c_str());
   const bool with_floor = floor.draws > 0;
   std::printf("%-38s %12s %14s %12s%s  %s\n", "group", "error", "published f32", "tolerance",
               with_floor ? "  1-ulp floor" : "", "result");
@@ -126,7 +135,8 @@ void declare_options(CLI::App& app, CheckParityOptions& o) {
   add_option(app, "device", o.device, "cpu | vulkan")->check(CLI::IsMember({"cpu", "vulkan"}));
   add_option(app, "precision", o.precision,
              "CPU reference: float (default) | double; Vulkan: exact (default; 'float' is its "
-             "old name) | fast")
+             "old name) | fast | half (judged by the float rule x 8192, the ratio of the unit "
+             "roundoffs)")
       ->check(CLI::IsMember(kPrecisionChoices));
   add_option(app, "noise-floor", o.noise_floor_draws,
              "also run the CPU reference in double this many times with every parameter one "
@@ -153,10 +163,11 @@ int cmd_check_parity(const Args& args) {
       device == "vulkan" ? run_vulkan_parity(fixture, vulkan_precision(precision))
       : precision == "double" ? reference::run_reference_parity<double>(fixture)
                               : reference::run_reference_parity<float>(fixture);
-  const std::vector<ParityGroup> groups = reference::compare_parity(
-      fixture, run,
-      precision == "double" ? reference::ParityPrecision::kDouble
-                            : reference::ParityPrecision::kFloat);
+  const std::vector<ParityGroup> groups =
+      reference::compare_parity(fixture, run,
+                                precision == "double" ? reference::ParityPrecision::kDouble
+                                : precision == "half" ? reference::ParityPrecision::kHalf
+                                                      : reference::ParityPrecision::kFloat);
   const reference::ParityNoiseFloor floor =
       o.noise_floor_draws > 0 ? reference::parity_noise_floor(fixture, o.noise_floor_draws)
                               : reference::ParityNoiseFloor{};

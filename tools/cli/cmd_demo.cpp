@@ -120,6 +120,7 @@ int cmd_demo(const Args& args) {
   DemoOptions demo;
   declare_options(app, demo);
   if (!parse_command_line(app, args)) return kExitOk;
+  apply_compare_default(app, demo.device, demo.training);
   const Clock::time_point start = Clock::now();
   const std::string& out = demo.out;
   std::filesystem::create_directories(in_dir(out, "data"));

@@ -97,6 +97,7 @@ int cmd_train(const Args& args) {
   TextOptions text;
   declare_options(app, options, device, rank_options, text);
   if (!parse_command_line(app, args)) return kExitOk;
+  apply_compare_default(app, device, options);
   check_options("oanet train", [&] {
     for (const std::string& spec : text.data) options.train_sets.push_back(parse_data_source(spec));
   });

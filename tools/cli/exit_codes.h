@@ -8,7 +8,7 @@ namespace oanet::cli {
 enum ExitCode : int {
   kExitOk = 0,
   kExitFailed = 1,      // the command ran and its check failed (parity, compare-cpu, tests)
-  kExitUsage = 2,       // bad command line
+  kExitUsage = 2,       // bad command line, or a --precision the device cannot run
   kExitBadInput = 3,    // an input file or value was wrong (the message says which), or asked
                         // for more device memory than there is
   kExitNoDevice = 4,    // a Vulkan device was required and none is usable, was lost, or failed

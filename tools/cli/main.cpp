@@ -8,6 +8,7 @@
 
 #include "host/core/error.h"
 #include "host/parallel/communicator.h"
+#include "layers/precision.h"
 #include "runtime/errors.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
@@ -62,6 +63,9 @@ int run(const Command& c, const oanet::cli::Args& args) {
     return c.run(args);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "%s\n", e.what());
+    return kExitUsage;
+  } catch (const oanet::layers::PrecisionUnsupported& e) {  // asked of a device that lacks it
+    std::fprintf(stderr, "oanet %s: --precision: %s\n", c.name, e.what());
     return kExitUsage;
   } catch (const oanet::parallel::RankFailure& e) {
     std::fprintf(stderr, "oanet %s: error: %s\n", c.name, e.what());

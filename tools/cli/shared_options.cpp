@@ -1,5 +1,6 @@
 #include "tools/cli/shared_options.h"
 
+#include "host/core/json_text.h"
 #include "tools/cli/args.h"
 
 namespace oanet::cli {
@@ -66,7 +67,13 @@ void add_compare_options(CLI::App& app, TrainOptions& options) {
   add_option(app, "compare-cpu", options.compare_every,
              "every K steps also run the step on the CPU reference (0: off)");
   add_option(app, "compare-tol", options.compare_tolerance,
-             "largest relative difference --compare-cpu accepts");
+             "largest relative difference --compare-cpu accepts (" +
+                 json_number(TrainOptions::kHalfCompareTolerance) + " with --precision half)");
+}
+
+void apply_compare_default(const CLI::App& app, const DeviceChoice& device, TrainOptions& options) {
+  if (app.get_option("--compare-tol")->count() == 0 && device.precision == "half")
+    options.compare_tolerance = TrainOptions::kHalfCompareTolerance;
 }
 
 void add_device_option(CLI::App& app, DeviceChoice& device) {
@@ -76,7 +83,8 @@ void add_device_option(CLI::App& app, DeviceChoice& device) {
       ->check(CLI::IsMember(kDeviceChoices));
   add_option(app, "precision", device.precision,
              "Vulkan: fast (default: plain float32) | exact (the forward rounded as the CPU "
-             "reference's float path; 'float' is its old name); CPU reference: float")
+             "reference's float path; 'float' is its old name) | half (fast with the stored maps "
+             "in float16, where the device supports it); CPU reference: float")
       ->check(CLI::IsMember(kPrecisionChoices));
   add_option(app, "threads", device.threads,
              "CPU threads of the CPU reference, SIFT and RANSAC (0: every core)")

@@ -43,6 +43,9 @@ void add_step_options(CLI::App& app, TrainOptions& options);
 
 // --compare-cpu, --compare-tol: the check against the CPU reference while training (train, demo).
 void add_compare_options(CLI::App& app, TrainOptions& options);
+// After parsing: --compare-tol's default for |device|'s precision where the user gave none
+// (TrainOptions::kHalfCompareTolerance in half mode).
+void apply_compare_default(const CLI::App& app, const DeviceChoice& device, TrainOptions& options);
 
 // --device auto|vulkan|cpu and --precision fast|exact|float of the commands that run the model
 // (train, eval, demo).

@@ -33,7 +33,7 @@ struct CameraIntrinsics {
 struct MatcherOptions {
   std::string checkpoint;       // .h5 checkpoint; empty: the default model (none ships yet)
   std::string device = "auto";  // auto (Vulkan when usable, else the CPU) | vulkan | cpu
-  std::string precision;        // Vulkan: fast (default) | exact; CPU: float; empty: default
+  std::string precision;        // Vulkan: fast (default) | exact | half; CPU: float; empty: default
   int features = 2000;          // SIFT keypoints per image (match_images)
   int max_size = 0;             // > 0: SIFT on images downscaled to this longer side
   int use_ratio = -1;           // 0 ignore, 1 filter, 2 side channel; -1: as trained

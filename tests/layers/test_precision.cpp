@@ -1,0 +1,63 @@
+// layers/precision.h: the modes' names both ways, the element of the stored maps in each, and
+// which devices run the half mode (a device lacking either float16 need is refused, naming it and
+// what it lacks; the Vulkan backend refuses it too).
+#include <gtest/gtest.h>
+
+#include "host/core/error.h"
+#include "layers/precision.h"
+#include "layers/vulkan_backend.h"
+#include "tests/layers/random_model.h"
+#include "tests/support/vulkan_test_context.h"
+
+namespace oanet::test {
+namespace {
+
+using layers::Precision;
+
+TEST(Precision, NamesRoundTripAndMapElements) {
+  for (Precision p : {Precision::kFast, Precision::kExact, Precision::kHalf})
+    EXPECT_EQ(layers::parse_precision(layers::precision_name(p)), p);
+  EXPECT_FALSE(layers::parse_precision("float").has_value());  // the CLI's alias, not a mode
+  EXPECT_EQ(layers::map_element(Precision::kHalf), rt::Element::kFloat16);
+  EXPECT_EQ(layers::map_element(Precision::kFast), rt::Element::kFloat32);
+  EXPECT_EQ(layers::map_element(Precision::kExact), rt::Element::kFloat32);
+}
+
+TEST(Precision, HalfNeedsFloat16StorageAndTexels) {
+  rt::DeviceInfo d;
+  d.name = "a device";
+  d.max_texel_buffer_elements = 1 << 20;
+  d.storage_16bit = true;
+  d.half_texels = true;
+  EXPECT_EQ(layers::precision_unsupported(Precision::kHalf, d), "");
+  EXPECT_NO_THROW(layers::check_precision_runs(Precision::kHalf, d));
+  d.storage_16bit = false;
+  EXPECT_THROW(layers::check_precision_runs(Precision::kHalf, d), layers::PrecisionUnsupported);
+  const std::string no_storage = layers::precision_unsupported(Precision::kHalf, d);
+  EXPECT_NE(no_storage.find("a device lacks storageBuffer16BitAccess"), std::string::npos)
+      << no_storage;
+  d.half_texels = false;
+  EXPECT_NE(layers::precision_unsupported(Precision::kHalf, d)
+                .find("storageBuffer16BitAccess and RGBA16F uniform texel buffers"),
+            std::string::npos);
+  for (Precision p : {Precision::kFast, Precision::kExact})
+    EXPECT_EQ(layers::precision_unsupported(p, d), "");  // float32 modes need neither
+}
+
+class PrecisionOnDevice : public VulkanTest {};
+
+// The backend checks the device itself, whoever builds it (the CLI maps the error to exit 2).
+TEST_F(PrecisionOnDevice, TheBackendRefusesHalfWhereTheDeviceLacksIt) {
+  const ModelConfig config = small_model_config(0);
+  layers::NetworkOptions options;
+  options.precision = Precision::kHalf;
+  if (!ctx().device().supports_half()) {
+    EXPECT_THROW(layers::VulkanBackend(config, ctx(), options), layers::PrecisionUnsupported);
+    return;
+  }
+  layers::VulkanBackend backend(config, ctx(), options);
+  EXPECT_NO_THROW(backend.network(1, 16));
+}
+
+}  // namespace
+}  // namespace oanet::test
