@@ -240,12 +240,9 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   const bool texels = (cfg.texels || needs_texels) &&
                       std::all_of(operands.begin(), operands.end(),
                                   [&](auto* r) { return texel_bindable(*r, device); });
-  OANET_CHECK(texels || !needs_texels,
-              "matmul: float16 operands are read as RGBA16F texel "
-              "buffers, which ",
-              device.name,
-              " cannot bind for this product (format, alignment "
-              "or maxTexelBufferElements)");
+  OANET_CHECK(texels || !needs_texels, "matmul: ", device.name,
+              " cannot bind this product's float16 operands as RGBA16F texel buffers (format, "
+              "alignment or maxTexelBufferElements)");
   const KernelSpec kernel(matmul_shader(op, bias != nullptr, subgroup > 0, texels, half_c),
                           {cfg.wg_x, cfg.wg_y, 1},
                           matmul_constants(op, push, cfg, subgroup, a, b, c));

@@ -46,4 +46,14 @@ inline rt::MatmulOp batched_conv_op() {
   return op;
 }
 
+// A batched A·Bᵀ no tile divides, the shape of a conv's dW_b = dY_b·X_bᵀ and of DiffPool's
+// X_b·E_bᵀ: 3 samples, 24×101 times (13×101)ᵀ (K = 101 leaves a tail of every subgroup chunk).
+inline rt::MatmulOp batched_transposed_b_op() {
+  rt::MatmulOp op = rt::matmul_op(24, 101, 13, false, true);
+  op.batch = 3;
+  op.batch_stride_a = 24 * 101;
+  op.batch_stride_b = 13 * 101;
+  return op;
+}
+
 }  // namespace oanet::test

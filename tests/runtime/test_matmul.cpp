@@ -195,11 +195,7 @@ TEST_F(MatmulTest, AffineReluOperandWithResidualAddend) {
 TEST_F(MatmulTest, AffineReluTransposedOperandBatched) {
   std::uint32_t seed = 120;
   for (const rt::MatmulConfig* config : kEveryFamily) {
-    rt::MatmulOp op = matmul_op(24, 101, 13, false, true);
-    op.batch = 3;
-    op.batch_stride_a = 24 * 101;
-    op.batch_stride_b = 13 * 101;
-    check_case(ctx(), {op, false, true}, config, seed++);
+    check_case(ctx(), {batched_transposed_b_op(), false, true}, config, seed++);
   }
   rt::MatmulOp d_w = matmul_op(128, 2000, 128, false, true);
   check_case(ctx(), {d_w, false, true}, nullptr, seed++);

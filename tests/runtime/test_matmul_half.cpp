@@ -205,10 +205,7 @@ TEST_F(MatmulHalfTest, ConvForwardWritesFloat16) {
 TEST_F(MatmulHalfTest, BackwardProductsReadFloat16) {
   std::uint32_t seed = 60;
   for (const rt::MatmulConfig* config : kFamilies) {
-    rt::MatmulOp d_w = matmul_op(24, 101, 13, false, true);
-    d_w.batch = 3;
-    d_w.batch_stride_a = 24 * 101;
-    d_w.batch_stride_b = 13 * 101;
+    const rt::MatmulOp d_w = batched_transposed_b_op();
     check_half_case(ctx(), {d_w, Element::kFloat32, Element::kFloat16, Element::kFloat32, false},
                     config, seed++);
     check_half_case(ctx(),
@@ -243,10 +240,7 @@ TEST_F(MatmulHalfTest, OffsetsStridesAndFloat16A) {
 TEST_F(MatmulHalfTest, PoolingProductsReadAndWriteFloat16) {
   std::uint32_t seed = 120;
   for (const rt::MatmulConfig* config : kFamilies) {
-    rt::MatmulOp pool = matmul_op(24, 101, 13, false, true);
-    pool.batch = 3;
-    pool.batch_stride_a = 24 * 101;
-    pool.batch_stride_b = 13 * 101;
+    const rt::MatmulOp pool = batched_transposed_b_op();
     check_half_case(
         ctx(),
         {pool, Element::kFloat16, Element::kFloat32, Element::kFloat16, false, false, false, true},
