@@ -255,6 +255,20 @@ ForwardResult VulkanNetwork::collect_forward() {
   return result;
 }
 
+void VulkanNetwork::check_finite(const std::vector<double>& logits, std::size_t stage) const {
+  const auto bad =
+      std::find_if(logits.begin(), logits.end(), [](double v) { return !std::isfinite(v); });
+  if (bad == logits.end()) return;
+  const std::size_t at = static_cast<std::size_t>(bad - logits.begin());
+  const bool half = options_.precision == Precision::kHalf;
+  throw Error(detail::concat(
+      "stage ", stage, " logit ", at % points_, " of pair ", at / points_, " in the batch is ",
+      *bad, ": ",
+      half ? "a float16 map overflowed (|value| > 65504) in --precision half; run it with "
+             "--precision fast"
+           : "the model overflows float32 on this input (check the checkpoint and the input)"));
+}
+
 ForwardResult VulkanNetwork::forward(const Batch& batch, bool training) {
   use_shape(static_cast<std::uint32_t>(batch.batch), static_cast<std::uint32_t>(batch.points));
   upload_inputs(batch);
@@ -268,7 +282,9 @@ ForwardResult VulkanNetwork::forward(const Batch& batch, bool training) {
   graph->run();
   current_->last = graph.get();
   solve_stage(static_cast<int>(stages_.size()) - 1);
-  return collect_forward();
+  ForwardResult result = collect_forward();
+  for (std::size_t s = 0; s < result.stages.size(); ++s) check_finite(result.stages[s].logits, s);
+  return result;
 }
 
 StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,

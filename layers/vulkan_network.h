@@ -59,6 +59,7 @@ class VulkanNetwork {
   std::size_t graphs_recorded() const { return graphs_recorded_; }
 
   // Eval mode uses the running statistics; train mode the batch statistics, and updates them.
+  // Throws oanet::Error when a logit is not finite (check_finite).
   ForwardResult forward(const Batch& batch, bool training);
   // Train-mode forward, losses, backward and (on the device, unless a gradient is not finite)
   // Adam with step t = |adam_step| + 1. Sets |report|.skipped from the device's NaN guard.
@@ -98,6 +99,10 @@ class VulkanNetwork {
   void record_train_tail(const Recorder& rec, const LossConfig& loss);
   void solve_stage(int stage);
   void host_losses_backward();
+  // forward's check: throws naming the stage, point and pair of the first logit that is not
+  // finite (from checked finite inputs only an overflow makes one; in half mode, of a float16
+  // map). A training step's are the NaN guard's to handle.
+  void check_finite(const std::vector<double>& logits, std::size_t stage) const;
   ForwardResult collect_forward();
   std::unique_ptr<rt::Graph> new_graph();
   RankSync rank_sync() const;

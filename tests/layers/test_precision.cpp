@@ -7,6 +7,7 @@
 #include "layers/precision.h"
 #include "layers/vulkan_backend.h"
 #include "tests/layers/random_model.h"
+#include "tests/support/random_batch.h"
 #include "tests/support/vulkan_test_context.h"
 
 namespace oanet::test {
@@ -57,6 +58,39 @@ TEST_F(PrecisionOnDevice, TheBackendRefusesHalfWhereTheDeviceLacksIt) {
   }
   layers::VulkanBackend backend(config, ctx(), options);
   EXPECT_NO_THROW(backend.network(1, 16));
+}
+
+// A float16 map past 65504 becomes infinite, and so do the logits: the forward says so, naming the
+// stage, the point, the pair and the remedy, instead of returning them. Here the first conv's
+// weights are scaled by 10⁶, which the fast mode carries (its InstanceNorm removes the scale).
+TEST_F(PrecisionOnDevice, AnOverflowingFloat16MapIsAnErrorNamingThePair) {
+  if (!ctx().device().supports_half()) GTEST_SKIP() << ctx().device().half_missing();
+  const ModelConfig config = small_model_config(0);
+  RandomModel model = random_model(config, 3);
+  const TensorSpec* conv1 = model.tables.parameters.find("weights_init.conv1.weight");
+  ASSERT_NE(conv1, nullptr);
+  for (std::size_t i = 0; i < conv1->size; ++i) model.parameters[conv1->offset + i] *= 1e6;
+  const Batch batch = random_batch(2, 64, 0, 11);
+  for (Precision p : {Precision::kFast, Precision::kHalf}) {
+    SCOPED_TRACE(layers::precision_name(p));
+    layers::NetworkOptions options;
+    options.precision = p;
+    layers::VulkanBackend backend(config, ctx(), options);
+    backend.set_state(model.state());
+    if (p == Precision::kFast) {
+      EXPECT_NO_THROW(backend.forward(batch, false));
+      continue;
+    }
+    try {
+      backend.forward(batch, false);
+      ADD_FAILURE() << "no error for an overflowing float16 map";
+    } catch (const oanet::Error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("stage 0 logit "), std::string::npos) << what;
+      EXPECT_NE(what.find(" of pair "), std::string::npos) << what;
+      EXPECT_NE(what.find("float16 map overflowed"), std::string::npos) << what;
+    }
+  }
 }
 
 }  // namespace
