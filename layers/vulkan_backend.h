@@ -17,7 +17,8 @@ namespace oanet::layers {
 class VulkanBackend final : public ModelBackend {
  public:
   // On the context chosen by the environment (OANET_DEVICE, OANET_VALIDATION); throws
-  // rt::DeviceUnavailable when there is no Vulkan device.
+  // rt::DeviceUnavailable when there is no Vulkan device. Both constructors throw
+  // PrecisionUnsupported (layers/precision.h) when the device cannot run |options|.precision.
   explicit VulkanBackend(const ModelConfig& config, NetworkOptions options = {});
   // On a context the caller owns (tests share one validated context).
   VulkanBackend(const ModelConfig& config, rt::Context& context, NetworkOptions options = {});

@@ -42,7 +42,6 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
   const std::uint64_t before = context.memory_stats().allocated_bytes;
   const ModelConfig& config = arenas.config();
   OANET_CHECK(batch > 0 && points > 0, "a Vulkan network needs at least one pair and one point");
-  check_precision_runs(options.precision, context.device());
   placeholder_ = allocate_floats(context, 4);
   const rt::Element maps = map_element(options.precision);
   workspace_ = std::make_unique<Workspace>(

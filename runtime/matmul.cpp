@@ -242,7 +242,7 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
                                   [&](auto* r) { return texel_bindable(*r, device); });
   OANET_CHECK(texels || !needs_texels, "matmul: ", device.name,
               " cannot bind this product's float16 operands as RGBA16F texel buffers (format, "
-              "alignment or maxTexelBufferElements)");
+              "alignment or maxTexelBufferElements); run it with --precision fast");
   const KernelSpec kernel(matmul_shader(op, bias != nullptr, subgroup > 0, texels, half_c),
                           {cfg.wg_x, cfg.wg_y, 1},
                           matmul_constants(op, push, cfg, subgroup, a, b, c));

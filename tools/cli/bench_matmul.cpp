@@ -104,10 +104,11 @@ struct VariantRow {
   double default_gflops = 0.0, tuned_gflops = 0.0;
 };
 
-std::vector<VariantRow> variant_rows() {
+// The rows |device| runs (the *_half ones only where it supports float16 maps).
+std::vector<VariantRow> variant_rows(const rt::DeviceInfo& device) {
   rt::MatmulOp compensated = rt::matmul_op(128, 128, 2000);
   compensated.compensated = true;
-  return {
+  std::vector<VariantRow> rows = {
       {"matmul (A*B)", rt::matmul_op(128, 128, 2000)},
       {"matmul_bias", rt::matmul_op(128, 128, 2000), true},
       {"matmul_bias_affine_relu", rt::matmul_op(128, 128, 2000), true, true},
@@ -124,6 +125,8 @@ std::vector<VariantRow> variant_rows() {
       {"matmul_bias_affine_relu_residual_half", rt::matmul_op(128, 128, 2000), true, true, false,
        true, true},
       {"matmul_divided_half", rt::matmul_op(128, 128, 2000), false, false, true, false, true}};
+  std::erase_if(rows, [&](const VariantRow& r) { return r.half && !device.supports_half(); });
+  return rows;
 }
 
 // |count| elements of |element|, each |value|.
@@ -184,7 +187,6 @@ double variant_gflops(rt::Context& ctx, const VariantRow& row, const rt::MatmulC
 void time_variants(rt::Context& ctx, const rt::MatmulTuning& tuning, int repeats,
                    std::vector<VariantRow>& rows) {
   const rt::MatmulConfig fallback = rt::matmul_config_for(ctx.device());
-  std::erase_if(rows, [&](const VariantRow& r) { return r.half && !ctx.device().supports_half(); });
   for (VariantRow& row : rows) {
     const rt::MatmulConfig& tuned = tuning.config_for(row.op);
     row.default_gflops = variant_gflops(ctx, row, fallback, repeats);
@@ -330,7 +332,7 @@ int run_bench_matmul(const BenchMatmulOptions& o) {
   const double tuning_seconds = std::chrono::duration<double>(Clock::now() - tuning_start).count();
   // The ceiling again, next to the rows it scales (a shared machine's load drifts in seconds).
   const double variants_ceiling = device_ceiling_gflops(ctx, o.repeats);
-  std::vector<VariantRow> rows = variant_rows();
+  std::vector<VariantRow> rows = variant_rows(ctx.device());
   time_variants(ctx, tuning, o.repeats, rows);
   if (o.json) {
     print_json(ctx, config, other, ceiling, results, o.repeats);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <string>
 
@@ -11,6 +10,7 @@
 #include "host/reference/flop_count.h"
 #include "host/train/parameter_init.h"
 #include "layers/vulkan_backend.h"
+#include "runtime/context.h"
 #include "runtime/device_info.h"
 #include "runtime/matmul.h"
 #include "tools/cli/backend_factory.h"
@@ -118,13 +118,13 @@ Row time_row(const BenchModelOptions& options, layers::Precision precision, std:
   return r;
 }
 
-// --precision as given, or its default: fast, exact, and half where the device OANET_DEVICE (or
-// the type preference) selects supports it.
+// --precision as given, or its default: fast, exact, and half where the device the backend's
+// context will open (OANET_DEVICE, else the type preference) supports it.
 std::vector<std::string> precisions_to_time(const BenchModelOptions& options) {
   if (!options.precisions.empty()) return options.precisions;
-  const char* chosen = std::getenv("OANET_DEVICE");
   const std::vector<rt::DeviceInfo> devices = rt::list_devices();
-  const rt::DeviceInfo& d = devices[rt::select_device(devices, chosen ? chosen : "")];
+  const rt::DeviceInfo& d =
+      devices[rt::select_device(devices, rt::ContextOptions::from_environment().device)];
   if (d.supports_half()) return {"fast", "exact", "half"};
   return {"fast", "exact"};
 }
