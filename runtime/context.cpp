@@ -46,7 +46,8 @@ Context::Context(ContextOptions options)
                          "(Debian package vulkan-validationlayers); running without it\n");
   const auto physical = instance_.physical_devices();
   std::vector<DeviceInfo> infos;
-  for (std::uint32_t i = 0; i < physical.size(); ++i) infos.push_back(query_device_info(physical[i], i));
+  for (std::uint32_t i = 0; i < physical.size(); ++i)
+    infos.push_back(query_device_info(instance_.handle(), physical[i], i));
   const std::size_t chosen = select_device(infos, options_.device);
   physical_ = physical[chosen];
   info_ = infos[chosen];
@@ -78,6 +79,20 @@ void Context::create_device() {
   VkPhysicalDevice16BitStorageFeatures storage16{
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_16BIT_STORAGE_FEATURES};
   storage16.storageBuffer16BitAccess = info_.storage_16bit ? VK_TRUE : VK_FALSE;
+  // The cooperative matmul's extension and features (DeviceInfo::cooperative_matrix).
+  VkPhysicalDeviceVulkanMemoryModelFeatures memory_model{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_MEMORY_MODEL_FEATURES};
+  memory_model.vulkanMemoryModel = VK_TRUE;
+  VkPhysicalDeviceShaderFloat16Int8Features float16{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_FLOAT16_INT8_FEATURES, &memory_model};
+  float16.shaderFloat16 = VK_TRUE;
+  VkPhysicalDeviceCooperativeMatrixFeaturesNV cooperative{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_COOPERATIVE_MATRIX_FEATURES_NV, &float16};
+  cooperative.cooperativeMatrix = VK_TRUE;
+  if (info_.supports_cooperative_matrix()) {
+    extensions.push_back(VK_NV_COOPERATIVE_MATRIX_EXTENSION_NAME);
+    storage16.pNext = &cooperative;
+  }
   VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &storage16};
   info.queueCreateInfoCount = 1;
   info.pQueueCreateInfos = &queue;

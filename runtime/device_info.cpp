@@ -45,6 +45,50 @@ bool compute_queue_has_timestamps(VkPhysicalDevice device) {
   return false;
 }
 
+// The fragment shape of the cooperative matmul on |device| (DeviceInfo::cooperative_matrix): the
+// extension, its features and those of the kernels (float16 arithmetic, the Vulkan memory model),
+// compute support, and a listed float16 × float16 + float32 shape in subgroup scope, 16x16x16
+// preferred, else the first listed.
+DeviceInfo::FragmentShape cooperative_shape(VkInstance instance, VkPhysicalDevice device,
+                                            std::uint32_t api_version) {
+  if (api_version < VK_API_VERSION_1_2 ||
+      !has_extension(device, VK_NV_COOPERATIVE_MATRIX_EXTENSION_NAME))
+    return {};
+  VkPhysicalDeviceVulkanMemoryModelFeatures memory_model{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_MEMORY_MODEL_FEATURES};
+  VkPhysicalDeviceShaderFloat16Int8Features float16{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_FLOAT16_INT8_FEATURES, &memory_model};
+  VkPhysicalDeviceCooperativeMatrixFeaturesNV cooperative{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_COOPERATIVE_MATRIX_FEATURES_NV, &float16};
+  VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &cooperative};
+  vkGetPhysicalDeviceFeatures2(device, &features);
+  VkPhysicalDeviceCooperativeMatrixPropertiesNV stages{
+      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_COOPERATIVE_MATRIX_PROPERTIES_NV};
+  VkPhysicalDeviceProperties2 props{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &stages};
+  vkGetPhysicalDeviceProperties2(device, &props);
+  const auto list = reinterpret_cast<PFN_vkGetPhysicalDeviceCooperativeMatrixPropertiesNV>(
+      vkGetInstanceProcAddr(instance, "vkGetPhysicalDeviceCooperativeMatrixPropertiesNV"));
+  if (!cooperative.cooperativeMatrix || !float16.shaderFloat16 || !memory_model.vulkanMemoryModel ||
+      !(stages.cooperativeMatrixSupportedStages & VK_SHADER_STAGE_COMPUTE_BIT) || !list)
+    return {};
+  std::uint32_t count = 0;
+  list(device, &count, nullptr);
+  std::vector<VkCooperativeMatrixPropertiesNV> shapes(
+      count, {VK_STRUCTURE_TYPE_COOPERATIVE_MATRIX_PROPERTIES_NV});
+  list(device, &count, shapes.data());
+  DeviceInfo::FragmentShape chosen;
+  for (const VkCooperativeMatrixPropertiesNV& s : shapes) {
+    const bool types = s.AType == VK_COMPONENT_TYPE_FLOAT16_NV &&
+                       s.BType == VK_COMPONENT_TYPE_FLOAT16_NV &&
+                       s.CType == VK_COMPONENT_TYPE_FLOAT32_NV &&
+                       s.DType == VK_COMPONENT_TYPE_FLOAT32_NV && s.scope == VK_SCOPE_SUBGROUP_NV;
+    if (!types) continue;
+    if (chosen.m == 0 || (s.MSize == 16 && s.NSize == 16 && s.KSize == 16))
+      chosen = {s.MSize, s.NSize, s.KSize};
+  }
+  return chosen;
+}
+
 }  // namespace
 
 const char* device_type_name(VkPhysicalDeviceType type) {
@@ -70,7 +114,7 @@ std::string DeviceInfo::half_missing() const {
   return missing;
 }
 
-DeviceInfo query_device_info(VkPhysicalDevice device, std::uint32_t index) {
+DeviceInfo query_device_info(VkInstance instance, VkPhysicalDevice device, std::uint32_t index) {
   VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
   VkPhysicalDeviceMaintenance3Properties maintenance3{
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES};
@@ -126,6 +170,7 @@ DeviceInfo query_device_info(VkPhysicalDevice device, std::uint32_t index) {
       limits.timestampComputeAndGraphics || compute_queue_has_timestamps(device);
   info.timestamp_period_ns = timestamps ? limits.timestampPeriod : 0.0f;
   info.push_descriptors = has_extension(device, VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
+  info.cooperative_matrix = cooperative_shape(instance, device, basic.apiVersion);
 
   VkPhysicalDeviceMemoryProperties memory{};
   vkGetPhysicalDeviceMemoryProperties(device, &memory);
@@ -140,7 +185,7 @@ std::vector<DeviceInfo> list_devices() {
   std::vector<DeviceInfo> devices;
   const auto handles = instance.physical_devices();
   for (std::uint32_t i = 0; i < handles.size(); ++i)
-    devices.push_back(query_device_info(handles[i], i));
+    devices.push_back(query_device_info(instance.handle(), handles[i], i));
   return devices;
 }
 

@@ -46,6 +46,16 @@ struct DeviceInfo {
   bool supports_half() const { return half_missing().empty(); }
   // What --precision half needs and this device lacks ("" when nothing).
   std::string half_missing() const;
+  // VK_NV_cooperative_matrix fragments of float16 A and B with float32 accumulators in subgroup
+  // scope, usable in compute shaders, with the shaderFloat16 and vulkanMemoryModel features their
+  // kernels need (Vulkan 1.2; all enabled on the device when present): the M×N×K shape the
+  // cooperative matmul uses (16x16x16 where listed; runtime/matmul_cooperative.h), zeros where the
+  // device has none. (VK_KHR_cooperative_matrix is newer than Debian 12's headers and glslang.)
+  struct FragmentShape {
+    std::uint32_t m = 0, n = 0, k = 0;
+  };
+  FragmentShape cooperative_matrix;
+  bool supports_cooperative_matrix() const { return cooperative_matrix.m > 0; }
   std::uint64_t non_coherent_atom_size = 1;
   float timestamp_period_ns = 0.0f;  // 0: no compute timestamps
   bool push_descriptors = false;     // VK_KHR_push_descriptor
@@ -57,8 +67,8 @@ const char* device_type_name(VkPhysicalDeviceType type);
 // "1.3.230".
 std::string api_version_string(std::uint32_t version);
 
-// Reads every field of DeviceInfo from |device|.
-DeviceInfo query_device_info(VkPhysicalDevice device, std::uint32_t index);
+// Reads every field of DeviceInfo from |device| of |instance|.
+DeviceInfo query_device_info(VkInstance instance, VkPhysicalDevice device, std::uint32_t index);
 
 // Lists every physical device (creates and destroys a bare instance). Throws DeviceUnavailable when
 // there is no loader or no driver.

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "runtime/errors.h"
+#include "runtime/matmul_cooperative.h"
 
 namespace oanet::rt {
 namespace {
@@ -108,11 +109,26 @@ ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup, bool texels
 
 }  // namespace
 
+const char* cooperative_name(Cooperative kind) {
+  switch (kind) {
+    case Cooperative::kNvidia:
+      return "nvidia";
+    case Cooperative::kEmulated:
+      return "emulated";
+    default:
+      return "none";
+  }
+}
+
 std::string MatmulConfig::describe() const {
   return detail::concat(bk == 0 ? "register-blocked" : "shared-memory tiled", ", workgroup ", wg_x,
                         "x", wg_y, ", ", tm, "x", tn, " outputs per invocation",
                         bk == 0 ? "" : detail::concat(", K tile ", bk),
-                        texels ? ", texel operands" : "");
+                        texels ? ", texel operands" : "",
+                        cooperative == Cooperative::kNone
+                            ? ""
+                            : detail::concat(", half forward on ", cooperative_name(cooperative),
+                                             " cooperative-matrix fragments"));
 }
 
 void check_matmul_config(const MatmulConfig& c, const DeviceInfo& d) {
@@ -124,6 +140,7 @@ void check_matmul_config(const MatmulConfig& c, const DeviceInfo& d) {
   OANET_CHECK(shared_bytes(c) <= d.max_shared_memory_bytes, "matmul config ", c.describe(),
               " needs ", shared_bytes(c), " bytes of shared memory; ", d.name, " has ",
               d.max_shared_memory_bytes);
+  if (c.cooperative != Cooperative::kNone) check_cooperative(c.cooperative, d);
 }
 
 namespace {
@@ -228,7 +245,6 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
     check_fits("addend", op.offset_c, stride_c, op.batch, extent(op.m, op.n, ldc), *op.addend);
   }
   const DeviceInfo& device = graph.context().device();
-  const std::uint32_t subgroup = sharing_subgroup(cfg, device);
   // Float16 operands and a float16 C need the texel twins (RGBA16F views; only C is a storage
   // buffer, of float16); float32 ones take them where the configuration says.
   std::vector<const BufferRange*> operands = {&a, &b, op.b_lo, op.addend};
@@ -237,15 +253,12 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   const bool needs_texels = half_c || std::any_of(operands.begin(), operands.end(), [](auto* r) {
                               return r->element == Element::kFloat16;
                             });
-  const bool texels = (cfg.texels || needs_texels) &&
-                      std::all_of(operands.begin(), operands.end(),
-                                  [&](auto* r) { return texel_bindable(*r, device); });
+  const bool bindable = std::all_of(operands.begin(), operands.end(),
+                                    [&](auto* r) { return texel_bindable(*r, device); });
+  const bool texels = (cfg.texels || needs_texels) && bindable;
   OANET_CHECK(texels || !needs_texels, "matmul: ", device.name,
               " cannot bind this product's float16 operands as RGBA16F texel buffers (format, "
               "alignment or maxTexelBufferElements); run it with --precision fast");
-  const KernelSpec kernel(matmul_shader(op, bias != nullptr, subgroup > 0, texels, half_c),
-                          {cfg.wg_x, cfg.wg_y, 1},
-                          matmul_constants(op, push, cfg, subgroup, a, b, c));
   std::vector<Binding> bindings = {reads(a), reads(b),
                                    op.beta != 0.0f ? read_writes(c) : writes(c)};
   if (bias) bindings.push_back(reads(*bias));
@@ -255,6 +268,15 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
     bindings.push_back(reads(*op.column_divisor));
     bindings.push_back(reads(*op.b_lo));
   }
+  if (cfg.cooperative != Cooperative::kNone && bindable &&
+      cooperative_serves(op, bias != nullptr, b.element, c.element)) {
+    record_cooperative_matmul(graph, op, push, cfg.cooperative, std::move(bindings));
+    return;
+  }
+  const std::uint32_t subgroup = sharing_subgroup(cfg, device);
+  const KernelSpec kernel(matmul_shader(op, bias != nullptr, subgroup > 0, texels, half_c),
+                          {cfg.wg_x, cfg.wg_y, 1},
+                          matmul_constants(op, push, cfg, subgroup, a, b, c));
   const std::uint32_t n_groups = groups_for(op.n, cfg.wg_x * cfg.tn);
   const std::uint32_t m_groups = groups_for(op.m, cfg.wg_y * cfg.tm);
   const Groups groups =

@@ -57,6 +57,17 @@ struct MatmulOp {
 MatmulOp matmul_op(std::uint32_t m, std::uint32_t k, std::uint32_t n, bool transpose_a = false,
                    bool transpose_b = false);
 
+// Where a configuration sends the products the cooperative-matrix kernel serves
+// (runtime/matmul_cooperative.h: --precision half's forward products); every other product takes
+// the configuration's tiles.
+enum class Cooperative : std::uint8_t {
+  kNone,      // the tiles
+  kNvidia,    // VK_NV_cooperative_matrix fragments (DeviceInfo::cooperative_matrix)
+  kEmulated,  // the same kernel with its fragment operations in plain GLSL, on any device: for
+              // testing its tiling where there is no extension (slow; never tuned in)
+};
+const char* cooperative_name(Cooperative kind);  // "none", "nvidia", "emulated"
+
 // The tile configuration; see shaders/runtime/matmul.comp. bk = 0 is register-blocked: where the
 // device has subgroup ballot, vote and shuffle and wg_x is a multiple of its subgroup size (4 to
 // 16), A is shared across each subgroup (the matmul*_subgroup modules); compensated accumulation
@@ -72,6 +83,7 @@ struct MatmulConfig {
   // On CPU devices a texel fetch is a vector gather and a storage-buffer load in a loop a loop over
   // the lanes (docs/PERFORMANCE.md).
   bool texels = false;
+  Cooperative cooperative = Cooperative::kNone;
   std::string describe() const;       // "register-blocked, workgroup 8x1, 32x16 outputs per invocation"
   bool operator==(const MatmulConfig&) const = default;
 };
@@ -88,7 +100,8 @@ MatmulConfig register_blocked_config(const DeviceInfo& device);
 // 16x16 invocations, 4x4 outputs each, and the deepest K tile of 32, 16 or 8 whose tiles (all three
 // of the divided variant) take at most half the shared memory. Unmeasured: no GPU here yet.
 MatmulConfig shared_tiled_config(const DeviceInfo& device);
-// Throws unless |config| fits |device| (invocations, workgroup size, shared memory).
+// Throws unless |config| fits |device| (invocations, workgroup size, shared memory; the cooperative
+// kernel's too, and the extension where it needs it).
 void check_matmul_config(const MatmulConfig& config, const DeviceInfo& device);
 
 // The push-constant block of shaders/runtime/matmul.comp, in its declaration order.

@@ -24,9 +24,12 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// One shape's operands, allocated and filled once for every candidate.
+// One shape's operands, allocated and filled once for every candidate: float32 for the plain
+// product, or --precision half's forward product (float16 B and C, a bias: what the cooperative
+// kernel serves).
 struct Operands {
-  Buffer a, b, c;
+  Buffer a, b, c, bias;
+  Element maps = Element::kFloat32;  // of B and C
 };
 
 std::uint64_t stored_floats(std::uint64_t rows, std::uint64_t cols, std::uint32_t stride,
@@ -34,15 +37,37 @@ std::uint64_t stored_floats(std::uint64_t rows, std::uint64_t cols, std::uint32_
   return std::uint64_t{stride} * (batch - 1) + rows * cols;
 }
 
-Operands operands_for(Context& ctx, const MatmulOp& op) {
+// A value the tuner fills operands with, in both element types: sums stay far from overflow and
+// denormals.
+struct Fill {
+  float value;
+  std::uint16_t float16_bits;
+};
+constexpr Fill kQuarter{0.25f, 0x3400}, kHalf{0.5f, 0x3800};
+
+// |count| elements of |maps|, every one |fill|.
+Buffer filled(Context& ctx, std::uint64_t count, Element maps, Fill fill) {
+  if (maps == Element::kFloat32) {
+    Buffer buffer = ctx.allocate_array<float>(count);
+    ctx.upload(buffer, std::vector<float>(count, fill.value));
+    return buffer;
+  }
+  Buffer buffer = ctx.allocate((count * 2 + 15) / 16 * 16);
+  const std::vector<std::uint16_t> bits(count, fill.float16_bits);
+  ctx.upload(buffer, bits.data(), count * 2);
+  return buffer;
+}
+
+BufferRange maps_range(const Buffer& buffer, Element maps) {
+  return element_range(buffer, maps, 0, buffer.size_bytes() / element_bytes(maps));
+}
+
+Operands operands_for(Context& ctx, const MatmulOp& op, Element maps) {
   const std::uint64_t a = stored_floats(op.m, op.k, op.batch_stride_a, op.batch);
   const std::uint64_t b = stored_floats(op.k, op.n, op.batch_stride_b, op.batch);
   const std::uint64_t c = std::uint64_t{op.m} * op.n * op.batch;
-  Operands o{ctx.allocate_array<float>(a), ctx.allocate_array<float>(b),
-             ctx.allocate_array<float>(c)};
-  ctx.upload(o.a, std::vector<float>(a, 0.5f));  // sums stay far from overflow and denormals
-  ctx.upload(o.b, std::vector<float>(b, 0.25f));
-  return o;
+  return {filled(ctx, a, Element::kFloat32, kHalf), filled(ctx, b, maps, kQuarter),
+          filled(ctx, c, maps, kHalf), filled(ctx, op.m, Element::kFloat32, kHalf), maps};
 }
 
 // The tuner times the plain product with packed operands (the caller's strides for shared ones).
@@ -74,7 +99,10 @@ std::unique_ptr<Graph> recorded(Context& ctx, const MatmulOp& op, const Operands
   options.profile = ctx.device().timestamp_period_ns > 0.0f;  // time the dispatch alone
   try {
     auto graph = std::make_unique<Graph>(ctx, options);
-    record_matmul(*graph, op, whole(o.a), whole(o.b), whole(o.c), nullptr, &config);
+    const BufferRange bias = whole(o.bias);
+    const bool half = o.maps == Element::kFloat16;
+    record_matmul(*graph, op, whole(o.a), maps_range(o.b, o.maps), maps_range(o.c, o.maps),
+                  half ? &bias : nullptr, &config);
     graph->run();
     return graph;
   } catch (const oanet::Error&) {
@@ -128,6 +156,42 @@ void choose(MatmulTuning& t, const std::string& device_name) {
   }
 }
 
+// Times |candidates| on |shapes| (products of |maps|), round-robin, and returns each one's rates;
+// counts the timed dispatches into |timed_runs|.
+std::vector<MatmulCandidateTiming> time_candidates(Context& ctx,
+                                                   const std::vector<MatmulOp>& shapes,
+                                                   const std::vector<MatmulConfig>& candidates,
+                                                   Element maps, int repeats, double budget_seconds,
+                                                   std::uint64_t& timed_runs) {
+  std::vector<Operands> operands;
+  for (const MatmulOp& shape : shapes) operands.push_back(operands_for(ctx, shape, maps));
+  // Every pair is recorded first, then timed round-robin, so that a change of load on a shared
+  // machine falls on every candidate alike rather than on whichever ran then.
+  const auto start = Clock::now();
+  std::vector<Trial> trials;  // candidate-major
+  for (const MatmulConfig& config : candidates)
+    for (std::size_t s = 0; s < shapes.size(); ++s)
+      trials.push_back({recorded(ctx, shapes[s], operands[s], config), {}});
+  for (int round = 0; round < repeats && (round == 0 || seconds_since(start) < budget_seconds);
+       ++round)
+    for (Trial& trial : trials)
+      if (trial.graph) {
+        time_once(trial);
+        ++timed_runs;
+      }
+  std::vector<MatmulCandidateTiming> timings;
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    MatmulCandidateTiming timing{candidates[c], {}};
+    for (std::size_t s = 0; s < shapes.size(); ++s) {
+      const Trial& trial = trials[c * shapes.size() + s];
+      timing.gflops.push_back(trial.graph ? matmul_flops(shapes[s]) * 1e-9 / median(trial.seconds)
+                                          : 0.0);
+    }
+    timings.push_back(std::move(timing));
+  }
+  return timings;
+}
+
 }  // namespace
 
 std::vector<MatmulConfig> matmul_candidates(const DeviceInfo& d) {
@@ -175,36 +239,33 @@ MatmulTuning tune_matmul(Context& ctx, const std::vector<MatmulOp>& shapes,
               ", ", candidates.size(), ", ", repeats, ")");
   MatmulTuning t;
   t.key = matmul_tuning_key(ctx.device());
-  std::vector<Operands> operands;
-  for (const MatmulOp& shape : shapes) {
-    t.shapes.push_back(timed_shape(shape));
-    operands.push_back(operands_for(ctx, t.shapes.back()));
-  }
-  // Every pair is recorded first, then timed round-robin, so that a change of load on a shared
-  // machine falls on every candidate alike rather than on whichever ran then.
-  const auto start = Clock::now();
-  std::vector<Trial> trials;  // candidate-major
-  for (const MatmulConfig& config : candidates)
-    for (std::size_t s = 0; s < t.shapes.size(); ++s)
-      trials.push_back({recorded(ctx, t.shapes[s], operands[s], config), {}});
-  for (int round = 0; round < repeats && (round == 0 || seconds_since(start) < budget_seconds);
-       ++round)
-    for (Trial& trial : trials)
-      if (trial.graph) {
-        time_once(trial);
-        ++t.timed_runs;
-      }
-  for (std::size_t c = 0; c < candidates.size(); ++c) {
-    MatmulCandidateTiming timing{candidates[c], {}};
-    for (std::size_t s = 0; s < t.shapes.size(); ++s) {
-      const Trial& trial = trials[c * t.shapes.size() + s];
-      timing.gflops.push_back(trial.graph ? matmul_flops(t.shapes[s]) * 1e-9 / median(trial.seconds)
-                                          : 0.0);
-    }
-    t.candidates.push_back(std::move(timing));
-  }
+  for (const MatmulOp& shape : shapes) t.shapes.push_back(timed_shape(shape));
+  t.candidates = time_candidates(ctx, t.shapes, candidates, Element::kFloat32, repeats,
+                                 budget_seconds, t.timed_runs);
   choose(t, ctx.device().name);
+  if (ctx.device().supports_cooperative_matrix())
+    tune_cooperative(ctx, t, Cooperative::kNvidia, repeats, budget_seconds);
   return t;
+}
+
+void tune_cooperative(Context& ctx, MatmulTuning& t, Cooperative kind, int repeats,
+                      double budget_seconds) {
+  std::vector<MatmulOp> forward;
+  for (const MatmulOp& shape : t.shapes)
+    if (transpose_class(shape) == 0) forward.push_back(shape);
+  if (forward.empty()) return;
+  MatmulConfig tiles = t.config_for(forward.front()), cooperative = tiles;
+  tiles.cooperative = Cooperative::kNone;
+  cooperative.cooperative = kind;
+  t.half_forward = time_candidates(ctx, forward, {tiles, cooperative}, Element::kFloat16, repeats,
+                                   budget_seconds, t.timed_runs);
+  std::vector<std::size_t> all(forward.size());
+  for (std::size_t s = 0; s < all.size(); ++s) all[s] = s;
+  if (mean_rate(t.half_forward[1].gflops, all) <= 1.1 * mean_rate(t.half_forward[0].gflops, all))
+    return;
+  t.overall.cooperative = kind;
+  for (auto& own : t.per_class)
+    if (own) own->cooperative = kind;
 }
 
 MatmulTuning tuned_matmul_config(Context& ctx, const MatmulTuningOptions& options) {

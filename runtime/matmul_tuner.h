@@ -27,7 +27,9 @@ struct MatmulTuningOptions {
   bool force = false;            // measure and overwrite even a trusted cached choice
 };
 
-// The few configurations worth timing on |device|, each fitted to its limits, the default first.
+// The few configurations worth timing on |device|, each fitted to its limits, the default first
+// (their tiles; whether half mode's forward products take the cooperative kernel is timed
+// separately, tune_cooperative).
 std::vector<MatmulConfig> matmul_candidates(const DeviceInfo& device);
 
 // Times |candidates| on |shapes| now, round-robin (GPU timestamps of the dispatch where the device
@@ -36,6 +38,13 @@ std::vector<MatmulConfig> matmul_candidates(const DeviceInfo& device);
 MatmulTuning tune_matmul(Context& ctx, const std::vector<MatmulOp>& shapes,
                          const std::vector<MatmulConfig>& candidates, int repeats,
                          double budget_seconds);
+
+// Times --precision half's forward product (float16 B and C, a bias) on |t|'s A·B shapes with the
+// tiles chosen for them and with the cooperative kernel of |kind| (runtime/matmul_cooperative.h)
+// into t.half_forward, and sets |kind| on every chosen configuration where the kernel is more than
+// 10% faster. tune_matmul calls it with kNvidia where the device has the extension.
+void tune_cooperative(Context& ctx, MatmulTuning& t, Cooperative kind, int repeats,
+                      double budget_seconds);
 
 // The trusted cached choice for |ctx|'s device, else tune_matmul's, written to the cache (a cache
 // that cannot be written is reported on stderr and the choice is still returned).

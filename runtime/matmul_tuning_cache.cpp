@@ -18,7 +18,9 @@ namespace oanet::rt {
 namespace {
 
 using Json = nlohmann::json;
-constexpr int kFormat = 2;  // 2: configurations say whether operands are texels
+// 2: configurations say whether operands are texels; 3: and where half mode's forward products run
+// (the cooperative kernel), with what was timed to decide that.
+constexpr int kFormat = 3;
 
 std::string env(const char* name) {
   const char* value = std::getenv(name);
@@ -26,14 +28,44 @@ std::string env(const char* name) {
 }
 
 Json to_json(const MatmulConfig& c) {
-  return {{"wg_x", c.wg_x}, {"wg_y", c.wg_y}, {"tm", c.tm},
-          {"tn", c.tn},     {"bk", c.bk},     {"texels", c.texels}};
+  return {{"wg_x", c.wg_x},
+          {"wg_y", c.wg_y},
+          {"tm", c.tm},
+          {"tn", c.tn},
+          {"bk", c.bk},
+          {"texels", c.texels},
+          {"cooperative", cooperative_name(c.cooperative)}};
+}
+
+// The Cooperative kind named |name|; an unknown name throws as malformed JSON does.
+Cooperative cooperative_from(const Json& name) {
+  const Json kinds = {{cooperative_name(Cooperative::kNone), Cooperative::kNone},
+                      {cooperative_name(Cooperative::kNvidia), Cooperative::kNvidia},
+                      {cooperative_name(Cooperative::kEmulated), Cooperative::kEmulated}};
+  return kinds.at(name.get<std::string>()).get<Cooperative>();
 }
 
 MatmulConfig config_from(const Json& j) {
-  return {j.at("wg_x").get<std::uint32_t>(), j.at("wg_y").get<std::uint32_t>(),
-          j.at("tm").get<std::uint32_t>(),   j.at("tn").get<std::uint32_t>(),
-          j.at("bk").get<std::uint32_t>(),   j.at("texels").get<bool>()};
+  return {j.at("wg_x").get<std::uint32_t>(),    j.at("wg_y").get<std::uint32_t>(),
+          j.at("tm").get<std::uint32_t>(),      j.at("tn").get<std::uint32_t>(),
+          j.at("bk").get<std::uint32_t>(),      j.at("texels").get<bool>(),
+          cooperative_from(j.at("cooperative"))};
+}
+
+Json to_json(const std::vector<MatmulCandidateTiming>& timings) {
+  Json out = Json::array();
+  for (const MatmulCandidateTiming& c : timings)
+    out.push_back({{"config", to_json(c.config)},
+                   {"description", c.config.describe()},
+                   {"gflops", c.gflops}});
+  return out;
+}
+
+std::vector<MatmulCandidateTiming> timings_from(const Json& j) {
+  std::vector<MatmulCandidateTiming> timings;
+  for (const Json& c : j)
+    timings.push_back({config_from(c.at("config")), c.at("gflops").get<std::vector<double>>()});
+  return timings;
 }
 
 Json to_json(const MatmulTuningKey& k) {
@@ -71,18 +103,15 @@ MatmulOp shape_from(const Json& j) {
 }
 
 Json to_json(const MatmulTuning& t, const DeviceInfo& device) {
-  Json shapes = Json::array(), candidates = Json::array(), per_class = Json::object();
+  Json shapes = Json::array(), per_class = Json::object();
   for (const MatmulOp& op : t.shapes) shapes.push_back(to_json(op));
-  for (const MatmulCandidateTiming& c : t.candidates)
-    candidates.push_back({{"config", to_json(c.config)},
-                          {"description", c.config.describe()},
-                          {"gflops", c.gflops}});
   for (std::size_t cls = 0; cls < t.per_class.size(); ++cls)
     if (t.per_class[cls]) per_class[transpose_class_name(cls)] = to_json(*t.per_class[cls]);
   return {{"device_name", device.name},
           {"key", to_json(t.key)},
           {"shapes", shapes},
-          {"candidates", candidates},
+          {"candidates", to_json(t.candidates)},
+          {"half_forward", to_json(t.half_forward)},
           {"choice", {{"overall", to_json(t.overall)}, {"per_class", per_class}}}};
 }
 
@@ -90,9 +119,8 @@ MatmulTuning tuning_from(const Json& j) {
   MatmulTuning t;
   t.key = key_from(j.at("key"));
   for (const Json& s : j.at("shapes")) t.shapes.push_back(shape_from(s));
-  for (const Json& c : j.at("candidates"))
-    t.candidates.push_back(
-        {config_from(c.at("config")), c.at("gflops").get<std::vector<double>>()});
+  t.candidates = timings_from(j.at("candidates"));
+  t.half_forward = timings_from(j.at("half_forward"));
   const Json& choice = j.at("choice");
   t.overall = config_from(choice.at("overall"));
   for (std::size_t cls = 0; cls < t.per_class.size(); ++cls)
@@ -139,7 +167,7 @@ Json read_cache_file(const std::string& path, bool loud) {
   }
   if (!j.is_object() || j.value("format", 0) != kFormat || !j.contains("devices") ||
       !j["devices"].is_array()) {
-    if (loud) warn(path, "not a format-1 matmul tuning cache");
+    if (loud) warn(path, detail::concat("not a format-", kFormat, " matmul tuning cache"));
     return nullptr;
   }
   return j;

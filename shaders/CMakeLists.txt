@@ -4,6 +4,7 @@
 # oanet_shaders library (embedded SPIR-V + ShaderId enum; stems are unique across folders).
 foreach(owner IN ITEMS runtime net)
   file(GLOB shader_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${owner}/*.comp)
+  list(FILTER shader_sources EXCLUDE REGEX "/matmul_cooperative\\.comp$")  # variants only, below
   foreach(src IN LISTS shader_sources)
     get_filename_component(stem ${src} NAME_WE)
     oanet_add_shader(${stem} ${src})
@@ -43,6 +44,18 @@ foreach(variant IN ITEMS "bias;HAS_BIAS=1" "bias_affine_relu;HAS_BIAS=1;B_AFFINE
                    DEFINES ${variant} HALF_C=1 TEXEL_OPERANDS=1)
   oanet_add_shader(matmul_${suffix}_half_subgroup_texel ${matmul_source}
                    DEFINES ${variant} HALF_C=1 SUBGROUP_A=1 TEXEL_OPERANDS=1)
+endforeach()
+
+# The cooperative-matrix twins of those writers (runtime/matmul_cooperative.h; not the divided
+# one): on VK_NV_cooperative_matrix fragments, and emulated in plain GLSL for testing anywhere.
+foreach(variant IN ITEMS "bias" "bias_affine_relu;B_AFFINE_RELU=1"
+                         "bias_affine_relu_residual;B_AFFINE_RELU=1;ADDEND=1")
+  list(POP_FRONT variant suffix)
+  set(cooperative_source ${CMAKE_CURRENT_SOURCE_DIR}/runtime/matmul_cooperative.comp)
+  oanet_add_shader(matmul_${suffix}_half_cooperative ${cooperative_source}
+                   DEFINES ${variant} NV_FRAGMENTS=1)
+  oanet_add_shader(matmul_${suffix}_half_cooperative_emulated ${cooperative_source}
+                   DEFINES ${variant})
 endforeach()
 
 # The row kernels whose loops read maps, the block transpose and the pooling softmaxes: texel twins

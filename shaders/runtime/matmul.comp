@@ -219,26 +219,7 @@ float compensated_result(float sum, float err, uint at, uint divisor_at) {
 }
 #endif
 
-// The B_AFFINE_RELU scale and shift of stored row |row| of B, this workgroup's batch entry.
-vec2 b_affine_of(uint row) {
-#ifdef B_AFFINE_RELU
-  const uint rows = TRANS_B != 0 ? pc.N : pc.K;
-  const uint at = gl_WorkGroupID.z * rows + row;
-  return vec2(b_affine[at], b_affine[gl_NumWorkGroups.z * rows + at]);
-#else
-  return vec2(1.0, 0.0);
-#endif
-}
-
-// Element (k, n) of op(B) as the product reads it: relu(scale·v + shift) under B_AFFINE_RELU.
-float affine_relu(uint k, uint n, float v) {
-#ifdef B_AFFINE_RELU
-  const vec2 affine = b_affine_of(TRANS_B != 0 ? n : k);
-  return max(fma(affine.x, v, affine.y), 0.0);
-#else
-  return v;
-#endif
-}
+#include "common/matmul_b_affine.glsl"
 
 // Element (k, n) of op(B) of this workgroup's batch entry, as the product reads it.
 float load_b(uint base_b, uint k, uint n) {

@@ -18,17 +18,26 @@
 // noise floor (eval/e_hat lands at 3.3e-5, 1.4× the rule, inside the floor; docs/numerics.md).
 // The half mode (float16 maps) is held to the float rule scaled by 2⁻¹¹ / 2⁻²⁴ = 8192
 // (host/reference/parity.h), strictly, on both fixtures: its largest error is 0.24× that rule
-// (default fixture, eval/e_hat 4.5e-2; docs/numerics.md).
+// (default fixture, eval/e_hat 4.5e-2; docs/numerics.md). So is the half mode whose forward
+// products run on the cooperative-matrix kernel (runtime/matmul_cooperative.h; here its emulated
+// fragments, chosen through a tuning cache of the test's own), which also rounds the weights and
+// the normalized conv inputs to float16.
 #include <gtest/gtest.h>
+#include <stdlib.h>
+#include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <string>
 
 #include "host/reference/parity.h"
 #include "host/reference/parity_noise_floor.h"
 #include "layers/vulkan_backend.h"
-#include "tests/support/vulkan_test_context.h"
+#include "runtime/matmul_tuner.h"
+#include "runtime/matmul_tuning_cache.h"
 #include "tests/support/compare.h"
+#include "tests/support/vulkan_test_context.h"
 
 namespace oanet::test {
 namespace {
@@ -36,14 +45,19 @@ namespace {
 constexpr int kNoiseFloorDraws = 3;  // default fixture only (see above)
 
 // |strict|: every group to the fixture's 3× rule; otherwise to the larger of it and the group's
-// one-ulp noise floor.
+// one-ulp noise floor. |cooperative|: the kind the backend's tuning must name.
 void check_fixture(rt::Context& context, const std::string& path, bool strict,
-                   layers::Precision precision) {
+                   layers::Precision precision,
+                   std::optional<rt::Cooperative> cooperative = std::nullopt) {
   using namespace reference;  // NOLINT: ParityFixture, ParityRun, kParityFloatFloor, …
   const ParityFixture fixture = ParityFixture::load(path);
   layers::NetworkOptions options;
   options.precision = precision;
   layers::VulkanBackend backend(fixture.config, context, options);
+  if (cooperative) {
+    ASSERT_TRUE(backend.tuning().matmul);
+    ASSERT_EQ(backend.tuning().matmul->overall.cooperative, *cooperative);
+  }
   ParityRun run = run_backend_parity(backend, fixture);
   // The step's forward ran from the fixture's state with lr 0: its stored module outputs are the
   // training-mode activations of stage 0.
@@ -105,6 +119,42 @@ TEST_F(VulkanTest, ParityDefaultFixtureHalfWhenShared) {
   if (path.empty()) GTEST_SKIP() << "../shared is not present";
   if (!ctx().device().supports_half()) GTEST_SKIP() << ctx().device().half_missing();
   check_fixture(ctx(), path, true, layers::Precision::kHalf);
+}
+
+// A tuning cache in a folder of the test's own whose choice sends half mode's forward products to
+// the emulated cooperative kernel (timed on one small product: the backend trusts any cached
+// choice of this device and these kernels, whatever shapes it was timed on).
+class CooperativeTuningCache {
+ public:
+  explicit CooperativeTuningCache(rt::Context& context)
+      : folder_(std::filesystem::temp_directory_path() /
+                ("oanet_parity_cooperative_" + std::to_string(getpid()))) {
+    if (const char* old = getenv("OANET_CACHE_DIR")) old_ = old;
+    std::filesystem::remove_all(folder_);
+    setenv("OANET_CACHE_DIR", folder_.c_str(), 1);
+    rt::MatmulTuning tuning = rt::tune_matmul(context, {rt::matmul_op(16, 24, 32)},
+                                              {rt::matmul_config_for(context.device())}, 1, 1e9);
+    tuning.overall.cooperative = rt::Cooperative::kEmulated;
+    rt::write_matmul_tuning(rt::matmul_tuning_cache_path(), context.device(), tuning);
+  }
+  ~CooperativeTuningCache() {
+    if (old_)
+      setenv("OANET_CACHE_DIR", old_->c_str(), 1);
+    else
+      unsetenv("OANET_CACHE_DIR");
+    std::filesystem::remove_all(folder_);
+  }
+
+ private:
+  std::filesystem::path folder_;
+  std::optional<std::string> old_;
+};
+
+TEST_F(VulkanTest, ParityTinyFixtureHalfOnCooperativeFragments) {
+  if (!ctx().device().supports_half()) GTEST_SKIP() << ctx().device().half_missing();
+  const CooperativeTuningCache cache(ctx());
+  check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
+                layers::Precision::kHalf, rt::Cooperative::kEmulated);
 }
 
 }  // namespace

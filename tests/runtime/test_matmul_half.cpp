@@ -8,6 +8,10 @@
 // rounds toward zero, which Vulkan permits), the second the float32 accumulation as in
 // test_matmul.cpp. Reading float16 bits as float32, a wrong element offset or a lost conversion
 // errs by orders of magnitude more.
+// The cooperative-matrix kernel (runtime/matmul_cooperative.h) rounds A and the mapped B to float16
+// as well: its reference rounds them likewise (to nearest), and its tolerance adds 2⁻¹⁰·(|A|·|B|)
+// per element, one float16 step of either operand where the device rounds the other way. The
+// emulated kernel runs everywhere; the VK_NV one where the device has it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,6 +22,7 @@
 #include "host/core/float16.h"
 #include "runtime/graph.h"
 #include "runtime/matmul.h"
+#include "runtime/matmul_cooperative.h"
 #include "tests/runtime/matmul_test_cases.h"
 #include "tests/support/compare.h"
 #include "tests/support/vulkan_test_context.h"
@@ -113,13 +118,24 @@ void check_half_case(rt::Context& ctx, const HalfCase& hc, const rt::MatmulConfi
     recorded.b_lo = &b_lo_range;
     recorded.column_divisor = &divisor_range;
   }
-  rt::Graph g(ctx);
+  // The cooperative kernel takes the product where the configuration names one and it serves it
+  // (the dispatch's label, where the device has timestamps, says which ran).
+  const bool cooperative = config && config->cooperative != rt::Cooperative::kNone &&
+                           rt::cooperative_serves(recorded, hc.bias, hc.b, hc.c);
+  rt::GraphOptions options;
+  options.profile = ctx.device().timestamp_period_ns > 0.0f;
+  rt::Graph g(ctx, options);
   rt::record_matmul(g, recorded, a.range(), b.range(), c.range(), hc.bias ? &bias_range : nullptr,
                     config);
   g.run();
   const std::vector<double> out = c.download(ctx);
+  if (g.profiling()) {
+    EXPECT_EQ(g.timings().at(0).label.find("_cooperative") != std::string::npos, cooperative)
+        << g.timings().at(0).label;
+  }
 
   std::vector<double> expected = c.values;  // untouched padding stays as it was
+  std::vector<double> staged_rounding(expected.size(), 0.0);  // the cooperative kernel's operands
   for (std::uint32_t e = 0; e < op.batch; ++e) {
     RowMatrix A = stored(a.values, op.offset_a + e * op.batch_stride_a, a_rows, a_cols, lda);
     RowMatrix B = stored(b.values, op.offset_b + e * op.batch_stride_b, b_rows, b_cols, ldb);
@@ -131,9 +147,20 @@ void check_half_case(rt::Context& ctx, const HalfCase& hc, const rt::MatmulConfi
       for (std::size_t k = 0; k < op.k; ++k)
         for (std::size_t n = 0; n < op.n; ++n) {
           const std::size_t r = op.transpose_b ? e * op.n + n : e * op.k + k;
-          B(k, n) = std::max(affine.values[r] * B(k, n) + affine.values[affine_rows + r], 0.0);
+          const double mapped = double(std::fma(float(affine.values[r]), float(B(k, n)),
+                                                float(affine.values[affine_rows + r])));
+          B(k, n) = std::max(
+              cooperative ? mapped : affine.values[r] * B(k, n) + affine.values[affine_rows + r],
+              0.0);
         }
+    if (cooperative) {
+      A = A.unaryExpr(
+          [](double v) { return double(float16_to_float(float_to_float16(float(v)))); });
+      B = B.unaryExpr(
+          [](double v) { return double(float16_to_float(float_to_float16(float(v)))); });
+    }
     const RowMatrix C = A * B;
+    const RowMatrix magnitude = A.cwiseAbs() * B.cwiseAbs();
     const std::size_t base = op.offset_c + e * stride_c;
     for (std::size_t m = 0; m < op.m; ++m)
       for (std::size_t n = 0; n < op.n; ++n) {
@@ -144,6 +171,7 @@ void check_half_case(rt::Context& ctx, const HalfCase& hc, const rt::MatmulConfi
         const std::size_t column = 2 * (std::size_t(e) * op.n + n);
         if (hc.divided) v /= divisor.values[column] + divisor.values[column + 1];
         expected[at] = v;
+        if (cooperative) staged_rounding[at] = 0x1p-10 * magnitude(m, n);
       }
   }
   double scale = 0;
@@ -151,7 +179,8 @@ void check_half_case(rt::Context& ctx, const HalfCase& hc, const rt::MatmulConfi
   const double rounding = hc.c == Element::kFloat16 ? 0x1p-10 : 0.0;
   std::size_t bad = 0;
   for (std::size_t i = 0; i < out.size(); ++i)
-    if (!(std::fabs(out[i] - expected[i]) <= rounding * std::fabs(expected[i]) + 1e-5 * scale))
+    if (!(std::fabs(out[i] - expected[i]) <=
+          rounding * std::fabs(expected[i]) + staged_rounding[i] + 1e-5 * scale))
       ++bad;
   EXPECT_EQ(bad, 0u) << "M=" << op.m << " N=" << op.n << " K=" << op.k << " batch=" << op.batch
                      << " transB=" << op.transpose_b << " A " << rt::element_name(hc.a) << " B "
@@ -255,6 +284,80 @@ TEST_F(MatmulHalfTest, PoolingProductsReadAndWriteFloat16) {
                     {unpool, Element::kFloat16, Element::kFloat32, Element::kFloat16, false, false,
                      false, true},
                     config, seed++);
+  }
+}
+
+// The cooperative kernel's configurations: emulated on every device, VK_NV where the device has
+// it; the tiles for what it does not serve are the device's register-blocked ones.
+std::vector<rt::MatmulConfig> cooperative_configs(const rt::DeviceInfo& device) {
+  rt::MatmulConfig emulated = rt::register_blocked_config(device);
+  emulated.cooperative = rt::Cooperative::kEmulated;
+  std::vector<rt::MatmulConfig> configs = {emulated};
+  if (device.supports_cooperative_matrix()) {
+    rt::MatmulConfig nvidia = rt::matmul_config_for(device);
+    nvidia.cooperative = rt::Cooperative::kNvidia;
+    configs.push_back(nvidia);
+  }
+  return configs;
+}
+
+// Every forward variant the kernel serves (bias; the norm chain fused into the load, with and
+// without a residual addend; beta = 1), on shapes no workgroup tile or fragment divides: K below
+// one staged tile and across several with a tail, both transposes, float16 A, offsets and strides.
+TEST_F(MatmulHalfTest, CooperativeKernelComputesEveryForwardVariant) {
+  const Element f32 = Element::kFloat32, f16 = Element::kFloat16;
+  rt::MatmulOp accumulate = batched_conv_op();
+  accumulate.beta = 1.0f;
+  rt::MatmulOp strided = matmul_op(9, 11, 13);
+  strided.ldc = 16;
+  strided.offset_c = 7;
+  strided.offset_a = 3;
+  strided.batch = 2;
+  strided.batch_stride_a = 9 * 11 + 1;
+  strided.batch_stride_b = 11 * 13;
+  strided.batch_stride_c = 9 * 16 + 3;
+  rt::MatmulOp transposed_b = batched_transposed_b_op();
+  const HalfCase cases[] = {
+      {batched_conv_op()},
+      {batched_conv_op(), f32, f16, f16, true, true},
+      {batched_conv_op(), f32, f16, f16, true, true, true},
+      {accumulate},
+      {matmul_op(70, 45, 150), f32, f16, f16, true, true, true},
+      {matmul_op(33, 37, 19, true, false), f32, f16, f16, true, true},
+      {transposed_b, f32, f16, f16, true, true},
+      {strided, f16, f16, f16},
+  };
+  std::uint32_t seed = 150;
+  for (const rt::MatmulConfig& config : cooperative_configs(ctx().device()))
+    for (const HalfCase& hc : cases) check_half_case(ctx(), hc, &config, seed++);
+}
+
+// What it does not serve takes the tiles under a cooperative configuration: a float32 B (the first
+// conv), a float32 C (the backward), the pooling product (divided).
+TEST_F(MatmulHalfTest, CooperativeConfigurationLeavesOtherProductsToTheTiles) {
+  const Element f32 = Element::kFloat32, f16 = Element::kFloat16;
+  const HalfCase cases[] = {
+      {batched_conv_op(), f32, f32},
+      {batched_transposed_b_op(), f32, f16, f32, false},
+      {batched_transposed_b_op(), f16, f32, f16, false, false, false, true},
+  };
+  std::uint32_t seed = 190;
+  for (const rt::MatmulConfig& config : cooperative_configs(ctx().device()))
+    for (const HalfCase& hc : cases) check_half_case(ctx(), hc, &config, seed++);
+}
+
+// The VK_NV kernel is refused, naming the extension, on a device without it.
+TEST_F(MatmulHalfTest, NvidiaCooperativeKernelNeedsTheExtension) {
+  if (ctx().device().supports_cooperative_matrix())
+    GTEST_SKIP() << ctx().device().name << " has VK_NV_cooperative_matrix";
+  rt::MatmulConfig config = rt::matmul_config_for(ctx().device());
+  config.cooperative = rt::Cooperative::kNvidia;
+  try {
+    rt::check_matmul_config(config, ctx().device());
+    ADD_FAILURE() << "accepted";
+  } catch (const oanet::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("VK_NV_cooperative_matrix"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -2,6 +2,8 @@
 // is written; a second call reuses it without timing anything; a corrupt file, an entry with a
 // foreign key and a choice beyond the device's limits are each ignored with a warning and re-tuned;
 // a forced re-tune overwrites; other devices' entries survive; the folder follows the environment.
+// The cooperative decision (half mode's forward products) is timed on the A·B shapes and cached
+// with the choice; a cached kind the device cannot run, or does not know, is ignored and re-tuned.
 // Tiny shapes and two candidates keep each test to a few seconds.
 #include <gtest/gtest.h>
 #include <stdlib.h>
@@ -179,6 +181,61 @@ TEST_F(MatmulTuner, OtherDevicesEntriesSurviveARewrite) {
   const Json rewritten = cache();
   ASSERT_EQ(rewritten["devices"].size(), 2u);
   EXPECT_EQ(rewritten["devices"][0]["device_name"], "another device");
+}
+
+// tune_cooperative with the emulated kernel (the VK_NV one where the device has it, as tune_matmul
+// does): both configurations timed on the one A·B shape in half form, the kind chosen only when
+// it is more than 10% faster, and the timings and the choice read back from the cache as written.
+TEST_F(MatmulTuner, CooperativeDecisionIsTimedAndCached) {
+  rt::MatmulTuning t = tune();
+  EXPECT_EQ(t.half_forward.empty(), !ctx().device().supports_cooperative_matrix());
+  rt::tune_cooperative(ctx(), t, rt::Cooperative::kEmulated, 2, 1e9);
+  ASSERT_EQ(t.half_forward.size(), 2u);
+  EXPECT_EQ(t.half_forward[0].config.cooperative, rt::Cooperative::kNone);
+  EXPECT_EQ(t.half_forward[1].config.cooperative, rt::Cooperative::kEmulated);
+  for (const rt::MatmulCandidateTiming& timing : t.half_forward) {
+    ASSERT_EQ(timing.gflops.size(), 1u);  // one of the three shapes is A·B
+    EXPECT_GT(timing.gflops[0], 0.0);
+  }
+  const bool faster = t.half_forward[1].gflops[0] > 1.1 * t.half_forward[0].gflops[0];
+  EXPECT_EQ(t.overall.cooperative, faster ? rt::Cooperative::kEmulated : rt::Cooperative::kNone);
+  std::printf("half forward %.3g GFLOP/s on the tiles, %.3g emulated cooperative\n",
+              t.half_forward[0].gflops[0], t.half_forward[1].gflops[0]);
+
+  t.overall.cooperative = rt::Cooperative::kEmulated;  // the stored kind, whichever won
+  rt::write_matmul_tuning(path().string(), ctx().device(), t);
+  const std::optional<rt::MatmulTuning> read =
+      rt::read_matmul_tuning(path().string(), ctx().device());
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->overall, t.overall);
+  ASSERT_EQ(read->half_forward.size(), 2u);
+  EXPECT_EQ(read->half_forward[1].config, t.half_forward[1].config);
+  EXPECT_EQ(read->half_forward[1].gflops, t.half_forward[1].gflops);
+}
+
+TEST_F(MatmulTuner, CooperativeKindTheDeviceCannotRunIsIgnoredAndRetuned) {
+  if (ctx().device().supports_cooperative_matrix())
+    GTEST_SKIP() << ctx().device().name << " has VK_NV_cooperative_matrix";
+  tune();
+  Json file = cache();
+  entry(file)["choice"]["overall"]["cooperative"] = "nvidia";
+  write_text(path(), file.dump());
+  std::string warnings;
+  const rt::MatmulTuning t = tune(&warnings);
+  EXPECT_NE(warnings.find("VK_NV_cooperative_matrix"), std::string::npos) << warnings;
+  EXPECT_GT(t.timed_runs, 0u);
+  EXPECT_EQ(t.overall.cooperative, rt::Cooperative::kNone);
+}
+
+TEST_F(MatmulTuner, UnknownCooperativeKindIsAMalformedEntry) {
+  tune();
+  Json file = cache();
+  entry(file)["choice"]["overall"]["cooperative"] = "tensor cores";
+  write_text(path(), file.dump());
+  std::string warnings;
+  const rt::MatmulTuning t = tune(&warnings);
+  EXPECT_NE(warnings.find("malformed entry"), std::string::npos) << warnings;
+  EXPECT_GT(t.timed_runs, 0u);
 }
 
 TEST(MatmulTuningCache, FolderFollowsTheEnvironment) {

@@ -5,8 +5,9 @@
 // Times are wall clock around Graph::run (submit + wait, ~50 µs, included), after one warm-up.
 // Then one row per kernel variant (plain, bias, affine-ReLU operand, the compensated ones, and the
 // backward products Aᵀ·B and A·Bᵀ, and the *_half rows of --precision half's float16 maps where
-// the device supports them) on 128×128×2000, with the default configuration and with the tuned
-// one (runtime/matmul_tuner.h: read from the cache, or measured now and cached).
+// the device supports them, and their *_half_cooperative twins where it has
+// VK_NV_cooperative_matrix) on 128×128×2000, with the default configuration and with the tuned one
+// (runtime/matmul_tuner.h: read from the cache, or measured now and cached).
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
@@ -101,6 +102,7 @@ struct VariantRow {
   // --precision half's maps: the map operand (B, or A of the divided product), the addend and C
   // stored as float16 (rows shown only where the device supports it).
   bool half = false;
+  bool cooperative = false;  // on the VK_NV cooperative-matrix kernel (half rows only)
   double default_gflops = 0.0, tuned_gflops = 0.0;
 };
 
@@ -124,8 +126,15 @@ std::vector<VariantRow> variant_rows(const rt::DeviceInfo& device) {
        true},
       {"matmul_bias_affine_relu_residual_half", rt::matmul_op(128, 128, 2000), true, true, false,
        true, true},
-      {"matmul_divided_half", rt::matmul_op(128, 128, 2000), false, false, true, false, true}};
-  std::erase_if(rows, [&](const VariantRow& r) { return r.half && !device.supports_half(); });
+      {"matmul_divided_half", rt::matmul_op(128, 128, 2000), false, false, true, false, true},
+      {"matmul_bias_affine_relu_half_cooperative", rt::matmul_op(128, 128, 2000), true, true, false,
+       false, true, true},
+      {"matmul_bias_affine_relu_residual_half_cooperative", rt::matmul_op(128, 128, 2000), true,
+       true, false, true, true, true}};
+  std::erase_if(rows, [&](const VariantRow& r) {
+    return (r.half && !device.supports_half()) ||
+           (r.cooperative && !device.supports_cooperative_matrix());
+  });
   return rows;
 }
 
@@ -176,10 +185,12 @@ double variant_gflops(rt::Context& ctx, const VariantRow& row, const rt::MatmulC
     op.b_lo = &b_lo_range;
     op.column_divisor = &divisor_range;
   }
+  rt::MatmulConfig used = config;
+  if (row.cooperative) used.cooperative = rt::Cooperative::kNvidia;
   rt::Graph g(ctx);
   rt::record_matmul(g, op, rt::element_range(a, a_element, 0, ab),
                     rt::element_range(b, b_element, 0, bn), rt::element_range(c, map, 0, mn),
-                    row.bias ? &bias_range : nullptr, &config);
+                    row.bias ? &bias_range : nullptr, &used);
   return rt::matmul_flops(op) * 1e-9 / median_seconds(repeats, [&] { g.run(); });
 }
 

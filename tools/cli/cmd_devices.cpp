@@ -26,6 +26,13 @@ std::string half_support(const rt::DeviceInfo& d) {
   return d.supports_half() ? "yes (--precision half)" : "no (lacks " + d.half_missing() + ")";
 }
 
+// The cooperative-matrix fragment shape of |d| ("16x16x16"), or "" where it has none.
+std::string cooperative_shape(const rt::DeviceInfo& d) {
+  const rt::DeviceInfo::FragmentShape& f = d.cooperative_matrix;
+  if (!d.supports_cooperative_matrix()) return "";
+  return std::to_string(f.m) + "x" + std::to_string(f.n) + "x" + std::to_string(f.k);
+}
+
 void print_text(const std::vector<rt::DeviceInfo>& devices, std::size_t selected, bool validation) {
   for (const rt::DeviceInfo& d : devices) {
     std::printf("%s%u: %s\n", d.index == selected ? "* " : "  ", d.index, d.name.c_str());
@@ -45,6 +52,10 @@ void print_text(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
     else
       std::printf("     texel buffers       none (RGBA32F cannot be read as a texel buffer)\n");
     std::printf("     float16 maps        %s\n", half_support(d).c_str());
+    std::printf("     cooperative matrix  %s\n",
+                d.supports_cooperative_matrix()
+                    ? ("VK_NV, float16 fragments " + cooperative_shape(d)).c_str()
+                    : "no (VK_NV_cooperative_matrix)");
     std::printf("     push descriptors    %s\n", d.push_descriptors ? "yes" : "no");
     std::printf("     timestamps          %s\n", d.timestamp_period_ns > 0 ? "yes" : "no");
     for (std::size_t h = 0; h < d.heaps.size(); ++h)
@@ -79,6 +90,7 @@ void print_json(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
         "\"max_workgroup_invocations\": %u, \"max_workgroup_count\": [%u, %u, %u], "
         "\"max_push_constants_bytes\": %u, \"max_storage_buffer_range\": %u, "
         "\"max_texel_buffer_quads\": %u, \"precision_half\": %s, "
+        "\"cooperative_matrix\": %s, "
         "\"push_descriptors\": %s, \"timestamps\": %s, "
         "\"matmul_tuned\": %s, "
         "\"heaps\": [",
@@ -90,8 +102,10 @@ void print_json(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
         d.max_workgroup_size[2], d.max_workgroup_invocations, d.max_workgroup_count[0],
         d.max_workgroup_count[1], d.max_workgroup_count[2], d.max_push_constants_bytes,
         d.max_storage_buffer_range, d.max_texel_buffer_elements,
-        d.supports_half() ? "true" : "false", d.push_descriptors ? "true" : "false",
-        d.timestamp_period_ns > 0 ? "true" : "false", json_tuned_matmul(d).c_str());
+        d.supports_half() ? "true" : "false",
+        d.supports_cooperative_matrix() ? json_string(cooperative_shape(d)).c_str() : "null",
+        d.push_descriptors ? "true" : "false", d.timestamp_period_ns > 0 ? "true" : "false",
+        json_tuned_matmul(d).c_str());
     for (std::size_t h = 0; h < d.heaps.size(); ++h)
       std::printf("%s{\"size_bytes\": %llu, \"device_local\": %s}", h ? ", " : "",
                   static_cast<unsigned long long>(d.heaps[h].size_bytes),

@@ -1,0 +1,72 @@
+#include "runtime/matmul_cooperative.h"
+
+#include <algorithm>
+
+#include "runtime/errors.h"
+
+namespace oanet::rt {
+
+std::uint64_t CooperativeGeometry::shared_bytes(Cooperative kind) const {
+  // The shader's tiles: A and B (float16 fragments, floats in the emulation) with rows padded by
+  // 8 elements, and the float accumulators with rows padded by 4.
+  const std::uint64_t element = kind == Cooperative::kNvidia ? 2 : 4;
+  const std::uint64_t bk = std::uint64_t{ksteps} * lk;
+  return element * (bm() * (bk + 8) + bk * (bn() + 8)) + 4ull * bm() * (bn() + 4);
+}
+
+CooperativeGeometry cooperative_geometry(Cooperative kind, const DeviceInfo& d) {
+  if (kind == Cooperative::kEmulated) return {16, 8, 8, 2, 1, 1, 2, 2, 8};
+  const DeviceInfo::FragmentShape& f = d.cooperative_matrix;
+  return {f.m, f.n, f.k, 2, 2, 2, 2, std::max(32 / std::max(f.k, 1u), 1u), d.subgroup_size};
+}
+
+void check_cooperative(Cooperative kind, const DeviceInfo& d) {
+  OANET_CHECK(kind != Cooperative::kNvidia || d.supports_cooperative_matrix(), d.name,
+              " has no VK_NV_cooperative_matrix fragments of float16 with float32 accumulation "
+              "(with shaderFloat16 and vulkanMemoryModel); the nvidia cooperative matmul cannot "
+              "run there");
+  const CooperativeGeometry g = cooperative_geometry(kind, d);
+  OANET_CHECK(g.lanes > 0 && g.lm * g.ln % g.lanes == 0 &&
+                  g.invocations() <= d.max_workgroup_invocations &&
+                  g.invocations() <= d.max_workgroup_size[0],
+              "the ", cooperative_name(kind), " cooperative matmul's workgroup of ",
+              g.invocations(), " invocations does not fit ", d.name);
+  OANET_CHECK(g.shared_bytes(kind) <= d.max_shared_memory_bytes, "the ", cooperative_name(kind),
+              " cooperative matmul needs ", g.shared_bytes(kind), " bytes of shared memory; ",
+              d.name, " has ", d.max_shared_memory_bytes);
+}
+
+bool cooperative_serves(const MatmulOp& op, bool bias, Element b, Element c) {
+  return bias && !op.compensated && !op.column_divisor && b == Element::kFloat16 &&
+         c == Element::kFloat16;
+}
+
+namespace {
+
+ShaderId cooperative_shader(const MatmulOp& op, Cooperative kind) {
+  using S = ShaderId;
+  const bool nv = kind == Cooperative::kNvidia;
+  if (op.addend)
+    return nv ? S::matmul_bias_affine_relu_residual_half_cooperative
+              : S::matmul_bias_affine_relu_residual_half_cooperative_emulated;
+  if (op.b_affine_relu)
+    return nv ? S::matmul_bias_affine_relu_half_cooperative
+              : S::matmul_bias_affine_relu_half_cooperative_emulated;
+  return nv ? S::matmul_bias_half_cooperative : S::matmul_bias_half_cooperative_emulated;
+}
+
+}  // namespace
+
+void record_cooperative_matmul(Graph& graph, const MatmulOp& op, const MatmulPush& push,
+                               Cooperative kind, std::vector<Binding> bindings) {
+  const DeviceInfo& device = graph.context().device();
+  check_cooperative(kind, device);
+  const CooperativeGeometry g = cooperative_geometry(kind, device);
+  const KernelSpec kernel(cooperative_shader(op, kind), {g.invocations(), 1, 1},
+                          {g.lm, g.ln, g.lk, g.fm, g.fn, g.warps_m, g.warps_n, g.ksteps,
+                           op.transpose_a, op.transpose_b, g.lanes});
+  graph.dispatch(kernel, std::move(bindings), push,
+                 Groups{groups_for(op.n, g.bn()), groups_for(op.m, g.bm()), op.batch});
+}
+
+}  // namespace oanet::rt
