@@ -51,7 +51,10 @@ bool compute_queue_has_timestamps(VkPhysicalDevice device) {
 // preferred, else the first listed.
 DeviceInfo::FragmentShape cooperative_shape(VkInstance instance, VkPhysicalDevice device,
                                             std::uint32_t api_version) {
-  if (api_version < VK_API_VERSION_1_2 ||
+  // The features are Vulkan 1.2's, so the instance (the loader's version, at most 1.3) must be too.
+  std::uint32_t loader = VK_API_VERSION_1_0;
+  vkEnumerateInstanceVersion(&loader);
+  if (api_version < VK_API_VERSION_1_2 || loader < VK_API_VERSION_1_2 ||
       !has_extension(device, VK_NV_COOPERATIVE_MATRIX_EXTENSION_NAME))
     return {};
   VkPhysicalDeviceVulkanMemoryModelFeatures memory_model{

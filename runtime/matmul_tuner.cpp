@@ -261,11 +261,11 @@ void tune_cooperative(Context& ctx, MatmulTuning& t, Cooperative kind, int repea
                                    budget_seconds, t.timed_runs);
   std::vector<std::size_t> all(forward.size());
   for (std::size_t s = 0; s < all.size(); ++s) all[s] = s;
-  if (mean_rate(t.half_forward[1].gflops, all) <= 1.1 * mean_rate(t.half_forward[0].gflops, all))
-    return;
-  t.overall.cooperative = kind;
+  const bool faster =
+      mean_rate(t.half_forward[1].gflops, all) > 1.1 * mean_rate(t.half_forward[0].gflops, all);
+  t.overall.cooperative = faster ? kind : Cooperative::kNone;
   for (auto& own : t.per_class)
-    if (own) own->cooperative = kind;
+    if (own) own->cooperative = t.overall.cooperative;
 }
 
 MatmulTuning tuned_matmul_config(Context& ctx, const MatmulTuningOptions& options) {

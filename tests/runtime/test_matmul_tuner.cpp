@@ -98,7 +98,11 @@ class MatmulTuner : public VulkanTest {
 TEST_F(MatmulTuner, WritesTheCacheThenReusesItWithoutTiming) {
   const rt::MatmulTuning first = tune();
   EXPECT_FALSE(first.from_cache);
-  EXPECT_EQ(first.timed_runs, 2u * options_.shapes.size() * options_.candidates.size());
+  // Two rounds of every candidate on every shape, and where the device has cooperative-matrix
+  // fragments, of the tiles and the kernel on the one A·B shape in half form.
+  const std::size_t cooperative_runs = first.half_forward.empty() ? 0 : 2;
+  EXPECT_EQ(first.timed_runs,
+            2u * (options_.shapes.size() * options_.candidates.size() + cooperative_runs));
   ASSERT_TRUE(fs::exists(path()));
   Json file = cache();
   EXPECT_EQ(entry(file)["key"]["driver_name"], ctx().device().driver_name);
@@ -165,7 +169,9 @@ TEST_F(MatmulTuner, ForcedRetuneOverwritesTheCache) {
   Json file = cache();
   ASSERT_EQ(entry(file)["candidates"].size(), 1u);
   EXPECT_EQ(entry(file)["candidates"][0]["config"]["tm"], 8);
-  EXPECT_EQ(t.overall.describe(), rt::MatmulConfig({8, 1, 8, 4, 0}).describe());
+  rt::MatmulConfig forced{8, 1, 8, 4, 0};
+  forced.cooperative = t.overall.cooperative;  // timed apart (tune_cooperative)
+  EXPECT_EQ(t.overall, forced);
 }
 
 TEST_F(MatmulTuner, OtherDevicesEntriesSurviveARewrite) {
