@@ -243,7 +243,7 @@ MatmulTuning tune_matmul(Context& ctx, const std::vector<MatmulOp>& shapes,
   t.candidates = time_candidates(ctx, t.shapes, candidates, Element::kFloat32, repeats,
                                  budget_seconds, t.timed_runs);
   choose(t, ctx.device().name);
-  if (ctx.device().supports_cooperative_matrix())
+  if (ctx.device().supports_cooperative_matrix() && ctx.device().supports_half())
     tune_cooperative(ctx, t, Cooperative::kNvidia, repeats, budget_seconds);
   return t;
 }

@@ -42,7 +42,8 @@ MatmulTuning tune_matmul(Context& ctx, const std::vector<MatmulOp>& shapes,
 // Times --precision half's forward product (float16 B and C, a bias) on |t|'s A·B shapes with the
 // tiles chosen for them and with the cooperative kernel of |kind| (runtime/matmul_cooperative.h)
 // into t.half_forward, and sets |kind| on every chosen configuration where the kernel is more than
-// 10% faster, else kNone. tune_matmul calls it with kNvidia where the device has the extension.
+// 10% faster, else kNone. tune_matmul calls it with kNvidia where the device has the extension
+// (and float16 maps).
 void tune_cooperative(Context& ctx, MatmulTuning& t, Cooperative kind, int repeats,
                       double budget_seconds);
 

@@ -58,6 +58,13 @@ TEST_F(TuneCli, TuneWritesTheChoiceThatDevicesShows) {
   // Where the device reads texel buffers, texel operands are among the candidates.
   EXPECT_EQ(texel_candidate, selected_device().at("max_texel_buffer_quads").get<long>() > 0)
       << r.output;
+  // Half mode's forward product both ways, on the two A·B shapes, where the device has cooperative-
+  // matrix fragments (and float16 maps); nothing timed elsewhere.
+  const json device = selected_device();
+  const bool cooperative =
+      !device.at("cooperative_matrix").is_null() && device.at("precision_half").get<bool>();
+  ASSERT_EQ(report.at("half_forward").size(), cooperative ? 2u : 0u) << r.output;
+  for (const json& c : report.at("half_forward")) EXPECT_EQ(c.at("gflops").size(), 2u) << c.dump();
   EXPECT_TRUE(std::filesystem::exists(cache_file()));
   EXPECT_EQ(selected_tuning(), report.at("chosen"));
 }

@@ -3,6 +3,7 @@
 // that every later run reads, and prints what was measured and chosen.
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "host/core/config.h"
 #include "host/core/json_text.h"
@@ -22,20 +23,45 @@ std::string shape_name(const rt::MatmulOp& op) {
          rt::transpose_class_name(rt::transpose_class(op));
 }
 
+// One row per timed configuration: its description and GFLOP/s on each shape.
+void print_timings(const std::vector<rt::MatmulCandidateTiming>& timings) {
+  for (const rt::MatmulCandidateTiming& c : timings) {
+    std::printf("%-60s", c.config.describe().c_str());
+    for (double g : c.gflops) std::printf(" %18.2f", g);
+    std::printf("\n");
+  }
+}
+
 void print_text(const rt::DeviceInfo& device, const rt::MatmulTuning& t, const std::string& path) {
   std::printf("device  %s\ncache   %s\n\n%-60s", device.name.c_str(), path.c_str(), "candidate");
   for (const rt::MatmulOp& op : t.shapes) std::printf(" %18s", shape_name(op).c_str());
   std::printf("   GFLOP/s\n");
-  for (const rt::MatmulCandidateTiming& c : t.candidates) {
-    std::printf("%-60s", c.config.describe().c_str());
-    for (double g : c.gflops) std::printf(" %18.2f", g);
-    std::printf("\n");
+  print_timings(t.candidates);
+  if (!t.half_forward.empty()) {
+    std::printf("\n%-60s", "half forward (float16 B and C, a bias)");
+    for (const rt::MatmulOp& op : t.shapes)
+      if (rt::transpose_class(op) == 0) std::printf(" %18s", shape_name(op).c_str());
+    std::printf("   GFLOP/s\n");
+    print_timings(t.half_forward);
   }
   std::printf("\nchosen  %s\n", t.overall.describe().c_str());
   for (std::size_t cls = 0; cls < t.per_class.size(); ++cls)
     if (t.per_class[cls])
       std::printf("        %s: %s\n", rt::transpose_class_name(cls),
                   t.per_class[cls]->describe().c_str());
+}
+
+// A JSON array of {"config", "gflops"} objects.
+void print_json_timings(const std::vector<rt::MatmulCandidateTiming>& timings) {
+  std::printf("[");
+  for (std::size_t i = 0; i < timings.size(); ++i) {
+    std::printf("%s\n  {\"config\": %s, \"gflops\": [", i ? "," : "",
+                json_string(timings[i].config.describe()).c_str());
+    for (std::size_t s = 0; s < timings[i].gflops.size(); ++s)
+      std::printf("%s%s", s ? ", " : "", json_number(timings[i].gflops[s]).c_str());
+    std::printf("]}");
+  }
+  std::printf("\n]");
 }
 
 void print_json(const rt::DeviceInfo& device, const rt::MatmulTuning& t, const std::string& path) {
@@ -52,15 +78,13 @@ void print_json(const rt::DeviceInfo& device, const rt::MatmulTuning& t, const s
   std::printf("}, \"shapes\": [");
   for (std::size_t i = 0; i < t.shapes.size(); ++i)
     std::printf("%s%s", i ? ", " : "", json_string(shape_name(t.shapes[i])).c_str());
-  std::printf("], \"candidates\": [");
-  for (std::size_t i = 0; i < t.candidates.size(); ++i) {
-    std::printf("%s\n  {\"config\": %s, \"gflops\": [", i ? "," : "",
-                json_string(t.candidates[i].config.describe()).c_str());
-    for (std::size_t s = 0; s < t.candidates[i].gflops.size(); ++s)
-      std::printf("%s%s", s ? ", " : "", json_number(t.candidates[i].gflops[s]).c_str());
-    std::printf("]}");
-  }
-  std::printf("\n]}\n");
+  std::printf("], \"candidates\": ");
+  print_json_timings(t.candidates);
+  // Where the device has cooperative-matrix fragments: half mode's forward product on the A·B
+  // shapes, with the chosen tiles and with the cooperative kernel (empty elsewhere).
+  std::printf(", \"half_forward\": ");
+  print_json_timings(t.half_forward);
+  std::printf("}\n");
 }
 
 }  // namespace
