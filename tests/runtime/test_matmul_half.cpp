@@ -247,8 +247,8 @@ TEST_F(MatmulHalfTest, BackwardProductsReadFloat16) {
 }
 
 // C at an element offset inside a wider map (DiffUnpool writes the second half of the
-// concatenation), with a leading dimension and batch stride of its own, and float16 A.
-TEST_F(MatmulHalfTest, OffsetsStridesAndFloat16A) {
+// concatenation), with a leading dimension and batch stride of its own; A at an offset.
+rt::MatmulOp offset_strided_op() {
   rt::MatmulOp op = matmul_op(9, 11, 13);
   op.ldc = 16;
   op.offset_c = 7;
@@ -257,6 +257,12 @@ TEST_F(MatmulHalfTest, OffsetsStridesAndFloat16A) {
   op.batch_stride_a = 9 * 11 + 1;
   op.batch_stride_b = 11 * 13;
   op.batch_stride_c = 9 * 16 + 3;
+  return op;
+}
+
+// offset_strided_op with float16 A.
+TEST_F(MatmulHalfTest, OffsetsStridesAndFloat16A) {
+  const rt::MatmulOp op = offset_strided_op();
   std::uint32_t seed = 90;
   for (const rt::MatmulConfig* config : kFamilies)
     check_half_case(ctx(), {op, Element::kFloat16, Element::kFloat16, Element::kFloat16}, config,
@@ -308,15 +314,7 @@ TEST_F(MatmulHalfTest, CooperativeKernelComputesEveryForwardVariant) {
   const Element f32 = Element::kFloat32, f16 = Element::kFloat16;
   rt::MatmulOp accumulate = batched_conv_op();
   accumulate.beta = 1.0f;
-  rt::MatmulOp strided = matmul_op(9, 11, 13);
-  strided.ldc = 16;
-  strided.offset_c = 7;
-  strided.offset_a = 3;
-  strided.batch = 2;
-  strided.batch_stride_a = 9 * 11 + 1;
-  strided.batch_stride_b = 11 * 13;
-  strided.batch_stride_c = 9 * 16 + 3;
-  rt::MatmulOp transposed_b = batched_transposed_b_op();
+  const rt::MatmulOp transposed_b = batched_transposed_b_op();
   const HalfCase cases[] = {
       {batched_conv_op()},
       {batched_conv_op(), f32, f16, f16, true, true},
@@ -325,7 +323,7 @@ TEST_F(MatmulHalfTest, CooperativeKernelComputesEveryForwardVariant) {
       {matmul_op(70, 45, 150), f32, f16, f16, true, true, true},
       {matmul_op(33, 37, 19, true, false), f32, f16, f16, true, true},
       {transposed_b, f32, f16, f16, true, true},
-      {strided, f16, f16, f16},
+      {offset_strided_op(), f16, f16, f16},
   };
   std::uint32_t seed = 150;
   for (const rt::MatmulConfig& config : cooperative_configs(ctx().device()))

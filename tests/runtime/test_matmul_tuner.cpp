@@ -91,6 +91,15 @@ class MatmulTuner : public VulkanTest {
     return t;
   }
 
+  // Tunes, rewrites the cached choice's cooperative kind as |kind|, and tunes again.
+  rt::MatmulTuning retune_with_cooperative(const std::string& kind, std::string& warnings) {
+    tune();
+    Json file = cache();
+    entry(file)["choice"]["overall"]["cooperative"] = kind;
+    write_text(path(), file.dump());
+    return tune(&warnings);
+  }
+
   fs::path folder_;
   rt::MatmulTuningOptions options_;
 };
@@ -222,24 +231,16 @@ TEST_F(MatmulTuner, CooperativeDecisionIsTimedAndCached) {
 TEST_F(MatmulTuner, CooperativeKindTheDeviceCannotRunIsIgnoredAndRetuned) {
   if (ctx().device().supports_cooperative_matrix())
     GTEST_SKIP() << ctx().device().name << " has VK_NV_cooperative_matrix";
-  tune();
-  Json file = cache();
-  entry(file)["choice"]["overall"]["cooperative"] = "nvidia";
-  write_text(path(), file.dump());
   std::string warnings;
-  const rt::MatmulTuning t = tune(&warnings);
+  const rt::MatmulTuning t = retune_with_cooperative("nvidia", warnings);
   EXPECT_NE(warnings.find("VK_NV_cooperative_matrix"), std::string::npos) << warnings;
   EXPECT_GT(t.timed_runs, 0u);
   EXPECT_EQ(t.overall.cooperative, rt::Cooperative::kNone);
 }
 
 TEST_F(MatmulTuner, UnknownCooperativeKindIsAMalformedEntry) {
-  tune();
-  Json file = cache();
-  entry(file)["choice"]["overall"]["cooperative"] = "tensor cores";
-  write_text(path(), file.dump());
   std::string warnings;
-  const rt::MatmulTuning t = tune(&warnings);
+  const rt::MatmulTuning t = retune_with_cooperative("tensor cores", warnings);
   EXPECT_NE(warnings.find("malformed entry"), std::string::npos) << warnings;
   EXPECT_GT(t.timed_runs, 0u);
 }
