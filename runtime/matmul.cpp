@@ -270,7 +270,9 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   }
   if (cfg.cooperative != Cooperative::kNone && bindable &&
       cooperative_serves(op, bias != nullptr, b.element, c.element)) {
-    record_cooperative_matmul(graph, op, push, cfg.cooperative, std::move(bindings));
+    const OperandQuads quads{quad_aligned(lda, op.offset_a, op.batch_stride_a, a),
+                             quad_aligned(ldb, op.offset_b, op.batch_stride_b, b)};
+    record_cooperative_matmul(graph, op, push, cfg.cooperative, quads, std::move(bindings));
     return;
   }
   const std::uint32_t subgroup = sharing_subgroup(cfg, device);

@@ -58,13 +58,14 @@ ShaderId cooperative_shader(const MatmulOp& op, Cooperative kind) {
 }  // namespace
 
 void record_cooperative_matmul(Graph& graph, const MatmulOp& op, const MatmulPush& push,
-                               Cooperative kind, std::vector<Binding> bindings) {
+                               Cooperative kind, OperandQuads quads,
+                               std::vector<Binding> bindings) {
   const DeviceInfo& device = graph.context().device();
   check_cooperative(kind, device);
   const CooperativeGeometry g = cooperative_geometry(kind, device);
   const KernelSpec kernel(cooperative_shader(op, kind), {g.invocations(), 1, 1},
                           {g.lm, g.ln, g.lk, g.fm, g.fn, g.warps_m, g.warps_n, g.ksteps,
-                           op.transpose_a, op.transpose_b, g.lanes});
+                           op.transpose_a, op.transpose_b, g.lanes, quads.a, quads.b});
   graph.dispatch(kernel, std::move(bindings), push,
                  Groups{groups_for(op.n, g.bn()), groups_for(op.m, g.bm()), op.batch});
 }

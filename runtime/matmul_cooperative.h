@@ -38,8 +38,14 @@ void check_cooperative(Cooperative kind, const DeviceInfo& device);
 // with a bias (and optionally the affine-ReLU B and the addend), B and C float16.
 bool cooperative_serves(const MatmulOp& op, bool bias, Element b, Element c);
 
+// Which stored operands may be read as aligned quads along their rows (record_matmul decides, as
+// for the tiles).
+struct OperandQuads {
+  bool a = false, b = false;
+};
+
 // Records |op| (cooperative_serves) with |bindings| laid out as matmul.comp's bias variants'.
 void record_cooperative_matmul(Graph& graph, const MatmulOp& op, const MatmulPush& push,
-                               Cooperative kind, std::vector<Binding> bindings);
+                               Cooperative kind, OperandQuads quads, std::vector<Binding> bindings);
 
 }  // namespace oanet::rt

@@ -17,16 +17,17 @@
 // float16 values, exactly, and accumulate in float32.
 // NV_FRAGMENTS (matmul*_half_cooperative): VK_NV_cooperative_matrix fragments, one subgroup each,
 //   float16 A and B, float32 accumulators (the device lists the shape LM×LN×LK;
-//   runtime/matmul_cooperative.cpp checks). Without it (matmul*_half_cooperative_emulated) the three fragment operations are
-//   written out in plain GLSL, each owner's LANES invocations holding LM·LN/LANES accumulators:
-//   the same tiling, staging and epilogue on any device, to test them where there is no extension
-//   (tune_matmul never picks it: it is as slow as it looks).
+//   runtime/matmul_cooperative.cpp checks). Without it (matmul*_half_cooperative_emulated) the
+//   three fragment operations are written out in plain GLSL, each owner's LANES invocations
+//   holding LM·LN/LANES accumulators: the same tiling, staging and epilogue on any device, to test
+//   them where there is no extension (tune_matmul never picks it: it is as slow as it looks).
 // Workgroup: WARPS_M × WARPS_N fragment owners (subgroups) of LANES invocations, each holding
 // FM × FN accumulator fragments, so a workgroup covers BM × BN = (WARPS_M·FM·LM) × (WARPS_N·FN·LN)
 // of C; K is staged through shared memory BK = KSTEPS·LK at a time, zero outside the matrix (so
-// any shape works), consecutive lanes reading consecutive addresses of the stored operands. The
-// accumulators go through shared memory once at the end, where every lane applies beta, the bias
-// and the addend and writes consecutive elements of C, inside the matrix only.
+// any shape works), consecutive lanes reading consecutive addresses of the stored operands (quads
+// where the host allows). The accumulators go through shared memory once at the end, where every
+// lane applies beta, the bias and the addend and writes consecutive elements of C, inside the
+// matrix only.
 // Bindings: those of matmul.comp's bias variants (0 a, 1 b, 2 c float16, 3 bias, 4 b_affine,
 // 5 addend); A, B and the addend are texel buffers (the *_texel twins' READ_ONLY_MAP).
 // Dispatch: (ceil(N/BN), ceil(M/BM), batch), local size LANES·WARPS_M·WARPS_N.
@@ -42,6 +43,10 @@ layout(constant_id = 10) const uint KSTEPS = 2;  // fragment steps along K per s
 layout(constant_id = 11) const uint TRANS_A = 0;
 layout(constant_id = 12) const uint TRANS_B = 0;
 layout(constant_id = 13) const uint LANES = 32;  // invocations per owner: the subgroup size
+// 1: the stored operand may be read as aligned quads along its rows (the host checks, as for
+// matmul.comp's QUADS_A and QUADS_B); the tiles' runs (BM, BN, BK) are multiples of 4.
+layout(constant_id = 14) const uint QUADS_A = 0;
+layout(constant_id = 15) const uint QUADS_B = 0;
 
 #define TEXEL_OPERANDS 1
 #include "common/matmul_indexing.glsl"
@@ -102,26 +107,56 @@ tile_t staged(float v) {
 #endif
 }
 
-// The K tile from k0 of op(A) into a_tile, zero outside the matrix: lane e reads element e of the
-// tile in the stored operand's order (along k, or along m when transposed).
+// The K tile from k0 of op(A) into a_tile, zero outside the matrix: consecutive lanes read
+// consecutive addresses of the stored A (along k, or along m when transposed), a quad each with
+// QUADS_A where the quad lies inside the matrix.
 void stage_a(uint base_a, uint m0, uint k0) {
-  for (uint e = gl_LocalInvocationIndex; e < BM * BK; e += INVOCATIONS) {
-    const uint mm = TRANS_A != 0 ? e % BM : e / BK, kk = TRANS_A != 0 ? e / BM : e % BK;
+  const uint run = TRANS_A != 0 ? BM : BK;  // tile elements along a stored row
+  const uint step = QUADS_A != 0 ? 4 : 1;
+  for (uint e = gl_LocalInvocationIndex; e < BM * BK / step; e += INVOCATIONS) {
+    const uint along = (e % (run / step)) * step, across = e / (run / step);
+    const uint mm = TRANS_A != 0 ? along : across, kk = TRANS_A != 0 ? across : along;
     const uint m = m0 + mm, k = k0 + kk;
-    const float v = m < pc.M && k < pc.K ? ELEMENT(a, a_index(base_a, m, k, pc.lda)) : 0.0;
-    a_tile[mm * A_STRIDE + kk] = staged(v);
+    const bool whole = TRANS_A != 0 ? k < pc.K && m + 3 < pc.M : m < pc.M && k + 3 < pc.K;
+    vec4 v = vec4(0.0);
+    if (QUADS_A != 0 && whole) {
+      v = QUAD(a, a_index(base_a, m, k, pc.lda) / 4);
+    } else {
+      for (uint s = 0; s < step; ++s) {
+        const uint ms = TRANS_A != 0 ? m + s : m, ks = TRANS_A != 0 ? k : k + s;
+        if (ms < pc.M && ks < pc.K) v[s] = ELEMENT(a, a_index(base_a, ms, ks, pc.lda));
+      }
+    }
+    for (uint s = 0; s < step; ++s)
+      a_tile[TRANS_A != 0 ? (mm + s) * A_STRIDE + kk : mm * A_STRIDE + kk + s] = staged(v[s]);
   }
 }
 
-// The K tile from k0 of op(B), affine-mapped, into b_tile, as stage_a.
+// The K tile from k0 of op(B), affine-mapped, into b_tile, as stage_a (along n, or along k when
+// transposed; QUADS_B).
 void stage_b(uint base_b, uint n0, uint k0) {
-  for (uint e = gl_LocalInvocationIndex; e < BK * BN; e += INVOCATIONS) {
-    const uint kk = TRANS_B != 0 ? e % BK : e / BN, nn = TRANS_B != 0 ? e / BK : e % BN;
-    const uint k = k0 + kk, n = n0 + nn;
-    const float v = k < pc.K && n < pc.N
-                        ? affine_relu(k, n, ELEMENT(b, b_index(base_b, k, n, pc.ldb)))
-                        : 0.0;
-    b_tile[kk * B_STRIDE + nn] = staged(v);
+  const uint run = TRANS_B != 0 ? BK : BN;
+  const uint step = QUADS_B != 0 ? 4 : 1;
+  for (uint e = gl_LocalInvocationIndex; e < BK * BN / step; e += INVOCATIONS) {
+    const uint along = (e % (run / step)) * step, across = e / (run / step);
+    const uint nn = TRANS_B != 0 ? across : along, kk = TRANS_B != 0 ? along : across;
+    const uint n = n0 + nn, k = k0 + kk;
+    const bool whole = TRANS_B != 0 ? n < pc.N && k + 3 < pc.K : k < pc.K && n + 3 < pc.N;
+    vec4 v = vec4(0.0);
+    if (QUADS_B != 0 && whole) {
+      v = QUAD(b, b_index(base_b, k, n, pc.ldb) / 4);
+    } else {
+      for (uint s = 0; s < step; ++s) {
+        const uint ks = TRANS_B != 0 ? k + s : k, ns = TRANS_B != 0 ? n : n + s;
+        if (ks < pc.K && ns < pc.N) v[s] = ELEMENT(b, b_index(base_b, ks, ns, pc.ldb));
+      }
+    }
+    for (uint s = 0; s < step; ++s) {
+      const uint ks = TRANS_B != 0 ? k + s : k, ns = TRANS_B != 0 ? n : n + s;
+      const bool inside = ks < pc.K && ns < pc.N;  // outside: 0, whatever the affine map
+      b_tile[(kk + (TRANS_B != 0 ? s : 0)) * B_STRIDE + nn + (TRANS_B != 0 ? 0 : s)] =
+          staged(inside ? affine_relu(ks, ns, v[s]) : 0.0);
+    }
   }
 }
 

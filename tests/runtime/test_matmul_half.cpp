@@ -309,12 +309,26 @@ std::vector<rt::MatmulConfig> cooperative_configs(const rt::DeviceInfo& device) 
 
 // Every forward variant the kernel serves (bias; the norm chain fused into the load, with and
 // without a residual addend; beta = 1), on shapes no workgroup tile or fragment divides: K below
-// one staged tile and across several with a tail, both transposes, float16 A, offsets and strides.
+// one staged tile and across several with a tail, both transposes, float16 A, offsets and strides,
+// and operands read as quads.
 TEST_F(MatmulHalfTest, CooperativeKernelComputesEveryForwardVariant) {
   const Element f32 = Element::kFloat32, f16 = Element::kFloat16;
   rt::MatmulOp accumulate = batched_conv_op();
   accumulate.beta = 1.0f;
   const rt::MatmulOp transposed_b = batched_transposed_b_op();
+  // Rows a multiple of 4 long (padded past M, N or K), so the staging reads quads, with a partial
+  // quad at the edge of the matrix: along k, along n, along m (Aᵀ) and along k of a stored Bᵀ.
+  rt::MatmulOp quads = matmul_op(40, 37, 98);
+  quads.lda = 40;
+  quads.ldb = 100;
+  quads.batch = 2;
+  quads.batch_stride_b = 37 * 100;
+  rt::MatmulOp quads_transposed_a = matmul_op(34, 40, 20, true, false);
+  quads_transposed_a.lda = 36;
+  rt::MatmulOp quads_transposed_b = matmul_op(24, 38, 13, false, true);
+  quads_transposed_b.ldb = 40;
+  quads_transposed_b.batch = 3;
+  quads_transposed_b.batch_stride_b = 13 * 40;
   const HalfCase cases[] = {
       {batched_conv_op()},
       {batched_conv_op(), f32, f16, f16, true, true},
@@ -324,6 +338,9 @@ TEST_F(MatmulHalfTest, CooperativeKernelComputesEveryForwardVariant) {
       {matmul_op(33, 37, 19, true, false), f32, f16, f16, true, true},
       {transposed_b, f32, f16, f16, true, true},
       {offset_strided_op(), f16, f16, f16},
+      {quads, f32, f16, f16, true, true, true},
+      {quads_transposed_a, f32, f16, f16, true, true},
+      {quads_transposed_b, f32, f16, f16, true, true},
   };
   std::uint32_t seed = 150;
   for (const rt::MatmulConfig& config : cooperative_configs(ctx().device()))
