@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One check of a GPU machine (Debian or Ubuntu with a vendor Vulkan driver), in under 8 minutes:
-# installs what is missing, builds, runs the Vulkan tests, `oanet devices`, the benchmarks and a
-# profile of the fast mode, and writes every log into one folder with summary.tsv (each step's exit
+# installs what is missing, builds, runs the Vulkan tests, `oanet devices`, `oanet tune`, the
+# benchmarks and a profile of the fast mode, and writes every log into one folder with summary.tsv (each step's exit
 # code and seconds; 124 = it ran out of time, "skipped" = no time was left for it). A failing step
 # does not stop the later ones.
 #
@@ -107,6 +107,9 @@ step build 210 build.log cmake --build "$build" -j"$jobs"
 step devices 30 devices.txt "$build/oanet" devices
 step ctest-vulkan 180 ctest.log ctest --test-dir "$build" -L vulkan "${ctest_args[@]}" \
   --output-on-failure -j"$jobs" --output-junit "$out/ctest.xml"
+# The tuning on the network's products: every candidate's GFLOP/s, and where the device has
+# cooperative-matrix fragments half mode's forward product on the tiles and on them.
+step tune 60 tune.txt "$build/oanet" tune
 step bench-matmul 60 bench_matmul.txt "$build/oanet" bench matmul "${matmul_args[@]}"
 # Its default modes: fast, exact, and half where the device has float16 maps.
 step bench-model 150 bench_model.txt "$build/oanet" bench model --device vulkan "${model_args[@]}"
