@@ -72,6 +72,10 @@ TEST(Bench, ModelProfileAndJson) {
   const json report = parse_json(r_json.output);
   ASSERT_TRUE(report.is_object()) << r_json.output;
   EXPECT_TRUE(report.at("device").is_string()) << r_json.output;
+  // The tuned matmul configuration the rows ran with (its tiles, and any cooperative kind).
+  EXPECT_NE(report.at("matmul_config").get<std::string>().find("outputs per invocation"),
+            std::string::npos)
+      << r_json.output;
   EXPECT_EQ(report.at("repeats"), 1) << r_json.output;
   expect_positive_number(report, "device_ceiling_gflops");
   const json& runs = report.at("runs");

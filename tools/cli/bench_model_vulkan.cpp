@@ -13,6 +13,7 @@
 #include "runtime/context.h"
 #include "runtime/device_info.h"
 #include "runtime/matmul.h"
+#include "runtime/matmul_tuning.h"
 #include "tools/cli/backend_factory.h"
 #include "tools/cli/bench_inputs.h"
 #include "tools/cli/device_ceiling.h"
@@ -78,11 +79,18 @@ void print_kernel_times(const std::map<std::string, double>& kernel_ms, double t
 
 namespace {
 
+// What every row ran on: the device, its FMA ceiling (measured once) and the tuned matmul
+// configuration (whether half mode's forward products took cooperative-matrix fragments, too).
+struct RunDevice {
+  std::string name, matmul;
+  double ceiling = 0;
+};
+
 // One row: |b| samples of options.points in mode |precision|, on a backend of its own (a backend's
 // buffers are sized for the largest shape it has seen, so its device bytes are this row's only
 // when nothing larger ran before).
 Row time_row(const BenchModelOptions& options, layers::Precision precision, std::int64_t b,
-             std::string& device, double& ceiling) {
+             RunDevice& run) {
   const ModelConfig config;  // the published defaults
   layers::NetworkOptions net_options;
   net_options.profile = options.profile;
@@ -91,8 +99,11 @@ Row time_row(const BenchModelOptions& options, layers::Precision precision, std:
   const LossConfig loss;
   const AdamConfig adam;
   layers::VulkanBackend backend(config, net_options);
-  device = backend.name();
-  if (ceiling == 0) ceiling = device_ceiling_gflops(backend.context(), options.repeats);
+  run.name = backend.name();
+  run.matmul = backend.tuning().matmul
+                   ? backend.tuning().matmul->overall.describe()
+                   : rt::matmul_config_for(backend.context().device()).describe();
+  if (run.ceiling == 0) run.ceiling = device_ceiling_gflops(backend.context(), options.repeats);
   Row r;
   r.precision = layers::precision_name(precision);
   r.batch = b;
@@ -134,18 +145,17 @@ std::vector<std::string> precisions_to_time(const BenchModelOptions& options) {
 int run_bench_model_vulkan(const BenchModelOptions& options) {
   const ModelConfig config;  // the published defaults
   std::vector<Row> rows;
-  std::string device;
-  double ceiling = 0;
+  RunDevice run;
   for (const std::string& name : precisions_to_time(options)) {
     const layers::Precision precision = vulkan_precision(name);
-    for (std::int64_t b : options.batches)
-      rows.push_back(time_row(options, precision, b, device, ceiling));
+    for (std::int64_t b : options.batches) rows.push_back(time_row(options, precision, b, run));
   }
+  const double ceiling = run.ceiling;
   if (options.json) {
     std::printf(
-        "{\"device\": %s, \"device_ceiling_gflops\": %.3f, \"repeats\": %d, "
-        "\"runs\": [",
-        json_string(device).c_str(), ceiling, options.repeats);
+        "{\"device\": %s, \"device_ceiling_gflops\": %.3f, \"matmul_config\": %s, "
+        "\"repeats\": %d, \"runs\": [",
+        json_string(run.name).c_str(), ceiling, json_string(run.matmul).c_str(), options.repeats);
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const Row& r = rows[i];
       const double train = r.flops.forward + r.flops.backward;
@@ -162,9 +172,9 @@ int run_bench_model_vulkan(const BenchModelOptions& options) {
   }
   std::printf(
       "Vulkan network on %s, default model (C %d, K %d, depth %d, iter_num %d); "
-      "median of %d after a warm-up; device FMA ceiling %.2f GFLOP/s\n\n",
-      device.c_str(), config.net_channels, config.clusters, config.net_depth, config.iter_num,
-      options.repeats, ceiling);
+      "median of %d after a warm-up; device FMA ceiling %.2f GFLOP/s\nmatmul (tuned): %s\n\n",
+      run.name.c_str(), config.net_channels, config.clusters, config.net_depth, config.iter_num,
+      options.repeats, ceiling, run.matmul.c_str());
   std::printf("%-9s %5s %6s  %-17s %10s %10s %9s %10s %11s %12s\n", "precision", "B", "N", "pass",
               "time (s)", "GFLOP", "GFLOP/s", "of matmul", "of ceiling", "device MiB");
   for (const Row& r : rows) {
