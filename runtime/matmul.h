@@ -71,8 +71,8 @@ const char* cooperative_name(Cooperative kind);  // "none", "nvidia", "emulated"
 // The tile configuration; see shaders/runtime/matmul.comp. bk = 0 is register-blocked: where the
 // device has subgroup ballot, vote and shuffle and wg_x is a multiple of its subgroup size (4 to
 // 16), A is shared across each subgroup (the matmul*_subgroup modules); compensated accumulation
-// and the divided variants cap their tile at 8x8 per invocation (compute- or load-bound, and larger
-// tiles only lengthen the compile).
+// caps its tile at 8x8 per invocation and the chunked divided variant at 8x4 (compute- or
+// load-bound, and larger tiles only lengthen the compile; measured, runtime/matmul.cpp).
 // Operands are read as quads wherever their alignment allows; record_matmul decides per op.
 struct MatmulConfig {
   std::uint32_t wg_x = 16, wg_y = 8;  // invocations per workgroup
