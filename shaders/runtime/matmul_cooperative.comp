@@ -75,8 +75,9 @@ layout(push_constant) uniform Push {
 
 const uint INVOCATIONS = LANES * WARPS_M * WARPS_N;
 const uint BM = WARPS_M * FM * LM, BN = WARPS_N * FN * LN, BK = KSTEPS * LK;
-// Row strides of the shared tiles, padded by 16 bytes (fragment loads need 16-byte-aligned rows;
-// the skew spreads a fragment's rows over the banks).
+// Row strides of the shared tiles, padded by 8 elements (16 bytes of float16) and the
+// accumulators' by 4 floats: fragment loads and stores need 16-byte-aligned rows, and the skew
+// spreads a fragment's rows over the banks.
 const uint A_STRIDE = BK + 8, B_STRIDE = BN + 8, C_STRIDE = BN + 4;
 
 #ifdef NV_FRAGMENTS
