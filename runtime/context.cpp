@@ -80,18 +80,11 @@ void Context::create_device() {
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_16BIT_STORAGE_FEATURES};
   storage16.storageBuffer16BitAccess = info_.storage_16bit ? VK_TRUE : VK_FALSE;
   // The cooperative matmul's extension and features (DeviceInfo::cooperative_matrix).
-  VkPhysicalDeviceVulkanMemoryModelFeatures memory_model{
-      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_MEMORY_MODEL_FEATURES};
-  memory_model.vulkanMemoryModel = VK_TRUE;
-  VkPhysicalDeviceShaderFloat16Int8Features float16{
-      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_FLOAT16_INT8_FEATURES, &memory_model};
-  float16.shaderFloat16 = VK_TRUE;
-  VkPhysicalDeviceCooperativeMatrixFeaturesNV cooperative{
-      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_COOPERATIVE_MATRIX_FEATURES_NV, &float16};
-  cooperative.cooperativeMatrix = VK_TRUE;
+  DeviceInfo::CooperativeFeatures cooperative;
   if (info_.supports_cooperative_matrix()) {
+    cooperative.enable_all();
     extensions.push_back(VK_NV_COOPERATIVE_MATRIX_EXTENSION_NAME);
-    storage16.pNext = &cooperative;
+    storage16.pNext = cooperative.head();
   }
   VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &storage16};
   info.queueCreateInfoCount = 1;

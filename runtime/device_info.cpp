@@ -57,13 +57,8 @@ DeviceInfo::FragmentShape cooperative_shape(VkInstance instance, VkPhysicalDevic
   if (api_version < VK_API_VERSION_1_2 || loader < VK_API_VERSION_1_2 ||
       !has_extension(device, VK_NV_COOPERATIVE_MATRIX_EXTENSION_NAME))
     return {};
-  VkPhysicalDeviceVulkanMemoryModelFeatures memory_model{
-      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_MEMORY_MODEL_FEATURES};
-  VkPhysicalDeviceShaderFloat16Int8Features float16{
-      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_FLOAT16_INT8_FEATURES, &memory_model};
-  VkPhysicalDeviceCooperativeMatrixFeaturesNV cooperative{
-      VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_COOPERATIVE_MATRIX_FEATURES_NV, &float16};
-  VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &cooperative};
+  DeviceInfo::CooperativeFeatures needs;
+  VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, needs.head()};
   vkGetPhysicalDeviceFeatures2(device, &features);
   VkPhysicalDeviceCooperativeMatrixPropertiesNV stages{
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_COOPERATIVE_MATRIX_PROPERTIES_NV};
@@ -71,8 +66,8 @@ DeviceInfo::FragmentShape cooperative_shape(VkInstance instance, VkPhysicalDevic
   vkGetPhysicalDeviceProperties2(device, &props);
   const auto list = reinterpret_cast<PFN_vkGetPhysicalDeviceCooperativeMatrixPropertiesNV>(
       vkGetInstanceProcAddr(instance, "vkGetPhysicalDeviceCooperativeMatrixPropertiesNV"));
-  if (!cooperative.cooperativeMatrix || !float16.shaderFloat16 || !memory_model.vulkanMemoryModel ||
-      !(stages.cooperativeMatrixSupportedStages & VK_SHADER_STAGE_COMPUTE_BIT) || !list)
+  if (!needs.all() || !(stages.cooperativeMatrixSupportedStages & VK_SHADER_STAGE_COMPUTE_BIT) ||
+      !list)
     return {};
   std::uint32_t count = 0;
   list(device, &count, nullptr);
@@ -107,6 +102,21 @@ const char* device_type_name(VkPhysicalDeviceType type) {
 std::string api_version_string(std::uint32_t v) {
   return detail::concat(VK_API_VERSION_MAJOR(v), ".", VK_API_VERSION_MINOR(v), ".",
                         VK_API_VERSION_PATCH(v));
+}
+
+DeviceInfo::CooperativeFeatures::CooperativeFeatures()
+    : cooperative{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_COOPERATIVE_MATRIX_FEATURES_NV, &float16},
+      float16{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_FLOAT16_INT8_FEATURES, &memory_model},
+      memory_model{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_MEMORY_MODEL_FEATURES} {}
+
+bool DeviceInfo::CooperativeFeatures::all() const {
+  return cooperative.cooperativeMatrix && float16.shaderFloat16 && memory_model.vulkanMemoryModel;
+}
+
+void DeviceInfo::CooperativeFeatures::enable_all() {
+  cooperative.cooperativeMatrix = VK_TRUE;
+  float16.shaderFloat16 = VK_TRUE;
+  memory_model.vulkanMemoryModel = VK_TRUE;
 }
 
 std::string DeviceInfo::half_missing() const {

@@ -56,6 +56,19 @@ struct DeviceInfo {
   };
   FragmentShape cooperative_matrix;
   bool supports_cooperative_matrix() const { return cooperative_matrix.m > 0; }
+  // The device features the cooperative matmul's kernels need, chained from |head()|: queried by
+  // query_device_info, enabled by the context where supports_cooperative_matrix().
+  struct CooperativeFeatures {
+    CooperativeFeatures();
+    CooperativeFeatures(const CooperativeFeatures&) = delete;  // the chain points into itself
+    CooperativeFeatures& operator=(const CooperativeFeatures&) = delete;
+    void* head() { return &cooperative; }
+    bool all() const;  // every one reported
+    void enable_all();
+    VkPhysicalDeviceCooperativeMatrixFeaturesNV cooperative;
+    VkPhysicalDeviceShaderFloat16Int8Features float16;
+    VkPhysicalDeviceVulkanMemoryModelFeatures memory_model;
+  };
   std::uint64_t non_coherent_atom_size = 1;
   float timestamp_period_ns = 0.0f;  // 0: no compute timestamps
   bool push_descriptors = false;     // VK_KHR_push_descriptor

@@ -24,7 +24,7 @@ void check_cooperative(Cooperative kind, const DeviceInfo& d) {
   OANET_CHECK(kind != Cooperative::kNvidia || d.supports_cooperative_matrix(), d.name,
               " has no VK_NV_cooperative_matrix fragments of float16 with float32 accumulation "
               "(with shaderFloat16 and vulkanMemoryModel); the nvidia cooperative matmul cannot "
-              "run there");
+              "run there: choose the tiles (cooperative none), or re-tune with oanet tune");
   const CooperativeGeometry g = cooperative_geometry(kind, d);
   OANET_CHECK(g.lanes > 0 && g.lm * g.ln % g.lanes == 0 &&
                   g.invocations() <= d.max_workgroup_invocations &&
@@ -60,9 +60,7 @@ ShaderId cooperative_shader(const MatmulOp& op, Cooperative kind) {
 void record_cooperative_matmul(Graph& graph, const MatmulOp& op, const MatmulPush& push,
                                Cooperative kind, OperandQuads quads,
                                std::vector<Binding> bindings) {
-  const DeviceInfo& device = graph.context().device();
-  check_cooperative(kind, device);
-  const CooperativeGeometry g = cooperative_geometry(kind, device);
+  const CooperativeGeometry g = cooperative_geometry(kind, graph.context().device());
   const KernelSpec kernel(cooperative_shader(op, kind), {g.invocations(), 1, 1},
                           {g.lm, g.ln, g.lk, g.fm, g.fn, g.warps_m, g.warps_n, g.ksteps,
                            op.transpose_a, op.transpose_b, g.lanes, quads.a, quads.b});

@@ -44,7 +44,8 @@ struct OperandQuads {
   bool a = false, b = false;
 };
 
-// Records |op| (cooperative_serves) with |bindings| laid out as matmul.comp's bias variants'.
+// Records |op| (cooperative_serves) with |bindings| laid out as matmul.comp's bias variants', for a
+// |kind| check_cooperative accepted (record_matmul checks its configuration first).
 void record_cooperative_matmul(Graph& graph, const MatmulOp& op, const MatmulPush& push,
                                Cooperative kind, OperandQuads quads, std::vector<Binding> bindings);
 

@@ -1,7 +1,8 @@
 // B_AFFINE_RELU for the matmul kernels (runtime/matmul.comp, runtime/matmul_cooperative.comp):
 // op(B) read as relu(scale·B + shift), with a scale and a shift per (batch entry b, stored row of
-// B: row k of op(B), or column n with TRANS_B). The including shader declares pc (M, N, K, ...), TRANS_B
-// and, under B_AFFINE_RELU, the binding b_affine[]: 2 × batch × rows, the scales then the shifts.
+// B: row k of op(B), or column n with TRANS_B). The including shader declares pc (M, N, K, ...),
+// TRANS_B and, under B_AFFINE_RELU, the binding b_affine[]: 2 × batch × rows, the scales then the
+// shifts.
 #ifndef OANET_MATMUL_B_AFFINE_GLSL
 #define OANET_MATMUL_B_AFFINE_GLSL
 
