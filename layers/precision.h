@@ -16,7 +16,7 @@
 //   exact: the forward rounds where the CPU reference's float path rounds (compensated convolution
 //          and pooling sums, statistics and exponentials as float pairs): for parity checks.
 // The backward kernels, the pooling softmaxes, the eight-point kernels and the losses are the same
-// in both modes.
+// in every mode.
 #pragma once
 #include <optional>
 #include <string>

@@ -157,8 +157,8 @@ MatmulConfig fitted(MatmulConfig c, const DeviceInfo& d) {
 // The capped tile of compensated and chunked accumulation: about 17 flops per term make the first
 // compute-bound, B's low half doubles the loads of both, and a larger register tile only lengthens
 // the pipeline compile (32x16 outputs: one to two minutes on lavapipe, once per specialization;
-// the chunked one gained under 10% from 16x8 or 16x16, docs/PERFORMANCE.md). The chunked one
-// (matmul_divided, the pooling products) runs 8x4: in session 11's A/B runs on lavapipe it took
+// the chunked one gained under 10% from 16x8 or 16x16, docs/performance-history.md). The chunked
+// one (matmul_divided, the pooling products) runs 8x4: in A/B runs on lavapipe (2026-12-22) it took
 // 38 ms of a B 1 eval forward against 42 at 8x8 and 46–51 at 16x8 (per-output arithmetic, and so
 // every result, is the same whatever the tile).
 MatmulConfig for_accumulation(MatmulConfig c, const MatmulOp& op) {

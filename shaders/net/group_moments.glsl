@@ -37,7 +37,7 @@ vec2 group_sum(uint row0, uint rows, uint stride, float center, uint power) {
 // the statistics depend on how the elements are split among the invocations, and a split into
 // quads quadrupled the tiny parity fixture's second-stage gradient error (docs/numerics.md). The
 // group is small enough to be read twice from cache; on lavapipe neither that read nor the extra
-// flops set the kernels' time (docs/PERFORMANCE.md, session 9).
+// flops set the kernels' time (docs/performance-history.md, 2026-12-15).
 vec2 moments(uint row0, uint rows, uint stride) {
   const float n = float(rows * pc.len);
   const vec2 sum = group_sum(row0, rows, stride, 0.0, 1u);
