@@ -58,6 +58,7 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 include(cmake/shaders.cmake)
 
 # One library per folder; dependencies run one way (see docs/architecture.md).
+add_subdirectory(base)
 add_subdirectory(shaders)
 add_subdirectory(runtime)
 add_subdirectory(host)

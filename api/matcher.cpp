@@ -5,7 +5,7 @@
 #include <exception>
 #include <utility>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/sift_matching.h"
 #include "host/match/match_pipeline.h"
 #include "runtime/errors.h"

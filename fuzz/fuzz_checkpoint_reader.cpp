@@ -5,7 +5,7 @@
 
 #include "fuzz/fuzz_input_file.h"
 #include "host/core/checkpoint.h"
-#include "host/core/error.h"
+#include "base/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = oanet::fuzz::write_input_file(data, size, ".h5");

@@ -6,7 +6,7 @@
 #include <cstdint>
 
 #include "fuzz/fuzz_input_file.h"
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/dataset.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

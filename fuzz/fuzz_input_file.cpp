@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "host/core/atomic_file.h"
-#include "host/core/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 
 namespace oanet::fuzz {
 

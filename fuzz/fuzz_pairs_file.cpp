@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/pairs_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

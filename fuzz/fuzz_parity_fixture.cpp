@@ -4,7 +4,7 @@
 #include <cstdint>
 
 #include "fuzz/fuzz_input_file.h"
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/reference/parity.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

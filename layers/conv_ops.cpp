@@ -1,6 +1,6 @@
 #include "layers/conv_ops.h"
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "layers/pointwise_ops.h"
 #include "runtime/matmul.h"
 

@@ -1,6 +1,6 @@
 #include "layers/feature_map.h"
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet::layers {
 

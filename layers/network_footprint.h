@@ -8,7 +8,7 @@
 #include <string>
 
 #include "host/core/config.h"
-#include "host/core/error.h"
+#include "base/error.h"
 #include "layers/precision.h"
 #include "runtime/device_info.h"
 
@@ -25,7 +25,7 @@ struct NetworkFootprint {
 NetworkFootprint network_footprint(const ModelConfig& config, std::uint32_t batch,
                                    std::uint32_t points, Precision precision);
 
-// Throws ShapeTooLarge (host/core/error.h) when the largest buffer exceeds maxStorageBufferRange or
+// Throws ShapeTooLarge (base/error.h) when the largest buffer exceeds maxStorageBufferRange or
 // maxMemoryAllocationSize, or the footprint exceeds |available_bytes|. The message names the
 // shape, each size and the largest N that would fit at this batch.
 void check_network_fits(const ModelConfig& config, std::uint32_t batch, std::uint32_t points,

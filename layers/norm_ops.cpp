@@ -1,6 +1,6 @@
 #include "layers/norm_ops.h"
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "layers/float_pair.h"
 #include "layers/rank_sync_ops.h"
 

@@ -22,7 +22,7 @@
 #include <string>
 #include <string_view>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "runtime/buffer.h"
 #include "runtime/device_info.h"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <span>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/parallel/global_moments.h"
 #include "layers/float_pair.h"
 

@@ -1,6 +1,6 @@
 #include "layers/shape_graphs.h"
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet::layers {
 

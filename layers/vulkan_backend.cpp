@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "layers/matmul_shapes.h"
 #include "layers/network_footprint.h"
 #include "runtime/matmul_tuner.h"

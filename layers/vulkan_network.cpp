@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/core/float16.h"
 #include "host/geometry/fundamental.h"
 #include "host/geometry/geometry_loss.h"

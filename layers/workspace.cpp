@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet::layers {
 

@@ -2,7 +2,7 @@
 
 #include <utility>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "runtime/memory_allocator.h"
 
 namespace oanet::rt {

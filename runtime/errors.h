@@ -1,10 +1,10 @@
-// Errors thrown by the runtime. All derive from oanet::Error (host/core/error.h, header only), so a
+// Errors thrown by the runtime. All derive from oanet::Error (base/error.h, header only), so a
 // caller that does not care catches one type; the CLI catches DeviceUnavailable first and exits
 // with kExitNoDevice.
 #pragma once
 #include <string>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "runtime/vulkan_api.h"
 
 namespace oanet::rt {

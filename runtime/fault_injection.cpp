@@ -2,7 +2,7 @@
 
 #include <charconv>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet::rt {
 

@@ -1,8 +1,5 @@
 #include "runtime/matmul_tuning_cache.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -12,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "base/atomic_file.h"
 #include "runtime/errors.h"
 
 namespace oanet::rt {
@@ -191,52 +189,6 @@ std::string distrust(const MatmulTuning& t, const DeviceInfo& device) {
   return {};
 }
 
-[[noreturn]] void fail(const std::string& path, const char* call) {
-  throw oanet::Error(detail::concat("cannot write the matmul tuning cache ", path, ": ", call,
-                                    " failed (", std::strerror(errno), ")"));
-}
-
-// Writes |text| to a temporary file next to |path|, syncs it and renames it over |path|, then syncs
-// the folder so that the rename itself is durable.
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::filesystem::path target(path);
-  std::string temporary = path + ".XXXXXX";
-  const int fd = mkstemp(temporary.data());
-  if (fd < 0) fail(temporary, "mkstemp");
-  const auto abandon = [&](const char* call) {
-    const int saved = errno;
-    close(fd);
-    unlink(temporary.c_str());
-    errno = saved;
-    fail(temporary, call);
-  };
-  for (std::size_t done = 0; done < text.size();) {
-    const ssize_t n = write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) abandon("write");
-    done += static_cast<std::size_t>(n);
-  }
-  if (fsync(fd) != 0) abandon("fsync");
-  if (close(fd) != 0) {
-    unlink(temporary.c_str());
-    fail(temporary, "close");
-  }
-  if (rename(temporary.c_str(), path.c_str()) != 0) {
-    const int saved = errno;
-    unlink(temporary.c_str());
-    errno = saved;
-    fail(path, "rename");
-  }
-  const std::string folder = target.parent_path().empty() ? "." : target.parent_path().string();
-  const int dir = open(folder.c_str(), O_RDONLY | O_DIRECTORY);
-  if (dir < 0) fail(folder, "open");
-  if (fsync(dir) != 0) {
-    close(dir);
-    fail(folder, "fsync");
-  }
-  if (close(dir) != 0) fail(folder, "close");
-}
-
 }  // namespace
 
 std::string matmul_tuning_cache_path() {
@@ -284,7 +236,9 @@ void write_matmul_tuning(const std::string& path, const DeviceInfo& device,
       if (entry_of && !same_device(*entry_of, tuning.key)) devices.push_back(entry);
     }
   devices.push_back(to_json(tuning, device));
-  write_atomically(path, Json{{"format", kFormat}, {"devices", devices}}.dump(2) + "\n");
+  // Processes running at once (tests, tuning jobs) share the cache: each writes its own temporary.
+  write_file_atomically(path, Json{{"format", kFormat}, {"devices", devices}}.dump(2) + "\n",
+                        Writers::kManyProcesses);
 }
 
 }  // namespace oanet::rt

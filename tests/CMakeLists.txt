@@ -36,6 +36,7 @@ function(oanet_test_suite folder)
     PROPERTIES LABELS ${ARG_LABEL} ${environment})
 endfunction()
 
+oanet_test_suite(base      LABEL cpu    LIBS oanet_base)
 oanet_test_suite(core      LABEL cpu    LIBS oanet_core)
 oanet_test_suite(geometry  LABEL cpu    LIBS oanet_geometry oanet_reference)  # fixture losses need the classification loss
 oanet_test_suite(reference LABEL cpu    LIBS oanet_reference)

@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet {
 

@@ -10,8 +10,8 @@
 #include <set>
 #include <vector>
 
-#include "host/core/atomic_file.h"
-#include "host/core/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 
 namespace oanet {
 namespace {

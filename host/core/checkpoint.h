@@ -44,7 +44,7 @@ struct Checkpoint {
   CheckpointMetadata metadata;
 };
 
-// Writes |path| through an AtomicFile (host/core/atomic_file.h): a crash leaves either the old
+// Writes |path| through an AtomicFile (base/atomic_file.h): a crash leaves either the old
 // file or the new one, never a torn one (a stale <path>.tmp is ignored).
 void save_checkpoint(const std::string& path, const Checkpoint& checkpoint);
 // Rejects a missing, extra or mis-shaped tensor, naming the tensor and both shapes.

@@ -1,6 +1,6 @@
 #include "host/core/config.h"
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/core/memory_limit.h"
 
 namespace oanet {

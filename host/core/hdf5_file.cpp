@@ -9,8 +9,8 @@
 #include <cstring>
 #include <limits>
 
-#include "host/core/atomic_file.h"
-#include "host/core/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "host/core/memory_limit.h"
 
 namespace oanet {

@@ -1,6 +1,6 @@
 #include "host/core/parameters.h"
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet {
 

@@ -4,7 +4,7 @@
 #include <numeric>
 #include <random>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/seeded_random.h"
 
 namespace oanet {

@@ -1,6 +1,6 @@
 #include "host/data/dataset.h"
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/dump_file.h"
 #include "host/data/fundamental_sample.h"
 #include "host/data/pose_labels.h"

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "host/core/atomic_file.h"
+#include "base/atomic_file.h"
 #include "host/core/hdf5_file.h"
 #include "host/data/pair_record.h"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/seeded_random.h"
 
 namespace oanet {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/geometry/fundamental.h"
 
 namespace oanet {

@@ -4,7 +4,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/rotation_check.h"
 
 namespace oanet {

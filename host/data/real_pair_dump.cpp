@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <map>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/dump_file.h"
 #include "host/data/pose_labels.h"
 

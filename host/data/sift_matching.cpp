@@ -7,7 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/pixel_scaling.h"
 
 namespace oanet {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet {
 

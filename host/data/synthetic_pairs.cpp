@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/dump_file.h"
 #include "host/data/pose_labels.h"
 #include "host/data/seeded_random.h"

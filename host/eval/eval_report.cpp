@@ -4,7 +4,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "host/core/atomic_file.h"
+#include "base/atomic_file.h"
 #include "host/core/json_text.h"
 
 namespace oanet {

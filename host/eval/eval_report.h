@@ -15,7 +15,7 @@ std::string format_eval_table(const EvalReport& report);
 // "checkpoint" only when the report names one.
 std::string eval_report_json(const EvalReport& report);
 
-// Writes eval_report_json to |path| atomically (host/core/atomic_file.h); throws oanet::Error
+// Writes eval_report_json to |path| atomically (base/atomic_file.h); throws oanet::Error
 // naming the path if it cannot.
 void write_eval_report_json(const EvalReport& report, const std::string& path);
 

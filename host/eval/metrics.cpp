@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet {
 namespace {

@@ -4,7 +4,7 @@
 #include <functional>
 #include <opencv2/calib3d.hpp>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet {
 namespace {

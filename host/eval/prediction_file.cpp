@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/eval/calibrated_pair.h"
 #include "host/geometry/fundamental.h"
 

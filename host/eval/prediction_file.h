@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "host/core/atomic_file.h"
+#include "base/atomic_file.h"
 #include "host/core/hdf5_file.h"
 #include "host/core/model_api.h"
 #include "host/data/dataset.h"
@@ -46,7 +46,7 @@ struct SavedPrediction {
 // The record of |pair| (batch size 1) from the model's |result|.
 SavedPrediction make_saved_prediction(const Sample& pair, const ForwardResult& result);
 
-// Writes pairs into a file that replaces |path| on commit() (host/core/atomic_file.h): until
+// Writes pairs into a file that replaces |path| on commit() (base/atomic_file.h): until
 // then |path| is untouched, and an uncommitted writer leaves it as it was.
 class PredictionWriter {
  public:

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/geometry/episym.h"
 
 namespace oanet {

@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet {
 

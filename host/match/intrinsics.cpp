@@ -6,7 +6,7 @@
 #include <sstream>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/pairs_file.h"
 
 namespace oanet {

@@ -5,8 +5,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "host/core/atomic_file.h"
-#include "host/core/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 
 namespace oanet {
 namespace {

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/dump_file.h"
 #include "host/data/real_pair_dump.h"
 #include "host/geometry/fundamental.h"

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "host/core/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace oanet {
 namespace {

@@ -21,7 +21,7 @@ struct MatchContext {
 
 nlohmann::json match_report_json(const MatchResult& result, const MatchContext& context);
 
-// Writes match_report_json to |path| atomically (host/core/atomic_file.h).
+// Writes match_report_json to |path| atomically (base/atomic_file.h).
 void write_match_report(const MatchResult& result, const MatchContext& context,
                         const std::string& path);
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet {
 namespace {

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet::parallel {
 

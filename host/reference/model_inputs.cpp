@@ -1,6 +1,6 @@
 #include "host/reference/model_inputs.h"
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/geometry/geometry_loss.h"
 
 namespace oanet::reference {

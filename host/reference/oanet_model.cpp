@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/geometry/episym.h"
 #include "host/geometry/fundamental.h"
 #include "host/geometry/geometry_loss.h"

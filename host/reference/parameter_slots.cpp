@@ -1,6 +1,6 @@
 #include "host/reference/parameter_slots.h"
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet::reference {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "host/core/checkpoint.h"
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/core/hdf5_file.h"
 
 namespace oanet::reference {

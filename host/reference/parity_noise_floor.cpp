@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/reference/reference_parity.h"
 
 namespace oanet::reference {

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet::reference {
 namespace {

@@ -19,7 +19,7 @@ std::uint64_t reference_saved_bytes(const ModelConfig& config, std::int64_t batc
 std::uint64_t reference_peak_bytes(const ModelConfig& config, std::int64_t batch,
                                    std::int64_t points, bool training);
 
-// Throws ShapeTooLarge (host/core/error.h) when a forward (training: forward and backward) at
+// Throws ShapeTooLarge (base/error.h) when a forward (training: forward and backward) at
 // (B, N) needs more than |held_bytes| (what the model's earlier, larger shapes already allocated)
 // plus |available_bytes|. The message names the shape, the need, what is available and the
 // largest N that would fit at this batch.

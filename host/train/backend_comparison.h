@@ -25,7 +25,7 @@
 #include <cstdint>
 #include <string>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/core/model_api.h"
 
 namespace oanet {

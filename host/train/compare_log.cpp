@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "host/core/atomic_file.h"
-#include "host/core/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 
 namespace oanet {
 namespace {

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/train/validation.h"
 
 namespace oanet {

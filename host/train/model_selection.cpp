@@ -1,6 +1,6 @@
 #include "host/train/model_selection.h"
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "host/core/checkpoint.h"
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/batching.h"
 #include "host/parallel/rank_faults.h"
 #include "host/train/parameter_init.h"

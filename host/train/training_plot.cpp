@@ -5,8 +5,8 @@
 #include <deque>
 #include <opencv2/imgcodecs.hpp>
 
-#include "host/core/atomic_file.h"
-#include "host/core/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "host/train/line_chart.h"
 #include "host/train/training_log.h"
 

@@ -1,13 +1,13 @@
 #include "host/train/validation.h"
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 #include <algorithm>
 #include <array>
 #include <numbers>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/batching.h"
 #include "host/eval/calibrated_pair.h"
 #include "host/eval/metrics.h"

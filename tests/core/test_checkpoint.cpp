@@ -8,7 +8,7 @@
 #include <string>
 
 #include "host/core/checkpoint.h"
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/core/hdf5_file.h"
 #include "host/core/parameters.h"
 #include "tests/support/compare.h"

@@ -1,7 +1,7 @@
 // The tensor table must name and shape every tensor exactly as the published state dict does.
 #include <gtest/gtest.h>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/core/hdf5_file.h"
 #include "host/core/parameters.h"
 #include "tests/support/compare.h"

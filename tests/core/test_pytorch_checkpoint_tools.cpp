@@ -10,7 +10,7 @@
 #include <string>
 
 #include "host/core/checkpoint.h"
-#include "host/core/error.h"
+#include "base/error.h"
 #include "tests/support/compare.h"
 #include "tests/support/temp_path.h"
 

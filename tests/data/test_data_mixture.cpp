@@ -5,7 +5,7 @@
 #include <array>
 #include <set>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/data_mixture.h"
 #include "host/data/epoch_sampler.h"
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "host/core/checkpoint.h"
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/dataset.h"
 
 namespace oanet {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/geometry/episym.h"
 #include "host/geometry/fundamental.h"
 #include "host/geometry/geometry_loss.h"

@@ -7,7 +7,7 @@
 // refused.
 #include <gtest/gtest.h>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "layers/pointwise_ops.h"
 #include "tests/layers/gpu_test_support.h"
 

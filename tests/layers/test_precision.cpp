@@ -3,7 +3,7 @@
 // what it lacks; the Vulkan backend refuses it too).
 #include <gtest/gtest.h>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "layers/precision.h"
 #include "layers/vulkan_backend.h"
 #include "tests/layers/random_model.h"

@@ -12,7 +12,7 @@
 
 #include <cstdio>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/reference/cpu_backend.h"
 #include "host/reference/parity_noise_floor.h"
 #include "host/reference/reference_parity.h"

@@ -13,7 +13,7 @@
 #include <limits>
 #include <string>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/reference/cpu_backend.h"
 #include "host/reference/oanet_model.h"
 #include "host/reference/reference_footprint.h"

@@ -3,7 +3,7 @@
 // makes a Context of its own (the fault counters are per Context), under validation.
 #include <gtest/gtest.h>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "runtime/context.h"
 #include "runtime/errors.h"
 #include "runtime/graph.h"

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "runtime/graph.h"
 #include "runtime/hazard_tracker.h"
 #include "runtime/matmul.h"

@@ -11,7 +11,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "runtime/graph.h"
 #include "runtime/matmul.h"
 #include "tests/runtime/matmul_test_cases.h"

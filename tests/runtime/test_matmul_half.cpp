@@ -18,7 +18,7 @@
 #include <cmath>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/core/float16.h"
 #include "runtime/graph.h"
 #include "runtime/matmul.h"

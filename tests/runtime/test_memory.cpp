@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "runtime/context.h"
 #include "runtime/errors.h"
 #include "runtime/graph.h"

@@ -3,7 +3,7 @@
 // checkpoint above all) is untouched, and no .tmp is left. Before: exit 139 with a torn
 // checkpoint_last.h5, a 0-byte eval report after "wrote", exit 1 "filesystem error".
 // As root, on a small tmpfs mounted by the test; otherwise (and also as root) the same path by
-// fault injection (OANET_FAULT_COMMIT, host/core/atomic_file.h).
+// fault injection (OANET_FAULT_COMMIT, base/atomic_file.h).
 #include <gtest/gtest.h>
 #include <sys/mount.h>
 #include <sys/statvfs.h>

@@ -8,7 +8,7 @@
 #include <filesystem>
 
 #include "host/core/checkpoint.h"
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/train/trainer.h"
 #include "host/train/training_log.h"
 #include "tests/train/train_test_util.h"

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "tools/cli/version.h"
 
 namespace oanet::cli {

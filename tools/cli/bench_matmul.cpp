@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/core/float16.h"
 #include "host/core/json_text.h"
 #include "runtime/context.h"

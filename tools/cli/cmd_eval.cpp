@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/dataset.h"
 #include "host/eval/eval_report.h"
 #include "host/eval/evaluator.h"

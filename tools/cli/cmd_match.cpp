@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/data/sift_matching.h"
 #include "host/match/match_drawing.h"
 #include "host/match/match_filters.h"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/parallel/communicator.h"
 #include "layers/precision.h"
 #include "runtime/errors.h"

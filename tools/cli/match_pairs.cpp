@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "host/core/atomic_file.h"
-#include "host/core/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 #include "host/data/real_pair_dump.h"
 #include "host/eval/eval_report.h"
 #include "host/match/match_evaluation.h"

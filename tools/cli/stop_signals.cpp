@@ -5,7 +5,7 @@
 
 #include <csignal>
 
-#include "host/core/atomic_file.h"
+#include "base/atomic_file.h"
 
 namespace oanet::cli {
 namespace {

@@ -1,4 +1,4 @@
-#include "host/core/atomic_file.h"
+#include "base/atomic_file.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -10,8 +10,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <string>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet {
 namespace {
@@ -60,10 +61,19 @@ void sync_to_disk(const std::string& path, int flags, const std::string& target)
               "' to disk failed: ", std::strerror(error));
 }
 
+// The temporary of |target| for |writers| (see Writers).
+std::string temporary_of(const std::string& target, Writers writers) {
+  if (writers == Writers::kOneProcess) return target + ".tmp";
+  static std::atomic<unsigned long> made{0};
+  return target + "." + std::to_string(::getpid()) + "-" + std::to_string(++made) + ".tmp";
+}
+
 }  // namespace
 
-AtomicFile::AtomicFile(std::string target)
-    : target_(std::move(target)), temporary_(target_ + ".tmp"), slot_(claim_slot(temporary_)) {}
+AtomicFile::AtomicFile(std::string target, Writers writers)
+    : target_(std::move(target)),
+      temporary_(temporary_of(target_, writers)),
+      slot_(claim_slot(temporary_)) {}
 
 void AtomicFile::commit() {
   OANET_CHECK(!injected_fault(), "cannot write '", target_, "': flushing '", temporary_,
@@ -97,8 +107,8 @@ void write_new_file(const std::string& temporary, std::string_view contents,
               "' failed: ", std::strerror(error));
 }
 
-void write_file_atomically(const std::string& path, std::string_view contents) {
-  AtomicFile file(path);
+void write_file_atomically(const std::string& path, std::string_view contents, Writers writers) {
+  AtomicFile file(path, writers);
   write_new_file(file.temporary(), contents, path);
   file.commit();
 }

@@ -1,5 +1,5 @@
-// host/core/atomic_file.h: replacing a file is all or nothing and leaves no temporary behind.
-#include "host/core/atomic_file.h"
+// base/atomic_file.h: replacing a file is all or nothing and leaves no temporary behind.
+#include "base/atomic_file.h"
 
 #include <gtest/gtest.h>
 
@@ -69,6 +69,24 @@ TEST_F(AtomicFileTest, FailedCommitLeavesTheOldFileAndNamesIt) {
   expect_error_naming([&] { file.commit(); }, {target_, std::strerror(ENOENT)});
   EXPECT_EQ(contents_of(target_), "old");
   EXPECT_EQ(entries_in(folder_.str()), 1u);
+}
+
+// A file that processes running at once share (the matmul tuning cache): each writer has its own
+// temporary, so interleaved writes never mix; the last commit wins and no temporary is left.
+TEST_F(AtomicFileTest, ManyWritersEachWriteTheirOwnTemporary) {
+  AtomicFile first(target_, Writers::kManyProcesses);
+  AtomicFile second(target_, Writers::kManyProcesses);
+  ASSERT_NE(first.temporary(), second.temporary());
+  EXPECT_EQ(std::filesystem::path(first.temporary()).extension(), ".tmp");
+  write_new_file(first.temporary(), "first", target_);
+  write_new_file(second.temporary(), "second", target_);
+  first.commit();
+  EXPECT_EQ(contents_of(target_), "first");
+  second.commit();
+  EXPECT_EQ(contents_of(target_), "second");
+  EXPECT_EQ(entries_in(folder_.str()), 1u);
+  // One writer, the default, keeps the fixed name that a later run overwrites.
+  EXPECT_EQ(AtomicFile(target_).temporary(), target_ + ".tmp");
 }
 
 TEST_F(AtomicFileTest, WriteIntoAMissingFolderFailsNamingThePath) {

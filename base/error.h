@@ -1,5 +1,5 @@
-// Host-side errors. The library throws oanet::Error with a message that names the input that was
-// wrong and what to do; only the CLI catches, prints it, and exits non-zero.
+// The project's errors. The library throws oanet::Error with a message that names the input that
+// was wrong and what to do; only the CLI catches, prints it, and exits non-zero.
 #pragma once
 #include <sstream>
 #include <stdexcept>

@@ -13,15 +13,21 @@ namespace oanet {
 // One replacement of |target|: write the file at temporary() with any library, close it checking
 // the close, then commit(). Destroyed uncommitted (an error on the way), it removes the
 // temporary and leaves |target| as it was.
+// Who writes |target|. kOneProcess: the temporary is "<target>.tmp", and a stale one left by a
+// killed run is overwritten. kManyProcesses (a cache that processes running at once share): the
+// temporary is "<target>.<pid>-<n>.tmp", so that two writers never write into one file; the last
+// rename wins.
+enum class Writers { kOneProcess, kManyProcesses };
+
 class AtomicFile {
  public:
-  explicit AtomicFile(std::string target);
+  explicit AtomicFile(std::string target, Writers writers = Writers::kOneProcess);
   ~AtomicFile() { abandon(); }
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   const std::string& target() const { return target_; }
-  // "<target>.tmp": readers never open it, and a stale one left by a killed run is overwritten.
+  // Ends in ".tmp" (see Writers): readers never open it.
   const std::string& temporary() const { return temporary_; }
 
   // fsyncs the closed temporary, renames it over target() and fsyncs the folder. Throws
@@ -45,7 +51,8 @@ void write_new_file(const std::string& temporary, std::string_view contents,
 
 // |contents| (text or binary) as the whole of |path|, through an AtomicFile; every write and the
 // close are checked.
-void write_file_atomically(const std::string& path, std::string_view contents);
+void write_file_atomically(const std::string& path, std::string_view contents,
+                           Writers writers = Writers::kOneProcess);
 
 // Removes the temporary of every AtomicFile alive, for a signal handler that ends the process
 // at once (async-signal-safe: unlink only). Targets are untouched: each is old or new.
