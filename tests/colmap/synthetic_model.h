@@ -1,4 +1,4 @@
-// COLMAP models made in the test: cameras along an arc looking at a cloud of 3-D points, every
+// COLMAP models made in the test: cameras along a line looking at a wall of 3-D points, every
 // point projected (with the camera's distortion) into every image that sees it, written in
 // COLMAP's text or binary format exactly as COLMAP lays the files out.
 #pragma once
@@ -15,9 +15,10 @@
 
 namespace oanet::test {
 
-// |images| cameras on an arc of radius 10 round the origin, |step_deg| apart, all looking at
-// the origin, with cameras of |camera| (ids 1…); |points| random points in a 12×8×6 box. An
-// image sees a point that projects inside it; tracks are every image that sees the point.
+// |images| cameras along a line, 2 units apart and each turned |step_deg| further about the
+// vertical, looking at a wall of |points| random points (30×8×6 units, 7 to 13 units ahead),
+// wider than one view, so that views further apart share fewer points. Cameras of |camera|
+// (ids 1…). An image sees a point that projects inside it; tracks are every image that sees it.
 inline Reconstruction synthetic_reconstruction(const Camera& camera, int images, double step_deg,
                                                int points, std::uint32_t seed = 7) {
   Reconstruction m;
@@ -27,10 +28,11 @@ inline Reconstruction synthetic_reconstruction(const Camera& camera, int images,
     im.id = static_cast<std::uint32_t>(i + 1);
     im.name = "view" + std::to_string(i) + ".png";
     im.camera_id = 1;
-    const double a = (i - (images - 1) / 2.0) * step_deg * M_PI / 180;
-    const Eigen::Vector3d centre(10 * std::sin(a), 0.3 * i, -10 * std::cos(a));
-    // Looking at the origin: z axis towards it, y down (world y), x = y × z.
-    const Eigen::Vector3d z = -centre.normalized();
+    const double offset = i - (images - 1) / 2.0;
+    const double a = offset * step_deg * M_PI / 180;
+    const Eigen::Vector3d centre(2 * offset, 0.3 * i, 0);
+    // Looking along (sin a, 0, cos a), y down (world y), x = y × z.
+    const Eigen::Vector3d z(std::sin(a), 0, std::cos(a));
     const Eigen::Vector3d x = Eigen::Vector3d::UnitY().cross(z).normalized();
     const Eigen::Vector3d y = z.cross(x);
     im.R.row(0) = x;
@@ -40,7 +42,7 @@ inline Reconstruction synthetic_reconstruction(const Camera& camera, int images,
     m.images[im.id] = im;
   }
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> ux(-6, 6), uy(-4, 4), uz(-3, 3);
+  std::uniform_real_distribution<double> ux(-15, 15), uy(-4, 4), uz(7, 13);
   const std::array<double, 9> K = intrinsics_matrix(camera);
   for (int p = 0; p < points; ++p) {
     const Eigen::Vector3d X(ux(rng), uy(rng), uz(rng));
