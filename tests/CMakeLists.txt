@@ -69,7 +69,7 @@ endif()
 if(TARGET test_cli)
   add_dependencies(test_cli oanet)
 endif()
-foreach(suite IN ITEMS test_data test_eval)  # DataCommands and the eval tests run oanet
+foreach(suite IN ITEMS test_data test_eval test_colmap)  # these run oanet (DataCommands, eval, dump --colmap)
   if(TARGET ${suite})
     add_dependencies(${suite} oanet)
     target_link_libraries(${suite} PRIVATE nlohmann_json::nlohmann_json)  # JSON reports parsed

@@ -141,4 +141,18 @@ std::vector<PairEntry> read_pairs_file_without_ground_truth(const std::string& p
   return parse_pairs_without_ground_truth(read_text(path), path);
 }
 
+std::string format_pair_line(const PairEntry& e) {
+  std::ostringstream o;
+  o.precision(17);
+  o << e.image0 << " " << e.image1 << " 0 0";
+  for (const auto* K : {&e.K0, &e.K1})
+    for (double v : *K) o << " " << v;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) o << " " << e.R[static_cast<std::size_t>(r * 3 + c)];
+    o << " " << e.t[static_cast<std::size_t>(r)];
+  }
+  o << " 0 0 0 1\n";
+  return o.str();
+}
+
 }  // namespace oanet

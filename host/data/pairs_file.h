@@ -45,4 +45,8 @@ std::vector<PairEntry> parse_pairs_without_ground_truth(const std::string& text,
                                                         const std::string& path);
 std::vector<PairEntry> read_pairs_file_without_ground_truth(const std::string& path);
 
+// One line of the 38-token format (with its newline) that parse_pairs reads back to |entry|'s
+// names, K0, K1, R and t (17 significant digits: exact in double; rotations 0).
+std::string format_pair_line(const PairEntry& entry);
+
 }  // namespace oanet

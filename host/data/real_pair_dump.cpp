@@ -55,13 +55,17 @@ PairRecord make_real_pair(const PairEntry& e, const ImageFeatures& image0,
 DumpSummary write_real_dataset(const std::vector<PairEntry>& pairs, const std::string& pairs_path,
                                const std::string& images_dir, const std::string& output,
                                const SiftOptions& sift,
-                               const std::function<void(std::int64_t, std::int64_t)>& progress) {
+                               const std::function<void(std::int64_t, std::int64_t)>& progress,
+                               const KeypointTransform& transform) {
   std::map<std::string, ImageFeatures> cache;
   auto features = [&](const std::string& name) -> const ImageFeatures& {
     auto it = cache.find(name);
     if (it != cache.end()) return it->second;
     const std::string path = (std::filesystem::path(images_dir) / name).string();
-    return cache.emplace(name, extract_sift(load_image(path), sift, path)).first->second;
+    const cv::Mat image = load_image(path);
+    ImageFeatures f = extract_sift(image, sift, path);
+    if (transform) transform(name, image.size(), f.points);
+    return cache.emplace(name, std::move(f)).first->second;
   };
   DumpSummary summary;
   DumpWriter writer(output);

@@ -29,12 +29,20 @@ struct DumpSummary {
   std::vector<std::string> skipped;  // one reason per pair left out (zero baseline)
 };
 
+// Moves the keypoints of image |name| (of |size|) before any pair uses them, in place: e.g. to
+// where a distortion-free camera with the pairs file's K would have seen them. May throw
+// oanet::Error.
+using KeypointTransform =
+    std::function<void(const std::string& name, cv::Size size, std::vector<cv::Point2f>& points)>;
+
 // Extracts SIFT once per image (cached across pairs), matches, labels and writes every pair of
 // |pairs| to |output|, replaced only once every pair is written (a failure leaves it as it was).
-// Images are |images_dir|/name. |progress| (may be empty) gets (done, total).
+// Images are |images_dir|/name. |progress| (may be empty) gets (done, total). |transform| (may
+// be empty) is applied to each image's keypoints once, after SIFT.
 DumpSummary write_real_dataset(const std::vector<PairEntry>& pairs, const std::string& pairs_path,
                                const std::string& images_dir, const std::string& output,
                                const SiftOptions& sift,
-                               const std::function<void(std::int64_t, std::int64_t)>& progress);
+                               const std::function<void(std::int64_t, std::int64_t)>& progress,
+                               const KeypointTransform& transform = {});
 
 }  // namespace oanet
