@@ -27,8 +27,9 @@ std::string why_not_pair_selection(const PairSelectionOptions& o) {
 }
 
 double rotation_angle_deg(const Eigen::Matrix3d& R) {
-  const double c = std::clamp((R.trace() - 1) / 2, -1.0, 1.0);
-  return std::acos(c) * 180 / M_PI;
+  // atan2 of sin and cos, not acos of the trace alone: exact near 0° too.
+  const Eigen::Vector3d axis(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  return std::atan2(axis.norm() / 2, (R.trace() - 1) / 2) * 180 / M_PI;
 }
 
 std::vector<SelectedPair> select_pairs(const Reconstruction& model, const PairSelectionOptions& o) {
