@@ -133,27 +133,20 @@ const char* camera_param_names(CameraModel model) { return info(model).param_nam
 
 std::string why_not_a_camera(const Camera& c) {
   const int need = camera_param_count(c.model);
-  std::ostringstream o;
-  if (static_cast<int>(c.params.size()) != need) {
-    o << "has " << c.params.size() << " parameters, " << camera_model_name(c.model) << " needs "
-      << need << " (" << camera_param_names(c.model) << ")";
-    return o.str();
-  }
+  if (static_cast<int>(c.params.size()) != need)
+    return detail::concat("has ", c.params.size(), " parameters, ", camera_model_name(c.model),
+                          " needs ", need, " (", camera_param_names(c.model), ")");
   for (std::size_t i = 0; i < c.params.size(); ++i)
-    if (!std::isfinite(c.params[i])) {
-      o << "parameter " << i << " of " << camera_model_name(c.model) << " ("
-        << camera_param_names(c.model) << ") is " << c.params[i] << ", not a finite number";
-      return o.str();
-    }
+    if (!std::isfinite(c.params[i]))
+      return detail::concat("parameter ", i, " of ", camera_model_name(c.model), " (",
+                            camera_param_names(c.model), ") is ", c.params[i],
+                            ", not a finite number");
   const bool two_focals = c.model == CameraModel::kPinhole || c.model == CameraModel::kOpenCV;
-  if (!(c.params[0] > 0) || (two_focals && !(c.params[1] > 0))) {
-    o << "has a focal length that is not positive: " << describe(c);
-    return o.str();
-  }
-  if (c.width <= 0 || c.height <= 0) {
-    o << "has the size " << c.width << "x" << c.height << ", not a positive width and height";
-    return o.str();
-  }
+  if (!(c.params[0] > 0) || (two_focals && !(c.params[1] > 0)))
+    return "has a focal length that is not positive: " + describe(c);
+  if (c.width <= 0 || c.height <= 0)
+    return detail::concat("has the size ", c.width, "x", c.height,
+                          ", not a positive width and height");
   return "";
 }
 

@@ -25,7 +25,7 @@ std::vector<PairEntry> colmap_pair_entries(const Reconstruction& model,
 // The dump path's keypoint hook for |model|: each image's keypoints to where a distortion-free
 // camera with intrinsics_matrix(camera) would have seen them. Throws oanet::Error naming the
 // image when its size is not its camera's (another resolution than COLMAP reconstructed) or a
-// keypoint cannot be undistorted.
+// keypoint cannot be undistorted. |model| must outlive the function.
 KeypointTransform undistort_keypoints(const Reconstruction& model);
 
 struct ColmapDumpSummary {
