@@ -41,6 +41,7 @@ oanet_test_suite(core      LABEL cpu    LIBS oanet_core)
 oanet_test_suite(geometry  LABEL cpu    LIBS oanet_geometry oanet_reference)  # fixture losses need the classification loss
 oanet_test_suite(reference LABEL cpu    LIBS oanet_reference)
 oanet_test_suite(data      LABEL cpu    LIBS oanet_data oanet_eval)  # RealDump checks a pose
+oanet_test_suite(colmap    LABEL cpu    LIBS oanet_colmap)
 oanet_test_suite(eval      LABEL cpu    LIBS oanet_eval oanet_data oanet_train)
 oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
 oanet_test_suite(layers    LABEL vulkan LIBS oanet_layers oanet_reference)
@@ -69,7 +70,7 @@ endif()
 if(TARGET test_cli)
   add_dependencies(test_cli oanet)
 endif()
-foreach(suite IN ITEMS test_data test_eval)  # DataCommands and the eval tests run oanet
+foreach(suite IN ITEMS test_data test_eval test_colmap)  # these run oanet (DataCommands, eval, dump --colmap)
   if(TARGET ${suite})
     add_dependencies(${suite} oanet)
     target_link_libraries(${suite} PRIVATE nlohmann_json::nlohmann_json)  # JSON reports parsed
