@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libopencv-dev libhdf5-dev hdf5-tools
   googletest libgtest-dev libcli11-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin
+  colmap libsqlite3-dev
 )
 [ "${OANET_SKIP_MESA:-0}" = 1 ] || packages+=(mesa-vulkan-drivers)
 missing=()

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet {
 namespace {

@@ -3,8 +3,8 @@
 #include <map>
 #include <memory>
 
-#include "host/core/atomic_file.h"
-#include "host/core/error.h"
+#include "base/atomic_file.h"
+#include "base/error.h"
 
 namespace oanet {
 

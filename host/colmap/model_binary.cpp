@@ -12,8 +12,8 @@
 #include <filesystem>
 #include <limits>
 
+#include "base/error.h"
 #include "host/colmap/model_records.h"
-#include "host/core/error.h"
 
 namespace oanet::colmap_files {
 namespace {

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet::colmap_files {
 

@@ -10,8 +10,8 @@
 #include <limits>
 #include <sstream>
 
+#include "base/error.h"
 #include "host/colmap/model_records.h"
-#include "host/core/error.h"
 #include "host/data/pairs_file.h"
 
 namespace oanet::colmap_files {

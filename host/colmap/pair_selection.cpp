@@ -6,7 +6,7 @@
 #include <sstream>
 #include <tuple>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet {
 

@@ -7,8 +7,8 @@
 #include <set>
 #include <sstream>
 
+#include "base/error.h"
 #include "host/colmap/pair_selection.h"
-#include "host/core/error.h"
 #include "host/core/json_text.h"
 
 namespace oanet {

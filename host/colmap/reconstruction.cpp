@@ -2,8 +2,8 @@
 
 #include <filesystem>
 
+#include "base/error.h"
 #include "host/colmap/model_records.h"
-#include "host/core/error.h"
 
 namespace oanet {
 namespace {
