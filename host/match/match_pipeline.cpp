@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 
 #include "host/core/error.h"
 #include "host/data/dump_file.h"
@@ -68,23 +69,48 @@ std::vector<float> side_channels(const PutativeMatches& m, const std::vector<int
   return sides;
 }
 
-// Batch size 1 in eval mode. The ground-truth fields only feed the losses, which inference does
-// not compute; they hold a valid placeholder pose so the backends' input checks pass.
-StageOutput run_network(ModelBackend& model, std::vector<float> xs, std::vector<float> sides,
-                        int side_count) {
+// One pair on its way through the pipeline: its result so far, the frames its coordinates are
+// in, and its side channels for the network.
+struct PreparedPair {
+  MatchResult result;
+  PairFrames frames;  // K of both images when known; the Hartley T in fundamental mode
+  std::vector<float> sides;
+  std::optional<CameraPair> cameras;
+  std::string where;
+};
+
+// One eval-mode forward of |pairs| (each |points| long) as one batch, the last stage of each.
+// The ground-truth fields only feed the losses, which inference does not compute; they hold a
+// valid placeholder pose so the backends' input checks pass.
+std::vector<StageOutput> run_network(ModelBackend& model, const std::vector<PreparedPair*>& pairs,
+                                     std::int64_t points, int side_count) {
   Batch b;
-  b.batch = 1;
-  b.points = static_cast<std::int64_t>(xs.size() / 4);
+  b.batch = static_cast<std::int64_t>(pairs.size());
+  b.points = points;
   b.side_channels = side_count;
-  b.xs = std::move(xs);
-  b.sides = std::move(sides);
-  b.ys.assign(static_cast<std::size_t>(b.points), 0.f);
-  b.Rs = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  b.ts = {1, 0, 0};
-  b.virt.assign(static_cast<std::size_t>(kVirtualPoints) * 4, 0.f);
+  for (const PreparedPair* p : pairs) {
+    b.xs.insert(b.xs.end(), p->result.xs.begin(), p->result.xs.end());
+    b.sides.insert(b.sides.end(), p->sides.begin(), p->sides.end());
+    b.Rs.insert(b.Rs.end(), {1, 0, 0, 0, 1, 0, 0, 0, 1});
+    b.ts.insert(b.ts.end(), {1, 0, 0});
+  }
+  b.ys.assign(static_cast<std::size_t>(b.batch * points), 0.f);
+  b.virt.assign(static_cast<std::size_t>(b.batch * kVirtualPoints * 4), 0.f);
   ForwardResult result = model.forward(b, false);
   OANET_CHECK(!result.stages.empty(), "the model returned no stage output");
-  return std::move(result.stages.back());
+  const StageOutput& last = result.stages.back();
+  const auto n = static_cast<std::size_t>(points);
+  OANET_CHECK(last.logits.size() == pairs.size() * n && last.e_hat.size() == pairs.size() * 9,
+              pairs.front()->where, ": the model returned ", last.logits.size(), " logits for ",
+              pairs.size(), " x ", n, " matches");
+  std::vector<StageOutput> out(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    out[i].logits.assign(last.logits.begin() + static_cast<std::ptrdiff_t>(i * n),
+                         last.logits.begin() + static_cast<std::ptrdiff_t>((i + 1) * n));
+    out[i].e_hat.assign(last.e_hat.begin() + static_cast<std::ptrdiff_t>(i * 9),
+                        last.e_hat.begin() + static_cast<std::ptrdiff_t>((i + 1) * 9));
+  }
+  return out;
 }
 
 std::array<double, 9> unit_norm(std::array<double, 9> m) {
@@ -154,44 +180,40 @@ void calibrated_geometry(MatchResult& r, const CameraPair& cameras, const MatchS
   r.F = fundamental_from_essential(r.E, cameras.K0, cameras.K1);
 }
 
-}  // namespace
-
-std::int64_t MatchResult::inliers() const {
-  return std::count(inlier.begin(), inlier.end(), true);
-}
-
-MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
-                           const std::optional<CameraPair>& cameras, const MatchSettings& settings,
-                           const std::string& where) {
+// Everything before the network: the checks, the filter and the network's coordinates.
+PreparedPair prepare_pair(const ModelBackend& model, const PutativeMatches& putative,
+                          const std::optional<CameraPair>& cameras, const std::string& where,
+                          const MatchSettings& settings) {
   check_putative_matches(putative, where);
   check_mode(model, cameras, settings, where);
-  const bool fundamental = model.config().use_fundamental;
-  MatchResult r;
+  PreparedPair p;
+  p.cameras = cameras;
+  p.where = where;
+  MatchResult& r = p.result;
   r.putative = putative;
-  r.fundamental = fundamental;
+  r.fundamental = model.config().use_fundamental;
   r.calibrated = cameras.has_value();
   r.used = filter_matches(putative, settings.filters, where);
-  if (cameras) r.calibrated_xs = normalized_coordinates(putative, r.used, *cameras);
-  PairFrames frames;
-  if (cameras) frames.K1 = cameras->K0, frames.K2 = cameras->K1;
-  if (fundamental) {
+  if (cameras) {
+    r.calibrated_xs = normalized_coordinates(putative, r.used, *cameras);
+    p.frames.K1 = cameras->K0, p.frames.K2 = cameras->K1;
+  }
+  if (r.fundamental) {
     try {
-      r.xs = hartley_coordinates(putative, r.used, frames);
+      r.xs = hartley_coordinates(putative, r.used, p.frames);
     } catch (const Error& e) {
       throw Error(where + ": " + e.what());
     }
   } else {
     r.xs = r.calibrated_xs;
   }
+  p.sides = side_channels(putative, r.used, settings.filters);
+  return p;
+}
 
-  auto start = Clock::now();
-  const StageOutput last =
-      run_network(model, r.xs, side_channels(putative, r.used, settings.filters),
-                  settings.filters.side_channels());
-  r.timings.network = ms_since(start);
-  OANET_CHECK(last.logits.size() == r.used.size() && last.e_hat.size() == 9, where,
-              ": the model returned ", last.logits.size(), " logits for ", r.used.size(),
-              " matches");
+// Everything after the network: scores, E/F and the pose from the network's last stage.
+void finish_pair(PreparedPair& p, const StageOutput& last, const MatchSettings& settings) {
+  MatchResult& r = p.result;
   r.logits = last.logits;
   r.weights.resize(r.logits.size());
   r.inlier.resize(r.logits.size());
@@ -202,17 +224,75 @@ MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
   Matrix3x3 e_hat{};
   std::copy(last.e_hat.begin(), last.e_hat.end(), e_hat.begin());
 
-  start = Clock::now();
-  if (fundamental) {
-    r.F = denormalize_fundamental(e_hat, frames.T1, frames.T2);  // F_n in pixels
-    if (cameras) r.network_E = essential_from_fundamental(r.F, frames.K1, frames.K2);
+  const auto start = Clock::now();
+  if (r.fundamental) {
+    r.F = denormalize_fundamental(e_hat, p.frames.T1, p.frames.T2);  // F_n in pixels
+    if (p.cameras) r.network_E = essential_from_fundamental(r.F, p.frames.K1, p.frames.K2);
   } else {
     r.network_E = e_hat;
   }
   r.E = r.network_E;
-  if (cameras) calibrated_geometry(r, *cameras, settings);
+  if (p.cameras) calibrated_geometry(r, *p.cameras, settings);
   r.timings.geometry = ms_since(start);
-  return r;
+}
+
+// |pairs| through the network, those of one N as one batch (in order of first appearance), and
+// finished.
+std::vector<MatchResult> run_prepared(ModelBackend& model, std::vector<PreparedPair>& pairs,
+                                      const MatchSettings& settings) {
+  std::map<std::size_t, std::vector<PreparedPair*>> by_size;
+  std::vector<std::size_t> sizes;  // the Ns in order of first appearance
+  for (PreparedPair& p : pairs) {
+    const std::size_t n = p.result.used.size();
+    if (!by_size.contains(n)) sizes.push_back(n);
+    by_size[n].push_back(&p);
+  }
+  for (const std::size_t n : sizes) {
+    const std::vector<PreparedPair*>& group = by_size[n];
+    const auto start = Clock::now();
+    std::vector<StageOutput> last;
+    try {
+      last =
+          run_network(model, group, static_cast<std::int64_t>(n), settings.filters.side_channels());
+    } catch (const ShapeTooLarge& e) {
+      throw e.in(group.size() == 1 ? group.front()->where
+                                   : detail::concat(group.size(), " pairs of ", n,
+                                                    " matches, the first ", group.front()->where));
+    }
+    const double network = ms_since(start);
+    for (std::size_t i = 0; i < group.size(); ++i) {
+      group[i]->result.timings.network = network;
+      finish_pair(*group[i], last[i], settings);
+    }
+  }
+  std::vector<MatchResult> out;
+  out.reserve(pairs.size());
+  for (PreparedPair& p : pairs) out.push_back(std::move(p.result));
+  return out;
+}
+
+}  // namespace
+
+std::int64_t MatchResult::inliers() const {
+  return std::count(inlier.begin(), inlier.end(), true);
+}
+
+MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
+                           const std::optional<CameraPair>& cameras, const MatchSettings& settings,
+                           const std::string& where) {
+  std::vector<PreparedPair> pairs;
+  pairs.push_back(prepare_pair(model, putative, cameras, where, settings));
+  return std::move(run_prepared(model, pairs, settings).front());
+}
+
+std::vector<MatchResult> match_putative_batch(ModelBackend& model,
+                                              const std::vector<PutativePair>& pairs,
+                                              const MatchSettings& settings) {
+  std::vector<PreparedPair> prepared;
+  prepared.reserve(pairs.size());
+  for (const PutativePair& pair : pairs)
+    prepared.push_back(prepare_pair(model, pair.putative, pair.cameras, pair.where, settings));
+  return run_prepared(model, prepared, settings);
 }
 
 MatchResult match_images(ModelBackend& model, const cv::Mat& image0, const cv::Mat& image1,

@@ -63,6 +63,21 @@ MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
                            const std::optional<CameraPair>& cameras, const MatchSettings& settings,
                            const std::string& where);
 
+// One pair of match_putative_batch.
+struct PutativePair {
+  PutativeMatches putative;
+  std::optional<CameraPair> cameras;
+  std::string where;  // names the pair in errors
+};
+
+// match_putative on each pair, in the order given, with the pairs of one size (after the filter)
+// through one forward as one batch: one device submission where a single match_putative makes
+// one per pair. The network timing of a pair is that of its batch. A batch larger than the
+// device or host holds is a ShapeTooLarge naming its pairs.
+std::vector<MatchResult> match_putative_batch(ModelBackend& model,
+                                              const std::vector<PutativePair>& pairs,
+                                              const MatchSettings& settings);
+
 // From two images (cv::imread colour, any size): SIFT, nearest neighbours, then match_putative.
 MatchResult match_images(ModelBackend& model, const cv::Mat& image0, const cv::Mat& image1,
                          const std::optional<CameraPair>& cameras, const MatchSettings& settings,
