@@ -3,7 +3,7 @@
 # (--exclude-libs), so a consumer needs no other package and sees only the public header.
 # It uses the CLI's model opening (tools/cli/match_model.h, backend_factory.h) so that a Matcher
 # opens and runs a model exactly as `oanet match` does.
-add_library(oanet_api SHARED matcher.cpp)
+add_library(oanet_api SHARED matcher.cpp devices.cpp)
 add_library(oanet_vk::oanet ALIAS oanet_api)
 set_target_properties(oanet_api PROPERTIES OUTPUT_NAME oanet_vk EXPORT_NAME oanet
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}

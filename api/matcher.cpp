@@ -2,10 +2,12 @@
 // the public types are converted at the boundary, and every internal error becomes MatcherError.
 #include "oanet/matcher.h"
 
+#include <cmath>
 #include <exception>
 #include <utility>
 
 #include "host/core/error.h"
+#include "host/data/dump_file.h"
 #include "host/data/sift_matching.h"
 #include "host/match/match_pipeline.h"
 #include "runtime/errors.h"
@@ -23,7 +25,9 @@ auto translate_errors(F&& f) -> decltype(f()) {
   } catch (const MatcherError&) {
     throw;
   } catch (const rt::DeviceUnavailable& e) {  // an oanet::Error: first
-    throw MatcherError(std::string("no usable Vulkan device: ") + e.what());
+    throw MatcherDeviceError(std::string("no usable Vulkan device: ") + e.what());
+  } catch (const rt::VulkanError& e) {
+    throw MatcherDeviceError(e.what());
   } catch (const Error& e) {
     throw MatcherError(e.what());
   } catch (const cli::UsageError& e) {
@@ -89,6 +93,7 @@ MatchOutput public_output(const MatchResult& r) {
   out.pose_ok = r.pose.ok;
   out.R = r.pose.R;
   out.t = r.pose.t;
+  out.timings = {r.timings.features, r.timings.matching, r.timings.network, r.timings.geometry};
   return out;
 }
 
@@ -172,5 +177,119 @@ MatchOutput Matcher::match_correspondences(const Correspondences& c,
                                         "match_correspondences"));
   });
 }
+
+namespace {
+
+cv::Mat image_of(const ImageView& v, const char* name) {
+  OANET_CHECK(v.pixels != nullptr && v.width > 0 && v.height > 0, name, ": an empty image (",
+              v.width, " x ", v.height, " pixels)");
+  OANET_CHECK(v.channels == 1 || v.channels == 3, name, ": ", v.channels,
+              " channels; give 3 (BGR) or 1 (grey)");
+  return cv::Mat(v.height, v.width, v.channels == 3 ? CV_8UC3 : CV_8UC1,
+                 const_cast<std::uint8_t*>(v.pixels));  // read only
+}
+
+// |input| as putative matches joining row i's two points, with the side channels |filters| take.
+PutativeMatches putative_rows(const FilterInput& input, const DataOptions& filters,
+                              const std::string& where) {
+  const std::size_t columns = static_cast<std::size_t>(filters.side_channels());
+  OANET_CHECK(input.xy.size() % 4 == 0, where, ": ", input.xy.size(),
+              " correspondence values, not N x 4 (x0, y0, x1, y1)");
+  const std::size_t n = input.xy.size() / 4;
+  OANET_CHECK(static_cast<std::int64_t>(n) >= kMinCorrespondences, where, ": ", n,
+              " correspondences, at least ", kMinCorrespondences, " are needed");
+  OANET_CHECK(input.side.size() == n * columns, where, ": ", input.side.size(),
+              " side-channel values for ", n, " correspondences; the model takes ", columns,
+              " per correspondence");
+  PutativeMatches m;
+  m.keypoints0.reserve(n);
+  m.keypoints1.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    m.keypoints0.emplace_back(input.xy[4 * i], input.xy[4 * i + 1]);
+    m.keypoints1.emplace_back(input.xy[4 * i + 2], input.xy[4 * i + 3]);
+  }
+  m.index0.resize(n);
+  for (std::size_t i = 0; i < n; ++i) m.index0[i] = static_cast<int>(i);
+  m.index1 = m.index0;
+  for (std::size_t k = 0; k < input.side.size(); ++k)
+    OANET_CHECK(std::isfinite(input.side[k]), where, ": side channel ", k % columns,
+                " of correspondence ", k / columns, " is ", input.side[k], ", not finite");
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* row = input.side.data() + i * columns;
+    if (filters.use_ratio == 2) m.ratio.push_back(*row++);
+    if (filters.use_mutual == 2) m.mutual.push_back(*row);
+  }
+  return m;
+}
+
+FilterOutput filter_output(const MatchResult& r) {
+  FilterOutput out;
+  out.logits.assign(r.logits.begin(), r.logits.end());
+  out.weights.assign(r.weights.begin(), r.weights.end());
+  out.inlier = r.inlier;
+  out.ransac_inlier = r.ransac_inlier;
+  out.inliers = static_cast<std::size_t>(r.inliers());
+  out.calibrated = r.calibrated;
+  out.E = r.E;
+  out.F = r.F;
+  out.pose_ok = r.pose.ok;
+  out.R = r.pose.R;
+  out.t = r.pose.t;
+  out.timings = {0, 0, r.timings.network, r.timings.geometry};
+  return out;
+}
+
+}  // namespace
+
+MatchOutput Matcher::match_images(const ImageView& image0, const ImageView& image1,
+                                  const std::optional<CameraIntrinsics>& K0,
+                                  const std::optional<CameraIntrinsics>& K1) {
+  return translate_errors([&] {
+    const std::optional<CameraPair> cameras = cameras_of(K0, K1);
+    return public_output(oanet::match_images(*impl_->model.backend, image_of(image0, "image0"),
+                                             image_of(image1, "image1"), cameras, impl_->settings,
+                                             "image0", "image1"));
+  });
+}
+
+FilterOutput Matcher::filter(const FilterInput& input) {
+  return std::move(filter(std::vector<FilterInput>{input}).front());
+}
+
+std::vector<FilterOutput> Matcher::filter(const std::vector<FilterInput>& pairs) {
+  return translate_errors([&] {
+    OANET_CHECK(!pairs.empty(), "filter: no pairs given");
+    // Every row goes to the network: the side channels stay, the 1 (filter) flags go.
+    MatchSettings settings = impl_->settings;
+    if (settings.filters.use_ratio == 1) settings.filters.use_ratio = 0;
+    if (settings.filters.use_mutual == 1) settings.filters.use_mutual = 0;
+    std::vector<PutativePair> putative;
+    putative.reserve(pairs.size());
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const std::string where =
+          pairs.size() == 1 ? std::string("filter") : detail::concat("filter pair ", i);
+      std::optional<CameraPair> cameras;
+      try {
+        cameras = cameras_of(pairs[i].K0, pairs[i].K1);
+      } catch (const Error& e) {
+        throw Error(where + ": " + e.what());
+      }
+      putative.push_back({putative_rows(pairs[i], settings.filters, where), cameras, where});
+    }
+    std::vector<FilterOutput> out;
+    for (const MatchResult& r : match_putative_batch(*impl_->model.backend, putative, settings))
+      out.push_back(filter_output(r));
+    return out;
+  });
+}
+
+std::vector<std::string> Matcher::side_channels() const {
+  std::vector<std::string> names;
+  if (impl_->model.filters.use_ratio == 2) names.emplace_back("ratio");
+  if (impl_->model.filters.use_mutual == 2) names.emplace_back("mutual");
+  return names;
+}
+
+const std::string& Matcher::checkpoint() const { return impl_->model.checkpoint; }
 
 }  // namespace oanet

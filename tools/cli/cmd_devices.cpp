@@ -4,12 +4,12 @@
 #include <cstdlib>
 #include <string>
 
-#include "host/core/json_text.h"
 #include "runtime/device_info.h"
 #include "runtime/instance.h"
 #include "runtime/matmul_tuning_cache.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/devices_json.h"
 
 namespace oanet::cli {
 namespace {
@@ -24,13 +24,6 @@ std::string tuned_matmul(const rt::DeviceInfo& d) {
 // Whether |d| runs --precision half, or what it lacks.
 std::string half_support(const rt::DeviceInfo& d) {
   return d.supports_half() ? "yes (--precision half)" : "no (lacks " + d.half_missing() + ")";
-}
-
-// The cooperative-matrix fragment shape of |d| ("16x16x16"), or "" where it has none.
-std::string cooperative_shape(const rt::DeviceInfo& d) {
-  const rt::DeviceInfo::FragmentShape& f = d.cooperative_matrix;
-  if (!d.supports_cooperative_matrix()) return "";
-  return std::to_string(f.m) + "x" + std::to_string(f.n) + "x" + std::to_string(f.k);
 }
 
 void print_text(const std::vector<rt::DeviceInfo>& devices, std::size_t selected, bool validation) {
@@ -69,52 +62,6 @@ void print_text(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
               validation ? "installed" : "not installed (Debian package vulkan-validationlayers)");
 }
 
-// The cached matmul choice of |d| as JSON: its description, or null.
-std::string json_tuned_matmul(const rt::DeviceInfo& d) {
-  const std::optional<rt::MatmulTuning> t =
-      rt::read_matmul_tuning(rt::matmul_tuning_cache_path(), d);
-  return t ? json_string(t->overall.describe()) : "null";
-}
-
-void print_json(const std::vector<rt::DeviceInfo>& devices, std::size_t selected, bool validation) {
-  std::printf("{\"selected\": %zu, \"validation_layer\": %s, \"matmul_tuning_cache\": %s, "
-              "\"devices\": [",
-              selected, validation ? "true" : "false",
-              json_string(rt::matmul_tuning_cache_path()).c_str());
-  for (std::size_t i = 0; i < devices.size(); ++i) {
-    const rt::DeviceInfo& d = devices[i];
-    std::printf(
-        "%s\n  {\"index\": %u, \"name\": %s, \"type\": %s, \"driver\": %s, "
-        "\"driver_info\": %s, \"api_version\": %s, \"subgroup_size\": %u, "
-        "\"max_shared_memory_bytes\": %u, \"max_workgroup_size\": [%u, %u, %u], "
-        "\"max_workgroup_invocations\": %u, \"max_workgroup_count\": [%u, %u, %u], "
-        "\"max_push_constants_bytes\": %u, \"max_storage_buffer_range\": %u, "
-        "\"max_texel_buffer_quads\": %u, \"precision_half\": %s, "
-        "\"cooperative_matrix\": %s, "
-        "\"push_descriptors\": %s, \"timestamps\": %s, "
-        "\"matmul_tuned\": %s, "
-        "\"heaps\": [",
-        i ? "," : "", d.index, json_string(d.name).c_str(),
-        json_string(rt::device_type_name(d.type)).c_str(), json_string(d.driver_name).c_str(),
-        json_string(d.driver_info).c_str(),
-        json_string(rt::api_version_string(d.api_version)).c_str(), d.subgroup_size,
-        d.max_shared_memory_bytes, d.max_workgroup_size[0], d.max_workgroup_size[1],
-        d.max_workgroup_size[2], d.max_workgroup_invocations, d.max_workgroup_count[0],
-        d.max_workgroup_count[1], d.max_workgroup_count[2], d.max_push_constants_bytes,
-        d.max_storage_buffer_range, d.max_texel_buffer_elements,
-        d.supports_half() ? "true" : "false",
-        d.supports_cooperative_matrix() ? json_string(cooperative_shape(d)).c_str() : "null",
-        d.push_descriptors ? "true" : "false", d.timestamp_period_ns > 0 ? "true" : "false",
-        json_tuned_matmul(d).c_str());
-    for (std::size_t h = 0; h < d.heaps.size(); ++h)
-      std::printf("%s{\"size_bytes\": %llu, \"device_local\": %s}", h ? ", " : "",
-                  static_cast<unsigned long long>(d.heaps[h].size_bytes),
-                  d.heaps[h].device_local ? "true" : "false");
-    std::printf("]}");
-  }
-  std::printf("\n]}\n");
-}
-
 }  // namespace
 
 int cmd_devices(const Args& args) {
@@ -128,7 +75,7 @@ int cmd_devices(const Args& args) {
   const std::size_t selected = rt::select_device(devices, selector ? selector : "");
   const bool validation = rt::validation_layer_installed();
   if (json) {
-    print_json(devices, selected, validation);
+    std::fputs(devices_json(devices, selected, validation).c_str(), stdout);
   } else {
     print_text(devices, selected, validation);
   }

@@ -1,12 +1,14 @@
 // oanet::Matcher, the installed library's API (find_package(oanet_vk) → oanet_vk::oanet): load an
-// OANet checkpoint, choose the device and precision, and match two images, two sets of
-// keypoints with descriptors, or putative correspondences. It runs the same pipeline as
+// OANet checkpoint, choose the device and precision, and match two images (files or pixels in
+// memory), two sets of keypoints with descriptors, or putative correspondences, or run the
+// network alone on the caller's own correspondences (filter). It runs the same pipeline as
 // `oanet match` (README.md, docs/matching.md): per match the network's logit, weight
 // relu(tanh(logit)) and inlier flag (logit > 0); E and F, and R, t by recoverPose when the
 // intrinsics are known. Only the standard library appears here; the implementation is private.
 #pragma once
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -22,6 +24,13 @@ class MatcherError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The MatcherError of a device fault: no usable Vulkan device, a lost device, a failed submission
+// or device memory allocation. Every other MatcherError is about an input or option.
+class MatcherDeviceError : public MatcherError {
+ public:
+  using MatcherError::MatcherError;
+};
+
 struct Point2 {
   float x = 0, y = 0;  // pixels, origin top-left, pixel centres at integers
 };
@@ -31,7 +40,7 @@ struct CameraIntrinsics {
 };
 
 struct MatcherOptions {
-  std::string checkpoint;       // .h5 checkpoint; empty: the default model (none ships yet)
+  std::string checkpoint;       // .h5 checkpoint; empty: the default model (as oanet match)
   std::string device = "auto";  // auto (Vulkan when usable, else the CPU) | vulkan | cpu
   std::string precision;        // Vulkan: fast (default) | exact | half; CPU: float; empty: default
   int features = 2000;          // SIFT keypoints per image (match_images)
@@ -60,6 +69,49 @@ struct Correspondences {
   std::vector<float> mutual;  // 1: mutual nearest neighbours, 0: not
 };
 
+// An 8-bit image in memory, borrowed for the call: |height| rows of |width| pixels of |channels|
+// bytes, packed (no padding between rows). 3 channels are in OpenCV's order, BGR, as
+// `oanet match` reads image files; 1 channel is grey.
+struct ImageView {
+  const std::uint8_t* pixels = nullptr;
+  int width = 0, height = 0;
+  int channels = 3;
+};
+
+// The caller's own putative correspondences for Matcher::filter: row i of |xy| is
+// (x0, y0, x1, y1), pixels of image 0 and image 1. |side| holds the side channels the model
+// takes, Matcher::side_channels() values per row in that order (the nearest / second-nearest
+// descriptor distance ratio, the mutual-nearest-neighbour flag 1 or 0); empty for a model
+// without.
+struct FilterInput {
+  std::vector<float> xy;                   // N×4, row-major
+  std::vector<float> side;                 // N×side_channels().size(), row-major
+  std::optional<CameraIntrinsics> K0, K1;  // both (E, R, t) or neither (fundamental mode)
+};
+
+struct MatcherTimings {  // milliseconds
+  double features = 0;   // loading and SIFT, both images
+  double matching = 0;   // nearest neighbours, ratio, mutual
+  double network = 0;    // the forward this pair ran in (shared by the pairs of a batch)
+  double geometry = 0;   // E/F, RANSAC, recoverPose
+};
+
+// The network on a FilterInput: one value per row, in the input's order.
+struct FilterOutput {
+  std::vector<float> logits;
+  std::vector<float> weights;       // relu(tanh(logit))
+  std::vector<bool> inlier;         // logit > 0
+  std::vector<bool> ransac_inlier;  // with MatcherOptions::ransac; else empty
+  std::size_t inliers = 0;
+  bool calibrated = false;    // intrinsics given: E, R, t are set
+  std::array<double, 9> E{};  // as MatchOutput
+  std::array<double, 9> F{};
+  bool pose_ok = false;
+  std::array<double, 9> R{};
+  std::array<double, 3> t{};
+  MatcherTimings timings;  // network and geometry
+};
+
 struct Match {
   int index0 = 0, index1 = 0;  // into MatchOutput::keypoints0 / keypoints1
   float logit = 0;
@@ -78,8 +130,11 @@ struct MatchOutput {
   bool pose_ok = false;           // R, t recovered
   std::array<double, 9> R{};      // X1 = R X0 + t, row-major
   std::array<double, 3> t{};      // unit
+  MatcherTimings timings;
 };
 
+// Not for concurrent use: the calls on one Matcher must not overlap (each holds the model's
+// device buffers while it runs); different Matchers may run on different threads at once.
 class Matcher {
  public:
   // Loads the checkpoint and opens the device. Throws MatcherError.
@@ -96,6 +151,11 @@ class Matcher {
   MatchOutput match_images(const std::string& image0, const std::string& image1,
                            const std::optional<CameraIntrinsics>& K0 = std::nullopt,
                            const std::optional<CameraIntrinsics>& K1 = std::nullopt);
+  // |image0|, |image1| in memory, as match_images on files that decode to these pixels; errors
+  // name them image0 and image1.
+  MatchOutput match_images(const ImageView& image0, const ImageView& image1,
+                           const std::optional<CameraIntrinsics>& K0 = std::nullopt,
+                           const std::optional<CameraIntrinsics>& K1 = std::nullopt);
   // Every keypoint of |features0| matched to its nearest neighbour in |features1|.
   MatchOutput match_features(const Features& features0, const Features& features1,
                              const std::optional<CameraIntrinsics>& K0 = std::nullopt,
@@ -103,6 +163,19 @@ class Matcher {
   MatchOutput match_correspondences(const Correspondences& correspondences,
                                     const std::optional<CameraIntrinsics>& K0 = std::nullopt,
                                     const std::optional<CameraIntrinsics>& K1 = std::nullopt);
+
+  // The network alone on every row of |input| (a use_ratio/use_mutual 1 filter of the model is
+  // not applied: filter the rows first), then E/F and the pose as match_correspondences. At least
+  // 8 rows.
+  FilterOutput filter(const FilterInput& input);
+  // filter on each pair, in order, the pairs with the same N through one forward as one batch
+  // (one device submission for all of them; the results are those of filter on each).
+  std::vector<FilterOutput> filter(const std::vector<FilterInput>& pairs);
+
+  // The side channels the model takes, in FilterInput::side's order: "ratio", "mutual".
+  std::vector<std::string> side_channels() const;
+  // The checkpoint it runs (MatcherOptions::checkpoint, or the default model it resolved to).
+  const std::string& checkpoint() const;
 
  private:
   struct Impl;
