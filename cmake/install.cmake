@@ -1,5 +1,5 @@
 # `cmake --install`: bin/oanet, lib/liboanet_vk.so, include/oanet/*.h, share/oanet-vk/models and the CMake package
-# (lib/cmake/oanet_vk), so that find_package(oanet_vk) gives oanet_vk::oanet (examples/).
+# (lib/cmake/oanet_vk), so that find_package(oanet_vk) gives oanet_vk::oanet (examples/); the Python module.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -21,3 +21,7 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/oanet_vkConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/oanet_vkConfig.cmake ${CMAKE_BINARY_DIR}/oanet_vkConfigVersion.cmake
   DESTINATION ${OANET_PACKAGE_DIR})
+# The Python module (python/CMakeLists.txt) where it is built.
+if(TARGET oanet_python)
+  install(TARGETS oanet_python LIBRARY DESTINATION ${OANET_PYTHON_INSTALL_DIR})
+endif()

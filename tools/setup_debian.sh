@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libopencv-dev libhdf5-dev hdf5-tools
   googletest libgtest-dev libcli11-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest
 )
 [ "${OANET_SKIP_MESA:-0}" = 1 ] || packages+=(mesa-vulkan-drivers)
 missing=()
