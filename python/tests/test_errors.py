@@ -139,3 +139,10 @@ def test_a_device_fault_is_a_runtime_error_with_the_library_message(vulkan):
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith("DeviceError True "), done.stdout
     assert "OANET_FAULT" in done.stdout, done.stdout
+
+
+def test_the_benchmark_hook_checks_its_input_and_times_the_cpp_call(matcher):
+    seconds = matcher._cpp_filter_seconds(rows(), K, K, side(), repeats=3)
+    assert len(seconds) == 3 and all(s > 0 for s in seconds)
+    with pytest.raises(ValueError, match="^correspondences"):
+        matcher._cpp_filter_seconds(rows().astype(np.int32), K, K, side())

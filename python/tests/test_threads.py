@@ -58,6 +58,31 @@ def test_two_threads_give_the_results_of_one_on_vulkan(pair, vulkan):
     two_threads_equal_one(pair, "vulkan")
 
 
+def test_two_matchers_run_at_once(pair):
+    matchers = [oanet_vk.Matcher(device="cpu", features=400) for _ in range(2)]
+    inputs = inputs_of(pair, matchers[0], count=2)
+    alone = [matchers[0].filter(xy, pair.K, pair.K, side).logits for xy, side in inputs]
+    results, errors = {}, []
+
+    def work(m):
+        try:
+            for round in range(3):
+                for i, (xy, side) in enumerate(inputs):
+                    results[(m, round, i)] = matchers[m].filter(xy, pair.K, pair.K, side).logits
+        except Exception as e:  # reported by the main thread
+            errors.append(e)
+
+    threads = [threading.Thread(target=work, args=(m,)) for m in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors
+    assert len(results) == 2 * 3 * len(inputs)
+    for (_, _, i), logits in results.items():
+        np.testing.assert_array_equal(logits, alone[i])
+
+
 def test_the_gil_is_released_while_the_library_runs():
     matcher = oanet_vk.Matcher(device="cpu")
     rng = np.random.default_rng(2)
