@@ -1,10 +1,9 @@
 // The Python arguments of oanet_vk, checked and converted to the C++ API's types. Every check
 // throws pybind11::value_error (Python's ValueError) naming the argument and what to give.
 #pragma once
+#include <oanet/matcher.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
-
-#include <oanet/matcher.h>
 
 #include <optional>
 #include <string>

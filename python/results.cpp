@@ -99,8 +99,8 @@ FilterResult filter_result(const FilterOutput& out) {
   r.logits = floats(out.logits);
   r.weights = floats(out.weights);
   r.inlier = bools(out.inlier);
-  r.ransac_inlier = out.ransac_inlier.empty() ? py::object(py::none())
-                                              : py::object(bools(out.ransac_inlier));
+  r.ransac_inlier =
+      out.ransac_inlier.empty() ? py::object(py::none()) : py::object(bools(out.ransac_inlier));
   set_geometry(r, out);
   return r;
 }

@@ -1,27 +1,26 @@
 // The Python results of oanet_vk: FilterResult (Matcher.filter) and MatchResult (Matcher.match,
 // a FilterResult with the keypoints and the matches), every array a numpy array the result owns.
 #pragma once
+#include <oanet/matcher.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
-
-#include <oanet/matcher.h>
 
 namespace oanet::python {
 
 namespace py = pybind11;
 
 struct FilterResult {
-  py::array logits;         // N float32, per correspondence (match) in order
-  py::array weights;        // N float32, relu(tanh(logit))
-  py::array inlier;         // N bool, logit > 0
+  py::array logits;          // N float32, per correspondence (match) in order
+  py::array weights;         // N float32, relu(tanh(logit))
+  py::array inlier;          // N bool, logit > 0
   py::object ransac_inlier;  // N bool with ransac=True, else None
-  std::size_t inliers = 0;  // inlier.sum()
-  bool calibrated = false;  // intrinsics given: E (and R, t when pose_ok)
-  py::object E;             // 3×3 float64, normalized coordinates; None without intrinsics
-  py::object F;             // 3×3 float64, pixels: p1ᵀ F p0 = 0
+  std::size_t inliers = 0;   // inlier.sum()
+  bool calibrated = false;   // intrinsics given: E (and R, t when pose_ok)
+  py::object E;              // 3×3 float64, normalized coordinates; None without intrinsics
+  py::object F;              // 3×3 float64, pixels: p1ᵀ F p0 = 0
   bool pose_ok = false;
-  py::object R, t;          // 3×3 and 3 float64 (X1 = R X0 + t, unit t); None unless pose_ok
-  py::dict timings;         // milliseconds: features, matching, network, geometry
+  py::object R, t;   // 3×3 and 3 float64 (X1 = R X0 + t, unit t); None unless pose_ok
+  py::dict timings;  // milliseconds: features, matching, network, geometry
   py::dict to_dict() const;
 };
 

@@ -26,9 +26,8 @@ int main(int argc, char** argv) {
     checkpoint.state = fixture.state;
     save_checkpoint(argv[2], checkpoint);
     const reference::ParityRun run =
-        std::string(argv[4]) == "cpu"
-            ? reference::run_reference_parity<float>(fixture)
-            : cli::run_vulkan_parity(fixture, layers::Precision::kExact);
+        std::string(argv[4]) == "cpu" ? reference::run_reference_parity<float>(fixture)
+                                      : cli::run_vulkan_parity(fixture, layers::Precision::kExact);
     const nlohmann::json out = {{"batch", fixture.batch.batch},
                                 {"points", fixture.batch.points},
                                 {"xs", fixture.batch.xs},
