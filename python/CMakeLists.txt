@@ -43,7 +43,12 @@ set(OANET_PYTHON_INSTALL_DIR
 file(RELATIVE_PATH to_lib /${OANET_PYTHON_INSTALL_DIR} /${CMAKE_INSTALL_LIBDIR})
 set_target_properties(oanet_python PROPERTIES INSTALL_RPATH "$ORIGIN/${to_lib}")
 
-if(OANET_BUILD_TESTS)
+execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy, pytest"
+  RESULT_VARIABLE no_pytest OUTPUT_QUIET ERROR_QUIET)
+if(OANET_BUILD_TESTS AND no_pytest)
+  message(STATUS "Python module tests: off (${Python_EXECUTABLE} lacks numpy or pytest: Debian "
+                 "packages python3-numpy, python3-pytest)")
+elseif(OANET_BUILD_TESTS)
   enable_testing()  # the top level enables it after this folder
   add_executable(parity_case tests/parity_case.cpp)  # test_filter_parity.py's fixture runs
   target_link_libraries(parity_case PRIVATE oanet_cli nlohmann_json::nlohmann_json)
