@@ -11,6 +11,7 @@ packages=(
   googletest libgtest-dev libcli11-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin
   colmap libsqlite3-dev
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest
 )
 [ "${OANET_SKIP_MESA:-0}" = 1 ] || packages+=(mesa-vulkan-drivers)
 missing=()
