@@ -11,7 +11,8 @@ oanet_folder_library(oanet_eval host/eval DEPS oanet_geometry opencv_calib3d)
 oanet_folder_library(oanet_train host/train DEPS oanet_reference oanet_data oanet_eval oanet_parallel)
 # The match pipeline of `oanet match` and oanet::Matcher (api/): images or correspondences in,
 # per-match scores, E/F and the pose out. It drives any ModelBackend, so it has no Vulkan either.
-oanet_folder_library(oanet_match host/match DEPS oanet_data oanet_eval nlohmann_json::nlohmann_json)
+oanet_folder_library(oanet_match host/match DEPS oanet_data oanet_eval nlohmann_json::nlohmann_json
+  PkgConfig::LIBEXIF)
 # Where resolve_checkpoint looks for the shipped model: installed, then this source tree's.
 include(GNUInstallDirs)
 target_compile_definitions(oanet_match PRIVATE

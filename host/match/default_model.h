@@ -13,4 +13,23 @@ namespace oanet {
 // not installed). None: an oanet::Error saying to pass --checkpoint.
 std::string resolve_checkpoint(const std::optional<std::string>& given);
 
+// The checkpoints `oanet match` chooses from. |primary|: resolve_checkpoint(given). |fundamental|:
+// without |given| and where |primary| is an essential-mode model, a fundamental-mode model
+// shipped next to it: the first *.h5 of its folder, by name, whose /config says
+// use_fundamental (files that are not checkpoints are passed over).
+struct MatchModels {
+  std::string primary;
+  std::optional<std::string> fundamental;
+  bool given = false;  // |primary| was given (--checkpoint)
+};
+MatchModels match_models(const std::optional<std::string>& given);
+
+// The checkpoint of a pair: the fundamental-mode one where an image's K is not known
+// (|knows_both| false; host/match/intrinsics_sources.h) and there is one, else the primary.
+const std::string& model_for_pair(const MatchModels& models, bool knows_both);
+
+// Why model_for_pair chose |chosen|, in words for --json's model_choice and the summary.
+std::string model_choice_reason(const MatchModels& models, const std::string& chosen,
+                                bool knows_both);
+
 }  // namespace oanet

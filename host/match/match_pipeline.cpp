@@ -68,23 +68,28 @@ std::vector<float> side_channels(const PutativeMatches& m, const std::vector<int
   return sides;
 }
 
-// Batch size 1 in eval mode. The ground-truth fields only feed the losses, which inference does
-// not compute; they hold a valid placeholder pose so the backends' input checks pass.
-StageOutput run_network(ModelBackend& model, std::vector<float> xs, std::vector<float> sides,
-                        int side_count) {
+// Eval mode. The ground-truth fields only feed the losses, which inference does not compute;
+// they hold a valid placeholder pose so the backends' input checks pass.
+ForwardResult run_network(ModelBackend& model, const std::vector<PreparedPair*>& pairs,
+                          std::int64_t side_count) {
+  OANET_CHECK(!pairs.empty(), "a network batch needs at least one pair");
   Batch b;
-  b.batch = 1;
-  b.points = static_cast<std::int64_t>(xs.size() / 4);
+  b.batch = static_cast<std::int64_t>(pairs.size());
+  b.points = pairs.front()->points();
   b.side_channels = side_count;
-  b.xs = std::move(xs);
-  b.sides = std::move(sides);
-  b.ys.assign(static_cast<std::size_t>(b.points), 0.f);
-  b.Rs = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  b.ts = {1, 0, 0};
-  b.virt.assign(static_cast<std::size_t>(kVirtualPoints) * 4, 0.f);
+  for (const PreparedPair* p : pairs) {
+    OANET_CHECK(p->points() == b.points, p->where, ": ", p->points(),
+                " matches in a batch of pairs with ", b.points, " (a batch has one N)");
+    b.xs.insert(b.xs.end(), p->result.xs.begin(), p->result.xs.end());
+    b.sides.insert(b.sides.end(), p->sides.begin(), p->sides.end());
+    b.Rs.insert(b.Rs.end(), {1, 0, 0, 0, 1, 0, 0, 0, 1});
+    b.ts.insert(b.ts.end(), {1, 0, 0});
+  }
+  b.ys.assign(static_cast<std::size_t>(b.batch * b.points), 0.f);
+  b.virt.assign(static_cast<std::size_t>(b.batch * kVirtualPoints * 4), 0.f);
   ForwardResult result = model.forward(b, false);
   OANET_CHECK(!result.stages.empty(), "the model returned no stage output");
-  return std::move(result.stages.back());
+  return result;
 }
 
 std::array<double, 9> unit_norm(std::array<double, 9> m) {
@@ -126,9 +131,9 @@ std::vector<float> hartley_coordinates(const PutativeMatches& m, const std::vect
   return xs;
 }
 
-void check_mode(const ModelBackend& model, const std::optional<CameraPair>& cameras,
+void check_mode(const ModelConfig& config, const std::optional<CameraPair>& cameras,
                 const MatchSettings& settings, const std::string& where) {
-  OANET_CHECK(cameras || model.config().use_fundamental, where,
+  OANET_CHECK(cameras || config.use_fundamental, where,
               ": no intrinsics, and the model is an essential-mode model, which needs them: give "
               "--K0/--K1 or --intrinsics (or a pairs line with K0, K1), or use a fundamental-mode "
               "model (trained with --use_fundamental 1)");
@@ -160,39 +165,59 @@ std::int64_t MatchResult::inliers() const {
   return std::count(inlier.begin(), inlier.end(), true);
 }
 
-MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
-                           const std::optional<CameraPair>& cameras, const MatchSettings& settings,
-                           const std::string& where) {
+PreparedPair prepare_pair(const ModelConfig& config, const PutativeMatches& putative,
+                          const std::optional<CameraPair>& cameras, const MatchSettings& settings,
+                          const std::string& where) {
   check_putative_matches(putative, where);
-  check_mode(model, cameras, settings, where);
-  const bool fundamental = model.config().use_fundamental;
-  MatchResult r;
+  check_mode(config, cameras, settings, where);
+  PreparedPair p;
+  p.where = where;
+  p.cameras = cameras;
+  MatchResult& r = p.result;
   r.putative = putative;
-  r.fundamental = fundamental;
+  r.fundamental = config.use_fundamental;
   r.calibrated = cameras.has_value();
   r.used = filter_matches(putative, settings.filters, where);
   if (cameras) r.calibrated_xs = normalized_coordinates(putative, r.used, *cameras);
-  PairFrames frames;
-  if (cameras) frames.K1 = cameras->K0, frames.K2 = cameras->K1;
-  if (fundamental) {
+  if (cameras) p.frames.K1 = cameras->K0, p.frames.K2 = cameras->K1;
+  if (r.fundamental) {
     try {
-      r.xs = hartley_coordinates(putative, r.used, frames);
+      r.xs = hartley_coordinates(putative, r.used, p.frames);
     } catch (const Error& e) {
       throw Error(where + ": " + e.what());
     }
   } else {
     r.xs = r.calibrated_xs;
   }
+  p.sides = side_channels(putative, r.used, settings.filters);
+  return p;
+}
 
-  auto start = Clock::now();
-  const StageOutput last =
-      run_network(model, r.xs, side_channels(putative, r.used, settings.filters),
-                  settings.filters.side_channels());
-  r.timings.network = ms_since(start);
-  OANET_CHECK(last.logits.size() == r.used.size() && last.e_hat.size() == 9, where,
-              ": the model returned ", last.logits.size(), " logits for ", r.used.size(),
-              " matches");
-  r.logits = last.logits;
+void run_network_batch(ModelBackend& model, const std::vector<PreparedPair*>& pairs,
+                       std::int64_t side_channels) {
+  const auto start = Clock::now();
+  const ForwardResult result = run_network(model, pairs, side_channels);
+  const double share = ms_since(start) / static_cast<double>(pairs.size());
+  const StageOutput& last = result.stages.back();
+  const auto n = static_cast<std::size_t>(pairs.front()->points());
+  OANET_CHECK(last.logits.size() == n * pairs.size() && last.e_hat.size() == 9 * pairs.size(),
+              pairs.front()->where, ": the model returned ", last.logits.size(), " logits for ",
+              pairs.size(), " pairs of ", n, " matches");
+  for (std::size_t b = 0; b < pairs.size(); ++b) {
+    StageOutput& out = pairs[b]->output;
+    out.logits.assign(last.logits.begin() + static_cast<std::ptrdiff_t>(b * n),
+                      last.logits.begin() + static_cast<std::ptrdiff_t>((b + 1) * n));
+    out.e_hat.assign(last.e_hat.begin() + static_cast<std::ptrdiff_t>(b * 9),
+                     last.e_hat.begin() + static_cast<std::ptrdiff_t>((b + 1) * 9));
+    pairs[b]->result.timings.network = share;
+  }
+}
+
+MatchResult finish_pair(PreparedPair&& p, const MatchSettings& settings) {
+  MatchResult r = std::move(p.result);
+  OANET_CHECK(p.output.logits.size() == r.used.size() && p.output.e_hat.size() == 9, p.where,
+              ": no network output for the pair's ", r.used.size(), " matches");
+  r.logits = std::move(p.output.logits);
   r.weights.resize(r.logits.size());
   r.inlier.resize(r.logits.size());
   for (std::size_t i = 0; i < r.logits.size(); ++i) {
@@ -200,19 +225,27 @@ MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
     r.inlier[i] = r.logits[i] > 0;
   }
   Matrix3x3 e_hat{};
-  std::copy(last.e_hat.begin(), last.e_hat.end(), e_hat.begin());
+  std::copy(p.output.e_hat.begin(), p.output.e_hat.end(), e_hat.begin());
 
-  start = Clock::now();
-  if (fundamental) {
-    r.F = denormalize_fundamental(e_hat, frames.T1, frames.T2);  // F_n in pixels
-    if (cameras) r.network_E = essential_from_fundamental(r.F, frames.K1, frames.K2);
+  const auto start = Clock::now();
+  if (r.fundamental) {
+    r.F = denormalize_fundamental(e_hat, p.frames.T1, p.frames.T2);  // F_n in pixels
+    if (p.cameras) r.network_E = essential_from_fundamental(r.F, p.frames.K1, p.frames.K2);
   } else {
     r.network_E = e_hat;
   }
   r.E = r.network_E;
-  if (cameras) calibrated_geometry(r, *cameras, settings);
+  if (p.cameras) calibrated_geometry(r, *p.cameras, settings);
   r.timings.geometry = ms_since(start);
   return r;
+}
+
+MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
+                           const std::optional<CameraPair>& cameras, const MatchSettings& settings,
+                           const std::string& where) {
+  PreparedPair p = prepare_pair(model.config(), putative, cameras, settings, where);
+  run_network_batch(model, {&p}, settings.filters.side_channels());
+  return finish_pair(std::move(p), settings);
 }
 
 MatchResult match_images(ModelBackend& model, const cv::Mat& image0, const cv::Mat& image1,

@@ -63,6 +63,33 @@ MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
                            const std::optional<CameraPair>& cameras, const MatchSettings& settings,
                            const std::string& where);
 
+// match_putative in three steps, so that many pairs share one forward (oanet match --pairs):
+// prepare_pair filters and normalizes, run_network_batch runs the network once over pairs of the
+// same N, finish_pair takes the output to E/F and the pose.
+struct PreparedPair {
+  MatchResult result;  // putative, used, xs, calibrated_xs, fundamental, calibrated
+  std::vector<float> sides;  // used×s side channels
+  std::optional<CameraPair> cameras;
+  PairFrames frames;  // fundamental mode: the Hartley frames (and K where known)
+  std::string where;
+  StageOutput output;  // the last stage's logits (N) and e_hat (9), from run_network_batch
+  std::int64_t points() const { return static_cast<std::int64_t>(result.used.size()); }
+};
+
+// |config|: the model's (its mode decides the coordinates).
+PreparedPair prepare_pair(const ModelConfig& config, const PutativeMatches& putative,
+                          const std::optional<CameraPair>& cameras, const MatchSettings& settings,
+                          const std::string& where);
+
+// One eval forward of B = |pairs|.size() samples, all with the same N and |side_channels|; each
+// pair's output and its share of the time (timings.network: the batch's time / B). Sample b of a
+// batch sees only its own points (the norms and softmaxes are per sample), so its output is the
+// B = 1 forward's up to the backend's summation order.
+void run_network_batch(ModelBackend& model, const std::vector<PreparedPair*>& pairs,
+                       std::int64_t side_channels);
+
+MatchResult finish_pair(PreparedPair&& pair, const MatchSettings& settings);
+
 // From two images (cv::imread colour, any size): SIFT, nearest neighbours, then match_putative.
 MatchResult match_images(ModelBackend& model, const cv::Mat& image0, const cv::Mat& image1,
                          const std::optional<CameraPair>& cameras, const MatchSettings& settings,

@@ -22,10 +22,30 @@ nlohmann::json points(const std::vector<cv::Point2f>& p) {
 }
 
 nlohmann::json image(const std::string& path, const cv::Size& size,
-                     const std::optional<Intrinsics>& K) {
+                     const std::optional<Intrinsics>& K, KSource source,
+                     const std::string& detail) {
   nlohmann::json j = {{"path", path}, {"width", size.width}, {"height", size.height}};
   if (K) j["K"] = matrix(*K);
+  j["K_source"] = k_source_name(source);
+  if (!detail.empty()) j["K_detail"] = detail;
   return j;
+}
+
+const char* mode_name(const MatchResult& r) { return r.fundamental ? "fundamental" : "essential"; }
+
+std::string k_line(const std::string& image, KSource source, const std::string& detail) {
+  std::string line = image + ": ";
+  switch (source) {
+    case KSource::kGiven:
+      return line + "given";
+    case KSource::kExif:
+      return line + "EXIF (" + detail + ")";
+    case KSource::kPrior:
+      return line + "prior (" + detail + ")";
+    case KSource::kNone:
+      break;
+  }
+  return line + "none";
 }
 
 nlohmann::json matches(const MatchResult& r) {
@@ -67,11 +87,14 @@ double rotation_angle_deg(const std::array<double, 9>& R) {
 
 nlohmann::json match_report_json(const MatchResult& r, const MatchContext& c) {
   nlohmann::json j;
-  j["images"] = {image(c.image0, c.size0, c.cameras ? std::optional(c.cameras->K0) : std::nullopt),
-                 image(c.image1, c.size1, c.cameras ? std::optional(c.cameras->K1) : std::nullopt)};
+  j["images"] = {image(c.image0, c.size0, c.cameras ? std::optional(c.cameras->K0) : std::nullopt,
+                       c.source0, c.detail0),
+                 image(c.image1, c.size1, c.cameras ? std::optional(c.cameras->K1) : std::nullopt,
+                       c.source1, c.detail1)};
   j["checkpoint"] = c.checkpoint;
+  if (!c.model_choice.empty()) j["model_choice"] = c.model_choice;
   j["device"] = c.device;
-  j["mode"] = r.fundamental ? "fundamental" : "essential";
+  j["mode"] = mode_name(r);
   j["calibrated"] = r.calibrated;
   j["settings"] = settings(c.settings);
   j["keypoints0"] = points(r.putative.keypoints0);
@@ -110,6 +133,10 @@ std::string match_summary(const MatchResult& r, const MatchContext& c) {
                 r.putative.keypoints0.size(), r.putative.keypoints1.size(), r.putative.size(),
                 r.used.size(), static_cast<long long>(r.inliers()));
   out += line;
+  out += "K: " + k_line("image 0", c.source0, c.detail0) + "; " +
+         k_line("image 1", c.source1, c.detail1) + "\n";
+  out += "model: " + c.checkpoint + " (" + mode_name(r) + " mode" +
+         (c.model_choice.empty() ? "" : ", " + c.model_choice) + ")\n";
   if (r.calibrated && r.pose.ok) {
     std::snprintf(line, sizeof line, "pose%s: rotation %.2f deg, t direction (%.3f, %.3f, %.3f), "
                   "%lld cheirality inliers\n", c.settings.ransac ? " (RANSAC)" : "",

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "host/match/intrinsics_sources.h"
 #include "host/match/match_pipeline.h"
 
 namespace oanet {
@@ -17,6 +18,9 @@ struct MatchContext {
   std::string checkpoint;
   std::string device;  // the backend's description
   MatchSettings settings;
+  KSource source0 = KSource::kGiven, source1 = KSource::kGiven;  // where each K came from
+  std::string detail0, detail1;  // how (the EXIF tags, the prior's formula)
+  std::string model_choice;      // why this checkpoint ran (host/match/default_model.h)
 };
 
 nlohmann::json match_report_json(const MatchResult& result, const MatchContext& context);
@@ -25,7 +29,8 @@ nlohmann::json match_report_json(const MatchResult& result, const MatchContext& 
 void write_match_report(const MatchResult& result, const MatchContext& context,
                         const std::string& path);
 
-// A few lines: matches, inliers, E/F, R and t (rotation angle and translation direction), timings.
+// A few lines: matches, inliers, where K came from and which model ran in which mode, E/F, R and
+// t (rotation angle and translation direction), timings.
 std::string match_summary(const MatchResult& result, const MatchContext& context);
 
 }  // namespace oanet

@@ -244,8 +244,10 @@ TEST_F(MatchCli, CheckpointChoiceAndSideChannelsSayWhatToPass) {
 }
 
 TEST_F(MatchCli, WithoutIntrinsicsAFundamentalModelGivesFInPixels) {
-  expect_bad_input(run_cli(match_ab()), {"no intrinsics", "essential-mode model",
-                                         "--use_fundamental 1"});
+  // A given essential-mode model without K: the prior (tests/cli/test_match_without_k.cpp).
+  const CliResult prior = run_cli(match_ab());
+  ASSERT_EQ(prior.exit_code, 0) << prior.output;
+  EXPECT_NE(prior.output.find("image 0: prior"), std::string::npos) << prior.output;
   write_tiny_checkpoint(path("fundamental.h5"), 0, -1, -1, true);
   const std::string fundamental = match_ab() + " --checkpoint " + path("fundamental.h5");
   CliResult r = run_cli(fundamental + " --json " + path("f.json"));

@@ -9,6 +9,8 @@
 
 #include "host/core/error.h"
 #include "host/data/sift_matching.h"
+#include "host/match/default_model.h"
+#include "host/match/intrinsics_sources.h"
 #include "host/match/match_drawing.h"
 #include "host/match/match_filters.h"
 #include "host/match/match_report.h"
@@ -101,19 +103,45 @@ void check_mode(const MatchOptions& o) {
                      "--K0, --K1, --intrinsics, --json and --draw are for one pair");
 }
 
+// EXIF that was there but could not be used: one line on stderr naming the K used instead.
+void warn_about_exif(const std::string& image, const ImageIntrinsics& k) {
+  if (k.warning.empty()) return;
+  std::fprintf(stderr, "oanet match: warning: %s: %s; K from %s instead\n", image.c_str(),
+               k.warning.c_str(),
+               k.source == KSource::kPrior ? "the prior f = 1.2 max(w, h)" : "none (F alone)");
+}
+
 int match_one_pair(const MatchOptions& o) {
-  const std::optional<CameraPair> cameras = cameras_of(o);
+  const std::optional<CameraPair> given = cameras_of(o);
   const cv::Mat image0 = load_image(o.image0);
   const cv::Mat image1 = load_image(o.image1);
-  MatchModel model = open_match_model(
-      o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint), o.device, o.use_ratio,
-      o.use_mutual);
+  ImageIntrinsics k0 = image_intrinsics(given ? std::optional(given->K0) : std::nullopt,
+                                        o.image0, image0.size());
+  ImageIntrinsics k1 = image_intrinsics(given ? std::optional(given->K1) : std::nullopt,
+                                        o.image1, image1.size());
+  const std::optional<std::string> checkpoint =
+      o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint);
+  const MatchModels models = match_models(checkpoint);
+  const bool known = knows_both(k0, k1);
+  const std::string& chosen = model_for_pair(models, known);
+  MatchModel model = open_match_model(chosen, o.device, o.use_ratio, o.use_mutual);
+  const std::optional<CameraPair> cameras = complete_cameras(
+      k0, image0.size(), k1, image1.size(), model.backend->config().use_fundamental);
+  warn_about_exif(o.image0, k0);
+  warn_about_exif(o.image1, k1);
   MatchSettings settings = o.settings;
   settings.filters = model.filters;
   const MatchResult result =
       match_images(*model.backend, image0, image1, cameras, settings, o.image0, o.image1);
-  const MatchContext context{o.image0, o.image1, image0.size(), image1.size(), cameras,
-                             model.checkpoint, model.device, settings};
+  MatchContext context;
+  context.image0 = o.image0, context.image1 = o.image1;
+  context.size0 = image0.size(), context.size1 = image1.size();
+  context.cameras = cameras;
+  context.checkpoint = model.checkpoint, context.device = model.device;
+  context.settings = settings;
+  context.source0 = k0.source, context.source1 = k1.source;
+  context.detail0 = k0.detail, context.detail1 = k1.detail;
+  context.model_choice = model_choice_reason(models, chosen, known);
   std::fputs(match_summary(result, context).c_str(), stdout);
   if (!o.json.empty()) {
     write_match_report(result, context, o.json);

@@ -74,8 +74,12 @@ PairOutcome match_entry(const PairsRun& run, const std::string& images, const Pa
   } catch (const Error& error) {
     throw Error(where(run, e) + ": " + error.what());
   }
-  const MatchContext context{path0, path1, image0.size(), image1.size(), cameras,
-                             model.checkpoint, model.device, settings};
+  MatchContext context;
+  context.image0 = path0, context.image1 = path1;
+  context.size0 = image0.size(), context.size1 = image1.size();
+  context.cameras = cameras;
+  context.checkpoint = model.checkpoint, context.device = model.device;
+  context.settings = settings;
   const std::string name = report_name(e);
   write_match_report(result, context, (fs::path(run.out) / name).string());
   out.summary["json"] = name;

@@ -1,0 +1,59 @@
+// Which checkpoint a pair runs (host/match/default_model.h): the default model, or, where an image
+// has no K, a fundamental-mode model shipped next to it. The models are tiny checkpoints written
+// in the test, in a folder $OANET_MODEL points into.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "host/match/default_model.h"
+#include "tests/support/temp_path.h"
+#include "tests/support/tiny_checkpoint.h"
+
+namespace oanet::test {
+namespace {
+
+class DefaultModel : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::filesystem::create_directories(dir_.str());
+    write_tiny_checkpoint(path("essential.h5"));
+    ASSERT_EQ(setenv("OANET_MODEL", path("essential.h5").c_str(), 1), 0);
+  }
+  void TearDown() override { unsetenv("OANET_MODEL"); }
+  std::string path(const std::string& name) const { return dir_.str() + "/" + name; }
+  TempPath dir_{""};
+};
+
+TEST_F(DefaultModel, WithoutAFundamentalModelEveryPairRunsTheDefault) {
+  std::ofstream(path("notes.h5")) << "not HDF5";  // passed over
+  write_tiny_checkpoint(path("another_essential.h5"));
+  const MatchModels models = match_models(std::nullopt);
+  EXPECT_EQ(models.primary, path("essential.h5"));
+  EXPECT_FALSE(models.fundamental.has_value());
+  EXPECT_EQ(model_for_pair(models, false), path("essential.h5"));
+  EXPECT_NE(model_choice_reason(models, models.primary, false).find("no fundamental-mode model"),
+            std::string::npos);
+}
+
+TEST_F(DefaultModel, AFundamentalModelNextToTheDefaultRunsThePairsWithoutK) {
+  write_tiny_checkpoint(path("z_fundamental.h5"), 0, -1, -1, true);
+  write_tiny_checkpoint(path("y_fundamental.h5"), 0, -1, -1, true);
+  const MatchModels models = match_models(std::nullopt);
+  ASSERT_TRUE(models.fundamental.has_value());
+  EXPECT_EQ(*models.fundamental, path("y_fundamental.h5"));  // the first by name
+  EXPECT_EQ(model_for_pair(models, false), path("y_fundamental.h5"));
+  EXPECT_EQ(model_for_pair(models, true), path("essential.h5"));  // both K known: the default
+  EXPECT_NE(model_choice_reason(models, *models.fundamental, false).find("an image has no K"),
+            std::string::npos);
+  // A given checkpoint runs every pair.
+  const MatchModels given = match_models(path("essential.h5"));
+  EXPECT_TRUE(given.given);
+  EXPECT_FALSE(given.fundamental.has_value());
+  EXPECT_EQ(model_for_pair(given, false), path("essential.h5"));
+  EXPECT_EQ(model_choice_reason(given, given.primary, false), "--checkpoint");
+}
+
+}  // namespace
+}  // namespace oanet::test
