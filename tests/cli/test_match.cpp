@@ -100,7 +100,7 @@ void expect_bad_input(const CliResult& r, std::initializer_list<std::string> par
 
 TEST_F(MatchCli, OnePairWritesEveryMatchTheMatricesAndThePicture) {
   const CliResult r = run_cli(match_ab() + " --K0 " + K() + " --json " + path("m.json") +
-                              " --draw " + path("m.png") + " --draw-rejected");
+                              " --draw " + path("m.png") + " --draw-rejected --draw-max 3");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("inliers (logit > 0)"), std::string::npos) << r.output;
   const nlohmann::json j = read_json(path("m.json"));
@@ -119,6 +119,10 @@ TEST_F(MatchCli, OnePairWritesEveryMatchTheMatricesAndThePicture) {
     inliers += logit > 0;
   }
   EXPECT_EQ(j["inliers"], inliers);
+  ASSERT_GT(inliers, 3);
+  EXPECT_NE(r.output.find("--draw shows 3 of the " + std::to_string(inliers) + " kept matches"),
+            std::string::npos)
+      << r.output;
   // F = K⁻ᵀ E K⁻¹ up to scale and sign.
   const cv::Matx33d K(views_.fx, 0, views_.cx, 0, views_.fy, views_.cy, 0, 0, 1);
   cv::Matx33d E, F;

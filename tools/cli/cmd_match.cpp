@@ -66,6 +66,8 @@ void declare_options(CLI::App& app, MatchOptions& o) {
   add_flag(app, "draw-rejected", o.drawing.rejected, "--draw also the rejected matches, faint");
   add_option(app, "draw-width", o.drawing.max_width, "--draw scales pictures wider than this "
              "down")->check(at_least(64));
+  add_option(app, "draw-max", o.drawing.max_lines, "--draw shows at most this many kept matches, "
+             "spread over the image")->check(at_least(1));
   add_option(app, "pairs", o.pairs.pairs_file, "match every pair of this pairs file (name0 "
              "name1 [rot0 rot1 K0 K1 [T_0to1]] per line) instead of IMG0 IMG1");
   add_option(app, "images", o.pairs.images, "--pairs: folder of the images (default: <folder of "
@@ -148,7 +150,10 @@ int match_one_pair(const MatchOptions& o) {
     std::printf("wrote %s\n", o.json.c_str());
   }
   if (!o.draw.empty()) {
-    write_match_drawing(image0, image1, result, o.drawing, o.draw);
+    const DrawingSummary drawn = write_match_drawing(image0, image1, result, o.drawing, o.draw);
+    if (drawn.left_out() > 0)
+      std::fprintf(stderr, "oanet match: --draw shows %zu of the %zu kept matches, spread over the "
+                   "image; %zu left out (--draw-max)\n", drawn.drawn, drawn.kept, drawn.left_out());
     std::printf("wrote %s\n", o.draw.c_str());
   }
   return kExitOk;
