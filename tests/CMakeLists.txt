@@ -44,7 +44,7 @@ oanet_test_suite(eval      LABEL cpu    LIBS oanet_eval oanet_data oanet_train)
 oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
 oanet_test_suite(layers    LABEL vulkan LIBS oanet_layers oanet_reference)
 oanet_test_suite(cli       LABEL cpu    LIBS oanet_cli nlohmann_json::nlohmann_json)
-oanet_test_suite(match LABEL cpu LIBS oanet_match oanet_train)  # tiny checkpoints
+oanet_test_suite(match LABEL cpu LIBS oanet_match oanet_train oanet_layers)  # tiny models; Vulkan skips without a device
 oanet_test_suite(train     LABEL cpu    LIBS oanet_train oanet_layers nlohmann_json::nlohmann_json)  # Vulkan tests skip without a device; eval JSON parsed
 # Data-parallel training: unit tests, and mpirun-launched oanet train on lavapipe (skipped in a build
 # without MPI).

@@ -1,6 +1,7 @@
 // oanet match IMG0 IMG1 [--checkpoint CKPT.h5] [--K0 fx,fy,cx,cy --K1 … | --intrinsics FILE]:
 // SIFT, nearest-neighbour matches, OANet, E/F and the pose of one image pair (host/match); or
-// oanet match --pairs PAIRS.txt --images DIR --out DIR for every pair of a pairs file
+// oanet match --pairs PAIRS.txt --images DIR --out DIR for every pair of a pairs file, or
+// --images DIR --exhaustive / --sequential K --out DIR for pairs made from a folder
 // (tools/cli/match_pairs.h).
 #include <cstdio>
 #include <filesystem>
@@ -73,6 +74,15 @@ void declare_options(CLI::App& app, MatchOptions& o) {
   add_option(app, "images", o.pairs.images, "--pairs: folder of the images (default: <folder of "
              "PAIRS>/images)");
   add_option(app, "out", o.pairs.out, "--pairs: folder for one JSON per pair and the summary");
+  add_flag(app, "exhaustive", o.pairs.exhaustive, "match every pair of the --images folder's "
+           "images (sorted by name) instead of --pairs");
+  add_option(app, "sequential", o.pairs.sequential, "match each image of the --images folder "
+             "(sorted by name) with its next K instead of --pairs")->check(at_least(1));
+  add_option(app, "batch", o.pairs.batch, "many pairs: pairs of the same N per forward (0: the "
+             "device's default)")->check(at_least(0));
+  add_option(app, "cache-mib", o.pairs.cache_mib, "many pairs: memory for the features of the "
+             "images in use, MiB (each image is extracted once while they fit)")
+      ->check(at_least(1));
 }
 
 std::optional<CameraPair> cameras_of(const MatchOptions& o) {
@@ -93,12 +103,17 @@ std::optional<CameraPair> cameras_of(const MatchOptions& o) {
 
 void check_mode(const MatchOptions& o) {
   const bool single = !o.image0.empty() || !o.image1.empty();
-  const bool many = !o.pairs.pairs_file.empty();
+  const int lists = !o.pairs.pairs_file.empty() + o.pairs.exhaustive + (o.pairs.sequential > 0);
+  const bool many = lists > 0;
   if (single == many)
-    throw UsageError("give IMG0 IMG1, or --pairs PAIRS.txt --out DIR (see oanet match --help)");
+    throw UsageError("give IMG0 IMG1, or --pairs PAIRS.txt --out DIR, or --images DIR "
+                     "--exhaustive (or --sequential K) --out DIR (see oanet match --help)");
   if (single && (o.image0.empty() || o.image1.empty()))
     throw UsageError("oanet match needs two images, IMG0 and IMG1");
-  if (many && o.pairs.out.empty()) throw UsageError("--pairs needs --out DIR");
+  if (lists > 1) throw UsageError("give one of --pairs, --exhaustive and --sequential");
+  if (many && o.pairs.pairs_file.empty() && o.pairs.images.empty())
+    throw UsageError("--exhaustive and --sequential make the pairs of --images DIR: give it");
+  if (many && o.pairs.out.empty()) throw UsageError("many pairs need --out DIR");
   if (many && (!o.K0.empty() || !o.K1.empty() || !o.intrinsics.empty() || !o.json.empty() ||
                !o.draw.empty()))
     throw UsageError("--pairs takes the intrinsics from the pairs file and writes into --out; "
@@ -165,25 +180,26 @@ int cmd_match(const Args& args) {
   CLI::App app("Match two images with OANet: SIFT (as the published dump), nearest neighbours "
                "with ratio and mutual, the network's per-match logit, weight relu(tanh(logit)) "
                "and inlier flag (logit > 0), E and F, and R, t by recoverPose (the published "
-               "protocol; --ransac for RANSAC on the inliers). Without intrinsics: fundamental "
-               "mode. --pairs matches every pair of a pairs file and evaluates those with ground "
-               "truth as `oanet eval` does.",
+               "protocol; --ransac for RANSAC on the inliers). Without intrinsics: K from EXIF, "
+               "else a fundamental-mode model shipped with the default one, else the prior f = "
+               "1.2 max(w, h). --pairs matches every pair of a pairs file (--exhaustive, "
+               "--sequential: of a folder), each image's features extracted once, and evaluates "
+               "those with ground truth as `oanet eval` does.",
                "oanet match");
   configure_command(app);
   MatchOptions o;
   declare_options(app, o);
   if (!parse_command_line(app, args)) return kExitOk;
   check_mode(o);
-  if (!o.pairs.pairs_file.empty()) {
-    const std::vector<PairEntry> pairs = read_pairs_file_without_ground_truth(o.pairs.pairs_file);
-    MatchModel model = open_match_model(
-        o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint), o.device, o.use_ratio,
-        o.use_mutual);
-    MatchSettings settings = o.settings;
-    settings.filters = model.filters;
-    return match_pairs(o.pairs, pairs, model, settings);
-  }
-  return match_one_pair(o);
+  if (!o.image0.empty()) return match_one_pair(o);
+  PairsRun run = o.pairs;
+  run.threads = o.device.threads;
+  const std::vector<PairEntry> pairs = pairs_of(run);
+  const MatchModels models =
+      match_models(o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint));
+  return match_pairs(run, pairs, models, [&](const std::string& checkpoint) {
+    return open_match_model(checkpoint, o.device, o.use_ratio, o.use_mutual);
+  }, o.settings);
 }
 
 }  // namespace oanet::cli
