@@ -11,6 +11,7 @@
 #include "layers/vulkan_backend.h"
 #include "runtime/device_info.h"
 #include "runtime/errors.h"
+#include "tools/cli/device_auto.h"
 #include "tools/cli/exit_codes.h"
 
 namespace oanet::cli {
@@ -38,19 +39,6 @@ std::string vulkan_note(const ModelBackend& backend, layers::Precision precision
                         const std::string& why) {
   return "Vulkan on " + backend.name() + ", precision " + layers::precision_name(precision) +
          " (" + why + ")";
-}
-
-// --device auto's rule: why the CPU reference is used instead of Vulkan, or empty for Vulkan.
-// Throws rt::DeviceUnavailable when there is no Vulkan device at all.
-std::string why_not_vulkan() {
-  const char* chosen = std::getenv("OANET_DEVICE");
-  if (chosen && *chosen) return "";  // the user named the device: use it
-  const std::vector<rt::DeviceInfo> devices = rt::list_devices();
-  const rt::DeviceInfo& best = devices[rt::select_device(devices, "")];
-  if (best.type != VK_PHYSICAL_DEVICE_TYPE_CPU) return "";
-  return "the only Vulkan device, " + best.name +
-         ", runs on the CPU, where the CPU reference is faster; OANET_DEVICE or --device vulkan "
-         "uses it anyway";
 }
 
 }  // namespace
@@ -89,14 +77,16 @@ BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& con
   } else if (device.name == "auto") {
     const layers::Precision precision = vulkan_precision(device.precision);
     try {
-      const std::string why = device.auto_prefers_vulkan ? "" : why_not_vulkan();
-      if (!why.empty()) {
+      AutoDecision d;
+      if (!device.auto_prefers_vulkan) d = decide_auto_device(config, precision, device.auto_shape);
+      if (!d.vulkan) {
         selection.backend = make_cpu_backend(config);
-        selection.note = "CPU reference in float (--device auto: " + why + ")";
+        selection.note = "CPU reference in float (--device auto: " + d.why + ")";
         return selection;
       }
-      selection.backend = make_vulkan_backend(config, precision);
-      selection.note = vulkan_note(*selection.backend, precision, "--device auto");
+      selection.backend = d.backend ? std::move(d.backend) : make_vulkan_backend(config, precision);
+      selection.note = vulkan_note(*selection.backend, precision,
+                                   d.why.empty() ? "--device auto" : "--device auto: " + d.why);
     } catch (const rt::DeviceUnavailable& e) {
       selection.backend = make_cpu_backend(config);
       selection.note = std::string("CPU reference in float (--device auto: ") + e.what() + ")";

@@ -10,6 +10,7 @@
 #include "host/core/model_api.h"
 #include "host/parallel/communicator.h"
 #include "layers/precision.h"
+#include "tools/cli/device_auto.h"
 
 namespace oanet::cli {
 
@@ -28,6 +29,7 @@ struct DeviceChoice {
   // auto picks any usable Vulkan device, CPU ones included (the demo, whose point is checking
   // the Vulkan network against the CPU reference).
   bool auto_prefers_vulkan = false;
+  AutoShape auto_shape;  // the work auto times on a CPU Vulkan device (tools/cli/device_auto.h)
 };
 
 // Sets the CPU threads the CPU reference (OpenMP, Eigen) and OpenCV (SIFT, RANSAC) use; 0 leaves
@@ -45,10 +47,11 @@ struct BackendSelection {
 
 // |device|: "cpu" → the CPU reference; "vulkan" → the Vulkan network, or rt::DeviceUnavailable
 // (exit code kExitNoDevice) saying what is missing; "auto" → Vulkan on a GPU, or on the device
-// OANET_DEVICE names; the CPU reference when the only Vulkan device is a CPU one (lavapipe,
-// SwiftShader: the CPU reference trains ~4× faster on the same cores, docs/PERFORMANCE.md) or
-// there is none, with a note saying why (device.auto_prefers_vulkan: any usable Vulkan device). Anything else, or a precision the device cannot run, is
-// a UsageError. Applies device.threads first.
+// OANET_DEVICE names; on a CPU Vulkan device (lavapipe, SwiftShader), whichever of it and the CPU
+// reference runs device.auto_shape faster, timed once and cached (tools/cli/device_auto.h); the
+// CPU reference where there is no Vulkan device; with a note saying why
+// (device.auto_prefers_vulkan: any usable Vulkan device). Anything else, or a precision the
+// device cannot run, is a UsageError. Applies device.threads first.
 BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& config);
 
 // The backend of a command that trains as ranks: make_backend with one rank; with more

@@ -191,7 +191,9 @@ int cmd_match(const Args& args) {
   declare_options(app, o);
   if (!parse_command_line(app, args)) return kExitOk;
   check_mode(o);
+  o.device.auto_shape.points = o.settings.sift.features;
   if (!o.image0.empty()) return match_one_pair(o);
+  o.device.auto_shape.batch = o.pairs.batch > 0 ? o.pairs.batch : kAutoMaxBatch;
   PairsRun run = o.pairs;
   run.threads = o.device.threads;
   const std::vector<PairEntry> pairs = pairs_of(run);

@@ -108,6 +108,7 @@ int cmd_train(const Args& args) {
   check_options("oanet train", [&] { options.validate(); });
   parallel::Communicator& ranks = ranks_for("oanet train", rank_options, text.reduction,
                                             options.batch_size, "--train_batch_size");
+  device.auto_shape = {options.batch_size, AutoShape{}.points, /*training=*/true};
   BackendSelection selection = make_backend_for_ranks(device, options.model, ranks);
   std::printf("training on %s\n", selection.note.c_str());
   std::unique_ptr<ModelBackend> reference;  // rank 0 compares the global step
