@@ -13,7 +13,8 @@ oanet_folder_library(oanet_train host/train DEPS oanet_reference oanet_data oane
 oanet_folder_library(oanet_colmap host/colmap DEPS oanet_data oanet_geometry)
 # The match pipeline of `oanet match` and oanet::Matcher (api/): images or correspondences in,
 # per-match scores, E/F and the pose out. It drives any ModelBackend, so it has no Vulkan either.
-oanet_folder_library(oanet_match host/match DEPS oanet_data oanet_eval nlohmann_json::nlohmann_json)
+oanet_folder_library(oanet_match host/match DEPS oanet_data oanet_eval nlohmann_json::nlohmann_json
+  PkgConfig::LIBEXIF)
 # Where resolve_checkpoint looks for the shipped model: installed, then this source tree's.
 include(GNUInstallDirs)
 target_compile_definitions(oanet_match PRIVATE

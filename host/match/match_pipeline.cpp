@@ -69,48 +69,28 @@ std::vector<float> side_channels(const PutativeMatches& m, const std::vector<int
   return sides;
 }
 
-// One pair on its way through the pipeline: its result so far, the frames its coordinates are
-// in, and its side channels for the network.
-struct PreparedPair {
-  MatchResult result;
-  PairFrames frames;  // K of both images when known; the Hartley T in fundamental mode
-  std::vector<float> sides;
-  std::optional<CameraPair> cameras;
-  std::string where;
-};
-
-// One eval-mode forward of |pairs| (each |points| long) as one batch, the last stage of each.
-// The ground-truth fields only feed the losses, which inference does not compute; they hold a
-// valid placeholder pose so the backends' input checks pass.
-std::vector<StageOutput> run_network(ModelBackend& model, const std::vector<PreparedPair*>& pairs,
-                                     std::int64_t points, int side_count) {
+// Eval mode. The ground-truth fields only feed the losses, which inference does not compute;
+// they hold a valid placeholder pose so the backends' input checks pass.
+ForwardResult run_network(ModelBackend& model, const std::vector<PreparedPair*>& pairs,
+                          std::int64_t side_count) {
+  OANET_CHECK(!pairs.empty(), "a network batch needs at least one pair");
   Batch b;
   b.batch = static_cast<std::int64_t>(pairs.size());
-  b.points = points;
+  b.points = pairs.front()->points();
   b.side_channels = side_count;
   for (const PreparedPair* p : pairs) {
+    OANET_CHECK(p->points() == b.points, p->where, ": ", p->points(),
+                " matches in a batch of pairs with ", b.points, " (a batch has one N)");
     b.xs.insert(b.xs.end(), p->result.xs.begin(), p->result.xs.end());
     b.sides.insert(b.sides.end(), p->sides.begin(), p->sides.end());
     b.Rs.insert(b.Rs.end(), {1, 0, 0, 0, 1, 0, 0, 0, 1});
     b.ts.insert(b.ts.end(), {1, 0, 0});
   }
-  b.ys.assign(static_cast<std::size_t>(b.batch * points), 0.f);
+  b.ys.assign(static_cast<std::size_t>(b.batch * b.points), 0.f);
   b.virt.assign(static_cast<std::size_t>(b.batch * kVirtualPoints * 4), 0.f);
   ForwardResult result = model.forward(b, false);
   OANET_CHECK(!result.stages.empty(), "the model returned no stage output");
-  const StageOutput& last = result.stages.back();
-  const auto n = static_cast<std::size_t>(points);
-  OANET_CHECK(last.logits.size() == pairs.size() * n && last.e_hat.size() == pairs.size() * 9,
-              pairs.front()->where, ": the model returned ", last.logits.size(), " logits for ",
-              pairs.size(), " x ", n, " matches");
-  std::vector<StageOutput> out(pairs.size());
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    out[i].logits.assign(last.logits.begin() + static_cast<std::ptrdiff_t>(i * n),
-                         last.logits.begin() + static_cast<std::ptrdiff_t>((i + 1) * n));
-    out[i].e_hat.assign(last.e_hat.begin() + static_cast<std::ptrdiff_t>(i * 9),
-                        last.e_hat.begin() + static_cast<std::ptrdiff_t>((i + 1) * 9));
-  }
-  return out;
+  return result;
 }
 
 std::array<double, 9> unit_norm(std::array<double, 9> m) {
@@ -152,9 +132,9 @@ std::vector<float> hartley_coordinates(const PutativeMatches& m, const std::vect
   return xs;
 }
 
-void check_mode(const ModelBackend& model, const std::optional<CameraPair>& cameras,
+void check_mode(const ModelConfig& config, const std::optional<CameraPair>& cameras,
                 const MatchSettings& settings, const std::string& where) {
-  OANET_CHECK(cameras || model.config().use_fundamental, where,
+  OANET_CHECK(cameras || config.use_fundamental, where,
               ": no intrinsics, and the model is an essential-mode model, which needs them: give "
               "--K0/--K1 or --intrinsics (or a pairs line with K0, K1), or use a fundamental-mode "
               "model (trained with --use_fundamental 1)");
@@ -180,24 +160,25 @@ void calibrated_geometry(MatchResult& r, const CameraPair& cameras, const MatchS
   r.F = fundamental_from_essential(r.E, cameras.K0, cameras.K1);
 }
 
-// Everything before the network: the checks, the filter and the network's coordinates.
-PreparedPair prepare_pair(const ModelBackend& model, const PutativeMatches& putative,
-                          const std::optional<CameraPair>& cameras, const std::string& where,
-                          const MatchSettings& settings) {
+}  // namespace
+
+std::int64_t MatchResult::inliers() const { return std::count(inlier.begin(), inlier.end(), true); }
+
+PreparedPair prepare_pair(const ModelConfig& config, const PutativeMatches& putative,
+                          const std::optional<CameraPair>& cameras, const MatchSettings& settings,
+                          const std::string& where) {
   check_putative_matches(putative, where);
-  check_mode(model, cameras, settings, where);
+  check_mode(config, cameras, settings, where);
   PreparedPair p;
-  p.cameras = cameras;
   p.where = where;
+  p.cameras = cameras;
   MatchResult& r = p.result;
   r.putative = putative;
-  r.fundamental = model.config().use_fundamental;
+  r.fundamental = config.use_fundamental;
   r.calibrated = cameras.has_value();
   r.used = filter_matches(putative, settings.filters, where);
-  if (cameras) {
-    r.calibrated_xs = normalized_coordinates(putative, r.used, *cameras);
-    p.frames.K1 = cameras->K0, p.frames.K2 = cameras->K1;
-  }
+  if (cameras) r.calibrated_xs = normalized_coordinates(putative, r.used, *cameras);
+  if (cameras) p.frames.K1 = cameras->K0, p.frames.K2 = cameras->K1;
   if (r.fundamental) {
     try {
       r.xs = hartley_coordinates(putative, r.used, p.frames);
@@ -211,10 +192,31 @@ PreparedPair prepare_pair(const ModelBackend& model, const PutativeMatches& puta
   return p;
 }
 
-// Everything after the network: scores, E/F and the pose from the network's last stage.
-void finish_pair(PreparedPair& p, const StageOutput& last, const MatchSettings& settings) {
-  MatchResult& r = p.result;
-  r.logits = last.logits;
+void run_network_batch(ModelBackend& model, const std::vector<PreparedPair*>& pairs,
+                       std::int64_t side_channels) {
+  const auto start = Clock::now();
+  const ForwardResult result = run_network(model, pairs, side_channels);
+  const double share = ms_since(start) / static_cast<double>(pairs.size());
+  const StageOutput& last = result.stages.back();
+  const auto n = static_cast<std::size_t>(pairs.front()->points());
+  OANET_CHECK(last.logits.size() == n * pairs.size() && last.e_hat.size() == 9 * pairs.size(),
+              pairs.front()->where, ": the model returned ", last.logits.size(), " logits for ",
+              pairs.size(), " pairs of ", n, " matches");
+  for (std::size_t b = 0; b < pairs.size(); ++b) {
+    StageOutput& out = pairs[b]->output;
+    out.logits.assign(last.logits.begin() + static_cast<std::ptrdiff_t>(b * n),
+                      last.logits.begin() + static_cast<std::ptrdiff_t>((b + 1) * n));
+    out.e_hat.assign(last.e_hat.begin() + static_cast<std::ptrdiff_t>(b * 9),
+                     last.e_hat.begin() + static_cast<std::ptrdiff_t>((b + 1) * 9));
+    pairs[b]->result.timings.network = share;
+  }
+}
+
+MatchResult finish_pair(PreparedPair&& p, const MatchSettings& settings) {
+  MatchResult r = std::move(p.result);
+  OANET_CHECK(p.output.logits.size() == r.used.size() && p.output.e_hat.size() == 9, p.where,
+              ": no network output for the pair's ", r.used.size(), " matches");
+  r.logits = std::move(p.output.logits);
   r.weights.resize(r.logits.size());
   r.inlier.resize(r.logits.size());
   for (std::size_t i = 0; i < r.logits.size(); ++i) {
@@ -222,7 +224,7 @@ void finish_pair(PreparedPair& p, const StageOutput& last, const MatchSettings& 
     r.inlier[i] = r.logits[i] > 0;
   }
   Matrix3x3 e_hat{};
-  std::copy(last.e_hat.begin(), last.e_hat.end(), e_hat.begin());
+  std::copy(p.output.e_hat.begin(), p.output.e_hat.end(), e_hat.begin());
 
   const auto start = Clock::now();
   if (r.fundamental) {
@@ -234,55 +236,15 @@ void finish_pair(PreparedPair& p, const StageOutput& last, const MatchSettings& 
   r.E = r.network_E;
   if (p.cameras) calibrated_geometry(r, *p.cameras, settings);
   r.timings.geometry = ms_since(start);
-}
-
-// |pairs| through the network, those of one N as one batch (in order of first appearance), and
-// finished.
-std::vector<MatchResult> run_prepared(ModelBackend& model, std::vector<PreparedPair>& pairs,
-                                      const MatchSettings& settings) {
-  std::map<std::size_t, std::vector<PreparedPair*>> by_size;
-  std::vector<std::size_t> sizes;  // the Ns in order of first appearance
-  for (PreparedPair& p : pairs) {
-    const std::size_t n = p.result.used.size();
-    if (!by_size.contains(n)) sizes.push_back(n);
-    by_size[n].push_back(&p);
-  }
-  for (const std::size_t n : sizes) {
-    const std::vector<PreparedPair*>& group = by_size[n];
-    const auto start = Clock::now();
-    std::vector<StageOutput> last;
-    try {
-      last =
-          run_network(model, group, static_cast<std::int64_t>(n), settings.filters.side_channels());
-    } catch (const ShapeTooLarge& e) {
-      throw e.in(group.size() == 1 ? group.front()->where
-                                   : detail::concat(group.size(), " pairs of ", n,
-                                                    " matches, the first ", group.front()->where));
-    }
-    const double network = ms_since(start);
-    for (std::size_t i = 0; i < group.size(); ++i) {
-      group[i]->result.timings.network = network;
-      finish_pair(*group[i], last[i], settings);
-    }
-  }
-  std::vector<MatchResult> out;
-  out.reserve(pairs.size());
-  for (PreparedPair& p : pairs) out.push_back(std::move(p.result));
-  return out;
-}
-
-}  // namespace
-
-std::int64_t MatchResult::inliers() const {
-  return std::count(inlier.begin(), inlier.end(), true);
+  return r;
 }
 
 MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
                            const std::optional<CameraPair>& cameras, const MatchSettings& settings,
                            const std::string& where) {
-  std::vector<PreparedPair> pairs;
-  pairs.push_back(prepare_pair(model, putative, cameras, where, settings));
-  return std::move(run_prepared(model, pairs, settings).front());
+  PreparedPair p = prepare_pair(model.config(), putative, cameras, settings, where);
+  run_network_batch(model, {&p}, settings.filters.side_channels());
+  return finish_pair(std::move(p), settings);
 }
 
 std::vector<MatchResult> match_putative_batch(ModelBackend& model,
@@ -291,8 +253,28 @@ std::vector<MatchResult> match_putative_batch(ModelBackend& model,
   std::vector<PreparedPair> prepared;
   prepared.reserve(pairs.size());
   for (const PutativePair& pair : pairs)
-    prepared.push_back(prepare_pair(model, pair.putative, pair.cameras, pair.where, settings));
-  return run_prepared(model, prepared, settings);
+    prepared.push_back(
+        prepare_pair(model.config(), pair.putative, pair.cameras, settings, pair.where));
+  std::map<std::int64_t, std::vector<PreparedPair*>> by_size;
+  std::vector<std::int64_t> sizes;  // the Ns in order of first appearance
+  for (PreparedPair& p : prepared) {
+    if (!by_size.contains(p.points())) sizes.push_back(p.points());
+    by_size[p.points()].push_back(&p);
+  }
+  for (const std::int64_t n : sizes) {
+    const std::vector<PreparedPair*>& group = by_size[n];
+    try {
+      run_network_batch(model, group, settings.filters.side_channels());
+    } catch (const ShapeTooLarge& e) {
+      throw e.in(group.size() == 1 ? group.front()->where
+                                   : detail::concat(group.size(), " pairs of ", n,
+                                                    " matches, the first ", group.front()->where));
+    }
+  }
+  std::vector<MatchResult> out;
+  out.reserve(prepared.size());
+  for (PreparedPair& p : prepared) out.push_back(finish_pair(std::move(p), settings));
+  return out;
 }
 
 MatchResult match_images(ModelBackend& model, const cv::Mat& image0, const cv::Mat& image1,

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "host/core/atomic_file.h"
+#include "base/atomic_file.h"
 #include "host/core/checkpoint.h"
 #include "host/reference/reference_parity.h"
 #include "tools/cli/vulkan_parity.h"

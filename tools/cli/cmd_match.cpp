@@ -1,6 +1,7 @@
 // oanet match IMG0 IMG1 [--checkpoint CKPT.h5] [--K0 fx,fy,cx,cy --K1 … | --intrinsics FILE]:
 // SIFT, nearest-neighbour matches, OANet, E/F and the pose of one image pair (host/match); or
-// oanet match --pairs PAIRS.txt --images DIR --out DIR for every pair of a pairs file
+// oanet match --pairs PAIRS.txt --images DIR --out DIR for every pair of a pairs file, or
+// --images DIR --exhaustive / --sequential K --out DIR for pairs made from a folder
 // (tools/cli/match_pairs.h).
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +10,8 @@
 
 #include "base/error.h"
 #include "host/data/sift_matching.h"
+#include "host/match/default_model.h"
+#include "host/match/intrinsics_sources.h"
 #include "host/match/match_drawing.h"
 #include "host/match/match_filters.h"
 #include "host/match/match_report.h"
@@ -64,11 +67,22 @@ void declare_options(CLI::App& app, MatchOptions& o) {
   add_flag(app, "draw-rejected", o.drawing.rejected, "--draw also the rejected matches, faint");
   add_option(app, "draw-width", o.drawing.max_width, "--draw scales pictures wider than this "
              "down")->check(at_least(64));
+  add_option(app, "draw-max", o.drawing.max_lines, "--draw shows at most this many kept matches, "
+             "spread over the image")->check(at_least(1));
   add_option(app, "pairs", o.pairs.pairs_file, "match every pair of this pairs file (name0 "
              "name1 [rot0 rot1 K0 K1 [T_0to1]] per line) instead of IMG0 IMG1");
   add_option(app, "images", o.pairs.images, "--pairs: folder of the images (default: <folder of "
              "PAIRS>/images)");
   add_option(app, "out", o.pairs.out, "--pairs: folder for one JSON per pair and the summary");
+  add_flag(app, "exhaustive", o.pairs.exhaustive, "match every pair of the --images folder's "
+           "images (sorted by name) instead of --pairs");
+  add_option(app, "sequential", o.pairs.sequential, "match each image of the --images folder "
+             "(sorted by name) with its next K instead of --pairs")->check(at_least(1));
+  add_option(app, "batch", o.pairs.batch, "many pairs: pairs of the same N per forward (0: the "
+             "device's default)")->check(at_least(0));
+  add_option(app, "cache-mib", o.pairs.cache_mib, "many pairs: memory for the features of the "
+             "images in use, MiB (each image is extracted once while they fit)")
+      ->check(at_least(1));
 }
 
 std::optional<CameraPair> cameras_of(const MatchOptions& o) {
@@ -89,38 +103,72 @@ std::optional<CameraPair> cameras_of(const MatchOptions& o) {
 
 void check_mode(const MatchOptions& o) {
   const bool single = !o.image0.empty() || !o.image1.empty();
-  const bool many = !o.pairs.pairs_file.empty();
+  const int lists = !o.pairs.pairs_file.empty() + o.pairs.exhaustive + (o.pairs.sequential > 0);
+  const bool many = lists > 0;
   if (single == many)
-    throw UsageError("give IMG0 IMG1, or --pairs PAIRS.txt --out DIR (see oanet match --help)");
+    throw UsageError("give IMG0 IMG1, or --pairs PAIRS.txt --out DIR, or --images DIR "
+                     "--exhaustive (or --sequential K) --out DIR (see oanet match --help)");
   if (single && (o.image0.empty() || o.image1.empty()))
     throw UsageError("oanet match needs two images, IMG0 and IMG1");
-  if (many && o.pairs.out.empty()) throw UsageError("--pairs needs --out DIR");
+  if (lists > 1) throw UsageError("give one of --pairs, --exhaustive and --sequential");
+  if (many && o.pairs.pairs_file.empty() && o.pairs.images.empty())
+    throw UsageError("--exhaustive and --sequential make the pairs of --images DIR: give it");
+  if (many && o.pairs.out.empty()) throw UsageError("many pairs need --out DIR");
   if (many && (!o.K0.empty() || !o.K1.empty() || !o.intrinsics.empty() || !o.json.empty() ||
                !o.draw.empty()))
     throw UsageError("--pairs takes the intrinsics from the pairs file and writes into --out; "
                      "--K0, --K1, --intrinsics, --json and --draw are for one pair");
 }
 
+// EXIF that was there but could not be used: one line on stderr naming the K used instead.
+void warn_about_exif(const std::string& image, const ImageIntrinsics& k) {
+  if (k.warning.empty()) return;
+  std::fprintf(stderr, "oanet match: warning: %s: %s; K from %s instead\n", image.c_str(),
+               k.warning.c_str(),
+               k.source == KSource::kPrior ? "the prior f = 1.2 max(w, h)" : "none (F alone)");
+}
+
 int match_one_pair(const MatchOptions& o) {
-  const std::optional<CameraPair> cameras = cameras_of(o);
+  const std::optional<CameraPair> given = cameras_of(o);
   const cv::Mat image0 = load_image(o.image0);
   const cv::Mat image1 = load_image(o.image1);
-  MatchModel model = open_match_model(
-      o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint), o.device, o.use_ratio,
-      o.use_mutual);
+  ImageIntrinsics k0 = image_intrinsics(given ? std::optional(given->K0) : std::nullopt,
+                                        o.image0, image0.size());
+  ImageIntrinsics k1 = image_intrinsics(given ? std::optional(given->K1) : std::nullopt,
+                                        o.image1, image1.size());
+  const std::optional<std::string> checkpoint =
+      o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint);
+  const MatchModels models = match_models(checkpoint);
+  const bool known = knows_both(k0, k1);
+  const std::string& chosen = model_for_pair(models, known);
+  MatchModel model = open_match_model(chosen, o.device, o.use_ratio, o.use_mutual);
+  const std::optional<CameraPair> cameras = complete_cameras(
+      k0, image0.size(), k1, image1.size(), model.backend->config().use_fundamental);
+  warn_about_exif(o.image0, k0);
+  warn_about_exif(o.image1, k1);
   MatchSettings settings = o.settings;
   settings.filters = model.filters;
   const MatchResult result =
       match_images(*model.backend, image0, image1, cameras, settings, o.image0, o.image1);
-  const MatchContext context{o.image0, o.image1, image0.size(), image1.size(), cameras,
-                             model.checkpoint, model.device, settings};
+  MatchContext context;
+  context.image0 = o.image0, context.image1 = o.image1;
+  context.size0 = image0.size(), context.size1 = image1.size();
+  context.cameras = cameras;
+  context.checkpoint = model.checkpoint, context.device = model.device;
+  context.settings = settings;
+  context.source0 = k0.source, context.source1 = k1.source;
+  context.detail0 = k0.detail, context.detail1 = k1.detail;
+  context.model_choice = model_choice_reason(models, chosen, known);
   std::fputs(match_summary(result, context).c_str(), stdout);
   if (!o.json.empty()) {
     write_match_report(result, context, o.json);
     std::printf("wrote %s\n", o.json.c_str());
   }
   if (!o.draw.empty()) {
-    write_match_drawing(image0, image1, result, o.drawing, o.draw);
+    const DrawingSummary drawn = write_match_drawing(image0, image1, result, o.drawing, o.draw);
+    if (drawn.left_out() > 0)
+      std::fprintf(stderr, "oanet match: --draw shows %zu of the %zu kept matches, spread over the "
+                   "image; %zu left out (--draw-max)\n", drawn.drawn, drawn.kept, drawn.left_out());
     std::printf("wrote %s\n", o.draw.c_str());
   }
   return kExitOk;
@@ -132,25 +180,28 @@ int cmd_match(const Args& args) {
   CLI::App app("Match two images with OANet: SIFT (as the published dump), nearest neighbours "
                "with ratio and mutual, the network's per-match logit, weight relu(tanh(logit)) "
                "and inlier flag (logit > 0), E and F, and R, t by recoverPose (the published "
-               "protocol; --ransac for RANSAC on the inliers). Without intrinsics: fundamental "
-               "mode. --pairs matches every pair of a pairs file and evaluates those with ground "
-               "truth as `oanet eval` does.",
+               "protocol; --ransac for RANSAC on the inliers). Without intrinsics: K from EXIF, "
+               "else a fundamental-mode model shipped with the default one, else the prior f = "
+               "1.2 max(w, h). --pairs matches every pair of a pairs file (--exhaustive, "
+               "--sequential: of a folder), each image's features extracted once, and evaluates "
+               "those with ground truth as `oanet eval` does.",
                "oanet match");
   configure_command(app);
   MatchOptions o;
   declare_options(app, o);
   if (!parse_command_line(app, args)) return kExitOk;
   check_mode(o);
-  if (!o.pairs.pairs_file.empty()) {
-    const std::vector<PairEntry> pairs = read_pairs_file_without_ground_truth(o.pairs.pairs_file);
-    MatchModel model = open_match_model(
-        o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint), o.device, o.use_ratio,
-        o.use_mutual);
-    MatchSettings settings = o.settings;
-    settings.filters = model.filters;
-    return match_pairs(o.pairs, pairs, model, settings);
-  }
-  return match_one_pair(o);
+  o.device.auto_shape.points = o.settings.sift.features;
+  if (!o.image0.empty()) return match_one_pair(o);
+  o.device.auto_shape.batch = o.pairs.batch > 0 ? o.pairs.batch : kAutoMaxBatch;
+  PairsRun run = o.pairs;
+  run.threads = o.device.threads;
+  const std::vector<PairEntry> pairs = pairs_of(run);
+  const MatchModels models =
+      match_models(o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint));
+  return match_pairs(run, pairs, models, [&](const std::string& checkpoint) {
+    return open_match_model(checkpoint, o.device, o.use_ratio, o.use_mutual);
+  }, o.settings);
 }
 
 }  // namespace oanet::cli
