@@ -46,6 +46,7 @@ if(OANET_BUILD_TESTS)
 endif()
 find_package(CLI11 2.1 REQUIRED)          # the oanet command line (tools/cli/args.h)
 find_package(nlohmann_json 3.11 REQUIRED)  # tests parse every JSON output
+find_package(SQLite3 REQUIRED)             # COLMAP's feature database (host/colmap)
 # Data-parallel training (`mpirun -np R oanet train`, docs/parallel.md): AUTO uses MPI when found.
 set(OANET_MPI AUTO CACHE STRING "Build with MPI for multi-rank training: ON, OFF or AUTO")
 if(OANET_MPI STREQUAL "ON")

@@ -9,8 +9,10 @@ oanet_folder_library(oanet_data host/data DEPS oanet_geometry
 oanet_folder_library(oanet_parallel host/parallel DEPS oanet_core)
 oanet_folder_library(oanet_eval host/eval DEPS oanet_geometry opencv_calib3d)
 oanet_folder_library(oanet_train host/train DEPS oanet_reference oanet_data oanet_eval oanet_parallel)
-# COLMAP's camera models and sparse models: a reconstruction read into pairs and dumps.
-oanet_folder_library(oanet_colmap host/colmap DEPS oanet_data oanet_geometry)
+# COLMAP's camera models and sparse models: a reconstruction read into pairs and dumps; its
+# feature database read and its two-view geometries written (SQLite).
+oanet_folder_library(oanet_colmap host/colmap DEPS oanet_data oanet_geometry oanet_match
+  SQLite::SQLite3)
 # The match pipeline of `oanet match` and oanet::Matcher (api/): images or correspondences in,
 # per-match scores, E/F and the pose out. It drives any ModelBackend, so it has no Vulkan either.
 oanet_folder_library(oanet_match host/match DEPS oanet_data oanet_eval nlohmann_json::nlohmann_json)
