@@ -4,6 +4,8 @@
 // its nearest neighbour in image 2 by L2 descriptor distance, ratio = d1/d2 and the mutual check,
 // with no filtering.
 #pragma once
+#include <algorithm>
+#include <array>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -50,5 +52,24 @@ struct NearestMatches {
 // Brute-force L2 matching from image 1 to image 2 (and back, for the mutual check). Image 2 needs
 // at least 2 keypoints (for the ratio).
 NearestMatches match_nearest(const ImageFeatures& image1, const ImageFeatures& image2);
+
+// The published ratio: the distance to the nearest descriptor over that to the second nearest.
+inline float nearest_ratio(float nearest, float second) {
+  return nearest / std::max(second, 1e-10f);
+}
+
+struct MatchSideChannels {
+  std::vector<float> ratio;   // per match
+  std::vector<float> mutual;  // per match, 1 or 0
+};
+
+// The ratio and mutual flag of given matches (i, j) from image 1 to image 2 (matches made by
+// another matcher, e.g. COLMAP's), by match_nearest's definitions generalised to any j:
+// ratio = d(i, j) / d(i, k), k the nearest descriptor of image 2 other than j; mutual = 1 when j
+// is i's nearest neighbour and i is j's. For j = i's nearest neighbour both are match_nearest's
+// values. |descriptors1|, |descriptors2|: one row per keypoint, any type cv::BFMatcher takes
+// (converted to CV_32F); image 2 needs at least 2 rows. Only the matched rows are searched.
+MatchSideChannels match_side_channels(const cv::Mat& descriptors1, const cv::Mat& descriptors2,
+                                      const std::vector<std::array<int, 2>>& matches);
 
 }  // namespace oanet
