@@ -68,23 +68,24 @@ std::vector<float> side_channels(const PutativeMatches& m, const std::vector<int
   return sides;
 }
 
-// Batch size 1 in eval mode. The ground-truth fields only feed the losses, which inference does
-// not compute; they hold a valid placeholder pose so the backends' input checks pass.
-StageOutput run_network(ModelBackend& model, std::vector<float> xs, std::vector<float> sides,
-                        int side_count) {
+// Eval mode. The ground-truth fields only feed the losses, which inference does not compute;
+// they hold a valid placeholder pose so the backends' input checks pass.
+Batch network_batch(const std::vector<const PreparedMatch*>& pairs, int side_count) {
   Batch b;
-  b.batch = 1;
-  b.points = static_cast<std::int64_t>(xs.size() / 4);
+  b.batch = static_cast<std::int64_t>(pairs.size());
+  b.points = pairs.front()->points();
   b.side_channels = side_count;
-  b.xs = std::move(xs);
-  b.sides = std::move(sides);
-  b.ys.assign(static_cast<std::size_t>(b.points), 0.f);
-  b.Rs = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  b.ts = {1, 0, 0};
-  b.virt.assign(static_cast<std::size_t>(kVirtualPoints) * 4, 0.f);
-  ForwardResult result = model.forward(b, false);
-  OANET_CHECK(!result.stages.empty(), "the model returned no stage output");
-  return std::move(result.stages.back());
+  for (const PreparedMatch* p : pairs) {
+    OANET_CHECK(p->points() == b.points, p->where, ": ", p->points(),
+                " matches in a batch of pairs with ", b.points, " (a batch has one N)");
+    b.xs.insert(b.xs.end(), p->result.xs.begin(), p->result.xs.end());
+    b.sides.insert(b.sides.end(), p->sides.begin(), p->sides.end());
+    b.Rs.insert(b.Rs.end(), {1, 0, 0, 0, 1, 0, 0, 0, 1});
+    b.ts.insert(b.ts.end(), {1, 0, 0});
+  }
+  b.ys.assign(static_cast<std::size_t>(b.batch * b.points), 0.f);
+  b.virt.assign(static_cast<std::size_t>(b.batch * kVirtualPoints * 4), 0.f);
+  return b;
 }
 
 std::array<double, 9> unit_norm(std::array<double, 9> m) {
@@ -160,36 +161,60 @@ std::int64_t MatchResult::inliers() const {
   return std::count(inlier.begin(), inlier.end(), true);
 }
 
-MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
-                           const std::optional<CameraPair>& cameras, const MatchSettings& settings,
-                           const std::string& where) {
+PreparedMatch prepare_match(const ModelBackend& model, const PutativeMatches& putative,
+                            const std::optional<CameraPair>& cameras,
+                            const MatchSettings& settings, const std::string& where) {
   check_putative_matches(putative, where);
   check_mode(model, cameras, settings, where);
-  const bool fundamental = model.config().use_fundamental;
-  MatchResult r;
+  PreparedMatch p;
+  p.cameras = cameras;
+  p.where = where;
+  MatchResult& r = p.result;
   r.putative = putative;
-  r.fundamental = fundamental;
+  r.fundamental = model.config().use_fundamental;
   r.calibrated = cameras.has_value();
   r.used = filter_matches(putative, settings.filters, where);
   if (cameras) r.calibrated_xs = normalized_coordinates(putative, r.used, *cameras);
-  PairFrames frames;
-  if (cameras) frames.K1 = cameras->K0, frames.K2 = cameras->K1;
-  if (fundamental) {
+  if (cameras) p.frames.K1 = cameras->K0, p.frames.K2 = cameras->K1;
+  if (r.fundamental) {
     try {
-      r.xs = hartley_coordinates(putative, r.used, frames);
+      r.xs = hartley_coordinates(putative, r.used, p.frames);
     } catch (const Error& e) {
       throw Error(where + ": " + e.what());
     }
   } else {
     r.xs = r.calibrated_xs;
   }
+  p.sides = side_channels(putative, r.used, settings.filters);
+  return p;
+}
 
-  auto start = Clock::now();
-  const StageOutput last =
-      run_network(model, r.xs, side_channels(putative, r.used, settings.filters),
-                  settings.filters.side_channels());
-  r.timings.network = ms_since(start);
-  OANET_CHECK(last.logits.size() == r.used.size() && last.e_hat.size() == 9, where,
+std::vector<StageOutput> forward_prepared(ModelBackend& model,
+                                          const std::vector<const PreparedMatch*>& pairs,
+                                          int side_channels) {
+  OANET_CHECK(!pairs.empty(), "a forward needs at least one pair");
+  const Batch b = network_batch(pairs, side_channels);
+  ForwardResult result = model.forward(b, false);
+  OANET_CHECK(!result.stages.empty(), "the model returned no stage output");
+  const StageOutput& last = result.stages.back();
+  const auto n = static_cast<std::size_t>(b.points);
+  OANET_CHECK(last.logits.size() == pairs.size() * n && last.e_hat.size() == pairs.size() * 9,
+              pairs.front()->where, ": the model returned ", last.logits.size(), " logits for ",
+              pairs.size(), " pairs of ", n, " matches");
+  std::vector<StageOutput> out(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    out[i].logits.assign(last.logits.begin() + static_cast<std::ptrdiff_t>(i * n),
+                         last.logits.begin() + static_cast<std::ptrdiff_t>((i + 1) * n));
+    out[i].e_hat.assign(last.e_hat.begin() + static_cast<std::ptrdiff_t>(i * 9),
+                        last.e_hat.begin() + static_cast<std::ptrdiff_t>((i + 1) * 9));
+  }
+  return out;
+}
+
+MatchResult finish_match(PreparedMatch prepared, const StageOutput& last,
+                         const MatchSettings& settings) {
+  MatchResult r = std::move(prepared.result);
+  OANET_CHECK(last.logits.size() == r.used.size() && last.e_hat.size() == 9, prepared.where,
               ": the model returned ", last.logits.size(), " logits for ", r.used.size(),
               " matches");
   r.logits = last.logits;
@@ -202,16 +227,30 @@ MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
   Matrix3x3 e_hat{};
   std::copy(last.e_hat.begin(), last.e_hat.end(), e_hat.begin());
 
-  start = Clock::now();
-  if (fundamental) {
+  const auto start = Clock::now();
+  const PairFrames& frames = prepared.frames;
+  if (r.fundamental) {
     r.F = denormalize_fundamental(e_hat, frames.T1, frames.T2);  // F_n in pixels
-    if (cameras) r.network_E = essential_from_fundamental(r.F, frames.K1, frames.K2);
+    if (prepared.cameras) r.network_E = essential_from_fundamental(r.F, frames.K1, frames.K2);
   } else {
     r.network_E = e_hat;
   }
   r.E = r.network_E;
-  if (cameras) calibrated_geometry(r, *cameras, settings);
+  if (prepared.cameras) calibrated_geometry(r, *prepared.cameras, settings);
   r.timings.geometry = ms_since(start);
+  return r;
+}
+
+MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
+                           const std::optional<CameraPair>& cameras, const MatchSettings& settings,
+                           const std::string& where) {
+  PreparedMatch prepared = prepare_match(model, putative, cameras, settings, where);
+  const auto start = Clock::now();
+  const std::vector<StageOutput> last =
+      forward_prepared(model, {&prepared}, settings.filters.side_channels());
+  const double network = ms_since(start);
+  MatchResult r = finish_match(std::move(prepared), last.front(), settings);
+  r.timings.network = network;
   return r;
 }
 

@@ -63,6 +63,28 @@ MatchResult match_putative(ModelBackend& model, const PutativeMatches& putative,
                            const std::optional<CameraPair>& cameras, const MatchSettings& settings,
                            const std::string& where);
 
+// match_putative in its three steps, so that pairs of equal N can share one forward:
+// prepare_match (the filter and the network's input), forward_prepared, finish_match (the
+// logits, E/F and the pose).
+struct PreparedMatch {
+  MatchResult result;        // putative, used, xs, calibrated_xs, fundamental, calibrated
+  std::vector<float> sides;  // used × the side channels, ordered [ratio, mutual]
+  PairFrames frames;         // K of both images where known, Hartley T in fundamental mode
+  std::optional<CameraPair> cameras;
+  std::string where;
+  std::int64_t points() const { return static_cast<std::int64_t>(result.used.size()); }
+};
+PreparedMatch prepare_match(const ModelBackend& model, const PutativeMatches& putative,
+                            const std::optional<CameraPair>& cameras,
+                            const MatchSettings& settings, const std::string& where);
+// One eval forward of |pairs|, which must have equal N (one batch of B = pairs.size(); the
+// backends never pad), and each pair's last-stage output, in order.
+std::vector<StageOutput> forward_prepared(ModelBackend& model,
+                                          const std::vector<const PreparedMatch*>& pairs,
+                                          int side_channels);
+MatchResult finish_match(PreparedMatch prepared, const StageOutput& last,
+                         const MatchSettings& settings);
+
 // From two images (cv::imread colour, any size): SIFT, nearest neighbours, then match_putative.
 MatchResult match_images(ModelBackend& model, const cv::Mat& image0, const cv::Mat& image1,
                          const std::optional<CameraPair>& cameras, const MatchSettings& settings,
