@@ -69,6 +69,10 @@ endif()
 if(TARGET test_cli)
   add_dependencies(test_cli oanet)
 endif()
+if(TARGET test_colmap)
+  add_dependencies(test_colmap oanet)  # the colmap-verify tests run oanet
+  target_link_libraries(test_colmap PRIVATE oanet_train)  # tiny checkpoints
+endif()
 foreach(suite IN ITEMS test_data test_eval)  # DataCommands and the eval tests run oanet
   if(TARGET ${suite})
     add_dependencies(${suite} oanet)

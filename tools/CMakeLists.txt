@@ -6,7 +6,7 @@ list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 add_library(oanet_cli STATIC ${cli_sources})
 target_include_directories(oanet_cli PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${OANET_VERSION_DIR})
 target_link_libraries(oanet_cli PUBLIC oanet_layers oanet_reference oanet_data oanet_eval
-  oanet_train oanet_match CLI11::CLI11)
+  oanet_train oanet_match oanet_colmap CLI11::CLI11)
 if(MPI_C_FOUND)
   target_link_libraries(oanet_cli PUBLIC MPI::MPI_C)
   # The C API only: mpi.h would otherwise pull in the removed C++ bindings.

@@ -17,5 +17,6 @@ int cmd_eval(const Args& args);          // cmd_eval.cpp
 int cmd_demo(const Args& args);          // cmd_demo.cpp
 int cmd_match(const Args& args);         // cmd_match.cpp: one pair, or --pairs
 int cmd_tune(const Args& args);          // cmd_tune.cpp
+int cmd_colmap_verify(const Args& args); // cmd_colmap_verify.cpp
 
 }  // namespace oanet::cli

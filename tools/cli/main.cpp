@@ -35,6 +35,8 @@ const std::vector<Command> kCommands = {
     {"train", oanet::cli::cmd_train, "train OANet (published defaults, --resume, --compare-cpu)"},
     {"match", oanet::cli::cmd_match,
      "match two images (or --pairs): SIFT, OANet scores and inliers, E/F, R and t"},
+    {"colmap-verify", oanet::cli::cmd_colmap_verify,
+     "verify a COLMAP database's matches with OANet, for colmap mapper"},
     {"demo", oanet::cli::cmd_demo, "the main job: synthesize, train, evaluate vs RANSAC, plot"},
 };
 
