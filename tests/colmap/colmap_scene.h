@@ -11,12 +11,11 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <map>
-#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
+#include "host/colmap/reconstruction.h"
 #include "tests/support/cli_run.h"
 #include "tests/support/synthetic_views.h"
 
@@ -147,19 +146,13 @@ inline std::array<double, 9> rotation_from_quaternion(const std::array<double, 4
           2 * (x * z - w * y) / n, 2 * (y * z + w * x) / n, (w * w - x * x - y * y + z * z) / n};
 }
 
-// A camera pose, world to camera: X_cam = R X + t.
-struct WorldToCamera {
-  std::array<double, 9> R{};
-  std::array<double, 3> t{};
-};
-
-// What `colmap mapper` made of a database: its largest model, as model_analyzer and images.txt
-// describe it.
+// What `colmap mapper` made of a database: its model with the most images, as model_analyzer
+// counts it, and the model itself (host/colmap/reconstruction.h).
 struct MapperResult {
   int registered = 0;  // 0 also when the mapper failed (no initial pair)
   double reprojection_error = 0;  // px, mean
   double seconds = 0;
-  std::map<std::string, WorldToCamera> poses;  // by image name
+  Reconstruction model;
 };
 
 // Runs the mapper into |output| (a new folder) and reads the model with the most images.
@@ -189,29 +182,7 @@ inline MapperResult run_mapper(const std::string& database, const std::string& i
     if (registered <= r.registered) continue;
     r.registered = registered;
     r.reprojection_error = error;
-    const std::string text = model + "_txt";
-    std::filesystem::create_directories(text);
-    if (!run_colmap("model_converter --input_path '" + model + "' --output_path '" + text +
-                        "' --output_type TXT",
-                    text + ".log"))
-      continue;
-    std::ifstream images_txt(text + "/images.txt");
-    r.poses.clear();
-    bool pose_line = true;  // images.txt alternates a pose line and a points line
-    for (std::string line; std::getline(images_txt, line);) {
-      if (!line.empty() && line[0] == '#') continue;  // a points line may be empty
-      if (pose_line) {
-        std::istringstream f(line);
-        long long id, camera;
-        std::array<double, 4> q;
-        WorldToCamera p;
-        std::string name;
-        f >> id >> q[0] >> q[1] >> q[2] >> q[3] >> p.t[0] >> p.t[1] >> p.t[2] >> camera >> name;
-        p.R = rotation_from_quaternion(q);
-        r.poses[name] = p;
-      }
-      pose_line = !pose_line;
-    }
+    r.model = read_reconstruction(model);
   }
   return r;
 }

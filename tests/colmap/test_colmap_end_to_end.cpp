@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <numbers>
 #include <fstream>
+#include <map>
+#include <sstream>
 
 #include "host/eval/pose_error.h"
 #include "tests/colmap/colmap_scene.h"
@@ -28,33 +30,31 @@ namespace fs = std::filesystem;
 const std::vector<std::string> kImages = {"kermit000.jpg", "kermit001.jpg", "kermit002.jpg",
                                           "kermit003.jpg", "kermit005.jpg"};
 
-// poses.txt: name fx fy cx cy qw qx qy qz tx ty tz (world to camera).
-std::map<std::string, WorldToCamera> read_ground_truth(const std::string& path) {
-  std::map<std::string, WorldToCamera> poses;
+// poses.txt: name fx fy cx cy qw qx qy qz tx ty tz (world to camera), as the images of a model.
+std::map<std::string, ColmapImage> read_ground_truth(const std::string& path) {
+  std::map<std::string, ColmapImage> poses;
   std::ifstream in(path);
   for (std::string line; std::getline(in, line);) {
     std::istringstream f(line);
     std::string name;
     double fx, fy, cx, cy;
     std::array<double, 4> q;
-    WorldToCamera p;
+    ColmapImage p;
     if (f >> name >> fx >> fy >> cx >> cy >> q[0] >> q[1] >> q[2] >> q[3] >> p.t[0] >> p.t[1] >>
         p.t[2]) {
-      p.R = rotation_from_quaternion(q);
+      p.R = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>(rotation_from_quaternion(q).data());
       poses[name] = p;
     }
   }
   return poses;
 }
 
-// x2 = R x1 + t between two world-to-camera poses.
-void relative(const WorldToCamera& a, const WorldToCamera& b, std::array<double, 9>& R,
+// Row-major R and t of X1 = R X0 + t between two images.
+void relative(const ColmapImage& a, const ColmapImage& b, std::array<double, 9>& R,
               std::array<double, 3>& t) {
-  const cv::Matx33d Ra(a.R.data()), Rb(b.R.data());
-  const cv::Matx33d Rr = Rb * Ra.t();
-  const cv::Vec3d tr = cv::Vec3d(b.t.data()) - Rr * cv::Vec3d(a.t.data());
-  for (int k = 0; k < 9; ++k) R[static_cast<std::size_t>(k)] = Rr.val[k];
-  t = {tr[0], tr[1], tr[2]};
+  const RelativePose p = relative_pose(a, b);
+  for (int k = 0; k < 9; ++k) R[static_cast<std::size_t>(k)] = p.R(k / 3, k % 3);
+  t = {p.t.x(), p.t.y(), p.t.z()};
 }
 
 struct PoseErrors {
@@ -62,15 +62,17 @@ struct PoseErrors {
   int pairs = 0;
 };
 
-PoseErrors pose_errors(const MapperResult& m, const std::map<std::string, WorldToCamera>& gt) {
+PoseErrors pose_errors(const MapperResult& m, const std::map<std::string, ColmapImage>& gt) {
+  std::map<std::string, ColmapImage> registered;
+  for (const auto& [id, image] : m.model.images) registered[image.name] = image;
   std::vector<double> rotation, translation;
   for (std::size_t i = 0; i < kImages.size(); ++i)
     for (std::size_t j = i + 1; j < kImages.size(); ++j) {
-      if (!m.poses.count(kImages[i]) || !m.poses.count(kImages[j])) continue;
+      if (!registered.count(kImages[i]) || !registered.count(kImages[j])) continue;
       std::array<double, 9> R_gt, R;
       std::array<double, 3> t_gt, t;
       relative(gt.at(kImages[i]), gt.at(kImages[j]), R_gt, t_gt);
-      relative(m.poses.at(kImages[i]), m.poses.at(kImages[j]), R, t);
+      relative(registered.at(kImages[i]), registered.at(kImages[j]), R, t);
       const PoseError e = pose_error(R_gt, t_gt, R, t);
       rotation.push_back(e.rotation * 180 / std::numbers::pi);
       translation.push_back(e.translation * 180 / std::numbers::pi);
@@ -98,7 +100,7 @@ TEST(ColmapEndToEnd, KermitRegistersAtLeastAsManyImagesAsColmapsVerification) {
   for (const std::string& name : kImages) fs::copy_file(scene + "/images/" + name, images + "/" + name);
   const std::string a = dir.str() + "/a.db";
   ASSERT_TRUE(colmap_features_and_matches(a, images, nullptr, 2000));
-  const std::map<std::string, WorldToCamera> gt = read_ground_truth(scene + "/poses.txt");
+  const std::map<std::string, ColmapImage> gt = read_ground_truth(scene + "/poses.txt");
 
   struct Variant {
     const char* name;
