@@ -37,6 +37,8 @@ const std::vector<Command> kCommands = {
      "match two images (or --pairs): SIFT, OANet scores and inliers, E/F, R and t"},
     {"colmap-compare", oanet::cli::cmd_colmap_compare,
      "a COLMAP model's relative poses against ground-truth pairs (--json)"},
+    {"colmap-verify", oanet::cli::cmd_colmap_verify,
+     "verify a COLMAP database's matches with OANet, for colmap mapper"},
     {"demo", oanet::cli::cmd_demo, "the main job: synthesize, train, evaluate vs RANSAC, plot"},
 };
 
