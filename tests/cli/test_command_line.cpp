@@ -15,8 +15,9 @@ namespace {
 using test::run_cli;
 
 const std::vector<std::string> kCommands = {"devices",      "bench matmul", "bench model",
-                                            "check-parity", "synth",        "dump",
-                                            "eval",         "train",        "demo"};
+                                            "check-parity", "synth",        "stats",
+                                            "dump",         "eval",         "train",
+                                            "demo"};
 
 // The names of the options of `oanet <command> --help` that take a value ("  --name TYPE…").
 std::vector<std::string> value_options(const std::string& help) {
