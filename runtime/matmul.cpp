@@ -134,9 +134,13 @@ std::string MatmulConfig::describe() const {
 void check_matmul_config(const MatmulConfig& c, const DeviceInfo& d) {
   OANET_CHECK(c.wg_x >= 1 && c.wg_y >= 1 && c.tm >= 1 && c.tn >= 1, "matmul config ", c.describe(),
               ": every size must be at least 1");
-  OANET_CHECK(c.wg_x * c.wg_y <= d.max_workgroup_invocations && c.wg_x <= d.max_workgroup_size[0] &&
-                  c.wg_y <= d.max_workgroup_size[1],
+  // Each side first, so that the products below cannot wrap.
+  OANET_CHECK(c.wg_x <= d.max_workgroup_size[0] && c.wg_y <= d.max_workgroup_size[1] &&
+                  c.wg_x * c.wg_y <= d.max_workgroup_invocations,
               "matmul config ", c.describe(), " exceeds the workgroup limits of ", d.name);
+  OANET_CHECK(c.tm <= kMaxTileSide && c.tn <= kMaxTileSide && c.tm * c.tn <= kMaxTileOutputs,
+              "matmul config ", c.describe(), ": the kernel holds at most ", kMaxTileSide,
+              " outputs per side and ", kMaxTileOutputs, " in all per invocation");
   OANET_CHECK(shared_bytes(c) <= d.max_shared_memory_bytes, "matmul config ", c.describe(),
               " needs ", shared_bytes(c), " bytes of shared memory; ", d.name, " has ",
               d.max_shared_memory_bytes);

@@ -100,8 +100,13 @@ MatmulConfig register_blocked_config(const DeviceInfo& device);
 // 16x16 invocations, 4x4 outputs each, and the deepest K tile of 32, 16 or 8 whose tiles (all three
 // of the divided variant) take at most half the shared memory. Unmeasured: no GPU here yet.
 MatmulConfig shared_tiled_config(const DeviceInfo& device);
+// The register tile of one invocation (tm x tn accumulators, fully unrolled): the largest
+// candidate is 32x16, and a larger one only grows the pipeline compile (tm = tn = 4096 ran for
+// minutes on lavapipe) or the registers it spills.
+inline constexpr std::uint32_t kMaxTileSide = 32, kMaxTileOutputs = 32 * 16;
 // Throws unless |config| fits |device| (invocations, workgroup size, shared memory; the cooperative
-// kernel's too, and the extension where it needs it).
+// kernel's too, and the extension where it needs it) and the kernel (kMaxTileSide,
+// kMaxTileOutputs).
 void check_matmul_config(const MatmulConfig& config, const DeviceInfo& device);
 
 // The push-constant block of shaders/runtime/matmul.comp, in its declaration order.

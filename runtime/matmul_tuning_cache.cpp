@@ -1,16 +1,18 @@
 #include "runtime/matmul_tuning_cache.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
+#include <optional>
+#include <stdexcept>
 
 #include "runtime/errors.h"
 
@@ -21,6 +23,22 @@ using Json = nlohmann::json;
 // 2: configurations say whether operands are texels; 3: and where half mode's forward products run
 // (the cooperative kernel), with what was timed to decide that.
 constexpr int kFormat = 3;
+// An entry is about 3 KB: a larger file is not one this project wrote (a link to /dev/zero, a log).
+constexpr std::uint64_t kLargestCache = 1 << 20;
+
+// A field of an entry that is out of its range: reported as a malformed entry.
+struct BadField : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The count |field| of |j|: a JSON unsigned integer of 32 bits (nlohmann's get<uint32_t> would turn
+// -16 into 4294967280).
+std::uint32_t count_from(const Json& j, const char* field) {
+  const Json& value = j.at(field);
+  if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 0xffffffffu)
+    throw BadField(detail::concat("'", field, "' is ", value.dump(), ", not a 32-bit count"));
+  return value.get<std::uint32_t>();
+}
 
 std::string env(const char* name) {
   const char* value = std::getenv(name);
@@ -46,9 +64,12 @@ Cooperative cooperative_from(const Json& name) {
 }
 
 MatmulConfig config_from(const Json& j) {
-  return {j.at("wg_x").get<std::uint32_t>(),    j.at("wg_y").get<std::uint32_t>(),
-          j.at("tm").get<std::uint32_t>(),      j.at("tn").get<std::uint32_t>(),
-          j.at("bk").get<std::uint32_t>(),      j.at("texels").get<bool>(),
+  return {count_from(j, "wg_x"),
+          count_from(j, "wg_y"),
+          count_from(j, "tm"),
+          count_from(j, "tn"),
+          count_from(j, "bk"),
+          j.at("texels").get<bool>(),
           cooperative_from(j.at("cooperative"))};
 }
 
@@ -61,10 +82,18 @@ Json to_json(const std::vector<MatmulCandidateTiming>& timings) {
   return out;
 }
 
-std::vector<MatmulCandidateTiming> timings_from(const Json& j) {
+// Timings of |shapes| shapes each: finite, non-negative rates.
+std::vector<MatmulCandidateTiming> timings_from(const Json& j, std::size_t shapes) {
   std::vector<MatmulCandidateTiming> timings;
-  for (const Json& c : j)
+  for (const Json& c : j) {
     timings.push_back({config_from(c.at("config")), c.at("gflops").get<std::vector<double>>()});
+    if (timings.back().gflops.size() > shapes)
+      throw BadField(detail::concat("a candidate has ", timings.back().gflops.size(), " rates for ",
+                                    shapes, " shapes"));
+    for (double g : timings.back().gflops)
+      if (!std::isfinite(g) || g < 0.0)
+        throw BadField(detail::concat("a candidate's rate is ", g, " GFLOP/s"));
+  }
   return timings;
 }
 
@@ -77,9 +106,8 @@ Json to_json(const MatmulTuningKey& k) {
 }
 
 MatmulTuningKey key_from(const Json& j) {
-  return {j.at("vendor_id").get<std::uint32_t>(), j.at("device_id").get<std::uint32_t>(),
-          j.at("driver_version").get<std::uint32_t>(), j.at("driver_name").get<std::string>(),
-          j.at("kernel_version").get<std::string>()};
+  return {count_from(j, "vendor_id"), count_from(j, "device_id"), count_from(j, "driver_version"),
+          j.at("driver_name").get<std::string>(), j.at("kernel_version").get<std::string>()};
 }
 
 Json to_json(const MatmulOp& op) {
@@ -93,10 +121,12 @@ Json to_json(const MatmulOp& op) {
 
 MatmulOp shape_from(const Json& j) {
   MatmulOp op;
-  op.m = j.at("m").get<std::uint32_t>();
-  op.n = j.at("n").get<std::uint32_t>();
-  op.k = j.at("k").get<std::uint32_t>();
-  op.batch = j.at("batch").get<std::uint32_t>();
+  op.m = count_from(j, "m");
+  op.n = count_from(j, "n");
+  op.k = count_from(j, "k");
+  op.batch = count_from(j, "batch");
+  if (op.m == 0 || op.n == 0 || op.k == 0 || op.batch == 0)
+    throw BadField(detail::concat("a shape has an empty side (", j.dump(), ")"));
   op.transpose_a = j.at("transpose_a").get<bool>();
   op.transpose_b = j.at("transpose_b").get<bool>();
   return op;
@@ -119,8 +149,8 @@ MatmulTuning tuning_from(const Json& j) {
   MatmulTuning t;
   t.key = key_from(j.at("key"));
   for (const Json& s : j.at("shapes")) t.shapes.push_back(shape_from(s));
-  t.candidates = timings_from(j.at("candidates"));
-  t.half_forward = timings_from(j.at("half_forward"));
+  t.candidates = timings_from(j.at("candidates"), t.shapes.size());
+  t.half_forward = timings_from(j.at("half_forward"), t.shapes.size());
   const Json& choice = j.at("choice");
   t.overall = config_from(choice.at("overall"));
   for (std::size_t cls = 0; cls < t.per_class.size(); ++cls)
@@ -139,7 +169,7 @@ bool same_device(const MatmulTuningKey& a, const MatmulTuningKey& b) {
 std::optional<MatmulTuningKey> entry_key(const Json& entry) {
   try {
     return key_from(entry.at("key"));
-  } catch (const Json::exception&) {
+  } catch (const std::exception&) {  // Json::exception or BadField
     return std::nullopt;
   }
 }
@@ -149,23 +179,60 @@ void warn(const std::string& path, const std::string& reason) {
                reason.c_str());
 }
 
+// The text of the file at |path|, or why it is not read: a file that is not regular (a FIFO would
+// block, a link to /dev/zero never end) or larger than kLargestCache is refused unread.
+std::optional<std::string> read_cache_text(const std::string& path, std::string& why) {
+  const int fd = open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    why = detail::concat("cannot be read (", std::strerror(errno), ")");
+    return std::nullopt;
+  }
+  struct stat info {};
+  std::string text;
+  if (fstat(fd, &info) != 0) {
+    why = detail::concat("cannot be read (", std::strerror(errno), ")");
+  } else if (!S_ISREG(info.st_mode)) {
+    why = "not a regular file (a device, FIFO or folder); `oanet tune` replaces it";
+  } else if (static_cast<std::uint64_t>(info.st_size) > kLargestCache) {
+    why = detail::concat("its ", info.st_size, " bytes are more than a cache holds (",
+                         kLargestCache, "); `oanet tune` replaces it");
+  } else {
+    // Read to the end (the file may grow between fstat and read), never past the limit.
+    char buffer[65536];
+    for (;;) {
+      const ssize_t n = read(fd, buffer, sizeof buffer);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) why = detail::concat("cannot be read (", std::strerror(errno), ")");
+      if (n <= 0) break;
+      text.append(buffer, static_cast<std::size_t>(n));
+      if (text.size() > kLargestCache) {
+        why = detail::concat("more than a cache holds (", kLargestCache, " bytes)");
+        break;
+      }
+    }
+  }
+  close(fd);
+  if (!why.empty()) return std::nullopt;
+  return text;
+}
+
 // The file's JSON, or null (missing: silently; unreadable or not ours: with a warning when |loud|).
 Json read_cache_file(const std::string& path, bool loud) {
   std::error_code error;
-  if (!std::filesystem::exists(path, error)) return nullptr;
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  if (in.is_open()) text << in.rdbuf();
-  if (!in.is_open() || in.bad()) {
-    if (loud) warn(path, std::string("cannot be read (") + std::strerror(errno) + ")");
+  if (!std::filesystem::exists(path, error) && !std::filesystem::is_symlink(path, error))
+    return nullptr;
+  std::string why;
+  const std::optional<std::string> text = read_cache_text(path, why);
+  if (!text) {
+    if (loud) warn(path, why);
     return nullptr;
   }
-  Json j = Json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
+  Json j = Json::parse(*text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) {
     if (loud) warn(path, "not valid JSON");
     return nullptr;
   }
-  if (!j.is_object() || j.value("format", 0) != kFormat || !j.contains("devices") ||
+  if (!j.is_object() || !j.contains("format") || j["format"] != kFormat || !j.contains("devices") ||
       !j["devices"].is_array()) {
     if (loud) warn(path, detail::concat("not a format-", kFormat, " matmul tuning cache"));
     return nullptr;
@@ -260,7 +327,7 @@ std::optional<MatmulTuning> read_matmul_tuning(const std::string& path, const De
       const std::string reason = distrust(tuning, device);
       if (reason.empty()) return tuning;
       warn(path, reason);
-    } catch (const Json::exception& e) {
+    } catch (const std::exception& e) {  // Json::exception or BadField
       warn(path, std::string("malformed entry (") + e.what() + ")");
     }
     return std::nullopt;

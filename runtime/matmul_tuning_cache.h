@@ -3,10 +3,13 @@
 // device ID, driver name): its key (runtime/matmul_tuning.h), the shapes and candidates measured
 // with their GFLOP/s, and the choice.
 //
-// Nothing read is trusted: a file that cannot be read or parsed, an entry of this device with
-// another driver version or kernel version, or a choice the device cannot run is ignored with one
-// line on stderr naming the file and the reason, and the caller re-tunes. Entries of other devices
-// are kept when the file is rewritten.
+// Nothing read is trusted: a file that is not regular (a FIFO, a link to /dev/zero) or larger than
+// a cache is refused unread; a file that cannot be read or parsed or has another format, an entry
+// whose fields are not counts in range (a negative or 4096-wide tile), an entry of this device with
+// another driver version or kernel version, or a choice the device or the kernel cannot run
+// (check_matmul_config) is ignored with one line on stderr naming the file and the reason, and the
+// caller re-tunes. Rewriting replaces whatever is at the path (`oanet tune` repairs any cache);
+// entries of other devices are kept.
 #pragma once
 #include <optional>
 #include <string>

@@ -3,11 +3,15 @@
 // and writes the cache, devices then reports the same choice, and a corrupt cache is replaced.
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tests/support/cli_run.h"
 #include "tests/support/temp_path.h"
@@ -80,6 +84,51 @@ TEST_F(TuneCli, CorruptCacheIsReplacedWithAWarning) {
   const auto r = test::run_cli(kTune);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(selected_tuning().is_string());
+}
+
+// Each cache that once stopped every Vulkan command (docs/reliability.md): `devices` warns and goes
+// on, and `tune` replaces it with a good one.
+TEST_F(TuneCli, TuneRepairsEveryBrokenCache) {
+  if (test::run_cli("devices").exit_code == 4) GTEST_SKIP() << "no Vulkan device";
+  ASSERT_EQ(test::run_cli(kTune).exit_code, 0);
+  std::ifstream in(cache_file());
+  const json good = json::parse(in);
+  const auto write = [&](const json& j) { std::ofstream(cache_file()) << j.dump(); };
+  const std::vector<std::pair<std::string, std::function<void()>>> breakages = {
+      {"a tile of -16",
+       [&] {
+         json j = good;
+         j["devices"][0]["choice"]["overall"]["tm"] = -16;
+         write(j);
+       }},
+      {"a tile of 4096",
+       [&] {
+         json j = good;
+         j["devices"][0]["choice"]["overall"]["tn"] = 4096;
+         write(j);
+       }},
+      {"format \"other\"",
+       [&] {
+         json j = good;
+         j["format"] = "other";
+         write(j);
+       }},
+      {"a FIFO", [&] { ASSERT_EQ(mkfifo(cache_file().c_str(), 0600), 0); }},
+      {"a link to /dev/zero", [&] { std::filesystem::create_symlink("/dev/zero", cache_file()); }},
+  };
+  for (const auto& [name, make] : breakages) {
+    SCOPED_TRACE(name);
+    std::filesystem::remove(cache_file());
+    make();
+    const auto devices = test::run_cli("devices");
+    EXPECT_EQ(devices.exit_code, 0) << devices.output;
+    EXPECT_NE(devices.output.find("ignoring the matmul tuning cache"), std::string::npos)
+        << devices.output;
+    const auto r = test::run_cli(kTune);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(std::filesystem::is_regular_file(std::filesystem::symlink_status(cache_file())));
+    EXPECT_TRUE(selected_tuning().is_string());
+  }
 }
 
 TEST(TuneCliUsage, BadOptionsAreUsageErrors) {

@@ -248,6 +248,17 @@ TEST_F(MatmulTest, ConfigForThisDeviceFitsItsLimits) {
   EXPECT_THROW(rt::check_matmul_config(too_big, small), oanet::Error);
 }
 
+// The kernel's own bound on the register tile, whatever the device: a cached 4096 compiled for
+// minutes.
+TEST_F(MatmulTest, RegisterTileBeyondTheKernelIsAnError) {
+  EXPECT_NO_THROW(rt::check_matmul_config({8, 1, 32, 16, 0}, ctx().device()));
+  EXPECT_THROW(rt::check_matmul_config({8, 1, 33, 1, 0}, ctx().device()), oanet::Error);
+  EXPECT_THROW(rt::check_matmul_config({8, 1, 1, 4096, 0}, ctx().device()), oanet::Error);
+  EXPECT_THROW(rt::check_matmul_config({8, 1, 32, 32, 0}, ctx().device()), oanet::Error);
+  // Sides whose product wraps 32 bits are refused before the product is taken.
+  EXPECT_THROW(rt::check_matmul_config({65536, 65536, 4, 4, 0}, ctx().device()), oanet::Error);
+}
+
 TEST_F(MatmulTest, OperandTooSmallForItsShapeIsAnError) {
   rt::Buffer a = ctx().allocate_array<float>(10), b = ctx().allocate_array<float>(10);
   rt::Buffer c = ctx().allocate_array<float>(10);

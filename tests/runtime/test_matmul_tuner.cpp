@@ -7,10 +7,13 @@
 // Tiny shapes and two candidates keep each test to a few seconds.
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -243,6 +246,77 @@ TEST_F(MatmulTuner, UnknownCooperativeKindIsAMalformedEntry) {
   const rt::MatmulTuning t = retune_with_cooperative("tensor cores", warnings);
   EXPECT_NE(warnings.find("malformed entry"), std::string::npos) << warnings;
   EXPECT_GT(t.timed_runs, 0u);
+}
+
+// The cache is untrusted input: each edit below once crashed, hung or stopped every Vulkan command
+// (a tile of -16 read as 4294967280 made lavapipe allocate 32 GB; 4096 compiled for minutes; a
+// string format threw nlohmann's type_error; a FIFO blocked; a link to /dev/zero grew to the OOM
+// killer). Each is now one warning and a re-tune, and the rewrite leaves a regular file.
+class UntrustedTuningCache : public MatmulTuner {
+ protected:
+  // Tunes, applies |edit| to the cache's JSON, and tunes again, returning the warnings.
+  std::string retune_after_edit(const std::function<void(Json&)>& edit) {
+    tune();
+    Json file = cache();
+    edit(file);
+    write_text(path(), file.dump());
+    return retune();
+  }
+  // Tunes with whatever is at path() now, expecting a re-tune that leaves a regular file.
+  std::string retune() {
+    std::string warnings;
+    const rt::MatmulTuning t = tune(&warnings);
+    EXPECT_FALSE(t.from_cache);
+    EXPECT_GT(t.timed_runs, 0u);
+    EXPECT_NO_THROW(rt::check_matmul_config(t.overall, ctx().device()));
+    EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(path())));
+    EXPECT_NO_THROW(cache());
+    EXPECT_EQ(std::count(warnings.begin(), warnings.end(), '\n'), 1) << warnings;
+    return warnings;
+  }
+};
+
+TEST_F(UntrustedTuningCache, NegativeTileIsAMalformedEntry) {
+  const std::string warnings =
+      retune_after_edit([&](Json& file) { entry(file)["choice"]["overall"]["tm"] = -16; });
+  EXPECT_NE(warnings.find("'tm' is -16, not a 32-bit count"), std::string::npos) << warnings;
+}
+
+TEST_F(UntrustedTuningCache, TileBeyondTheKernelIsIgnored) {
+  for (const char* side : {"tm", "tn"}) {
+    const std::string warnings =
+        retune_after_edit([&](Json& file) { entry(file)["choice"]["overall"][side] = 4096; });
+    EXPECT_NE(warnings.find("at most 32 outputs per side"), std::string::npos) << warnings;
+  }
+}
+
+TEST_F(UntrustedTuningCache, NegativeRateIsAMalformedEntry) {
+  const std::string warnings =
+      retune_after_edit([&](Json& file) { entry(file)["candidates"][0]["gflops"][0] = -1.0; });
+  EXPECT_NE(warnings.find("malformed entry"), std::string::npos) << warnings;
+}
+
+TEST_F(UntrustedTuningCache, UnknownFormatIsIgnored) {
+  const std::string warnings = retune_after_edit([&](Json& file) { file["format"] = "other"; });
+  EXPECT_NE(warnings.find("not a format-3 matmul tuning cache"), std::string::npos) << warnings;
+}
+
+TEST_F(UntrustedTuningCache, LinkToDevZeroIsRefusedUnread) {
+  if (!fs::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero";
+  fs::create_directories(folder_);
+  fs::create_symlink("/dev/zero", path());
+  EXPECT_NE(retune().find("not a regular file"), std::string::npos);
+}
+
+TEST_F(UntrustedTuningCache, FifoIsRefusedWithoutBlocking) {
+  fs::create_directories(folder_);
+  ASSERT_EQ(mkfifo(path().c_str(), 0600), 0);
+  EXPECT_NE(retune().find("not a regular file"), std::string::npos);
+}
+
+TEST_F(UntrustedTuningCache, OversizedFileIsRefusedUnread) {
+  write_text(path(), std::string(2 << 20, ' '));
+  EXPECT_NE(retune().find("more than a cache holds"), std::string::npos);
 }
 
 TEST(MatmulTuningCache, FolderFollowsTheEnvironment) {
