@@ -57,13 +57,12 @@ class Statement {
   }
 
   std::int64_t integer(int column, const std::string& where) const {
-    OANET_CHECK(sqlite3_column_type(stmt_, column) == SQLITE_INTEGER, where,
-                ": not an integer; ", kRebuild);
+    OANET_CHECK(sqlite3_column_type(stmt_, column) == SQLITE_INTEGER, where, ": not an integer; ",
+                kRebuild);
     return sqlite3_column_int64(stmt_, column);
   }
   std::string text(int column, const std::string& where) const {
-    OANET_CHECK(sqlite3_column_type(stmt_, column) == SQLITE_TEXT, where, ": not text; ",
-                kRebuild);
+    OANET_CHECK(sqlite3_column_type(stmt_, column) == SQLITE_TEXT, where, ": not text; ", kRebuild);
     return reinterpret_cast<const char*>(sqlite3_column_text(stmt_, column));
   }
   // A BLOB or NULL column of exactly |bytes| bytes (NULL counts as 0); nullptr when empty.
@@ -72,8 +71,8 @@ class Statement {
     OANET_CHECK(type == SQLITE_BLOB || type == SQLITE_NULL, where, ": not a blob; ", kRebuild);
     const void* data = sqlite3_column_blob(stmt_, column);
     const std::int64_t stored = sqlite3_column_bytes(stmt_, column);
-    OANET_CHECK(stored == bytes, where, ": ", stored, " bytes where ", bytes,
-                " were expected; ", kRebuild);
+    OANET_CHECK(stored == bytes, where, ": ", stored, " bytes where ", bytes, " were expected; ",
+                kRebuild);
     return bytes == 0 ? nullptr : data;
   }
   bool is_null(int column) const { return sqlite3_column_type(stmt_, column) == SQLITE_NULL; }
@@ -112,10 +111,14 @@ Matrix3x3 transposed(const Matrix3x3& m) {
 void invert_pose(std::array<double, 4>& q, std::array<double, 3>& t) {
   const double w = q[0], x = q[1], y = q[2], z = q[3];
   const double n = w * w + x * x + y * y + z * z;
-  const double R[9] = {(w * w + x * x - y * y - z * z) / n, 2 * (x * y - w * z) / n,
-                       2 * (x * z + w * y) / n,             2 * (x * y + w * z) / n,
-                       (w * w - x * x + y * y - z * z) / n, 2 * (y * z - w * x) / n,
-                       2 * (x * z - w * y) / n,             2 * (y * z + w * x) / n,
+  const double R[9] = {(w * w + x * x - y * y - z * z) / n,
+                       2 * (x * y - w * z) / n,
+                       2 * (x * z + w * y) / n,
+                       2 * (x * y + w * z) / n,
+                       (w * w - x * x + y * y - z * z) / n,
+                       2 * (y * z - w * x) / n,
+                       2 * (x * z - w * y) / n,
+                       2 * (y * z + w * x) / n,
                        (w * w - x * x - y * y + z * z) / n};
   const std::array<double, 3> old = t;
   for (int i = 0; i < 3; ++i)
@@ -148,7 +151,8 @@ std::optional<std::array<double, n>> read_doubles(const Statement& s, int column
 std::int64_t colmap_pair_id(std::int64_t image_id1, std::int64_t image_id2) {
   OANET_CHECK(image_id1 >= 0 && image_id1 < kColmapMaxImageId && image_id2 >= 0 &&
                   image_id2 < kColmapMaxImageId && image_id1 != image_id2,
-              "image ids ", image_id1, " and ", image_id2, " make no COLMAP pair (two different "
+              "image ids ", image_id1, " and ", image_id2,
+              " make no COLMAP pair (two different "
               "ids in [0, 2147483647) are needed)");
   if (image_id1 > image_id2) std::swap(image_id1, image_id2);
   return kColmapMaxImageId * image_id1 + image_id2;
@@ -224,7 +228,8 @@ void ColmapDatabase::read_cameras() {
     const std::int64_t model = s.integer(1, where("model"));
     const std::optional<CameraModel> known = camera_model_from_id(model);
     OANET_CHECK(known, where("model"), ": camera model ", model, " is not supported (",
-                supported_camera_models(), "); re-run colmap feature_extractor with "
+                supported_camera_models(),
+                "); re-run colmap feature_extractor with "
                 "--ImageReader.camera_model set to one of them");
     c.camera.model = *known;
     c.camera.width = s.integer(2, where("width"));
@@ -253,8 +258,8 @@ void ColmapDatabase::read_images() {
                 ": out of COLMAP's range [0, 2147483647); ", kRebuild);
     image.name = s.text(1, where("name"));
     image.camera_id = s.integer(2, where("camera_id"));
-    OANET_CHECK(cameras_.count(image.camera_id), where("camera_id"), ": camera ",
-                image.camera_id, " is not in the cameras table; ", kRebuild);
+    OANET_CHECK(cameras_.count(image.camera_id), where("camera_id"), ": camera ", image.camera_id,
+                " is not in the cameras table; ", kRebuild);
     image_index_[image.image_id] = images_.size();
     images_.push_back(std::move(image));
   }
@@ -347,8 +352,7 @@ std::optional<cv::Mat> ColmapDatabase::descriptors(std::int64_t image_id) const 
 }
 
 std::vector<MatchedPair> ColmapDatabase::matched_pairs() const {
-  Statement s(db_, "SELECT pair_id, rows, cols, length(data) FROM matches ORDER BY pair_id",
-              path_);
+  Statement s(db_, "SELECT pair_id, rows, cols, length(data) FROM matches ORDER BY pair_id", path_);
   std::vector<MatchedPair> pairs;
   while (s.step()) {
     const std::int64_t pair_id =
@@ -458,8 +462,7 @@ ColmapDatabase::Transaction::~Transaction() {
 void ColmapDatabase::Transaction::put(const TwoViewGeometry& geometry, bool replace) {
   OANET_CHECK(open_, "database '", db_.path_, "': the transaction is already committed");
   const std::int64_t pair_id = colmap_pair_id(geometry.image_id1, geometry.image_id2);
-  const TwoViewGeometry g =
-      geometry.image_id1 > geometry.image_id2 ? swapped(geometry) : geometry;
+  const TwoViewGeometry g = geometry.image_id1 > geometry.image_id2 ? swapped(geometry) : geometry;
   const std::array<std::int64_t, 2> counts = {db_.keypoint_count(g.image_id1),
                                               db_.keypoint_count(g.image_id2)};
   for (const auto& m : g.inliers)
@@ -472,11 +475,10 @@ void ColmapDatabase::Transaction::put(const TwoViewGeometry& geometry, bool repl
         OANET_CHECK(std::isfinite(v), "pair of images ", g.image_id1, " and ", g.image_id2,
                     ": a matrix to write holds ", v);
   if (!replace) {
-    Statement existing(db_.db_, "SELECT 1 FROM two_view_geometries WHERE pair_id = ?",
-                       db_.path_);
+    Statement existing(db_.db_, "SELECT 1 FROM two_view_geometries WHERE pair_id = ?", db_.path_);
     existing.bind(1, pair_id);
-    OANET_CHECK(!existing.step(), at(db_.path_, "two_view_geometries", "pair_id", pair_id,
-                                     "pair_id"),
+    OANET_CHECK(!existing.step(),
+                at(db_.path_, "two_view_geometries", "pair_id", pair_id, "pair_id"),
                 ": the pair already has a row, and it is kept unless replaced");
   }
   Statement s(db_.db_,

@@ -13,12 +13,11 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "host/colmap/camera_model.h"
 #include "host/core/pair_frames.h"
@@ -38,7 +37,7 @@ std::array<std::int64_t, 2> colmap_image_ids(std::int64_t pair_id, const std::st
 
 // COLMAP's TwoViewGeometry::ConfigurationType values this project writes or reads back.
 enum class TwoViewConfig : int {
-  kUndefined = 0,     // not verified (too few matches or inliers): no inliers, no matrices
+  kUndefined = 0,  // not verified (too few matches or inliers): no inliers, no matrices
   kDegenerate = 1,
   kCalibrated = 2,    // both cameras have a focal length prior: E (and F) with the pose
   kUncalibrated = 3,  // F only

@@ -28,8 +28,8 @@ const DatabasePairReader::ImageFeatures& DatabasePairReader::features(std::int64
   f.points = db_.keypoints(image_id);
   for (cv::Point2f& p : f.points) {
     try {
-      const Eigen::Vector2d u = undistort_pixel(
-          camera, {colmap_to_project_pixel(p.x), colmap_to_project_pixel(p.y)});
+      const Eigen::Vector2d u =
+          undistort_pixel(camera, {colmap_to_project_pixel(p.x), colmap_to_project_pixel(p.y)});
       p = {static_cast<float>(u.x()), static_cast<float>(u.y())};
     } catch (const Error& e) {
       throw Error(detail::concat("database '", db_.path(), "', image '", image.name, "' (",
@@ -90,9 +90,12 @@ void check_descriptors_for_side_channels(const ColmapDatabase& db,
   for (const MatchedPair& pair : pairs)
     for (const std::int64_t id : {pair.image_id1, pair.image_id2}) {
       if (!checked.insert(id).second) continue;
-      OANET_CHECK(db.has_descriptors(id), "database '", db.path(), "': image '",
-                  db.image(id).name, "' (image_id ", id, ") has no descriptors, and the model "
-                  "needs ", what, " of every match, which are computed from the SIFT "
+      OANET_CHECK(db.has_descriptors(id), "database '", db.path(), "': image '", db.image(id).name,
+                  "' (image_id ", id,
+                  ") has no descriptors, and the model "
+                  "needs ",
+                  what,
+                  " of every match, which are computed from the SIFT "
                   "descriptors: extract the features with colmap feature_extractor (which "
                   "stores them), or verify with a model trained without these side channels "
                   "(use_ratio and use_mutual 0 or 1)");

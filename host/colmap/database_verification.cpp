@@ -57,7 +57,8 @@ double sampson_distance(const Matrix3x3& E, const float* x) {
       Etb[c] += E[r * 3 + c] * b[r];
     }
   for (int r = 0; r < 3; ++r) bEa += b[r] * Ea[r];
-  return std::abs(bEa) / std::sqrt(Ea[0] * Ea[0] + Ea[1] * Ea[1] + Etb[0] * Etb[0] + Etb[1] * Etb[1]);
+  return std::abs(bEa) /
+         std::sqrt(Ea[0] * Ea[0] + Ea[1] * Ea[1] + Etb[0] * Etb[0] + Etb[1] * Etb[1]);
 }
 
 // |pixels| in the pair's normalized units (over the mean focal length of its cameras).
@@ -84,9 +85,9 @@ TwoViewGeometry two_view_geometry_of(const DatabasePair& pair, const MatchResult
   if (ransac && !result.pose.ok) return g;  // RANSAC found no E: unverified
   const double threshold = normalized_error(pair, options.max_error);
   for (std::size_t u = 0; u < result.used.size(); ++u) {
-    const bool inlier =
-        ransac ? sampson_distance(result.E, &result.calibrated_xs[4 * u]) <= threshold
-               : result.inlier[u];
+    const bool inlier = ransac
+                            ? sampson_distance(result.E, &result.calibrated_xs[4 * u]) <= threshold
+                            : result.inlier[u];
     if (!inlier) continue;
     const auto m = static_cast<std::size_t>(result.used[u]);
     g.inliers.push_back({static_cast<std::uint32_t>(result.putative.index0[m]),
@@ -110,13 +111,13 @@ TwoViewGeometry two_view_geometry_of(const DatabasePair& pair, const MatchResult
   return g;
 }
 
-VerifySummary verify_database(ModelBackend& model, ColmapDatabase& db,
-                              const VerifyOptions& options,
+VerifySummary verify_database(ModelBackend& model, ColmapDatabase& db, const VerifyOptions& options,
                               const std::function<void(std::int64_t, std::int64_t)>& progress) {
   const auto start = Clock::now();
-  OANET_CHECK(options.batch >= 1 && options.min_inliers >= 0 && options.max_error > 0,
-              "batch ", options.batch, ", min_inliers ", options.min_inliers, ", max_error ",
-              options.max_error, ": a batch of at least 1 pair, a non-negative inlier count and "
+  OANET_CHECK(options.batch >= 1 && options.min_inliers >= 0 && options.max_error > 0, "batch ",
+              options.batch, ", min_inliers ", options.min_inliers, ", max_error ",
+              options.max_error,
+              ": a batch of at least 1 pair, a non-negative inlier count and "
               "a positive error are needed");
   VerifySummary s;
   const std::vector<MatchedPair> all = db.matched_pairs();
@@ -168,10 +169,12 @@ VerifySummary verify_database(ModelBackend& model, ColmapDatabase& db,
       }
     }
     // Equal N share a forward: the backends never pad, and padding would change the result.
+    // Largest first: a backend sizes its buffers for the largest shape it has seen, so the
+    // smaller ones after it allocate nothing.
     std::vector<std::size_t> order(prepared.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return prepared[a].points() < prepared[b].points();
+      return prepared[a].points() > prepared[b].points();
     });
     for (std::size_t i = 0; i < order.size();) {
       std::size_t j = i;
@@ -180,9 +183,13 @@ VerifySummary verify_database(ModelBackend& model, ColmapDatabase& db,
              prepared[order[j]].points() == prepared[order[i]].points())
         group.push_back(&prepared[order[j++]]);
       const auto network_start = Clock::now();
-      const std::vector<StageOutput> out =
-          forward_prepared(model, group, filters.side_channels());
-      s.network_seconds += seconds_since(network_start);
+      const std::vector<StageOutput> out = forward_prepared(model, group, filters.side_channels());
+      const double forward_seconds = seconds_since(network_start);
+      if (s.forwards == 0) {
+        s.first_forward_seconds = forward_seconds;
+        s.first_forward_pairs = static_cast<std::int64_t>(group.size());
+      }
+      s.network_seconds += forward_seconds;
       ++s.forwards;
       s.network_pairs += static_cast<std::int64_t>(group.size());
       s.matches += static_cast<std::int64_t>(group.size()) * group.front()->points();

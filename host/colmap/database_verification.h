@@ -38,21 +38,25 @@ struct VerifyOptions {
   bool overwrite = false;  // replace the pairs' existing rows (else they are kept, unverified)
   int min_inliers = kColmapMinInliers;
   double max_error = kColmapMaxError;  // ransac: the inliers' pixels (over the mean focal)
-  int batch = 16;          // pairs of equal N per forward, at most
+  int batch = 16;                      // pairs of equal N per forward, at most
 };
 
 struct VerifySummary {
-  std::int64_t pairs = 0;         // rows of `matches`
-  std::int64_t kept = 0;          // pairs left alone: they had a row and overwrite was off
-  std::int64_t verified = 0;      // rows written with inliers (CALIBRATED or UNCALIBRATED)
-  std::int64_t calibrated = 0;    // of those, CALIBRATED
-  std::int64_t unverified = 0;    // rows written UNDEFINED (too few matches or inliers)
-  std::int64_t inliers = 0;       // over the verified rows
-  std::int64_t matches = 0;       // the putative matches of every pair run through the network
+  std::int64_t pairs = 0;          // rows of `matches`
+  std::int64_t kept = 0;           // pairs left alone: they had a row and overwrite was off
+  std::int64_t verified = 0;       // rows written with inliers (CALIBRATED or UNCALIBRATED)
+  std::int64_t calibrated = 0;     // of those, CALIBRATED
+  std::int64_t unverified = 0;     // rows written UNDEFINED (too few matches or inliers)
+  std::int64_t inliers = 0;        // over the verified rows
+  std::int64_t matches = 0;        // the putative matches of every pair run through the network
   std::int64_t network_pairs = 0;  // pairs through the network
-  std::int64_t forwards = 0;      // network forwards (batches)
-  double network_seconds = 0;     // wall time of the forwards alone
-  double seconds = 0;             // everything, reading and writing included
+  std::int64_t forwards = 0;       // network forwards (batches)
+  double network_seconds = 0;      // wall time of the forwards alone
+  // The first forward also builds the backend's pipelines (on lavapipe: compiles every kernel)
+  // and sizes its buffers: the rate of a large database is that of the forwards after it.
+  double first_forward_seconds = 0;
+  std::int64_t first_forward_pairs = 0;
+  double seconds = 0;  // everything, reading and writing included
 };
 
 // The row the verification writes for one pair from the pipeline's result.
@@ -63,8 +67,7 @@ TwoViewGeometry two_view_geometry_of(const DatabasePair& pair, const MatchResult
 // error rolls everything back and rethrows. Throws before anything is written when the model's
 // side channels need descriptors an image lacks (check_descriptors_for_side_channels).
 // |progress| (may be empty) gets (pairs done, pairs to do), first with none done.
-VerifySummary verify_database(ModelBackend& model, ColmapDatabase& db,
-                              const VerifyOptions& options,
+VerifySummary verify_database(ModelBackend& model, ColmapDatabase& db, const VerifyOptions& options,
                               const std::function<void(std::int64_t, std::int64_t)>& progress);
 
 }  // namespace oanet

@@ -102,7 +102,8 @@ MatchSideChannels match_side_channels(const cv::Mat& descriptors1, const cv::Mat
   }
   const auto gather = [](const cv::Mat& d, const std::vector<int>& rows) {
     cv::Mat out(static_cast<int>(rows.size()), d.cols, d.type());
-    for (std::size_t r = 0; r < rows.size(); ++r) d.row(rows[r]).copyTo(out.row(static_cast<int>(r)));
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      d.row(rows[r]).copyTo(out.row(static_cast<int>(r)));
     return out;
   };
   const auto slot = [](const std::vector<int>& rows, int row) {

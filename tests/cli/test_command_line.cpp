@@ -16,7 +16,8 @@ using test::run_cli;
 
 const std::vector<std::string> kCommands = {"devices",      "bench matmul", "bench model",
                                             "check-parity", "synth",        "dump",
-                                            "eval",         "train",        "demo"};
+                                            "eval",         "train",        "demo",
+                                            "colmap-verify"};
 
 // The names of the options of `oanet <command> --help` that take a value ("  --name TYPE…").
 std::vector<std::string> value_options(const std::string& help) {

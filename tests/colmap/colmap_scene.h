@@ -21,7 +21,9 @@
 
 namespace oanet::test {
 
-inline bool colmap_on_path() { return run_shell("command -v colmap > /dev/null 2>&1").exit_code == 0; }
+inline bool colmap_on_path() {
+  return run_shell("command -v colmap > /dev/null 2>&1").exit_code == 0;
+}
 
 // `colmap <arguments>` at low priority with its log in |log|; true when it exited 0.
 inline bool run_colmap(const std::string& arguments, const std::string& log) {
@@ -49,14 +51,15 @@ inline RenderedScene render_scene(const std::string& folder, int count, int widt
   constexpr double kTexels = 110;  // texture pixels per world unit
   const auto plane = [&](cv::Vec3d corner, cv::Vec3d a, cv::Vec3d b, double w, double h,
                          std::uint64_t seed) {
-    return TexturedPlane{corner, a, b, w, h,
-                         random_texture(static_cast<int>(w * kTexels),
-                                        static_cast<int>(h * kTexels), seed)};
+    return TexturedPlane{
+        corner, a,
+        b,      w,
+        h,      random_texture(static_cast<int>(w * kTexels), static_cast<int>(h * kTexels), seed)};
   };
   const std::vector<TexturedPlane> planes = {
-      plane({-5, -4, 7}, {1, 0, 0}, {0, 1, 0}, 10, 6, 11),       // back wall
-      plane({-5, 2, 1.5}, {1, 0, 0}, {0, 0, 1}, 10, 5.5, 12),    // floor
-      plane({-2.6, -0.6, 4.4}, {1, 0, 0}, {0, 1, 0}, 2, 2.6, 13),  // box 1, front
+      plane({-5, -4, 7}, {1, 0, 0}, {0, 1, 0}, 10, 6, 11),           // back wall
+      plane({-5, 2, 1.5}, {1, 0, 0}, {0, 0, 1}, 10, 5.5, 12),        // floor
+      plane({-2.6, -0.6, 4.4}, {1, 0, 0}, {0, 1, 0}, 2, 2.6, 13),    // box 1, front
       plane({-0.6, -0.6, 4.4}, {0, 0, 1}, {0, 1, 0}, 1.6, 2.6, 14),  // box 1, side
       plane({0.9, -1.6, 5.4}, {1, 0, 0}, {0, 1, 0}, 1.8, 3.6, 15),   // box 2, front
   };
@@ -79,8 +82,8 @@ inline RenderedScene render_scene(const std::string& folder, int count, int widt
     cv::Mat image(height, width, CV_8UC3, cv::Scalar(90, 90, 90));
     for (const TexturedPlane& p : planes) {
       const cv::Vec3d n = p.a.cross(p.b);
-      cv::Mat map_x(height, width, CV_32F, cv::Scalar(-1)), map_y(height, width, CV_32F,
-                                                                   cv::Scalar(-1));
+      cv::Mat map_x(height, width, CV_32F, cv::Scalar(-1)),
+          map_y(height, width, CV_32F, cv::Scalar(-1));
       cv::Mat hit(height, width, CV_8U, cv::Scalar(0));
       for (int v = 0; v < height; ++v)
         for (int u = 0; u < width; ++u) {
@@ -121,13 +124,14 @@ inline bool colmap_features_and_matches(const std::string& database, const std::
   if (known_focal) {
     // COLMAP's principal point is half a pixel larger (camera_model.h).
     const RenderedScene& s = *known_focal;
-    camera = "--ImageReader.camera_model PINHOLE --ImageReader.single_camera 1 "
-             "--ImageReader.camera_params " +
-             std::to_string(s.f) + "," + std::to_string(s.f) + "," + std::to_string(s.cx + 0.5) +
-             "," + std::to_string(s.cy + 0.5);
+    camera =
+        "--ImageReader.camera_model PINHOLE --ImageReader.single_camera 1 "
+        "--ImageReader.camera_params " +
+        std::to_string(s.f) + "," + std::to_string(s.f) + "," + std::to_string(s.cx + 0.5) + "," +
+        std::to_string(s.cy + 0.5);
   }
-  return run_colmap("feature_extractor --database_path '" + database + "' --image_path '" +
-                        images + "' " + camera +
+  return run_colmap("feature_extractor --database_path '" + database + "' --image_path '" + images +
+                        "' " + camera +
                         " --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads 2 "
                         "--SiftExtraction.max_num_features " +
                         std::to_string(features),
@@ -141,15 +145,21 @@ inline bool colmap_features_and_matches(const std::string& database, const std::
 inline std::array<double, 9> rotation_from_quaternion(const std::array<double, 4>& q) {
   const double n = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
   const double w = q[0], x = q[1], y = q[2], z = q[3];
-  return {(w * w + x * x - y * y - z * z) / n, 2 * (x * y - w * z) / n, 2 * (x * z + w * y) / n,
-          2 * (x * y + w * z) / n, (w * w - x * x + y * y - z * z) / n, 2 * (y * z - w * x) / n,
-          2 * (x * z - w * y) / n, 2 * (y * z + w * x) / n, (w * w - x * x - y * y + z * z) / n};
+  return {(w * w + x * x - y * y - z * z) / n,
+          2 * (x * y - w * z) / n,
+          2 * (x * z + w * y) / n,
+          2 * (x * y + w * z) / n,
+          (w * w - x * x + y * y - z * z) / n,
+          2 * (y * z - w * x) / n,
+          2 * (x * z - w * y) / n,
+          2 * (y * z + w * x) / n,
+          (w * w - x * x - y * y + z * z) / n};
 }
 
 // What `colmap mapper` made of a database: its model with the most images, as model_analyzer
 // counts it, and the model itself (host/colmap/reconstruction.h).
 struct MapperResult {
-  int registered = 0;  // 0 also when the mapper failed (no initial pair)
+  int registered = 0;             // 0 also when the mapper failed (no initial pair)
   double reprojection_error = 0;  // px, mean
   double seconds = 0;
   Reconstruction model;
@@ -165,8 +175,7 @@ inline MapperResult run_mapper(const std::string& database, const std::string& i
                       "' --output_path '" + output + "' --Mapper.num_threads 2",
                   output + "/mapper.log"))
     return r;
-  r.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (const auto& entry : std::filesystem::directory_iterator(output)) {
     if (!entry.is_directory()) continue;
     const std::string model = entry.path().string();

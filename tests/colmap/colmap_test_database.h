@@ -48,7 +48,8 @@ class RawDatabase {
     sqlite3_free(error);
   }
   // |sql| with ?1 … bound to |blobs| in order (an empty blob binds NULL).
-  void exec_with_blobs(const std::string& sql, const std::vector<std::vector<std::uint8_t>>& blobs) {
+  void exec_with_blobs(const std::string& sql,
+                       const std::vector<std::vector<std::uint8_t>>& blobs) {
     sqlite3_stmt* s = nullptr;
     ASSERT_EQ(sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr), SQLITE_OK) << sql;
     for (std::size_t i = 0; i < blobs.size(); ++i) {
@@ -82,8 +83,8 @@ class RawDatabase {
     exec("INSERT INTO images (image_id, name, camera_id) VALUES (" + std::to_string(id) + ", '" +
          name + "', " + std::to_string(camera) + ")");
   }
-  void add_blob_row(const std::string& table, std::int64_t id, std::int64_t rows,
-                    std::int64_t cols, const std::vector<std::uint8_t>& data) {
+  void add_blob_row(const std::string& table, std::int64_t id, std::int64_t rows, std::int64_t cols,
+                    const std::vector<std::uint8_t>& data) {
     exec_with_blobs("INSERT INTO " + table + " VALUES (" + std::to_string(id) + ", " +
                         std::to_string(rows) + ", " + std::to_string(cols) + ", ?1)",
                     {data});

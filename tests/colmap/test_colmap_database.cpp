@@ -155,8 +155,9 @@ TEST_F(ColmapDatabaseTest, SwappedIdsSwapTheColumns) {
   EXPECT_EQ(again->inliers, g.inliers);
   EXPECT_EQ(*again->F, *g.F);
   EXPECT_EQ(*again->E, *g.E);
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR((*again->tvec)[static_cast<std::size_t>(i)],
-                                          (*g.tvec)[static_cast<std::size_t>(i)], 1e-12);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR((*again->tvec)[static_cast<std::size_t>(i)], (*g.tvec)[static_cast<std::size_t>(i)],
+                1e-12);
   EXPECT_EQ(db.two_view_geometry_pairs(), (std::set<std::int64_t>{colmap_pair_id(1, 3)}));
   // The raw row: COLMAP's layout (H absent, config 2, 2 columns).
   RawDatabase raw(path());
@@ -209,12 +210,13 @@ TEST_F(ColmapDatabaseTest, AnErrorMidwayRollsEverythingBack) {
   {
     ColmapDatabase db(path(), ColmapDatabase::Access::kReadWrite);
     auto tx = db.begin_write();
-    tx.put({1, 2, TwoViewConfig::kUncalibrated, {{0, 2}, {1, 0}}, Matrix3x3{1}, {}, {}, {}},
-           false);
+    tx.put({1, 2, TwoViewConfig::kUncalibrated, {{0, 2}, {1, 0}}, Matrix3x3{1}, {}, {}, {}}, false);
     tx.put({1, 3, TwoViewConfig::kUncalibrated, {{2, 4}}, Matrix3x3{1}, {}, {}, {}}, false);
     // The third row is refused (an inlier beyond image 3's keypoints): the scope ends uncommitted.
     expect_error_naming(
-        [&] { tx.put({2, 3, TwoViewConfig::kUncalibrated, {{0, 5}}, {}, {}, {}, {}}, false); },
+        [&] {
+          tx.put({2, 3, TwoViewConfig::kUncalibrated, {{0, 5}}, {}, {}, {}, {}}, false);
+        },
         {"beyond"});
     expect_error_naming([&] { db.begin_write(); }, {"already has a write transaction"});
   }
@@ -226,8 +228,9 @@ TEST_F(ColmapDatabaseTest, AnErrorMidwayRollsEverythingBack) {
 TEST_F(ColmapDatabaseTest, ReadOnlyRefusesToWrite) {
   ColmapDatabase db(path(), ColmapDatabase::Access::kReadOnly);
   expect_error_naming([&] { db.begin_write(); }, {path(), "read-only"});
-  expect_error_naming([] { ColmapDatabase("/nonexistent/x.db", ColmapDatabase::Access::kReadOnly); },
-                      {"/nonexistent/x.db", "does not exist"});
+  expect_error_naming(
+      [] { ColmapDatabase("/nonexistent/x.db", ColmapDatabase::Access::kReadOnly); },
+      {"/nonexistent/x.db", "does not exist"});
 }
 
 // Each case damages the fixture's database with |sql| (blobs ?1 …) and expects the error of
@@ -246,51 +249,89 @@ void list_pairs(const ColmapDatabase& db) { db.matched_pairs(); }
 std::vector<Damage> damages() {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   return {
-      {"keypoint blob too short", "UPDATE keypoints SET data = ?1 WHERE image_id = 2",
-       {bytes_of(std::vector<float>(5))}, open_only,
+      {"keypoint blob too short",
+       "UPDATE keypoints SET data = ?1 WHERE image_id = 2",
+       {bytes_of(std::vector<float>(5))},
+       open_only,
        {"keypoints", "image_id 2", "column data", "20 bytes", "24"}},
-      {"keypoint width 3", "UPDATE keypoints SET cols = 3 WHERE image_id = 1", {}, open_only,
+      {"keypoint width 3",
+       "UPDATE keypoints SET cols = 3 WHERE image_id = 1",
+       {},
+       open_only,
        {"keypoints", "image_id 1", "cols 3"}},
-      {"keypoint not finite", "UPDATE keypoints SET data = ?1 WHERE image_id = 2",
+      {"keypoint not finite",
+       "UPDATE keypoints SET data = ?1 WHERE image_id = 2",
        {bytes_of(std::vector<float>{1, 2, 3, nan, 5, 6})},
        [](const ColmapDatabase& db) { db.keypoints(2); },
        {"keypoints", "image_id 2", "column data", "keypoint 1", "finite"}},
-      {"keypoints of no image", "UPDATE keypoints SET image_id = 9 WHERE image_id = 2", {},
-       open_only, {"keypoints", "image_id 9", "no such image"}},
-      {"descriptor width 64", "UPDATE descriptors SET cols = 64 WHERE image_id = 3", {},
+      {"keypoints of no image",
+       "UPDATE keypoints SET image_id = 9 WHERE image_id = 2",
+       {},
+       open_only,
+       {"keypoints", "image_id 9", "no such image"}},
+      {"descriptor width 64",
+       "UPDATE descriptors SET cols = 64 WHERE image_id = 3",
+       {},
        [](const ColmapDatabase& db) { db.descriptors(3); },
        {"descriptors", "image_id 3", "cols 64"}},
-      {"descriptors for other keypoints", "UPDATE descriptors SET rows = 2 WHERE image_id = 2", {},
+      {"descriptors for other keypoints",
+       "UPDATE descriptors SET rows = 2 WHERE image_id = 2",
+       {},
        [](const ColmapDatabase& db) { db.descriptors(2); },
        {"descriptors", "image_id 2", "column rows", "2 descriptors for 3 keypoints"}},
-      {"match index beyond the keypoints", "UPDATE matches SET data = ?1 WHERE pair_id = 2147483649",
+      {"match index beyond the keypoints",
+       "UPDATE matches SET data = ?1 WHERE pair_id = 2147483649",
        {bytes_of(std::vector<std::uint32_t>{0, 2, 1, 3, 3, 1})},
        [](const ColmapDatabase& db) { db.matches(2, 1); },
        {"matches", "pair_id 2147483649", "column data", "match 1", "keypoint 3 of image 2"}},
-      {"match blob of other rows", "UPDATE matches SET rows = 4 WHERE pair_id = 2147483649", {},
-       list_pairs, {"matches", "pair_id 2147483649", "column data", "24 bytes", "32"}},
-      {"match pair of one image", "UPDATE matches SET pair_id = 2147483648 WHERE pair_id = "
-                                  "2147483649", {}, list_pairs,
+      {"match blob of other rows",
+       "UPDATE matches SET rows = 4 WHERE pair_id = 2147483649",
+       {},
+       list_pairs,
+       {"matches", "pair_id 2147483649", "column data", "24 bytes", "32"}},
+      {"match pair of one image",
+       "UPDATE matches SET pair_id = 2147483648 WHERE pair_id = "
+       "2147483649",
+       {},
+       list_pairs,
        {"matches", "pair_id 2147483648", "column pair_id"}},
-      {"match of no image", "UPDATE matches SET pair_id = 2147483656 WHERE pair_id = 2147483649",
-       {}, list_pairs, {"matches", "pair_id 2147483656", "image 9"}},
-      {"camera params short", "UPDATE cameras SET params = ?1 WHERE camera_id = 2",
-       {bytes_of(std::vector<double>{300, 310, 160})}, open_only,
+      {"match of no image",
+       "UPDATE matches SET pair_id = 2147483656 WHERE pair_id = 2147483649",
+       {},
+       list_pairs,
+       {"matches", "pair_id 2147483656", "image 9"}},
+      {"camera params short",
+       "UPDATE cameras SET params = ?1 WHERE camera_id = 2",
+       {bytes_of(std::vector<double>{300, 310, 160})},
+       open_only,
        {"cameras", "camera_id 2", "column params", "24 bytes", "32"}},
-      {"camera model unknown", "UPDATE cameras SET model = 5 WHERE camera_id = 2", {}, open_only,
+      {"camera model unknown",
+       "UPDATE cameras SET model = 5 WHERE camera_id = 2",
+       {},
+       open_only,
        {"cameras", "camera_id 2", "column model", "camera model 5", "SIMPLE_PINHOLE"}},
-      {"camera focal not positive", "UPDATE cameras SET params = ?1 WHERE camera_id = 2",
-       {bytes_of(std::vector<double>{0, 310, 160, 120})}, open_only,
+      {"camera focal not positive",
+       "UPDATE cameras SET params = ?1 WHERE camera_id = 2",
+       {bytes_of(std::vector<double>{0, 310, 160, 120})},
+       open_only,
        {"cameras", "camera_id 2", "focal length"}},
-      {"image of no camera", "UPDATE images SET camera_id = 7 WHERE image_id = 3", {}, open_only,
+      {"image of no camera",
+       "UPDATE images SET camera_id = 7 WHERE image_id = 3",
+       {},
+       open_only,
        {"images", "image_id 3", "column camera_id", "camera 7"}},
-      {"width as text", "UPDATE cameras SET width = 'wide' WHERE camera_id = 1", {}, open_only,
+      {"width as text",
+       "UPDATE cameras SET width = 'wide' WHERE camera_id = 1",
+       {},
+       open_only,
        {"cameras", "camera_id 1", "column width", "not an integer"}},
       {"no qvec column (not 3.8)",
        "DROP TABLE two_view_geometries; CREATE TABLE two_view_geometries (pair_id INTEGER "
        "PRIMARY KEY NOT NULL, rows INTEGER NOT NULL, cols INTEGER NOT NULL, data BLOB, config "
        "INTEGER NOT NULL, F BLOB, E BLOB, H BLOB)",
-       {}, open_only, {"two_view_geometries", "no column qvec", "3.8"}},
+       {},
+       open_only,
+       {"two_view_geometries", "no column qvec", "3.8"}},
       {"no matches table", "DROP TABLE matches", {}, open_only, {"no table matches"}},
   };
 }

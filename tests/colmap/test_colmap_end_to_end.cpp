@@ -4,7 +4,7 @@
 // --ransac. Registered images, mean reprojection error, the relative-pose errors over the
 // registered pairs against the ground truth (relative poses need no similarity alignment) and
 // the wall times are printed; the target is checked: (b) or (c) registers at least as
-// many images as (a). Skipped without ../shared or `colmap`.
+// many images as (a), with pose errors no worse. Skipped without ../shared or `colmap`.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,9 +12,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <numbers>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "host/eval/pose_error.h"
@@ -97,7 +97,8 @@ TEST(ColmapEndToEnd, KermitRegistersAtLeastAsManyImagesAsColmapsVerification) {
   const TempPath dir("");
   const std::string images = dir.str() + "/images";
   fs::create_directories(images);
-  for (const std::string& name : kImages) fs::copy_file(scene + "/images/" + name, images + "/" + name);
+  for (const std::string& name : kImages)
+    fs::copy_file(scene + "/images/" + name, images + "/" + name);
   const std::string a = dir.str() + "/a.db";
   ASSERT_TRUE(colmap_features_and_matches(a, images, nullptr, 2000));
   const std::map<std::string, ColmapImage> gt = read_ground_truth(scene + "/poses.txt");
@@ -106,13 +107,14 @@ TEST(ColmapEndToEnd, KermitRegistersAtLeastAsManyImagesAsColmapsVerification) {
     const char* name;
     std::string flags;  // of oanet colmap-verify; empty: COLMAP's own verification
   };
-  const std::vector<Variant> variants = {
-      {"(a) COLMAP's verification", ""}, {"(b) colmap-verify", "--overwrite"},
-      {"(c) colmap-verify --ransac", "--overwrite --ransac"}};
+  const std::vector<Variant> variants = {{"(a) COLMAP's verification", ""},
+                                         {"(b) colmap-verify", "--overwrite"},
+                                         {"(c) colmap-verify --ransac", "--overwrite --ransac"}};
   std::vector<MapperResult> results;
   std::vector<PoseErrors> errors;
-  std::printf("| variant | registered | reprojection (px) | rot. median / worst (deg) | "
-              "transl. median (deg) | verify (s) | mapper (s) |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| variant | registered | reprojection (px) | rot. median / worst (deg) | "
+      "transl. median (deg) | verify (s) | mapper (s) |\n|---|---|---|---|---|---|---|\n");
   for (std::size_t v = 0; v < variants.size(); ++v) {
     const std::string db = dir.str() + "/" + std::to_string(v) + ".db";
     fs::copy_file(a, db);
@@ -133,13 +135,14 @@ TEST(ColmapEndToEnd, KermitRegistersAtLeastAsManyImagesAsColmapsVerification) {
                 results.back().registered, results.back().reprojection_error, e.median_rotation,
                 e.worst_rotation, e.median_translation, verify_seconds, results.back().seconds);
   }
-  EXPECT_GE(std::max(results[1].registered, results[2].registered), results[0].registered);
-  // Pose errors no worse, within what repeated runs of COLMAP itself vary by here (its threads
-  // make each run's features and RANSAC differ: medians 0.6-0.9 deg against Bundler's poses).
+  // The target for (b) or (c): as many images registered, pose errors no worse, within
+  // what repeated runs of COLMAP itself vary by here (its threads make each run's features and
+  // RANSAC differ: medians 0.6-0.7 deg against Bundler's poses).
+  bool met = false;
   for (std::size_t v = 1; v < results.size(); ++v)
-    if (results[v].registered == results[0].registered) {
-      EXPECT_LE(errors[v].median_rotation, errors[0].median_rotation + 0.5) << variants[v].name;
-    }
+    met = met || (results[v].registered >= results[0].registered &&
+                  errors[v].median_rotation <= errors[0].median_rotation + 0.5);
+  EXPECT_TRUE(met) << "neither (b) nor (c) registers as many images as (a) as accurately";
 }
 
 }  // namespace

@@ -7,13 +7,13 @@
 // side channels cannot be made is refused, a failure midway leaves the file byte for byte, and
 // colmap mapper reconstructs every view from the result.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <numbers>
 #include <map>
-#include <unistd.h>
+#include <numbers>
 
 #include "host/colmap/colmap_database.h"
 #include "host/eval/pose_error.h"
@@ -41,16 +41,16 @@ double sampson(const Matrix3x3& F, cv::Point2f a, cv::Point2f b) {
       Ftx2[c] += F[r * 3 + c] * x2[r];
     }
   const double e = x2[0] * Fx1[0] + x2[1] * Fx1[1] + x2[2] * Fx1[2];
-  return std::abs(e) / std::sqrt(Fx1[0] * Fx1[0] + Fx1[1] * Fx1[1] + Ftx2[0] * Ftx2[0] +
-                                 Ftx2[1] * Ftx2[1]);
+  return std::abs(e) /
+         std::sqrt(Fx1[0] * Fx1[0] + Fx1[1] * Fx1[1] + Ftx2[0] * Ftx2[0] + Ftx2[1] * Ftx2[1]);
 }
 
 class ColmapVerify : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     if (!colmap_on_path()) return;
-    folder_ = (fs::temp_directory_path() / ("oanet_colmap_verify_" + std::to_string(getpid())))
-                  .string();
+    folder_ =
+        (fs::temp_directory_path() / ("oanet_colmap_verify_" + std::to_string(getpid()))).string();
     scene_ = new RenderedScene(render_scene(folder_ + "/images", kViews, 400, 300));
     ready_ = colmap_features_and_matches(base(), folder_ + "/images", scene_, 600);
   }
@@ -166,7 +166,8 @@ TEST_F(ColmapVerify, CamerasWithoutAFocalPriorGetFOnly) {
   EXPECT_NE(r.output.find("(0 CALIBRATED"), std::string::npos) << r.output;
   EXPECT_GE(check_rows(TwoViewConfig::kUncalibrated, 0), 8);
   EXPECT_EQ(raw.count("SELECT count(*) FROM two_view_geometries WHERE E IS NOT NULL OR qvec "
-                      "IS NOT NULL"), 0);
+                      "IS NOT NULL"),
+            0);
 }
 
 // COLMAP's matcher wrote a row for every pair (with H): those are kept unless --overwrite.
@@ -177,8 +178,9 @@ TEST_F(ColmapVerify, ExistingRowsAreKeptUnlessOverwrite) {
   };
   const std::int64_t colmap_written = colmap_rows();
   ASSERT_GT(colmap_written, 5);
-  raw.exec("DELETE FROM two_view_geometries WHERE pair_id IN (SELECT pair_id FROM "
-           "two_view_geometries WHERE H IS NOT NULL ORDER BY pair_id LIMIT 2)");
+  raw.exec(
+      "DELETE FROM two_view_geometries WHERE pair_id IN (SELECT pair_id FROM "
+      "two_view_geometries WHERE H IS NOT NULL ORDER BY pair_id LIMIT 2)");
   CliResult r = verify("");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("8 kept"), std::string::npos) << r.output;
@@ -197,18 +199,20 @@ TEST_F(ColmapVerify, BatchedForwardsEqualSingleOnes) {
   const std::string model = path("tiny.h5");
   write_tiny_checkpoint(model, 2, 2, 2);
   RawDatabase raw(db());
-  raw.exec("DELETE FROM two_view_geometries;"
-           "INSERT INTO images (image_id, name, camera_id) SELECT 9, 'twin.png', camera_id FROM "
-           "images WHERE image_id = 2;"
-           "INSERT INTO keypoints SELECT 9, rows, cols, data FROM keypoints WHERE image_id = 2;"
-           "INSERT INTO descriptors SELECT 9, rows, cols, data FROM descriptors WHERE image_id = 2;"
-           "INSERT INTO matches SELECT " + std::to_string(colmap_pair_id(1, 9)) +
-           ", rows, cols, data FROM matches WHERE pair_id = " + std::to_string(colmap_pair_id(1, 2)));
+  raw.exec(
+      "DELETE FROM two_view_geometries;"
+      "INSERT INTO images (image_id, name, camera_id) SELECT 9, 'twin.png', camera_id FROM "
+      "images WHERE image_id = 2;"
+      "INSERT INTO keypoints SELECT 9, rows, cols, data FROM keypoints WHERE image_id = 2;"
+      "INSERT INTO descriptors SELECT 9, rows, cols, data FROM descriptors WHERE image_id = 2;"
+      "INSERT INTO matches SELECT " +
+      std::to_string(colmap_pair_id(1, 9)) +
+      ", rows, cols, data FROM matches WHERE pair_id = " + std::to_string(colmap_pair_id(1, 2)));
   // (pairs through the network, forwards) from the summary.
   const auto run = [&](int batch) {
-    const CliResult r = run_cli("colmap-verify --database " + db() + " --checkpoint " + model +
-                                " --device cpu --overwrite --min-inliers 0 --batch " +
-                                std::to_string(batch));
+    const CliResult r =
+        run_cli("colmap-verify --database " + db() + " --checkpoint " + model +
+                " --device cpu --overwrite --min-inliers 0 --batch " + std::to_string(batch));
     EXPECT_EQ(r.exit_code, 0) << r.output;
     long long pairs = -1, forwards = -1;
     const std::size_t at = r.output.find("network: ");
@@ -240,7 +244,9 @@ TEST_F(ColmapVerify, AModelWhoseSideChannelsCannotBeMadeIsRefused) {
   const std::string before = database_rows(db());
   const CliResult r = verify("");  // the shipped model: ratio and mutual
   EXPECT_EQ(r.exit_code, 3) << r.output;
-  for (const char* part : {"view2.png", "image_id 3", "no descriptors", "the ratio and the mutual"})
+  const std::string name = ColmapDatabase(db(), ColmapDatabase::Access::kReadOnly).image(3).name;
+  for (const std::string& part : {name, std::string("image_id 3"), std::string("no descriptors"),
+                                  std::string("the ratio and the mutual")})
     EXPECT_NE(r.output.find(part), std::string::npos) << part << "\n" << r.output;
   EXPECT_TRUE(database_rows(db()) == before);
   // A model without side channels needs no descriptors.

@@ -51,8 +51,11 @@ TEST(MatchSideChannels, AMatchThatIsNotTheNearestHasARatioAboveOneAndIsNotMutual
   d2.convertTo(f2, CV_32F);
   EXPECT_EQ(match_side_channels(f1, f2, {{0, 1}}).ratio[0], s.ratio[1]);
   test::expect_error_naming([&] { match_side_channels(d1, d2, {{2, 0}}); }, {"(2, 0)", "beyond"});
-  test::expect_error_naming([&] { match_side_channels(d2, d1.rowRange(0, 1), {{0, 0}}); },
-                            {"at least 2"});
+  test::expect_error_naming(
+      [&] {
+        match_side_channels(d2, d1.rowRange(0, 1), {{0, 0}});
+      },
+      {"at least 2"});
 }
 
 }  // namespace
