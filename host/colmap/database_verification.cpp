@@ -169,10 +169,12 @@ VerifySummary verify_database(ModelBackend& model, ColmapDatabase& db, const Ver
       }
     }
     // Equal N share a forward: the backends never pad, and padding would change the result.
+    // Largest first: a backend sizes its buffers for the largest shape it has seen, so the
+    // smaller ones after it allocate nothing.
     std::vector<std::size_t> order(prepared.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return prepared[a].points() < prepared[b].points();
+      return prepared[a].points() > prepared[b].points();
     });
     for (std::size_t i = 0; i < order.size();) {
       std::size_t j = i;
@@ -182,7 +184,12 @@ VerifySummary verify_database(ModelBackend& model, ColmapDatabase& db, const Ver
         group.push_back(&prepared[order[j++]]);
       const auto network_start = Clock::now();
       run_network_batch(model, group, filters.side_channels());
-      s.network_seconds += seconds_since(network_start);
+      const double forward_seconds = seconds_since(network_start);
+      if (s.forwards == 0) {
+        s.first_forward_seconds = forward_seconds;
+        s.first_forward_pairs = static_cast<std::int64_t>(group.size());
+      }
+      s.network_seconds += forward_seconds;
       ++s.forwards;
       s.network_pairs += static_cast<std::int64_t>(group.size());
       s.matches += static_cast<std::int64_t>(group.size()) * group.front()->points();

@@ -14,10 +14,9 @@ namespace {
 
 using test::run_cli;
 
-const std::vector<std::string> kCommands = {"devices",      "bench matmul", "bench model",
-                                            "check-parity", "synth",        "stats",
-                                            "dump",         "eval",         "train",
-                                            "demo"};
+const std::vector<std::string> kCommands = {
+    "devices", "bench matmul", "bench model", "check-parity", "synth",        "stats",
+    "dump",    "eval",         "train",       "demo",         "colmap-verify"};
 
 // The names of the options of `oanet <command> --help` that take a value ("  --name TYPE…").
 std::vector<std::string> value_options(const std::string& help) {

@@ -82,12 +82,18 @@ void print_summary(const VerifySummary& s, const std::string& database) {
       static_cast<long long>(s.unverified), static_cast<long long>(s.kept));
   std::printf("inliers: %lld of the %lld matches the network saw\n",
               static_cast<long long>(s.inliers), static_cast<long long>(s.matches));
-  std::printf(
-      "network: %lld pairs in %lld forwards, %.3f s, %.1f pairs/s; total %.3f s\n",
-      static_cast<long long>(s.network_pairs), static_cast<long long>(s.forwards),
-      s.network_seconds,
-      s.network_seconds > 0 ? static_cast<double>(s.network_pairs) / s.network_seconds : 0.0,
-      s.seconds);
+  const auto rate = [](double pairs, double seconds) { return seconds > 0 ? pairs / seconds : 0; };
+  std::printf("network: %lld pairs in %lld forwards, %.3f s, %.1f pairs/s; total %.3f s\n",
+              static_cast<long long>(s.network_pairs), static_cast<long long>(s.forwards),
+              s.network_seconds, rate(static_cast<double>(s.network_pairs), s.network_seconds),
+              s.seconds);
+  if (s.forwards > 1)
+    std::printf(
+        "network after the first forward (%.3f s, which builds the pipelines): %.1f "
+        "pairs/s\n",
+        s.first_forward_seconds,
+        rate(static_cast<double>(s.network_pairs - s.first_forward_pairs),
+             s.network_seconds - s.first_forward_seconds));
 }
 
 }  // namespace
