@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <set>
 
 #include "host/data/batching.h"
@@ -21,14 +22,6 @@ namespace {
 using test::expect_error_naming;
 using test::small_pair;
 using test::TempPath;
-
-std::array<double, 9> to_double(const std::array<float, 9>& a) {
-  std::array<double, 9> d{};
-  for (int i = 0; i < 9; ++i) d[i] = a[i];
-  return d;
-}
-
-std::array<double, 3> to_double(const std::array<float, 3>& a) { return {a[0], a[1], a[2]}; }
 
 TEST(DatasetOptions, FiltersAndSideChannelsFollowThePublishedLoader) {
   PairRecord r = small_pair(100);
@@ -74,8 +67,12 @@ TEST(DatasetOptions, TooFewPointsAfterTheFilterAndBadOptionsAreErrors) {
 }
 
 TEST(VirtualPoints, GridIsCorrectedOntoTheTrueEssentialMatrix) {
-  const PairRecord r = small_pair();
-  const std::array<double, 9> E = unit_essential(to_double(r.R), to_double(r.t));
+  // A fixed moderate pose (10° about y, sideways motion), not a synthetic pair's: how far the
+  // grid moves depends on E, and the generator's poses are free to change.
+  const double a = 10.0 * std::numbers::pi / 180;
+  const std::array<double, 9> R = {std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0,
+                                   std::cos(a)};
+  const std::array<double, 9> E = unit_essential(R, {1.0, 0.0, 0.1});
   const std::vector<float> virt = virtual_correspondences(E);
   ASSERT_EQ(virt.size(), static_cast<std::size_t>(kVirtualPoints) * 4);
   std::vector<float> d(kVirtualPoints);
