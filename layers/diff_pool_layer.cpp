@@ -7,7 +7,7 @@
 namespace oanet::layers {
 namespace {
 
-using rt::ShaderId;
+namespace net = shaders::net;
 
 struct LengthPush {
   std::uint32_t length;
@@ -21,8 +21,8 @@ void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const Fe
   OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.channels * sizeof(float),
               "diff_pool_softmax: the normalizer range is shorter than B·K float pairs");
   const bool quads = z.rows_in_quads() && (!s || s->rows_in_quads()) && e_lo.rows_in_quads();
-  const ShaderId shader = rec.texels_for({z.range}) ? ShaderId::diff_pool_softmax_forward_texel
-                                                    : ShaderId::diff_pool_softmax_forward;
+  const rt::ShaderModule& shader = rt::shader_module(
+      net::diff_pool_softmax_forward, texels_if(rec.texels_for({z.range})));
   // z twice: read (binding 0), and overwritten by e's high half (binding 4).
   rec.graph().dispatch({shader, {wg, 1, 1}, {quads ? 1u : 0u, s ? 1u : 0u}},
                        {rt::reads(z.range), s ? rt::writes(s->range) : rec.unused(),
@@ -34,9 +34,8 @@ void record_diff_pool_softmax_backward(const Recorder& rec, const FeatureMap& s,
                                        const FeatureMap& ds, const FeatureMap& dz) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const bool quads = s.rows_in_quads() && ds.rows_in_quads() && dz.rows_in_quads();
-  const ShaderId shader = rec.texels_for({s.range, ds.range})
-                              ? ShaderId::diff_pool_softmax_backward_input_texel
-                              : ShaderId::diff_pool_softmax_backward_input;
+  const rt::ShaderModule& shader = rt::shader_module(
+      net::diff_pool_softmax_backward_input, texels_if(rec.texels_for({s.range, ds.range})));
   rec.graph().dispatch({shader, {wg, 1, 1}, {quads ? 1u : 0u}},
                        {rt::reads(s.range), rt::reads(ds.range), rt::writes(dz.range)},
                        LengthPush{s.length}, {s.batch * s.channels, 1, 1},

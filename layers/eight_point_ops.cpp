@@ -6,7 +6,7 @@
 namespace oanet::layers {
 
 namespace {
-using rt::ShaderId;
+namespace net = shaders::net;
 struct BatchPointsPush {
   std::uint32_t batch, points;
 };
@@ -15,7 +15,7 @@ struct BatchPointsPush {
 void record_weights(const Recorder& rec, rt::BufferRange logits, std::uint64_t count,
                     rt::BufferRange weights) {
   const std::uint32_t wg = rec.tuning().elementwise_wg;
-  rec.graph().dispatch({ShaderId::weights_forward, {wg, 1, 1}, {}},
+  rec.graph().dispatch({rt::shader_module(net::weights_forward), {wg, 1, 1}, {}},
                        {rt::reads(logits), rt::writes(weights)},
                        static_cast<std::uint32_t>(count), {rt::groups_for(count, wg), 1, 1},
                        "weights");
@@ -24,7 +24,7 @@ void record_weights(const Recorder& rec, rt::BufferRange logits, std::uint64_t c
 void record_gram(const Recorder& rec, rt::BufferRange xs, rt::BufferRange weights,
                  std::uint32_t batch, std::uint32_t points, rt::BufferRange gram) {
   const std::uint32_t wg = rec.tuning().gram_wg;
-  rec.graph().dispatch({ShaderId::gram_forward, {wg, 1, 1}, {}},
+  rec.graph().dispatch({rt::shader_module(net::gram_forward), {wg, 1, 1}, {}},
                        {rt::reads(xs), rt::reads(weights), rt::writes(gram)}, points,
                        {batch, 1, 1}, "gram");
 }
@@ -33,7 +33,7 @@ void record_gram_backward(const Recorder& rec, rt::BufferRange xs, rt::BufferRan
                           rt::BufferRange d_gram, std::uint32_t batch, std::uint32_t points,
                           rt::BufferRange dz) {
   const std::uint32_t wg = rec.tuning().elementwise_wg;
-  rec.graph().dispatch({ShaderId::gram_backward_logits, {wg, 1, 1}, {}},
+  rec.graph().dispatch({rt::shader_module(net::gram_backward_logits), {wg, 1, 1}, {}},
                        {rt::reads(xs), rt::reads(logits), rt::reads(d_gram), rt::writes(dz)},
                        BatchPointsPush{batch, points},
                        {rt::groups_for(std::uint64_t(batch) * points, wg), 1, 1},
@@ -48,7 +48,7 @@ void record_episym(const Recorder& rec, rt::BufferRange xs, rt::BufferRange e,
   };
   const FloatPair eps = float_pair(kEpisymEpsilon);
   const std::uint32_t wg = rec.tuning().elementwise_wg;
-  rec.graph().dispatch({ShaderId::episym_forward, {wg, 1, 1}, {}},
+  rec.graph().dispatch({rt::shader_module(net::episym_forward), {wg, 1, 1}, {}},
                        {rt::reads(xs), rt::reads(e), rt::writes(residual)},
                        Push{batch, points, eps.hi, eps.lo},
                        {rt::groups_for(std::uint64_t(batch) * points, wg), 1, 1}, "episym");
@@ -62,7 +62,7 @@ void record_classification_loss(const Recorder& rec, rt::BufferRange logits, rt:
     float geod_th;
   };
   const std::uint32_t wg = rec.tuning().reduce_wg;
-  rec.graph().dispatch({ShaderId::classification_loss_forward, {wg, 1, 1}, {}},
+  rec.graph().dispatch({rt::shader_module(net::classification_loss_forward), {wg, 1, 1}, {}},
                        {rt::reads(logits), rt::reads(ys), rt::writes(stats)},
                        Push{points, geod_th}, {batch, 1, 1}, "classification_loss");
 }
@@ -77,7 +77,7 @@ void record_classification_loss_backward(const Recorder& rec, rt::BufferRange lo
   };
   const std::uint32_t wg = rec.tuning().elementwise_wg;
   rec.graph().dispatch(
-      {ShaderId::classification_loss_backward_logits, {wg, 1, 1}, {}},
+      {rt::shader_module(net::classification_loss_backward_logits), {wg, 1, 1}, {}},
       {rt::reads(logits), rt::reads(ys), rt::reads(stats), rt::read_writes(dz)},
       Push{batch, points, geod_th, weight},
       {rt::groups_for(std::uint64_t(batch) * points, wg), 1, 1}, "classification_loss_backward");

@@ -8,7 +8,7 @@ namespace oanet::layers {
 
 namespace {
 
-using rt::ShaderId;
+namespace net = shaders::net;
 
 struct StatsPush {
   std::uint32_t batch, channels, length;
@@ -56,7 +56,7 @@ void record_rank_finish(const Recorder& rec, const NormChain& chain, const Featu
   const std::uint32_t wg = rec.tuning().elementwise_wg;
   const double count = double(x.batch) * x.length * rec.rank_sync().ranks->size();
   rec.graph().dispatch(
-      {ShaderId::batch_norm_rank_finish, {wg, 1, 1}, {affine ? 1u : 0u, in ? 1u : 0u}},
+      {rt::shader_module(net::batch_norm_rank_finish), {wg, 1, 1}, {affine ? 1u : 0u, in ? 1u : 0u}},
       {rt::reads(stats.bn_mean), rt::reads(stats.bn_var), rt::read_writes(chain.bn.running_mean),
        rt::read_writes(chain.bn.running_var), in ? rt::reads(stats.in_mean) : rec.unused(),
        in ? rt::reads(stats.in_var) : rec.unused(),
@@ -72,7 +72,7 @@ void record_statistics(const Recorder& rec, const NormChain& chain, const Featur
                        NormStats& stats, bool training) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
   if (chain.instance_norm()) {
-    rec.graph().dispatch({ShaderId::channel_stats_forward, {wg, 1, 1}, {1, 0, 0}},
+    rec.graph().dispatch({rt::shader_module(net::channel_stats_forward), {wg, 1, 1}, {1, 0, 0}},
                          {rt::reads(x.range), rec.unused(), rec.unused(), rt::writes(stats.in_mean),
                           rt::writes(stats.in_var), rec.unused(), rec.unused()},
                          StatsPush{x.batch, x.channels, x.length, kInEps.hi, kInEps.lo, 0.0f},
@@ -82,7 +82,7 @@ void record_statistics(const Recorder& rec, const NormChain& chain, const Featur
   const std::uint32_t pre = chain.instance_norm() ? 1 : 0;
   const std::uint32_t update_running = rec.synced() ? 0 : 1;  // after the exchange instead
   rec.graph().dispatch(
-      {ShaderId::channel_stats_forward, {wg, 1, 1}, {0, pre, update_running}},
+      {rt::shader_module(net::channel_stats_forward), {wg, 1, 1}, {0, pre, update_running}},
       {rt::reads(x.range), pre ? rt::reads(stats.in_mean) : rec.unused(),
        pre ? rt::reads(stats.in_var) : rec.unused(), rt::writes(stats.bn_mean),
        rt::writes(stats.bn_var), rt::read_writes(chain.bn.running_mean),
@@ -113,8 +113,7 @@ void record_instance_norm_moments(const Recorder& rec, const FeatureMap& x, Norm
     std::uint32_t rows, length;
   };
   const std::uint32_t rows = x.batch * x.channels;
-  rec.graph().dispatch({texels ? ShaderId::instance_norm_moments_forward_texel
-                               : ShaderId::instance_norm_moments_forward,
+  rec.graph().dispatch({rt::shader_module(net::instance_norm_moments_forward, texels_if(texels)),
                         {rec.tuning().reduce_wg, 1, 1},
                         {x.rows_in_quads() ? 1u : 0u}},
                        {rt::reads(x.range), rt::writes(stats.in_mean), rt::writes(stats.in_var)},
@@ -163,10 +162,8 @@ void record_norm_affine(const Recorder& rec, const NormChain& chain, const Featu
       in && x.batch > 1 &&
       std::uint64_t(x.batch) * x.channels <= rec.graph().context().device().max_workgroup_count[0];
   if (in_from_rows) record_instance_norm_moments(rec, x, stats, texels);
-  const ShaderId shader =
-      texels ? ShaderId::norm_affine_forward_texel : ShaderId::norm_affine_forward;
   rec.graph().dispatch(
-      {shader,
+      {rt::shader_module(net::norm_affine_forward, texels_if(texels)),
        {wg, 1, 1},
        {in ? 1u : 0u, training ? 1u : 0u, synced ? 1u : 0u, x.rows_in_quads() ? 1u : 0u,
         in_from_rows ? 1u : 0u}},
@@ -188,7 +185,7 @@ void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const F
   OANET_CHECK(!rec.fast(), "norm_relu: the fast mode applies the chain in the convolutions");
   const std::uint32_t wg = rec.tuning().elementwise_wg;
   rec.graph().dispatch(
-      {ShaderId::norm_relu_forward,
+      {rt::shader_module(net::norm_relu_forward),
        {wg, 1, 1},
        {chain.instance_norm() ? 1u : 0u, training ? 1u : 0u}},
       {rt::reads(x.range), in_mean_binding(rec, chain, stats), in_var_binding(rec, chain, stats),
@@ -211,7 +208,7 @@ void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, cons
   const bool input_quads = x.rows_in_quads() && dy.rows_in_quads() && dx.rows_in_quads() &&
                            (!residual || residual->rows_in_quads());
   rec.graph().dispatch(
-      {texels ? ShaderId::norm_relu_backward_params_texel : ShaderId::norm_relu_backward_params,
+      {rt::shader_module(net::norm_relu_backward_params, texels_if(texels)),
        {wg, 1, 1},
        {has_in, x.rows_in_quads() && dy.rows_in_quads() ? 1u : 0u}},
       {rt::reads(x.range), in_mean_binding(rec, chain, stats), in_var_binding(rec, chain, stats),
@@ -225,7 +222,7 @@ void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, cons
     record_mean_over_ranks(rec, {chain.bn.d_gamma, chain.bn.d_beta},
                            "BatchNorm dγ, dβ of " + std::to_string(x.channels) + " channels");
   rec.graph().dispatch(
-      {input_texels ? ShaderId::norm_relu_backward_input_texel : ShaderId::norm_relu_backward_input,
+      {rt::shader_module(net::norm_relu_backward_input, texels_if(input_texels)),
        {wg, 1, 1},
        {has_in, store == Store::kAdd ? 1u : 0u, input_quads ? 1u : 0u, residual ? 1u : 0u}},
       {rt::reads(x.range), in_mean_binding(rec, chain, stats), in_var_binding(rec, chain, stats),

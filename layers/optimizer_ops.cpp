@@ -12,7 +12,7 @@ void record_finite_check(const Recorder& rec, rt::BufferRange gradients, std::ui
   rec.graph().fill(flag, 0, "clear_nan_flag");
   // Each invocation strides over the arena; a few hundred groups saturate any device.
   const std::uint32_t groups = std::clamp<std::uint32_t>(rt::groups_for(count, wg), 1, 512);
-  rec.graph().dispatch({rt::ShaderId::finite_check_forward, {wg, 1, 1}, {}},
+  rec.graph().dispatch({rt::shader_module(shaders::net::finite_check_forward), {wg, 1, 1}, {}},
                        {rt::reads(gradients), rt::read_writes(flag)},
                        static_cast<std::uint32_t>(count), {groups, 1, 1}, "nan_guard");
 }
@@ -26,7 +26,7 @@ void record_adam(const Recorder& rec, rt::BufferRange parameters, rt::BufferRang
                 "aligned; one starts at byte ", arena.offset);
   // One invocation per quad, and one more for the elements past the last quad.
   const std::uint64_t invocations = count / 4 + 1;
-  rec.graph().dispatch({rt::ShaderId::adam_step, {wg, 1, 1}, {}},
+  rec.graph().dispatch({rt::shader_module(shaders::net::adam_step), {wg, 1, 1}, {}},
                        {rt::read_writes(parameters), rt::reads(gradients), rt::read_writes(m),
                         rt::read_writes(v), rt::reads(hyper), rt::reads(flag)},
                        static_cast<std::uint32_t>(count), Recorder::fold_groups(invocations, wg),

@@ -6,7 +6,7 @@
 
 namespace oanet::layers {
 
-using rt::ShaderId;
+namespace net = shaders::net;
 
 namespace {
 
@@ -32,9 +32,10 @@ void record_transpose(const Recorder& rec, const FeatureMap& x, const FeatureMap
       std::uint32_t rows, cols, batch;
     };
     const std::uint32_t wg = rec.tuning().elementwise_wg;
-    const ShaderId shader = half                        ? ShaderId::transpose_blocks_forward_half
-                            : rec.texels_for({x.range}) ? ShaderId::transpose_blocks_forward_texel
-                                                        : ShaderId::transpose_blocks_forward;
+    // float16 maps are copied as they are; float ones read as texels where they can be.
+    const rt::ShaderModule& shader = rt::shader_module(
+        net::transpose_blocks_forward,
+        half ? float16_if(true) : texels_if(rec.texels_for({x.range})));
     rec.graph().dispatch({shader, {wg, 1, 1}, {add ? 1u : 0u}},
                          {rt::reads(x.range), add ? rt::read_writes(y.range) : rt::writes(y.range)},
                          Push{x.channels, x.length, x.batch},
@@ -46,7 +47,7 @@ void record_transpose(const Recorder& rec, const FeatureMap& x, const FeatureMap
     std::uint32_t rows, cols;
   };
   const std::uint32_t tile = rec.tuning().transpose_tile;
-  rec.graph().dispatch({half ? ShaderId::transpose_forward_half : ShaderId::transpose_forward,
+  rec.graph().dispatch({rt::shader_module(net::transpose_forward, float16_if(half)),
                         {tile, tile, 1},
                         {add ? 1u : 0u}},
                        {rt::reads(x.range), add ? rt::read_writes(y.range) : rt::writes(y.range)},
@@ -72,7 +73,7 @@ void record_channel_copy(const Recorder& rec, const FeatureMap& src, std::uint32
   const bool add = store == Store::kAdd;
   const bool half = same_element(src, dst, "channel copy");
   rec.graph().dispatch(
-      {half ? ShaderId::concat_forward_half : ShaderId::concat_forward,
+      {rt::shader_module(net::concat_forward, float16_if(half)),
        {wg, 1, 1},
        {add ? 1u : 0u, quads ? 1u : 0u}},
       {rt::reads(src.range), add ? rt::read_writes(dst.range) : rt::writes(dst.range)},
@@ -89,7 +90,7 @@ void record_stage_input(const Recorder& rec, rt::BufferRange xs, rt::BufferRange
     std::uint32_t batch, points, sides;
   };
   const std::uint32_t wg = rec.tuning().elementwise_wg;
-  rec.graph().dispatch({ShaderId::stage_input_forward, {wg, 1, 1}, {has_prev ? 1u : 0u}},
+  rec.graph().dispatch({rt::shader_module(net::stage_input_forward), {wg, 1, 1}, {has_prev ? 1u : 0u}},
                        {rt::reads(xs), side_channels > 0 ? rt::reads(sides) : rec.unused(),
                         has_prev ? rt::reads(residual) : rec.unused(),
                         has_prev ? rt::reads(weights) : rec.unused(), rt::writes(out.range)},
@@ -103,8 +104,8 @@ void record_conv_bias_gradient(const Recorder& rec, const FeatureMap& d_out,
     std::uint32_t batch, channels, length;
   };
   const std::uint32_t wg = rec.tuning().reduce_wg;
-  const ShaderId shader = rec.texels_for({d_out.range}) ? ShaderId::conv_backward_bias_texel
-                                                        : ShaderId::conv_backward_bias;
+  const rt::ShaderModule& shader =
+      rt::shader_module(net::conv_backward_bias, texels_if(rec.texels_for({d_out.range})));
   rec.graph().dispatch({shader, {wg, 1, 1}, {d_out.rows_in_quads() ? 1u : 0u}},
                        {rt::reads(d_out.range), rt::writes(d_bias)},
                        Push{d_out.batch, d_out.channels, d_out.length}, {d_out.channels, 1, 1},
@@ -117,7 +118,7 @@ void record_batch_sum(const Recorder& rec, rt::BufferRange x, std::uint32_t batc
     std::uint32_t batch, size;
   };
   const std::uint32_t wg = rec.tuning().elementwise_wg;
-  rec.graph().dispatch({ShaderId::batch_sum_forward, {wg, 1, 1}, {}}, {rt::reads(x), rt::writes(y)},
+  rec.graph().dispatch({rt::shader_module(net::batch_sum_forward), {wg, 1, 1}, {}}, {rt::reads(x), rt::writes(y)},
                        Push{batch, size}, Recorder::fold_groups(size, wg), "batch_sum");
 }
 

@@ -11,12 +11,18 @@
 
 #include "host/parallel/communicator.h"
 #include "layers/precision.h"
+#include "net_kernels.h"
 #include "runtime/device_info.h"
 #include "runtime/graph.h"
 #include "runtime/matmul.h"
 #include "runtime/matmul_tuning.h"
 
 namespace oanet::layers {
+
+// The variants the recorders choose among for the network's kernels (shaders::net::*, declared
+// in shaders/variants.txt): the texel twin, or the float16-map copy, where |on|.
+inline rt::Features texels_if(bool on) { return rt::Features{}.with(rt::Feature::texel, on); }
+inline rt::Features float16_if(bool on) { return rt::Features{}.with(rt::Feature::float16, on); }
 
 // Workgroup sizes per device (specialization constants), all powers of two within its limits.
 struct KernelTuning {

@@ -5,7 +5,7 @@
 // write-after-write on overlapping bytes), so independent dispatches run back to back.
 //
 //   rt::Graph g(ctx);
-//   g.dispatch({ShaderId::peak_fma, {64, 1, 1}},                 // kernel + local size
+//   g.dispatch({rt::shader_module(kernel), {64, 1, 1}},          // kernel + local size
 //              {rt::writes(y)},                                   // bindings, in binding order
 //              Push{iterations, seed}, {groups});                 // push constants, group counts
 //   g.host_step([&] { solve(host_buffer.mapped()); },            // ends segment 1

@@ -1,5 +1,5 @@
-// A compute kernel: one embedded shader (shaders/<owner>/<stem>.comp) with specialization
-// constants.
+// A compute kernel: one embedded SPIR-V module (a variant of shaders/<owner>/<stem>.comp, as
+// shaders/variants.txt declares them) with specialization constants.
 // Specialization-constant convention for every shader in shaders/:
 //   constant_id 0, 1, 2 = local_size_x, y, z (layout(local_size_x_id = 0, ...) in the shader);
 //   constant_id 3 + i   = constants[i] (tile sizes, transposes, op selectors: see the shader).
@@ -12,18 +12,23 @@
 #include <utility>
 #include <vector>
 
-#include "shader_registry.h"
+#include "shaders/kernel_table.h"
 
 namespace oanet::rt {
 
-using shaders::ShaderId;
+using shaders::Feature;
+using shaders::Features;
+using shaders::ShaderModule;
+
+// |kernel|'s module with |features| (shaders::module_name); throws where this binary has none.
+const ShaderModule& shader_module(const shaders::Kernel& kernel, Features features = {});
 
 struct KernelSpec {
-  KernelSpec(ShaderId shader_id, std::array<std::uint32_t, 3> local = {1, 1, 1},
+  KernelSpec(const ShaderModule& shader_module, std::array<std::uint32_t, 3> local = {1, 1, 1},
              std::vector<std::uint32_t> specialization = {})
-      : shader(shader_id), local_size(local), constants(std::move(specialization)) {}
+      : shader(&shader_module), local_size(local), constants(std::move(specialization)) {}
 
-  ShaderId shader;
+  const ShaderModule* shader;
   std::array<std::uint32_t, 3> local_size = {1, 1, 1};
   std::vector<std::uint32_t> constants;  // constant_id 3, 4, ...
 

@@ -6,6 +6,7 @@
 
 #include "runtime/errors.h"
 #include "runtime/matmul_cooperative.h"
+#include "runtime_kernels.h"
 
 namespace oanet::rt {
 namespace {
@@ -73,38 +74,27 @@ std::vector<std::uint32_t> matmul_constants(const MatmulOp& op, const MatmulPush
   return {c.tm, c.tn, op.transpose_a, op.transpose_b, c.bk, quads_a, quads_b, quads_c, subgroup};
 }
 
-// The module writing a float16 C (texel operands only: record_matmul checks).
-ShaderId half_matmul_shader(const MatmulOp& op, bool bias, bool subgroup) {
-  using S = ShaderId;
-#define OANET_MATMUL_HALF(v) (subgroup ? S::v##_half_subgroup_texel : S::v##_half_texel)
-  if (op.addend) return OANET_MATMUL_HALF(matmul_bias_affine_relu_residual);
-  if (op.b_affine_relu && bias) return OANET_MATMUL_HALF(matmul_bias_affine_relu);
-  if (op.column_divisor && !op.compensated) return OANET_MATMUL_HALF(matmul_divided);
-  OANET_CHECK(bias && !op.b_affine_relu && !op.compensated,
-              "matmul: a float16 C is written by the fast forward variants only (bias, "
-              "bias + affine-ReLU (+ addend), divided)");
-  return OANET_MATMUL_HALF(matmul_bias);
-#undef OANET_MATMUL_HALF
+// The features of |op|'s variant of shaders/runtime/matmul.comp (shaders/variants.txt).
+Features matmul_features(const MatmulOp& op, bool bias) {
+  return Features{}
+      .with(Feature::bias, bias)
+      .with(Feature::affine_relu, op.b_affine_relu != nullptr)
+      .with(Feature::addend, op.addend != nullptr)
+      .with(Feature::compensated, op.compensated)
+      .with(Feature::pair, op.column_divisor != nullptr);
 }
 
-// The module of |op|'s variant, or of its subgroup-sharing or texel twins.
-ShaderId matmul_shader(const MatmulOp& op, bool bias, bool subgroup, bool texels, bool half_c) {
-  using S = ShaderId;
-  if (half_c) return half_matmul_shader(op, bias, subgroup);
-  const int twin = (subgroup ? 1 : 0) + (texels ? 2 : 0);
-#define OANET_MATMUL_TWINS(v) \
-  std::array<S, 4> { S::v, S::v##_subgroup, S::v##_texel, S::v##_subgroup_texel }
-  if (op.addend) return OANET_MATMUL_TWINS(matmul_bias_affine_relu_residual)[twin];
-  if (op.b_affine_relu && bias) return OANET_MATMUL_TWINS(matmul_bias_affine_relu)[twin];
-  if (op.b_affine_relu) return OANET_MATMUL_TWINS(matmul_affine_relu)[twin];
-  if (op.column_divisor && op.compensated)
-    return OANET_MATMUL_TWINS(matmul_compensated_divided)[twin];
-  if (op.column_divisor) return OANET_MATMUL_TWINS(matmul_divided)[twin];
-  if (op.compensated && bias) return OANET_MATMUL_TWINS(matmul_compensated_bias)[twin];
-  if (op.compensated) return OANET_MATMUL_TWINS(matmul_compensated)[twin];
-  if (bias) return OANET_MATMUL_TWINS(matmul_bias)[twin];
-  return OANET_MATMUL_TWINS(matmul)[twin];
-#undef OANET_MATMUL_TWINS
+// The module of |op|'s variant, or of its subgroup-sharing, texel or float16-C twins.
+const ShaderModule& matmul_module(const MatmulOp& op, bool bias, bool subgroup, bool texels,
+                                  bool half_c) {
+  const Features features = matmul_features(op, bias)
+                                .with(Feature::float16, half_c)
+                                .with(Feature::subgroup, subgroup)
+                                .with(Feature::texel, texels);
+  OANET_CHECK(!half_c || shaders::find_module(shaders::runtime::matmul, features),
+              "matmul: a float16 C is written by the fast forward variants only (bias, "
+              "bias + affine-ReLU (+ addend), divided)");
+  return shader_module(shaders::runtime::matmul, features);
 }
 
 }  // namespace
@@ -283,7 +273,7 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
     return;
   }
   const std::uint32_t subgroup = sharing_subgroup(cfg, device);
-  const KernelSpec kernel(matmul_shader(op, bias != nullptr, subgroup > 0, texels, half_c),
+  const KernelSpec kernel(matmul_module(op, bias != nullptr, subgroup > 0, texels, half_c),
                           {cfg.wg_x, cfg.wg_y, 1},
                           matmul_constants(op, push, cfg, subgroup, a, b, c));
   const std::uint32_t n_groups = groups_for(op.n, cfg.wg_x * cfg.tn);

@@ -3,8 +3,19 @@
 #include <algorithm>
 
 #include "runtime/errors.h"
+#include "runtime_kernels.h"
 
 namespace oanet::rt {
+namespace {
+
+// The features of |op|'s variant (shaders/variants.txt: every one has a bias).
+Features cooperative_features(const MatmulOp& op, Cooperative kind) {
+  return Features{Feature::bias, kind == Cooperative::kNvidia ? Feature::nvidia : Feature::emulated}
+      .with(Feature::affine_relu, op.b_affine_relu != nullptr)
+      .with(Feature::addend, op.addend != nullptr);
+}
+
+}  // namespace
 
 std::uint64_t CooperativeGeometry::shared_bytes(Cooperative kind) const {
   // The shader's tiles: A and B (float16 fragments, floats in the emulation) with rows padded by
@@ -25,6 +36,12 @@ void check_cooperative(Cooperative kind, const DeviceInfo& d) {
               " has no VK_NV_cooperative_matrix fragments of float16 with float32 accumulation "
               "(with shaderFloat16 and vulkanMemoryModel); the nvidia cooperative matmul cannot "
               "run there: choose the tiles (cooperative none), or re-tune with oanet tune");
+  // The emulated modules are built into the test binaries only (shaders/variants.txt).
+  OANET_CHECK(shaders::find_module(shaders::runtime::matmul_cooperative,
+                                   cooperative_features(MatmulOp{}, kind)) != nullptr,
+              "this binary has no ", cooperative_name(kind),
+              " cooperative matmul modules (the emulated ones are built into the test binaries "
+              "only): choose the tiles (cooperative none), or re-tune with oanet tune");
   const CooperativeGeometry g = cooperative_geometry(kind, d);
   OANET_CHECK(g.lanes > 0 && g.lm * g.ln % g.lanes == 0 &&
                   g.invocations() <= d.max_workgroup_invocations &&
@@ -41,27 +58,13 @@ bool cooperative_serves(const MatmulOp& op, bool bias, Element b, Element c) {
          c == Element::kFloat16;
 }
 
-namespace {
-
-ShaderId cooperative_shader(const MatmulOp& op, Cooperative kind) {
-  using S = ShaderId;
-  const bool nv = kind == Cooperative::kNvidia;
-  if (op.addend)
-    return nv ? S::matmul_bias_affine_relu_residual_half_cooperative
-              : S::matmul_bias_affine_relu_residual_half_cooperative_emulated;
-  if (op.b_affine_relu)
-    return nv ? S::matmul_bias_affine_relu_half_cooperative
-              : S::matmul_bias_affine_relu_half_cooperative_emulated;
-  return nv ? S::matmul_bias_half_cooperative : S::matmul_bias_half_cooperative_emulated;
-}
-
-}  // namespace
-
 void record_cooperative_matmul(Graph& graph, const MatmulOp& op, const MatmulPush& push,
                                Cooperative kind, OperandQuads quads,
                                std::vector<Binding> bindings) {
   const CooperativeGeometry g = cooperative_geometry(kind, graph.context().device());
-  const KernelSpec kernel(cooperative_shader(op, kind), {g.invocations(), 1, 1},
+  const KernelSpec kernel(shader_module(shaders::runtime::matmul_cooperative,
+                                        cooperative_features(op, kind)),
+                          {g.invocations(), 1, 1},
                           {g.lm, g.ln, g.lk, g.fm, g.fn, g.warps_m, g.warps_n, g.ksteps,
                            op.transpose_a, op.transpose_b, g.lanes, quads.a, quads.b});
   graph.dispatch(kernel, std::move(bindings), push,

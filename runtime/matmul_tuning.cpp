@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <cstring>
 
+#include "runtime_kernels.h"
+
 namespace oanet::rt {
 namespace {
 
@@ -13,14 +15,15 @@ std::uint64_t fnv1a(std::uint64_t hash, const void* data, std::size_t bytes) {
   return hash;
 }
 
+// Over the variants of both matmul kernels built into every binary (not the testing ones).
 std::string matmul_kernel_version() {
   std::uint64_t hash = 0xcbf29ce484222325ull;
-  for (std::uint32_t id = 0; id < static_cast<std::uint32_t>(ShaderId::Count); ++id) {
-    const shaders::ShaderBinary& binary = shaders::shader_binary(static_cast<ShaderId>(id));
-    if (std::strncmp(binary.name, "matmul", 6) != 0) continue;
-    hash = fnv1a(hash, binary.name, std::strlen(binary.name));
-    hash = fnv1a(hash, binary.words, binary.size_bytes);
-  }
+  for (const shaders::Kernel* kernel :
+       {&shaders::runtime::matmul, &shaders::runtime::matmul_cooperative})
+    for (const shaders::Variant& v : kernel->variants) {
+      hash = fnv1a(hash, v.module->name, std::strlen(v.module->name));
+      hash = fnv1a(hash, v.module->words, v.module->size_bytes);
+    }
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
   return text;

@@ -1,5 +1,7 @@
 #include "runtime/peak_fma.h"
 
+#include "runtime_kernels.h"
+
 namespace oanet::rt {
 
 void record_peak_fma(Graph& graph, const Buffer& y, std::uint32_t local, std::uint32_t groups,
@@ -8,7 +10,7 @@ void record_peak_fma(Graph& graph, const Buffer& y, std::uint32_t local, std::ui
     std::uint32_t iterations;
     float seed;
   };
-  graph.dispatch({ShaderId::peak_fma, {local, 1, 1}}, {writes(y)}, Push{iterations, seed},
+  graph.dispatch({shader_module(shaders::runtime::peak_fma), {local, 1, 1}}, {writes(y)}, Push{iterations, seed},
                  {groups});
 }
 

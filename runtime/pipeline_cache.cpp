@@ -1,6 +1,7 @@
 #include "runtime/pipeline_cache.h"
 
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <tuple>
 
@@ -32,7 +33,7 @@ ShaderBindings read_bindings(const std::uint32_t* words, std::size_t count) {
   return bindings;
 }
 
-ShaderBindings read_bindings(const shaders::ShaderBinary& binary) {
+ShaderBindings read_bindings(const shaders::ShaderModule& binary) {
   return read_bindings(binary.words, binary.size_bytes / 4);
 }
 
@@ -40,7 +41,7 @@ ShaderBindings read_bindings(const shaders::ShaderBinary& binary) {
 // half maps' storage modules): variable -> pointer (OpTypePointer = 32: id, class, type) -> block
 // (OpTypeStruct = 30) -> its first member, a runtime array (OpTypeRuntimeArray = 29) of floats
 // (OpTypeFloat = 22: id, width) or of float vectors (OpTypeVector = 23: id, component, count).
-std::uint32_t read_half_bindings(const shaders::ShaderBinary& binary) {
+std::uint32_t read_half_bindings(const shaders::ShaderModule& binary) {
   const std::uint32_t* words = binary.words;
   const std::size_t count = binary.size_bytes / 4;
   std::map<std::uint32_t, std::uint32_t> binding_of, type_of, pointee, first_member, array_of,
@@ -80,7 +81,8 @@ VkDescriptorType descriptor_type(std::uint32_t texel_mask, std::uint32_t binding
 }
 
 bool PipelineCache::KeyLess::operator()(const KernelSpec& a, const KernelSpec& b) const {
-  return std::tie(a.shader, a.local_size, a.constants) < std::tie(b.shader, b.local_size, b.constants);
+  if (a.shader != b.shader) return std::less<const ShaderModule*>{}(a.shader, b.shader);
+  return std::tie(a.local_size, a.constants) < std::tie(b.local_size, b.constants);
 }
 
 PipelineCache::PipelineCache(VkDevice device, const DeviceInfo& info, bool push_descriptors)
@@ -123,7 +125,7 @@ const PipelineCache::Layout& PipelineCache::layout_for(ShaderBindings bindings) 
 const Pipeline& PipelineCache::get(const KernelSpec& spec) {
   auto found = pipelines_.find(spec);
   if (found != pipelines_.end()) return found->second;
-  const shaders::ShaderBinary& binary = shaders::shader_binary(spec.shader);
+  const shaders::ShaderModule& binary = *spec.shader;
   const auto& ls = spec.local_size;
   const std::uint64_t invocations = std::uint64_t{ls[0]} * ls[1] * ls[2];
   for (int i = 0; i < 3; ++i)

@@ -45,6 +45,13 @@ oanet_test_suite(colmap    LABEL cpu    LIBS oanet_colmap)
 oanet_test_suite(eval      LABEL cpu    LIBS oanet_eval oanet_data oanet_train)
 oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
 oanet_test_suite(layers    LABEL vulkan LIBS oanet_layers oanet_reference)
+# The variants built for tests only (shaders/variants.txt: the emulated cooperative matmul), as
+# objects, so that their static initializers register them.
+foreach(suite IN ITEMS test_runtime test_layers)
+  if(TARGET ${suite})
+    target_link_libraries(${suite} PRIVATE oanet_testing_shaders)
+  endif()
+endforeach()
 oanet_test_suite(cli       LABEL cpu    LIBS oanet_cli nlohmann_json::nlohmann_json)
 oanet_test_suite(match LABEL cpu LIBS oanet_match oanet_train oanet_layers)  # tiny models; Vulkan skips without a device
 oanet_test_suite(train     LABEL cpu    LIBS oanet_train oanet_layers nlohmann_json::nlohmann_json)  # Vulkan tests skip without a device; eval JSON parsed

@@ -10,13 +10,13 @@
 #include "runtime/hazard_tracker.h"
 #include "runtime/matmul.h"
 #include "runtime/peak_fma.h"
+#include "runtime_kernels.h"
 #include "tests/support/vulkan_test_context.h"
 #include "tests/support/compare.h"
 
 namespace oanet::test {
 namespace {
 
-using rt::ShaderId;
 
 // The graph is exercised with the runtime's own kernels: shaders/runtime/peak_fma.comp (one
 // binding, an 8-byte push block) for dispatch checks, fills and copies for hazards, and the matmul.
@@ -28,7 +28,7 @@ struct PeakFmaPush {
 constexpr std::uint32_t kLocal = 64;
 
 rt::KernelSpec peak_fma_kernel(std::uint32_t local = kLocal) {
-  return {ShaderId::peak_fma, {local, 1, 1}};
+  return {rt::shader_module(oanet::shaders::runtime::peak_fma), {local, 1, 1}};
 }
 
 // Every word of the first n floats of |y| = |value|.
@@ -213,7 +213,8 @@ TEST_F(GraphTest, TexelBindingsAreReadOnlyAndTrackedOnWholeQuads) {
     GTEST_SKIP() << ctx().device().name << " cannot read RGBA32F uniform texel buffers";
   rt::Buffer a = ctx().allocate_array<float>(8), b = ctx().allocate_array<float>(8),
              c = ctx().allocate_array<float>(8);
-  const rt::KernelSpec texel_matmul(ShaderId::matmul_texel, {1, 1, 1});
+  const rt::KernelSpec texel_matmul(
+      rt::shader_module(oanet::shaders::runtime::matmul, {rt::Feature::texel}), {1, 1, 1});
   rt::MatmulPush push{};
   rt::Graph refused(ctx());
   EXPECT_THROW(refused.dispatch(texel_matmul, {rt::writes(a), rt::reads(b), rt::writes(c)}, push,
@@ -238,7 +239,10 @@ TEST_F(GraphTest, StorageBindingsTakeTheirDeclaredElementOnly) {
   const rt::BufferRange half = rt::element_range(y, rt::Element::kFloat16, 0, 32);
   EXPECT_THROW(g.dispatch(peak_fma_kernel(), {rt::writes(half)}, PeakFmaPush{1, 0.0f}, {1}),
                oanet::Error);
-  const rt::KernelSpec half_c(ShaderId::matmul_bias_half_texel, {8, 1, 1},
+  const rt::KernelSpec half_c(
+      rt::shader_module(oanet::shaders::runtime::matmul,
+                        {rt::Feature::bias, rt::Feature::float16, rt::Feature::texel}),
+      {8, 1, 1},
                               {1, 1, 0, 0, 0, 0, 0, 0, 0});
   rt::Buffer a = ctx().allocate_array<float>(8);
   const std::vector<rt::Binding> floats_to_half = {rt::reads(a), rt::reads(a), rt::writes(y),
