@@ -34,7 +34,8 @@ void record_conv_forward(const Recorder& rec, const ConvViews& conv, const Featu
   // input channels (up to the 500 clusters of OAFilter's mixing conv) cost later stages the
   // accuracy the published parity needs (docs/numerics.md).
   op.compensated = !rec.fast();
-  rec.matmul(op, conv.weight, x.range, y.range, &conv.bias);
+  op.epilogue.bias = &conv.bias;
+  rec.matmul(op, conv.weight, x.range, y.range);
 }
 
 void record_conv_forward_affine_relu(const Recorder& rec, const ConvViews& conv,
@@ -46,9 +47,9 @@ void record_conv_forward_affine_relu(const Recorder& rec, const ConvViews& conv,
               "conv: a residual of ", residual ? residual->channels : 0,
               " channels for an output of ", y.channels);
   rt::MatmulOp op = conv_forward_op(conv, x, y, Store::kOverwrite);
-  op.b_affine_relu = &affine;
-  if (residual) op.addend = &residual->range;
-  rec.matmul(op, conv.weight, x.range, y.range, &conv.bias);
+  op.prologue.affine_relu = &affine;
+  op.epilogue = {&conv.bias, residual ? &residual->range : nullptr};
+  rec.matmul(op, conv.weight, x.range, y.range);
 }
 
 void record_conv_backward(const Recorder& rec, const ConvViews& conv, const FeatureMap& x,
@@ -64,7 +65,7 @@ void record_conv_backward(const Recorder& rec, const ConvViews& conv, const Feat
   w.transpose_b = true;  // X_b is stored C_in×L = N×K
   w.batch_stride_a = conv.c_out * x.length;
   w.batch_stride_b = conv.c_in * x.length;
-  w.b_affine_relu = x_affine;
+  w.prologue.affine_relu = x_affine;
   const std::uint64_t size = std::uint64_t(conv.c_out) * conv.c_in;
   if (x.batch == 1) {
     rec.matmul(w, dy.range, x.range, conv.d_weight);

@@ -73,8 +73,7 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   op.batch_stride_a = x.channels * x.length;
   op.batch_stride_b = k * x.length;
   op.compensated = !rec.fast();
-  op.b_lo = &e_lo.range;
-  op.column_divisor = &normalizer;
+  op.pair = {&e_lo.range, &normalizer};
   rec.matmul(op, x.range, embed.range, out.range);
 }
 

@@ -11,7 +11,7 @@ namespace oanet::layers {
 // diff_pool_softmax_forward, diff_pool_softmax_backward_input). z is also overwritten with
 // e = exp(z − row max) as a float pair, hi in z and lo in |e_lo| (like z), and |normalizer| (B·K
 // float pairs) gets each row's Σ e, for a product that takes e in twice float's precision and
-// divides once (rt::MatmulOp::b_lo, column_divisor). |s| null: S is not stored (an eval forward).
+// divides once (rt::MatmulOp::pair). |s| null: S is not stored (an eval forward).
 void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap* s,
                               const rt::BufferRange& normalizer, const FeatureMap& e_lo);
 void record_diff_pool_softmax_backward(const Recorder& rec, const FeatureMap& s,

@@ -78,8 +78,7 @@ void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureM
   op.batch_stride_c = out.channels * n;
   op.offset_c = out_offset * n;
   op.compensated = !rec.fast();
-  op.b_lo = &e_lo.range;
-  op.column_divisor = &normalizer;
+  op.pair = {&e_lo.range, &normalizer};
   rec.matmul(op, x_down.range, embed.range, out.range);
 }
 

@@ -31,7 +31,7 @@ struct NormStats {
   rt::Buffer in_mean, in_var;  // 2×B×G (InstanceNorm), when the chain has one
   rt::Buffer bn_mean, bn_var;  // 2×G (batch statistics, training mode)
   // Fast mode: the chain as y = relu(a·x + s) per (b, g), 2×B×G (a, then s): what the next
-  // convolution applies to its operand (rt::MatmulOp::b_affine_relu).
+  // convolution applies to its operand (rt::MatmulOp::prologue).
   rt::Buffer affine;
 };
 

@@ -90,8 +90,8 @@ class Recorder {
   bool texels_for(std::initializer_list<rt::BufferRange> maps) const;
 
   // rt::record_matmul with the configuration tuned for |op|'s class, where there is a tuning.
-  void matmul(const rt::MatmulOp& op, rt::BufferRange a, rt::BufferRange b, rt::BufferRange c,
-              const rt::BufferRange* bias = nullptr) const;
+  void matmul(const rt::MatmulOp& op, rt::BufferRange a, rt::BufferRange b,
+              rt::BufferRange c) const;
 
   // Groups covering |n| invocations of |wg| each, folded onto x and y so that no dimension
   // exceeds 65535 (the kernels rebuild the index as x + y · groups_x · WG).

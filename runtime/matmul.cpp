@@ -59,8 +59,8 @@ std::vector<std::uint32_t> matmul_constants(const MatmulOp& op, const MatmulPush
                                             const BufferRange& out) {
   const bool registers = c.bk == 0;
   const bool a_aligned = quad_aligned(p.lda, p.offset_a, p.stride_a, a);
-  const bool b_aligned =
-      quad_aligned(p.ldb, p.offset_b, p.stride_b, b) && (!op.b_lo || op.b_lo->offset % 16 == 0);
+  const bool b_aligned = quad_aligned(p.ldb, p.offset_b, p.stride_b, b) &&
+                         (!op.pair.lo || op.pair.lo->offset % 16 == 0);
   // Register-blocked: quads of A and of a transposed B only in the subgroup's chunks of K.
   const bool quads_a =
       a_aligned && (registers ? subgroup > 0 && c.tm % 4 == 0 && (!op.transpose_a || op.m % 4 == 0)
@@ -69,35 +69,34 @@ std::vector<std::uint32_t> matmul_constants(const MatmulOp& op, const MatmulPush
       b_aligned && (registers ? (op.transpose_b ? subgroup > 0 : op.n % 4 == 0 && c.tn % 4 == 0)
                               : (op.transpose_b ? c.bk : c.wg_x * c.tn) % 4 == 0);
   const bool quads_c = registers && quads_b && !op.transpose_b && !op.compensated &&
-                       !op.column_divisor && quad_aligned(p.ldc, p.offset_c, p.stride_c, out) &&
-                       (!op.addend || op.addend->offset % 16 == 0);
+                       !op.pair.divisor && quad_aligned(p.ldc, p.offset_c, p.stride_c, out) &&
+                       (!op.epilogue.addend || op.epilogue.addend->offset % 16 == 0);
   return {c.tm, c.tn, op.transpose_a, op.transpose_b, c.bk, quads_a, quads_b, quads_c, subgroup};
 }
 
-// The features of |op|'s variant of shaders/runtime/matmul.comp (shaders/variants.txt).
-Features matmul_features(const MatmulOp& op, bool bias) {
-  return Features{}
-      .with(Feature::bias, bias)
-      .with(Feature::affine_relu, op.b_affine_relu != nullptr)
-      .with(Feature::addend, op.addend != nullptr)
-      .with(Feature::compensated, op.compensated)
-      .with(Feature::pair, op.column_divisor != nullptr);
-}
-
-// The module of |op|'s variant, or of its subgroup-sharing, texel or float16-C twins.
-const ShaderModule& matmul_module(const MatmulOp& op, bool bias, bool subgroup, bool texels,
-                                  bool half_c) {
-  const Features features = matmul_features(op, bias)
+// The module of |op|'s variant of shaders/runtime/matmul.comp (shaders/variants.txt), or of its
+// subgroup-sharing, texel or float16-C twins.
+const ShaderModule& matmul_module(const MatmulOp& op, bool subgroup, bool texels, bool half_c) {
+  const Features features = matmul_features(op)
                                 .with(Feature::float16, half_c)
                                 .with(Feature::subgroup, subgroup)
                                 .with(Feature::texel, texels);
   OANET_CHECK(!half_c || shaders::find_module(shaders::runtime::matmul, features),
-              "matmul: a float16 C is written by the fast forward variants only (bias, "
-              "bias + affine-ReLU (+ addend), divided)");
+              "matmul: a float16 C is written by the plain accumulation of a bias (with the "
+              "prologue, and the addend) or of a pair only");
   return shader_module(shaders::runtime::matmul, features);
 }
 
 }  // namespace
+
+Features matmul_features(const MatmulOp& op) {
+  return Features{}
+      .with(Feature::bias, op.epilogue.bias != nullptr)
+      .with(Feature::affine_relu, op.prologue.affine_relu != nullptr)
+      .with(Feature::addend, op.epilogue.addend != nullptr)
+      .with(Feature::compensated, op.compensated)
+      .with(Feature::pair, op.pair.divisor != nullptr);
+}
 
 const char* cooperative_name(Cooperative kind) {
   switch (kind) {
@@ -156,7 +155,7 @@ MatmulConfig fitted(MatmulConfig c, const DeviceInfo& d) {
 // 38 ms of a B 1 eval forward against 42 at 8x8 and 46–51 at 16x8 (per-output arithmetic, and so
 // every result, is the same whatever the tile).
 MatmulConfig for_accumulation(MatmulConfig c, const MatmulOp& op) {
-  if ((op.compensated || op.column_divisor) && c.bk == 0) {
+  if ((op.compensated || op.pair.divisor) && c.bk == 0) {
     c.tm = std::min(c.tm, 8u);
     c.tn = std::min(c.tn, op.compensated ? 8u : 4u);
   }
@@ -197,7 +196,10 @@ double matmul_flops(const MatmulOp& op) {
 }
 
 void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange b, BufferRange c,
-                   const BufferRange* bias, const MatmulConfig* config) {
+                   const MatmulConfig* config) {
+  const BufferRange* bias = op.epilogue.bias;
+  const BufferRange* addend = op.epilogue.addend;
+  const BufferRange* affine = op.prologue.affine_relu;
   OANET_CHECK(op.m > 0 && op.n > 0 && op.k > 0 && op.batch > 0, "matmul: M=", op.m, " N=", op.n,
               " K=", op.k, " batch=", op.batch, " must all be positive");
   const std::uint32_t lda = op.lda ? op.lda : (op.transpose_a ? op.m : op.k);
@@ -219,32 +221,31 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   const MatmulPush push{op.m,       op.n,       op.k,        lda,         ldb,
                         ldc,        op.batch_stride_a, op.batch_stride_b, stride_c,
                         op.offset_a, op.offset_b, op.offset_c, op.offset_bias, op.beta};
-  OANET_CHECK(!op.column_divisor == !op.b_lo && (!op.column_divisor || !bias),
-              "matmul: a column divisor comes with B's low half and no bias");
-  if (op.column_divisor) {
-    check_fits("column divisor", 0, 2 * op.n, op.batch, 2 * op.n, *op.column_divisor);
+  OANET_CHECK(!op.pair.divisor == !op.pair.lo && (!op.pair.divisor || !bias),
+              "matmul: a pair operand has both its low half and its divisor, and no bias");
+  if (op.pair.divisor) {
+    check_fits("column divisor", 0, 2 * op.n, op.batch, 2 * op.n, *op.pair.divisor);
     check_fits("B low half", op.offset_b, op.batch_stride_b, op.batch, extent(b_rows, b_cols, ldb),
-               *op.b_lo);
+               *op.pair.lo);
     OANET_CHECK(shared_bytes(cfg, true) <= graph.context().device().max_shared_memory_bytes,
                 "matmul config ", cfg.describe(), " with a split B needs ", shared_bytes(cfg, true),
                 " bytes of shared memory; ", graph.context().device().name, " has ",
                 graph.context().device().max_shared_memory_bytes);
   }
-  if (op.b_affine_relu) {
-    OANET_CHECK(!op.compensated && !op.column_divisor,
-                "matmul: the affine-ReLU operand comes with plain accumulation");
-    check_fits("B affine", 0, 0, 1, 2ull * op.batch * (op.transpose_b ? op.n : op.k),
-               *op.b_affine_relu);
+  if (affine) {
+    OANET_CHECK(!op.compensated && !op.pair.divisor,
+                "matmul: the affine-ReLU prologue comes with plain accumulation");
+    check_fits("B affine", 0, 0, 1, 2ull * op.batch * (op.transpose_b ? op.n : op.k), *affine);
   }
-  if (op.addend) {
-    OANET_CHECK(op.b_affine_relu && bias && op.beta == 0.0f,
-                "matmul: an addend comes with the affine-ReLU operand, a bias and beta = 0");
-    check_fits("addend", op.offset_c, stride_c, op.batch, extent(op.m, op.n, ldc), *op.addend);
+  if (addend) {
+    OANET_CHECK(affine && bias && op.beta == 0.0f,
+                "matmul: an addend comes with the affine-ReLU prologue, a bias and beta = 0");
+    check_fits("addend", op.offset_c, stride_c, op.batch, extent(op.m, op.n, ldc), *addend);
   }
   const DeviceInfo& device = graph.context().device();
   // Float16 operands and a float16 C need the texel twins (RGBA16F views; only C is a storage
   // buffer, of float16); float32 ones take them where the configuration says.
-  std::vector<const BufferRange*> operands = {&a, &b, op.b_lo, op.addend};
+  std::vector<const BufferRange*> operands = {&a, &b, op.pair.lo, addend};
   std::erase(operands, nullptr);
   const bool half_c = c.element == Element::kFloat16;
   const bool needs_texels = half_c || std::any_of(operands.begin(), operands.end(), [](auto* r) {
@@ -259,21 +260,21 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   std::vector<Binding> bindings = {reads(a), reads(b),
                                    op.beta != 0.0f ? read_writes(c) : writes(c)};
   if (bias) bindings.push_back(reads(*bias));
-  if (op.b_affine_relu) bindings.push_back(reads(*op.b_affine_relu));
-  if (op.addend) bindings.push_back(reads(*op.addend));
-  if (op.column_divisor) {
-    bindings.push_back(reads(*op.column_divisor));
-    bindings.push_back(reads(*op.b_lo));
+  if (affine) bindings.push_back(reads(*affine));
+  if (addend) bindings.push_back(reads(*addend));
+  if (op.pair.divisor) {
+    bindings.push_back(reads(*op.pair.divisor));
+    bindings.push_back(reads(*op.pair.lo));
   }
   if (cfg.cooperative != Cooperative::kNone && bindable &&
-      cooperative_serves(op, bias != nullptr, b.element, c.element)) {
+      cooperative_serves(op, b.element, c.element)) {
     const OperandQuads quads{quad_aligned(lda, op.offset_a, op.batch_stride_a, a),
                              quad_aligned(ldb, op.offset_b, op.batch_stride_b, b)};
     record_cooperative_matmul(graph, op, push, cfg.cooperative, quads, std::move(bindings));
     return;
   }
   const std::uint32_t subgroup = sharing_subgroup(cfg, device);
-  const KernelSpec kernel(matmul_module(op, bias != nullptr, subgroup > 0, texels, half_c),
+  const KernelSpec kernel(matmul_module(op, subgroup > 0, texels, half_c),
                           {cfg.wg_x, cfg.wg_y, 1},
                           matmul_constants(op, push, cfg, subgroup, a, b, c));
   const std::uint32_t n_groups = groups_for(op.n, cfg.wg_x * cfg.tn);

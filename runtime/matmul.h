@@ -15,6 +15,32 @@
 
 namespace oanet::rt {
 
+// The operand map of B applied as it is loaded (plain accumulation): B is read as
+// relu(scale·B + shift), the scale and shift per (batch entry b, stored row of B: row k of op(B),
+// or column n with transpose_b), 2 × batch × K (or N) floats, the scales then the shifts.
+struct MatmulPrologue {
+  const BufferRange* affine_relu = nullptr;
+};
+
+// What is added to the accumulated product before C is written: bias[m] (M floats from
+// MatmulOp::offset_bias), then an addend R laid out like C (the same offsets and strides, in its own
+// range; with a bias, the prologue and beta = 0, the variant shaders/variants.txt builds).
+struct MatmulEpilogue {
+  const BufferRange* bias = nullptr;
+  const BufferRange* addend = nullptr;
+};
+
+// A ratio of float pairs, both or neither (no bias): B given as an unevaluated pair B + lo (lo laid
+// out like B), and batch × N float pairs d (hi, lo) dividing column n of entry b after the
+// accumulation: C = op(A)·op(B + lo) / d, rounded once. For operands carried in twice float's
+// precision whose normalizer is applied after the product. With MatmulOp::compensated every term
+// is compensated; without, terms are summed by fma in chunks of at most a subgroup's size and the
+// chunks by TwoSum (about 3 flops per term).
+struct MatmulPair {
+  const BufferRange* lo = nullptr;
+  const BufferRange* divisor = nullptr;
+};
+
 struct MatmulOp {
   std::uint32_t m = 0, n = 0, k = 0;
   std::uint32_t batch = 1;
@@ -29,27 +55,13 @@ struct MatmulOp {
   std::uint32_t offset_a = 0, offset_b = 0, offset_c = 0, offset_bias = 0;
   // C is read (and declared read-write) only when beta != 0.
   float beta = 0.0f;
-  // Compensated float32 accumulation (matmul_compensated*: about 17 flops per term, the bias and
-  // beta·C inside the sum, rounded once: close to a double dot product), for results whose
-  // rounding later computations amplify.
+  // Compensated float32 accumulation (about 17 flops per term, the bias and beta·C inside the sum,
+  // rounded once: close to a double dot product), for results whose rounding later computations
+  // amplify.
   bool compensated = false;
-  // A ratio of float pairs, both or neither (no bias): B given as an unevaluated pair B + B_lo
-  // (|b_lo| laid out like B), and batch × N float pairs d (hi, lo) dividing column n of entry b
-  // after the accumulation: C = op(A)·op(B + B_lo) / d, rounded once. For operands carried in twice
-  // float's precision whose normalizer is applied after the product. With |compensated|, every
-  // term is compensated (matmul_compensated_divided); without, terms are summed by fma in chunks of
-  // at most a subgroup's size and the chunks by TwoSum (matmul_divided: about 3 flops per term).
-  const BufferRange* b_lo = nullptr;
-  const BufferRange* column_divisor = nullptr;
-  // Optional (plain accumulation): B is read as relu(scale·B + shift), the scale and shift per
-  // (batch entry b, stored row of B: row k of op(B), or column n with transpose_b), 2 × batch × K
-  // (or N) floats, the scales then the shifts: a per-channel affine map and ReLU fused into the
-  // operand load (matmul_affine_relu, matmul_bias_affine_relu with a bias).
-  const BufferRange* b_affine_relu = nullptr;
-  // Optional, with |b_affine_relu|, a bias and beta = 0: C = op(A)·op(B) + bias + R, R laid out
-  // like C (the same offsets and strides, in its own range), added last
-  // (matmul_bias_affine_relu_residual): a residual block's sum in the conv's epilogue.
-  const BufferRange* addend = nullptr;
+  MatmulPrologue prologue;
+  MatmulEpilogue epilogue;
+  MatmulPair pair;
 };
 
 // An M×K·K×N product (packed operands, batch 1) with the given transposes: the shape of a product
@@ -109,6 +121,10 @@ inline constexpr std::uint32_t kMaxTileSide = 32, kMaxTileOutputs = 32 * 16;
 // kMaxTileOutputs).
 void check_matmul_config(const MatmulConfig& config, const DeviceInfo& device);
 
+// The features of |op|'s variant (shaders/variants.txt): its epilogue, prologue, pair and
+// accumulation; record_matmul adds those of its operands' elements and bindings.
+Features matmul_features(const MatmulOp& op);
+
 // The push-constant block of shaders/runtime/matmul.comp, in its declaration order.
 struct MatmulPush {
   std::uint32_t m, n, k;
@@ -118,10 +134,11 @@ struct MatmulPush {
   float beta;
 };
 
-// Records |op| into |graph|. |bias| (M floats, optional) selects matmul_bias. Checks that every
+// Records |op| into |graph|: the module of its variant (shaders/variants.txt: its prologue,
+// epilogue, pair and accumulation, and the operands' elements and bindings). Checks that every
 // operand fits its range. |config| defaults to matmul_config_for(the graph's device).
 void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange b, BufferRange c,
-                   const BufferRange* bias = nullptr, const MatmulConfig* config = nullptr);
+                   const MatmulConfig* config = nullptr);
 
 // 2·M·N·K·batch.
 double matmul_flops(const MatmulOp& op);

@@ -11,8 +11,8 @@ namespace {
 // The features of |op|'s variant (shaders/variants.txt: every one has a bias).
 Features cooperative_features(const MatmulOp& op, Cooperative kind) {
   return Features{Feature::bias, kind == Cooperative::kNvidia ? Feature::nvidia : Feature::emulated}
-      .with(Feature::affine_relu, op.b_affine_relu != nullptr)
-      .with(Feature::addend, op.addend != nullptr);
+      .with(Feature::affine_relu, op.prologue.affine_relu != nullptr)
+      .with(Feature::addend, op.epilogue.addend != nullptr);
 }
 
 }  // namespace
@@ -53,8 +53,8 @@ void check_cooperative(Cooperative kind, const DeviceInfo& d) {
               d.name, " has ", d.max_shared_memory_bytes);
 }
 
-bool cooperative_serves(const MatmulOp& op, bool bias, Element b, Element c) {
-  return bias && !op.compensated && !op.column_divisor && b == Element::kFloat16 &&
+bool cooperative_serves(const MatmulOp& op, Element b, Element c) {
+  return op.epilogue.bias && !op.compensated && !op.pair.divisor && b == Element::kFloat16 &&
          c == Element::kFloat16;
 }
 

@@ -35,8 +35,8 @@ CooperativeGeometry cooperative_geometry(Cooperative kind, const DeviceInfo& dev
 void check_cooperative(Cooperative kind, const DeviceInfo& device);
 
 // Whether the kernel computes |op| with these operand and output elements: plain accumulation
-// with a bias (and optionally the affine-ReLU B and the addend), B and C float16.
-bool cooperative_serves(const MatmulOp& op, bool bias, Element b, Element c);
+// with a bias (and optionally the affine-ReLU prologue and the addend), B and C float16.
+bool cooperative_serves(const MatmulOp& op, Element b, Element c);
 
 // Which stored operands may be read as aligned quads along their rows (record_matmul decides, as
 // for the tiles).

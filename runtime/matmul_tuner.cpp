@@ -100,9 +100,10 @@ std::unique_ptr<Graph> recorded(Context& ctx, const MatmulOp& op, const Operands
   try {
     auto graph = std::make_unique<Graph>(ctx, options);
     const BufferRange bias = whole(o.bias);
-    const bool half = o.maps == Element::kFloat16;
-    record_matmul(*graph, op, whole(o.a), maps_range(o.b, o.maps), maps_range(o.c, o.maps),
-                  half ? &bias : nullptr, &config);
+    MatmulOp with_bias = op;
+    if (o.maps == Element::kFloat16) with_bias.epilogue.bias = &bias;
+    record_matmul(*graph, with_bias, whole(o.a), maps_range(o.b, o.maps), maps_range(o.c, o.maps),
+                  &config);
     graph->run();
     return graph;
   } catch (const oanet::Error&) {

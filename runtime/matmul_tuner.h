@@ -7,7 +7,7 @@
 //   rt::MatmulTuningOptions options;
 //   options.shapes = {...};                                        // the products to serve
 //   const rt::MatmulTuning tuning = rt::tuned_matmul_config(ctx, options);  // cached or measured
-//   rt::record_matmul(graph, op, a, b, c, bias, &tuning.config_for(op));
+//   rt::record_matmul(graph, op, a, b, c, &tuning.config_for(op));
 #pragma once
 #include <string>
 #include <vector>

@@ -126,7 +126,8 @@ TEST_F(GraphTest, ReplayWithFreshInputsGivesFreshResults) {
   op.k = c_in;
   op.n = points;
   const rt::BufferRange bias_range = rt::whole(b_buf);
-  rt::record_matmul(g, op, rt::whole(w_buf), rt::whole(x_buf), rt::whole(y_buf), &bias_range);
+  op.epilogue.bias = &bias_range;
+  rt::record_matmul(g, op, rt::whole(w_buf), rt::whole(x_buf), rt::whole(y_buf));
   g.copy(rt::whole(y_buf), rt::whole(z_buf));
   for (std::uint32_t replay = 0; replay < 3; ++replay) {
     const auto x = random_vector<float>(c_in * points, 100 + replay);
@@ -225,7 +226,7 @@ TEST_F(GraphTest, TexelBindingsAreReadOnlyAndTrackedOnWholeQuads) {
   rt::Graph g(ctx());
   // op(A) 1×5: A's range is 5 floats, its view the 8 floats of two quads.
   rt::record_matmul(g, rt::matmul_op(1, 5, 1), rt::float_range(a, 0, 5), rt::whole(b),
-                    rt::float_range(c, 0, 1), nullptr, &texels);
+                    rt::float_range(c, 0, 1), &texels);
   g.fill(rt::float_range(a, 5, 3), 0);  // inside the view's last quad, outside the range
   g.run();
   EXPECT_EQ(g.hazard_barrier_count(), 1u);

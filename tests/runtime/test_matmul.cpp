@@ -63,12 +63,12 @@ void check_case(rt::Context& ctx, const Case& c, const rt::MatmulConfig* config,
   ctx.upload(addend_buf, addend);
   const rt::BufferRange addend_range = rt::whole(addend_buf);
   rt::MatmulOp recorded = op;
-  if (c.with_affine) recorded.b_affine_relu = &affine_range;
-  if (c.with_addend) recorded.addend = &addend_range;
-  rt::Graph g(ctx);
   const rt::BufferRange bias_range = rt::whole(bias_buf);
-  rt::record_matmul(g, recorded, rt::whole(a_buf), rt::whole(b_buf), rt::whole(c_buf),
-                    c.with_bias ? &bias_range : nullptr, config);
+  if (c.with_affine) recorded.prologue.affine_relu = &affine_range;
+  if (c.with_addend) recorded.epilogue.addend = &addend_range;
+  if (c.with_bias) recorded.epilogue.bias = &bias_range;
+  rt::Graph g(ctx);
+  rt::record_matmul(g, recorded, rt::whole(a_buf), rt::whole(b_buf), rt::whole(c_buf), config);
   g.run();
   const auto out = ctx.download<float>(c_buf);
 
@@ -226,9 +226,9 @@ TEST_F(MatmulTest, TexelConfigurationsRunTheTexelModules) {
   rt::Buffer a = ctx().allocate_array<float>(64), b = ctx().allocate_array<float>(64),
              c = ctx().allocate_array<float>(64);
   rt::Graph graph(ctx(), {.profile = true});
-  rt::record_matmul(graph, matmul_op(8, 8, 8), rt::whole(a), rt::whole(b), rt::whole(c), nullptr,
+  rt::record_matmul(graph, matmul_op(8, 8, 8), rt::whole(a), rt::whole(b), rt::whole(c),
                     &kRegistersWideTexels);
-  rt::record_matmul(graph, matmul_op(8, 8, 8), rt::whole(a), rt::whole(b), rt::whole(c), nullptr,
+  rt::record_matmul(graph, matmul_op(8, 8, 8), rt::whole(a), rt::whole(b), rt::whole(c),
                     &kRegistersWide);
   graph.run();
   const std::vector<rt::NodeTiming> nodes = graph.timings();

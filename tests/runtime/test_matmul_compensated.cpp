@@ -140,13 +140,10 @@ Errors run_errors(rt::Context& ctx, const Problem& p, bool compensated,
   op.compensated = compensated;
   const rt::BufferRange bias_range = rt::whole(bias), b_lo_range = rt::whole(b_lo);
   const rt::BufferRange divisor_range = rt::whole(divisor);
-  if (p.divided) {
-    op.b_lo = &b_lo_range;
-    op.column_divisor = &divisor_range;
-  }
+  if (p.divided) op.pair = {&b_lo_range, &divisor_range};
+  if (p.bias) op.epilogue.bias = &bias_range;
   rt::Graph g(ctx);
-  rt::record_matmul(g, op, rt::whole(a), rt::whole(b), rt::whole(c),
-                    p.bias ? &bias_range : nullptr, config);
+  rt::record_matmul(g, op, rt::whole(a), rt::whole(b), rt::whole(c), config);
   g.run();
   const auto out = ctx.download<float>(c);
   const Exact ref = exact(p, o);

@@ -112,21 +112,18 @@ void check_half_case(rt::Context& ctx, const HalfCase& hc, const rt::MatmulConfi
                         addend_range = addend.range(), b_lo_range = b_lo.range(),
                         divisor_range = divisor.range();
   rt::MatmulOp recorded = op;
-  if (hc.affine) recorded.b_affine_relu = &affine_range;
-  if (hc.addend) recorded.addend = &addend_range;
-  if (hc.divided) {
-    recorded.b_lo = &b_lo_range;
-    recorded.column_divisor = &divisor_range;
-  }
+  if (hc.affine) recorded.prologue.affine_relu = &affine_range;
+  if (hc.addend) recorded.epilogue.addend = &addend_range;
+  if (hc.bias) recorded.epilogue.bias = &bias_range;
+  if (hc.divided) recorded.pair = {&b_lo_range, &divisor_range};
   // The cooperative kernel takes the product where the configuration names one and it serves it
   // (the dispatch's label, where the device has timestamps, says which ran).
   const bool cooperative = config && config->cooperative != rt::Cooperative::kNone &&
-                           rt::cooperative_serves(recorded, hc.bias, hc.b, hc.c);
+                           rt::cooperative_serves(recorded, hc.b, hc.c);
   rt::GraphOptions options;
   options.profile = ctx.device().timestamp_period_ns > 0.0f;
   rt::Graph g(ctx, options);
-  rt::record_matmul(g, recorded, a.range(), b.range(), c.range(), hc.bias ? &bias_range : nullptr,
-                    config);
+  rt::record_matmul(g, recorded, a.range(), b.range(), c.range(), config);
   g.run();
   const std::vector<double> out = c.download(ctx);
   if (g.profiling()) {

@@ -68,7 +68,7 @@ VulkanTiming vulkan_timing(rt::Context& ctx, const rt::MatmulOp& op, const rt::M
   rt::GraphOptions options;
   options.profile = profile;
   rt::Graph g(ctx, options);
-  rt::record_matmul(g, op, rt::whole(a), rt::whole(b), rt::whole(c), nullptr, &config);
+  rt::record_matmul(g, op, rt::whole(a), rt::whole(b), rt::whole(c), &config);
   std::vector<double> gpu_seconds;
   VulkanTiming timing;
   timing.gflops = rt::matmul_flops(op) * 1e-9 / median_seconds(repeats, [&] {
@@ -179,18 +179,16 @@ double variant_gflops(rt::Context& ctx, const VariantRow& row, const rt::MatmulC
   const rt::BufferRange b_lo_range = rt::whole(b_lo), divisor_range = rt::whole(divisor);
   const rt::BufferRange addend_range = rt::element_range(addend, map, 0, mn);
   rt::MatmulOp op = shape;
-  if (row.affine) op.b_affine_relu = &affine_range;
-  if (row.residual) op.addend = &addend_range;
-  if (row.divided) {
-    op.b_lo = &b_lo_range;
-    op.column_divisor = &divisor_range;
-  }
+  if (row.affine) op.prologue.affine_relu = &affine_range;
+  if (row.residual) op.epilogue.addend = &addend_range;
+  if (row.bias) op.epilogue.bias = &bias_range;
+  if (row.divided) op.pair = {&b_lo_range, &divisor_range};
   rt::MatmulConfig used = config;
   if (row.cooperative) used.cooperative = rt::Cooperative::kNvidia;
   rt::Graph g(ctx);
   rt::record_matmul(g, op, rt::element_range(a, a_element, 0, ab),
                     rt::element_range(b, b_element, 0, bn), rt::element_range(c, map, 0, mn),
-                    row.bias ? &bias_range : nullptr, &used);
+                    &used);
   return rt::matmul_flops(op) * 1e-9 / median_seconds(repeats, [&] { g.run(); });
 }
 
