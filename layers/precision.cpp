@@ -19,9 +19,9 @@ rt::Element map_element(Precision precision) {
 }
 
 std::string precision_unsupported(Precision precision, const rt::DeviceInfo& device) {
-  if (precision != Precision::kHalf || device.supports_half()) return "";
+  if (precision != Precision::kHalf || device.supports_float16()) return "";
   return "precision half needs float16 storage buffers and RGBA16F uniform texel buffers; " +
-         device.name + " lacks " + device.half_missing() + " (fast is its float32 mode)";
+         device.name + " lacks " + device.float16_missing() + " (fast is its float32 mode)";
 }
 
 void check_precision_runs(Precision precision, const rt::DeviceInfo& device) {

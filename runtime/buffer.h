@@ -51,8 +51,7 @@ class Buffer {
   void* mapped_ = nullptr;
 };
 
-// How a range's bytes are read as numbers: float32, or float16 (IEEE binary16, the stored maps of
-// --precision half). A texel binding's view format follows it (RGBA32F or RGBA16F quads), and a
+// How a range's bytes are read as numbers: float32, or float16 (IEEE binary16). A texel binding's view format follows it (RGBA32F or RGBA16F quads), and a
 // storage binding must declare the same element type (runtime/graph.h checks both).
 enum class Element : std::uint8_t { kFloat32, kFloat16 };
 std::uint32_t element_bytes(Element element);  // 4 or 2

@@ -75,10 +75,10 @@ void Context::create_device() {
   const bool push = info_.push_descriptors && !options_.disable_push_descriptors;
   std::vector<const char*> extensions;
   if (push) extensions.push_back(VK_KHR_PUSH_DESCRIPTOR_EXTENSION_NAME);
-  // Float16 storage (the --precision half maps) wherever the device has it.
+  // Float16 storage (ranges of float16 elements) wherever the device has it.
   VkPhysicalDevice16BitStorageFeatures storage16{
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_16BIT_STORAGE_FEATURES};
-  storage16.storageBuffer16BitAccess = info_.storage_16bit ? VK_TRUE : VK_FALSE;
+  storage16.storageBuffer16BitAccess = info_.float16_storage ? VK_TRUE : VK_FALSE;
   // The cooperative matmul's extension and features (DeviceInfo::cooperative_matrix).
   DeviceInfo::CooperativeFeatures cooperative;
   if (info_.supports_cooperative_matrix()) {

@@ -119,10 +119,10 @@ void DeviceInfo::CooperativeFeatures::enable_all() {
   memory_model.vulkanMemoryModel = VK_TRUE;
 }
 
-std::string DeviceInfo::half_missing() const {
+std::string DeviceInfo::float16_missing() const {
   std::string missing;
-  if (!storage_16bit) missing = "storageBuffer16BitAccess";
-  if (!half_texels || max_texel_buffer_elements == 0)
+  if (!float16_storage) missing = "storageBuffer16BitAccess";
+  if (!float16_texels || max_texel_buffer_elements == 0)
     missing += std::string(missing.empty() ? "" : " and ") + "RGBA16F uniform texel buffers";
   return missing;
 }
@@ -172,12 +172,12 @@ DeviceInfo query_device_info(VkInstance instance, VkPhysicalDevice device, std::
   info.min_texel_buffer_offset_alignment = limits.minTexelBufferOffsetAlignment;
   VkFormatProperties half_quads{};
   vkGetPhysicalDeviceFormatProperties(device, VK_FORMAT_R16G16B16A16_SFLOAT, &half_quads);
-  info.half_texels = half_quads.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT;
+  info.float16_texels = half_quads.bufferFeatures & VK_FORMAT_FEATURE_UNIFORM_TEXEL_BUFFER_BIT;
   VkPhysicalDevice16BitStorageFeatures storage16{
       VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_16BIT_STORAGE_FEATURES};
   VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &storage16};
   if (basic.apiVersion >= VK_API_VERSION_1_1) vkGetPhysicalDeviceFeatures2(device, &features);
-  info.storage_16bit = storage16.storageBuffer16BitAccess == VK_TRUE;
+  info.float16_storage = storage16.storageBuffer16BitAccess == VK_TRUE;
   info.non_coherent_atom_size = limits.nonCoherentAtomSize;
   const bool timestamps =
       limits.timestampComputeAndGraphics || compute_queue_has_timestamps(device);

@@ -38,14 +38,14 @@ struct DeviceInfo {
   // when the format cannot be read so.
   std::uint32_t max_texel_buffer_elements = 0;
   std::uint64_t min_texel_buffer_offset_alignment = 1;
-  // --precision half's two needs: float16 elements in storage buffers (storageBuffer16BitAccess,
-  // enabled on the device when present) and RGBA16F uniform texel buffers (the same limits as
-  // RGBA32F's). Both: supports_half().
-  bool storage_16bit = false;
-  bool half_texels = false;
-  bool supports_half() const { return half_missing().empty(); }
-  // What --precision half needs and this device lacks ("" when nothing).
-  std::string half_missing() const;
+  // What ranges of float16 elements (rt::Element) need: storage buffers of them
+  // (storageBuffer16BitAccess, enabled on the device when present) and RGBA16F uniform texel
+  // buffers (the same limits as RGBA32F's). Both: supports_float16().
+  bool float16_storage = false;
+  bool float16_texels = false;
+  bool supports_float16() const { return float16_missing().empty(); }
+  // What of those this device lacks ("" when nothing).
+  std::string float16_missing() const;
   // VK_NV_cooperative_matrix fragments of float16 A and B with float32 accumulators in subgroup
   // scope, usable in compute shaders, with the shaderFloat16 and vulkanMemoryModel features their
   // kernels need (Vulkan 1.2; all enabled on the device when present): the M×N×K shape the

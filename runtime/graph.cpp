@@ -34,7 +34,7 @@ std::uint64_t quads_covering(std::uint64_t bytes, Element element) {
 // The rules of a texel binding on |d|: its format readable, its start (in its VkBuffer) aligned,
 // its quads within maxTexelBufferElements.
 bool texel_format_readable(Element element, const DeviceInfo& d) {
-  return d.max_texel_buffer_elements > 0 && (element == Element::kFloat32 || d.half_texels);
+  return d.max_texel_buffer_elements > 0 && (element == Element::kFloat32 || d.float16_texels);
 }
 bool texel_offset_aligned(std::uint64_t offset, const DeviceInfo& d) {
   return offset % d.min_texel_buffer_offset_alignment == 0;
@@ -57,9 +57,9 @@ Graph::~Graph() {
 }
 
 void Graph::check_storage_binding(const Resolved& b, const char* what, std::uint32_t binding,
-                                  bool declared_half) const {
+                                  bool declared_float16) const {
   const DeviceInfo& d = context_.device();
-  const Element declared = declared_half ? Element::kFloat16 : Element::kFloat32;
+  const Element declared = declared_float16 ? Element::kFloat16 : Element::kFloat32;
   OANET_CHECK(b.element == declared, what, ": binding ", binding, " is a storage buffer of ",
               element_name(declared), " but the range bound to it holds ", element_name(b.element),
               "; record the kernel's variant for ", element_name(b.element),
@@ -134,7 +134,7 @@ void Graph::dispatch_bytes(const KernelSpec& kernel, std::vector<Binding> bindin
   for (std::uint32_t i = 0; i < resolved.size(); ++i) {
     if (pipeline.texel_bindings >> i & 1u) create_texel_view(resolved[i], pipeline.name, i);
     else
-      check_storage_binding(resolved[i], pipeline.name, i, pipeline.half_bindings >> i & 1u);
+      check_storage_binding(resolved[i], pipeline.name, i, pipeline.float16_bindings >> i & 1u);
   }
   OANET_CHECK(push_bytes % 4 == 0 && push_bytes <= context_.pipelines().push_constant_bytes(),
               "kernel ", pipeline.name, ": push constants of ", push_bytes,

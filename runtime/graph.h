@@ -143,7 +143,7 @@ class Graph {
   };
 
   void check_storage_binding(const Resolved& b, const char* what, std::uint32_t binding,
-                             bool declared_half) const;
+                             bool declared_float16) const;
   void create_texel_view(Resolved& b, const char* what, std::uint32_t binding);
   static std::vector<Resolved> resolve(const std::vector<Binding>& bindings, const char* what);
   void record();

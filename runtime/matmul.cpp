@@ -116,7 +116,7 @@ std::string MatmulConfig::describe() const {
                         texels ? ", texel operands" : "",
                         cooperative == Cooperative::kNone
                             ? ""
-                            : detail::concat(", half forward on ", cooperative_name(cooperative),
+                            : detail::concat(", float16 products on ", cooperative_name(cooperative),
                                              " cooperative-matrix fragments"));
 }
 
@@ -151,7 +151,7 @@ MatmulConfig fitted(MatmulConfig c, const DeviceInfo& d) {
 // compute-bound, B's low half doubles the loads of both, and a larger register tile only lengthens
 // the pipeline compile (32x16 outputs: one to two minutes on lavapipe, once per specialization;
 // the chunked one gained under 10% from 16x8 or 16x16, docs/performance-history.md). The chunked
-// one (matmul_divided, the pooling products) runs 8x4: in A/B runs on lavapipe (2026-12-22) it took
+// one (the pair variant) runs 8x4: in A/B runs on lavapipe (2026-12-22) it took
 // 38 ms of a B 1 eval forward against 42 at 8x8 and 46–51 at 16x8 (per-output arithmetic, and so
 // every result, is the same whatever the tile).
 MatmulConfig for_accumulation(MatmulConfig c, const MatmulOp& op) {
@@ -256,7 +256,7 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   const bool texels = (cfg.texels || needs_texels) && bindable;
   OANET_CHECK(texels || !needs_texels, "matmul: ", device.name,
               " cannot bind this product's float16 operands as RGBA16F texel buffers (format, "
-              "alignment or maxTexelBufferElements); run it with --precision fast");
+              "alignment or maxTexelBufferElements); it takes float32 operands there");
   std::vector<Binding> bindings = {reads(a), reads(b),
                                    op.beta != 0.0f ? read_writes(c) : writes(c)};
   if (bias) bindings.push_back(reads(*bias));

@@ -1,11 +1,12 @@
-// Recording the batched matmul kernel (shaders/runtime/matmul.comp, matmul_bias with a bias):
-//   C[b] = op(A[b]) · op(B[b]) + beta · C[b]  (+ bias[m]),   b < batch
+// Recording the batched matmul kernel (shaders/runtime/matmul.comp; its variants in
+// shaders/variants.txt):
+//   C[b] = op(A[b]) · op(prologue(B[b])) + beta · C[b]  (+ bias[m] + addend[b]),   b < batch
 // with op(A) M×K, op(B) K×N, C M×N, row-major, float32 accumulation. Operands and C are float32,
-// or float16 where their range says so (rt::Element; --precision half): float16 operands are read
-// through RGBA16F texel views, and a float16 C (the fast forward variants only) is rounded once.
-// A 1×1 convolution of a batch of samples is one call: A = W (C_out×C_in, batch_stride_a = 0),
-// B = X (C_in×N per sample), C = Y.
-// Backward: dX = Wᵀ·dY (transpose_a), dW_b = dY_b·X_bᵀ (transpose_b; then sum over b).
+// or float16 where their range says so (rt::Element): float16 operands are read through RGBA16F
+// texel views, and a float16 C (the variants that have one) is rounded once.
+// A batch of products with a shared left factor is one call: A = W (batch_stride_a = 0), B and C
+// per entry; their gradients: dB = Wᵀ·dC (transpose_a), dW_b = dC_b·B_bᵀ (transpose_b; then
+// sum over b).
 #pragma once
 #include <cstdint>
 #include <string>
@@ -70,20 +71,21 @@ MatmulOp matmul_op(std::uint32_t m, std::uint32_t k, std::uint32_t n, bool trans
                    bool transpose_b = false);
 
 // Where a configuration sends the products the cooperative-matrix kernel serves
-// (runtime/matmul_cooperative.h: --precision half's forward products); every other product takes
-// the configuration's tiles.
+// (runtime/matmul_cooperative.h: float16 B and C with a bias); every other product takes the
+// configuration's tiles.
 enum class Cooperative : std::uint8_t {
   kNone,      // the tiles
   kNvidia,    // VK_NV_cooperative_matrix fragments (DeviceInfo::cooperative_matrix)
   kEmulated,  // the same kernel with its fragment operations in plain GLSL, on any device: for
-              // testing its tiling where there is no extension (slow; never tuned in)
+              // testing its tiling where there is no extension (slow; never tuned in; its modules
+              // are built into the test binaries only)
 };
 const char* cooperative_name(Cooperative kind);  // "none", "nvidia", "emulated"
 
 // The tile configuration; see shaders/runtime/matmul.comp. bk = 0 is register-blocked: where the
 // device has subgroup ballot, vote and shuffle and wg_x is a multiple of its subgroup size (4 to
-// 16), A is shared across each subgroup (the matmul*_subgroup modules); compensated accumulation
-// caps its tile at 8x8 per invocation and the chunked divided variant at 8x4 (compute- or
+// 16), A is shared across each subgroup (the subgroup variants); compensated accumulation caps its
+// tile at 8x8 per invocation and the chunked pair variant at 8x4 (compute- or
 // load-bound, and larger tiles only lengthen the compile; measured, runtime/matmul.cpp).
 // Operands are read as quads wherever their alignment allows; record_matmul decides per op.
 struct MatmulConfig {
@@ -91,7 +93,7 @@ struct MatmulConfig {
   std::uint32_t tm = 4, tn = 4;       // outputs per invocation
   std::uint32_t bk = 0;               // K depth of the shared-memory tiles, 0 = none
   // A and B (and B's low half, the addend) read through uniform texel buffers of quads (the
-  // matmul*_texel modules) wherever the device can bind them so; else, and for C, storage buffers.
+  // texel variants) wherever the device can bind them so; else, and for C, storage buffers.
   // On CPU devices a texel fetch is a vector gather and a storage-buffer load in a loop a loop over
   // the lanes (docs/PERFORMANCE.md).
   bool texels = false;
@@ -110,7 +112,7 @@ MatmulConfig matmul_config_for(const DeviceInfo& device);
 // the device has them, else 32x16 (fewer, costlier loads): lavapipe's best of each.
 MatmulConfig register_blocked_config(const DeviceInfo& device);
 // 16x16 invocations, 4x4 outputs each, and the deepest K tile of 32, 16 or 8 whose tiles (all three
-// of the divided variant) take at most half the shared memory. Unmeasured: no GPU here yet.
+// of the pair variant) take at most half the shared memory. Unmeasured: no GPU here yet.
 MatmulConfig shared_tiled_config(const DeviceInfo& device);
 // The register tile of one invocation (tm x tn accumulators, fully unrolled): the largest
 // candidate is 32x16, and a larger one only grows the pipeline compile (tm = tn = 4096 ran for

@@ -1,8 +1,7 @@
-// The cooperative-matrix matmul (shaders/runtime/matmul_cooperative.comp): --precision half's
-// forward products, whose B and C are float16 maps, on fragments of float16 values with float32
-// accumulation. record_matmul (runtime/matmul.h) sends a product here when its configuration
+// The cooperative-matrix matmul (shaders/runtime/matmul_cooperative.comp): the products of a bias
+// whose B and C are float16 maps, on fragments of float16 values with float32 accumulation. record_matmul (runtime/matmul.h) sends a product here when its configuration
 // names a Cooperative kind and cooperative_serves(); the tuner picks kNvidia by measurement
-// (runtime/matmul_tuner.h). Beyond the tiled half kernels' rounding, A and the affine-mapped B are
+// (runtime/matmul_tuner.h). Beyond the tiled float16 variants' rounding, A and the affine-mapped B are
 // rounded to float16 as they are staged.
 #pragma once
 #include <cstdint>

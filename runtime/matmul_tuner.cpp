@@ -25,7 +25,7 @@ double median(std::vector<double> v) {
 }
 
 // One shape's operands, allocated and filled once for every candidate: float32 for the plain
-// product, or --precision half's forward product (float16 B and C, a bias: what the cooperative
+// product, or the product of float16 maps (float16 B and C, a bias: what the cooperative
 // kernel serves).
 struct Operands {
   Buffer a, b, c, bias;
@@ -244,7 +244,7 @@ MatmulTuning tune_matmul(Context& ctx, const std::vector<MatmulOp>& shapes,
   t.candidates = time_candidates(ctx, t.shapes, candidates, Element::kFloat32, repeats,
                                  budget_seconds, t.timed_runs);
   choose(t, ctx.device().name);
-  if (ctx.device().supports_cooperative_matrix() && ctx.device().supports_half())
+  if (ctx.device().supports_cooperative_matrix() && ctx.device().supports_float16())
     tune_cooperative(ctx, t, Cooperative::kNvidia, repeats, budget_seconds);
   return t;
 }
@@ -258,12 +258,12 @@ void tune_cooperative(Context& ctx, MatmulTuning& t, Cooperative kind, int repea
   MatmulConfig tiles = t.config_for(forward.front()), cooperative = tiles;
   tiles.cooperative = Cooperative::kNone;
   cooperative.cooperative = kind;
-  t.half_forward = time_candidates(ctx, forward, {tiles, cooperative}, Element::kFloat16, repeats,
+  t.float16_products = time_candidates(ctx, forward, {tiles, cooperative}, Element::kFloat16, repeats,
                                    budget_seconds, t.timed_runs);
   std::vector<std::size_t> all(forward.size());
   for (std::size_t s = 0; s < all.size(); ++s) all[s] = s;
   const bool faster =
-      mean_rate(t.half_forward[1].gflops, all) > 1.1 * mean_rate(t.half_forward[0].gflops, all);
+      mean_rate(t.float16_products[1].gflops, all) > 1.1 * mean_rate(t.float16_products[0].gflops, all);
   t.overall.cooperative = faster ? kind : Cooperative::kNone;
   for (auto& own : t.per_class)
     if (own) own->cooperative = t.overall.cooperative;

@@ -28,7 +28,7 @@ struct MatmulTuningOptions {
 };
 
 // The few configurations worth timing on |device|, each fitted to its limits, the default first
-// (their tiles; whether half mode's forward products take the cooperative kernel is timed
+// (their tiles; whether the products of float16 maps take the cooperative kernel is timed
 // separately, tune_cooperative).
 std::vector<MatmulConfig> matmul_candidates(const DeviceInfo& device);
 
@@ -39,9 +39,9 @@ MatmulTuning tune_matmul(Context& ctx, const std::vector<MatmulOp>& shapes,
                          const std::vector<MatmulConfig>& candidates, int repeats,
                          double budget_seconds);
 
-// Times --precision half's forward product (float16 B and C, a bias) on |t|'s A·B shapes with the
-// tiles chosen for them and with the cooperative kernel of |kind| (runtime/matmul_cooperative.h)
-// into t.half_forward, and sets |kind| on every chosen configuration where the kernel is more than
+// Times the product of float16 maps (float16 B and C, a bias) on |t|'s A·B shapes with the tiles
+// chosen for them and with the cooperative kernel of |kind| (runtime/matmul_cooperative.h) into
+// t.float16_products, and sets |kind| on every chosen configuration where the kernel is more than
 // 10% faster, else kNone. tune_matmul calls it with kNvidia where the device has the extension
 // (and float16 maps).
 void tune_cooperative(Context& ctx, MatmulTuning& t, Cooperative kind, int repeats,

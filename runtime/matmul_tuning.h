@@ -42,9 +42,9 @@ struct MatmulTuning {
   // A class's own best, where it beats |overall| on that class's shapes by more than 10%.
   std::array<std::optional<MatmulConfig>, 4> per_class;
   // Where the device has cooperative-matrix fragments (runtime/matmul_tuner.h: tune_cooperative):
-  // --precision half's forward product on the A·B shapes of |shapes| (in order) with the chosen
-  // tiles, then with the cooperative kernel; empty where that was not timed.
-  std::vector<MatmulCandidateTiming> half_forward;
+  // The product of float16 maps (float16 B and C, a bias) on the A·B shapes of |shapes| (in order)
+  // with the chosen tiles, then with the cooperative kernel; empty where that was not timed.
+  std::vector<MatmulCandidateTiming> float16_products;
   bool from_cache = false;       // read from the cache file rather than measured now
   std::uint64_t timed_runs = 0;  // dispatches timed to make this choice (0 from the cache)
 

@@ -21,9 +21,10 @@ namespace oanet::rt {
 namespace {
 
 using Json = nlohmann::json;
-// 2: configurations say whether operands are texels; 3: and where half mode's forward products run
-// (the cooperative kernel), with what was timed to decide that.
-constexpr int kFormat = 3;
+// 2: configurations say whether operands are texels; 3: and where the products of float16 maps run
+// (the cooperative kernel), with what was timed to decide that; 4: those timings are named
+// float16_products.
+constexpr int kFormat = 4;
 // An entry is about 3 KB: a larger file is not one this project wrote (a link to /dev/zero, a log).
 constexpr std::uint64_t kLargestCache = 1 << 20;
 
@@ -142,7 +143,7 @@ Json to_json(const MatmulTuning& t, const DeviceInfo& device) {
           {"key", to_json(t.key)},
           {"shapes", shapes},
           {"candidates", to_json(t.candidates)},
-          {"half_forward", to_json(t.half_forward)},
+          {"float16_products", to_json(t.float16_products)},
           {"choice", {{"overall", to_json(t.overall)}, {"per_class", per_class}}}};
 }
 
@@ -151,7 +152,7 @@ MatmulTuning tuning_from(const Json& j) {
   t.key = key_from(j.at("key"));
   for (const Json& s : j.at("shapes")) t.shapes.push_back(shape_from(s));
   t.candidates = timings_from(j.at("candidates"), t.shapes.size());
-  t.half_forward = timings_from(j.at("half_forward"), t.shapes.size());
+  t.float16_products = timings_from(j.at("float16_products"), t.shapes.size());
   const Json& choice = j.at("choice");
   t.overall = config_from(choice.at("overall"));
   for (std::size_t cls = 0; cls < t.per_class.size(); ++cls)

@@ -38,10 +38,10 @@ ShaderBindings read_bindings(const shaders::ShaderModule& binary) {
 }
 
 // The bindings whose buffer block holds 16-bit floats (float16_t or f16vec* runtime arrays, the
-// half maps' storage modules): variable -> pointer (OpTypePointer = 32: id, class, type) -> block
+// modules that store float16 maps): variable -> pointer (OpTypePointer = 32: id, class, type) -> block
 // (OpTypeStruct = 30) -> its first member, a runtime array (OpTypeRuntimeArray = 29) of floats
 // (OpTypeFloat = 22: id, width) or of float vectors (OpTypeVector = 23: id, component, count).
-std::uint32_t read_half_bindings(const shaders::ShaderModule& binary) {
+std::uint32_t read_float16_bindings(const shaders::ShaderModule& binary) {
   const std::uint32_t* words = binary.words;
   const std::size_t count = binary.size_bytes / 4;
   std::map<std::uint32_t, std::uint32_t> binding_of, type_of, pointee, first_member, array_of,
@@ -141,7 +141,7 @@ const Pipeline& PipelineCache::get(const KernelSpec& spec) {
   const ShaderBindings bindings = read_bindings(binary);
   p.binding_count = bindings.count;
   p.texel_bindings = bindings.texel_mask;
-  p.half_bindings = read_half_bindings(binary);
+  p.float16_bindings = read_float16_bindings(binary);
   const Layout& layout = layout_for(bindings);
   p.layout = layout.layout;
   p.set_layout = layout.set_layout;

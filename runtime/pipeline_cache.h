@@ -22,7 +22,7 @@ struct Pipeline {
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
   std::uint32_t binding_count = 0;
   std::uint32_t texel_bindings = 0;  // bit b: binding b is a uniform texel buffer
-  std::uint32_t half_bindings = 0;   // bit b: binding b is a storage buffer of float16 elements
+  std::uint32_t float16_bindings = 0;   // bit b: binding b is a storage buffer of float16 elements
   const char* name = "";
 };
 

@@ -12,7 +12,7 @@
 // gradient). With channels = all of them it is a whole-tensor copy (ACCUMULATE = 0) or add
 // (ACCUMULATE = 1), the residual identity shortcut. One invocation per element copied, or per
 // quad with QUADS = 1 (L a multiple of 4, both maps 16-byte aligned; the host checks). HALF_MAPS
-// (concat_forward_half): both maps float16 (common/map_element.glsl).
+// (concat_forward_float16): both maps float16 (common/map_element.glsl).
 // Bindings:
 //   0 src  B×Cs×L
 //   1 dst  B×Cd×L

@@ -5,7 +5,7 @@
 // DiffPool's softmax over the points (PyTorch dim 2): for each row r = (b, k) of length L,
 //   s[r, i] = e[r, i] / Σ_i e[r, i],   e[r, i] = exp(z[r, i] − max_i z[r, ·])
 // One workgroup per row; deterministic tree max and sum.
-// For the pooling product (matmul_compensated_divided), which takes the unnormalized e and divides
+// For the pooling product (matmul_compensated_pair), which takes the unnormalized e and divides
 // once, e is also returned as a float pair, z ← hi and e_lo ← lo (exp_of_difference: e to about
 // 2⁻²⁹), with the normalizer Σ e as a float pair too (compensated): rounding s = e/Σe, or e itself,
 // before multiplying costs the accuracy later stages need (docs/numerics.md). s is what the

@@ -11,7 +11,7 @@
 // No shared memory and no barrier: on CPU devices, where shared-memory loads and stores are
 // per-lane loops and a barrier switches between subgroups, the tiled kernel is the slow one.
 // Consecutive invocations take consecutive blocks along Q (x's rows read contiguously).
-// ACCUMULATE = 1 adds into y. HALF_MAPS (transpose_blocks_forward_half): x and y float16 storage.
+// ACCUMULATE = 1 adds into y. HALF_MAPS (transpose_blocks_forward_float16): x and y float16 storage.
 // Bindings:
 //   0 x  B×R×Q   (common/read_only_map.glsl: a texel buffer in the _texel twin)
 //   1 y  B×Q×R   output

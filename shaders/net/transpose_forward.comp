@@ -10,7 +10,7 @@
 // Its own backward (the gradient of a transpose is the transpose of the gradient). TILE×TILE
 // tiles staged through shared memory (padded by one against bank conflicts) so that both the
 // global reads and the global writes are contiguous. ACCUMULATE = 1 adds into y. HALF_MAPS
-// (transpose_forward_half): x and y float16 (common/map_element.glsl).
+// (transpose_forward_float16): x and y float16 (common/map_element.glsl).
 // Dispatch: (ceil(Q/TILE), ceil(R/TILE), B), local size TILE×TILE×1 (TILE = local_size_x = y).
 // Bindings:
 //   0 x  B×R×Q

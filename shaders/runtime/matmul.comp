@@ -17,9 +17,9 @@
 // sum's (TwoSum) are carried in a second float, the bias starts the sum and beta·C joins it, and the
 // output is rounded once, so the dot products are nearly as accurate as in double (about 17
 // flops per term instead of 1 fma), for products whose rounding later computations amplify.
-// COL_DIVISOR (matmul_compensated_divided, matmul_divided): B is a float pair, B + B_lo, and the
+// COL_DIVISOR (matmul_compensated_pair, matmul_pair): B is a float pair, B + B_lo, and the
 // result's column n of batch entry b is divided by the float pair divisor[2(b·N + n)] +
-// divisor[2(b·N + n) + 1]: a ratio of float pairs, rounded once. Without COMPENSATED (matmul_divided,
+// divisor[2(b·N + n) + 1]: a ratio of float pairs, rounded once. Without COMPENSATED (matmul_pair,
 // CHUNKED_SUMS) the terms are summed by fma within each chunk of k (a subgroup's chunk in the
 // register family, a single k elsewhere) and each chunk's sum joins the running sum by TwoSum:
 // the error is that of a sum of at most SG terms, not of K (about 3 flops per term instead of 17).
@@ -27,27 +27,27 @@
 // with a scale and a shift per (batch entry b, stored row of B: row k of op(B), or column n with
 // TRANS_B): a normalization and activation applied as the operand is loaded, so its result is
 // never stored (the conv forward's input, and the same input in the backward's dW = dY·Xᵀ).
-// ADDEND (matmul_bias_affine_relu_residual): C = op(A)·op(B) + bias + R, with R laid out like C
+// ADDEND (matmul_bias_affine_relu_addend): C = op(A)·op(B) + bias + R, with R laid out like C
 // (same offsets, strides and leading dimension) and added after the bias, as a separate residual
 // add would: the fast conv of a residual block, whose sum is never stored twice.
-// SUBGROUP_A (the matmul*_subgroup variants): the register-blocked family shares A through
+// SUBGROUP_A (the subgroup variants): the register-blocked family shares A through
 // subgroup shuffles (below); needs subgroup ballot, vote and shuffle.
-// TEXEL_OPERANDS (the matmul*_texel twins): A, B, B_lo and the addend are uniform texel buffers of
+// TEXEL_OPERANDS (the texel variants): A, B, B_lo and the addend are uniform texel buffers of
 // RGBA32F quads instead of storage buffers (same bindings, same element offsets); the host picks
 // the twin where the device can bind them so (runtime/matmul.cpp). The host views float16 operands
 // as RGBA16F quads, which the same code reads as floats.
-// HALF_C (matmul*_half_*texel): C is stored as float16 (rounded once from the float32 result; read
+// HALF_C (the float16 variants): C is stored as float16 (rounded once from the float32 result; read
 // as float where beta != 0), the --precision half maps; texel operands only.
 // Bindings:
 //   0 a     op(A) storage, batch × (M×K or K×M)
 //   1 b     op(B) storage, batch × (K×N or N×K)
 //   2 c     batch × M×N   output (overwritten, or beta-accumulated)
-//   3 bias  M             (matmul_bias only)
+//   3 bias  M             (the bias variants)
 //   3 divisor batch × N × 2 (the divided variants only)
 //   4 b_lo  like b        (the divided variants only)
 //   4 b_affine  2 × batch × (K, or N with TRANS_B): the scales, then the shifts (the affine_relu
 //               variants only; binding 3 in matmul_affine_relu, which has no bias)
-//   5 addend  like c (matmul_bias_affine_relu_residual only)
+//   5 addend  like c (matmul_bias_affine_relu_addend only)
 // Workgroup: WG_X × WG_Y invocations, each computing TM×TN outputs, so a workgroup covers
 // (WG_Y·TM)×(WG_X·TN). Two families, picked per device by the host (runtime/matmul.cpp):
 // BK > 0, shared-memory tiles (GPUs): operands staged through shared memory in K tiles of BK, each
@@ -85,7 +85,7 @@ layout(constant_id = 11) const uint SG = 0;  // subgroup size sharing A (SUBGROU
 #include "common/compensated.glsl"
 
 // The operands (common/read_only_map.glsl: storage buffers, or texel buffers in the
-// matmul*_texel twins), read by ELEMENT(a, i) and QUAD(a, q).
+// texel variants), read by ELEMENT(a, i) and QUAD(a, q).
 READ_ONLY_MAP(a, 0)
 READ_ONLY_MAP(b, 1)
 #ifdef HALF_C

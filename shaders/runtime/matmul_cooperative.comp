@@ -11,13 +11,13 @@
 // a float16 map:
 //   C[b] = op(A[b]) · op(B[b]) + beta · C[b] + bias[m]  (+ R with ADDEND),   b < batch
 // with B read as relu(scale·B + shift) under B_AFFINE_RELU (common/matmul_b_affine.glsl): the
-// variants matmul_bias, matmul_bias_affine_relu and matmul_bias_affine_relu_residual of
+// variants matmul_bias, matmul_bias_affine_relu and matmul_bias_affine_relu_addend of
 // matmul.comp, with the same bindings, push constants and results, except that op(A) and op(B)
 // (after the affine-ReLU map) are rounded to float16 as they are staged: the fragments multiply
 // float16 values, exactly, and accumulate in float32.
-// NV_FRAGMENTS (matmul*_half_cooperative): VK_NV_cooperative_matrix fragments, one subgroup each,
+// NV_FRAGMENTS (the nvidia variants): VK_NV_cooperative_matrix fragments, one subgroup each,
 //   float16 A and B, float32 accumulators (the device lists the shape LM×LN×LK;
-//   runtime/matmul_cooperative.cpp checks). Without it (matmul*_half_cooperative_emulated) the
+//   runtime/matmul_cooperative.cpp checks). Without it (the emulated variants, built into the tests only) the
 //   three fragment operations are written out in plain GLSL, each owner's LANES invocations
 //   holding LM·LN/LANES accumulators: the same tiling, staging and epilogue on any device, to test
 //   them where there is no extension (tune_matmul never picks it: it is as slow as it looks).

@@ -61,11 +61,11 @@ TEST(Bench, ModelProfileAndJson) {
   EXPECT_NE(r.output.find("GPU time per kernel, one eval forward"), std::string::npos) << r.output;
   // The modes record different kernels (layers/precision.h).
   EXPECT_NE(r.output.find("matmul_bias_affine_relu"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("matmul_bias_affine_relu_residual"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("matmul_bias_affine_relu_addend"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("matmul_affine_relu"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("matmul_compensated_bias"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("matmul_divided"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("matmul_compensated_divided"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("matmul_bias_compensated"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("matmul_pair"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("matmul_compensated_pair"), std::string::npos) << r.output;
   const auto r_json = run_cli_stdout(
       "bench model --device vulkan --batches 1 --points 64 --repeats 1 --json --precision exact");
   ASSERT_EQ(r_json.exit_code, 0) << r_json.output;

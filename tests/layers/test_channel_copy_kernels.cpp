@@ -24,8 +24,8 @@ class ChannelCopyKernels : public GpuLayerTest,
 
 TEST_P(ChannelCopyKernels, MatchesALoopOverwritingAndAdding) {
   const auto [c, half] = GetParam();
-  if (half && !ctx().device().supports_half())
-    GTEST_SKIP() << ctx().device().name << " lacks " << ctx().device().half_missing();
+  if (half && !ctx().device().supports_float16())
+    GTEST_SKIP() << ctx().device().name << " lacks " << ctx().device().float16_missing();
   const rt::Element element = half ? rt::Element::kFloat16 : rt::Element::kFloat32;
   const std::size_t src_n = std::size_t(c.batch) * c.src_channels * c.length;
   const std::size_t dst_n = std::size_t(c.batch) * c.dst_channels * c.length;
@@ -76,7 +76,7 @@ INSTANTIATE_TEST_SUITE_P(
 class ChannelCopyElements : public GpuLayerTest {};
 
 TEST_F(ChannelCopyElements, ACopyBetweenFloat32AndFloat16IsRefused) {
-  if (!ctx().device().supports_half()) GTEST_SKIP() << ctx().device().half_missing();
+  if (!ctx().device().supports_float16()) GTEST_SKIP() << ctx().device().float16_missing();
   rt::Buffer a = zeros(64), b = zeros(64);
   const layers::FeatureMap f32{rt::float_range(a, 0, 64), 1, 4, 16};
   const layers::FeatureMap f16{rt::element_range(b, rt::Element::kFloat16, 0, 64), 1, 4, 16};

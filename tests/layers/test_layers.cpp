@@ -155,7 +155,7 @@ class LayerTest : public GpuLayerTest, public ::testing::WithParamInterface<Laye
   void for_each_mode(const std::function<void(bool)>& body) {
     for (layers::Precision precision :
          {layers::Precision::kExact, layers::Precision::kFast, layers::Precision::kHalf}) {
-      if (precision == layers::Precision::kHalf && !ctx().device().supports_half()) continue;
+      if (precision == layers::Precision::kHalf && !ctx().device().supports_float16()) continue;
       for (bool training : {false, true}) {
         SCOPED_TRACE(layers::precision_name(precision) + (training ? ", training" : ", eval"));
         precision_ = precision;

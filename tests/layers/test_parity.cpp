@@ -109,7 +109,7 @@ TEST_F(VulkanTest, ParityDefaultFixtureFastWhenShared) {
 }
 
 TEST_F(VulkanTest, ParityTinyFixtureHalf) {
-  if (!ctx().device().supports_half()) GTEST_SKIP() << ctx().device().half_missing();
+  if (!ctx().device().supports_float16()) GTEST_SKIP() << ctx().device().float16_missing();
   check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
                 layers::Precision::kHalf);
 }
@@ -117,7 +117,7 @@ TEST_F(VulkanTest, ParityTinyFixtureHalf) {
 TEST_F(VulkanTest, ParityDefaultFixtureHalfWhenShared) {
   const std::string path = shared_path("fixtures/oanet-parity/default_seed0_B2_N1000.h5");
   if (path.empty()) GTEST_SKIP() << "../shared is not present";
-  if (!ctx().device().supports_half()) GTEST_SKIP() << ctx().device().half_missing();
+  if (!ctx().device().supports_float16()) GTEST_SKIP() << ctx().device().float16_missing();
   check_fixture(ctx(), path, true, layers::Precision::kHalf);
 }
 
@@ -151,7 +151,7 @@ class CooperativeTuningCache {
 };
 
 TEST_F(VulkanTest, ParityTinyFixtureHalfOnCooperativeFragments) {
-  if (!ctx().device().supports_half()) GTEST_SKIP() << ctx().device().half_missing();
+  if (!ctx().device().supports_float16()) GTEST_SKIP() << ctx().device().float16_missing();
   const CooperativeTuningCache cache(ctx());
   check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
                 layers::Precision::kHalf, rt::Cooperative::kEmulated);

@@ -28,16 +28,16 @@ TEST(Precision, HalfNeedsFloat16StorageAndTexels) {
   rt::DeviceInfo d;
   d.name = "a device";
   d.max_texel_buffer_elements = 1 << 20;
-  d.storage_16bit = true;
-  d.half_texels = true;
+  d.float16_storage = true;
+  d.float16_texels = true;
   EXPECT_EQ(layers::precision_unsupported(Precision::kHalf, d), "");
   EXPECT_NO_THROW(layers::check_precision_runs(Precision::kHalf, d));
-  d.storage_16bit = false;
+  d.float16_storage = false;
   EXPECT_THROW(layers::check_precision_runs(Precision::kHalf, d), layers::PrecisionUnsupported);
   const std::string no_storage = layers::precision_unsupported(Precision::kHalf, d);
   EXPECT_NE(no_storage.find("a device lacks storageBuffer16BitAccess"), std::string::npos)
       << no_storage;
-  d.half_texels = false;
+  d.float16_texels = false;
   EXPECT_NE(layers::precision_unsupported(Precision::kHalf, d)
                 .find("storageBuffer16BitAccess and RGBA16F uniform texel buffers"),
             std::string::npos);
@@ -52,7 +52,7 @@ TEST_F(PrecisionOnDevice, TheBackendRefusesHalfWhereTheDeviceLacksIt) {
   const ModelConfig config = small_model_config(0);
   layers::NetworkOptions options;
   options.precision = Precision::kHalf;
-  if (!ctx().device().supports_half()) {
+  if (!ctx().device().supports_float16()) {
     EXPECT_THROW(layers::VulkanBackend(config, ctx(), options), layers::PrecisionUnsupported);
     return;
   }
@@ -64,7 +64,7 @@ TEST_F(PrecisionOnDevice, TheBackendRefusesHalfWhereTheDeviceLacksIt) {
 // stage, the point, the pair and the remedy, instead of returning them. Here the first conv's
 // weights are scaled by 10⁶, which the fast mode carries (its InstanceNorm removes the scale).
 TEST_F(PrecisionOnDevice, AnOverflowingFloat16MapIsAnErrorNamingThePair) {
-  if (!ctx().device().supports_half()) GTEST_SKIP() << ctx().device().half_missing();
+  if (!ctx().device().supports_float16()) GTEST_SKIP() << ctx().device().float16_missing();
   const ModelConfig config = small_model_config(0);
   RandomModel model = random_model(config, 3);
   const TensorSpec* conv1 = model.tables.parameters.find("weights_init.conv1.weight");

@@ -29,8 +29,8 @@ TEST_P(TransposeKernels, MatchesTheReferenceOverwritingAndAdding) {
   const auto [s, kernel] = GetParam();
   tuning_.transpose_blocks = kernel.blocks;
   tuning_.texels = kernel.texels;
-  if (kernel.half && !ctx().device().supports_half())
-    GTEST_SKIP() << ctx().device().name << " lacks " << ctx().device().half_missing();
+  if (kernel.half && !ctx().device().supports_float16())
+    GTEST_SKIP() << ctx().device().name << " lacks " << ctx().device().float16_missing();
   const std::size_t n = std::size_t(s.batch) * s.rows * s.cols;
   auto x = random_vector<double>(n, 7);
   auto base = random_vector<double>(n, 8);

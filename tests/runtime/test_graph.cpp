@@ -248,7 +248,7 @@ TEST_F(GraphTest, StorageBindingsTakeTheirDeclaredElementOnly) {
   rt::Buffer a = ctx().allocate_array<float>(8);
   const std::vector<rt::Binding> floats_to_half = {rt::reads(a), rt::reads(a), rt::writes(y),
                                                    rt::reads(a)};
-  if (ctx().device().supports_half()) {
+  if (ctx().device().supports_float16()) {
     EXPECT_THROW(g.dispatch(half_c, floats_to_half, rt::MatmulPush{}, {1}), oanet::Error);
   }
   EXPECT_NO_THROW(g.dispatch(peak_fma_kernel(), {rt::writes(y)}, PeakFmaPush{1, 0.0f}, {1}));

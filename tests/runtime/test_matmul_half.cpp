@@ -195,8 +195,8 @@ class MatmulHalfTest : public VulkanTest {
  protected:
   void SetUp() override {
     VulkanTest::SetUp();
-    if (!ctx().device().supports_half())
-      GTEST_SKIP() << ctx().device().name << " lacks " << ctx().device().half_missing();
+    if (!ctx().device().supports_float16())
+      GTEST_SKIP() << ctx().device().name << " lacks " << ctx().device().float16_missing();
   }
 };
 

@@ -112,7 +112,7 @@ TEST_F(MatmulTuner, WritesTheCacheThenReusesItWithoutTiming) {
   EXPECT_FALSE(first.from_cache);
   // Two rounds of every candidate on every shape, and where the device has cooperative-matrix
   // fragments, of the tiles and the kernel on the one A·B shape in half form.
-  const std::size_t cooperative_runs = first.half_forward.empty() ? 0 : 2;
+  const std::size_t cooperative_runs = first.float16_products.empty() ? 0 : 2;
   EXPECT_EQ(first.timed_runs,
             2u * (options_.shapes.size() * options_.candidates.size() + cooperative_runs));
   ASSERT_TRUE(fs::exists(path()));
@@ -206,19 +206,19 @@ TEST_F(MatmulTuner, OtherDevicesEntriesSurviveARewrite) {
 // it is more than 10% faster, and the timings and the choice read back from the cache as written.
 TEST_F(MatmulTuner, CooperativeDecisionIsTimedAndCached) {
   rt::MatmulTuning t = tune();
-  EXPECT_EQ(t.half_forward.empty(), !ctx().device().supports_cooperative_matrix());
+  EXPECT_EQ(t.float16_products.empty(), !ctx().device().supports_cooperative_matrix());
   rt::tune_cooperative(ctx(), t, rt::Cooperative::kEmulated, 2, 1e9);
-  ASSERT_EQ(t.half_forward.size(), 2u);
-  EXPECT_EQ(t.half_forward[0].config.cooperative, rt::Cooperative::kNone);
-  EXPECT_EQ(t.half_forward[1].config.cooperative, rt::Cooperative::kEmulated);
-  for (const rt::MatmulCandidateTiming& timing : t.half_forward) {
+  ASSERT_EQ(t.float16_products.size(), 2u);
+  EXPECT_EQ(t.float16_products[0].config.cooperative, rt::Cooperative::kNone);
+  EXPECT_EQ(t.float16_products[1].config.cooperative, rt::Cooperative::kEmulated);
+  for (const rt::MatmulCandidateTiming& timing : t.float16_products) {
     ASSERT_EQ(timing.gflops.size(), 1u);  // one of the three shapes is A·B
     EXPECT_GT(timing.gflops[0], 0.0);
   }
-  const bool faster = t.half_forward[1].gflops[0] > 1.1 * t.half_forward[0].gflops[0];
+  const bool faster = t.float16_products[1].gflops[0] > 1.1 * t.float16_products[0].gflops[0];
   EXPECT_EQ(t.overall.cooperative, faster ? rt::Cooperative::kEmulated : rt::Cooperative::kNone);
   std::printf("half forward %.3g GFLOP/s on the tiles, %.3g emulated cooperative\n",
-              t.half_forward[0].gflops[0], t.half_forward[1].gflops[0]);
+              t.float16_products[0].gflops[0], t.float16_products[1].gflops[0]);
 
   t.overall.cooperative = rt::Cooperative::kEmulated;  // the stored kind, whichever won
   rt::write_matmul_tuning(path().string(), ctx().device(), t);
@@ -226,9 +226,9 @@ TEST_F(MatmulTuner, CooperativeDecisionIsTimedAndCached) {
       rt::read_matmul_tuning(path().string(), ctx().device());
   ASSERT_TRUE(read);
   EXPECT_EQ(read->overall, t.overall);
-  ASSERT_EQ(read->half_forward.size(), 2u);
-  EXPECT_EQ(read->half_forward[1].config, t.half_forward[1].config);
-  EXPECT_EQ(read->half_forward[1].gflops, t.half_forward[1].gflops);
+  ASSERT_EQ(read->float16_products.size(), 2u);
+  EXPECT_EQ(read->float16_products[1].config, t.float16_products[1].config);
+  EXPECT_EQ(read->float16_products[1].gflops, t.float16_products[1].gflops);
 }
 
 TEST_F(MatmulTuner, CooperativeKindTheDeviceCannotRunIsIgnoredAndRetuned) {
@@ -298,7 +298,18 @@ TEST_F(UntrustedTuningCache, NegativeRateIsAMalformedEntry) {
 
 TEST_F(UntrustedTuningCache, UnknownFormatIsIgnored) {
   const std::string warnings = retune_after_edit([&](Json& file) { file["format"] = "other"; });
-  EXPECT_NE(warnings.find("not a format-3 matmul tuning cache"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("not a format-4 matmul tuning cache"), std::string::npos) << warnings;
+}
+
+// Format 3 named the timings of the float16 products half_forward: such a file is re-tuned.
+TEST_F(UntrustedTuningCache, FormatThreeIsIgnored) {
+  const std::string warnings = retune_after_edit([&](Json& file) {
+    file["format"] = 3;
+    Json& e = entry(file);
+    e["half_forward"] = e["float16_products"];
+    e.erase("float16_products");
+  });
+  EXPECT_NE(warnings.find("not a format-4 matmul tuning cache"), std::string::npos) << warnings;
 }
 
 TEST_F(UntrustedTuningCache, LinkToDevZeroIsRefusedUnread) {

@@ -138,7 +138,7 @@ TEST(PrecisionTraining, FastExactAndHalfRunsReachTheSameValidationMap) {
   EXPECT_LE(std::abs(level_fast - level_exact), kTolerance);
   EXPECT_GT(level_fast, before + kLearnedMargin);
   EXPECT_GT(level_exact, before + kLearnedMargin);
-  if (context->device().supports_half()) {
+  if (context->device().supports_float16()) {
     const std::vector<double> half = train_in_mode(o, layers::Precision::kHalf, dir, *context);
     ASSERT_EQ(half.size(), validations);
     const double level_half = mean(half);
@@ -148,7 +148,7 @@ TEST(PrecisionTraining, FastExactAndHalfRunsReachTheSameValidationMap) {
     EXPECT_GT(level_half, before + kLearnedMargin);
   } else {
     std::printf("[ mAP@20   ] half: not run, %s lacks %s\n", context->device().name.c_str(),
-                context->device().half_missing().c_str());
+                context->device().float16_missing().c_str());
   }
   test::expect_no_validation_messages(*context);
 }

@@ -132,7 +132,7 @@ std::vector<VariantRow> variant_rows(const rt::DeviceInfo& device) {
       {"matmul_bias_affine_relu_residual_half_cooperative", rt::matmul_op(128, 128, 2000), true,
        true, false, true, true, true}};
   std::erase_if(rows, [&](const VariantRow& r) {
-    return (r.half && !device.supports_half()) ||
+    return (r.half && !device.supports_float16()) ||
            (r.cooperative && !device.supports_cooperative_matrix());
   });
   return rows;

@@ -136,7 +136,7 @@ std::vector<std::string> precisions_to_time(const BenchModelOptions& options) {
   const std::vector<rt::DeviceInfo> devices = rt::list_devices();
   const rt::DeviceInfo& d =
       devices[rt::select_device(devices, rt::ContextOptions::from_environment().device)];
-  if (d.supports_half()) return {"fast", "exact", "half"};
+  if (d.supports_float16()) return {"fast", "exact", "half"};
   return {"fast", "exact"};
 }
 

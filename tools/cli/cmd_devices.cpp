@@ -23,7 +23,7 @@ std::string tuned_matmul(const rt::DeviceInfo& d) {
 
 // Whether |d| runs --precision half, or what it lacks.
 std::string half_support(const rt::DeviceInfo& d) {
-  return d.supports_half() ? "yes (--precision half)" : "no (lacks " + d.half_missing() + ")";
+  return d.supports_float16() ? "yes (--precision half)" : "no (lacks " + d.float16_missing() + ")";
 }
 
 void print_text(const std::vector<rt::DeviceInfo>& devices, std::size_t selected, bool validation) {

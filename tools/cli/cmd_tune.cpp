@@ -37,12 +37,12 @@ void print_text(const rt::DeviceInfo& device, const rt::MatmulTuning& t, const s
   for (const rt::MatmulOp& op : t.shapes) std::printf(" %18s", shape_name(op).c_str());
   std::printf("   GFLOP/s\n");
   print_timings(t.candidates);
-  if (!t.half_forward.empty()) {
+  if (!t.float16_products.empty()) {
     std::printf("\n%-60s", "half forward (float16 B and C, a bias)");
     for (const rt::MatmulOp& op : t.shapes)
       if (rt::transpose_class(op) == 0) std::printf(" %18s", shape_name(op).c_str());
     std::printf("   GFLOP/s\n");
-    print_timings(t.half_forward);
+    print_timings(t.float16_products);
   }
   std::printf("\nchosen  %s\n", t.overall.describe().c_str());
   for (std::size_t cls = 0; cls < t.per_class.size(); ++cls)
@@ -82,8 +82,8 @@ void print_json(const rt::DeviceInfo& device, const rt::MatmulTuning& t, const s
   print_json_timings(t.candidates);
   // Where the device has cooperative-matrix fragments: half mode's forward product on the A·B
   // shapes, with the chosen tiles and with the cooperative kernel (empty elsewhere).
-  std::printf(", \"half_forward\": ");
-  print_json_timings(t.half_forward);
+  std::printf(", \"float16_products\": ");
+  print_json_timings(t.float16_products);
   std::printf("}\n");
 }
 

@@ -69,7 +69,7 @@ std::string devices_json(const std::vector<rt::DeviceInfo>& devices, std::size_t
             d.max_workgroup_size[2], d.max_workgroup_invocations, d.max_workgroup_count[0],
             d.max_workgroup_count[1], d.max_workgroup_count[2], d.max_push_constants_bytes,
             d.max_storage_buffer_range, d.max_texel_buffer_elements,
-            d.supports_half() ? "true" : "false",
+            d.supports_float16() ? "true" : "false",
             d.supports_cooperative_matrix() ? json_string(cooperative_shape(d)).c_str() : "null",
             d.push_descriptors ? "true" : "false", d.timestamp_period_ns > 0 ? "true" : "false",
             json_tuned_matmul(d).c_str());
