@@ -21,8 +21,8 @@ void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const Fe
   OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.channels * sizeof(float),
               "diff_pool_softmax: the normalizer range is shorter than B·K float pairs");
   const bool quads = z.rows_in_quads() && (!s || s->rows_in_quads()) && e_lo.rows_in_quads();
-  const rt::ShaderModule& shader = rt::shader_module(
-      net::diff_pool_softmax_forward, texels_if(rec.texels_for({z.range})));
+  const rt::ShaderModule& shader =
+      rt::shader_module(net::diff_pool_softmax_forward, texels_if(rec.texels_for({z.range})));
   // z twice: read (binding 0), and overwritten by e's high half (binding 4).
   rec.graph().dispatch({shader, {wg, 1, 1}, {quads ? 1u : 0u, s ? 1u : 0u}},
                        {rt::reads(z.range), s ? rt::writes(s->range) : rec.unused(),

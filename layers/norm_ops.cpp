@@ -56,7 +56,9 @@ void record_rank_finish(const Recorder& rec, const NormChain& chain, const Featu
   const std::uint32_t wg = rec.tuning().elementwise_wg;
   const double count = double(x.batch) * x.length * rec.rank_sync().ranks->size();
   rec.graph().dispatch(
-      {rt::shader_module(net::batch_norm_rank_finish), {wg, 1, 1}, {affine ? 1u : 0u, in ? 1u : 0u}},
+      {rt::shader_module(net::batch_norm_rank_finish),
+       {wg, 1, 1},
+       {affine ? 1u : 0u, in ? 1u : 0u}},
       {rt::reads(stats.bn_mean), rt::reads(stats.bn_var), rt::read_writes(chain.bn.running_mean),
        rt::read_writes(chain.bn.running_var), in ? rt::reads(stats.in_mean) : rec.unused(),
        in ? rt::reads(stats.in_var) : rec.unused(),

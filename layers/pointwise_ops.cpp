@@ -90,12 +90,13 @@ void record_stage_input(const Recorder& rec, rt::BufferRange xs, rt::BufferRange
     std::uint32_t batch, points, sides;
   };
   const std::uint32_t wg = rec.tuning().elementwise_wg;
-  rec.graph().dispatch({rt::shader_module(net::stage_input_forward), {wg, 1, 1}, {has_prev ? 1u : 0u}},
-                       {rt::reads(xs), side_channels > 0 ? rt::reads(sides) : rec.unused(),
-                        has_prev ? rt::reads(residual) : rec.unused(),
-                        has_prev ? rt::reads(weights) : rec.unused(), rt::writes(out.range)},
-                       Push{out.batch, out.length, side_channels},
-                       Recorder::fold_groups(out.count(), wg), "stage_input");
+  rec.graph().dispatch(
+      {rt::shader_module(net::stage_input_forward), {wg, 1, 1}, {has_prev ? 1u : 0u}},
+      {rt::reads(xs), side_channels > 0 ? rt::reads(sides) : rec.unused(),
+       has_prev ? rt::reads(residual) : rec.unused(), has_prev ? rt::reads(weights) : rec.unused(),
+       rt::writes(out.range)},
+      Push{out.batch, out.length, side_channels}, Recorder::fold_groups(out.count(), wg),
+      "stage_input");
 }
 
 void record_conv_bias_gradient(const Recorder& rec, const FeatureMap& d_out,

@@ -42,7 +42,8 @@ KernelTuning tuning_for(const rt::DeviceInfo& device) {
 
 void Recorder::matmul(const rt::MatmulOp& op, rt::BufferRange a, rt::BufferRange b,
                       rt::BufferRange c) const {
-  rt::record_matmul(graph_, op, a, b, c, tuning_.matmul ? &tuning_.matmul->config_for(op) : nullptr);
+  rt::record_matmul(graph_, op, a, b, c,
+                    tuning_.matmul ? &tuning_.matmul->config_for(op) : nullptr);
 }
 
 bool Recorder::texels_for(std::initializer_list<rt::BufferRange> maps) const {

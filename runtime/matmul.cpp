@@ -110,14 +110,14 @@ const char* cooperative_name(Cooperative kind) {
 }
 
 std::string MatmulConfig::describe() const {
-  return detail::concat(bk == 0 ? "register-blocked" : "shared-memory tiled", ", workgroup ", wg_x,
-                        "x", wg_y, ", ", tm, "x", tn, " outputs per invocation",
-                        bk == 0 ? "" : detail::concat(", K tile ", bk),
-                        texels ? ", texel operands" : "",
-                        cooperative == Cooperative::kNone
-                            ? ""
-                            : detail::concat(", float16 products on ", cooperative_name(cooperative),
-                                             " cooperative-matrix fragments"));
+  return detail::concat(
+      bk == 0 ? "register-blocked" : "shared-memory tiled", ", workgroup ", wg_x, "x", wg_y, ", ",
+      tm, "x", tn, " outputs per invocation", bk == 0 ? "" : detail::concat(", K tile ", bk),
+      texels ? ", texel operands" : "",
+      cooperative == Cooperative::kNone
+          ? ""
+          : detail::concat(", float16 products on ", cooperative_name(cooperative),
+                           " cooperative-matrix fragments"));
 }
 
 void check_matmul_config(const MatmulConfig& c, const DeviceInfo& d) {

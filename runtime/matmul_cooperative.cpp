@@ -62,11 +62,11 @@ void record_cooperative_matmul(Graph& graph, const MatmulOp& op, const MatmulPus
                                Cooperative kind, OperandQuads quads,
                                std::vector<Binding> bindings) {
   const CooperativeGeometry g = cooperative_geometry(kind, graph.context().device());
-  const KernelSpec kernel(shader_module(shaders::runtime::matmul_cooperative,
-                                        cooperative_features(op, kind)),
-                          {g.invocations(), 1, 1},
-                          {g.lm, g.ln, g.lk, g.fm, g.fn, g.warps_m, g.warps_n, g.ksteps,
-                           op.transpose_a, op.transpose_b, g.lanes, quads.a, quads.b});
+  const KernelSpec kernel(
+      shader_module(shaders::runtime::matmul_cooperative, cooperative_features(op, kind)),
+      {g.invocations(), 1, 1},
+      {g.lm, g.ln, g.lk, g.fm, g.fn, g.warps_m, g.warps_n, g.ksteps, op.transpose_a, op.transpose_b,
+       g.lanes, quads.a, quads.b});
   graph.dispatch(kernel, std::move(bindings), push,
                  Groups{groups_for(op.n, g.bn()), groups_for(op.m, g.bm()), op.batch});
 }

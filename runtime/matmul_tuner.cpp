@@ -258,12 +258,12 @@ void tune_cooperative(Context& ctx, MatmulTuning& t, Cooperative kind, int repea
   MatmulConfig tiles = t.config_for(forward.front()), cooperative = tiles;
   tiles.cooperative = Cooperative::kNone;
   cooperative.cooperative = kind;
-  t.float16_products = time_candidates(ctx, forward, {tiles, cooperative}, Element::kFloat16, repeats,
-                                   budget_seconds, t.timed_runs);
+  t.float16_products = time_candidates(ctx, forward, {tiles, cooperative}, Element::kFloat16,
+                                       repeats, budget_seconds, t.timed_runs);
   std::vector<std::size_t> all(forward.size());
   for (std::size_t s = 0; s < all.size(); ++s) all[s] = s;
-  const bool faster =
-      mean_rate(t.float16_products[1].gflops, all) > 1.1 * mean_rate(t.float16_products[0].gflops, all);
+  const bool faster = mean_rate(t.float16_products[1].gflops, all) >
+                      1.1 * mean_rate(t.float16_products[0].gflops, all);
   t.overall.cooperative = faster ? kind : Cooperative::kNone;
   for (auto& own : t.per_class)
     if (own) own->cooperative = t.overall.cooperative;

@@ -10,8 +10,8 @@ void record_peak_fma(Graph& graph, const Buffer& y, std::uint32_t local, std::ui
     std::uint32_t iterations;
     float seed;
   };
-  graph.dispatch({shader_module(shaders::runtime::peak_fma), {local, 1, 1}}, {writes(y)}, Push{iterations, seed},
-                 {groups});
+  graph.dispatch({shader_module(shaders::runtime::peak_fma), {local, 1, 1}}, {writes(y)},
+                 Push{iterations, seed}, {groups});
 }
 
 }  // namespace oanet::rt

@@ -42,8 +42,7 @@ const ShaderModule* find_module(const Kernel& kernel, Features features) {
 }
 
 void add_variants(const Kernel& extra) {
-  if (std::find(added().begin(), added().end(), &extra) == added().end())
-    added().push_back(&extra);
+  if (std::find(added().begin(), added().end(), &extra) == added().end()) added().push_back(&extra);
 }
 
 }  // namespace oanet::shaders

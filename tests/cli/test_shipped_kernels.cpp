@@ -1,7 +1,7 @@
-// The kernels that ship: this binary links the libraries of the oanet tool and none of the test-only
-// variants (shaders/variants.txt, marked testing), so it sees the tables as the product does: the
-// emulated cooperative matmul is absent, and the network's kernels (linked through layers/) are
-// named as shaders::module_name composes their features.
+// The kernels that ship: this binary links the libraries of the oanet tool and none of the
+// test-only variants (shaders/variants.txt, marked testing), so it sees the tables as the product
+// does: the emulated cooperative matmul is absent, and the network's kernels (linked through
+// layers/) are named as shaders::module_name composes their features.
 #include <gtest/gtest.h>
 
 #include <string>

@@ -68,7 +68,8 @@ TEST_F(TuneCli, TuneWritesTheChoiceThatDevicesShows) {
   const bool cooperative =
       !device.at("cooperative_matrix").is_null() && device.at("precision_half").get<bool>();
   ASSERT_EQ(report.at("float16_products").size(), cooperative ? 2u : 0u) << r.output;
-  for (const json& c : report.at("float16_products")) EXPECT_EQ(c.at("gflops").size(), 2u) << c.dump();
+  for (const json& c : report.at("float16_products"))
+    EXPECT_EQ(c.at("gflops").size(), 2u) << c.dump();
   EXPECT_TRUE(std::filesystem::exists(cache_file()));
   EXPECT_EQ(selected_tuning(), report.at("chosen"));
 }

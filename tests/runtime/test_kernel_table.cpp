@@ -19,8 +19,8 @@ using rt::Feature;
 
 TEST(KernelTable, EveryModuleIsNamedByItsFeatures) {
   std::set<std::string> names;
-  for (const shaders::Kernel* k : {&kernels::matmul, &kernels::matmul_cooperative,
-                                   &kernels::peak_fma}) {
+  for (const shaders::Kernel* k :
+       {&kernels::matmul, &kernels::matmul_cooperative, &kernels::peak_fma}) {
     ASSERT_FALSE(k->variants.empty()) << k->stem;
     for (const shaders::Variant& v : k->variants) {
       EXPECT_EQ(shaders::module_name(*k, v.features), v.module->name);
