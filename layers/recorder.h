@@ -11,12 +11,18 @@
 
 #include "host/parallel/communicator.h"
 #include "layers/precision.h"
+#include "net_kernels.h"
 #include "runtime/device_info.h"
 #include "runtime/graph.h"
 #include "runtime/matmul.h"
 #include "runtime/matmul_tuning.h"
 
 namespace oanet::layers {
+
+// The variants the recorders choose among for the network's kernels (shaders::net::*, declared
+// in shaders/variants.txt): the texel twin, or the float16-map copy, where |on|.
+inline rt::Features texels_if(bool on) { return rt::Features{}.with(rt::Feature::texel, on); }
+inline rt::Features float16_if(bool on) { return rt::Features{}.with(rt::Feature::float16, on); }
 
 // Workgroup sizes per device (specialization constants), all powers of two within its limits.
 struct KernelTuning {
@@ -84,8 +90,8 @@ class Recorder {
   bool texels_for(std::initializer_list<rt::BufferRange> maps) const;
 
   // rt::record_matmul with the configuration tuned for |op|'s class, where there is a tuning.
-  void matmul(const rt::MatmulOp& op, rt::BufferRange a, rt::BufferRange b, rt::BufferRange c,
-              const rt::BufferRange* bias = nullptr) const;
+  void matmul(const rt::MatmulOp& op, rt::BufferRange a, rt::BufferRange b,
+              rt::BufferRange c) const;
 
   // Groups covering |n| invocations of |wg| each, folded onto x and y so that no dimension
   // exceeds 65535 (the kernels rebuild the index as x + y · groups_x · WG).

@@ -5,7 +5,7 @@
 // write-after-write on overlapping bytes), so independent dispatches run back to back.
 //
 //   rt::Graph g(ctx);
-//   g.dispatch({ShaderId::peak_fma, {64, 1, 1}},                 // kernel + local size
+//   g.dispatch({rt::shader_module(kernel), {64, 1, 1}},          // kernel + local size
 //              {rt::writes(y)},                                   // bindings, in binding order
 //              Push{iterations, seed}, {groups});                 // push constants, group counts
 //   g.host_step([&] { solve(host_buffer.mapped()); },            // ends segment 1
@@ -143,7 +143,7 @@ class Graph {
   };
 
   void check_storage_binding(const Resolved& b, const char* what, std::uint32_t binding,
-                             bool declared_half) const;
+                             bool declared_float16) const;
   void create_texel_view(Resolved& b, const char* what, std::uint32_t binding);
   static std::vector<Resolved> resolve(const std::vector<Binding>& bindings, const char* what);
   void record();
