@@ -1,6 +1,7 @@
 #include "base/atomic_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
@@ -68,25 +69,86 @@ std::string temporary_of(const std::string& target, Writers writers) {
   return target + "." + std::to_string(::getpid()) + "-" + std::to_string(++made) + ".tmp";
 }
 
+// Whether an existing |target| that is not a regular file is written in place (a character
+// device or FIFO); anything else that is not one is refused.
+bool written_in_place(const std::string& target) {
+  struct stat info {};
+  if (::stat(target.c_str(), &info) != 0 || S_ISREG(info.st_mode)) return false;
+  OANET_CHECK(S_ISCHR(info.st_mode) || S_ISFIFO(info.st_mode), "cannot write '", target,
+              "': it is ",
+              S_ISDIR(info.st_mode)   ? "a folder"
+              : S_ISBLK(info.st_mode) ? "a block device"
+                                      : "neither a file, a character device nor a FIFO",
+              "; name a file to write");
+  return true;
+}
+
+// A fresh file in the temporary folder, for a target written in place.
+std::string fresh_temporary(const std::string& target) {
+  std::string path = (std::filesystem::temp_directory_path() / "oanet-output-XXXXXX").string();
+  const int fd = ::mkstemp(path.data());
+  OANET_CHECK(fd >= 0, "cannot write '", target, "': creating a temporary file in '",
+              std::filesystem::temp_directory_path().string(), "' failed: ", std::strerror(errno));
+  ::close(fd);
+  return path;
+}
+
+// The bytes of |temporary| written through to the existing |target|, every write checked (a
+// /dev/full says ENOSPC).
+void copy_in_place(const std::string& temporary, const std::string& target) {
+  std::FILE* in = std::fopen(temporary.c_str(), "rb");
+  OANET_CHECK(in, "cannot write '", target, "': reading back '", temporary,
+              "' failed: ", std::strerror(errno));
+  const int out = ::open(target.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+  int error = out >= 0 ? 0 : errno;
+  char buffer[1 << 16];
+  for (std::size_t n; error == 0 && (n = std::fread(buffer, 1, sizeof buffer, in)) > 0;)
+    for (std::size_t done = 0; error == 0 && done < n;) {
+      const ssize_t wrote = ::write(out, buffer + done, n - done);
+      if (wrote < 0 && errno != EINTR) error = errno;
+      if (wrote > 0) done += static_cast<std::size_t>(wrote);
+    }
+  if (error == 0 && std::ferror(in)) error = EIO;
+  std::fclose(in);
+  if (out >= 0 && ::close(out) != 0 && error == 0) error = errno;
+  OANET_CHECK(error == 0, "cannot write '", target, "' in place: ", std::strerror(error));
+}
+
 }  // namespace
 
 AtomicFile::AtomicFile(std::string target, Writers writers)
-    : target_(std::move(target)),
-      temporary_(temporary_of(target_, writers)),
-      slot_(claim_slot(temporary_)) {}
+    : target_(std::move(target)), replaced_(target_), in_place_(written_in_place(target_)) {
+  std::error_code error;
+  if (in_place_) {
+    temporary_ = fresh_temporary(target_);
+  } else {
+    // A link is kept: the file it names is the one replaced.
+    if (std::filesystem::is_symlink(target_, error))
+      replaced_ = std::filesystem::weakly_canonical(target_, error).string();
+    if (error || replaced_.empty()) replaced_ = target_;
+    temporary_ = temporary_of(replaced_, writers);
+  }
+  slot_ = claim_slot(temporary_);
+}
 
 void AtomicFile::commit() {
   OANET_CHECK(!injected_fault(), "cannot write '", target_, "': flushing '", temporary_,
               "' to disk failed: ", std::strerror(ENOSPC), " (injected by ", kFaultCommitVariable,
               ")");
+  if (in_place_) {
+    copy_in_place(temporary_, target_);
+    abandon();  // the temporary is spent
+    committed_ = true;
+    return;
+  }
   sync_to_disk(temporary_, O_RDONLY, target_);
-  OANET_CHECK(std::rename(temporary_.c_str(), target_.c_str()) == 0, "cannot write '", target_,
+  OANET_CHECK(std::rename(temporary_.c_str(), replaced_.c_str()) == 0, "cannot write '", target_,
               "': renaming '", temporary_, "' over it failed: ", std::strerror(errno));
   committed_ = true;
   release_slot(slot_);
   slot_ = -1;
   // The rename itself is durable once the folder's entry is on disk.
-  const std::string folder = std::filesystem::absolute(target_).parent_path().string();
+  const std::string folder = std::filesystem::absolute(replaced_).parent_path().string();
   sync_to_disk(folder, O_RDONLY | O_DIRECTORY, target_);
 }
 

@@ -4,6 +4,12 @@
 // Every step is checked: a full disk (ENOSPC), a read-only file system (EROFS), a folder without
 // write permission (EACCES) or a path under a file (ENOTDIR) is an oanet::Error naming the target
 // and the system's reason, and leaves the target as it was.
+//
+// Only regular files are replaced. A link is followed: the file it names is replaced, the link
+// kept. A target that exists and is not a regular file is never replaced: a character device or a
+// FIFO (/dev/stdout, /dev/full, a pipe) is written in place at commit() from a temporary in the
+// temporary folder ($TMPDIR), as `cat FILE > TARGET` would; a folder, block device or socket is
+// refused when the AtomicFile is made, before any work.
 #pragma once
 #include <string>
 #include <string_view>
@@ -27,7 +33,8 @@ class AtomicFile {
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   const std::string& target() const { return target_; }
-  // Ends in ".tmp" (see Writers): readers never open it.
+  // Ends in ".tmp" (see Writers): readers never open it. For a target written in place, a fresh
+  // file in the temporary folder.
   const std::string& temporary() const { return temporary_; }
 
   // fsyncs the closed temporary, renames it over target() and fsyncs the folder. Throws
@@ -38,7 +45,9 @@ class AtomicFile {
 
  private:
   std::string target_;
+  std::string replaced_;  // the regular file a commit renames over: target_, or where it links
   std::string temporary_;
+  bool in_place_ = false;  // target_ is a device or FIFO, written through at commit()
   int slot_ = -1;  // in the table remove_pending_temporaries() clears
   bool committed_ = false;
 };

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "host/colmap/colmap_dump.h"
+#include "host/core/distinct_outputs.h"
 #include "host/data/pairs_file.h"
 #include "host/data/real_pair_dump.h"
 #include "tools/cli/args.h"
@@ -128,6 +129,7 @@ int cmd_dump(const Args& args) {
   const std::string images =
       o.images.empty() ? (std::filesystem::path(pairs_path).parent_path() / "images").string()
                        : o.images;
+  check_outputs_are_not_inputs({{"OUTPUT", output}}, {{"PAIRS", pairs_path}});
   const std::vector<PairEntry> pairs = read_pairs_file(pairs_path);
   ProgressBar bar("dump", static_cast<std::int64_t>(pairs.size()), "pairs");
   const DumpSummary summary =

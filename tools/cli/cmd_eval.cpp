@@ -8,6 +8,7 @@
 #include <string>
 
 #include "base/error.h"
+#include "host/core/distinct_outputs.h"
 #include "host/data/dataset.h"
 #include "host/eval/eval_report.h"
 #include "host/eval/evaluator.h"
@@ -118,6 +119,9 @@ int cmd_eval(const Args& args) {
   check_usage(o);
   std::optional<MatchModel> model;
   if (!o.baseline_only) model.emplace(open_model(o));
+  check_outputs_are_not_inputs(
+      {{"--json", o.json}, {"--save-predictions", o.save_predictions}},
+      {{"DATA", o.data}, {"the checkpoint", model ? model->checkpoint : ""}});
   const Dataset data(o.data, model ? model->filters : baseline_filters(o));
   const std::int64_t n =
       o.max_pairs > 0 ? std::min<std::int64_t>(o.max_pairs, data.size()) : data.size();

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "base/error.h"
+#include "host/core/distinct_outputs.h"
 #include "host/data/sift_matching.h"
 #include "host/match/default_model.h"
 #include "host/match/intrinsics_sources.h"
@@ -129,6 +130,11 @@ void warn_about_exif(const std::string& image, const ImageIntrinsics& k) {
 }
 
 int match_one_pair(const MatchOptions& o) {
+  check_outputs_are_not_inputs({{"--json", o.json}, {"--draw", o.draw}},
+                               {{"IMG0", o.image0},
+                                {"IMG1", o.image1},
+                                {"--checkpoint", o.checkpoint},
+                                {"--intrinsics", o.intrinsics}});
   const std::optional<CameraPair> given = cameras_of(o);
   const cv::Mat image0 = load_image(o.image0);
   const cv::Mat image1 = load_image(o.image1);
