@@ -1,5 +1,6 @@
 # Host-side numerics. No Vulkan here: a machine without a device builds and runs all of it.
-oanet_folder_library(oanet_core host/core DEPS oanet_base Eigen3::Eigen HDF5::HDF5 Threads::Threads)
+oanet_folder_library(oanet_core host/core DEPS oanet_base Eigen3::Eigen HDF5::HDF5 Threads::Threads
+  ZLIB::ZLIB)  # the checksum of HDF5 files (hdf5_checksum.h)
 oanet_folder_library(oanet_geometry host/geometry DEPS oanet_core opencv_core opencv_calib3d)
 oanet_folder_library(oanet_reference host/reference DEPS oanet_geometry OpenMP::OpenMP_CXX)
 oanet_folder_library(oanet_data host/data DEPS oanet_geometry

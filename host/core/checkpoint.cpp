@@ -3,8 +3,9 @@
 
 #include <algorithm>
 #include <array>
-#include <fstream>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <set>
@@ -200,6 +201,8 @@ CheckpointMetadata read_metadata(const Hdf5File& file) {
 // torch.save writes a zip archive (PyTorch >= 1.6) or a pickle (protocol 2: byte 0x80) — the
 // published model_best.pth is one of those; an HDF5 file starts with its own signature.
 bool looks_like_pytorch_checkpoint(const std::string& path) {
+  std::error_code error;  // a FIFO would block the read: Hdf5File refuses what is not a file
+  if (!std::filesystem::is_regular_file(path, error)) return false;
   std::ifstream in(path, std::ios::binary);
   std::array<char, 4> head{};
   if (!in.read(head.data(), head.size())) return false;

@@ -11,6 +11,8 @@
 
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "host/core/hdf5_checksum.h"
+#include "host/core/hdf5_probe.h"
 #include "host/core/memory_limit.h"
 
 namespace oanet {
@@ -125,14 +127,17 @@ void check_single_value(hid_t attribute, const std::string& path, const std::str
 // Growth step of an in-memory file being written.
 constexpr std::size_t kMemoryIncrement = 1 << 20;
 
-// The bytes of the in-memory |file|, everything written so far flushed into them.
+// The bytes of the in-memory |file|, everything written so far flushed into them, after room for
+// its user block: HDF5's image leaves the user block out, and its superblock records the block
+// (the addresses are relative to the end of it).
 std::vector<char> file_image(hid_t file, const std::string& path) {
   OANET_CHECK(H5Fflush(file, H5F_SCOPE_GLOBAL) >= 0, "flushing the in-memory HDF5 file for '",
               path, "' failed");
   const ssize_t size = H5Fget_file_image(file, nullptr, 0);
   OANET_CHECK(size > 0, "the in-memory HDF5 file for '", path, "' has no image");
-  std::vector<char> image(static_cast<std::size_t>(size));
-  OANET_CHECK(H5Fget_file_image(file, image.data(), image.size()) == size,
+  std::vector<char> image(kChecksumBlockBytes + static_cast<std::size_t>(size));
+  OANET_CHECK(H5Fget_file_image(file, image.data() + kChecksumBlockBytes,
+                                static_cast<std::size_t>(size)) == size,
               "copying the in-memory HDF5 file for '", path, "' failed");
   return image;
 }
@@ -157,23 +162,39 @@ Hdf5File::Hdf5File(const std::string& path, Mode mode) : path_(path) {
     Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
     OANET_CHECK(access.ok() && H5Pset_fapl_core(access.get(), kMemoryIncrement, false) >= 0,
                 "cannot set up the in-memory HDF5 file for '", path, "'");
-    file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get());
+    // The user block holds the checksum close() writes (host/core/hdf5_checksum.h).
+    Handle creation(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+    OANET_CHECK(creation.ok() && H5Pset_userblock(creation.get(), kChecksumBlockBytes) >= 0,
+                "cannot set up the in-memory HDF5 file for '", path, "'");
+    file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, creation.get(), access.get());
     OANET_CHECK(file_ >= 0, "cannot create the in-memory HDF5 file for '", path, "'");
     in_memory_ = true;
     return;
   }
+  // Before libhdf5 parses a byte: the checksum of a file oanet-vk wrote, else a parse in a child
+  // process, where a crash of the library is an error naming the file.
+  if (!verify_checksum(path)) probe_hdf5_in_child(path);
   OANET_CHECK(H5Fis_hdf5(path.c_str()) > 0, "'", path,
               "' does not exist or is not an HDF5 file (empty, truncated or another format)");
   file_ = H5Fopen(path.c_str(), mode == Mode::kRead ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
   OANET_CHECK(file_ >= 0, "cannot open HDF5 file '", path, "' (corrupt or truncated?)");
+  in_place_ = mode == Mode::kReadWrite;
 }
 
 Hdf5File::~Hdf5File() {
-  if (file_ >= 0) H5Fclose(file_);
+  if (file_ < 0) return;
+  H5Fclose(file_);
+  try {
+    if (in_place_) restamp_checksum(path_);
+  } catch (const Error&) {  // the next open reports the stale checksum, naming the file
+  }
 }
 
 Hdf5File::Hdf5File(Hdf5File&& other) noexcept
-    : path_(std::move(other.path_)), file_(other.file_), in_memory_(other.in_memory_) {
+    : path_(std::move(other.path_)),
+      file_(other.file_),
+      in_memory_(other.in_memory_),
+      in_place_(other.in_place_) {
   other.file_ = -1;
 }
 
@@ -456,6 +477,7 @@ void Hdf5File::close() {
   file_ = -1;
   if (!in_memory_) {
     OANET_CHECK(H5Fclose(file) >= 0, "closing HDF5 file '", path_, "' failed");
+    if (in_place_) restamp_checksum(path_);
     return;
   }
   std::vector<char> image;
@@ -466,6 +488,7 @@ void Hdf5File::close() {
     throw;
   }
   OANET_CHECK(H5Fclose(file) >= 0, "closing the in-memory HDF5 file for '", path_, "' failed");
+  stamp_checksum(image);
   write_new_file(path_, std::string_view(image.data(), image.size()), path_);
 }
 

@@ -17,7 +17,10 @@ struct HostArray {
 class Hdf5File {
  public:
   // kTruncate builds the file in memory and writes it to |path| in close() (checked): nothing
-  // reaches the disk before, and a failed write leaves no HDF5 handle open on a torn file.
+  // reaches the disk before, and a failed write leaves no HDF5 handle open on a torn file. Either
+  // writing mode leaves the file with its checksum (host/core/hdf5_checksum.h); a file is opened
+  // only once that checksum is verified, or, without one, once a child process parsed it
+  // (host/core/hdf5_probe.h).
   enum class Mode { kRead, kReadWrite, kTruncate };
   Hdf5File(const std::string& path, Mode mode);
   ~Hdf5File();
@@ -66,6 +69,7 @@ class Hdf5File {
   std::string path_;
   std::int64_t file_ = -1;  // hid_t
   bool in_memory_ = false;  // kTruncate: written to path_ by close()
+  bool in_place_ = false;   // kReadWrite: its checksum recomputed when closed (hdf5_checksum.h)
 };
 
 std::string shape_to_string(const std::vector<std::int64_t>& shape);

@@ -9,6 +9,7 @@
 
 #include "host/core/checkpoint.h"
 #include "base/error.h"
+#include "host/core/hdf5_checksum.h"
 #include "host/core/hdf5_file.h"
 #include "host/core/parameters.h"
 #include "tests/support/compare.h"
@@ -102,6 +103,7 @@ TEST(Checkpoint, WithoutTheModeAttributeIsAnEssentialModel) {
   ASSERT_GE(file, 0);
   ASSERT_GE(H5Adelete_by_name(file, "/config", "use_fundamental", H5P_DEFAULT), 0);
   H5Fclose(file);
+  restamp_checksum(path);  // as the file was when it was written
   EXPECT_FALSE(load_checkpoint(path).config.use_fundamental);
 }
 

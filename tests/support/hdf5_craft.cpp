@@ -5,6 +5,8 @@
 
 #include <algorithm>
 
+#include "host/core/hdf5_checksum.h"
+
 namespace oanet::test {
 namespace {
 
@@ -16,8 +18,15 @@ class CraftedFile {
     file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     if (file_ < 0) ADD_FAILURE() << "cannot open " << path << " to craft it";
   }
+  // A crafted file keeps a valid checksum, as an attacker's would: the readers' own checks are
+  // what the tests reach.
   ~CraftedFile() {
     if (file_ >= 0 && H5Fclose(file_) < 0) ADD_FAILURE() << "cannot close crafted " << path_;
+    try {
+      restamp_checksum(path_);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << e.what();
+    }
   }
   CraftedFile(const CraftedFile&) = delete;
   CraftedFile& operator=(const CraftedFile&) = delete;
