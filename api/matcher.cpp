@@ -113,7 +113,8 @@ Matcher::Matcher(const MatcherOptions& o) {
     OANET_CHECK(o.device == "auto" || o.device == "vulkan" || o.device == "cpu",
                 "MatcherOptions::device must be auto, vulkan or cpu, got '", o.device, "'");
     OANET_CHECK(o.features >= 8, "MatcherOptions::features must be at least 8, got ", o.features);
-    OANET_CHECK(o.ransac_iterations >= 1, "MatcherOptions::ransac_iterations must be at least 1");
+    const RansacOptions ransac{o.ransac_threshold, o.ransac_probability, o.ransac_iterations};
+    ransac.validate();  // before the model is read
     impl->model = cli::open_match_model(
         o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint), device, o.use_ratio,
         o.use_mutual);
@@ -121,8 +122,7 @@ Matcher::Matcher(const MatcherOptions& o) {
     impl->settings.sift.max_size = o.max_size;
     impl->settings.filters = impl->model.filters;
     impl->settings.ransac = o.ransac;
-    impl->settings.ransac_options = {o.ransac_threshold, o.ransac_probability,
-                                     o.ransac_iterations};
+    impl->settings.ransac_options = ransac;
     return impl;
   });
 }
@@ -138,8 +138,9 @@ MatchOutput Matcher::match_images(const std::string& image0, const std::string& 
                                   const std::optional<CameraIntrinsics>& K1) {
   return translate_errors([&] {
     const std::optional<CameraPair> cameras = cameras_of(K0, K1);
-    return public_output(oanet::match_images(*impl_->model.backend, load_image(image0),
-                                             load_image(image1), cameras, impl_->settings,
+    const std::uint64_t limit = impl_->settings.sift.max_pixels;
+    return public_output(oanet::match_images(*impl_->model.backend, load_image(image0, limit),
+                                             load_image(image1, limit), cameras, impl_->settings,
                                              image0, image1));
   });
 }

@@ -4,7 +4,7 @@ oanet_folder_library(oanet_core host/core DEPS oanet_base Eigen3::Eigen HDF5::HD
 oanet_folder_library(oanet_geometry host/geometry DEPS oanet_core opencv_core opencv_calib3d)
 oanet_folder_library(oanet_reference host/reference DEPS oanet_geometry OpenMP::OpenMP_CXX)
 oanet_folder_library(oanet_data host/data DEPS oanet_geometry
-  opencv_imgproc opencv_imgcodecs opencv_features2d)
+  opencv_imgproc opencv_imgcodecs opencv_features2d PNG::PNG JPEG::JPEG)
 # The ranks of data-parallel training as an interface (MPI itself is in tools/cli/mpi_ranks.cpp,
 # so that only the oanet tool links it) and the replica that trains one shard.
 oanet_folder_library(oanet_parallel host/parallel DEPS oanet_core)

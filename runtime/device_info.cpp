@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cstring>
 
 #include "runtime/errors.h"
@@ -216,8 +217,12 @@ std::size_t select_device(const std::vector<DeviceInfo>& devices, const std::str
   const bool numeric = std::all_of(selector.begin(), selector.end(),
                                    [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
   if (numeric) {
-    const std::size_t index = std::stoul(selector);
-    if (index < devices.size()) return index;
+    // Strictly: an index past size_t (99999999999999999999) matches no device, like any other.
+    std::size_t index = 0;
+    const auto [end, error] =
+        std::from_chars(selector.data(), selector.data() + selector.size(), index);
+    if (error == std::errc() && end == selector.data() + selector.size() && index < devices.size())
+      return index;
   } else {
     for (std::size_t i = 0; i < devices.size(); ++i)
       if (lower(devices[i].name).find(lower(selector)) != std::string::npos) return i;

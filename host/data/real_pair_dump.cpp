@@ -62,7 +62,7 @@ DumpSummary write_real_dataset(const std::vector<PairEntry>& pairs, const std::s
     auto it = cache.find(name);
     if (it != cache.end()) return it->second;
     const std::string path = (std::filesystem::path(images_dir) / name).string();
-    const cv::Mat image = load_image(path);
+    const cv::Mat image = load_image(path, sift.max_pixels);
     ImageFeatures f = extract_sift(image, sift, path);
     if (transform) transform(name, image.size(), f.points);
     return cache.emplace(name, std::move(f)).first->second;

@@ -12,12 +12,15 @@
 
 namespace oanet {
 
-cv::Mat load_image(const std::string& path) {
-  OANET_CHECK(std::filesystem::is_regular_file(path), "image '", path,
-              "' does not exist: check the images folder and the names in the pairs file");
+cv::Mat load_image(const std::string& path, std::uint64_t max_pixels) {
+  const ImageSize header = check_image_file(path, max_pixels);
   cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
   OANET_CHECK(!image.empty(), "image '", path,
               "' cannot be decoded (corrupt, truncated or not an image format OpenCV reads)");
+  if (header.width == 0)  // a format without a header check: its size once decoded
+    check_pixel_count(
+        {static_cast<std::uint64_t>(image.cols), static_cast<std::uint64_t>(image.rows)},
+        max_pixels, path);
   return image;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "base/error.h"
+#include "host/data/image_file.h"
 
 namespace oanet {
 
@@ -28,6 +29,8 @@ struct SiftOptions {
   // Downscale (INTER_AREA) so that the longer side is at most this many pixels before detection;
   // 0: never. Keypoints are mapped back to the original pixels (pixel_scaling.h).
   int max_size = 0;
+  // Images larger than this are refused before they are decoded (host/data/image_file.h).
+  std::uint64_t max_pixels = kDefaultMaxPixels;
 };
 
 struct ImageFeatures {
@@ -35,8 +38,10 @@ struct ImageFeatures {
   cv::Mat descriptors;              // N×128 CV_32F, plain SIFT
 };
 
-// cv::imread in colour. Errors name the path: a missing file, or one OpenCV cannot decode.
-cv::Mat load_image(const std::string& path);
+// cv::imread in colour, after check_image_file (host/data/image_file.h). Errors name the path: a
+// missing or non-regular file, a corrupt or truncated one, one beyond |max_pixels|, or one OpenCV
+// cannot decode.
+cv::Mat load_image(const std::string& path, std::uint64_t max_pixels = kDefaultMaxPixels);
 
 // Keypoints are in |image|'s own pixels, whatever options.max_size does. |name| is used in errors
 // (an image with too few keypoints to match: TooFewMatches).

@@ -1,6 +1,7 @@
 #include "host/eval/pose_estimation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <opencv2/calib3d.hpp>
 
@@ -65,8 +66,22 @@ PoseEstimate pose_from_network_essential(const std::vector<double>& xs,
   return to_estimate(R, t, inliers, p1.rows);
 }
 
+void RansacOptions::validate() const {
+  OANET_CHECK(std::isfinite(threshold) && threshold > 0,
+              "the RANSAC threshold (--ransac-threshold)", " is ", threshold,
+              ": it must be positive and finite (normalized image units; the ", "published ",
+              kRansacThreshold, ")");
+  OANET_CHECK(probability > 0 && probability < 1, "the RANSAC probability (--ransac-prob) is ",
+              probability, ": it must lie strictly between 0 and 1 (the published ",
+              kRansacProbability, ")");
+  OANET_CHECK(iterations >= 1 && iterations <= kMaxRansacIterations,
+              "the RANSAC iterations (--ransac-iterations) are ", iterations, ": give 1 to ",
+              kMaxRansacIterations, " (the published ", kRansacIterations, ")");
+}
+
 RansacPose ransac_pose(const std::vector<double>& xs, const std::vector<bool>& mask,
                        const RansacOptions& options) {
+  options.validate();
   cv::Mat p1, p2;
   gather(xs, mask, p1, p2);
   RansacPose best;

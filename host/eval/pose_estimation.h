@@ -11,12 +11,17 @@ inline constexpr double kRansacThreshold = 0.001;  // normalized-image units
 inline constexpr double kRansacProbability = 0.999;
 inline constexpr int kRansacIterations = 1000;  // OpenCV's default maxIters
 inline constexpr int kMinPosePoints = 5;
+inline constexpr int kMaxRansacIterations = 1000000;  // findEssentialMat's work is linear in it
 
 // findEssentialMat's RANSAC settings; the defaults are the published ones.
 struct RansacOptions {
   double threshold = kRansacThreshold;  // normalized-image units
   double probability = kRansacProbability;
   int iterations = kRansacIterations;
+  // Throws oanet::Error naming the setting (and its option of `oanet match`): the threshold must be
+  // positive and finite, the probability strictly between 0 and 1, the iterations in
+  // [1, kMaxRansacIterations]; OpenCV would assert, or take them as given.
+  void validate() const;
 };
 
 struct PoseEstimate {

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "base/error.h"
+#include "host/match/intrinsics_sources.h"
 
 namespace oanet {
 namespace {
@@ -130,6 +131,7 @@ class Run {
       o.k1 = p.given ? ImageIntrinsics{p.given->K1, KSource::kGiven, "", ""} : r1->exif;
       o.model = models_.size() > 1 && !knows_both(o.k0, o.k1) ? 1 : 0;
       o.cameras = complete_cameras(o.k0, o.size0, o.k1, o.size1, configs_[o.model].use_fundamental);
+      if (o.cameras) check_cameras_for_images(*o.cameras, o.size0, o.size1, p.path0, p.path1);
       const auto start = Clock::now();
       const PutativeMatches putative = nearest_neighbour_matches(r0->features, r1->features);
       s.prepared = prepare_pair(configs_[o.model], putative, o.cameras, settings_[o.model],

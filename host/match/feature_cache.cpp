@@ -13,7 +13,7 @@ std::shared_ptr<const ImageRecord> extract(const std::string& path, const SiftOp
   const auto start = std::chrono::steady_clock::now();
   auto record = std::make_shared<ImageRecord>();
   record->path = path;
-  const cv::Mat image = load_image(path);
+  const cv::Mat image = load_image(path, sift.max_pixels);
   record->size = image.size();
   record->features = extract_sift(image, sift, path);
   record->exif = image_intrinsics(std::nullopt, path, record->size);

@@ -1,9 +1,12 @@
 #include "host/match/intrinsics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "base/error.h"
@@ -59,6 +62,28 @@ Intrinsics make_intrinsics(double fx, double fy, double cx, double cy, const std
   OANET_CHECK(std::isfinite(fy) && fy > 0, where, ": field fy is ", fy, ", it must be > 0");
   OANET_CHECK(std::isfinite(cx) && std::isfinite(cy), where, ": cx and cy must be finite");
   return {fx, 0, cx, 0, fy, cy, 0, 0, 1};
+}
+
+void check_intrinsics_for_image(const Intrinsics& K, int width, int height,
+                                const std::string& which, const std::string& name) {
+  const std::string where =
+      detail::concat("the intrinsics ", which, " of image '", name, "' (", width, "x", height, ")");
+  for (double v : K) OANET_CHECK(std::isfinite(v), where, ": a value is ", v, ", not finite");
+  OANET_CHECK(K[3] == 0 && K[6] == 0 && K[7] == 0 && K[8] == 1, where,
+              ": not a camera matrix [fx s cx; 0 fy cy; 0 0 1] (row 3 is ", K[6], " ", K[7], " ",
+              K[8], ", row 2 starts with ", K[3], ")");
+  const double side = std::max(width, height);
+  for (const auto& [field, f] : {std::pair{"fx", K[0]}, std::pair{"fy", K[4]}})
+    OANET_CHECK(f > 0 && f <= kMaxFocalSides * side, where, ": ", field, " is ", f,
+                " pixels; it must be positive and at most ", kMaxFocalSides,
+                " times the longer side: give the focal length in pixels of this image");
+  for (const auto& [field, c, size] :
+       {std::tuple{"cx", K[2], double(width)}, std::tuple{"cy", K[5], double(height)}})
+    OANET_CHECK(c >= -kPrincipalPointSides * size && c <= (1 + kPrincipalPointSides) * size, where,
+                ": ", field, " is ", c, " pixels, more than ", kPrincipalPointSides,
+                " image sizes outside the image: give the principal point in pixels of this image "
+                "(near its centre, ",
+                size / 2, ")");
 }
 
 Intrinsics parse_intrinsics_option(const std::string& text, const std::string& option) {

@@ -17,6 +17,17 @@ struct CameraPair {
 // value is not finite.
 Intrinsics make_intrinsics(double fx, double fy, double cx, double cy, const std::string& where);
 
+// Intrinsics beyond these give a confident pose with no inliers (a focal of 1e38, a principal
+// point at 1e30 or -1e9): a focal at most kMaxFocalSides times the image's longer side (a field of
+// view above 0.6°), the principal point at most kPrincipalPointSides image sizes outside the image.
+inline constexpr double kMaxFocalSides = 100, kPrincipalPointSides = 2;
+
+// Throws oanet::Error naming |which| ("K0") and the image |name| unless |K| is a camera matrix
+// [fx s cx; 0 fy cy; 0 0 1] with finite fx, fy > 0 within the bounds above for a |width| x
+// |height| image.
+void check_intrinsics_for_image(const Intrinsics& K, int width, int height,
+                                const std::string& which, const std::string& name);
+
 // "fx,fy,cx,cy" (4 comma-separated numbers) given to |option| (named in errors with the field).
 Intrinsics parse_intrinsics_option(const std::string& text, const std::string& option);
 

@@ -61,4 +61,11 @@ std::optional<CameraPair> complete_cameras(ImageIntrinsics& k0, const cv::Size& 
   return CameraPair{*k0.K, *k1.K};
 }
 
+void check_cameras_for_images(const CameraPair& cameras, const cv::Size& size0,
+                              const cv::Size& size1, const std::string& name0,
+                              const std::string& name1) {
+  check_intrinsics_for_image(cameras.K0, size0.width, size0.height, "K0", name0);
+  check_intrinsics_for_image(cameras.K1, size1.width, size1.height, "K1", name1);
+}
+
 }  // namespace oanet

@@ -48,4 +48,10 @@ std::optional<CameraPair> complete_cameras(ImageIntrinsics& k0, const cv::Size& 
                                            ImageIntrinsics& k1, const cv::Size& size1,
                                            bool fundamental);
 
+// check_intrinsics_for_image on both cameras of a pair, whatever gave them (given, EXIF, the
+// prior): the images |name0| and |name1| as decoded, |size0| and |size1|.
+void check_cameras_for_images(const CameraPair& cameras, const cv::Size& size0,
+                              const cv::Size& size1, const std::string& name0,
+                              const std::string& name1);
+
 }  // namespace oanet

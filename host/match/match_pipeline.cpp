@@ -9,6 +9,7 @@
 #include "host/data/dump_file.h"
 #include "host/data/real_pair_dump.h"
 #include "host/geometry/fundamental.h"
+#include "host/match/intrinsics_sources.h"
 
 namespace oanet {
 namespace {
@@ -280,6 +281,7 @@ std::vector<MatchResult> match_putative_batch(ModelBackend& model,
 MatchResult match_images(ModelBackend& model, const cv::Mat& image0, const cv::Mat& image1,
                          const std::optional<CameraPair>& cameras, const MatchSettings& settings,
                          const std::string& name0, const std::string& name1) {
+  if (cameras) check_cameras_for_images(*cameras, image0.size(), image1.size(), name0, name1);
   auto start = Clock::now();
   const ImageFeatures k0 = extract_sift(image0, settings.sift, name0);
   const ImageFeatures k1 = extract_sift(image1, settings.sift, name1);

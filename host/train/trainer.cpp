@@ -94,6 +94,11 @@ Trainer::Trainer(TrainOptions options, std::unique_ptr<ModelBackend> backend,
   OANET_CHECK(options_.compare_every == 0 || reference_ || !ranks_.root(),
               "--compare-cpu needs a CPU reference backend");
   OANET_CHECK(val_data_.size() > 0, "the validation set ", options_.val_path, " has no pairs");
+  // One file's epoch sampler would cut every batch to the file (2147483647 became 16).
+  OANET_CHECK(train_sets_.size() > 1 || options_.batch_size <= train_sets_[0].size(),
+              "--train_batch_size ", options_.batch_size, " is more than the ",
+              train_sets_[0].size(), " pairs of ", options_.train_sets[0].path,
+              ": give at most that many (a batch is drawn from one epoch of the file)");
   for (const Dataset& set : train_sets_)
     OANET_CHECK(set.side_channels() == options_.model.side_channels,
                 "internal: data and model side channels differ");

@@ -53,6 +53,19 @@ TEST(DeviceSelectionTest, UnmatchedSelectorListsTheDevices) {
   EXPECT_THROW(rt::select_device(kDevices, "7"), rt::DeviceUnavailable);
 }
 
+// An index past size_t was std::stoul's out_of_range: "internal error: stoul", exit code 1.
+TEST(DeviceSelectionTest, IndexPastAnyIntegerMatchesNoDevice) {
+  try {
+    rt::select_device(kDevices, "99999999999999999999");
+    FAIL();
+  } catch (const rt::DeviceUnavailable& e) {
+    EXPECT_NE(std::string(e.what()).find("OANET_DEVICE=99999999999999999999 matches no Vulkan "
+                                         "device"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(DeviceSelectionTest, NoDeviceNamesTheDebianPackage) {
   try {
     rt::select_device({}, "");

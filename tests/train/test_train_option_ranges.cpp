@@ -55,6 +55,15 @@ TEST_F(TrainOptionRanges, RatesAndWeightsMustBeFiniteAndNonNegative) {
   expect_usage_error("--obj_geod_th nan", "finite");
 }
 
+// Issue #30: a batch larger than the data was silently clamped to it (2147483647 became 16).
+TEST_F(TrainOptionRanges, ABatchLargerThanTheDataIsRefusedNotClamped) {
+  const CliRun r = train("--train_batch_size 2147483647");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("--train_batch_size 2147483647 is more than the 4 pairs"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST_F(TrainOptionRanges, ASmallValidRunStillTrains) {
   const CliRun r = train("--net_channels 8 --clusters 4 --net_depth 4 --train_batch_size 2");
   EXPECT_EQ(r.exit_code, 0) << r.output;

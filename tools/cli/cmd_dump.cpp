@@ -13,6 +13,7 @@
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/progress.h"
+#include "tools/cli/shared_options.h"
 
 namespace oanet::cli {
 
@@ -42,6 +43,7 @@ void declare_options(CLI::App& app, DumpOptions& o) {
              "downscale each image so that its longer side is at most this many pixels before "
              "SIFT (0: full size); coordinates and K stay those of the original pixels")
       ->check(CLI::Range(0, 1 << 16));
+  add_max_pixels_option(app, o.sift);
   add_option(app, "colmap", o.colmap,
              "a COLMAP sparse model folder (cameras, images, points3D as .bin or .txt) to take "
              "the pairs and their ground truth from, instead of PAIRS");

@@ -52,6 +52,7 @@ void declare_options(CLI::App& app, MatchOptions& o) {
       ->check(at_least(8));
   add_option(app, "max-size", o.settings.sift.max_size, "downscale images to this longer side for "
              "SIFT (0: full size); outputs stay in original pixels")->check(at_least(0));
+  add_max_pixels_option(app, o.settings.sift);
   add_side_channel_options(app, o.use_ratio, o.use_mutual);
   add_device_option(app, o.device);
   add_flag(app, "ransac", o.settings.ransac, "E by RANSAC on the network's inliers (logit >= 0) "
@@ -103,6 +104,7 @@ std::optional<CameraPair> cameras_of(const MatchOptions& o) {
 }
 
 void check_mode(const MatchOptions& o) {
+  check_options("oanet match", [&] { o.settings.ransac_options.validate(); });
   const bool single = !o.image0.empty() || !o.image1.empty();
   const int lists = !o.pairs.pairs_file.empty() + o.pairs.exhaustive + (o.pairs.sequential > 0);
   const bool many = lists > 0;
@@ -136,8 +138,8 @@ int match_one_pair(const MatchOptions& o) {
                                 {"--checkpoint", o.checkpoint},
                                 {"--intrinsics", o.intrinsics}});
   const std::optional<CameraPair> given = cameras_of(o);
-  const cv::Mat image0 = load_image(o.image0);
-  const cv::Mat image1 = load_image(o.image1);
+  const cv::Mat image0 = load_image(o.image0, o.settings.sift.max_pixels);
+  const cv::Mat image1 = load_image(o.image1, o.settings.sift.max_pixels);
   ImageIntrinsics k0 = image_intrinsics(given ? std::optional(given->K0) : std::nullopt,
                                         o.image0, image0.size());
   ImageIntrinsics k1 = image_intrinsics(given ? std::optional(given->K1) : std::nullopt,

@@ -91,6 +91,13 @@ void add_device_option(CLI::App& app, DeviceChoice& device) {
       ->check(CLI::Range(0, 1024));
 }
 
+void add_max_pixels_option(CLI::App& app, SiftOptions& sift) {
+  add_option(app, "max-pixels", sift.max_pixels,
+             "refuse an image of more pixels than this, from its header before decoding "
+             "(PNG, JPEG)")
+      ->check(at_least(1));
+}
+
 void add_rank_options(CLI::App& app, parallel::RankOptions& options, std::string& reduction) {
   add_option(app, "reduction", reduction,
              "how ranks add gradients: ordered (rank order in double, the same bits every run) "

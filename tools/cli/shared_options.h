@@ -4,6 +4,7 @@
 #pragma once
 #include "host/core/config.h"
 #include "host/data/dataset.h"
+#include "host/data/sift_matching.h"
 #include "host/parallel/communicator.h"
 #include "host/train/train_options.h"
 #include "tools/cli/backend_factory.h"
@@ -50,6 +51,10 @@ void apply_compare_default(const CLI::App& app, const DeviceChoice& device, Trai
 // --device auto|vulkan|cpu and --precision fast|exact|float of the commands that run the model
 // (train, eval, demo).
 void add_device_option(CLI::App& app, DeviceChoice& device);
+
+// --max-pixels of the commands that read images (match, dump): the limit checked from an image's
+// header before it is decoded (host/data/image_file.h).
+void add_max_pixels_option(CLI::App& app, SiftOptions& sift);
 
 // --reduction ordered|mpi and --rank-timeout of the commands that run as ranks under mpirun
 // (train, bench train-parallel; docs/parallel.md), into |options| and |reduction| (its name).
