@@ -13,6 +13,7 @@
 
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "host/core/hdf5_probe.h"
 
 namespace oanet {
 namespace {
@@ -335,7 +336,9 @@ void save_checkpoint(const std::string& path, const Checkpoint& checkpoint) {
 }
 
 
-Checkpoint load_checkpoint(const std::string& path) {
+namespace {
+
+Checkpoint read_checkpoint_file(const std::string& path) {
   OANET_CHECK(!looks_like_pytorch_checkpoint(path), path,
               " is a PyTorch checkpoint (torch.save), not an oanet-vk one: convert it first with "
               "python3 tools/import_pytorch_checkpoint.py ", path,
@@ -360,12 +363,22 @@ Checkpoint load_checkpoint(const std::string& path) {
   return checkpoint;
 }
 
-FixtureModel load_fixture_params(const std::string& path) {
+FixtureModel read_fixture_params(const std::string& path) {
   Hdf5File file(path, Hdf5File::Mode::kRead);
   FixtureModel model;
   model.config = read_model_config(file, kConfigGroup);
   model.state = read_state_dict(file, "/params", build_model_tables(model.config));
   return model;
+}
+
+}  // namespace
+
+Checkpoint load_checkpoint(const std::string& path) {
+  return read_hdf5_file(path, [&] { return read_checkpoint_file(path); });
+}
+
+FixtureModel load_fixture_params(const std::string& path) {
+  return read_hdf5_file(path, [&] { return read_fixture_params(path); });
 }
 
 }  // namespace oanet

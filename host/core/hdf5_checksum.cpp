@@ -91,6 +91,14 @@ void stamp_checksum(std::vector<char>& image) {
   std::memcpy(image.data(), header, sizeof header);
 }
 
+bool has_checksum(const std::string& path) {
+  const Descriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
+  struct stat info {};
+  if (file.fd < 0 || ::fstat(file.fd, &info) != 0 || !S_ISREG(info.st_mode)) return false;
+  char header[kChecksumBlockBytes + 1] = {};
+  return checksum_fields(header, read_fully(file.fd, header, kChecksumBlockBytes, path));
+}
+
 bool verify_checksum(const std::string& path) {
   // O_NONBLOCK: a FIFO opens at once (and is refused below) instead of waiting for a writer.
   const Descriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};

@@ -26,6 +26,9 @@ void stamp_checksum(std::vector<char>& image);
 // recomputed and written into its user block. Throws oanet::Error naming the file.
 void restamp_checksum(const std::string& path);
 
+// Whether |path| is a regular file whose user block holds a checksum (read, not verified).
+bool has_checksum(const std::string& path);
+
 // Reads |path| and compares it with its checksum. Returns false for a file without one (written
 // by another tool, or by oanet-vk before 2026-12-24). Throws oanet::Error naming the file when it
 // is not a regular file, cannot be read, or differs from its checksum.

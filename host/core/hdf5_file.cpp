@@ -12,7 +12,6 @@
 #include "base/atomic_file.h"
 #include "base/error.h"
 #include "host/core/hdf5_checksum.h"
-#include "host/core/hdf5_probe.h"
 #include "host/core/memory_limit.h"
 
 namespace oanet {
@@ -171,9 +170,9 @@ Hdf5File::Hdf5File(const std::string& path, Mode mode) : path_(path) {
     in_memory_ = true;
     return;
   }
-  // Before libhdf5 parses a byte: the checksum of a file oanet-vk wrote, else a parse in a child
-  // process, where a crash of the library is an error naming the file.
-  if (!verify_checksum(path)) probe_hdf5_in_child(path);
+  // Before libhdf5 parses a byte: the checksum of a file oanet-vk wrote (the readers of files
+  // without one read them in a child process first: host/core/hdf5_probe.h).
+  verify_checksum(path);
   OANET_CHECK(H5Fis_hdf5(path.c_str()) > 0, "'", path,
               "' does not exist or is not an HDF5 file (empty, truncated or another format)");
   file_ = H5Fopen(path.c_str(), mode == Mode::kRead ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);

@@ -18,9 +18,9 @@ class Hdf5File {
  public:
   // kTruncate builds the file in memory and writes it to |path| in close() (checked): nothing
   // reaches the disk before, and a failed write leaves no HDF5 handle open on a torn file. Either
-  // writing mode leaves the file with its checksum (host/core/hdf5_checksum.h); a file is opened
-  // only once that checksum is verified, or, without one, once a child process parsed it
-  // (host/core/hdf5_probe.h).
+  // writing mode leaves the file with its checksum (host/core/hdf5_checksum.h), and a file that
+  // has one is opened only once it is verified. (The readers of whole files read those without
+  // one in a child process first: host/core/hdf5_probe.h.)
   enum class Mode { kRead, kReadWrite, kTruncate };
   Hdf5File(const std::string& path, Mode mode);
   ~Hdf5File();

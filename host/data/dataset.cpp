@@ -1,6 +1,7 @@
 #include "host/data/dataset.h"
 
 #include "base/error.h"
+#include "host/core/hdf5_probe.h"
 #include "host/data/dump_file.h"
 #include "host/data/fundamental_sample.h"
 #include "host/data/pose_labels.h"
@@ -68,8 +69,23 @@ Sample make_sample(const PairRecord& r, const DataOptions& o, std::int64_t index
   return s;
 }
 
+namespace {
+
+// The dump at |path|, open. Without a checksum, every pair is first read in a child process
+// (host/core/hdf5_probe.h), as training and eval will read them here.
+Hdf5File open_dump(const std::string& path) {
+  if (!has_checksum(path))
+    read_in_child(path, [&] {
+      const Hdf5File file(path, Hdf5File::Mode::kRead);
+      for (std::int64_t i = 0, n = dump_pair_count(file); i < n; ++i) read_pair_record(file, i);
+    });
+  return Hdf5File(path, Hdf5File::Mode::kRead);
+}
+
+}  // namespace
+
 Dataset::Dataset(const std::string& path, DataOptions options)
-    : file_(path, Hdf5File::Mode::kRead), options_(options) {
+    : file_(open_dump(path)), options_(options) {
   options_.validate();
   size_ = dump_pair_count(file_);
 }

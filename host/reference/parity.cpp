@@ -6,6 +6,7 @@
 #include "host/core/checkpoint.h"
 #include "base/error.h"
 #include "host/core/hdf5_file.h"
+#include "host/core/hdf5_probe.h"
 
 namespace oanet::reference {
 namespace {
@@ -152,9 +153,9 @@ double losses_error(const ParityFixture& fixture, const StepReport& step) {
   return e;
 }
 
-}  // namespace
-
-ParityFixture ParityFixture::load(const std::string& path) {
+// The whole fixture; ParityFixture::load runs it in a child process first where the file has no
+// checksum (host/core/hdf5_probe.h).
+ParityFixture read_fixture(const std::string& path) {
   ParityFixture f;
   f.path = path;
   const FixtureModel model = load_fixture_params(path);
@@ -200,6 +201,12 @@ ParityFixture ParityFixture::load(const std::string& path) {
     f.published_float32_error[name] = error;
   }
   return f;
+}
+
+}  // namespace
+
+ParityFixture ParityFixture::load(const std::string& path) {
+  return read_hdf5_file(path, [&] { return read_fixture(path); });
 }
 
 bool gradient_is_structurally_zero(const std::string& name) {

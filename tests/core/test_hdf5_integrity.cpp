@@ -1,16 +1,18 @@
 // HDF5 files before libhdf5 parses them (host/core/hdf5_checksum.h, host/core/hdf5_probe.h): a
 // file oanet-vk writes carries a checksum in its user block, still opens as HDF5, and any changed
 // or missing byte is an error naming it before the library reads it; a file without a checksum
-// is parsed in a child process first, so that a crash of libhdf5 1.10.8 on a one-byte change
-// is an error naming the file, not a SIGSEGV of the process; a file that is not a regular file is
-// refused without blocking.
+// is read in a child process first, so that a crash of libhdf5 1.10.8 on a one-byte change
+// (fuzz/regressions/fuzz_checkpoint_reader/attribute_name_crash.h5) is an error naming the file,
+// not a SIGSEGV of the process; a file that is not a regular file is refused without blocking.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <new>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -32,6 +34,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::expect_error_naming;
+
+const fs::path kCrash =
+    fs::path(OANET_FUZZ_REGRESSIONS_DIR) / "fuzz_checkpoint_reader" / "attribute_name_crash.h5";
 
 std::string bytes_of(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -103,6 +108,28 @@ TEST_F(Hdf5Integrity, FilesWithoutAChecksumAreStillRead) {
   const Hdf5File parity(std::string(OANET_TEST_DATA_DIR) + "/tiny_C32_K16_seed2_B2_N200.h5",
                         Hdf5File::Mode::kRead);
   EXPECT_TRUE(parity.exists("/config"));
+}
+
+// One byte of a checkpoint without a checksum (0x00 -> 0x13 at offset 76661, in an attribute
+// message of /metadata/numbers), found by a mutation loop: libhdf5 1.10.8 crashes in
+// H5Aget_name_by_idx (Hdf5File::attribute_names <- read_metadata). The crash stays in the child.
+TEST(Hdf5Probe, ALibraryCrashIsAnErrorNamingTheFile) {
+  ASSERT_TRUE(fs::exists(kCrash)) << kCrash;
+  EXPECT_FALSE(has_checksum(kCrash.string()));
+  expect_error_naming([&] { load_checkpoint(kCrash.string()); },
+                      {kCrash.string(), "the HDF5 library crashed reading it", "signal 11",
+                       "restore it"});
+}
+
+// The child's own outcomes: a crash or a hang is an error naming the file; an oanet::Error (the
+// read here throws it again) or any exception is not.
+TEST(Hdf5Probe, OnlyASignalInTheChildIsACrash) {
+  expect_error_naming([] { read_in_child("f.h5", [] { std::raise(SIGSEGV); }); },
+                      {"'f.h5'", "crashed", "signal 11"});
+  expect_error_naming([] { read_in_child("f.h5", [] { std::abort(); }); }, {"signal 6"});
+  EXPECT_NO_THROW(read_in_child("f.h5", [] { throw Error("bad value"); }));
+  EXPECT_NO_THROW(read_in_child("f.h5", [] { throw std::bad_alloc(); }));
+  EXPECT_NO_THROW(read_in_child("f.h5", [] {}));
 }
 
 TEST(Hdf5Probe, NonRegularFilesAreRefusedWithoutBlocking) {
