@@ -91,6 +91,7 @@ MatchOutput public_output(const MatchResult& r) {
   out.E = r.E;
   out.F = r.F;
   out.pose_ok = r.pose.ok;
+  out.pose_failure = r.pose_failure;
   out.R = r.pose.R;
   out.t = r.pose.t;
   out.timings = {r.timings.features, r.timings.matching, r.timings.network, r.timings.geometry};
@@ -234,6 +235,7 @@ FilterOutput filter_output(const MatchResult& r) {
   out.E = r.E;
   out.F = r.F;
   out.pose_ok = r.pose.ok;
+  out.pose_failure = r.pose_failure;
   out.R = r.pose.R;
   out.t = r.pose.t;
   out.timings = {0, 0, r.timings.network, r.timings.geometry};

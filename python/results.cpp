@@ -55,6 +55,7 @@ void set_geometry(FilterResult& r, const Output& out) {
   r.E = out.calibrated ? py::object(matrix(out.E)) : py::object(py::none());
   r.F = matrix(out.F);
   r.pose_ok = out.pose_ok;
+  r.pose_failure = out.pose_failure;
   r.R = out.pose_ok ? py::object(matrix(out.R)) : py::object(py::none());
   r.t = out.pose_ok ? py::object(vector3(out.t)) : py::object(py::none());
   r.timings = timings_of(out.timings);
@@ -80,6 +81,7 @@ py::dict FilterResult::to_dict() const {
   d["E"] = E;
   d["F"] = F;
   d["pose_ok"] = pose_ok;
+  d["pose_failure"] = pose_failure;
   d["R"] = R;
   d["t"] = t;
   d["timings"] = timings;
@@ -148,6 +150,9 @@ void bind_results(py::module_& module) {
       .def_readonly("F", &FilterResult::F,
                     "3×3 float64 fundamental matrix in pixels (p1ᵀ F p0 = 0, unit norm)")
       .def_readonly("pose_ok", &FilterResult::pose_ok, "R and t were recovered")
+      .def_readonly("pose_failure", &FilterResult::pose_failure,
+                    "why R and t are not a pose (no motion, too few points in front of both "
+                    "cameras), or '' when pose_ok")
       .def_readonly("R", &FilterResult::R, "3×3 float64 rotation, X1 = R X0 + t, or None")
       .def_readonly("t", &FilterResult::t, "3 float64 unit translation, or None")
       .def_readonly("timings", &FilterResult::timings,

@@ -19,6 +19,7 @@ struct FilterResult {
   py::object E;              // 3×3 float64, normalized coordinates; None without intrinsics
   py::object F;              // 3×3 float64, pixels: p1ᵀ F p0 = 0
   bool pose_ok = false;
+  std::string pose_failure;  // why not pose_ok (no motion, too few points in front); "" when ok
   py::object R, t;   // 3×3 and 3 float64 (X1 = R X0 + t, unit t); None unless pose_ok
   py::dict timings;  // milliseconds: features, matching, network, geometry
   py::dict to_dict() const;

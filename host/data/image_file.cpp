@@ -14,7 +14,7 @@
 #include <memory>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 
 namespace oanet {
 namespace {

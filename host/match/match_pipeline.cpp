@@ -10,6 +10,7 @@
 #include "host/data/real_pair_dump.h"
 #include "host/geometry/fundamental.h"
 #include "host/match/intrinsics_sources.h"
+#include "host/match/pose_check.h"
 
 namespace oanet {
 namespace {
@@ -236,6 +237,7 @@ MatchResult finish_pair(PreparedPair&& p, const MatchSettings& settings) {
   }
   r.E = r.network_E;
   if (p.cameras) calibrated_geometry(r, *p.cameras, settings);
+  if (p.cameras) r.pose_failure = pose_failure(r), r.pose.ok = r.pose_failure.empty();
   r.timings.geometry = ms_since(start);
   return r;
 }

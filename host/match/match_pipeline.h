@@ -53,6 +53,7 @@ struct MatchResult {
                                       // K1ᵀ F K0)
   std::array<double, 9> F{};          // row-major, pixels of the original images, unit norm
   PoseEstimate pose;                  // R, t (X1 = R X0 + t, unit t); pose.ok false: not recovered
+  std::string pose_failure;           // why pose.ok is false (host/match/pose_check.h); "" when ok
   MatchTimings timings;
   std::int64_t inliers() const;
 };

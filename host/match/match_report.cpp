@@ -106,6 +106,7 @@ nlohmann::json match_report_json(const MatchResult& r, const MatchContext& c) {
   if (r.calibrated) {
     j["E"] = matrix(r.E);
     j["pose"] = {{"ok", r.pose.ok}};
+    if (!r.pose.ok) j["pose"]["reason"] = r.pose_failure;
     if (r.pose.ok) {
       j["pose"]["R"] = matrix(r.pose.R);
       j["pose"]["t"] = matrix(r.pose.t);
@@ -144,7 +145,7 @@ std::string match_summary(const MatchResult& r, const MatchContext& c) {
                   static_cast<long long>(r.pose.inliers));
     out += line;
   } else if (r.calibrated) {
-    out += "pose: not recovered (too few points for recoverPose)\n";
+    out += "pose: not recovered: " + r.pose_failure + "\n";
   } else {
     out += "no intrinsics: fundamental mode, F in pixels (no pose)\n";
   }

@@ -28,6 +28,7 @@ def expect_same_as_cli(result, report, matcher):
     if result.calibrated:
         np.testing.assert_array_equal(result.E.ravel(), report["E"])
         assert result.pose_ok == report["pose"]["ok"]
+        assert result.pose_failure == report["pose"].get("reason", "")
     if result.pose_ok:
         np.testing.assert_array_equal(result.R.ravel(), report["pose"]["R"])
         np.testing.assert_array_equal(result.t, report["pose"]["t"])

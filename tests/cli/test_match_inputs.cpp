@@ -1,13 +1,14 @@
 // `oanet match` inputs with ranges (issue #30): images checked before decoding (a truncated or
 // corrupt PNG or JPEG, a header beyond --max-pixels, a FIFO or /dev/zero), intrinsics that fit the
-// image, RANSAC settings in range, OANET_DEVICE parsed strictly. Each once gave exit 0 with a
-// confident pose, or an OpenCV or stoul message.
+// image, RANSAC settings in range, and degenerate geometry (identical images) reported as
+// ok: false with the reason. Each once gave exit 0 with a confident pose, or an OpenCV message.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <zlib.h>
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
@@ -142,6 +143,18 @@ TEST_F(MatchInputs, RansacSettingsOutOfRangeAreUsageErrors) {
                 {"--ransac-prob", "strictly between 0 and 1"});
   expect_exit(run_cli(match_ab() + " --ransac --ransac-iterations 2000000000"), 2,
               {"--ransac-iterations"});
+}
+
+// Identical images: every match stands still, so no relative pose exists.
+TEST_F(MatchInputs, IdenticalImagesAreNoPose) {
+  const CliResult r =
+      run_cli(match(path("a.png"), path("a.png")) + " --K0 " + K() + " --json " + path("m.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("pose: not recovered: no motion"), std::string::npos) << r.output;
+  std::ifstream in(path("m.json"));
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_FALSE(j["pose"]["ok"].get<bool>());
+  EXPECT_NE(j["pose"]["reason"].get<std::string>().find("no motion"), std::string::npos);
 }
 
 TEST(MatchDevice, AnIndexPastAnyIntegerMatchesNoDevice) {

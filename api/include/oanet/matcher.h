@@ -107,6 +107,7 @@ struct FilterOutput {
   std::array<double, 9> E{};  // as MatchOutput
   std::array<double, 9> F{};
   bool pose_ok = false;
+  std::string pose_failure;  // as MatchOutput
   std::array<double, 9> R{};
   std::array<double, 3> t{};
   MatcherTimings timings;  // network and geometry
@@ -128,6 +129,7 @@ struct MatchOutput {
   std::array<double, 9> E{};      // row-major, normalized coordinates, unit norm
   std::array<double, 9> F{};      // row-major, pixels: p1ᵀ F p0 = 0, unit norm
   bool pose_ok = false;           // R, t recovered
+  std::string pose_failure;       // why not (no motion, too few points in front of the cameras)
   std::array<double, 9> R{};      // X1 = R X0 + t, row-major
   std::array<double, 3> t{};      // unit
   MatcherTimings timings;
