@@ -30,6 +30,8 @@ void TrainOptions::validate() const {
   OANET_CHECK(batch_size >= 1, "train_batch_size must be at least 1, got ", batch_size);
   OANET_CHECK(iterations >= 1, "train_iter must be at least 1, got ", iterations);
   OANET_CHECK(val_interval >= 1, "val_intv must be at least 1, got ", val_interval);
+  OANET_CHECK(max_skipped_in_a_row >= 1, "max_skipped_in_a_row must be at least 1, got ",
+              max_skipped_in_a_row);
   OANET_CHECK(save_interval >= 1, "save_intv must be at least 1, got ", save_interval);
   OANET_CHECK(val_max_pairs >= 0, "val_max_pairs must be >= 0 (0 = all), got ", val_max_pairs);
   OANET_CHECK(compare_every >= 0, "--compare-cpu must be >= 0 (0 = off), got ", compare_every);

@@ -11,6 +11,7 @@
 #include "host/data/dataset.h"
 #include "host/train/lr_schedule.h"
 #include "host/train/model_selection.h"
+#include "host/train/skipped_steps.h"
 
 namespace oanet {
 
@@ -38,6 +39,8 @@ struct TrainOptions {
   std::int64_t save_interval = 1000;   // save_intv: last checkpoint after every this many steps
   std::int64_t val_max_pairs = 0;      // validate on the first this many pairs (0 = all)
   std::uint64_t seed = 0;              // initial weights, data order and crops
+  // Skipped steps in a row that stop the run (host/train/skipped_steps.h).
+  std::int64_t max_skipped_in_a_row = kMaxSkippedInARow;
 
   std::int64_t compare_every = 0;      // --compare-cpu K (0 = off)
   double compare_tolerance = 0.1;      // --compare-tol; see docs/training.md for why

@@ -52,6 +52,12 @@ std::vector<Dataset> open_train_sets(const TrainOptions& options) {
   return sets;
 }
 
+std::vector<std::string> paths_of(const std::vector<DataSource>& sources) {
+  std::vector<std::string> paths;
+  for (const DataSource& source : sources) paths.push_back(source.path);
+  return paths;
+}
+
 std::vector<std::int64_t> sizes_of(const std::vector<Dataset>& sets) {
   std::vector<std::int64_t> sizes;
   for (const Dataset& set : sets) sizes.push_back(set.size());
@@ -89,7 +95,8 @@ Trainer::Trainer(TrainOptions options, std::unique_ptr<ModelBackend> backend,
       ranks_(ranks ? *ranks : single_rank_),
       train_sets_(open_train_sets(options_)),
       val_data_(options_.val_path, options_.data),
-      sampler_(sizes_of(train_sets_), weights_of(options_.train_sets), options_.seed) {
+      sampler_(sizes_of(train_sets_), weights_of(options_.train_sets), options_.seed),
+      skipped_steps_(paths_of(options_.train_sets), options_.max_skipped_in_a_row) {
   OANET_CHECK(backend_, "no backend to train on");
   OANET_CHECK(options_.compare_every == 0 || reference_ || !ranks_.root(),
               "--compare-cpu needs a CPU reference backend");
@@ -253,6 +260,7 @@ TrainingSummary Trainer::run() {
     }
     const double step_seconds = seconds_since(step_start);
     ++summary.steps_run;
+    skipped_steps_.record(step_ - 1, report, batch_pairs_, options_.iterations - step_);
     saved = due(step_, options_.save_interval, options_.iterations);
     if (!root) continue;
 
@@ -305,6 +313,7 @@ TrainingSummary Trainer::run() {
     write_training_plot(log->path(), options_.model.stages(), summary.plot_path);
   summary.seconds = seconds_since(run_start);
   summary.skipped = skipped_;
+  summary.skipped_steps = skipped_steps_.summary();
   summary.best_score = best_score_;
   summary.best_step = best_step_;
   return summary;

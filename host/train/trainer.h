@@ -27,6 +27,7 @@
 #include "host/parallel/communicator.h"
 #include "host/train/backend_comparison.h"
 #include "host/train/compare_log.h"
+#include "host/train/skipped_steps.h"
 #include "host/train/train_options.h"
 #include "host/train/training_log.h"
 #include "host/train/validation.h"
@@ -55,6 +56,7 @@ struct TrainingSummary {
   std::int64_t best_step = -1;  // steps trained when it was reached
   double seconds = 0;
   std::string last_checkpoint, best_checkpoint, log_path, plot_path, compare_path;
+  std::string skipped_steps;  // SkippedSteps::summary() of this run: "" when none was skipped
   bool stopped = false;  // the stop request ended the run early (checkpoint_last.h5 written)
 };
 
@@ -105,6 +107,7 @@ class Trainer {
   std::vector<Dataset> train_sets_;
   Dataset val_data_;
   MixtureSampler sampler_;
+  SkippedSteps skipped_steps_;             // of this run
   std::vector<MixtureIndex> batch_pairs_;  // the pairs of the batch next_batch() made last
   std::int64_t step_ = 0;
   std::int64_t skipped_ = 0;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tests/support/cli_run.h"
+#include "tests/support/hdf5_craft.h"
 #include "tests/train/train_test_util.h"
 
 namespace oanet {
@@ -62,6 +63,33 @@ TEST_F(TrainOptionRanges, ABatchLargerThanTheDataIsRefusedNotClamped) {
   EXPECT_NE(r.output.find("--train_batch_size 2147483647 is more than the 4 pairs"),
             std::string::npos)
       << r.output;
+}
+
+// Issue #30: values in range that still cannot train exited 0 after a run of skipped steps; they
+// stop with exit code 3, naming the cause and the pairs (host/train/skipped_steps.h).
+void expect_cannot_learn(const CliRun& r, const std::string& cause) {
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  for (const std::string& part :
+       {std::string("training cannot learn"), cause, std::string("s.h5 pair")})
+    EXPECT_NE(r.output.find(part), std::string::npos) << part << " not in:\n" << r.output;
+}
+
+TEST_F(TrainOptionRanges, AWeightThatOverflowsTheLossStopsTheRun) {
+  expect_cannot_learn(train("--train_iter 30 --loss_classif 1e300"), "every step of the run");
+}
+
+// The first update makes every weight infinite; each later step is skipped.
+TEST_F(TrainOptionRanges, ARateThatOverflowsTheWeightsStopsTheRun) {
+  expect_cannot_learn(train("--train_iter 100 --train_lr 1e300"), "50 steps in a row");
+  expect_cannot_learn(train("--train_iter 100 --train_lr 1e300 --max_skipped_in_a_row 3"),
+                      "3 steps in a row");
+  expect_usage_error("--max_skipped_in_a_row 0", "max_skipped_in_a_row");
+}
+
+TEST_F(TrainOptionRanges, CoordinatesThatOverflowStopTheRunNamingThePairs) {
+  for (int pair = 0; pair < 4; ++pair)
+    test::set_dataset_element(dir_.file("s.h5"), "/xs/" + std::to_string(pair), 0, 1e30);
+  expect_cannot_learn(train("--train_iter 30"), "steps in a row");
 }
 
 TEST_F(TrainOptionRanges, ASmallValidRunStillTrains) {

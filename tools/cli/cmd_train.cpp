@@ -47,6 +47,8 @@ void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device,
   add_option(app, "seed", options.seed, "initial weights, data order and crops");
   add_step_options(app, options);
   add_option(app, "val_intv", options.val_interval, "validate every this many steps");
+  add_option(app, "max_skipped_in_a_row", options.max_skipped_in_a_row,
+             "stop with exit code 3 after this many steps in a row skipped by the NaN guard");
   add_option(app, "save_intv", options.save_interval,
              "write checkpoint_last.h5 every this many steps");
   add_option(app, "val_pairs", options.val_max_pairs,

@@ -77,6 +77,7 @@ int run_training(Trainer& trainer, TrainingSummary& summary, const std::string& 
               static_cast<long long>(summary.first_step + summary.steps_run),
               trainer.backend().name().c_str(), summary.seconds,
               static_cast<long long>(summary.skipped));
+  if (!summary.skipped_steps.empty()) std::printf("%s\n", summary.skipped_steps.c_str());
   std::printf("best validation %s %.3f after %lld steps\n",
               selection_name(trainer.options().select), summary.best_score,
               static_cast<long long>(summary.best_step));
