@@ -1,5 +1,7 @@
 #include "host/parallel/communicator.h"
 
+#include <algorithm>
+
 namespace oanet::parallel {
 
 std::string reduction_name(Reduction reduction) {
@@ -17,11 +19,11 @@ void mean_over_ranks(Communicator& ranks, std::span<float> values, std::string_v
   ranks.sum(values, 1.0 / ranks.size(), what);
 }
 
-bool any_rank(Communicator& ranks, bool mine, std::string_view what) {
-  const double flag = mine ? 1.0 : 0.0;
-  for (double v : ranks.allgather(std::span<const double>(&flag, 1), what))
-    if (v != 0) return true;
-  return false;
+double max_over_ranks(Communicator& ranks, double mine, std::string_view what) {
+  double most = mine;
+  for (double v : ranks.allgather(std::span<const double>(&mine, 1), what))
+    most = std::max(most, v);
+  return most;
 }
 
 }  // namespace oanet::parallel

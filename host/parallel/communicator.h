@@ -78,7 +78,7 @@ class SingleRank final : public Communicator {
 
 // The mean over the ranks: sum() scaled by 1/size().
 void mean_over_ranks(Communicator& ranks, std::span<float> values, std::string_view what);
-// True on every rank when |mine| is true on any.
-bool any_rank(Communicator& ranks, bool mine, std::string_view what);
+// The largest of every rank's |mine|, on every rank.
+double max_over_ranks(Communicator& ranks, double mine, std::string_view what);
 
 }  // namespace oanet::parallel

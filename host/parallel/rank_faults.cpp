@@ -10,7 +10,7 @@ namespace oanet::parallel {
 namespace {
 
 struct RankFault {
-  std::string kind;  // "exit" | "hang"
+  std::string kind;  // "exit" | "hang" | "term"
   std::int64_t step = 0;
   int rank = 0;
 };
@@ -26,9 +26,12 @@ RankFault parse_rank_fault(const std::string& spec) {
     fault.step = std::stoll(step, &used);
     OANET_CHECK(used == step.size(), "");
     fault.rank = std::stoi(rank, &used);
-    OANET_CHECK(used == rank.size() && (fault.kind == "exit" || fault.kind == "hang"), "");
+    OANET_CHECK(used == rank.size() &&
+                    (fault.kind == "exit" || fault.kind == "hang" || fault.kind == "term"),
+                "");
   } catch (const std::exception&) {
-    throw Error("OANET_RANK_FAULT='" + spec + "' is not exit@STEP:RANK or hang@STEP:RANK");
+    throw Error("OANET_RANK_FAULT='" + spec +
+                "' is not exit@STEP:RANK, hang@STEP:RANK or term@STEP:RANK");
   }
   return fault;
 }
@@ -41,6 +44,10 @@ void inject_rank_fault(const Communicator& ranks, std::int64_t step) {
   const RankFault fault = parse_rank_fault(spec);
   if (fault.rank != ranks.rank() || fault.step != step) return;
   if (fault.kind == "exit") std::raise(SIGKILL);
+  if (fault.kind == "term") {
+    std::raise(SIGTERM);
+    return;
+  }
   for (;;) pause();  // a hang: alive, silent, until a signal ends the process
 }
 

@@ -4,6 +4,7 @@
 //
 //   OANET_RANK_FAULT=exit@K:R   rank R kills itself (SIGKILL) before step K
 //   OANET_RANK_FAULT=hang@K:R   rank R stops before step K and never answers again
+//   OANET_RANK_FAULT=term@K:R   rank R receives SIGTERM before step K, as from `kill` of that rank
 //
 // Unset or empty: nothing happens.
 #pragma once

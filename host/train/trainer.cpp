@@ -115,7 +115,7 @@ void Trainer::set_observer(std::function<void(const TrainingProgress&)> observer
   observer_ = std::move(observer);
 }
 
-void Trainer::set_stop_request(std::function<bool()> stop_requested) {
+void Trainer::set_stop_request(std::function<int()> stop_requested) {
   stop_requested_ = std::move(stop_requested);
 }
 
@@ -242,7 +242,9 @@ TrainingSummary Trainer::run() {
   const Clock::time_point run_start = Clock::now();
   // Every rank takes the same decision (one collective a step when there are several).
   const auto stop = [&] {
-    return parallel::any_rank(ranks_, stop_requested_ && stop_requested_(), "stop request");
+    summary.stop_code = static_cast<int>(
+        parallel::max_over_ranks(ranks_, stop_requested_ ? stop_requested_() : 0, "stop request"));
+    return summary.stop_code != 0;
   };
   bool saved = false;  // checkpoint_last.h5 holds the current step
   while (step_ < options_.iterations && !stop()) {

@@ -58,6 +58,7 @@ struct TrainingSummary {
   std::string last_checkpoint, best_checkpoint, log_path, plot_path, compare_path;
   std::string skipped_steps;  // SkippedSteps::summary() of this run: "" when none was skipped
   bool stopped = false;  // the stop request ended the run early (checkpoint_last.h5 written)
+  int stop_code = 0;     // what the stop request returned: the largest over the ranks
 };
 
 class Trainer {
@@ -71,10 +72,11 @@ class Trainer {
           std::unique_ptr<ModelBackend> reference, parallel::Communicator* ranks = nullptr);
 
   void set_observer(std::function<void(const TrainingProgress&)> observer);
-  // Asked between steps (SIGINT/SIGTERM in `oanet train`): when it returns true, run() writes
-  // checkpoint_last.h5 at the step reached, so that --resume continues exactly, and returns
-  // with summary.stopped.
-  void set_stop_request(std::function<bool()> stop_requested);
+  // Asked between steps (SIGINT/SIGTERM/SIGHUP in `oanet train`: the signal): when it returns
+  // non-zero on any rank, run() writes checkpoint_last.h5 at the step reached, so that --resume
+  // continues exactly, and returns with summary.stopped and the code in summary.stop_code on every
+  // rank (a signal sent to one rank is the exit status of all).
+  void set_stop_request(std::function<int()> stop_requested);
 
   // Trains to options.iterations, from scratch (from options.init_path's weights when given) or
   // (options.resume) from checkpoint_last.h5.
@@ -103,7 +105,7 @@ class Trainer {
   parallel::SingleRank single_rank_;
   parallel::Communicator& ranks_;
   std::function<void(const TrainingProgress&)> observer_;
-  std::function<bool()> stop_requested_;
+  std::function<int()> stop_requested_;
   std::vector<Dataset> train_sets_;
   Dataset val_data_;
   MixtureSampler sampler_;

@@ -244,6 +244,16 @@ TEST_F(DataParallel, AKilledRankEndsTheJobAndTheLastCheckpointLoads) {
   EXPECT_EQ(last("killed").global_step, 2);
 }
 
+// SIGTERM reaching one rank stops every rank after the same step, and the job exits with the
+// signal's code on each (it was 128: rank 0, which had no signal of its own, added 0).
+TEST_F(DataParallel, ASignalToOneRankIsTheJobsExitCode) {
+  const CliResult r = train(2, "terminated", " --train_iter 20 --save_intv 100",
+                            "OANET_RANK_FAULT=term@2:1 timeout 120");
+  EXPECT_EQ(r.exit_code, 143) << r.output;
+  EXPECT_NE(r.output.find("stopped by SIGTERM"), std::string::npos) << r.output;
+  EXPECT_EQ(last("terminated").global_step, 3);  // step 2 ran, then every rank stopped
+}
+
 TEST_F(DataParallel, ABatchThatDoesNotSplitEquallyIsAUsageError) {
   const CliResult r = train(2, "uneven", " --train_iter 1 --train_batch_size 3");
   EXPECT_EQ(r.exit_code, 2) << r.output;

@@ -1,7 +1,8 @@
-// Issue #12, "Why" 6: SIGINT and SIGTERM during `oanet train` (the real binary, as a child
-// process). The first signal ends the step under way, writes checkpoint_last.h5, prints how to
-// --resume and exits 130 or 143; a second exits at once. Either way the checkpoint loads and no
-// .tmp is left behind. They used to kill training with no message.
+// Issue #12, "Why" 6 (and #30: SIGHUP): SIGINT, SIGTERM and SIGHUP during `oanet train` (the real
+// binary, as a child process). The first signal ends the step under way, writes checkpoint_last.h5,
+// prints how to
+// --resume and exits 130, 143 or 129; a second exits at once. Either way the checkpoint loads and
+// no .tmp is left behind. They used to kill training with no message.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -75,6 +76,10 @@ void expect_no_temporary(const std::string& folder) {
     EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
 }
 
+std::string name_of(int signal) {
+  return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "SIGHUP";
+}
+
 class TrainSignals : public ::testing::TestWithParam<int> {};
 
 TEST_P(TrainSignals, FirstSignalCheckpointsAndSaysHowToResume) {
@@ -92,8 +97,7 @@ TEST_P(TrainSignals, FirstSignalCheckpointsAndSaysHowToResume) {
   const std::string printed = text_of(output);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal: " << printed;
   EXPECT_EQ(WEXITSTATUS(status), 128 + signal) << printed;
-  EXPECT_NE(printed.find(signal == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM"),
-            std::string::npos) << printed;
+  EXPECT_NE(printed.find("stopped by " + name_of(signal)), std::string::npos) << printed;
   EXPECT_NE(printed.find("--resume"), std::string::npos) << printed;
   EXPECT_NE(printed.find("checkpoint_last.h5"), std::string::npos) << printed;
   const Checkpoint c = load_checkpoint(last_checkpoint_path(o.out_dir));
@@ -126,10 +130,9 @@ TEST_P(TrainSignals, SecondSignalExitsAtOnceWithoutATemporary) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(SigintAndSigterm, TrainSignals, ::testing::Values(SIGINT, SIGTERM),
-                         [](const auto& info) {
-                           return std::string(info.param == SIGINT ? "SIGINT" : "SIGTERM");
-                         });
+// SIGHUP: the terminal of the run was closed (issue #30: it ended training unsaved).
+INSTANTIATE_TEST_SUITE_P(StopSignals, TrainSignals, ::testing::Values(SIGINT, SIGTERM, SIGHUP),
+                         [](const auto& info) { return name_of(info.param); });
 
 }  // namespace
 }  // namespace oanet

@@ -11,7 +11,7 @@ namespace oanet::cli {
 namespace {
 
 volatile std::sig_atomic_t first_signal = 0;
-struct sigaction previous_int, previous_term;
+struct sigaction previous_int, previous_term, previous_hup;
 
 void on_signal(int signal) {
   if (first_signal == 0) {
@@ -32,17 +32,22 @@ StopSignals::StopSignals() {
   action.sa_flags = SA_RESTART;  // the writes under way go on; only the loop looks at the flag
   sigaction(SIGINT, &action, &previous_int);
   sigaction(SIGTERM, &action, &previous_term);
+  sigaction(SIGHUP, &action, &previous_hup);  // a closed terminal: checkpoint as for SIGTERM
 }
 
 StopSignals::~StopSignals() {
   sigaction(SIGINT, &previous_int, nullptr);
   sigaction(SIGTERM, &previous_term, nullptr);
+  sigaction(SIGHUP, &previous_hup, nullptr);
 }
 
 int StopSignals::received() const { return first_signal; }
 
 const char* signal_name(int signal) {
-  return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal";
+  return signal == SIGINT    ? "SIGINT"
+         : signal == SIGTERM ? "SIGTERM"
+         : signal == SIGHUP  ? "SIGHUP"
+                             : "a signal";
 }
 
 }  // namespace oanet::cli

@@ -1,7 +1,8 @@
-// SIGINT and SIGTERM while `oanet train` runs. The first asks the trainer to stop after the
-// step under way (Trainer::set_stop_request): it writes checkpoint_last.h5 and the command
-// exits 128 + signal (130, 143) saying how to --resume. A second ends the process at once, with
-// the same code, after removing the temporaries of files being written
+// SIGINT, SIGTERM and SIGHUP (a closed terminal) while `oanet train` runs. The first asks the
+// trainer to stop after the step under way (Trainer::set_stop_request): it writes
+// checkpoint_last.h5 and the command exits 128 + signal (130, 143, 129) saying how to --resume;
+// under mpirun every rank exits so, whichever rank the signal reached. A second ends the process at
+// once, with the same code, after removing the temporaries of files being written
 // (remove_pending_temporaries): every target is then the old file or the new one, and no .tmp
 // is left behind.
 #pragma once
@@ -19,7 +20,7 @@ class StopSignals {
   int received() const;
 };
 
-// "SIGINT", "SIGTERM".
+// "SIGINT", "SIGTERM", "SIGHUP".
 const char* signal_name(int signal);
 
 }  // namespace oanet::cli

@@ -37,10 +37,10 @@ std::string describe_validation(std::int64_t steps, const ValidationResult& v, d
 int run_training(Trainer& trainer, TrainingSummary& summary, const std::string& resume_command,
                  bool root) {
   const StopSignals signals;
-  trainer.set_stop_request([&] { return signals.received() != 0; });
+  trainer.set_stop_request([&] { return signals.received(); });
   if (!root) {
     summary = trainer.run();
-    return summary.stopped && signals.received() ? 128 + signals.received() : kExitOk;
+    return summary.stopped ? 128 + summary.stop_code : kExitOk;
   }
   std::unique_ptr<ProgressBar> bar;
   std::int64_t first = -1;
@@ -87,11 +87,11 @@ int run_training(Trainer& trainer, TrainingSummary& summary, const std::string& 
   if (!summary.compare_path.empty()) std::printf("       %s\n", summary.compare_path.c_str());
   if (!summary.stopped) return kExitOk;
   std::printf("stopped by %s after step %lld: %s holds it; continue with\n  %s\n",
-              signal_name(signals.received()),
+              signal_name(summary.stop_code),
               static_cast<long long>(summary.first_step + summary.steps_run),
               summary.last_checkpoint.c_str(), resume_command.c_str());
   std::fflush(stdout);
-  return 128 + signals.received();
+  return 128 + summary.stop_code;
 }
 
 }  // namespace oanet::cli
