@@ -15,6 +15,15 @@ namespace oanet {
 // eight-point step needs.
 inline constexpr std::int64_t kMinCorrespondences = 8;
 
+// What a dump of |pairs| pairs of |points| correspondences takes: 7 float32 values a
+// correspondence and at most kDumpPairOverhead bytes of HDF5 headers and links a pair (4.5-5.9 KB
+// measured at 8-300 points, docs/reliability.md). DumpWriter holds the whole file in memory until
+// commit(), and twice that while it writes it.
+inline constexpr double kDumpPairOverhead = 8192;
+inline double dump_file_bytes(double pairs, double points) {
+  return pairs * (28 * points + kDumpPairOverhead);
+}
+
 // Writes pairs "0", "1", … in order into a new dump that replaces |path| on commit(). Until then
 // the pairs go to a temporary, so a failure never truncates an existing dump; destroyed
 // uncommitted, the writer leaves |path| as it was.

@@ -3,12 +3,16 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <numbers>
 #include <random>
 #include <vector>
 
 #include "base/error.h"
+#include "host/core/memory_limit.h"
 #include "host/data/dump_file.h"
 #include "host/data/pose_labels.h"
 #include "host/data/seeded_random.h"
@@ -322,9 +326,39 @@ PairRecord synthesize_pair(const SynthOptions& options, std::int64_t index) {
   return to_record(rig, matches);
 }
 
+namespace {
+
+// "56.0 TB": a byte count for messages.
+std::string bytes_text(double bytes) {
+  const char* units[] = {"B", "KB", "MB", "GB", "TB", "PB", "EB"};
+  int unit = 0;
+  for (; bytes >= 1000 && unit < 6; ++unit) bytes /= 1000;
+  return detail::concat(std::round(bytes * 10) / 10, " ", units[unit]);
+}
+
+void check_fits(const SynthOptions& o, const std::string& path) {
+  const double bytes = dump_file_bytes(static_cast<double>(o.pairs), static_cast<double>(o.points));
+  const std::string size = detail::concat(
+      "cannot write '", path, "': --pairs ", o.pairs, " of up to --points ", o.points,
+      " make a file of up to ", bytes_text(bytes), " (28 bytes a correspondence, ",
+      bytes_text(kDumpPairOverhead), " a pair)");
+  const double memory = static_cast<double>(physical_memory_bytes());
+  OANET_CHECK(2 * bytes <= memory, size, "; it is built in memory, twice that while written, and ",
+              "this machine has ", bytes_text(memory), ": give fewer --pairs or --points");
+  std::error_code error;
+  const std::filesystem::path folder = std::filesystem::absolute(path, error).parent_path();
+  const std::filesystem::space_info space = std::filesystem::space(folder, error);
+  OANET_CHECK(error || bytes <= static_cast<double>(space.available), size, "; '", folder.string(),
+              "' has ", bytes_text(static_cast<double>(space.available)), " free (",
+              std::strerror(ENOSPC), "): give fewer --pairs or --points, or write elsewhere");
+}
+
+}  // namespace
+
 void write_synthetic_dataset(const SynthOptions& options, const std::string& path,
                              const std::function<void(std::int64_t, std::int64_t)>& progress) {
   options.validate();
+  check_fits(options, path);
   DumpWriter writer(path);
   for (std::int64_t i = 0; i < options.pairs; ++i) {
     writer.append(synthesize_pair(options, i));

@@ -29,7 +29,10 @@ struct SynthOptions {
 PairRecord synthesize_pair(const SynthOptions& options, std::int64_t index);
 
 // Writes options.pairs pairs to |path| in the dump layout, replacing |path| only once every pair
-// is written; |progress| (may be empty) is called with (pairs done, total) after each pair.
+// is written. Before the first pair, the file's size (dump_file_bytes at --points) is checked
+// against the machine's memory (the writer holds it twice) and the free space of |path|'s folder;
+// an oanet::Error names the options and the limit. |progress| (may be empty) is called with (pairs
+// done, total) after each pair.
 void write_synthetic_dataset(const SynthOptions& options, const std::string& path,
                              const std::function<void(std::int64_t, std::int64_t)>& progress);
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <utility>
 
 #include "host/data/dataset.h"
 #include "host/data/dump_file.h"
@@ -114,6 +116,40 @@ TEST(Synth, WritesAReadableDumpAndReportsProgress) {
         bad.validate();
       },
       {"--outlier-max"});
+}
+
+// Issue #30: --pairs 1e9 ran for 35 minutes before failing, --points 1e9 ended in bad_alloc. The
+// size is estimated before the first pair, and nothing is written.
+TEST(Synth, ADataSetLargerThanTheMachineIsRefusedBeforeAnyPair) {
+  test::TempPath file(".h5");
+  for (const auto& [pairs, points] :
+       {std::pair<std::int64_t, std::int64_t>{1000000000, 2000}, {4, 1000000000}}) {
+    SynthOptions o = options(0.5, points);
+    o.pairs = pairs;
+    o.min_points = points;
+    std::int64_t calls = 0;
+    test::expect_error_naming(
+        [&] {
+          write_synthetic_dataset(o, file.str(), [&](std::int64_t, std::int64_t) { ++calls; });
+        },
+        {"--pairs " + std::to_string(pairs), "--points " + std::to_string(points),
+         "give fewer --pairs or --points"});
+    EXPECT_EQ(calls, 0);
+    EXPECT_FALSE(std::filesystem::exists(file.str()));
+  }
+}
+
+// The estimate is an upper bound of what is written (it is what the check compares).
+TEST(Synth, TheSizeEstimateBoundsTheFile) {
+  test::TempPath file(".h5");
+  SynthOptions o = options(0.5, 300);
+  o.pairs = 20;
+  o.min_points = 300;
+  write_synthetic_dataset(o, file.str(), {});
+  const double bytes = static_cast<double>(std::filesystem::file_size(file.str()));
+  const double estimate = dump_file_bytes(20, 300);
+  EXPECT_LE(bytes, estimate);
+  EXPECT_GT(bytes, 0.5 * estimate);
 }
 
 }  // namespace
