@@ -286,7 +286,11 @@ ModelState<float> read_state_dict(const Hdf5File& file, const std::string& group
              [](const TensorSpec&) { return false; });
   read_table(file, group, tables.buffers, state.buffers, is_running_variance);
   for (std::size_t i = 0; i < step_names.size(); ++i) {
-    const std::int64_t value = file.read<std::int64_t>(group + "/" + step_names[i]).data.at(0);
+    // Read as a double: HDF5's conversion to int64 would truncate 2.5 to 2.
+    const double stored = file.read<double>(group + "/" + step_names[i]).data.at(0);
+    OANET_CHECK(stored == std::trunc(stored) && std::abs(stored) < 0x1p53, file.path(), ": '",
+                group, "/", step_names[i], "' is ", stored, ", not a count");
+    const auto value = static_cast<std::int64_t>(stored);
     OANET_CHECK(value >= 0, file.path(), ": '", group, "/", step_names[i], "' is ", value,
                 ", a count must not be negative");
     if (i == 0) state.num_batches_tracked = value;

@@ -105,6 +105,19 @@ TEST_F(UntrustedCheckpoint, NegativeStepsAreRejected) {
   expect_rejected({path_, tracked, "-1"});
 }
 
+// Issue #30: 2.5 was read as 2 (HDF5's conversion to int64 truncates).
+TEST_F(UntrustedCheckpoint, ABatchCountThatIsNoIntegerIsRejected) {
+  const ModelTables tables = build_model_tables(small_checkpoint().config);
+  const std::string bn = tables.buffers.specs().front().name;  // <bn>.running_mean
+  const std::string tracked = bn.substr(0, bn.rfind('.')) + ".num_batches_tracked";
+  {
+    Hdf5File file(path_, Hdf5File::Mode::kReadWrite);
+    const double two_and_a_half = 2.5;
+    file.write<double>("/state_dict/" + tracked, &two_and_a_half, {});
+  }
+  expect_rejected({path_, tracked, "2.5", "not a count"});
+}
+
 TEST_F(UntrustedCheckpoint, NonFiniteParametersNameTheTensor) {
   const ModelTables tables = build_model_tables(small_checkpoint().config);
   const std::string name = tables.parameters.specs()[3].name;
