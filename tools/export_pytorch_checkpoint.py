@@ -15,12 +15,14 @@ the C++ build never uses this script, and without torch it cannot run (only --he
 """
 import argparse
 import collections
+import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pytorch_checkpoint_checks import (CheckpointError, check_config, check_state_dict,  # noqa
-                                       check_values, run_checked)
+from pytorch_checkpoint_checks import (CheckpointError, UsageError, check_config,  # noqa
+                                       check_positive_finite, check_state_dict, check_values,
+                                       run_checked, write_atomically)
 
 
 def parse_args():
@@ -32,6 +34,15 @@ def parse_args():
     parser.add_argument("--betas", type=float, nargs=2, default=(0.9, 0.999))
     parser.add_argument("--eps", type=float, default=1e-8)
     return parser.parse_args()
+
+
+def check_options(args):
+    """Adam's settings as torch.optim.Adam requires them (it would take a NaN rate as given)."""
+    check_positive_finite(args.lr, "--lr")
+    check_positive_finite(args.eps, "--eps")
+    for beta in args.betas:
+        if not 0 <= beta < 1:
+            raise UsageError(f"--betas {args.betas[0]} {args.betas[1]}: each must be in [0, 1)")
 
 
 def batchnorm(prefix):
@@ -87,6 +98,7 @@ def integer_attribute(attributes, name, where):
 
 def main():
     args = parse_args()
+    check_options(args)
     try:
         import h5py
         import numpy as np
@@ -132,8 +144,11 @@ def main():
                  "param_groups": [{"lr": args.lr, "betas": tuple(args.betas), "eps": args.eps,
                                    "weight_decay": 0, "amsgrad": False,
                                    "params": list(range(len(parameters)))}]}
-    torch.save({"epoch": global_step, "state_dict": state, "best_acc": best_acc,
-                "optimizer": optimizer}, args.pth)
+    if not math.isfinite(best_acc):
+        raise CheckpointError(f"{args.checkpoint}: metadata best_acc is {best_acc}, not finite")
+    write_atomically(args.pth, lambda tmp: torch.save(
+        {"epoch": global_step, "state_dict": state, "best_acc": best_acc, "optimizer": optimizer},
+        tmp))
     print(f"{args.pth}: {len(state)} tensors, config {config}, epoch {global_step}, "
           f"Adam step {step}{'' if moments else ' (no optimizer state)'}")
 

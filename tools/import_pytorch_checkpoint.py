@@ -22,7 +22,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from export_pytorch_checkpoint import model_names  # noqa: E402  the layout, in one place
 from pytorch_checkpoint_checks import (CheckpointError, check_config, check_state_dict,  # noqa
-                                       check_values, run_checked)
+                                       check_values, run_checked, write_atomically)
 
 BUFFER_SUFFIXES = (".running_mean", ".running_var", ".num_batches_tracked")
 
@@ -106,11 +106,7 @@ def main():
     except ImportError as error:
         sys.exit(f"{error}: this tool needs torch and h5py (Debian: python3-torch python3-h5py)")
 
-    try:
-        checkpoint = torch.load(args.pth, map_location="cpu")
-    except (pickle.UnpicklingError, EOFError, RuntimeError, ValueError) as error:
-        raise CheckpointError(f"{args.pth}: not a PyTorch checkpoint (empty, truncated or "
-                              f"another format: {error})") from None
+    checkpoint = load_weights_only(torch, args.pth)
     wrapped = isinstance(checkpoint, dict) and "state_dict" in checkpoint
     state = checkpoint["state_dict"] if wrapped else checkpoint
     if not isinstance(state, dict) or not all(isinstance(k, str) for k in state):
@@ -133,37 +129,61 @@ def main():
     step, exp_avg, exp_avg_sq = adam_moments(checkpoint if wrapped else {}, parameter_names,
                                              args.pth)
 
-    tmp = args.output + ".tmp"
-    with h5py.File(tmp, "w") as out:
-        out.attrs["format"] = "oanet-vk checkpoint"
-        out.attrs["format_version"] = np.int64(1)
-        out.attrs["global_step"] = np.int64(epoch)
-        group = out.create_group("config")
-        for key, value in config.items():
-            group.attrs[key] = np.int64(value)
-        state_group = out.create_group("state_dict")
-        for name, tensor in state.items():
-            write_tensor(state_group, name, tensor, np)
-        for name in missing_counts:  # checkpoints older than PyTorch 0.4.1 lack them
-            if name not in state:
-                state_group.create_dataset(name, data=np.int64(epoch))
-        optimizer = out.create_group("optimizer")
-        optimizer.attrs["step"] = np.int64(step)
-        for group_name, moments in (("exp_avg", exp_avg), ("exp_avg_sq", exp_avg_sq)):
-            if moments:
-                moment_group = optimizer.create_group(group_name)
-                for name, tensor in moments.items():
-                    write_tensor(moment_group, name, tensor, np)
-        numbers = out.create_group("metadata/numbers")
-        if wrapped and "best_acc" in checkpoint:
-            numbers.attrs["best_acc"] = np.float64(float(checkpoint["best_acc"]))
-        out.create_group("metadata/text").attrs["source"] = os.path.basename(args.pth)
-        out.flush()
-    with open(tmp, "rb") as handle:
-        os.fsync(handle.fileno())
-    os.replace(tmp, args.output)
+    def write(tmp):
+        with h5py.File(tmp, "w") as out:
+            write_checkpoint(out, np, config, state, missing_counts, epoch, step, exp_avg,
+                             exp_avg_sq, checkpoint if wrapped else {}, args.pth)
+
+    write_atomically(args.output, write)
     print(f"{args.output}: {len(state)} tensors, config {config}, global_step {epoch}, "
           f"Adam step {step}{'' if exp_avg else ' (no optimizer state)'}")
+
+
+def load_weights_only(torch, path):
+    """torch.load that unpickles tensors and plain containers only: a .pth is a pickle, and a
+    full unpickle runs whatever code it names (a crafted file ran a shell command)."""
+    try:
+        return torch.load(path, map_location="cpu", weights_only=True)
+    except TypeError as error:  # torch < 1.13 has no weights_only
+        raise CheckpointError(f"{path}: this torch {torch.__version__} cannot load weights only "
+                              f"({error}); upgrade to torch 1.13 or later") from None
+    except pickle.UnpicklingError as error:
+        raise CheckpointError(f"{path}: refused: it holds objects other than tensors and plain "
+                              f"data, which loading would run as code "
+                              f"({str(error).splitlines()[0]})") from None
+    except (EOFError, RuntimeError, ValueError) as error:
+        raise CheckpointError(f"{path}: not a PyTorch checkpoint (empty, truncated or another "
+                              f"format: {error})") from None
+
+
+def write_checkpoint(out, np, config, state, missing_counts, epoch, step, exp_avg, exp_avg_sq,
+                     checkpoint, source):
+    """The oanet-vk layout into the open h5py file |out|; |checkpoint| is the wrapping dict ({}
+    for a bare state dict)."""
+    out.attrs["format"] = "oanet-vk checkpoint"
+    out.attrs["format_version"] = np.int64(1)
+    out.attrs["global_step"] = np.int64(epoch)
+    group = out.create_group("config")
+    for key, value in config.items():
+        group.attrs[key] = np.int64(value)
+    state_group = out.create_group("state_dict")
+    for name, tensor in state.items():
+        write_tensor(state_group, name, tensor, np)
+    for name in missing_counts:  # checkpoints older than PyTorch 0.4.1 lack them
+        if name not in state:
+            state_group.create_dataset(name, data=np.int64(epoch))
+    optimizer = out.create_group("optimizer")
+    optimizer.attrs["step"] = np.int64(step)
+    for group_name, moments in (("exp_avg", exp_avg), ("exp_avg_sq", exp_avg_sq)):
+        if moments:
+            moment_group = optimizer.create_group(group_name)
+            for name, tensor in moments.items():
+                write_tensor(moment_group, name, tensor, np)
+    numbers = out.create_group("metadata/numbers")
+    if "best_acc" in checkpoint:
+        numbers.attrs["best_acc"] = np.float64(float(checkpoint["best_acc"]))
+    out.create_group("metadata/text").attrs["source"] = os.path.basename(source)
+    out.flush()
 
 
 if __name__ == "__main__":

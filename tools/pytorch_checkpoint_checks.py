@@ -1,38 +1,80 @@
 """Checks of what tools/import_pytorch_checkpoint.py and tools/export_pytorch_checkpoint.py read:
 a complete state dict with the shapes its config implies, a consistent config, finite values.
 Every failure is a CheckpointError with a one-line message naming the file and the tensor;
-run_checked() prints it and exits 3 (the oanet "bad input" code), never with a traceback.
+run_checked() prints it and exits 3 (the oanet "bad input" code), never with a traceback; an
+option out of range is a UsageError (exit 2), a failed write an OutputError (exit 3, saying so).
+Outputs go through write_atomically(): a temporary next to the target, renamed over it, and
+removed when anything fails.
 
 Plain Python over arrays (anything numpy.asarray takes), so that it is independent of torch and
 h5py, which the tools import themselves.
 """
 import math
+import os
+import pickle
 import re
 import sys
 
+EXIT_USAGE = 2
 EXIT_BAD_INPUT = 3
 CONFIG_KEYS = ("net_channels", "clusters", "net_depth", "iter_num", "side_channels")
+# The bounds of host/core/config.h (kMaxNetChannels, kMaxClusters, kMaxNetDepth): a net_depth of
+# 2^40 made the export build a name list that took 24 GB before anything was checked.
+CONFIG_LIMITS = {"net_channels": 1 << 16, "clusters": 1 << 20, "net_depth": 1 << 12}
 
 
 class CheckpointError(Exception):
     """A bad input file: the message names it and what is wrong."""
 
 
+class UsageError(Exception):
+    """An option out of its range."""
+
+
+class OutputError(Exception):
+    """The output could not be written: the message names it and the system's reason."""
+
+
 def run_checked(main, tool):
-    """Runs main(); a CheckpointError or an unreadable file is one line on stderr and exit 3."""
+    """Runs main(); a bad input, option or output is one line on stderr and exit 3 (2 for an
+    option), never a traceback."""
     try:
         main()
-    except CheckpointError as error:
+    except UsageError as error:
+        sys.exit(_report(tool, error, EXIT_USAGE))
+    except (CheckpointError, OutputError) as error:
         sys.exit(_report(tool, error))
-    except (OSError, EOFError, ValueError, KeyError, TypeError, RuntimeError) as error:
+    except (OSError, EOFError, ValueError, KeyError, TypeError, RuntimeError,
+            pickle.UnpicklingError) as error:
         # torch.load and h5py raise these on an empty, truncated or foreign file.
         sys.exit(_report(tool, f"cannot read the input: {type(error).__name__}: {error}"))
 
 
-def _report(tool, message):
+def _report(tool, message, code=EXIT_BAD_INPUT):
     print(f"{tool}: error: {str(message).splitlines()[0] if str(message) else 'unknown'}",
           file=sys.stderr)
-    return EXIT_BAD_INPUT
+    return code
+
+
+def write_atomically(path, write):
+    """write(temporary) makes the file; it is synced and renamed over |path|. On any failure the
+    temporary is removed, |path| is left as it was, and an OutputError names |path|."""
+    temporary = path + ".tmp"
+    try:
+        write(temporary)
+        with open(temporary, "rb") as handle:
+            os.fsync(handle.fileno())
+        os.replace(temporary, path)
+    except (OSError, RuntimeError) as error:
+        raise OutputError(f"cannot write {path}: {error}") from None
+    finally:
+        if os.path.exists(temporary):
+            os.remove(temporary)
+
+
+def check_positive_finite(value, option):
+    if not (math.isfinite(value) and value > 0):
+        raise UsageError(f"{option} is {value}: it must be positive and finite")
 
 
 def check_config(config, where):
@@ -44,6 +86,13 @@ def check_config(config, where):
         if isinstance(value, float) and not value.is_integer() or not _is_number(value):
             raise CheckpointError(f"{where}: config '{key}' is {value!r}, not an integer")
     c = {key: int(config[key]) for key in CONFIG_KEYS}
+    for key, limit in CONFIG_LIMITS.items():
+        if c[key] > limit:
+            raise CheckpointError(f"{where}: config {key} {c[key]} is more than {limit}, the most "
+                                  f"oanet-vk builds")
+    if c["iter_num"] >= c["net_depth"]:
+        raise CheckpointError(f"{where}: config iter_num {c['iter_num']} must be below net_depth "
+                              f"{c['net_depth']}")
     if c["net_channels"] < 1 or c["clusters"] < 1:
         raise CheckpointError(f"{where}: config net_channels {c['net_channels']} and clusters "
                               f"{c['clusters']} must be positive")

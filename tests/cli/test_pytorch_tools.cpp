@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -110,6 +111,67 @@ TEST_F(PytorchTools, ExportRejectsAConfigMismatchAndNaN) {
   test::set_dataset_element(checkpoint_, "/state_dict/" + first_parameter_, 3, NAN);
   expect_one_line_error(tool("export_pytorch_checkpoint.py", checkpoint_ + " " + pth_),
                         "'" + first_parameter_ + "' element 3");
+}
+
+// Issue #30: what the tools check before torch or h5py is imported, so that it runs with a bare
+// python3. A config whose net_depth is 2^40 made the export take 24 GB; --lr nan and --eps -1
+// were written with exit 0; a failed write left a stale .tmp.
+class PytorchToolChecks : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (shell("python3 -c 'pass'").exit_code != 0) GTEST_SKIP() << "no python3";
+  }
+  // python3 running |code| inside run_checked, with tools/ importable as |c|.
+  static ToolRun checked(const std::string& code) {
+    return shell("python3 -c \"import sys; sys.path.insert(0, '" + kTools +
+                 "'); import pytorch_checkpoint_checks as c\n" + code + "\"");
+  }
+  static void expect_one_line(const ToolRun& r, int code, const std::string& names) {
+    EXPECT_EQ(r.exit_code, code) << r.output;
+    EXPECT_EQ(r.output.find("Traceback"), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_NE(r.output.find(names), std::string::npos) << r.output;
+  }
+};
+
+TEST_F(PytorchToolChecks, AConfigBeyondTheBuildsLimitsIsRefusedBeforeAnyAllocation) {
+  const std::string config =
+      "{'net_channels': 8, 'clusters': 4, 'iter_num': 1, "
+      "'side_channels': 0, 'net_depth': 2 ** 40}";
+  expect_one_line(checked("c.run_checked(lambda: c.check_config(" + config + ", 'x.h5'), 't')"), 3,
+                  "x.h5: config net_depth 1099511627776 is more than 4096");
+}
+
+TEST_F(PytorchToolChecks, ExportOptionsOutOfRangeAreUsageErrors) {
+  const std::string export_tool = "python3 " + kTools + "export_pytorch_checkpoint.py a.h5 b.pth";
+  expect_one_line(shell(export_tool + " --lr nan"), 2, "--lr is nan");
+  expect_one_line(shell(export_tool + " --lr 0"), 2, "--lr is 0");
+  expect_one_line(shell(export_tool + " --eps -1"), 2, "--eps is -1");
+  expect_one_line(shell(export_tool + " --betas 0.9 1.5"), 2, "--betas");
+}
+
+TEST_F(PytorchToolChecks, AFailedWriteLeavesNoTemporaryAndSaysItIsTheOutput) {
+  const test::TempPath out(".pth");
+  expect_one_line(
+      checked("def write(tmp):\n  open(tmp, 'w').write('half')\n  raise OSError(28, 'No space "
+              "left on device')\nc.run_checked(lambda: c.write_atomically('" +
+              out.str() + "', write), 't')"),
+      3, "cannot write " + out.str());
+  EXPECT_FALSE(std::filesystem::exists(out.str() + ".tmp"));
+  EXPECT_FALSE(std::filesystem::exists(out.str()));
+}
+
+// torch.load(weights_only=True): a pickle that names a callable is refused, and never runs.
+TEST_F(PytorchTools, ImportRefusesAPickleThatRunsCode) {
+  const test::TempPath marker(".ran");
+  ASSERT_EQ(python("import os\nclass Payload:\n  def __reduce__(self):\n    return (os.system, "
+                   "('touch " +
+                   marker.str() + "',))\ntorch.save({'state_dict': Payload()}, '" + pth_ + "')")
+                .exit_code,
+            0);
+  std::filesystem::remove(marker.str());
+  expect_one_line_error(tool("import_pytorch_checkpoint.py", pth_ + " out.h5"), "refused");
+  EXPECT_FALSE(std::filesystem::exists(marker.str())) << "the pickle's code ran";
 }
 
 }  // namespace
