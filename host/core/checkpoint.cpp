@@ -339,7 +339,6 @@ void save_checkpoint(const std::string& path, const Checkpoint& checkpoint) {
   file.commit();
 }
 
-
 namespace {
 
 Checkpoint read_checkpoint_file(const std::string& path) {

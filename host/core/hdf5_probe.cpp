@@ -24,7 +24,8 @@ void read_in_child(const std::string& path, const std::function<void()>& read) {
               std::strerror(errno), ")");
   if (child == 0) {
     // The parent's handlers must not answer the child's crash or its alarm.
-    for (int signal : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGALRM}) ::signal(signal, SIG_DFL);
+    for (int signal : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT, SIGALRM})
+      ::signal(signal, SIG_DFL);
     ::alarm(kProbeSeconds);
     int status = kRead;
     try {
@@ -46,9 +47,9 @@ void read_in_child(const std::string& path, const std::function<void()>& read) {
               "it again");
   throw Error(detail::concat(
       "'", path, "': the HDF5 library crashed reading it (",
-      WIFSIGNALED(status) ? detail::concat("signal ", WTERMSIG(status), ", ",
-                                           strsignal(WTERMSIG(status)))
-                          : detail::concat("exit status ", WEXITSTATUS(status)),
+      WIFSIGNALED(status)
+          ? detail::concat("signal ", WTERMSIG(status), ", ", strsignal(WTERMSIG(status)))
+          : detail::concat("exit status ", WEXITSTATUS(status)),
       ", in a child process checking the file); the file is corrupt or crafted: restore it "
       "from a copy or write it again"));
 }

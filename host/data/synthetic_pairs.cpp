@@ -338,10 +338,10 @@ std::string bytes_text(double bytes) {
 
 void check_fits(const SynthOptions& o, const std::string& path) {
   const double bytes = dump_file_bytes(static_cast<double>(o.pairs), static_cast<double>(o.points));
-  const std::string size = detail::concat(
-      "cannot write '", path, "': --pairs ", o.pairs, " of up to --points ", o.points,
-      " make a file of up to ", bytes_text(bytes), " (28 bytes a correspondence, ",
-      bytes_text(kDumpPairOverhead), " a pair)");
+  const std::string size =
+      detail::concat("cannot write '", path, "': --pairs ", o.pairs, " of up to --points ",
+                     o.points, " make a file of up to ", bytes_text(bytes),
+                     " (28 bytes a correspondence, ", bytes_text(kDumpPairOverhead), " a pair)");
   const double memory = static_cast<double>(physical_memory_bytes());
   OANET_CHECK(2 * bytes <= memory, size, "; it is built in memory, twice that while written, and ",
               "this machine has ", bytes_text(memory), ": give fewer --pairs or --points");

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/eval/pose_estimation.h"
 
 namespace oanet {

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "host/core/checkpoint.h"
 #include "base/error.h"
+#include "host/core/checkpoint.h"
 #include "host/core/hdf5_file.h"
 #include "host/core/hdf5_probe.h"
 

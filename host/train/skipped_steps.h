@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "host/core/error.h"
+#include "base/error.h"
 #include "host/core/model_api.h"
 #include "host/data/data_mixture.h"
 

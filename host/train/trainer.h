@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "host/core/model_api.h"
-#include "host/data/dataset.h"
 #include "host/data/data_mixture.h"
+#include "host/data/dataset.h"
 #include "host/parallel/communicator.h"
 #include "host/train/backend_comparison.h"
 #include "host/train/compare_log.h"

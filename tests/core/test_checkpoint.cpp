@@ -7,8 +7,8 @@
 #include <fstream>
 #include <string>
 
-#include "host/core/checkpoint.h"
 #include "base/error.h"
+#include "host/core/checkpoint.h"
 #include "host/core/hdf5_checksum.h"
 #include "host/core/hdf5_file.h"
 #include "host/core/parameters.h"

@@ -11,11 +11,11 @@
 #include <unistd.h>
 
 #include <csignal>
-#include <cstdlib>
-#include <new>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <new>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -116,9 +116,9 @@ TEST_F(Hdf5Integrity, FilesWithoutAChecksumAreStillRead) {
 TEST(Hdf5Probe, ALibraryCrashIsAnErrorNamingTheFile) {
   ASSERT_TRUE(fs::exists(kCrash)) << kCrash;
   EXPECT_FALSE(has_checksum(kCrash.string()));
-  expect_error_naming([&] { load_checkpoint(kCrash.string()); },
-                      {kCrash.string(), "the HDF5 library crashed reading it", "signal 11",
-                       "restore it"});
+  expect_error_naming(
+      [&] { load_checkpoint(kCrash.string()); },
+      {kCrash.string(), "the HDF5 library crashed reading it", "signal 11", "restore it"});
 }
 
 // The child's own outcomes: a crash or a hang is an error naming the file; an oanet::Error (the
