@@ -116,17 +116,21 @@ void copy_in_place(const std::string& temporary, const std::string& target) {
 
 }  // namespace
 
-AtomicFile::AtomicFile(std::string target, Writers writers)
-    : target_(std::move(target)), replaced_(target_), in_place_(written_in_place(target_)) {
+AtomicFile::AtomicFile(std::string target, Writers writers, Owner owner)
+    : target_(std::move(target)),
+      replaced_(target_),
+      in_place_(owner == Owner::kUser && written_in_place(target_)) {
   std::error_code error;
   if (in_place_) {
     temporary_ = fresh_temporary(target_);
-  } else {
+  } else if (owner == Owner::kUser) {
     // A link is kept: the file it names is the one replaced.
     if (std::filesystem::is_symlink(target_, error))
       replaced_ = std::filesystem::weakly_canonical(target_, error).string();
     if (error || replaced_.empty()) replaced_ = target_;
     temporary_ = temporary_of(replaced_, writers);
+  } else {
+    temporary_ = temporary_of(target_, writers);
   }
   slot_ = claim_slot(temporary_);
 }
@@ -169,8 +173,9 @@ void write_new_file(const std::string& temporary, std::string_view contents,
               "' failed: ", std::strerror(error));
 }
 
-void write_file_atomically(const std::string& path, std::string_view contents, Writers writers) {
-  AtomicFile file(path, writers);
+void write_file_atomically(const std::string& path, std::string_view contents, Writers writers,
+                           Owner owner) {
+  AtomicFile file(path, writers, owner);
   write_new_file(file.temporary(), contents, path);
   file.commit();
 }

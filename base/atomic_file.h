@@ -5,11 +5,12 @@
 // write permission (EACCES) or a path under a file (ENOTDIR) is an oanet::Error naming the target
 // and the system's reason, and leaves the target as it was.
 //
-// Only regular files are replaced. A link is followed: the file it names is replaced, the link
-// kept. A target that exists and is not a regular file is never replaced: a character device or a
-// FIFO (/dev/stdout, /dev/full, a pipe) is written in place at commit() from a temporary in the
-// temporary folder ($TMPDIR), as `cat FILE > TARGET` would; a folder, block device or socket is
-// refused when the AtomicFile is made, before any work.
+// An output a user names (Owner::kUser): only regular files are replaced. A link is followed: the
+// file it names is replaced, the link kept. A target that exists and is not a regular file is
+// never replaced: a character device or a FIFO (/dev/stdout, /dev/full, a pipe) is written in
+// place at commit() from a temporary in the temporary folder ($TMPDIR), as `cat FILE > TARGET`
+// would; a folder, block device or socket is refused when the AtomicFile is made, before any
+// work. A file the program owns (Owner::kProgram: a cache) is always replaced, whatever is there.
 #pragma once
 #include <string>
 #include <string_view>
@@ -25,9 +26,16 @@ namespace oanet {
 // rename wins.
 enum class Writers { kOneProcess, kManyProcesses };
 
+// Whose path |target| is. kUser: an output named on the command line (see the top). kProgram: a
+// file at a path of the program's own (the matmul tuning cache), where a link, FIFO or device is
+// damage to repair: the rename replaces it with a regular file (a FIFO written in place would
+// block every run, a link to /dev/zero would never be repaired).
+enum class Owner { kUser, kProgram };
+
 class AtomicFile {
  public:
-  explicit AtomicFile(std::string target, Writers writers = Writers::kOneProcess);
+  explicit AtomicFile(std::string target, Writers writers = Writers::kOneProcess,
+                      Owner owner = Owner::kUser);
   ~AtomicFile() { abandon(); }
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
@@ -61,7 +69,7 @@ void write_new_file(const std::string& temporary, std::string_view contents,
 // |contents| (text or binary) as the whole of |path|, through an AtomicFile; every write and the
 // close are checked.
 void write_file_atomically(const std::string& path, std::string_view contents,
-                           Writers writers = Writers::kOneProcess);
+                           Writers writers = Writers::kOneProcess, Owner owner = Owner::kUser);
 
 // Removes the temporary of every AtomicFile alive, for a signal handler that ends the process
 // at once (async-signal-safe: unlink only). Targets are untouched: each is old or new.

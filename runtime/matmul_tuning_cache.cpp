@@ -307,8 +307,9 @@ void write_matmul_tuning(const std::string& path, const DeviceInfo& device,
     }
   devices.push_back(to_json(tuning, device));
   // Processes running at once (tests, tuning jobs) share the cache: each writes its own temporary.
+  // The path is the program's: a FIFO or link there is replaced (`oanet tune` repairs it).
   write_file_atomically(path, Json{{"format", kFormat}, {"devices", devices}}.dump(2) + "\n",
-                        Writers::kManyProcesses);
+                        Writers::kManyProcesses, Owner::kProgram);
 }
 
 }  // namespace oanet::rt

@@ -16,4 +16,9 @@ using NamedPath = std::pair<std::string, std::string>;
 void check_outputs_are_not_inputs(const std::vector<NamedPath>& outputs,
                                   const std::vector<NamedPath>& inputs);
 
+// Throws oanet::Error naming both when two of |outputs| are one file: the same path once made
+// absolute with its links resolved, or one existing file. The later write would replace the
+// earlier one (`dump --colmap OUT.txt --pairs-out OUT.txt`). Empty paths are skipped.
+void check_outputs_are_distinct(const std::vector<NamedPath>& outputs);
+
 }  // namespace oanet

@@ -119,6 +119,37 @@ TEST_F(OutputTargets, LinkToAFileIsKeptAndTheFileReplaced) {
   EXPECT_EQ(entries_in(folder_.str()), 2u);
 }
 
+// A cache at the program's own path: a FIFO or a link to /dev/zero there is replaced by the file
+// (written in place, the FIFO would block every run and the link would never be repaired).
+TEST_F(OutputTargets, AFileOfTheProgramsOwnReplacesAFifoOrALink) {
+  ASSERT_EQ(::mkfifo(path("cache.json").c_str(), 0600), 0);
+  fs::create_symlink("/dev/zero", path("link.json"));
+  for (const std::string& name : {"cache.json", "link.json"}) {
+    write_file_atomically(path(name), "{}\n", Writers::kManyProcesses, Owner::kProgram);
+    EXPECT_EQ(type_of(path(name)), S_IFREG) << name;
+    EXPECT_EQ(contents_of(path(name)), "{}\n") << name;
+  }
+  EXPECT_EQ(entries_in(folder_.str()), 2u);
+}
+
+TEST_F(OutputTargets, DistinctOutputsAreNotOneFile) {
+  std::ofstream(path("a.txt")) << "a";
+  fs::create_directories(path("sub"));
+  expect_error_naming(
+      [&] {
+        check_outputs_are_distinct(
+            {{"OUTPUT", path("new.h5")}, {"--pairs-out", path("sub/../new.h5")}});
+      },
+      {"OUTPUT", "--pairs-out", "are one file"});
+  expect_error_naming(
+      [&] {
+        check_outputs_are_distinct({{"OUTPUT", path("a.txt")}, {"--json", path("a.txt")}});
+      },
+      {"are one file"});
+  EXPECT_NO_THROW(check_outputs_are_distinct(
+      {{"OUTPUT", path("a.txt")}, {"--pairs-out", path("b.txt")}, {"--json", ""}}));
+}
+
 TEST_F(OutputTargets, FolderIsRefusedBeforeAnyWork) {
   fs::create_directories(path("out.h5"));
   expect_error_naming([&] { AtomicFile file(path("out.h5")); }, {path("out.h5"), "a folder"});

@@ -140,7 +140,7 @@ void write_auto_timings(const std::string& path, const std::string& key, const A
   std::error_code error;
   std::filesystem::create_directories(std::filesystem::path(path).parent_path(), error);
   OANET_CHECK(!error, "cannot create the folder of ", path, ": ", error.message());
-  write_file_atomically(path, j.dump(1) + "\n");
+  write_file_atomically(path, j.dump(1) + "\n", Writers::kOneProcess, Owner::kProgram);  // a cache
 }
 
 AutoDecision decide_auto_device(const ModelConfig& config, layers::Precision precision,
