@@ -168,6 +168,10 @@ std::array<std::int64_t, 2> colmap_image_ids(std::int64_t pair_id, const std::st
 
 ColmapDatabase::ColmapDatabase(const std::string& path, Access access)
     : path_(path), access_(access) {
+  OANET_CHECK(!std::filesystem::exists(path) || std::filesystem::is_regular_file(path),
+              "COLMAP database '", path,
+              "' is not a file (a folder, FIFO or device): give the file colmap "
+              "feature_extractor wrote (--database_path)");
   OANET_CHECK(std::filesystem::is_regular_file(path), "COLMAP database '", path,
               "' does not exist: give the file colmap feature_extractor wrote (--database_path)");
   const int flags = access == Access::kReadOnly ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;

@@ -4,6 +4,7 @@
 // the test's own (to /proc/self/fd/1): a regression replaces it rather than the system's
 // /dev/stdout.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 
 #include "host/data/synthetic_pairs.h"
 #include "tests/support/cli_run.h"
+#include "tests/support/compare.h"
 #include "tests/support/synthetic_views.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/tiny_checkpoint.h"
@@ -87,6 +89,31 @@ TEST_F(OutputsCli, DumpRefusesToWriteOverItsPairsFile) {
   std::ofstream(path("pairs.txt")) << "a.png b.png 0 0\n";
   expect_refused("dump " + path("pairs.txt") + " " + path("pairs.txt"), path("pairs.txt"),
                  {"OUTPUT", "the same file as PAIRS"});
+}
+
+TEST_F(OutputsCli, DumpColmapRefusesOutputsThatAreOneFileOrTheModel) {
+  fs::copy(test_data_path("colmap_castle_p19"), path("sparse"));
+  const std::string dump = "dump --colmap " + path("sparse") + " --images " + dir_.str() + " ";
+  expect_refused(dump + path("out.txt") + " --pairs-out " + path("sub/../out.txt"),
+                 path("sparse/cameras.txt"), {"OUTPUT", "--pairs-out", "are one file"});
+  expect_refused(dump + path("d.h5") + " --pairs-out " + path("sparse/images.txt"),
+                 path("sparse/images.txt"), {"--pairs-out", "the same file as --colmap"});
+}
+
+TEST_F(OutputsCli, MatchPairsRefusesToWriteItsSummaryOverThePairsFile) {
+  fs::create_directories(path("out"));
+  std::ofstream(path("out/summary.json")) << "a.png b.png\n";
+  expect_refused("match --pairs " + path("out/summary.json") + " --images " + dir_.str() +
+                     " --out " + path("out") + " --checkpoint " + path("model.h5") +
+                     " --device cpu",
+                 path("out/summary.json"), {"summary", "the same file as --pairs"});
+}
+
+TEST_F(OutputsCli, ColmapVerifyRefusesADatabaseThatIsNotAFile) {
+  ASSERT_EQ(::mkfifo(path("db").c_str(), 0600), 0);
+  const CliResult r = run_cli("colmap-verify --database " + path("db") + " --device cpu");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("is not a file"), std::string::npos) << r.output;
 }
 
 TEST_F(OutputsCli, MatchJsonToALinkToStdoutGoesIntoThePipe) {

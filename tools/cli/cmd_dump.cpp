@@ -5,8 +5,10 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "host/colmap/colmap_dump.h"
+#include "host/colmap/model_records.h"
 #include "host/core/distinct_outputs.h"
 #include "host/data/pairs_file.h"
 #include "host/data/real_pair_dump.h"
@@ -90,6 +92,13 @@ int dump_colmap(const DumpOptions& o) {
     pairs_out.replace_extension();
     pairs_out += "_pairs_with_gt.txt";
   }
+  check_outputs_are_distinct({{"OUTPUT", output}, {"--pairs-out", pairs_out.string()}});
+  std::vector<NamedPath> model_files;
+  for (const auto& names : {colmap_files::kBinaryFiles, colmap_files::kTextFiles})
+    for (const char* name : names)
+      model_files.emplace_back("--colmap", (std::filesystem::path(o.colmap) / name).string());
+  check_outputs_are_not_inputs({{"OUTPUT", output}, {"--pairs-out", pairs_out.string()}},
+                               model_files);
   const Reconstruction model = read_reconstruction(o.colmap);
   std::printf("%s: %zu cameras, %zu images, %zu points\n", model.source.c_str(),
               model.cameras.size(), model.images.size(), model.points.size());

@@ -10,6 +10,7 @@
 
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "host/core/distinct_outputs.h"
 #include "host/data/real_pair_dump.h"
 #include "host/eval/eval_report.h"
 #include "host/match/collection_matching.h"
@@ -51,6 +52,23 @@ std::string images_folder(const PairsRun& run) {
 std::string where(const PairsRun& run, const PairEntry& e) {
   if (run.pairs_file.empty()) return run.images + ", pair " + std::to_string(e.line);
   return run.pairs_file + ", line " + std::to_string(e.line);
+}
+
+// The files a run writes into --out, and the files it reads that could be among them.
+std::vector<NamedPath> outputs_of(const PairsRun& run, const std::vector<PairEntry>& pairs) {
+  std::vector<NamedPath> out = {
+      {"--out's summary", (fs::path(run.out) / "summary.json").string()},
+      {"--out's evaluation", (fs::path(run.out) / "eval_report.json").string()}};
+  for (const PairEntry& e : pairs)
+    out.emplace_back("the report of " + where(run, e),
+                     (fs::path(run.out) / report_name(e)).string());
+  return out;
+}
+
+std::vector<NamedPath> inputs_of(const PairsRun& run, const MatchModels& models) {
+  std::vector<NamedPath> in = {{"--pairs", run.pairs_file}, {"the checkpoint", models.primary}};
+  if (models.fundamental) in.emplace_back("the fundamental-mode checkpoint", *models.fundamental);
+  return in;
 }
 
 bool known(KSource s) { return s == KSource::kGiven || s == KSource::kExif; }
@@ -224,6 +242,7 @@ int match_pairs(const PairsRun& run, const std::vector<PairEntry>& pairs,
   fs::create_directories(run.out, error);
   OANET_CHECK(!error && fs::is_directory(run.out), "--out '", run.out,
               "' cannot be created: ", error.message());
+  check_outputs_are_not_inputs(outputs_of(run, pairs), inputs_of(run, models));
   std::vector<MatchModel> opened;
   opened.push_back(open(models.primary));
   // The fundamental-mode model runs the pairs whose line gives no K and whose EXIF has none.
