@@ -1,6 +1,7 @@
 #include "host/data/pairs_file.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -101,6 +102,12 @@ PairEntry parse_full_line(const std::vector<std::string>& tok, const std::string
 }
 
 std::string read_text(const std::string& path) {
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  OANET_CHECK(!std::filesystem::exists(status) || std::filesystem::is_regular_file(status),
+              "the pairs file '", path, "' is ",
+              std::filesystem::is_directory(status) ? "a folder" : "not a regular file",
+              ": give the text file of pairs, one line each");
   std::ifstream in(path);
   OANET_CHECK(in.good(), "cannot read the pairs file '", path, "': check the path");
   std::stringstream text;

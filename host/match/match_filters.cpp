@@ -13,6 +13,17 @@ int trained_value(const Checkpoint& checkpoint, const char* key) {
   return it == checkpoint.metadata.numbers.end() ? -1 : static_cast<int>(it->second);
 }
 
+// A stored |key| is 0, 1 or 2 (7, or 1.5, is a damaged or foreign file, not an option's value).
+void check_trained_value(const Checkpoint& checkpoint, const char* key, const std::string& path) {
+  const auto it = checkpoint.metadata.numbers.find(key);
+  if (it == checkpoint.metadata.numbers.end()) return;
+  const double v = it->second;
+  OANET_CHECK(v == 0 || v == 1 || v == 2, path, ": the metadata's ", key, " is ", v,
+              ": it must be 0 (ignore), 1 (filter) or 2 (side channel); the file is damaged or "
+              "was not written by oanet train: write it again, or pass --",
+              key, " to override it");
+}
+
 std::string advice(const Checkpoint& checkpoint) {
   const int ratio = trained_value(checkpoint, "use_ratio");
   const int mutual = trained_value(checkpoint, "use_mutual");
@@ -34,6 +45,8 @@ DataOptions match_filters(const Checkpoint& checkpoint, int use_ratio, int use_m
   DataOptions o;
   o.use_ratio = use_ratio;
   o.use_mutual = use_mutual;
+  if (o.use_ratio == kFromCheckpoint) check_trained_value(checkpoint, "use_ratio", path);
+  if (o.use_mutual == kFromCheckpoint) check_trained_value(checkpoint, "use_mutual", path);
   if (o.use_ratio == kFromCheckpoint)
     o.use_ratio = std::max(0, trained_value(checkpoint, "use_ratio"));
   if (o.use_mutual == kFromCheckpoint)

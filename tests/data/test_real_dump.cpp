@@ -1,6 +1,7 @@
 // `oanet dump` pieces: the pairs-file parser, normalization by K, image errors, and an end-to-end
 // dump of a generated textured image pair related by a known plane-induced homography.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <filesystem>
@@ -72,6 +73,17 @@ TEST(PairsFileBadInput, WrongFieldCountsNumbersAndRotationsNameFileAndLine) {
   expect_error_naming([&] { parse_pairs("\n# only comments\n", "p.txt"); }, {"p.txt", "no pairs"});
   expect_error_naming([&] { read_pairs_file("/nonexistent/pairs.txt"); },
                       {"/nonexistent/pairs.txt"});
+}
+
+// A folder said "no pairs in the file" (issue #30); a FIFO would block the read.
+TEST(PairsFileBadInput, AFolderOrFifoIsNotAPairsFile) {
+  const TempPath folder("_dir");
+  std::filesystem::create_directories(folder.str());
+  expect_error_naming([&] { read_pairs_file(folder.str()); }, {folder.str(), "a folder"});
+  const std::string fifo = folder.str() + "/fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expect_error_naming([&] { read_pairs_file_without_ground_truth(fifo); },
+                      {fifo, "not a regular file"});
 }
 
 TEST(RealDump, NormalizesByTheAbsoluteIntrinsics) {
