@@ -1,7 +1,7 @@
-// Issue #12, "Why" 6 (and #30: SIGHUP): SIGINT, SIGTERM and SIGHUP during `oanet train` (the real
-// binary, as a child process). The first signal ends the step under way, writes checkpoint_last.h5,
-// prints how to
-// --resume and exits 130, 143 or 129; a second exits at once. Either way the checkpoint loads and
+// Issue #12, "Why" 6 (and #30: SIGHUP, SIGUSR1): SIGINT, SIGTERM, SIGHUP and SIGUSR1 during
+// `oanet train` (the real binary, as a child process). The first signal ends the step under way,
+// writes checkpoint_last.h5, prints how to --resume and exits 128 + the signal; a second exits at
+// once. Either way the checkpoint loads and
 // no .tmp is left behind. They used to kill training with no message.
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -77,7 +77,10 @@ void expect_no_temporary(const std::string& folder) {
 }
 
 std::string name_of(int signal) {
-  return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "SIGHUP";
+  return signal == SIGINT    ? "SIGINT"
+         : signal == SIGTERM ? "SIGTERM"
+         : signal == SIGHUP  ? "SIGHUP"
+                             : "SIGUSR1";
 }
 
 class TrainSignals : public ::testing::TestWithParam<int> {};
@@ -130,8 +133,10 @@ TEST_P(TrainSignals, SecondSignalExitsAtOnceWithoutATemporary) {
   }
 }
 
-// SIGHUP: the terminal of the run was closed (issue #30: it ended training unsaved).
-INSTANTIATE_TEST_SUITE_P(StopSignals, TrainSignals, ::testing::Values(SIGINT, SIGTERM, SIGHUP),
+// SIGHUP: the terminal of the run was closed; SIGUSR1: a scheduler's warning (issue #30: each
+// ended training unsaved).
+INSTANTIATE_TEST_SUITE_P(StopSignals, TrainSignals,
+                         ::testing::Values(SIGINT, SIGTERM, SIGHUP, SIGUSR1),
                          [](const auto& info) { return name_of(info.param); });
 
 }  // namespace

@@ -11,7 +11,7 @@ namespace oanet::cli {
 namespace {
 
 volatile std::sig_atomic_t first_signal = 0;
-struct sigaction previous_int, previous_term, previous_hup;
+struct sigaction previous_int, previous_term, previous_hup, previous_usr1;
 
 void on_signal(int signal) {
   if (first_signal == 0) {
@@ -32,13 +32,15 @@ StopSignals::StopSignals() {
   action.sa_flags = SA_RESTART;  // the writes under way go on; only the loop looks at the flag
   sigaction(SIGINT, &action, &previous_int);
   sigaction(SIGTERM, &action, &previous_term);
-  sigaction(SIGHUP, &action, &previous_hup);  // a closed terminal: checkpoint as for SIGTERM
+  sigaction(SIGHUP, &action, &previous_hup);    // a closed terminal: checkpoint as for SIGTERM
+  sigaction(SIGUSR1, &action, &previous_usr1);  // a scheduler's warning before it ends the job
 }
 
 StopSignals::~StopSignals() {
   sigaction(SIGINT, &previous_int, nullptr);
   sigaction(SIGTERM, &previous_term, nullptr);
   sigaction(SIGHUP, &previous_hup, nullptr);
+  sigaction(SIGUSR1, &previous_usr1, nullptr);
 }
 
 int StopSignals::received() const { return first_signal; }
@@ -47,6 +49,7 @@ const char* signal_name(int signal) {
   return signal == SIGINT    ? "SIGINT"
          : signal == SIGTERM ? "SIGTERM"
          : signal == SIGHUP  ? "SIGHUP"
+         : signal == SIGUSR1 ? "SIGUSR1"
                              : "a signal";
 }
 

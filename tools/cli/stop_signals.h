@@ -1,6 +1,7 @@
-// SIGINT, SIGTERM and SIGHUP (a closed terminal) while `oanet train` runs. The first asks the
-// trainer to stop after the step under way (Trainer::set_stop_request): it writes
-// checkpoint_last.h5 and the command exits 128 + signal (130, 143, 129) saying how to --resume;
+// SIGINT, SIGTERM, SIGHUP (a closed terminal) and SIGUSR1 (a batch scheduler's warning) while
+// `oanet train` runs. The first asks the trainer to stop after the step under way
+// (Trainer::set_stop_request): it writes checkpoint_last.h5 and the command exits 128 + signal
+// (130, 143, 129, 138) saying how to --resume;
 // under mpirun every rank exits so, whichever rank the signal reached. A second ends the process at
 // once, with the same code, after removing the temporaries of files being written
 // (remove_pending_temporaries): every target is then the old file or the new one, and no .tmp
@@ -20,7 +21,7 @@ class StopSignals {
   int received() const;
 };
 
-// "SIGINT", "SIGTERM", "SIGHUP".
+// "SIGINT", "SIGTERM", "SIGHUP", "SIGUSR1".
 const char* signal_name(int signal);
 
 }  // namespace oanet::cli
