@@ -9,7 +9,7 @@
 #   FUZZ_TIMEOUT=S                              # seconds before an input counts as a hang (120; a
 #                                               # loaded machine starves nice -n 19 for many seconds)
 #
-# Harnesses (fuzz/*.cpp): fuzz_dump_reader, fuzz_checkpoint_reader, fuzz_pairs_file,
+# Harnesses (fuzz/*.cpp): fuzz_dump_reader, fuzz_checkpoint_reader, fuzz_pairs_file, fuzz_image_file,
 # fuzz_parity_fixture. Needs clang and libFuzzer (bash tools/setup_fuzz.sh) and the normal build
 # (build/oanet, for the seeds). The sanitized build goes to build-fuzz/, the seeds and the growing
 # corpus to build-fuzz/corpus/<harness>/; a finding is written to build-fuzz/findings/<harness>/ and
@@ -18,7 +18,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
-harnesses=(fuzz_dump_reader fuzz_checkpoint_reader fuzz_pairs_file fuzz_parity_fixture)
+harnesses=(fuzz_dump_reader fuzz_checkpoint_reader fuzz_pairs_file fuzz_image_file fuzz_parity_fixture)
 regress=0
 seconds=60
 if [ "${1:-}" = --regress ]; then regress=1; shift; fi
@@ -53,6 +53,7 @@ seed_dir() {
     fuzz_dump_reader) echo "$seeds/dump" ;;
     fuzz_checkpoint_reader) echo "$seeds/checkpoint" ;;
     fuzz_pairs_file) echo fuzz/seeds/pairs_file ;;
+    fuzz_image_file) echo fuzz/seeds/image_file ;;
     fuzz_parity_fixture) echo "$seeds/fixture" ;;
   esac
 }

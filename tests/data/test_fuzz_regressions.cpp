@@ -1,14 +1,16 @@
 // The inputs the fuzz harnesses once crashed or leaked on (fuzz/regressions/,
 // docs/reliability.md), replayed through the normal readers: each is an oanet::Error naming the
-// file, never a crash or an internal error. (`tools/fuzz.sh --regress` replays them under ASan+UBSan, with clang.)
+// file, never a crash or an internal error. (`tools/fuzz.sh --regress` replays them under
+// ASan+UBSan, with clang.)
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <string>
 
-#include "host/core/checkpoint.h"
 #include "base/error.h"
+#include "host/core/checkpoint.h"
 #include "host/data/dataset.h"
+#include "host/data/sift_matching.h"
 
 namespace oanet {
 namespace {
@@ -43,6 +45,13 @@ TEST(FuzzRegressions, DumpReaderInputsAreNamedErrors) {
 TEST(FuzzRegressions, CheckpointReaderInputsAreNamedErrors) {
   expect_each_rejected("fuzz_checkpoint_reader",
                        [](const std::string& path) { load_checkpoint(path); });
+}
+
+// The images of issue #30's probe (truncated, a changed byte, a header of 10^10 pixels), as
+// `oanet match` and `oanet dump` read them.
+TEST(FuzzRegressions, ImageFileInputsAreNamedErrors) {
+  expect_each_rejected("fuzz_image_file",
+                       [](const std::string& path) { (void)load_image(path, kDefaultMaxPixels); });
 }
 
 }  // namespace
