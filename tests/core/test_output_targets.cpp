@@ -124,7 +124,7 @@ TEST_F(OutputTargets, LinkToAFileIsKeptAndTheFileReplaced) {
 TEST_F(OutputTargets, AFileOfTheProgramsOwnReplacesAFifoOrALink) {
   ASSERT_EQ(::mkfifo(path("cache.json").c_str(), 0600), 0);
   fs::create_symlink("/dev/zero", path("link.json"));
-  for (const std::string& name : {"cache.json", "link.json"}) {
+  for (const char* name : {"cache.json", "link.json"}) {
     write_file_atomically(path(name), "{}\n", Writers::kManyProcesses, Owner::kProgram);
     EXPECT_EQ(type_of(path(name)), S_IFREG) << name;
     EXPECT_EQ(contents_of(path(name)), "{}\n") << name;
