@@ -9,6 +9,7 @@
 #include <png.h>
 #include <sys/stat.h>
 
+#include <cerrno>
 #include <csetjmp>
 #include <cstring>
 #include <memory>
@@ -169,8 +170,10 @@ void check_pixel_count(const ImageSize& size, std::uint64_t max_pixels, const st
 
 ImageSize check_image_file(const std::string& path, std::uint64_t max_pixels) {
   struct stat info {};
-  OANET_CHECK(::stat(path.c_str(), &info) == 0, "image '", path,
-              "' does not exist: check the images folder and the names in the pairs file");
+  const int missing = ::stat(path.c_str(), &info) == 0 ? 0 : errno;  // ENAMETOOLONG, EACCES, …
+  OANET_CHECK(missing == 0, "image '", path, "' ",
+              missing == ENOENT ? "does not exist" : std::strerror(missing),
+              ": check the images folder and the names in the pairs file");
   OANET_CHECK(S_ISREG(info.st_mode), "image '", path,
               "' is not a regular file (a folder, device or FIFO): give the path of an image file");
   const File file(std::fopen(path.c_str(), "rb"), std::fclose);

@@ -86,6 +86,12 @@ TEST(PairsFileBadInput, AFolderOrFifoIsNotAPairsFile) {
                       {fifo, "not a regular file"});
 }
 
+// A 100 kB name (issue #30: a filesystem error without the file) says the system's reason.
+TEST(RealDumpBadInput, AnImageNameTooLongForTheSystemIsNamed) {
+  const std::string name(100000, 'a');
+  expect_error_naming([&] { load_image(name + ".png"); }, {name, "File name too long"});
+}
+
 TEST(RealDump, NormalizesByTheAbsoluteIntrinsics) {
   double x = 0, y = 0;
   normalize_point(kK, 159.5, 119.5, x, y);
