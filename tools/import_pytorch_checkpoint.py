@@ -26,6 +26,12 @@ from pytorch_checkpoint_checks import (CheckpointError, check_config, check_stat
 
 BUFFER_SUFFIXES = (".running_mean", ".running_var", ".num_batches_tracked")
 
+# The globals a checkpoint of the published train.py names besides plain data: the rebuild
+# functions of tensors, OrderedDict (state dicts), torch.Size, and (legacy, pre-1.6 files) the
+# storage classes. torch.load resolves the storages of a zip file itself.
+ALLOWED_GLOBALS = {("collections", "OrderedDict"), ("torch._utils", "_rebuild_tensor_v2"),
+                   ("torch._utils", "_rebuild_parameter"), ("torch", "Size")}
+
 
 def parse_args():
     parser = argparse.ArgumentParser(description=__doc__,
@@ -106,7 +112,7 @@ def main():
     except ImportError as error:
         sys.exit(f"{error}: this tool needs torch and h5py (Debian: python3-torch python3-h5py)")
 
-    checkpoint = load_weights_only(torch, args.pth)
+    checkpoint = load_restricted(torch, args.pth)
     wrapped = isinstance(checkpoint, dict) and "state_dict" in checkpoint
     state = checkpoint["state_dict"] if wrapped else checkpoint
     if not isinstance(state, dict) or not all(isinstance(k, str) for k in state):
@@ -139,19 +145,63 @@ def main():
           f"Adam step {step}{'' if exp_avg else ' (no optimizer state)'}")
 
 
-def load_weights_only(torch, path):
-    """torch.load that unpickles tensors and plain containers only: a .pth is a pickle, and a
-    full unpickle runs whatever code it names (a crafted file ran a shell command)."""
+class RestrictedUnpickler(pickle.Unpickler):
+    """Resolves ALLOWED_GLOBALS only: a .pth is a pickle, and a full unpickle runs whatever
+    callable it names (a crafted file ran a shell command). |storage(key, dtype)| gives the
+    tensor storage the zip archive holds under |key|."""
+
+    def __init__(self, file, storage):
+        super().__init__(file)
+        self.storage = storage
+
+    def find_class(self, module, name):
+        if (module, name) in ALLOWED_GLOBALS or (module == "torch" and name.endswith("Storage")):
+            return super().find_class(module, name)
+        raise pickle.UnpicklingError(f"global '{module}.{name}' is not allowed")
+
+    def persistent_load(self, pid):
+        # torch.save's zip format: ('storage', storage class, key, location, element count).
+        if not (isinstance(pid, tuple) and len(pid) == 5 and pid[0] == "storage"):
+            raise pickle.UnpicklingError(f"unknown persistent id {pid!r}")
+        return self.storage(str(pid[2]), pid[1].dtype)
+
+
+def load_restricted(torch, path):
+    """The checkpoint at |path|, tensors and plain containers only. torch.save's zip format
+    (torch >= 1.6) is unpickled here by RestrictedUnpickler: torch.load(weights_only=True) of
+    torch 1.13 (Debian 12) refuses the floats every checkpoint holds ('Unsupported operand 71',
+    BINFLOAT), and it ignores a pickle_module. The legacy format goes to weights_only=True."""
+    import io
+    import zipfile
     try:
-        return torch.load(path, map_location="cpu", weights_only=True)
+        if not zipfile.is_zipfile(path):
+            return torch.load(path, map_location="cpu", weights_only=True)
+        with zipfile.ZipFile(path) as archive:
+            pickles = [n for n in archive.namelist() if n.rsplit("/", 1)[-1] == "data.pkl"]
+            if len(pickles) != 1:
+                raise CheckpointError(f"{path}: a zip archive without one data.pkl: not a "
+                                      f"torch.save checkpoint")
+            folder = pickles[0][: -len("data.pkl")]
+
+            storages = {}  # tensors that are views of one storage share it
+
+            def storage(key, dtype):
+                if key not in storages:
+                    raw = bytearray(archive.read(f"{folder}data/{key}"))
+                    storages[key] = (torch.frombuffer(raw, dtype=dtype) if raw else
+                                     torch.tensor([], dtype=dtype)).storage()
+                return storages[key]
+
+            return RestrictedUnpickler(io.BytesIO(archive.read(pickles[0])), storage).load()
     except TypeError as error:  # torch < 1.13 has no weights_only
-        raise CheckpointError(f"{path}: this torch {torch.__version__} cannot load weights only "
-                              f"({error}); upgrade to torch 1.13 or later") from None
+        raise CheckpointError(f"{path}: this torch {torch.__version__} cannot load a legacy-format "
+                              f"checkpoint safely ({error}); upgrade to torch 1.13 or later, or "
+                              f"save it again with torch >= 1.6") from None
     except pickle.UnpicklingError as error:
         raise CheckpointError(f"{path}: refused: it holds objects other than tensors and plain "
                               f"data, which loading would run as code "
                               f"({str(error).splitlines()[0]})") from None
-    except (EOFError, RuntimeError, ValueError) as error:
+    except (EOFError, RuntimeError, ValueError, KeyError, zipfile.BadZipFile) as error:
         raise CheckpointError(f"{path}: not a PyTorch checkpoint (empty, truncated or another "
                               f"format: {error})") from None
 

@@ -161,7 +161,7 @@ TEST_F(PytorchToolChecks, AFailedWriteLeavesNoTemporaryAndSaysItIsTheOutput) {
   EXPECT_FALSE(std::filesystem::exists(out.str()));
 }
 
-// torch.load(weights_only=True): a pickle that names a callable is refused, and never runs.
+// torch.load through a restricted unpickler: a pickle that names a callable is refused, and never runs.
 TEST_F(PytorchTools, ImportRefusesAPickleThatRunsCode) {
   const test::TempPath marker(".ran");
   ASSERT_EQ(python("import os\nclass Payload:\n  def __reduce__(self):\n    return (os.system, "
