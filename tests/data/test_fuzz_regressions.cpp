@@ -17,7 +17,12 @@ namespace {
 
 const std::filesystem::path kRegressions = OANET_FUZZ_REGRESSIONS_DIR;
 
-// Runs |read| on every file of fuzz/regressions/|harness| and expects an Error naming it.
+// Runs |read| on every file of fuzz/regressions/|harness| and expects an Error naming it. A
+// "*_crash.h5" input once crashed libhdf5 inside the library: whether it faults depends on the
+// library's heap, which differs from one binary to the next (attribute_exists_crash.h5 faults
+// in a small reader and reads in this one), so a read that ends is allowed there; a fault would
+// be the child probe's error (host/core/hdf5_probe.h), and this process never faults.
+// Hdf5Probe.ALibraryCrashIsAnErrorNamingTheFile holds the probe to a fault.
 template <typename Read>
 void expect_each_rejected(const std::string& harness, Read read) {
   int files = 0;
@@ -26,6 +31,7 @@ void expect_each_rejected(const std::string& harness, Read read) {
     ++files;
     try {
       read(path);
+      if (entry.path().stem().string().ends_with("_crash")) continue;
       ADD_FAILURE() << path << " was accepted";
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(entry.path().filename().string()), std::string::npos)
