@@ -5,13 +5,17 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "host/colmap/colmap_dump.h"
+#include "host/colmap/model_records.h"
+#include "host/core/distinct_outputs.h"
 #include "host/data/pairs_file.h"
 #include "host/data/real_pair_dump.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/progress.h"
+#include "tools/cli/shared_options.h"
 
 namespace oanet::cli {
 
@@ -41,6 +45,7 @@ void declare_options(CLI::App& app, DumpOptions& o) {
              "downscale each image so that its longer side is at most this many pixels before "
              "SIFT (0: full size); coordinates and K stay those of the original pixels")
       ->check(CLI::Range(0, 1 << 16));
+  add_max_pixels_option(app, o.sift);
   add_option(app, "colmap", o.colmap,
              "a COLMAP sparse model folder (cameras, images, points3D as .bin or .txt) to take "
              "the pairs and their ground truth from, instead of PAIRS");
@@ -87,6 +92,13 @@ int dump_colmap(const DumpOptions& o) {
     pairs_out.replace_extension();
     pairs_out += "_pairs_with_gt.txt";
   }
+  check_outputs_are_distinct({{"OUTPUT", output}, {"--pairs-out", pairs_out.string()}});
+  std::vector<NamedPath> model_files;
+  for (const auto& names : {colmap_files::kBinaryFiles, colmap_files::kTextFiles})
+    for (const char* name : names)
+      model_files.emplace_back("--colmap", (std::filesystem::path(o.colmap) / name).string());
+  check_outputs_are_not_inputs({{"OUTPUT", output}, {"--pairs-out", pairs_out.string()}},
+                               model_files);
   const Reconstruction model = read_reconstruction(o.colmap);
   std::printf("%s: %zu cameras, %zu images, %zu points\n", model.source.c_str(),
               model.cameras.size(), model.images.size(), model.points.size());
@@ -128,6 +140,7 @@ int cmd_dump(const Args& args) {
   const std::string images =
       o.images.empty() ? (std::filesystem::path(pairs_path).parent_path() / "images").string()
                        : o.images;
+  check_outputs_are_not_inputs({{"OUTPUT", output}}, {{"PAIRS", pairs_path}});
   const std::vector<PairEntry> pairs = read_pairs_file(pairs_path);
   ProgressBar bar("dump", static_cast<std::int64_t>(pairs.size()), "pairs");
   const DumpSummary summary =
