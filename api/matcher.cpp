@@ -1,18 +1,19 @@
-// oanet::Matcher on the match pipeline of `oanet match` (host/match, tools/cli/match_model.h):
-// the public types are converted at the boundary, and every internal error becomes MatcherError.
+// oanet::Matcher on the match pipeline of `oanet match` (host/match, backends/model_loading.h):
+// the public types are converted at the boundary, and every internal error becomes MatcherError,
+// an option's named as its MatcherOptions field.
 #include "oanet/matcher.h"
 
 #include <cmath>
 #include <exception>
 #include <utility>
 
+#include "backends/model_loading.h"
 #include "base/error.h"
+#include "base/option_error.h"
 #include "host/data/dump_file.h"
 #include "host/data/sift_matching.h"
 #include "host/match/match_pipeline.h"
 #include "runtime/errors.h"
-#include "tools/cli/exit_codes.h"
-#include "tools/cli/match_model.h"
 
 namespace oanet {
 namespace {
@@ -24,13 +25,13 @@ auto translate_errors(F&& f) -> decltype(f()) {
     return f();
   } catch (const MatcherError&) {
     throw;
+  } catch (const OptionError& e) {  // an oanet::Error: first
+    throw MatcherError("MatcherOptions::" + e.field() + ": " + e.what());
   } catch (const rt::DeviceUnavailable& e) {  // an oanet::Error: first
     throw MatcherDeviceError(std::string("no usable Vulkan device: ") + e.what());
   } catch (const rt::VulkanError& e) {
     throw MatcherDeviceError(e.what());
   } catch (const Error& e) {
-    throw MatcherError(e.what());
-  } catch (const cli::UsageError& e) {
     throw MatcherError(e.what());
   }
 }
@@ -100,23 +101,21 @@ MatchOutput public_output(const MatchResult& r) {
 }  // namespace
 
 struct Matcher::Impl {
-  cli::MatchModel model;
+  backends::LoadedModel model;
   MatchSettings settings;
 };
 
 Matcher::Matcher(const MatcherOptions& o) {
   impl_ = translate_errors([&] {
     auto impl = std::make_unique<Impl>();
-    cli::DeviceChoice device;
+    backends::DeviceChoice device;
     device.name = o.device;
     device.precision = o.precision;
-    OANET_CHECK(o.device == "auto" || o.device == "vulkan" || o.device == "cpu",
-                "MatcherOptions::device must be auto, vulkan or cpu, got '", o.device, "'");
     OANET_CHECK(o.features >= 8, "MatcherOptions::features must be at least 8, got ", o.features);
     OANET_CHECK(o.ransac_iterations >= 1, "MatcherOptions::ransac_iterations must be at least 1");
-    impl->model = cli::open_match_model(
-        o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint), device, o.use_ratio,
-        o.use_mutual);
+    impl->model =
+        backends::load_model(o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint),
+                             device, o.use_ratio, o.use_mutual);
     impl->settings.sift.features = o.features;
     impl->settings.sift.max_size = o.max_size;
     impl->settings.filters = impl->model.filters;

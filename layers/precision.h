@@ -22,7 +22,7 @@
 #include <string>
 #include <string_view>
 
-#include "base/error.h"
+#include "base/option_error.h"
 #include "runtime/buffer.h"
 #include "runtime/device_info.h"
 
@@ -39,10 +39,11 @@ rt::Element map_element(Precision precision);
 // storage buffers and RGBA16F uniform texel buffers.
 std::string precision_unsupported(Precision precision, const rt::DeviceInfo& device);
 
-// A mode the device cannot run (the CLI's exit 2: a combination the user asked for).
-class PrecisionUnsupported : public Error {
+// A precision the device cannot run, or none at all: an OptionError on the field "precision" (the
+// CLI's exit 2: a combination the user asked for).
+class PrecisionUnsupported : public OptionError {
  public:
-  using Error::Error;
+  explicit PrecisionUnsupported(const std::string& reason) : OptionError("precision", reason) {}
 };
 // Throws PrecisionUnsupported with precision_unsupported's reason.
 void check_precision_runs(Precision precision, const rt::DeviceInfo& device);

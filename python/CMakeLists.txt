@@ -51,7 +51,7 @@ if(OANET_BUILD_TESTS AND no_pytest)
 elseif(OANET_BUILD_TESTS)
   enable_testing()  # the top level enables it after this folder
   add_executable(parity_case tests/parity_case.cpp)  # test_filter_parity.py's fixture runs
-  target_link_libraries(parity_case PRIVATE oanet_cli nlohmann_json::nlohmann_json)
+  target_link_libraries(parity_case PRIVATE oanet_backends nlohmann_json::nlohmann_json)
   set_target_properties(parity_case PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
   # python/tests/test_*.py, each one ctest test run by pytest; a file with tests marked vulkan is
   # a second test labelled vulkan (run under the validation layer), the rest labelled cpu.

@@ -45,6 +45,9 @@ oanet_test_suite(colmap    LABEL cpu    LIBS oanet_colmap)
 oanet_test_suite(eval      LABEL cpu    LIBS oanet_eval oanet_data oanet_train)
 oanet_test_suite(runtime   LABEL vulkan LIBS oanet_runtime)
 oanet_test_suite(layers    LABEL vulkan LIBS oanet_layers oanet_reference)
+# The backend factory, device auto and model loading, and the Vulkan network's parity on the
+# fixtures.
+oanet_test_suite(backends  LABEL vulkan LIBS oanet_backends oanet_train nlohmann_json::nlohmann_json)
 oanet_test_suite(cli       LABEL cpu    LIBS oanet_cli nlohmann_json::nlohmann_json)
 oanet_test_suite(match LABEL cpu LIBS oanet_match oanet_train oanet_layers)  # tiny models; Vulkan skips without a device
 oanet_test_suite(train     LABEL cpu    LIBS oanet_train oanet_layers nlohmann_json::nlohmann_json)  # Vulkan tests skip without a device; eval JSON parsed
@@ -68,9 +71,11 @@ endif()
 if(TARGET test_train)
   add_dependencies(test_train oanet)  # the kill-at-any-moment checkpoint test runs oanet train
 endif()
-if(TARGET test_cli)
-  add_dependencies(test_cli oanet)
-endif()
+foreach(suite IN ITEMS test_cli test_backends)  # these run oanet (commands, device auto's choice)
+  if(TARGET ${suite})
+    add_dependencies(${suite} oanet)
+  endif()
+endforeach()
 if(TARGET test_colmap)
   target_link_libraries(test_colmap PRIVATE oanet_train)  # tiny checkpoints
 endif()

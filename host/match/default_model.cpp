@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "base/error.h"
+#include "base/option_error.h"
 #include "host/core/checkpoint.h"
 #include "host/core/hdf5_file.h"
 
@@ -53,10 +54,11 @@ std::optional<std::string> fundamental_model_next_to(const std::string& primary)
 std::string resolve_checkpoint(const std::optional<std::string>& given) {
   if (!given.has_value() || given->empty()) {
     const std::optional<std::string> shipped = shipped_model();
-    OANET_CHECK(shipped.has_value(),
-                "no --checkpoint given and no default model installed; pass --checkpoint "
-                "CKPT.h5 (written by `oanet train`, or converted from PyTorch by "
-                "tools/import_pytorch_checkpoint.py)");
+    if (!shipped)
+      throw OptionError("checkpoint",
+                        "none given and no default model installed; give a checkpoint CKPT.h5 "
+                        "(written by `oanet train`, or converted from PyTorch by "
+                        "tools/import_pytorch_checkpoint.py)");
     return *shipped;
   }
   const std::string extension = std::filesystem::path(*given).extension().string();

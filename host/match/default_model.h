@@ -10,7 +10,7 @@ namespace oanet {
 // oanet::Error saying how to convert it. Without |given|, the shipped model (docs/models.md), the
 // first that exists of: $OANET_MODEL, the installed <prefix>/share/oanet-vk/models/
 // oanet_strecha_small.h5, and this source tree's models/oanet_strecha_small.h5 (a build that was
-// not installed). None: an oanet::Error saying to pass --checkpoint.
+// not installed). None: an OptionError on the field "checkpoint" (base/option_error.h).
 std::string resolve_checkpoint(const std::optional<std::string>& given);
 
 // The checkpoints `oanet match` chooses from. |primary|: resolve_checkpoint(given). |fundamental|:

@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "backends/vulkan_parity.h"
 #include "base/atomic_file.h"
 #include "host/core/checkpoint.h"
 #include "host/reference/reference_parity.h"
-#include "tools/cli/vulkan_parity.h"
 
 int main(int argc, char** argv) {
   using namespace oanet;
@@ -26,8 +26,9 @@ int main(int argc, char** argv) {
     checkpoint.state = fixture.state;
     save_checkpoint(argv[2], checkpoint);
     const reference::ParityRun run =
-        std::string(argv[4]) == "cpu" ? reference::run_reference_parity<float>(fixture)
-                                      : cli::run_vulkan_parity(fixture, layers::Precision::kExact);
+        std::string(argv[4]) == "cpu"
+            ? reference::run_reference_parity<float>(fixture)
+            : backends::run_vulkan_parity(fixture, layers::Precision::kExact);
     const nlohmann::json out = {{"batch", fixture.batch.batch},
                                 {"points", fixture.batch.points},
                                 {"xs", fixture.batch.xs},

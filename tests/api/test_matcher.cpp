@@ -84,7 +84,11 @@ TEST_F(MatcherApi, FeaturesAreMatchedByNearestNeighbour) {
 TEST_F(MatcherApi, ErrorsAreMatcherErrorsNamingTheInput) {
   MatcherOptions bad = options_;
   bad.precision = "double";
-  expect_matcher_error([&] { Matcher m(bad); }, "--precision double");
+  expect_matcher_error([&] { Matcher m(bad); }, "MatcherOptions::precision: double");
+  bad = options_;
+  bad.device = "gpu";
+  expect_matcher_error([&] { Matcher m(bad); },
+                       "MatcherOptions::device: must be auto, vulkan or cpu, got 'gpu'");
   Matcher matcher(options_);
   expect_matcher_error([&] { matcher.match_images("/nonexistent.png", image1_.str(), K(), K()); },
                        "/nonexistent.png");

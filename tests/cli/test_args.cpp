@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "base/version.h"
 #include "tools/cli/args.h"
 #include "tools/cli/bench.h"
 #include "tools/cli/shared_options.h"
-#include "tools/cli/version.h"
 
 namespace oanet::cli {
 namespace {
@@ -19,7 +19,7 @@ namespace {
 struct TrainLikeCommand {
   CLI::App app{"a command with the shared options", "oanet test"};
   TrainOptions options;
-  DeviceChoice device;
+  backends::DeviceChoice device;
 
   TrainLikeCommand() {
     configure_command(app);

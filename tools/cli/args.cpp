@@ -8,7 +8,7 @@
 #include <string>
 
 #include "base/error.h"
-#include "tools/cli/version.h"
+#include "base/version.h"
 
 namespace oanet::cli {
 namespace {

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "backends/backend_factory.h"
 #include "host/core/config.h"
 #include "host/parallel/communicator.h"
-#include "tools/cli/backend_factory.h"
 
 namespace CLI {
 class App;
@@ -47,7 +47,7 @@ struct BenchTrainParallelOptions {
   std::int64_t batch = 8;  // global
   std::int64_t points = 2000;
   int steps = 3;
-  DeviceChoice device;
+  backends::DeviceChoice device;
   parallel::RankOptions ranks;
   std::string reduction = "ordered";
   ModelConfig model;  // published defaults

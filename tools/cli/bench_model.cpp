@@ -8,21 +8,20 @@
 #include <omp.h>
 #include <sys/resource.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "backends/bench_inputs.h"
 #include "host/reference/flop_count.h"
-#include "host/train/parameter_init.h"
 #include "host/reference/oanet_model.h"
 #include "host/reference/reference_footprint.h"
+#include "host/train/parameter_init.h"
 #include "tools/cli/args.h"
 #include "tools/cli/bench.h"
-#include "tools/cli/bench_inputs.h"
 #include "tools/cli/bench_model_vulkan.h"
 
 namespace oanet::cli {
@@ -47,14 +46,15 @@ ModelTiming time_model(const ModelConfig& config, std::int64_t b, std::int64_t n
   reference::check_reference_fits(config, b, n, true, 0, reference::available_host_memory());
   reference::OanetModel<float> model(config);
   model.set_state(initial_model_state(config, 0));
-  const auto inputs = reference::ModelInputs<float>::from_batch(bench_batch(b, n, 1));
+  const auto inputs = reference::ModelInputs<float>::from_batch(backends::bench_batch(b, n, 1));
   const LossConfig loss;
   ModelTiming t;
   t.batch = b;
   t.points = n;
   t.flops = reference::count_model_flops(config, b, n);
-  const Median forward = median_seconds(repeats, [&] { model.forward(inputs, false); });
-  const Median train = median_seconds(repeats, [&] {
+  const backends::Median forward =
+      backends::median_seconds(repeats, [&] { model.forward(inputs, false); });
+  const backends::Median train = backends::median_seconds(repeats, [&] {
     model.forward(inputs, true);
     model.losses(inputs, loss.loss_essential_init_iter, loss);
     model.backward(inputs);

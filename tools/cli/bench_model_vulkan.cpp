@@ -6,6 +6,8 @@
 #include <map>
 #include <string>
 
+#include "backends/backend_factory.h"
+#include "backends/bench_inputs.h"
 #include "host/core/json_text.h"
 #include "host/reference/flop_count.h"
 #include "host/train/parameter_init.h"
@@ -14,8 +16,6 @@
 #include "runtime/device_info.h"
 #include "runtime/matmul.h"
 #include "runtime/matmul_tuning.h"
-#include "tools/cli/backend_factory.h"
-#include "tools/cli/bench_inputs.h"
 #include "tools/cli/device_ceiling.h"
 #include "tools/cli/exit_codes.h"
 
@@ -38,7 +38,7 @@ double matmul_rate(rt::Context& ctx, std::uint32_t batch, std::uint32_t points, 
   ctx.upload(b, std::vector<float>(std::size_t(batch) * 128 * points, 0.5f));
   rt::Graph g(ctx);
   rt::record_matmul(g, op, rt::whole(a), rt::whole(b), rt::whole(c));
-  const double s = median_seconds(repeats, [&] { g.run(); }).wall_s;
+  const double s = backends::median_seconds(repeats, [&] { g.run(); }).wall_s;
   return rt::matmul_flops(op) * 1e-9 / s;
 }
 
@@ -108,10 +108,11 @@ Row time_row(const BenchModelOptions& options, layers::Precision precision, std:
   r.precision = layers::precision_name(precision);
   r.batch = b;
   r.points = options.points;
-  const Batch batch = bench_batch(b, options.points, 1);
+  const Batch batch = backends::bench_batch(b, options.points, 1);
   backend.set_state(state);
-  r.forward_s = median_seconds(options.repeats, [&] { backend.forward(batch, false); }).wall_s;
-  r.train_s = median_seconds(options.repeats, [&] {
+  r.forward_s =
+      backends::median_seconds(options.repeats, [&] { backend.forward(batch, false); }).wall_s;
+  r.train_s = backends::median_seconds(options.repeats, [&] {
                 backend.train_step(batch, loss.loss_essential_init_iter, loss, adam);
               }).wall_s;
   r.flops = reference::count_model_flops(config, b, options.points);
@@ -147,7 +148,7 @@ int run_bench_model_vulkan(const BenchModelOptions& options) {
   std::vector<Row> rows;
   RunDevice run;
   for (const std::string& name : precisions_to_time(options)) {
-    const layers::Precision precision = vulkan_precision(name);
+    const layers::Precision precision = backends::vulkan_precision(name);
     for (std::int64_t b : options.batches) rows.push_back(time_row(options, precision, b, run));
   }
   const double ceiling = run.ceiling;

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "backends/bench_inputs.h"
 #include "host/core/json_text.h"
 #include "host/train/parameter_init.h"
 #include "tools/cli/args.h"
 #include "tools/cli/bench.h"
-#include "tools/cli/bench_inputs.h"
 #include "tools/cli/exit_codes.h"
 #include "tools/cli/mpi_ranks.h"
 #include "tools/cli/shared_options.h"
@@ -72,7 +72,7 @@ int run_bench_train_parallel(BenchTrainParallelOptions o) {
   parallel::Communicator& ranks =
       ranks_for("oanet bench train-parallel", o.ranks, o.reduction, o.batch, "--batch");
   if (o.device.name == "auto") o.device.name = "vulkan";  // the point is the Vulkan path
-  BackendSelection selection = make_backend_for_ranks(o.device, o.model, ranks);
+  backends::BackendSelection selection = backends::make_backend_for_ranks(o.device, o.model, ranks);
   ModelBackend& backend = *selection.backend;
   const ModelState<float> state = initial_model_state(o.model, 0);
   backend.set_state(state);
@@ -80,7 +80,8 @@ int run_bench_train_parallel(BenchTrainParallelOptions o) {
   adam.m.assign(state.parameters.size(), 0.0f);
   adam.v.assign(state.parameters.size(), 0.0f);
   backend.set_adam_state(adam);
-  const StepFigures f = time_steps(backend, bench_batch(o.batch, o.points, 0), o.steps, ranks);
+  const StepFigures f =
+      time_steps(backend, backends::bench_batch(o.batch, o.points, 0), o.steps, ranks);
   if (!ranks.root()) return kExitOk;
   const double share = f.step_s > 0 ? f.collective_s / f.step_s : 0;
   if (o.json) {

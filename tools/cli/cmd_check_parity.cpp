@@ -5,14 +5,14 @@
 #include <cstdio>
 #include <string>
 
+#include "backends/backend_factory.h"
+#include "backends/vulkan_parity.h"
 #include "host/core/json_text.h"
 #include "host/reference/parity.h"
 #include "host/reference/parity_noise_floor.h"
 #include "host/reference/reference_parity.h"
 #include "tools/cli/args.h"
-#include "tools/cli/backend_factory.h"
 #include "tools/cli/commands.h"
-#include "tools/cli/vulkan_parity.h"
 
 namespace oanet::cli {
 namespace {
@@ -117,7 +117,7 @@ std::string effective_precision(const std::string& device, const std::string& pr
   if (precision == "double")
     throw UsageError("oanet check-parity: --precision double runs on the CPU only");
   return layers::precision_name(precision.empty() ? layers::Precision::kExact
-                                                  : vulkan_precision(precision));
+                                                  : backends::vulkan_precision(precision));
 }
 
 // What `oanet check-parity` is configured by; the initializers are the defaults.
@@ -137,7 +137,7 @@ void declare_options(CLI::App& app, CheckParityOptions& o) {
              "CPU reference: float (default) | double; Vulkan: exact (default; 'float' is its "
              "old name) | fast | half (judged by the float rule x 8192, the ratio of the unit "
              "roundoffs)")
-      ->check(CLI::IsMember(kPrecisionChoices));
+      ->check(CLI::IsMember(backends::kPrecisionChoices));
   add_option(app, "noise-floor", o.noise_floor_draws,
              "also run the CPU reference in double this many times with every parameter one "
              "ulp away, and show each group's largest error (what float32 rounding alone costs)")
@@ -160,7 +160,8 @@ int cmd_check_parity(const Args& args) {
 
   const reference::ParityFixture fixture = reference::ParityFixture::load(o.fixture);
   const reference::ParityRun run =
-      device == "vulkan" ? run_vulkan_parity(fixture, vulkan_precision(precision))
+      device == "vulkan"
+          ? backends::run_vulkan_parity(fixture, backends::vulkan_precision(precision))
       : precision == "double" ? reference::run_reference_parity<double>(fixture)
                               : reference::run_reference_parity<float>(fixture);
   const std::vector<ParityGroup> groups =

@@ -6,12 +6,12 @@
 #include <optional>
 #include <string>
 
+#include "backends/model_loading.h"
 #include "base/error.h"
 #include "host/colmap/database_verification.h"
 #include "host/match/match_filters.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
-#include "tools/cli/match_model.h"
 #include "tools/cli/progress.h"
 #include "tools/cli/shared_options.h"
 
@@ -21,7 +21,7 @@ namespace {
 // What `oanet colmap-verify` is configured by; the initializers are the defaults.
 struct ColmapVerifyCommand {
   std::string database, image_path, checkpoint;
-  DeviceChoice device;
+  backends::DeviceChoice device;
   int use_ratio = kFromCheckpoint, use_mutual = kFromCheckpoint;
   VerifyOptions verify;
 };
@@ -112,9 +112,9 @@ int cmd_colmap_verify(const Args& args) {
   if (!parse_command_line(app, args)) return kExitOk;
   ColmapDatabase db(o.database, ColmapDatabase::Access::kReadWrite);
   if (!o.image_path.empty()) check_images(db, o.image_path);
-  MatchModel model =
-      open_match_model(o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint), o.device,
-                       o.use_ratio, o.use_mutual);
+  backends::LoadedModel model =
+      backends::load_model(o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint),
+                           o.device, o.use_ratio, o.use_mutual);
   std::printf("model: %s (step %lld) on %s\n", model.checkpoint.c_str(),
               static_cast<long long>(model.step), model.device.c_str());
   o.verify.settings.filters = model.filters;

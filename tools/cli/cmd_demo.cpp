@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include "backends/backend_factory.h"
 #include "host/core/checkpoint.h"
 #include "host/data/synthetic_pairs.h"
 #include "host/eval/eval_report.h"
@@ -15,7 +16,6 @@
 #include "host/train/parameter_init.h"
 #include "host/train/trainer.h"
 #include "tools/cli/args.h"
-#include "tools/cli/backend_factory.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/progress.h"
 #include "tools/cli/shared_options.h"
@@ -80,8 +80,8 @@ TrainOptions demo_training() {
 }
 
 // The demo checks the Vulkan network against the CPU reference: auto takes any Vulkan device.
-DeviceChoice demo_device() {
-  DeviceChoice device;
+backends::DeviceChoice demo_device() {
+  backends::DeviceChoice device;
   device.auto_prefers_vulkan = true;
   return device;
 }
@@ -89,7 +89,7 @@ DeviceChoice demo_device() {
 // What `oanet demo` is configured by; the initializers are the defaults.
 struct DemoOptions {
   std::string out = "oanet-demo";
-  DeviceChoice device = demo_device();
+  backends::DeviceChoice device = demo_device();
   std::int64_t train_pairs = 400, val_pairs = 24, test_pairs = 50;
   std::int64_t points = 128;  // the maximum; N varies down to 3/4
   TrainOptions training = demo_training();
@@ -144,7 +144,7 @@ int cmd_demo(const Args& args) {
   const Dataset test(test_path);
   const double geod_th = o.loss.obj_geod_th;
 
-  BackendSelection selection = make_backend(demo.device, o.model);
+  backends::BackendSelection selection = backends::make_backend(demo.device, o.model);
   std::printf("model: C=%d, K=%d, depth %d, %d stages; %lld steps of %lld pairs on %s\n",
               o.model.net_channels, o.model.clusters, o.model.net_depth, o.model.stages(),
               static_cast<long long>(o.iterations), static_cast<long long>(o.batch_size),
@@ -154,7 +154,7 @@ int cmd_demo(const Args& args) {
   const EvalReport untrained = evaluate(*selection.backend, test, geod_th, "untrained");
 
   Trainer trainer(o, std::move(selection.backend),
-                  o.compare_every > 0 ? make_cpu_backend(o.model) : nullptr);
+                  o.compare_every > 0 ? backends::make_cpu_backend(o.model) : nullptr);
   TrainingSummary summary;
   const std::string restart = "oanet demo with the same options (it trains afresh; the run in " +
                               o.out_dir + " continues with oanet train --resume and the demo's "

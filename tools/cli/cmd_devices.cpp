@@ -4,12 +4,12 @@
 #include <cstdlib>
 #include <string>
 
+#include "backends/devices_json.h"
 #include "runtime/device_info.h"
 #include "runtime/instance.h"
 #include "runtime/matmul_tuning_cache.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
-#include "tools/cli/devices_json.h"
 
 namespace oanet::cli {
 namespace {
@@ -47,7 +47,7 @@ void print_text(const std::vector<rt::DeviceInfo>& devices, std::size_t selected
     std::printf("     float16 maps        %s\n", half_support(d).c_str());
     std::printf("     cooperative matrix  %s\n",
                 d.supports_cooperative_matrix()
-                    ? ("VK_NV, float16 fragments " + cooperative_shape(d)).c_str()
+                    ? ("VK_NV, float16 fragments " + backends::cooperative_shape(d)).c_str()
                     : "no (VK_NV_cooperative_matrix)");
     std::printf("     push descriptors    %s\n", d.push_descriptors ? "yes" : "no");
     std::printf("     timestamps          %s\n", d.timestamp_period_ns > 0 ? "yes" : "no");
@@ -75,7 +75,7 @@ int cmd_devices(const Args& args) {
   const std::size_t selected = rt::select_device(devices, selector ? selector : "");
   const bool validation = rt::validation_layer_installed();
   if (json) {
-    std::fputs(devices_json(devices, selected, validation).c_str(), stdout);
+    std::fputs(backends::devices_json(devices, selected, validation).c_str(), stdout);
   } else {
     print_text(devices, selected, validation);
   }

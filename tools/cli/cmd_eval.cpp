@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "backends/model_loading.h"
 #include "base/error.h"
 #include "host/data/dataset.h"
 #include "host/eval/eval_report.h"
@@ -17,7 +18,6 @@
 #include "host/train/validation.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
-#include "tools/cli/match_model.h"
 #include "tools/cli/progress.h"
 #include "tools/cli/shared_options.h"
 
@@ -28,7 +28,7 @@ namespace {
 struct EvalOptions {
   std::string data, checkpoint, json, save_predictions;
   bool baseline_only = false;
-  DeviceChoice device;
+  backends::DeviceChoice device;
   int use_ratio = kFromCheckpoint, use_mutual = kFromCheckpoint;
   bool use_fundamental = false;
   LossConfig loss;  // obj_geod_th only: the ground-truth inlier threshold
@@ -79,9 +79,9 @@ std::string checkpoint_to_evaluate(const EvalOptions& o) {
 // The model to evaluate with the side channels it needs (match_filters: from its training unless
 // given); its mode applies by itself (a checkpoint records use_fundamental), so --use_fundamental
 // only has to agree with it.
-MatchModel open_model(const EvalOptions& o) {
-  MatchModel model = open_match_model(checkpoint_to_evaluate(o), o.device, o.use_ratio,
-                                      o.use_mutual);
+backends::LoadedModel open_model(const EvalOptions& o) {
+  backends::LoadedModel model =
+      backends::load_model(checkpoint_to_evaluate(o), o.device, o.use_ratio, o.use_mutual);
   const bool fundamental = model.backend->config().use_fundamental;
   OANET_CHECK(!o.use_fundamental || fundamental, model.checkpoint,
               ": --use_fundamental was given but the model is an essential-mode model "
@@ -116,7 +116,7 @@ int cmd_eval(const Args& args) {
   declare_options(app, o);
   if (!parse_command_line(app, args)) return kExitOk;
   check_usage(o);
-  std::optional<MatchModel> model;
+  std::optional<backends::LoadedModel> model;
   if (!o.baseline_only) model.emplace(open_model(o));
   const Dataset data(o.data, model ? model->filters : baseline_filters(o));
   const std::int64_t n =

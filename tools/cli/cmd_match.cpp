@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "backends/model_loading.h"
 #include "base/error.h"
 #include "host/data/sift_matching.h"
 #include "host/match/default_model.h"
@@ -17,7 +18,6 @@
 #include "host/match/match_report.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
-#include "tools/cli/match_model.h"
 #include "tools/cli/match_pairs.h"
 #include "tools/cli/shared_options.h"
 
@@ -29,7 +29,7 @@ struct MatchOptions {
   std::string image0, image1;
   std::string checkpoint;  // empty: the default model (host/match/default_model.h)
   std::string K0, K1, intrinsics;
-  DeviceChoice device;
+  backends::DeviceChoice device;
   MatchSettings settings;
   int use_ratio = kFromCheckpoint, use_mutual = kFromCheckpoint;
   std::string json, draw;
@@ -141,7 +141,7 @@ int match_one_pair(const MatchOptions& o) {
   const MatchModels models = match_models(checkpoint);
   const bool known = knows_both(k0, k1);
   const std::string& chosen = model_for_pair(models, known);
-  MatchModel model = open_match_model(chosen, o.device, o.use_ratio, o.use_mutual);
+  backends::LoadedModel model = backends::load_model(chosen, o.device, o.use_ratio, o.use_mutual);
   const std::optional<CameraPair> cameras = complete_cameras(
       k0, image0.size(), k1, image1.size(), model.backend->config().use_fundamental);
   warn_about_exif(o.image0, k0);
@@ -193,15 +193,18 @@ int cmd_match(const Args& args) {
   check_mode(o);
   o.device.auto_shape.points = o.settings.sift.features;
   if (!o.image0.empty()) return match_one_pair(o);
-  o.device.auto_shape.batch = o.pairs.batch > 0 ? o.pairs.batch : kAutoMaxBatch;
+  o.device.auto_shape.batch = o.pairs.batch > 0 ? o.pairs.batch : backends::kAutoMaxBatch;
   PairsRun run = o.pairs;
   run.threads = o.device.threads;
   const std::vector<PairEntry> pairs = pairs_of(run);
   const MatchModels models =
       match_models(o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint));
-  return match_pairs(run, pairs, models, [&](const std::string& checkpoint) {
-    return open_match_model(checkpoint, o.device, o.use_ratio, o.use_mutual);
-  }, o.settings);
+  return match_pairs(
+      run, pairs, models,
+      [&](const std::string& checkpoint) {
+        return backends::load_model(checkpoint, o.device, o.use_ratio, o.use_mutual);
+      },
+      o.settings);
 }
 
 }  // namespace oanet::cli

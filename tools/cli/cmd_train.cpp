@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "backends/backend_factory.h"
 #include "host/train/trainer.h"
 #include "tools/cli/args.h"
-#include "tools/cli/backend_factory.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/mpi_ranks.h"
 #include "tools/cli/shared_options.h"
@@ -31,7 +31,7 @@ struct TextOptions {
 };
 
 // Every option binds to |options|, |device| or |text|: their initializers are the defaults.
-void declare_options(CLI::App& app, TrainOptions& options, DeviceChoice& device,
+void declare_options(CLI::App& app, TrainOptions& options, backends::DeviceChoice& device,
                      parallel::RankOptions& rank_options, TextOptions& text) {
   required_path(add_option(app, "data", text.data,
                            "training set in the OANet dump layout, PATH or PATH:WEIGHT; repeat "
@@ -92,7 +92,7 @@ int cmd_train(const Args& args) {
                "oanet train");
   configure_command(app);
   TrainOptions options;
-  DeviceChoice device;
+  backends::DeviceChoice device;
   parallel::RankOptions rank_options;
   TextOptions text;
   declare_options(app, options, device, rank_options, text);
@@ -108,11 +108,13 @@ int cmd_train(const Args& args) {
   check_options("oanet train", [&] { options.validate(); });
   parallel::Communicator& ranks = ranks_for("oanet train", rank_options, text.reduction,
                                             options.batch_size, "--train_batch_size");
-  device.auto_shape = {options.batch_size, AutoShape{}.points, /*training=*/true};
-  BackendSelection selection = make_backend_for_ranks(device, options.model, ranks);
+  device.auto_shape = {options.batch_size, backends::AutoShape{}.points, /*training=*/true};
+  backends::BackendSelection selection =
+      backends::make_backend_for_ranks(device, options.model, ranks);
   std::printf("training on %s\n", selection.note.c_str());
   std::unique_ptr<ModelBackend> reference;  // rank 0 compares the global step
-  if (options.compare_every > 0 && ranks.root()) reference = make_cpu_backend(options.model);
+  if (options.compare_every > 0 && ranks.root())
+    reference = backends::make_cpu_backend(options.model);
   Trainer trainer(options, std::move(selection.backend), std::move(reference), &ranks);
   TrainingSummary summary;
   return run_training(trainer, summary, resume_command(args, options.resume), ranks.root());

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
+#include "backends/bench_inputs.h"
 #include "runtime/graph.h"
 #include "runtime/peak_fma.h"
-#include "tools/cli/bench_inputs.h"
 
 namespace oanet::cli {
 
@@ -15,7 +15,7 @@ double device_ceiling_gflops(rt::Context& ctx, int repeats) {
   rt::Graph g(ctx);
   rt::record_peak_fma(g, y, local, groups, iterations, 1.0f);
   return rt::peak_fma_flops(local, groups, iterations) * 1e-9 /
-         median_seconds(repeats, [&] { g.run(); }).wall_s;
+         backends::median_seconds(repeats, [&] { g.run(); }).wall_s;
 }
 
 }  // namespace oanet::cli

@@ -3,17 +3,18 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "base/error.h"
+#include "base/option_error.h"
+#include "base/version.h"
 #include "host/parallel/communicator.h"
-#include "layers/precision.h"
 #include "runtime/errors.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
 #include "tools/cli/mpi_ranks.h"
-#include "tools/cli/version.h"
 
 namespace {
 
@@ -51,6 +52,15 @@ void print_usage(std::FILE* out) {
   for (const Command& c : kCommands) std::fprintf(out, "  %-14s %s\n", c.name, c.summary);
 }
 
+// The flag of an option-struct field a library error names (base/option_error.h).
+std::string flag_of(const std::string& field) {
+  static const std::map<std::string, std::string> kFlags = {
+      {"device", "--device"},         {"precision", "--precision"}, {"threads", "--threads"},
+      {"checkpoint", "--checkpoint"}, {"use_ratio", "--use_ratio"}, {"use_mutual", "--use_mutual"}};
+  const auto it = kFlags.find(field);
+  return it == kFlags.end() ? field : it->second;
+}
+
 // The commands that run as ranks under mpirun (docs/parallel.md); any other would run R times.
 bool runs_as_ranks(const char* command, const oanet::cli::Args& args) {
   return !std::strcmp(command, "train") ||
@@ -68,8 +78,8 @@ int run(const Command& c, const oanet::cli::Args& args) {
   } catch (const UsageError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitUsage;
-  } catch (const oanet::layers::PrecisionUnsupported& e) {  // asked of a device that lacks it
-    std::fprintf(stderr, "oanet %s: --precision: %s\n", c.name, e.what());
+  } catch (const oanet::OptionError& e) {  // a value no backend runs, or the device lacks
+    std::fprintf(stderr, "oanet %s: %s: %s\n", c.name, flag_of(e.field()).c_str(), e.what());
     return kExitUsage;
   } catch (const oanet::parallel::RankFailure& e) {
     std::fprintf(stderr, "oanet %s: error: %s\n", c.name, e.what());
@@ -105,7 +115,7 @@ int main(int argc, char** argv) {
     return argc < 2 ? kExitUsage : kExitOk;
   }
   if (!std::strcmp(argv[1], "--version")) {
-    std::puts(version_text().c_str());
+    std::puts(oanet::version_text().c_str());
     return kExitOk;
   }
   const Args args(argv + 2, argv + argc);

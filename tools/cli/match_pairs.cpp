@@ -59,8 +59,12 @@ bool known(KSource s) { return s == KSource::kGiven || s == KSource::kExif; }
 class PairReports {
  public:
   PairReports(const PairsRun& run, const std::vector<PairEntry>& pairs, const MatchModels& models,
-              const std::vector<MatchModel>& opened, const MatchSettings& settings)
-      : run_(run), pairs_(pairs), models_(models), opened_(opened), settings_(settings),
+              const std::vector<backends::LoadedModel>& opened, const MatchSettings& settings)
+      : run_(run),
+        pairs_(pairs),
+        models_(models),
+        opened_(opened),
+        settings_(settings),
         evaluator_(run.pairs_file.empty() ? run.images : run.pairs_file),
         bar_("match", static_cast<std::int64_t>(pairs.size()), "pairs") {
     summary_["pairs"] = nlohmann::json::array();
@@ -79,7 +83,7 @@ class PairReports {
       std::fprintf(stderr, "skipped %s: %s\n", where(run_, e).c_str(), o.skipped.c_str());
     } else {
       const MatchResult& result = *o.result;
-      const MatchModel& model = opened_[o.model];
+      const backends::LoadedModel& model = opened_[o.model];
       MatchSettings settings = settings_;
       settings.filters = model.filters;
       MatchContext context;
@@ -193,7 +197,7 @@ class PairReports {
   const PairsRun& run_;
   const std::vector<PairEntry>& pairs_;
   const MatchModels& models_;
-  const std::vector<MatchModel>& opened_;
+  const std::vector<backends::LoadedModel>& opened_;
   const MatchSettings& settings_;
   Evaluator evaluator_;
   ProgressBar bar_;
@@ -216,15 +220,14 @@ int default_batch(ModelBackend& backend) {
   return vulkan->context().device().type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 8 : 32;
 }
 
-int match_pairs(const PairsRun& run, const std::vector<PairEntry>& pairs,
-                const MatchModels& models,
-                const std::function<MatchModel(const std::string&)>& open,
+int match_pairs(const PairsRun& run, const std::vector<PairEntry>& pairs, const MatchModels& models,
+                const std::function<backends::LoadedModel(const std::string&)>& open,
                 const MatchSettings& settings) {
   std::error_code error;
   fs::create_directories(run.out, error);
   OANET_CHECK(!error && fs::is_directory(run.out), "--out '", run.out,
               "' cannot be created: ", error.message());
-  std::vector<MatchModel> opened;
+  std::vector<backends::LoadedModel> opened;
   opened.push_back(open(models.primary));
   // The fundamental-mode model runs the pairs whose line gives no K and whose EXIF has none.
   const bool some_without_k =
@@ -242,7 +245,7 @@ int match_pairs(const PairsRun& run, const std::vector<PairEntry>& pairs,
     list.push_back(std::move(p));
   }
   std::vector<CollectionModel> collection_models;
-  for (MatchModel& m : opened) collection_models.push_back({m.backend.get(), m.filters});
+  for (backends::LoadedModel& m : opened) collection_models.push_back({m.backend.get(), m.filters});
   CollectionOptions options;
   options.settings = settings;
   options.threads = run.threads > 0

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "backends/model_loading.h"
 #include "host/data/pairs_file.h"
 #include "host/match/default_model.h"
 #include "host/match/match_pipeline.h"
-#include "tools/cli/match_model.h"
 
 namespace oanet::cli {
 
@@ -38,9 +38,8 @@ std::vector<PairEntry> pairs_of(const PairsRun& run);
 int default_batch(ModelBackend& backend);
 
 // |open| opens a checkpoint on the command's device with its side-channel options.
-int match_pairs(const PairsRun& run, const std::vector<PairEntry>& pairs,
-                const MatchModels& models,
-                const std::function<MatchModel(const std::string&)>& open,
+int match_pairs(const PairsRun& run, const std::vector<PairEntry>& pairs, const MatchModels& models,
+                const std::function<backends::LoadedModel(const std::string&)>& open,
                 const MatchSettings& settings);
 
 }  // namespace oanet::cli

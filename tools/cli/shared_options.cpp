@@ -71,21 +71,22 @@ void add_compare_options(CLI::App& app, TrainOptions& options) {
                  json_number(TrainOptions::kHalfCompareTolerance) + " with --precision half)");
 }
 
-void apply_compare_default(const CLI::App& app, const DeviceChoice& device, TrainOptions& options) {
+void apply_compare_default(const CLI::App& app, const backends::DeviceChoice& device,
+                           TrainOptions& options) {
   if (app.get_option("--compare-tol")->count() == 0 && device.precision == "half")
     options.compare_tolerance = TrainOptions::kHalfCompareTolerance;
 }
 
-void add_device_option(CLI::App& app, DeviceChoice& device) {
+void add_device_option(CLI::App& app, backends::DeviceChoice& device) {
   add_option(app, "device", device.name,
              "auto | vulkan | cpu (auto: Vulkan on a GPU or the OANET_DEVICE device, else the CPU "
              "reference)")
-      ->check(CLI::IsMember(kDeviceChoices));
+      ->check(CLI::IsMember(backends::kDeviceChoices));
   add_option(app, "precision", device.precision,
              "Vulkan: fast (default: plain float32) | exact (the forward rounded as the CPU "
              "reference's float path; 'float' is its old name) | half (fast with the stored maps "
              "in float16, where the device supports it); CPU reference: float")
-      ->check(CLI::IsMember(kPrecisionChoices));
+      ->check(CLI::IsMember(backends::kPrecisionChoices));
   add_option(app, "threads", device.threads,
              "CPU threads of the CPU reference, SIFT and RANSAC (0: every core)")
       ->check(CLI::Range(0, 1024));

@@ -2,11 +2,11 @@
 // configures. Model, loss, data and step options carry the names of the published config.py
 // (with '_'); the others are ours (with '-'). Both spellings work either way (tools/cli/args.h).
 #pragma once
+#include "backends/backend_factory.h"
 #include "host/core/config.h"
 #include "host/data/dataset.h"
 #include "host/parallel/communicator.h"
 #include "host/train/train_options.h"
-#include "tools/cli/backend_factory.h"
 
 namespace CLI {
 class App;
@@ -45,11 +45,12 @@ void add_step_options(CLI::App& app, TrainOptions& options);
 void add_compare_options(CLI::App& app, TrainOptions& options);
 // After parsing: --compare-tol's default for |device|'s precision where the user gave none
 // (TrainOptions::kHalfCompareTolerance in half mode).
-void apply_compare_default(const CLI::App& app, const DeviceChoice& device, TrainOptions& options);
+void apply_compare_default(const CLI::App& app, const backends::DeviceChoice& device,
+                           TrainOptions& options);
 
 // --device auto|vulkan|cpu and --precision fast|exact|float of the commands that run the model
 // (train, eval, demo).
-void add_device_option(CLI::App& app, DeviceChoice& device);
+void add_device_option(CLI::App& app, backends::DeviceChoice& device);
 
 // --reduction ordered|mpi and --rank-timeout of the commands that run as ranks under mpirun
 // (train, bench train-parallel; docs/parallel.md), into |options| and |reduction| (its name).

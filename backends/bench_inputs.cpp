@@ -1,8 +1,8 @@
-#include "tools/cli/bench_inputs.h"
+#include "backends/bench_inputs.h"
 
 #include <random>
 
-namespace oanet::cli {
+namespace oanet::backends {
 
 Batch bench_batch(std::int64_t b, std::int64_t n, std::uint32_t seed) {
   std::mt19937 rng(seed);
@@ -29,4 +29,4 @@ double process_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-}  // namespace oanet::cli
+}  // namespace oanet::backends

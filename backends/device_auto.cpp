@@ -1,4 +1,4 @@
-#include "tools/cli/device_auto.h"
+#include "backends/device_auto.h"
 
 #include <omp.h>
 
@@ -12,16 +12,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "backends/bench_inputs.h"
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "base/version.h"
 #include "host/reference/cpu_backend.h"
 #include "host/train/parameter_init.h"
 #include "layers/vulkan_backend.h"
 #include "runtime/matmul_tuning_cache.h"
-#include "tools/cli/bench_inputs.h"
-#include "tools/cli/version.h"
 
-namespace oanet::cli {
+namespace oanet::backends {
 namespace {
 
 constexpr const char* kFormat = "oanet-vk device choice";
@@ -111,7 +111,7 @@ std::optional<AutoTimings> read_auto_timings(const std::string& path, const std:
   if (path.empty() || !std::filesystem::exists(path)) return std::nullopt;
   const nlohmann::json j = read_file(path);
   auto distrust = [&](const std::string& why) -> std::optional<AutoTimings> {
-    std::fprintf(stderr, "oanet: ignoring the --device auto timings in %s: %s; timing again\n",
+    std::fprintf(stderr, "oanet: ignoring the device auto timings in %s: %s; timing again\n",
                  path.c_str(), why.c_str());
     return std::nullopt;
   };
@@ -161,7 +161,7 @@ AutoDecision decide_auto_device(const ModelConfig& config, layers::Precision pre
                                  (timed.training ? ", a training step" : ", an eval forward");
   if (!timings) {
     std::fprintf(stderr,
-                 "oanet: --device auto: timing %s on %s and on the CPU reference (once; "
+                 "oanet: device auto: timing %s on %s and on the CPU reference (once; "
                  "cached in %s)\n",
                  shape_text.c_str(), best.name.c_str(), path.empty() ? "no folder" : path.c_str());
     layers::NetworkOptions options;
@@ -176,7 +176,7 @@ AutoDecision decide_auto_device(const ModelConfig& config, layers::Precision pre
       try {
         write_auto_timings(path, key, *timings);
       } catch (const Error& e) {
-        std::fprintf(stderr, "oanet: --device auto: the timings are not cached: %s\n", e.what());
+        std::fprintf(stderr, "oanet: device auto: the timings are not cached: %s\n", e.what());
       }
     }
     // A training step moved the weights and Adam's state: the command gets a fresh backend.
@@ -189,4 +189,4 @@ AutoDecision decide_auto_device(const ModelConfig& config, layers::Precision pre
   return d;
 }
 
-}  // namespace oanet::cli
+}  // namespace oanet::backends

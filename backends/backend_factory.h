@@ -1,18 +1,19 @@
-// The one place that turns `--device auto|vulkan|cpu` and `--precision` into a ModelBackend: the
-// Vulkan network (layers/VulkanBackend, on the device OANET_DEVICE selects) in its fast or exact
-// mode (layers/precision.h), or the CPU reference in float.
+// The one place that turns a device name (auto | vulkan | cpu) and a precision name into a
+// ModelBackend: the Vulkan network (layers/VulkanBackend, on the device OANET_DEVICE selects) in
+// its fast, exact or half mode (layers/precision.h), or the CPU reference in float. The CLI and
+// oanet::Matcher both build their backends here.
 #pragma once
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "backends/device_auto.h"
 #include "host/core/config.h"
 #include "host/core/model_api.h"
 #include "host/parallel/communicator.h"
 #include "layers/precision.h"
-#include "tools/cli/device_auto.h"
 
-namespace oanet::cli {
+namespace oanet::backends {
 
 inline const std::vector<std::string> kDeviceChoices = {"auto", "vulkan", "cpu"};
 // Vulkan: fast (its default), exact and half, "float" meaning exact (its name before 0.2.0); the
@@ -21,7 +22,9 @@ inline const std::vector<std::string> kDeviceChoices = {"auto", "vulkan", "cpu"}
 inline const std::vector<std::string> kPrecisionChoices = {"fast", "exact", "half", "float",
                                                            "double"};
 
-// --device and --precision of the commands that run the model (tools/cli/shared_options.h).
+// Which backend runs the model. The errors name these fields as OptionError fields "device",
+// "precision" and "threads" (the CLI's --device, --precision, --threads; MatcherOptions' device,
+// precision).
 struct DeviceChoice {
   std::string name = "auto";  // one of kDeviceChoices
   std::string precision;      // one of kPrecisionChoices; empty: the device's default
@@ -29,15 +32,19 @@ struct DeviceChoice {
   // auto picks any usable Vulkan device, CPU ones included (the demo, whose point is checking
   // the Vulkan network against the CPU reference).
   bool auto_prefers_vulkan = false;
-  AutoShape auto_shape;  // the work auto times on a CPU Vulkan device (tools/cli/device_auto.h)
+  AutoShape auto_shape;  // the work auto times on a CPU Vulkan device (device_auto.h)
 };
+
+// Throws OptionError naming the field of |device| no backend runs (an unknown device, a precision
+// that device has not), before anything is opened.
+void check_device_choice(const DeviceChoice& device);
 
 // Sets the CPU threads the CPU reference (OpenMP, Eigen) and OpenCV (SIFT, RANSAC) use; 0 leaves
 // their defaults (every core).
 void apply_thread_count(int threads);
 
-// The Vulkan mode --precision |name| selects (empty: fast); a UsageError (exit 2) naming the
-// combination for one Vulkan cannot run.
+// The Vulkan mode |name| selects (empty: fast); layers::PrecisionUnsupported for a name Vulkan
+// does not run.
 layers::Precision vulkan_precision(const std::string& name);
 
 struct BackendSelection {
@@ -46,18 +53,18 @@ struct BackendSelection {
 };
 
 // |device|: "cpu" → the CPU reference; "vulkan" → the Vulkan network, or rt::DeviceUnavailable
-// (exit code kExitNoDevice) saying what is missing; "auto" → Vulkan on a GPU, or on the device
-// OANET_DEVICE names; on a CPU Vulkan device (lavapipe, SwiftShader), whichever of it and the CPU
-// reference runs device.auto_shape faster, timed once and cached (tools/cli/device_auto.h); the
-// CPU reference where there is no Vulkan device; with a note saying why
-// (device.auto_prefers_vulkan: any usable Vulkan device). Anything else, or a precision the
-// device cannot run, is a UsageError. Applies device.threads first.
+// saying what is missing; "auto" → Vulkan on a GPU, or on the device OANET_DEVICE names; on a CPU
+// Vulkan device (lavapipe, SwiftShader), whichever of it and the CPU reference runs
+// device.auto_shape faster, timed once and cached (backends/device_auto.h); the CPU reference
+// where there is no Vulkan device; with a note saying why (device.auto_prefers_vulkan: any usable
+// Vulkan device). Anything else, or a precision the device cannot run, is an OptionError. Applies
+// device.threads first.
 BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& config);
 
 // The backend of a command that trains as ranks: make_backend with one rank; with more
 // (docs/parallel.md), this rank's Vulkan network with its BatchNorm and gradients synchronized,
 // behind a parallel::DataParallelBackend, on the device OANET_DEVICE names or, unset, visible
-// device rank mod count. There --device cpu is a UsageError (the CPU reference trains as one
+// device rank mod count. There device "cpu" is an OptionError (the CPU reference trains as one
 // process) and auto means Vulkan.
 BackendSelection make_backend_for_ranks(const DeviceChoice& device, const ModelConfig& config,
                                         parallel::Communicator& ranks);
@@ -65,4 +72,4 @@ BackendSelection make_backend_for_ranks(const DeviceChoice& device, const ModelC
 // The CPU reference (also the --compare-cpu partner of any backend).
 std::unique_ptr<ModelBackend> make_cpu_backend(const ModelConfig& config);
 
-}  // namespace oanet::cli
+}  // namespace oanet::backends

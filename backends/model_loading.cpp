@@ -1,14 +1,15 @@
-#include "tools/cli/match_model.h"
+#include "backends/model_loading.h"
 
 #include "host/core/checkpoint.h"
 #include "host/match/default_model.h"
 #include "host/match/match_filters.h"
 
-namespace oanet::cli {
+namespace oanet::backends {
 
-MatchModel open_match_model(const std::optional<std::string>& checkpoint,
-                            const DeviceChoice& device, int use_ratio, int use_mutual) {
-  MatchModel m;
+LoadedModel load_model(const std::optional<std::string>& checkpoint, const DeviceChoice& device,
+                       int use_ratio, int use_mutual) {
+  check_device_choice(device);
+  LoadedModel m;
   m.checkpoint = resolve_checkpoint(checkpoint);
   const Checkpoint loaded = load_checkpoint(m.checkpoint);
   m.step = loaded.global_step;
@@ -20,4 +21,4 @@ MatchModel open_match_model(const std::optional<std::string>& checkpoint,
   return m;
 }
 
-}  // namespace oanet::cli
+}  // namespace oanet::backends

@@ -1,20 +1,21 @@
-#include "tools/cli/backend_factory.h"
+#include "backends/backend_factory.h"
 
 #include <omp.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdlib>
 #include <opencv2/core/utility.hpp>
 
+#include "backends/device_auto.h"
+#include "base/option_error.h"
 #include "host/parallel/data_parallel_backend.h"
 #include "host/reference/cpu_backend.h"
 #include "layers/vulkan_backend.h"
 #include "runtime/device_info.h"
 #include "runtime/errors.h"
-#include "tools/cli/device_auto.h"
-#include "tools/cli/exit_codes.h"
 
-namespace oanet::cli {
+namespace oanet::backends {
 namespace {
 
 // Throws rt::DeviceUnavailable (no loader, driver or device; OANET_DEVICE matched nothing).
@@ -30,18 +31,32 @@ std::unique_ptr<ModelBackend> make_vulkan_backend(const ModelConfig& config,
 // The CPU reference of train, eval and demo computes in float.
 void check_cpu_precision(const std::string& precision) {
   if (!precision.empty() && precision != "float")
-    throw UsageError("--precision " + precision +
-                     " does not run on the CPU reference (--device cpu computes in float); "
-                     "fast, exact and half are the Vulkan modes");
+    throw layers::PrecisionUnsupported(
+        precision +
+        " does not run on the CPU reference (device cpu computes in float); fast, "
+        "exact and half are the Vulkan modes");
+}
+
+void check_device_name(const std::string& name) {
+  if (std::find(kDeviceChoices.begin(), kDeviceChoices.end(), name) == kDeviceChoices.end())
+    throw OptionError("device", "must be auto, vulkan or cpu, got '" + name + "'");
 }
 
 std::string vulkan_note(const ModelBackend& backend, layers::Precision precision,
                         const std::string& why) {
-  return "Vulkan on " + backend.name() + ", precision " + layers::precision_name(precision) +
-         " (" + why + ")";
+  return "Vulkan on " + backend.name() + ", precision " + layers::precision_name(precision) + " (" +
+         why + ")";
 }
 
 }  // namespace
+
+void check_device_choice(const DeviceChoice& device) {
+  check_device_name(device.name);
+  if (device.name == "cpu")
+    check_cpu_precision(device.precision);
+  else
+    vulkan_precision(device.precision);
+}
 
 void apply_thread_count(int threads) {
   if (threads <= 0) return;
@@ -58,41 +73,40 @@ layers::Precision vulkan_precision(const std::string& name) {
   if (name.empty() || name == "fast") return layers::Precision::kFast;
   if (name == "exact" || name == "float") return layers::Precision::kExact;
   if (name == "half") return layers::Precision::kHalf;
-  throw UsageError("--precision " + name +
-                   " does not run on Vulkan (its modes are fast, exact and half; double is the "
-                   "CPU reference's, in check-parity)");
+  throw layers::PrecisionUnsupported(name +
+                                     " does not run on Vulkan (its modes are fast, exact and half; "
+                                     "double is the CPU reference's, in check-parity)");
 }
 
 BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& config) {
+  check_device_choice(device);
   apply_thread_count(device.threads);
   BackendSelection selection;
   if (device.name == "cpu") {
-    check_cpu_precision(device.precision);
     selection.backend = make_cpu_backend(config);
-    selection.note = "CPU reference in float (--device cpu)";
-  } else if (device.name == "vulkan") {
-    const layers::Precision precision = vulkan_precision(device.precision);
+    selection.note = "CPU reference in float (device cpu)";
+    return selection;
+  }
+  const layers::Precision precision = vulkan_precision(device.precision);
+  if (device.name == "vulkan") {
     selection.backend = make_vulkan_backend(config, precision);
-    selection.note = vulkan_note(*selection.backend, precision, "--device vulkan");
-  } else if (device.name == "auto") {
-    const layers::Precision precision = vulkan_precision(device.precision);
-    try {
-      AutoDecision d;
-      if (!device.auto_prefers_vulkan) d = decide_auto_device(config, precision, device.auto_shape);
-      if (!d.vulkan) {
-        selection.backend = make_cpu_backend(config);
-        selection.note = "CPU reference in float (--device auto: " + d.why + ")";
-        return selection;
-      }
-      selection.backend = d.backend ? std::move(d.backend) : make_vulkan_backend(config, precision);
-      selection.note = vulkan_note(*selection.backend, precision,
-                                   d.why.empty() ? "--device auto" : "--device auto: " + d.why);
-    } catch (const rt::DeviceUnavailable& e) {
+    selection.note = vulkan_note(*selection.backend, precision, "device vulkan");
+    return selection;
+  }
+  try {  // auto
+    AutoDecision d;
+    if (!device.auto_prefers_vulkan) d = decide_auto_device(config, precision, device.auto_shape);
+    if (!d.vulkan) {
       selection.backend = make_cpu_backend(config);
-      selection.note = std::string("CPU reference in float (--device auto: ") + e.what() + ")";
+      selection.note = "CPU reference in float (device auto: " + d.why + ")";
+      return selection;
     }
-  } else {
-    throw UsageError("--device must be auto, vulkan or cpu, got '" + device.name + "'");
+    selection.backend = d.backend ? std::move(d.backend) : make_vulkan_backend(config, precision);
+    selection.note = vulkan_note(*selection.backend, precision,
+                                 d.why.empty() ? "device auto" : "device auto: " + d.why);
+  } catch (const rt::DeviceUnavailable& e) {
+    selection.backend = make_cpu_backend(config);
+    selection.note = std::string("CPU reference in float (device auto: ") + e.what() + ")";
   }
   return selection;
 }
@@ -100,11 +114,11 @@ BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& con
 BackendSelection make_backend_for_ranks(const DeviceChoice& device, const ModelConfig& config,
                                         parallel::Communicator& ranks) {
   if (ranks.size() == 1) return make_backend(device, config);
+  check_device_name(device.name);
   if (device.name == "cpu")
-    throw UsageError("--device cpu: data-parallel training runs on Vulkan devices; the CPU "
-                     "reference trains as one process (run it without mpirun)");
-  if (device.name != "auto" && device.name != "vulkan")
-    throw UsageError("--device must be auto, vulkan or cpu, got '" + device.name + "'");
+    throw OptionError("device",
+                      "cpu: data-parallel training runs on Vulkan devices; the CPU "
+                      "reference trains as one process (run it without mpirun)");
   apply_thread_count(device.threads);
   const layers::Precision precision = vulkan_precision(device.precision);
   const char* chosen = std::getenv("OANET_DEVICE");
@@ -120,4 +134,4 @@ BackendSelection make_backend_for_ranks(const DeviceChoice& device, const ModelC
   return selection;
 }
 
-}  // namespace oanet::cli
+}  // namespace oanet::backends

@@ -1,4 +1,4 @@
-#include "tools/cli/devices_json.h"
+#include "backends/devices_json.h"
 
 #include <cstdarg>
 #include <cstdio>
@@ -8,7 +8,7 @@
 #include "runtime/instance.h"
 #include "runtime/matmul_tuning_cache.h"
 
-namespace oanet::cli {
+namespace oanet::backends {
 namespace {
 
 // printf onto the end of |out|.
@@ -90,4 +90,4 @@ std::string devices_json() {
                       rt::validation_layer_installed());
 }
 
-}  // namespace oanet::cli
+}  // namespace oanet::backends

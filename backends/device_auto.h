@@ -1,13 +1,13 @@
-// `--device auto` where the answer is in doubt: the Vulkan device OANET_DEVICE would select runs
-// on the CPU (lavapipe, SwiftShader), on the same cores as the CPU reference. Then both run the
-// command's work once, timed (an eval forward, or a training step for `oanet train`, at the
-// command's shape class), and the faster one is used. The figures are cached in
-// device_choice.json, next to the matmul tuning cache (runtime/matmul_tuning_cache.h), one entry
-// per oanet version, device and driver, precision, model size, shape class, mode and CPU thread
-// count, written atomically; an entry that cannot be trusted is ignored with one line on stderr
-// and measured again. A GPU (discrete, integrated or virtual) is Vulkan without timing: it runs
-// the network an order of magnitude faster than the CPU reference (docs/PERFORMANCE.md), and so
-// does a device the user named with OANET_DEVICE.
+// Device auto (DeviceChoice::name "auto": `--device auto`, MatcherOptions::device) where the answer
+// is in doubt: the Vulkan device OANET_DEVICE would select runs on the CPU (lavapipe, SwiftShader),
+// on the same cores as the CPU reference. Then both run the command's work once, timed (an eval
+// forward, or a training step for `oanet train`, at the command's shape class), and the faster one
+// is used. The figures are cached in device_choice.json, next to the matmul tuning cache
+// (runtime/matmul_tuning_cache.h), one entry per oanet version, device and driver, precision,
+// model size, shape class, mode and CPU thread count, written atomically; an entry that cannot be
+// trusted is ignored with one line on stderr and measured again. A GPU (discrete, integrated or
+// virtual) is Vulkan without timing: it runs the network an order of magnitude faster than the CPU
+// reference (docs/PERFORMANCE.md), and so does a device the user named with OANET_DEVICE.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -19,7 +19,7 @@
 #include "layers/precision.h"
 #include "runtime/device_info.h"
 
-namespace oanet::cli {
+namespace oanet::backends {
 
 // The work a command runs, which auto times.
 struct AutoShape {
@@ -28,7 +28,7 @@ struct AutoShape {
   bool training = false;       // a training step instead of an eval forward
 };
 
-inline constexpr std::int64_t kAutoMaxBatch = 8;     // larger batches are timed at 8
+inline constexpr std::int64_t kAutoMaxBatch = 8;      // larger batches are timed at 8
 inline constexpr std::int64_t kAutoPointsStep = 500;  // N is timed rounded up to a multiple
 
 // The shape timed for |shape|: B at most kAutoMaxBatch, N rounded up to kAutoPointsStep.
@@ -59,7 +59,7 @@ void write_auto_timings(const std::string& path, const std::string& key,
 
 struct AutoDecision {
   bool vulkan = true;
-  std::string why;  // the figures or the rule; empty for a GPU
+  std::string why;                        // the figures or the rule; empty for a GPU
   std::unique_ptr<ModelBackend> backend;  // the Vulkan backend that was timed, where reusable
 };
 
@@ -67,4 +67,4 @@ struct AutoDecision {
 AutoDecision decide_auto_device(const ModelConfig& config, layers::Precision precision,
                                 const AutoShape& shape);
 
-}  // namespace oanet::cli
+}  // namespace oanet::backends

@@ -1,8 +1,9 @@
 // Parity of the Vulkan network with the published model on the fixtures
 // (../shared/fixtures/oanet-parity/README.md), through the same code the CPU reference is checked
-// with (host/reference/parity.h). The training-mode stage-0 activations are compared too (the
-// Vulkan network exposes them). The tiny fixture ships in tests/data; the default-size one
-// (C = 128, K = 500, N = 1000) runs when ../shared is present.
+// with (host/reference/parity.h), run by backends/vulkan_parity.h as `oanet check-parity` runs
+// it. The training-mode stage-0 activations are compared too (the Vulkan network exposes them). The
+// tiny fixture ships in tests/data; the default-size one (C = 128, K = 500, N = 1000) runs when
+// ../shared is present.
 //
 // Tolerances: the fixture's rule, 3 × the published code's own float32 error (never below 1e-6),
 // for every group of the tiny fixture. On the default fixture a group may instead stay within its
@@ -31,6 +32,7 @@
 #include <optional>
 #include <string>
 
+#include "backends/vulkan_parity.h"
 #include "host/reference/parity.h"
 #include "host/reference/parity_noise_floor.h"
 #include "layers/vulkan_backend.h"
@@ -58,17 +60,7 @@ void check_fixture(rt::Context& context, const std::string& path, bool strict,
     ASSERT_TRUE(backend.tuning().matmul);
     ASSERT_EQ(backend.tuning().matmul->overall.cooperative, *cooperative);
   }
-  ParityRun run = run_backend_parity(backend, fixture);
-  // The step's forward ran from the fixture's state with lr 0: its stored module outputs are the
-  // training-mode activations of stage 0.
-  layers::VulkanNetwork& net = backend.network(static_cast<std::uint32_t>(fixture.batch.batch),
-                                               static_cast<std::uint32_t>(fixture.batch.points));
-  std::map<std::string, std::vector<double>> activations;
-  for (const std::string& module : kParityActivationModules) {
-    const std::vector<float> a = net.activation(0, module);
-    activations[module] = std::vector<double>(a.begin(), a.end());
-  }
-  run.activations = activations;
+  const ParityRun run = backends::run_vulkan_parity(backend, fixture);
   const bool half = precision == layers::Precision::kHalf;
   const auto groups =
       compare_parity(fixture, run, half ? ParityPrecision::kHalf : ParityPrecision::kFloat);

@@ -1,14 +1,9 @@
-#include "tools/cli/vulkan_parity.h"
+#include "backends/vulkan_parity.h"
 
-#include "layers/vulkan_backend.h"
+namespace oanet::backends {
 
-namespace oanet::cli {
-
-reference::ParityRun run_vulkan_parity(const reference::ParityFixture& fixture,
-                                       layers::Precision precision) {
-  layers::NetworkOptions options;
-  options.precision = precision;
-  layers::VulkanBackend backend(fixture.config, options);
+reference::ParityRun run_vulkan_parity(layers::VulkanBackend& backend,
+                                       const reference::ParityFixture& fixture) {
   reference::ParityRun run = reference::run_backend_parity(backend, fixture);
   // The step's forward ran from the fixture's state with lr 0, so the network's stored module
   // outputs are the training-mode activations of stage 0.
@@ -23,4 +18,12 @@ reference::ParityRun run_vulkan_parity(const reference::ParityFixture& fixture,
   return run;
 }
 
-}  // namespace oanet::cli
+reference::ParityRun run_vulkan_parity(const reference::ParityFixture& fixture,
+                                       layers::Precision precision) {
+  layers::NetworkOptions options;
+  options.precision = precision;
+  layers::VulkanBackend backend(fixture.config, options);
+  return run_vulkan_parity(backend, fixture);
+}
+
+}  // namespace oanet::backends

@@ -7,7 +7,7 @@
 
 #include "runtime/device_info.h"
 
-namespace oanet::cli {
+namespace oanet::backends {
 
 // The cooperative-matrix fragment shape of |d| ("16x16x16"), or "" where it has none.
 std::string cooperative_shape(const rt::DeviceInfo& d);
@@ -21,4 +21,4 @@ std::string devices_json(const std::vector<rt::DeviceInfo>& devices, std::size_t
 // selects. Throws rt::DeviceUnavailable without a usable Vulkan.
 std::string devices_json();
 
-}  // namespace oanet::cli
+}  // namespace oanet::backends

@@ -1,4 +1,4 @@
-// --device auto (tools/cli/device_auto.h): Vulkan on a GPU or the device OANET_DEVICE names; on a
+// --device auto (backends/device_auto.h): Vulkan on a GPU or the device OANET_DEVICE names; on a
 // CPU Vulkan device, whichever of it and the CPU reference the cached timing says is faster.
 // The timings are injected by rewriting the cache a first run wrote, so the choice must follow
 // them both ways; an untrusted cache is ignored with a warning and timed again.
@@ -11,11 +11,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "backends/device_auto.h"
 #include "tests/support/cli_run.h"
 #include "tests/support/synthetic_views.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/tiny_checkpoint.h"
-#include "tools/cli/device_auto.h"
 
 namespace oanet {
 namespace {
@@ -52,7 +52,8 @@ class DeviceAuto : public ::testing::Test {
   void set_timings(double vulkan_s, double cpu_s) {
     std::ifstream in(path("cache/device_choice.json"));
     json j = json::parse(in);
-    for (auto& [key, entry] : j["entries"].items()) entry = {{"vulkan_s", vulkan_s}, {"cpu_s", cpu_s}};
+    for (auto& [key, entry] : j["entries"].items())
+      entry = {{"vulkan_s", vulkan_s}, {"cpu_s", cpu_s}};
     std::ofstream(path("cache/device_choice.json")) << j.dump();
   }
 
@@ -68,7 +69,7 @@ TEST_F(DeviceAuto, ACpuVulkanDeviceIsChosenByTiming) {
     EXPECT_FALSE(std::filesystem::exists(path("cache/device_choice.json")));
     return;
   }
-  EXPECT_NE(output_.find("--device auto: timing B 1, N 500, an eval forward"), std::string::npos)
+  EXPECT_NE(output_.find("device auto: timing B 1, N 500, an eval forward"), std::string::npos)
       << output_;
   std::ifstream in(path("cache/device_choice.json"));
   const json cached = json::parse(in);
@@ -84,7 +85,7 @@ TEST_F(DeviceAuto, ACpuVulkanDeviceIsChosenByTiming) {
   EXPECT_EQ(output_.find("timing B 1"), std::string::npos) << "timed again:\n" << output_;
   set_timings(1, 0.01);  // the CPU reference faster
   chosen = matched_on();
-  EXPECT_EQ(chosen.rfind("CPU reference in float (--device auto: timed at", 0), 0u) << chosen;
+  EXPECT_EQ(chosen.rfind("CPU reference in float (device auto: timed at", 0), 0u) << chosen;
   // A device the user names is used without timing.
   EXPECT_EQ(matched_on("OANET_DEVICE=0").rfind("Vulkan on ", 0), 0u);
 }
@@ -94,8 +95,7 @@ TEST_F(DeviceAuto, AnUntrustedCacheIsTimedAgain) {
   matched_on();
   set_timings(-1, std::nan(""));
   matched_on();
-  EXPECT_NE(output_.find("ignoring the --device auto timings in " +
-                         path("cache/device_choice.json")),
+  EXPECT_NE(output_.find("ignoring the device auto timings in " + path("cache/device_choice.json")),
             std::string::npos)
       << output_;
   std::ifstream in(path("cache/device_choice.json"));
@@ -108,16 +108,16 @@ TEST_F(DeviceAuto, AnUntrustedCacheIsTimedAgain) {
 
 TEST(DeviceAutoCache, TimingsRoundTripAndKeepOtherEntries) {
   test::TempPath file("device_choice.json");
-  cli::write_auto_timings(file.str(), "a", {0.5, 1.5});
-  cli::write_auto_timings(file.str(), "b", {2, 1});
-  EXPECT_EQ(cli::read_auto_timings(file.str(), "a")->cpu_s, 1.5);
-  EXPECT_EQ(cli::read_auto_timings(file.str(), "b")->vulkan_s, 2);
-  EXPECT_FALSE(cli::read_auto_timings(file.str(), "c").has_value());
-  EXPECT_TRUE(cli::vulkan_is_faster({0.5, 1.5}));
-  EXPECT_TRUE(cli::vulkan_is_faster({1, 1}));
-  EXPECT_FALSE(cli::vulkan_is_faster({2, 1}));
-  const cli::AutoShape timed = cli::timed_shape({32, 2001, true});
-  EXPECT_EQ(timed.batch, cli::kAutoMaxBatch);
+  backends::write_auto_timings(file.str(), "a", {0.5, 1.5});
+  backends::write_auto_timings(file.str(), "b", {2, 1});
+  EXPECT_EQ(backends::read_auto_timings(file.str(), "a")->cpu_s, 1.5);
+  EXPECT_EQ(backends::read_auto_timings(file.str(), "b")->vulkan_s, 2);
+  EXPECT_FALSE(backends::read_auto_timings(file.str(), "c").has_value());
+  EXPECT_TRUE(backends::vulkan_is_faster({0.5, 1.5}));
+  EXPECT_TRUE(backends::vulkan_is_faster({1, 1}));
+  EXPECT_FALSE(backends::vulkan_is_faster({2, 1}));
+  const backends::AutoShape timed = backends::timed_shape({32, 2001, true});
+  EXPECT_EQ(timed.batch, backends::kAutoMaxBatch);
   EXPECT_EQ(timed.points, 2500);
   EXPECT_TRUE(timed.training);
 }

@@ -9,7 +9,7 @@
 
 #include "host/core/model_api.h"
 
-namespace oanet::cli {
+namespace oanet::backends {
 
 // B×N correspondences uniform in [−1, 1], labels around the inlier threshold (about half
 // inliers), identity rotation, a fixed unit translation, virtual points uniform in [−1, 1]. The
@@ -42,4 +42,4 @@ Median median_seconds(int repeats, F&& run) {
   return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
 }
 
-}  // namespace oanet::cli
+}  // namespace oanet::backends
