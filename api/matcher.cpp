@@ -12,6 +12,7 @@
 #include "base/option_error.h"
 #include "host/data/dump_file.h"
 #include "host/data/sift_matching.h"
+#include "host/match/match_filters.h"
 #include "host/match/match_pipeline.h"
 #include "runtime/errors.h"
 
@@ -99,6 +100,18 @@ MatchOutput public_output(const MatchResult& r) {
 }
 
 }  // namespace
+
+MatcherOptions::MatcherOptions() {
+  const MatchSettings match;  // what `oanet match` binds its options to
+  device = backends::DeviceChoice{}.name;
+  features = match.sift.features;
+  max_size = match.sift.max_size;
+  use_ratio = use_mutual = kFromCheckpoint;
+  ransac = match.ransac;
+  ransac_threshold = match.ransac_options.threshold;
+  ransac_probability = match.ransac_options.probability;
+  ransac_iterations = match.ransac_options.iterations;
+}
 
 struct Matcher::Impl {
   backends::LoadedModel model;

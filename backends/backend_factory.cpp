@@ -28,13 +28,12 @@ std::unique_ptr<ModelBackend> make_vulkan_backend(const ModelConfig& config,
   return std::make_unique<layers::VulkanBackend>(config, options);
 }
 
-// The CPU reference of train, eval and demo computes in float.
+// The CPU reference as a model backend computes in float; double is the parity check's.
 void check_cpu_precision(const std::string& precision) {
-  if (!precision.empty() && precision != "float")
+  if (layers::cpu_precision(precision) != layers::CpuPrecision::kFloat)
     throw layers::PrecisionUnsupported(
-        precision +
-        " does not run on the CPU reference (device cpu computes in float); fast, "
-        "exact and half are the Vulkan modes");
+        precision + " is the parity check's; the CPU reference as a model backend computes in " +
+        layers::precision_name(layers::CpuPrecision::kFloat));
 }
 
 void check_device_name(const std::string& name) {
@@ -55,7 +54,7 @@ void check_device_choice(const DeviceChoice& device) {
   if (device.name == "cpu")
     check_cpu_precision(device.precision);
   else
-    vulkan_precision(device.precision);
+    layers::vulkan_precision(device.precision);
 }
 
 void apply_thread_count(int threads) {
@@ -69,15 +68,6 @@ std::unique_ptr<ModelBackend> make_cpu_backend(const ModelConfig& config) {
   return std::make_unique<reference::CpuBackend>(config);
 }
 
-layers::Precision vulkan_precision(const std::string& name) {
-  if (name.empty() || name == "fast") return layers::Precision::kFast;
-  if (name == "exact" || name == "float") return layers::Precision::kExact;
-  if (name == "half") return layers::Precision::kHalf;
-  throw layers::PrecisionUnsupported(name +
-                                     " does not run on Vulkan (its modes are fast, exact and half; "
-                                     "double is the CPU reference's, in check-parity)");
-}
-
 BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& config) {
   check_device_choice(device);
   apply_thread_count(device.threads);
@@ -87,7 +77,7 @@ BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& con
     selection.note = "CPU reference in float (device cpu)";
     return selection;
   }
-  const layers::Precision precision = vulkan_precision(device.precision);
+  const layers::Precision precision = layers::vulkan_precision(device.precision);
   if (device.name == "vulkan") {
     selection.backend = make_vulkan_backend(config, precision);
     selection.note = vulkan_note(*selection.backend, precision, "device vulkan");
@@ -120,7 +110,7 @@ BackendSelection make_backend_for_ranks(const DeviceChoice& device, const ModelC
                       "cpu: data-parallel training runs on Vulkan devices; the CPU "
                       "reference trains as one process (run it without mpirun)");
   apply_thread_count(device.threads);
-  const layers::Precision precision = vulkan_precision(device.precision);
+  const layers::Precision precision = layers::vulkan_precision(device.precision);
   const char* chosen = std::getenv("OANET_DEVICE");
   if (!chosen || !*chosen) {  // round-robin: the context reads OANET_DEVICE
     const std::size_t visible = rt::list_devices().size();  // none: throws DeviceUnavailable

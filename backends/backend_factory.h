@@ -16,18 +16,13 @@
 namespace oanet::backends {
 
 inline const std::vector<std::string> kDeviceChoices = {"auto", "vulkan", "cpu"};
-// Vulkan: fast (its default), exact and half, "float" meaning exact (its name before 0.2.0); the
-// CPU reference: float (its default), and double where a command computes in double
-// (check-parity).
-inline const std::vector<std::string> kPrecisionChoices = {"fast", "exact", "half", "float",
-                                                           "double"};
 
 // Which backend runs the model. The errors name these fields as OptionError fields "device",
 // "precision" and "threads" (the CLI's --device, --precision, --threads; MatcherOptions' device,
 // precision).
 struct DeviceChoice {
   std::string name = "auto";  // one of kDeviceChoices
-  std::string precision;      // one of kPrecisionChoices; empty: the device's default
+  std::string precision;      // one of layers::precision_choices(); empty: the device's default
   int threads = 0;            // CPU threads of the CPU reference and OpenCV (0: every core)
   // auto picks any usable Vulkan device, CPU ones included (the demo, whose point is checking
   // the Vulkan network against the CPU reference).
@@ -42,10 +37,6 @@ void check_device_choice(const DeviceChoice& device);
 // Sets the CPU threads the CPU reference (OpenMP, Eigen) and OpenCV (SIFT, RANSAC) use; 0 leaves
 // their defaults (every core).
 void apply_thread_count(int threads);
-
-// The Vulkan mode |name| selects (empty: fast); layers::PrecisionUnsupported for a name Vulkan
-// does not run.
-layers::Precision vulkan_precision(const std::string& name);
 
 struct BackendSelection {
   std::unique_ptr<ModelBackend> backend;

@@ -17,10 +17,15 @@
 //          and pooling sums, statistics and exponentials as float pairs): for parity checks.
 // The backward kernels, the pooling softmaxes, the eight-point kernels and the losses are the same
 // in every mode.
+// The CPU reference computes in float, or in double where a command computes in double (the
+// parity check). This file holds the one table of every precision name, both backends' (no
+// aliases: "float" names the CPU reference alone; on Vulkan it is an error that says to use
+// exact).
 #pragma once
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "base/option_error.h"
 #include "runtime/buffer.h"
@@ -28,19 +33,34 @@
 
 namespace oanet::layers {
 
-enum class Precision { kFast, kExact, kHalf };
+enum class Precision { kFast, kExact, kHalf };  // the Vulkan network's modes
+enum class CpuPrecision { kFloat, kDouble };    // the CPU reference's scalar
 
-std::string precision_name(Precision precision);  // "fast", "exact", "half"
-// "fast", "exact" or "half"; nullopt for anything else (the CLI adds its aliases and errors).
+// Which backend's names precision_choices lists.
+enum class PrecisionsOf { kBoth, kVulkan, kCpu };
+// Every name a precision option accepts (the CLI's --precision, MatcherOptions::precision), in
+// the table's order: fast, exact, half (Vulkan), float, double (the CPU reference).
+std::vector<std::string> precision_choices(PrecisionsOf of = PrecisionsOf::kBoth);
+
+std::string precision_name(Precision precision);
+std::string precision_name(CpuPrecision precision);
+// The Vulkan mode named |name|; nullopt for any other name.
 std::optional<Precision> parse_precision(std::string_view name);
+// The Vulkan mode |name| selects, |default_mode| when it is empty. Any other name is a
+// PrecisionUnsupported saying what to use ("float": exact, the mode rounded as the CPU
+// reference's float path).
+Precision vulkan_precision(std::string_view name, Precision default_mode = Precision::kFast);
+// The CPU reference's precision |name| selects, float when it is empty; a Vulkan mode or an
+// unknown name is a PrecisionUnsupported.
+CpuPrecision cpu_precision(std::string_view name);
 // The element of the network's stored maps in |precision|: float16 in half mode, else float32.
 rt::Element map_element(Precision precision);
 // Why |device| cannot run |precision|, naming both ("" when it can): half mode needs float16
 // storage buffers and RGBA16F uniform texel buffers.
 std::string precision_unsupported(Precision precision, const rt::DeviceInfo& device);
 
-// A precision the device cannot run, or none at all: an OptionError on the field "precision" (the
-// CLI's exit 2: a combination the user asked for).
+// A precision the device cannot run, or no precision at all: an OptionError on the field
+// "precision" (the CLI's exit 2: a combination the user asked for).
 class PrecisionUnsupported : public OptionError {
  public:
   explicit PrecisionUnsupported(const std::string& reason) : OptionError("precision", reason) {}

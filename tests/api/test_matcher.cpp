@@ -6,6 +6,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "host/match/match_filters.h"
+#include "host/match/match_pipeline.h"
 #include "tests/support/synthetic_views.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/tiny_checkpoint.h"
@@ -98,6 +100,23 @@ TEST_F(MatcherApi, ErrorsAreMatcherErrorsNamingTheInput) {
   few.points0.assign(5, Point2{1, 2});
   few.points1.assign(5, Point2{3, 4});
   expect_matcher_error([&] { matcher.match_correspondences(few, K(), K()); }, "only 5");
+}
+
+// The defaults are `oanet match`'s: the definitions its options are bound to.
+TEST(MatcherOptionsDefaults, AreTheDefinitionsOanetMatchBindsItsOptionsTo) {
+  const MatcherOptions o;
+  const MatchSettings match;
+  EXPECT_EQ(o.device, "auto");
+  EXPECT_EQ(o.features, match.sift.features);
+  EXPECT_EQ(o.max_size, match.sift.max_size);
+  EXPECT_EQ(o.use_ratio, kFromCheckpoint);
+  EXPECT_EQ(o.use_mutual, kFromCheckpoint);
+  EXPECT_EQ(o.ransac, match.ransac);
+  EXPECT_EQ(o.ransac_threshold, match.ransac_options.threshold);
+  EXPECT_EQ(o.ransac_probability, match.ransac_options.probability);
+  EXPECT_EQ(o.ransac_iterations, match.ransac_options.iterations);
+  EXPECT_TRUE(o.checkpoint.empty());
+  EXPECT_TRUE(o.precision.empty());
 }
 
 }  // namespace

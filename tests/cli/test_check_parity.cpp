@@ -81,10 +81,17 @@ TEST(CheckParity, VulkanEitherRunsOrSaysItIsUnavailable) {
 }
 
 // The Vulkan network runs exact by default here (parity is what that mode is for), fast or exact
-// on request, and 'float' is exact's old name.
+// on request; float, the CPU reference's, is a usage error there that says to use exact.
 TEST(CheckParity, VulkanPrecisionModes) {
+  const Result float_on_vulkan =
+      run_cli("check-parity " + kTiny + " --device vulkan --precision float");
+  EXPECT_EQ(float_on_vulkan.exit_code, 2) << float_on_vulkan.output;
+  EXPECT_NE(float_on_vulkan.output.find("--precision: float is the CPU reference's; on Vulkan use "
+                                        "exact"),
+            std::string::npos)
+      << float_on_vulkan.output;
   for (const auto& [flag, mode] : std::vector<std::pair<std::string, std::string>>{
-           {"", "exact"}, {" --precision fast", "fast"}, {" --precision float", "exact"}}) {
+           {"", "exact"}, {" --precision fast", "fast"}, {" --precision exact", "exact"}}) {
     const Result r = run_cli("check-parity " + kTiny + " --device vulkan" + flag);
     if (r.exit_code == 4) GTEST_SKIP() << r.output;
     EXPECT_NE(r.output.find("precision " + mode + ";"), std::string::npos) << flag << r.output;

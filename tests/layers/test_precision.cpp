@@ -1,7 +1,12 @@
-// layers/precision.h: the modes' names both ways, the element of the stored maps in each, and
-// which devices run the half mode (a device lacking either float16 need is refused, naming it and
-// what it lacks; the Vulkan backend refuses it too).
+// layers/precision.h: the one table of precision names (both backends', both ways, and what a
+// name the backend does not run says: float on Vulkan says to use exact), the element of the
+// stored maps in each mode, and which devices run the half mode (a device lacking either float16
+// need is refused, naming it and what it lacks; the Vulkan backend refuses it too).
 #include <gtest/gtest.h>
+
+#include <functional>
+#include <string>
+#include <vector>
 
 #include "base/error.h"
 #include "layers/precision.h"
@@ -18,10 +23,46 @@ using layers::Precision;
 TEST(Precision, NamesRoundTripAndMapElements) {
   for (Precision p : {Precision::kFast, Precision::kExact, Precision::kHalf})
     EXPECT_EQ(layers::parse_precision(layers::precision_name(p)), p);
-  EXPECT_FALSE(layers::parse_precision("float").has_value());  // the CLI's alias, not a mode
+  EXPECT_FALSE(layers::parse_precision("float").has_value());  // the CPU reference's
   EXPECT_EQ(layers::map_element(Precision::kHalf), rt::Element::kFloat16);
   EXPECT_EQ(layers::map_element(Precision::kFast), rt::Element::kFloat32);
   EXPECT_EQ(layers::map_element(Precision::kExact), rt::Element::kFloat32);
+}
+
+TEST(Precision, OneTableNamesBothBackends) {
+  using Names = std::vector<std::string>;
+  EXPECT_EQ(layers::precision_choices(), (Names{"fast", "exact", "half", "float", "double"}));
+  EXPECT_EQ(layers::precision_choices(layers::PrecisionsOf::kVulkan),
+            (Names{"fast", "exact", "half"}));
+  EXPECT_EQ(layers::precision_choices(layers::PrecisionsOf::kCpu), (Names{"float", "double"}));
+  for (const std::string& name : layers::precision_choices(layers::PrecisionsOf::kVulkan))
+    EXPECT_EQ(layers::precision_name(layers::vulkan_precision(name)), name);
+  for (const std::string& name : layers::precision_choices(layers::PrecisionsOf::kCpu))
+    EXPECT_EQ(layers::precision_name(layers::cpu_precision(name)), name);
+  EXPECT_EQ(layers::vulkan_precision(""), Precision::kFast);
+  EXPECT_EQ(layers::vulkan_precision("", Precision::kExact), Precision::kExact);
+  EXPECT_EQ(layers::cpu_precision(""), layers::CpuPrecision::kFloat);
+}
+
+// |f| throws PrecisionUnsupported, an OptionError on "precision", whose message has |part|.
+void expect_refused(const std::function<void()>& f, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "no PrecisionUnsupported for " << part;
+  } catch (const layers::PrecisionUnsupported& e) {
+    EXPECT_EQ(e.field(), "precision");
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
+// float names the CPU reference's arithmetic only: on Vulkan it is an error saying to use exact.
+TEST(Precision, ANameTheBackendDoesNotRunSaysWhatToUse) {
+  expect_refused([] { layers::vulkan_precision("float"); }, "on Vulkan use exact");
+  expect_refused([] { layers::vulkan_precision("double"); }, "fast, exact and half");
+  expect_refused([] { layers::vulkan_precision("quarter"); }, "'quarter' is no precision");
+  expect_refused([] { layers::cpu_precision("fast"); }, "computes in float and double");
+  expect_refused([] { layers::cpu_precision("exact"); }, "exact does not run on the CPU");
+  expect_refused([] { layers::cpu_precision("quarter"); }, "'quarter' is no precision");
 }
 
 TEST(Precision, HalfNeedsFloat16StorageAndTexels) {

@@ -38,7 +38,7 @@ TEST(TrainCli, PrecisionTheDeviceCannotRunIsAUsageError) {
   const TrainOptions o = test::small_run(dir);
   for (const std::string combination :
        {"--device cpu --precision exact", "--device cpu --precision fast",
-        "--device vulkan --precision double"}) {
+        "--device vulkan --precision double", "--device vulkan --precision float"}) {
     const CliResult r = train_cli(combination + " --data " + o.train_sets[0].path + " --val " +
                                   o.val_path + " --out " + o.out_dir);
     EXPECT_EQ(r.exit_code, 2) << combination << ": " << r.output;

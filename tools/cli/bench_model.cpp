@@ -20,6 +20,7 @@
 #include "host/reference/oanet_model.h"
 #include "host/reference/reference_footprint.h"
 #include "host/train/parameter_init.h"
+#include "layers/precision.h"
 #include "tools/cli/args.h"
 #include "tools/cli/bench.h"
 #include "tools/cli/bench_model_vulkan.h"
@@ -136,10 +137,10 @@ CLI::App* add_bench_model_command(CLI::App& bench, BenchModelOptions& o) {
       ->delimiter(',')
       ->check(at_least(1));
   add_option(app, "precision", o.precisions,
-             "Vulkan modes, comma-separated: fast, exact ('float' = exact), half (default: fast, "
-             "exact, and half where the device supports it); the CPU reference runs in float")
+             "Vulkan modes, comma-separated: fast, exact, half (default: fast, exact, and half "
+             "where the device supports it); the CPU reference runs in float")
       ->delimiter(',')
-      ->check(CLI::IsMember({"fast", "exact", "half", "float"}));
+      ->check(CLI::IsMember(layers::precision_choices(layers::PrecisionsOf::kVulkan)));
   add_option(app, "points", o.points, "correspondences per pair")->check(at_least(1));
   add_option(app, "repeats", o.repeats, "timed repeats per pass (median), after one warm-up")
       ->check(at_least(1));

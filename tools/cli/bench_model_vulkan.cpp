@@ -6,11 +6,11 @@
 #include <map>
 #include <string>
 
-#include "backends/backend_factory.h"
 #include "backends/bench_inputs.h"
 #include "host/core/json_text.h"
 #include "host/reference/flop_count.h"
 #include "host/train/parameter_init.h"
+#include "layers/precision.h"
 #include "layers/vulkan_backend.h"
 #include "runtime/context.h"
 #include "runtime/device_info.h"
@@ -132,13 +132,17 @@ Row time_row(const BenchModelOptions& options, layers::Precision precision, std:
 
 // --precision as given, or its default: fast, exact, and half where the device the backend's
 // context will open (OANET_DEVICE, else the type preference) supports it.
-std::vector<std::string> precisions_to_time(const BenchModelOptions& options) {
-  if (!options.precisions.empty()) return options.precisions;
+std::vector<layers::Precision> precisions_to_time(const BenchModelOptions& options) {
+  std::vector<layers::Precision> modes;
+  for (const std::string& name : options.precisions)
+    modes.push_back(layers::vulkan_precision(name));
+  if (!modes.empty()) return modes;
   const std::vector<rt::DeviceInfo> devices = rt::list_devices();
   const rt::DeviceInfo& d =
       devices[rt::select_device(devices, rt::ContextOptions::from_environment().device)];
-  if (d.supports_half()) return {"fast", "exact", "half"};
-  return {"fast", "exact"};
+  modes = {layers::Precision::kFast, layers::Precision::kExact};
+  if (d.supports_half()) modes.push_back(layers::Precision::kHalf);
+  return modes;
 }
 
 }  // namespace
@@ -147,8 +151,7 @@ int run_bench_model_vulkan(const BenchModelOptions& options) {
   const ModelConfig config;  // the published defaults
   std::vector<Row> rows;
   RunDevice run;
-  for (const std::string& name : precisions_to_time(options)) {
-    const layers::Precision precision = backends::vulkan_precision(name);
+  for (const layers::Precision precision : precisions_to_time(options)) {
     for (std::int64_t b : options.batches) rows.push_back(time_row(options, precision, b, run));
   }
   const double ceiling = run.ceiling;

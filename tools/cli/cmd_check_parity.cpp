@@ -3,14 +3,15 @@
 // (host/reference/parity.h). Exit status 0 only if every group passes.
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
-#include "backends/backend_factory.h"
 #include "backends/vulkan_parity.h"
 #include "host/core/json_text.h"
 #include "host/reference/parity.h"
 #include "host/reference/parity_noise_floor.h"
 #include "host/reference/reference_parity.h"
+#include "layers/precision.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
 
@@ -32,19 +33,42 @@ double floor_of(const reference::ParityNoiseFloor& floor, const std::string& gro
   return it == floor.largest.end() ? NAN : it->second;
 }
 
-// The rule each group is judged by in |precision| (host/reference/parity.h), in words.
-std::string tolerance_rule(const std::string& precision) {
+// How check-parity runs: the CPU reference in float (its default) or double, or the Vulkan network
+// in one of its modes, exact by default here (parity is what that mode is for).
+struct ParityMode {
+  std::string name;                         // the precision, as printed
+  std::optional<layers::Precision> vulkan;  // set on Vulkan
+  reference::ParityPrecision judged;        // the rule the groups are held to
+};
+
+// Throws layers::PrecisionUnsupported for a precision |device| does not run.
+ParityMode parity_mode(const std::string& device, const std::string& precision) {
+  using reference::ParityPrecision;
+  if (device == "cpu") {
+    const layers::CpuPrecision p = layers::cpu_precision(precision);
+    return {
+        layers::precision_name(p), std::nullopt,
+        p == layers::CpuPrecision::kDouble ? ParityPrecision::kDouble : ParityPrecision::kFloat};
+  }
+  const layers::Precision p = layers::vulkan_precision(precision, layers::Precision::kExact);
+  return {layers::precision_name(p), p,
+          p == layers::Precision::kHalf ? ParityPrecision::kHalf : ParityPrecision::kFloat};
+}
+
+// The rule each group is judged by (host/reference/parity.h), in words.
+std::string tolerance_rule(reference::ParityPrecision judged) {
   using namespace reference;  // NOLINT: the kParity* constants
-  if (precision == "double") return oanet::detail::concat(kParityDoubleTolerance, " relative");
+  if (judged == ParityPrecision::kDouble)
+    return oanet::detail::concat(kParityDoubleTolerance, " relative");
   const std::string rule =
       oanet::detail::concat(kParityFloatFactor, " x the published code's float32 error, at least ");
-  if (precision != "half") return oanet::detail::concat(rule, kParityFloatFloor);
+  if (judged != ParityPrecision::kHalf) return oanet::detail::concat(rule, kParityFloatFloor);
   return oanet::detail::concat(kParityHalfScale, " (2^-11 / 2^-24) x ", rule,
                                kParityHalfScale * kParityFloatFloor);
 }
 
 void print_table(const reference::ParityFixture& f, const std::string& device,
-                 const std::string& precision, const std::vector<ParityGroup>& groups,
+                 const ParityMode& mode, const std::vector<ParityGroup>& groups,
                  const reference::ParityNoiseFloor& floor) {
   const ModelConfig& c = f.config;
   std::printf("fixture   %s\n", f.path.c_str());
@@ -53,7 +77,7 @@ void print_table(const reference::ParityFixture& f, const std::string& device,
               c.net_depth, c.iter_num, c.net_channels, c.clusters, c.side_channels,
               static_cast<long long>(f.batch.batch), static_cast<long long>(f.batch.points));
   std::printf("run       device %s, precision %s; tolerance %s\n\n", device.c_str(),
-              precision.c_str(), tolerance_rule(precision).c_str());
+              mode.name.c_str(), tolerance_rule(mode.judged).c_str());
   const bool with_floor = floor.draws > 0;
   std::printf("%-38s %12s %14s %12s%s  %s\n", "group", "error", "published f32", "tolerance",
               with_floor ? "  1-ulp floor" : "", "result");
@@ -103,23 +127,6 @@ void print_json(const reference::ParityFixture& f, const std::string& device,
   std::printf("\n]}\n");
 }
 
-// The precision check-parity runs |device| in: the CPU reference float or double, the Vulkan
-// network exact (its default here: parity is what it is for) or fast. Throws a UsageError naming
-// a combination the device cannot run.
-std::string effective_precision(const std::string& device, const std::string& precision) {
-  if (device == "cpu") {
-    if (precision.empty()) return "float";
-    if (precision != "float" && precision != "double")
-      throw UsageError("oanet check-parity: --precision " + precision +
-                       " is a Vulkan mode; the CPU reference runs in float or double");
-    return precision;
-  }
-  if (precision == "double")
-    throw UsageError("oanet check-parity: --precision double runs on the CPU only");
-  return layers::precision_name(precision.empty() ? layers::Precision::kExact
-                                                  : backends::vulkan_precision(precision));
-}
-
 // What `oanet check-parity` is configured by; the initializers are the defaults.
 struct CheckParityOptions {
   std::string fixture;
@@ -134,10 +141,10 @@ void declare_options(CLI::App& app, CheckParityOptions& o) {
       ->required();
   add_option(app, "device", o.device, "cpu | vulkan")->check(CLI::IsMember({"cpu", "vulkan"}));
   add_option(app, "precision", o.precision,
-             "CPU reference: float (default) | double; Vulkan: exact (default; 'float' is its "
-             "old name) | fast | half (judged by the float rule x 8192, the ratio of the unit "
+             "CPU reference: float (default) | double; Vulkan: exact (default; float is an error "
+             "there) | fast | half (judged by the float rule x 8192, the ratio of the unit "
              "roundoffs)")
-      ->check(CLI::IsMember(backends::kPrecisionChoices));
+      ->check(CLI::IsMember(layers::precision_choices()));
   add_option(app, "noise-floor", o.noise_floor_draws,
              "also run the CPU reference in double this many times with every parameter one "
              "ulp away, and show each group's largest error (what float32 rounding alone costs)")
@@ -156,26 +163,21 @@ int cmd_check_parity(const Args& args) {
   declare_options(app, o);
   if (!parse_command_line(app, args)) return kExitOk;
   const std::string& device = o.device;
-  const std::string precision = effective_precision(device, o.precision);
+  const ParityMode mode = parity_mode(device, o.precision);
 
   const reference::ParityFixture fixture = reference::ParityFixture::load(o.fixture);
-  const reference::ParityRun run =
-      device == "vulkan"
-          ? backends::run_vulkan_parity(fixture, backends::vulkan_precision(precision))
-      : precision == "double" ? reference::run_reference_parity<double>(fixture)
-                              : reference::run_reference_parity<float>(fixture);
-  const std::vector<ParityGroup> groups =
-      reference::compare_parity(fixture, run,
-                                precision == "double" ? reference::ParityPrecision::kDouble
-                                : precision == "half" ? reference::ParityPrecision::kHalf
-                                                      : reference::ParityPrecision::kFloat);
+  const reference::ParityRun run = mode.vulkan ? backends::run_vulkan_parity(fixture, *mode.vulkan)
+                                   : mode.judged == reference::ParityPrecision::kDouble
+                                       ? reference::run_reference_parity<double>(fixture)
+                                       : reference::run_reference_parity<float>(fixture);
+  const std::vector<ParityGroup> groups = reference::compare_parity(fixture, run, mode.judged);
   const reference::ParityNoiseFloor floor =
       o.noise_floor_draws > 0 ? reference::parity_noise_floor(fixture, o.noise_floor_draws)
                               : reference::ParityNoiseFloor{};
   if (o.json)
-    print_json(fixture, device, precision, groups, floor);
+    print_json(fixture, device, mode.name, groups, floor);
   else
-    print_table(fixture, device, precision, groups, floor);
+    print_table(fixture, device, mode, groups, floor);
   return reference::all_passed(groups) ? kExitOk : kExitFailed;
 }
 

@@ -73,7 +73,8 @@ void add_compare_options(CLI::App& app, TrainOptions& options) {
 
 void apply_compare_default(const CLI::App& app, const backends::DeviceChoice& device,
                            TrainOptions& options) {
-  if (app.get_option("--compare-tol")->count() == 0 && device.precision == "half")
+  if (app.get_option("--compare-tol")->count() == 0 &&
+      layers::parse_precision(device.precision) == layers::Precision::kHalf)
     options.compare_tolerance = TrainOptions::kHalfCompareTolerance;
 }
 
@@ -84,9 +85,9 @@ void add_device_option(CLI::App& app, backends::DeviceChoice& device) {
       ->check(CLI::IsMember(backends::kDeviceChoices));
   add_option(app, "precision", device.precision,
              "Vulkan: fast (default: plain float32) | exact (the forward rounded as the CPU "
-             "reference's float path; 'float' is its old name) | half (fast with the stored maps "
-             "in float16, where the device supports it); CPU reference: float")
-      ->check(CLI::IsMember(backends::kPrecisionChoices));
+             "reference's float path) | half (fast with the stored maps in float16, where the "
+             "device supports it); CPU reference: float (on Vulkan an error: use exact)")
+      ->check(CLI::IsMember(layers::precision_choices()));
   add_option(app, "threads", device.threads,
              "CPU threads of the CPU reference, SIFT and RANSAC (0: every core)")
       ->check(CLI::Range(0, 1024));

@@ -48,8 +48,8 @@ void add_compare_options(CLI::App& app, TrainOptions& options);
 void apply_compare_default(const CLI::App& app, const backends::DeviceChoice& device,
                            TrainOptions& options);
 
-// --device auto|vulkan|cpu and --precision fast|exact|float of the commands that run the model
-// (train, eval, demo).
+// --device auto|vulkan|cpu and --precision (layers::precision_choices()) of the commands that run
+// the model (train, eval, demo).
 void add_device_option(CLI::App& app, backends::DeviceChoice& device);
 
 // --reduction ordered|mpi and --rank-timeout of the commands that run as ranks under mpirun

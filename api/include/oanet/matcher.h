@@ -39,18 +39,23 @@ struct CameraIntrinsics {
   double fx = 0, fy = 0, cx = 0, cy = 0;  // pixels
 };
 
+// The defaults are those of `oanet match` (docs/matching.md): the constructor reads them from the
+// definitions its options are bound to.
 struct MatcherOptions {
-  std::string checkpoint;       // .h5 checkpoint; empty: the default model (as oanet match)
-  std::string device = "auto";  // auto (Vulkan when usable, else the CPU) | vulkan | cpu
-  std::string precision;        // Vulkan: fast (default) | exact | half; CPU: float; empty: default
-  int features = 2000;          // SIFT keypoints per image (match_images)
-  int max_size = 0;             // > 0: SIFT on images downscaled to this longer side
-  int use_ratio = -1;           // 0 ignore, 1 filter, 2 side channel; -1: as trained
-  int use_mutual = -1;          // the same for the mutual check
-  bool ransac = false;          // E by RANSAC on the network's inliers
-  double ransac_threshold = 0.001;  // normalized image units (published)
-  double ransac_probability = 0.999;
-  int ransac_iterations = 1000;
+  MatcherOptions();
+  std::string checkpoint;  // .h5 checkpoint; empty: the default model (as oanet match)
+  std::string device;      // auto (Vulkan when usable, else the CPU; the default) | vulkan | cpu
+  // Vulkan: fast (default) | exact | half; CPU: float (on Vulkan an error: use exact); empty: the
+  // device's default
+  std::string precision;
+  int features;             // SIFT keypoints per image (match_images)
+  int max_size;             // > 0: SIFT on images downscaled to this longer side; 0: full size
+  int use_ratio;            // 0 ignore, 1 filter, 2 side channel; -1: as trained (the default)
+  int use_mutual;           // the same for the mutual check
+  bool ransac;              // E by RANSAC on the network's inliers
+  double ransac_threshold;  // normalized image units (the published value)
+  double ransac_probability;
+  int ransac_iterations;
 };
 
 // Keypoints and their descriptors (row-major, one row of |descriptor_size| floats per keypoint,
