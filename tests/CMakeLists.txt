@@ -6,9 +6,10 @@ add_library(oanet_test_support STATIC ${support_sources})
 target_include_directories(oanet_test_support PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(oanet_test_support PUBLIC oanet_core GTest::gtest)
 target_compile_definitions(oanet_test_support PUBLIC
-  OANET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  OANET_TEST_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   OANET_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
   OANET_MODELS_DIR="${CMAKE_SOURCE_DIR}/models"
+  OANET_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools"
   OANET_FUZZ_REGRESSIONS_DIR="${CMAKE_SOURCE_DIR}/fuzz/regressions"
   OANET_CLI_PATH="$<TARGET_FILE:oanet>")
 
@@ -94,10 +95,37 @@ if(TARGET test_runtime)
     ENVIRONMENT "LP_NATIVE_VECTOR_WIDTH=128;OANET_VALIDATION=1;OANET_CACHE_DIR=${OANET_TEST_CACHE_DIR}")
 endif()
 
+# The layer kernels and the tiny parity fixture once more with lavapipe's 512- and 1024-bit vectors,
+# i.e. subgroups 16 and 32, nearer the sizes GPUs run (32, 64). They share the suite's tuning cache
+# (the device's key does not change with the width, and a cached choice the width cannot run is
+# re-tuned), so no run times the matmul again.
+set(layer_kernel_tests "*Kernels.*:*LayerTest.*:ChannelCopyElements.*")
+foreach(subgroup IN ITEMS 16 32)
+  math(EXPR vector_bits "${subgroup} * 32")
+  set(environment
+      "LP_NATIVE_VECTOR_WIDTH=${vector_bits};OANET_VALIDATION=1;OANET_CACHE_DIR=${OANET_TEST_CACHE_DIR}")
+  if(TARGET test_layers)
+    add_test(NAME layer_kernels_subgroup_${subgroup}
+             COMMAND test_layers --gtest_filter=${layer_kernel_tests})
+    set_tests_properties(layer_kernels_subgroup_${subgroup} PROPERTIES LABELS vulkan
+                         ENVIRONMENT "${environment}")
+  endif()
+  if(TARGET test_backends)
+    # Not the fast mode: its train/grads/weights_iter.0 misses the strict 3x rule at subgroups 16
+    # and 32 (7.82e-2 against 6.94e-2; 3.19e-2 at 8, 6.64e-2 at 4; measured 2026-12-24), which
+    # wants judging against the group's noise floor first (DEVELOPERS.md).
+    add_test(NAME parity_tiny_subgroup_${subgroup}
+             COMMAND test_backends
+                     --gtest_filter=VulkanTest.ParityTinyFixture:VulkanTest.ParityTinyFixtureHalf*)
+    set_tests_properties(parity_tiny_subgroup_${subgroup} PROPERTIES LABELS vulkan
+                         ENVIRONMENT "${environment}")
+  endif()
+endforeach()
+
 # `oanet check-parity --device vulkan` on the shipped tiny fixture (the Vulkan network vs the
 # published model's float64 answers, tolerances as the fixture README states).
 add_test(NAME cli.check_parity_vulkan_tiny
-         COMMAND oanet check-parity ${CMAKE_CURRENT_SOURCE_DIR}/data/tiny_C32_K16_seed2_B2_N200.h5
+         COMMAND oanet check-parity ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/tiny_C32_K16_seed2_B2_N200.h5
                  --device vulkan)
 set_tests_properties(cli.check_parity_vulkan_tiny PROPERTIES LABELS vulkan
                      ENVIRONMENT "OANET_VALIDATION=1;OANET_CACHE_DIR=${OANET_TEST_CACHE_DIR}")

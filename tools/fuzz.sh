@@ -45,7 +45,7 @@ if [ ! -e "$seeds/done" ]; then
     --device cpu --net_channels 4 --clusters 2 --net_depth 4 --train_iter 2 --train_batch_size 1 \
     --val_intv 1 --save_intv 1 >/dev/null
   cp "$seeds/run/checkpoint_last.h5" "$seeds/checkpoint/trained.h5"
-  cp tests/data/*.h5 "$seeds/fixture/"
+  cp tests/fixtures/*.h5 "$seeds/fixture/"
   touch "$seeds/done"
 fi
 seed_dir() {

@@ -15,7 +15,7 @@ import oanet_vk
 
 REPO = Path(__file__).resolve().parents[2]
 SHARED = REPO.parent / "shared"
-TINY_FIXTURE = REPO / "tests" / "data" / "tiny_C32_K16_seed2_B2_N200.h5"
+TINY_FIXTURE = REPO / "tests" / "fixtures" / "tiny_C32_K16_seed2_B2_N200.h5"
 
 
 def pytest_configure(config):

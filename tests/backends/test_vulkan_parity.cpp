@@ -2,7 +2,7 @@
 // (../shared/fixtures/oanet-parity/README.md), through the same code the CPU reference is checked
 // with (host/reference/parity.h), run by backends/vulkan_parity.h as `oanet check-parity` runs
 // it. The training-mode stage-0 activations are compared too (the Vulkan network exposes them). The
-// tiny fixture ships in tests/data; the default-size one (C = 128, K = 500, N = 1000) runs when
+// tiny fixture ships in tests/fixtures; the default-size one (C = 128, K = 500, N = 1000) runs when
 // ../shared is present.
 //
 // Tolerances: the fixture's rule, 3 × the published code's own float32 error (never below 1e-6),
@@ -79,7 +79,7 @@ void check_fixture(rt::Context& context, const std::string& path, bool strict,
 }
 
 TEST_F(VulkanTest, ParityTinyFixture) {
-  check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
+  check_fixture(ctx(), fixture_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
                 layers::Precision::kExact);
 }
 
@@ -90,7 +90,7 @@ TEST_F(VulkanTest, ParityDefaultFixtureWhenShared) {
 }
 
 TEST_F(VulkanTest, ParityTinyFixtureFast) {
-  check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
+  check_fixture(ctx(), fixture_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
                 layers::Precision::kFast);
 }
 
@@ -102,7 +102,7 @@ TEST_F(VulkanTest, ParityDefaultFixtureFastWhenShared) {
 
 TEST_F(VulkanTest, ParityTinyFixtureHalf) {
   if (!ctx().device().supports_half()) GTEST_SKIP() << ctx().device().half_missing();
-  check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
+  check_fixture(ctx(), fixture_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
                 layers::Precision::kHalf);
 }
 
@@ -145,7 +145,7 @@ class CooperativeTuningCache {
 TEST_F(VulkanTest, ParityTinyFixtureHalfOnCooperativeFragments) {
   if (!ctx().device().supports_half()) GTEST_SKIP() << ctx().device().half_missing();
   const CooperativeTuningCache cache(ctx());
-  check_fixture(ctx(), test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
+  check_fixture(ctx(), fixture_path("tiny_C32_K16_seed2_B2_N200.h5"), true,
                 layers::Precision::kHalf, rt::Cooperative::kEmulated);
 }
 

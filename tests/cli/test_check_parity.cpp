@@ -19,7 +19,7 @@ using test::run_cli;
 using test::run_cli_stdout;
 using Result = test::CliResult;
 
-const std::string kTiny = test::test_data_path("tiny_C32_K16_seed2_B2_N200.h5");
+const std::string kTiny = test::fixture_path("tiny_C32_K16_seed2_B2_N200.h5");
 
 TEST(CheckParity, TinyFixturePassesInFloat) {
   const Result r = run_cli("check-parity " + kTiny);

@@ -19,7 +19,7 @@ namespace {
 class UntrustedFixture : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::filesystem::copy_file(test::test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), path_);
+    std::filesystem::copy_file(test::fixture_path("tiny_C32_K16_seed2_B2_N200.h5"), path_);
   }
   void expect_bad_input(const std::string& names) {
     const test::CliResult r = test::run_cli("check-parity " + path_);

@@ -33,7 +33,7 @@ std::string python_with_torch() {
   return "";
 }
 
-const std::string kTools = std::string(OANET_TEST_DATA_DIR) + "/../../tools/";  // tests/data
+const std::string kTools = std::string(OANET_TOOLS_DIR) + "/";
 
 class PytorchTools : public ::testing::Test {
  protected:

@@ -1,7 +1,7 @@
 // A reconstruction against ground truth: exact under any similarity of the model, a known
 // rotation error where one camera is turned, unregistered images left out and listed, the JSON
 // report, and `oanet colmap-compare`. With ../shared, the committed castle-P19 reconstruction
-// (tests/data/colmap_castle_p19, made by tools/reconstruct_colmap.sh) against the scene's GT.
+// (tests/fixtures/colmap_castle_p19, made by tools/reconstruct_colmap.sh) against the scene's GT.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -123,7 +123,7 @@ TEST(PoseComparisonCommand, PrintsTheFiguresAndJson) {
 TEST(PoseComparisonShared, CastleP19ReconstructionMatchesTheGroundTruth) {
   const std::string gt = test::shared_path("data/strecha_castle_p19/pairs_with_gt.txt");
   if (gt.empty()) GTEST_SKIP() << "../shared/data not present";
-  const Reconstruction m = read_reconstruction(test::test_data_path("colmap_castle_p19"));
+  const Reconstruction m = read_reconstruction(test::fixture_path("colmap_castle_p19"));
   const PoseComparison c = compare_with_ground_truth(m, read_pairs_file(gt), gt);
   EXPECT_EQ(c.pairs.size(), 51u);
   EXPECT_LT(c.rotation_deg.median, 0.5);

@@ -235,9 +235,8 @@ TEST(Checkpoint, RejectsStateDictOfAnotherConfiguration) {
 }
 
 TEST(Checkpoint, RejectsFileThatIsNotACheckpoint) {
-  expect_error_naming(
-      [] { load_checkpoint(test::test_data_path("tiny_C32_K16_seed2_B2_N200.h5")); },
-      {"not an oanet-vk checkpoint", "import_pytorch_checkpoint.py"});
+  expect_error_naming([] { load_checkpoint(test::fixture_path("tiny_C32_K16_seed2_B2_N200.h5")); },
+                      {"not an oanet-vk checkpoint", "import_pytorch_checkpoint.py"});
 }
 
 TEST(Checkpoint, PyTorchCheckpointSaysToRunTheImportTool) {
@@ -261,13 +260,13 @@ TEST(Checkpoint, SavingIntoMissingFolderFailsClearly) {
 
 TEST(FixtureParams, ReadsUtf8StringAttributesWrittenByH5py) {
   // h5py (the fixtures, tools/import_pytorch_checkpoint.py) writes variable-length UTF-8.
-  Hdf5File file(test::test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), Hdf5File::Mode::kRead);
+  Hdf5File file(test::fixture_path("tiny_C32_K16_seed2_B2_N200.h5"), Hdf5File::Mode::kRead);
   EXPECT_EQ(file.read_attribute_string("/config", "loss_step"),
             "both loss terms active (step >= loss_essential_init_iter)");
 }
 
 TEST(FixtureParams, TinyFixtureLoadsByStateDictNames) {
-  const std::string path = test::test_data_path("tiny_C32_K16_seed2_B2_N200.h5");
+  const std::string path = test::fixture_path("tiny_C32_K16_seed2_B2_N200.h5");
   const FixtureModel model = load_fixture_params(path);
   EXPECT_EQ(model.config.net_channels, 32);
   EXPECT_EQ(model.config.clusters, 16);

@@ -18,7 +18,7 @@ TEST(Parameters, DefaultModelHasPublishedParameterCount) {
 }
 
 TEST(Parameters, MatchesFixtureStateDictNamesAndShapes) {
-  Hdf5File file(test::test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), Hdf5File::Mode::kRead);
+  Hdf5File file(test::fixture_path("tiny_C32_K16_seed2_B2_N200.h5"), Hdf5File::Mode::kRead);
   ModelConfig config;
   config.net_channels = static_cast<int>(file.read_attribute_int("/config", "net_channels"));
   config.clusters = static_cast<int>(file.read_attribute_int("/config", "clusters"));

@@ -17,7 +17,7 @@
 namespace oanet {
 namespace {
 
-const std::string kTools = std::string(OANET_TEST_DATA_DIR) + "/../../tools";
+const std::string kTools = OANET_TOOLS_DIR;
 
 int shell(const std::string& command) {
   const int status = std::system(command.c_str());

@@ -93,7 +93,7 @@ void check_fixture(const std::string& path) {
 }
 
 TEST(FixtureGeometry, TinyFixtureEightPointAndLosses) {
-  check_fixture(test::test_data_path("tiny_C32_K16_seed2_B2_N200.h5"));
+  check_fixture(test::fixture_path("tiny_C32_K16_seed2_B2_N200.h5"));
 }
 
 TEST(FixtureGeometry, DefaultFixtureEightPointAndLosses) {

@@ -1,13 +1,18 @@
-// Which checkpoint a pair runs (host/match/default_model.h): the default model, or, where an image
-// has no K, a fundamental-mode model shipped next to it. The models are tiny checkpoints written
-// in the test, in a folder $OANET_MODEL points into.
+// host/match/default_model.h: a given .h5 checkpoint as given, a PyTorch file refused with the
+// command that converts it, and without one the shipped model: $OANET_MODEL first (which must be
+// a file), else the installed or this source tree's models/oanet_strecha_small.h5. Which checkpoint
+// a pair runs: the default model, or, where an image has no K, a fundamental-mode model shipped
+// next to it (tiny checkpoints written in the test, in a folder $OANET_MODEL points into).
 #include <gtest/gtest.h>
+#include <stdlib.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <string>
 
 #include "host/match/default_model.h"
+#include "tests/support/expect_error.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/tiny_checkpoint.h"
 
@@ -53,6 +58,54 @@ TEST_F(DefaultModel, AFundamentalModelNextToTheDefaultRunsThePairsWithoutK) {
   EXPECT_FALSE(given.fundamental.has_value());
   EXPECT_EQ(model_for_pair(given, false), path("essential.h5"));
   EXPECT_EQ(model_choice_reason(given, given.primary, false), "--checkpoint");
+}
+
+// Sets OANET_MODEL for one test, restoring what was there.
+class ModelVariable {
+ public:
+  explicit ModelVariable(const std::string& value) {
+    if (const char* old = getenv("OANET_MODEL")) old_ = old;
+    setenv("OANET_MODEL", value.c_str(), 1);
+  }
+  ~ModelVariable() {
+    if (old_)
+      setenv("OANET_MODEL", old_->c_str(), 1);
+    else
+      unsetenv("OANET_MODEL");
+  }
+
+ private:
+  std::optional<std::string> old_;
+};
+
+TEST(ResolveCheckpoint, AGivenCheckpointIsUsedAsGiven) {
+  EXPECT_EQ(resolve_checkpoint(std::string("run/model.h5")), "run/model.h5");
+}
+
+TEST(ResolveCheckpoint, APyTorchFileSaysHowToConvertIt) {
+  for (const char* file : {"model.pth", "model.pt", "model.tar"})
+    expect_error_naming([&] { resolve_checkpoint(std::string(file)); },
+                        {file, "PyTorch file", "tools/import_pytorch_checkpoint.py"});
+}
+
+TEST(ResolveCheckpoint, OanetModelNamesTheShippedModel) {
+  TempPath model(".h5");
+  std::ofstream(model.str()) << "any file";
+  {
+    const ModelVariable chosen(model.str());
+    EXPECT_EQ(resolve_checkpoint(std::nullopt), model.str());
+    EXPECT_EQ(resolve_checkpoint(std::string()), model.str());  // empty: not given
+  }
+  const ModelVariable absent(model.str() + ".absent");
+  expect_error_naming([] { resolve_checkpoint(std::nullopt); },
+                      {"OANET_MODEL=", ".absent", "is not a file"});
+}
+
+TEST(ResolveCheckpoint, WithoutOanetModelTheShippedModelIsAFileThatExists) {
+  const ModelVariable unset("");
+  const std::string path = resolve_checkpoint(std::nullopt);
+  EXPECT_TRUE(std::filesystem::is_regular_file(path)) << path;
+  EXPECT_EQ(std::filesystem::path(path).filename(), "oanet_strecha_small.h5");
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 // Tolerances, per group, as the README and issue 3 define them:
 //   float:  error ≤ 3 × the published code's own float32 error for that group, never below 1e-6;
 //   double: every group, every stage's gradients included, ≤ 1e-7 relative to the float64 answers.
-// The tiny fixture ships in tests/data; the default-size one is checked when ../shared is present.
+// The tiny fixture ships in tests/fixtures; the default-size one is checked when ../shared is
+// present.
 //
 // Every float group, the later stages' included, meets the 3× rule: the float path accumulates
 // its long sums (1×1 convolutions, the pool/unpool softmax and products) in double and rounds
@@ -35,7 +36,7 @@ void expect_all_groups_pass(const std::vector<ParityGroup>& groups, const std::s
 }
 
 TEST(Parity, TinyFixtureFloat) {
-  const ParityFixture fixture = ParityFixture::load(test::test_data_path(kTinyFixture));
+  const ParityFixture fixture = ParityFixture::load(test::fixture_path(kTinyFixture));
   const auto groups =
       compare_parity(fixture, run_reference_parity<float>(fixture), ParityPrecision::kFloat);
   EXPECT_EQ(groups.size(), 7u + 2u * fixture.config.stages());
@@ -43,7 +44,7 @@ TEST(Parity, TinyFixtureFloat) {
 }
 
 TEST(Parity, TinyFixtureDouble) {
-  const ParityFixture fixture = ParityFixture::load(test::test_data_path(kTinyFixture));
+  const ParityFixture fixture = ParityFixture::load(test::fixture_path(kTinyFixture));
   expect_all_groups_pass(
       compare_parity(fixture, run_reference_parity<double>(fixture), ParityPrecision::kDouble),
       "double");
@@ -52,7 +53,7 @@ TEST(Parity, TinyFixtureDouble) {
 // The interface path any backend takes (the Vulkan network reuses it): same groups, without the
 // activations the interface does not expose.
 TEST(Parity, TinyFixtureThroughCpuBackend) {
-  const ParityFixture fixture = ParityFixture::load(test::test_data_path(kTinyFixture));
+  const ParityFixture fixture = ParityFixture::load(test::fixture_path(kTinyFixture));
   CpuBackend backend(fixture.config);
   const auto groups =
       compare_parity(fixture, run_backend_parity(backend, fixture), ParityPrecision::kFloat);
@@ -66,7 +67,7 @@ TEST(Parity, TinyFixtureThroughCpuBackend) {
 // A wrong answer must fail: the double run checked against the float tolerance of a perturbed
 // fixture (one gradient entry of the last stage changed by 1%) does not pass that group.
 TEST(Parity, DetectsAPerturbedGradient) {
-  ParityFixture fixture = ParityFixture::load(test::test_data_path(kTinyFixture));
+  ParityFixture fixture = ParityFixture::load(test::fixture_path(kTinyFixture));
   const ParityRun run = run_reference_parity<double>(fixture);
   const ModelTables tables = build_model_tables(fixture.config);
   const TensorSpec& spec = tables.parameters.at(fixture.config.stage_prefix(1) + ".output.weight");
@@ -79,7 +80,7 @@ TEST(Parity, DetectsAPerturbedGradient) {
 // double reference's own error (≤ 1e-7, ~1e-9 here) yet stays of the published float32 error's
 // order (within 10× of it) for stage 0's outputs, and a seed gives the same floor.
 TEST(Parity, OneUlpNoiseFloor) {
-  const ParityFixture fixture = ParityFixture::load(test::test_data_path(kTinyFixture));
+  const ParityFixture fixture = ParityFixture::load(test::fixture_path(kTinyFixture));
   const ParityNoiseFloor floor = parity_noise_floor(fixture, 2, 7);
   EXPECT_EQ(floor.draws, 2);
   EXPECT_EQ(floor.largest.size(), fixture.published_float32_error.size());

@@ -19,8 +19,8 @@ double relative_error(const double* a, const double* b, std::size_t n, double sc
   return diff / scale;
 }
 
-std::string test_data_path(const std::string& name) {
-  return std::string(OANET_TEST_DATA_DIR) + "/" + name;
+std::string fixture_path(const std::string& name) {
+  return std::string(OANET_TEST_FIXTURES_DIR) + "/" + name;
 }
 
 std::string shared_path(const std::string& relative) {

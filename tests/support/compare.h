@@ -27,8 +27,8 @@ std::vector<T> random_vector(std::size_t n, std::uint32_t seed, double lo = -1.0
   return v;
 }
 
-// tests/data/<name>, shipped with the repository.
-std::string test_data_path(const std::string& name);
+// tests/fixtures/<name>, shipped with the repository.
+std::string fixture_path(const std::string& name);
 // ../shared/<relative> when the shared folder is present (optional checks), else "".
 std::string shared_path(const std::string& relative);
 
