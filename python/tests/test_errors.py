@@ -80,9 +80,13 @@ def test_library_checks_arrive_as_value_errors_with_their_message(matcher):
         matcher.filter(rows(), None, None, side())
     with pytest.raises(ValueError, match="/nonexistent.png"):
         matcher.match("/nonexistent.png", "/nonexistent.png", K, K)
-    with pytest.raises(ValueError, match="--precision double"):
+    # Options are named as MatcherOptions fields, never as the CLI's flags.
+    with pytest.raises(ValueError, match="MatcherOptions::precision: double"):
         oanet_vk.Matcher(device="cpu", precision="double")
-    with pytest.raises(ValueError, match="device must be auto, vulkan or cpu"):
+    with pytest.raises(ValueError, match="MatcherOptions::precision: float is the CPU reference's; "
+                       "on Vulkan use exact"):
+        oanet_vk.Matcher(device="vulkan", precision="float")
+    with pytest.raises(ValueError, match="MatcherOptions::device: must be auto, vulkan or cpu"):
         oanet_vk.Matcher(device="gpu")
     with pytest.raises(ValueError, match="features must be at least 8"):
         oanet_vk.Matcher(device="cpu", features=3)
