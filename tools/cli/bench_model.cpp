@@ -8,21 +8,21 @@
 #include <omp.h>
 #include <sys/resource.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "backends/bench_inputs.h"
 #include "host/reference/flop_count.h"
-#include "host/train/parameter_init.h"
 #include "host/reference/oanet_model.h"
 #include "host/reference/reference_footprint.h"
+#include "host/train/parameter_init.h"
+#include "layers/precision.h"
 #include "tools/cli/args.h"
 #include "tools/cli/bench.h"
-#include "tools/cli/bench_inputs.h"
 #include "tools/cli/bench_model_vulkan.h"
 
 namespace oanet::cli {
@@ -47,14 +47,15 @@ ModelTiming time_model(const ModelConfig& config, std::int64_t b, std::int64_t n
   reference::check_reference_fits(config, b, n, true, 0, reference::available_host_memory());
   reference::OanetModel<float> model(config);
   model.set_state(initial_model_state(config, 0));
-  const auto inputs = reference::ModelInputs<float>::from_batch(bench_batch(b, n, 1));
+  const auto inputs = reference::ModelInputs<float>::from_batch(backends::bench_batch(b, n, 1));
   const LossConfig loss;
   ModelTiming t;
   t.batch = b;
   t.points = n;
   t.flops = reference::count_model_flops(config, b, n);
-  const Median forward = median_seconds(repeats, [&] { model.forward(inputs, false); });
-  const Median train = median_seconds(repeats, [&] {
+  const backends::Median forward =
+      backends::median_seconds(repeats, [&] { model.forward(inputs, false); });
+  const backends::Median train = backends::median_seconds(repeats, [&] {
     model.forward(inputs, true);
     model.losses(inputs, loss.loss_essential_init_iter, loss);
     model.backward(inputs);
@@ -136,10 +137,10 @@ CLI::App* add_bench_model_command(CLI::App& bench, BenchModelOptions& o) {
       ->delimiter(',')
       ->check(at_least(1));
   add_option(app, "precision", o.precisions,
-             "Vulkan modes, comma-separated: fast, exact ('float' = exact), half (default: fast, "
-             "exact, and half where the device supports it); the CPU reference runs in float")
+             "Vulkan modes, comma-separated: fast, exact, half (default: fast, exact, and half "
+             "where the device supports it); the CPU reference runs in float")
       ->delimiter(',')
-      ->check(CLI::IsMember({"fast", "exact", "half", "float"}));
+      ->check(CLI::IsMember(layers::precision_choices(layers::PrecisionsOf::kVulkan)));
   add_option(app, "points", o.points, "correspondences per pair")->check(at_least(1));
   add_option(app, "repeats", o.repeats, "timed repeats per pass (median), after one warm-up")
       ->check(at_least(1));
