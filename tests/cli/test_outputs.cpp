@@ -92,7 +92,7 @@ TEST_F(OutputsCli, DumpRefusesToWriteOverItsPairsFile) {
 }
 
 TEST_F(OutputsCli, DumpColmapRefusesOutputsThatAreOneFileOrTheModel) {
-  fs::copy(test_data_path("colmap_castle_p19"), path("sparse"));
+  fs::copy(fixture_path("colmap_castle_p19"), path("sparse"));
   const std::string dump = "dump --colmap " + path("sparse") + " --images " + dir_.str() + " ";
   expect_refused(dump + path("out.txt") + " --pairs-out " + path("sub/../out.txt"),
                  path("sparse/cameras.txt"), {"OUTPUT", "--pairs-out", "are one file"});

@@ -105,7 +105,7 @@ TEST_F(Hdf5Integrity, FilesWithoutAChecksumAreStillRead) {
   write_bytes(path_, bytes);
   EXPECT_FALSE(verify_checksum(path_));
   EXPECT_EQ(load_checkpoint(path_).metadata.numbers.at("use_ratio"), 1);
-  const Hdf5File parity(std::string(OANET_TEST_DATA_DIR) + "/tiny_C32_K16_seed2_B2_N200.h5",
+  const Hdf5File parity(std::string(OANET_TEST_FIXTURES_DIR) + "/tiny_C32_K16_seed2_B2_N200.h5",
                         Hdf5File::Mode::kRead);
   EXPECT_TRUE(parity.exists("/config"));
 }
