@@ -2,6 +2,14 @@
 oanet_folder_library(oanet_core host/core DEPS oanet_base Eigen3::Eigen HDF5::HDF5 Threads::Threads)
 oanet_folder_library(oanet_geometry host/geometry DEPS oanet_core opencv_core opencv_calib3d)
 oanet_folder_library(oanet_reference host/reference DEPS oanet_geometry OpenMP::OpenMP_CXX)
+# The fast CPU network: the reference's model on layers whose products run on OpenBLAS (CBLAS).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenBLAS REQUIRED IMPORTED_TARGET openblas)
+oanet_folder_library(oanet_cpu host/cpu DEPS oanet_reference PkgConfig::OpenBLAS)
+# GCC will not if-convert a float comparison it must assume may trap, so the per-point loops with a
+# ReLU mask would stay scalar; nothing here installs a floating-point trap handler, and the flag
+# changes no result (no reassociation, no contraction).
+target_compile_options(oanet_cpu PRIVATE -fno-trapping-math)
 oanet_folder_library(oanet_data host/data DEPS oanet_geometry
   opencv_imgproc opencv_imgcodecs opencv_features2d)
 # The ranks of data-parallel training as an interface (MPI itself is in tools/cli/mpi_ranks.cpp,

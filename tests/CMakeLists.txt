@@ -40,6 +40,7 @@ oanet_test_suite(base      LABEL cpu    LIBS oanet_base)
 oanet_test_suite(core      LABEL cpu    LIBS oanet_core)
 oanet_test_suite(geometry  LABEL cpu    LIBS oanet_geometry oanet_reference)  # fixture losses need the classification loss
 oanet_test_suite(reference LABEL cpu    LIBS oanet_reference)
+oanet_test_suite(cpu       LABEL cpu    LIBS oanet_cpu)
 oanet_test_suite(data      LABEL cpu    LIBS oanet_data oanet_eval)  # RealDump checks a pose
 oanet_test_suite(colmap    LABEL cpu    LIBS oanet_colmap)
 oanet_test_suite(eval      LABEL cpu    LIBS oanet_eval oanet_data oanet_train)

@@ -5,7 +5,7 @@ file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 list(REMOVE_ITEM cli_sources ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
 add_library(oanet_cli STATIC ${cli_sources})
 target_include_directories(oanet_cli PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${OANET_VERSION_DIR})
-target_link_libraries(oanet_cli PUBLIC oanet_layers oanet_reference oanet_data oanet_eval
+target_link_libraries(oanet_cli PUBLIC oanet_layers oanet_reference oanet_cpu oanet_data oanet_eval
   oanet_train oanet_match CLI11::CLI11)
 target_link_libraries(oanet_cli PUBLIC oanet_colmap)  # dump --colmap, colmap-compare, colmap-verify
 if(MPI_C_FOUND)

@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libvulkan-dev vulkan-tools vulkan-validationlayers glslang-tools
-  libeigen3-dev libopencv-dev libhdf5-dev hdf5-tools libexif-dev
+  libeigen3-dev libopenblas-dev libopencv-dev libhdf5-dev hdf5-tools libexif-dev
   googletest libgtest-dev libcli11-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin
   colmap libsqlite3-dev

@@ -13,6 +13,11 @@
 //
 // Usage: set_state(...); forward(inputs, training); then for training losses(...) and
 // backward(inputs): gradients() holds d loss_total / d parameters (overwritten by each backward).
+//
+// |Network| computes each stage's OANBlock: ReferenceNetwork (this folder's layers) by default;
+// the fast CPU network (host/cpu/fast_network.h) shares everything around the blocks. A Network
+// has Saved<T> (with a `logits` member, B×N), forward and backward with the signatures of
+// oan_block_forward / oan_block_backward, and kName, the backend's name.
 #pragma once
 #include <vector>
 
@@ -25,11 +30,29 @@
 
 namespace oanet::reference {
 
+// The reference's OANBlock (oan_block.h).
+struct ReferenceNetwork {
+  template <class T>
+  using Saved = OanBlockSaved<T>;
+  static constexpr const char* kName = "cpu";
+  template <class T>
+  static void forward(const T* in, const OanBlock& block, const Arenas<T>& arenas,
+                      std::int64_t batch, std::int64_t points, bool training, Saved<T>& saved) {
+    oan_block_forward(in, block, arenas, batch, points, training, saved);
+  }
+  template <class T>
+  static void backward(T* d_in, const T* d_logits, const T* in, const OanBlock& block,
+                       const Arenas<T>& arenas, std::int64_t batch, std::int64_t points,
+                       const Saved<T>& saved) {
+    oan_block_backward(d_in, d_logits, in, block, arenas, batch, points, saved);
+  }
+};
+
 // What one stage's forward produced and what its backward reads.
-template <class T>
+template <class T, class Network = ReferenceNetwork>
 struct StageSaved {
   std::vector<T> input;                       // B×C_in×N, the stage input
-  OanBlockSaved<T> block;                     // module outputs; block.logits is B×N
+  typename Network::template Saved<T> block;  // module outputs; block.logits is B×N
   std::vector<T> weights;                     // B×N, relu(tanh(logits))
   std::vector<EightPointSolution> solutions;  // B
   std::vector<T> e_hat;                       // B×9, row-major, unit norm
@@ -38,7 +61,7 @@ struct StageSaved {
   std::vector<T> d_e_hat;                     // B×9, d loss_total / d e_hat (set by losses)
 };
 
-template <class T>
+template <class T, class Network = ReferenceNetwork>
 class OanetModel {
  public:
   explicit OanetModel(const ModelConfig& config);
@@ -59,7 +82,7 @@ class OanetModel {
 
   // Every stage; training mode uses batch statistics and updates the running ones.
   void forward(const ModelInputs<T>& inputs, bool training);
-  const std::vector<StageSaved<T>>& stages() const { return stages_; }
+  const std::vector<StageSaved<T, Network>>& stages() const { return stages_; }
   // Samples of the last forward whose eight-point problem was degenerate, over all stages.
   std::int64_t degenerate_samples() const;
 
@@ -77,7 +100,7 @@ class OanetModel {
   std::vector<OanBlock> blocks_;  // one per stage
   std::vector<T> parameters_, gradients_, buffers_;
   std::int64_t num_batches_tracked_ = 0;
-  std::vector<StageSaved<T>> stages_;
+  std::vector<StageSaved<T, Network>> stages_;
 };
 
 }  // namespace oanet::reference

@@ -34,7 +34,7 @@ def check_parity_group(fixture, device, group):
 
 def filter_equals_check_parity(fixture, device, tmp_path):
     checkpoint, xs, logits, published = parity_case(fixture, device, tmp_path)
-    precision = "exact" if device == "vulkan" else None
+    precision = "exact" if device == "vulkan" else "float"  # the CPU reference, not cpu's default
     matcher = oanet_vk.Matcher(checkpoint, device=device, precision=precision)
     batch = matcher.filter_batch(list(xs), K0=[IDENTITY_K] * len(xs), K1=[IDENTITY_K] * len(xs))
     ours = np.stack([r.logits for r in batch])

@@ -59,7 +59,7 @@ TEST(InstalledLibrary, TheExampleBuildsAgainstAnInstalledPrefixAndMatches) {
           << views.cx << " " << views.cy << " cpu";
   r = shell(command.str());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("inliers on CPU reference"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("inliers on fast CPU network"), std::string::npos) << r.output;
 }
 
 }  // namespace

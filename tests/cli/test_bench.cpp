@@ -89,6 +89,35 @@ TEST(Bench, ModelProfileAndJson) {
     expect_positive_number(runs[0], key);
 }
 
+// The CPU rows: the fast CPU network and the reference in one run, on the threads --threads sets
+// (OpenMP's, over which the fast network's products split; more than the cores is allowed).
+TEST(Bench, CpuModelBothNetworksOnTheThreadsAskedFor) {
+  for (int threads : {1, 3}) {
+    const auto r = run_cli_stdout(
+        "bench model --device cpu --batches 1 --points 64 --repeats 1 "
+        "--json --threads " +
+        std::to_string(threads));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const json report = parse_json(r.output);
+    ASSERT_TRUE(report.is_object()) << r.output;
+    EXPECT_EQ(report.at("threads"), threads) << r.output;
+    EXPECT_EQ(report.at("gemm_threads"), threads) << r.output;
+    EXPECT_NE(report.at("blas").get<std::string>().find("OpenBLAS"), std::string::npos);
+    const json& runs = report.at("runs");
+    ASSERT_EQ(runs.size(), 2u) << r.output;
+    EXPECT_EQ(runs[0].at("precision"), "fast") << r.output;
+    EXPECT_EQ(runs[1].at("precision"), "float") << r.output;
+    for (const json& run : runs)
+      for (const char* key : {"forward_s", "forward_gflops", "forward_backward_s"})
+        expect_positive_number(run, key);
+  }
+  const auto table = run_cli("bench model --device cpu --batches 1 --points 64 --repeats 1");
+  ASSERT_EQ(table.exit_code, 0) << table.output;
+  EXPECT_NE(table.output.find("fast network / reference: forward"), std::string::npos)
+      << table.output;
+  EXPECT_EQ(run_cli("bench model --cpu-precision double").exit_code, 2);
+}
+
 TEST(Bench, MatmulAgainstItsCeiling) {
   const auto r = run_cli_stdout("bench matmul --repeats 1 --json");
   SKIP_WITHOUT_VULKAN(r);

@@ -120,12 +120,21 @@ TEST(CheckParity, NoiseFloorIsReported) {
   EXPECT_EQ(run_cli("check-parity " + kTiny + " --noise-floor -1").exit_code, 2);
 }
 
+// --device cpu --precision fast: the fast CPU network, through the backend interface (no stage-0
+// activations), judged by the float rule, which it meets on the tiny fixture.
+TEST(CheckParity, FastCpuNetworkPassesTheTinyFixture) {
+  const Result r = run_cli("check-parity " + kTiny + " --precision fast");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("device cpu, precision fast;"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("train/running_after"), std::string::npos) << r.output;
+}
+
 TEST(CheckParity, ExitCodesForUsageAndInput) {
   EXPECT_EQ(run_cli("check-parity " + kTiny + " --device vulkan --precision double").exit_code,
             2);  // double is CPU only
   EXPECT_EQ(run_cli("check-parity " + kTiny + " --precision half").exit_code, 2);
-  EXPECT_EQ(run_cli("check-parity " + kTiny + " --device cpu --precision fast").exit_code,
-            2);  // fast and exact are Vulkan modes
+  EXPECT_EQ(run_cli("check-parity " + kTiny + " --device cpu --precision exact").exit_code,
+            2);  // exact and half are Vulkan modes
   EXPECT_EQ(run_cli("check-parity").exit_code, 2);  // missing fixture
   EXPECT_EQ(run_cli("check-parity /nonexistent/fixture.h5").exit_code, 3);
 }

@@ -1,5 +1,6 @@
 // --device auto (tools/cli/device_auto.h): Vulkan on a GPU or the device OANET_DEVICE names; on a
-// CPU Vulkan device, whichever of it and the CPU reference the cached timing says is faster.
+// CPU Vulkan device, whichever of it and the fast CPU network (the CPU reference for exact) the
+// cached timing says is faster.
 // The timings are injected by rewriting the cache a first run wrote, so the choice must follow
 // them both ways; an untrusted cache is ignored with a warning and timed again.
 #include <gtest/gtest.h>
@@ -75,16 +76,17 @@ TEST_F(DeviceAuto, ACpuVulkanDeviceIsChosenByTiming) {
   ASSERT_EQ(cached["entries"].size(), 1u);
   const json& measured = cached["entries"].begin().value();
   const bool vulkan = measured["vulkan_s"].get<double>() <= measured["cpu_s"].get<double>();
-  EXPECT_EQ(first.rfind(vulkan ? "Vulkan on " : "CPU reference", 0), 0u) << first << measured;
+  EXPECT_EQ(first.rfind(vulkan ? "Vulkan on " : "fast CPU network", 0), 0u) << first << measured;
 
   set_timings(0.01, 1);  // Vulkan faster
   std::string chosen = matched_on();
   EXPECT_EQ(chosen.rfind("Vulkan on ", 0), 0u) << chosen;
   EXPECT_NE(chosen.find("0.01 s on"), std::string::npos) << chosen;
   EXPECT_EQ(output_.find("timing B 1"), std::string::npos) << "timed again:\n" << output_;
-  set_timings(1, 0.01);  // the CPU reference faster
+  set_timings(1, 0.01);  // the fast CPU network faster
   chosen = matched_on();
-  EXPECT_EQ(chosen.rfind("CPU reference in float (--device auto: timed at", 0), 0u) << chosen;
+  EXPECT_EQ(chosen.rfind("fast CPU network in float (--device auto: timed at", 0), 0u) << chosen;
+  EXPECT_NE(chosen.find("0.01 s on the fast CPU network"), std::string::npos) << chosen;
   // A device the user names is used without timing.
   EXPECT_EQ(matched_on("OANET_DEVICE=0").rfind("Vulkan on ", 0), 0u);
 }

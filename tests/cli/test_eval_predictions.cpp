@@ -6,11 +6,11 @@
 #include <filesystem>
 
 #include "host/core/checkpoint.h"
+#include "host/cpu/fast_cpu_backend.h"
 #include "host/data/batching.h"
 #include "host/data/dataset.h"
 #include "host/data/synthetic_pairs.h"
 #include "host/eval/prediction_file.h"
-#include "host/reference/cpu_backend.h"
 #include "host/train/parameter_init.h"
 #include "tests/support/cli_run.h"
 #include "tests/support/temp_path.h"
@@ -55,7 +55,7 @@ void check_saved_predictions(bool fundamental) {
   options.use_ratio = 1;
   options.use_fundamental = fundamental;
   const Dataset data(f.data.str(), options);
-  reference::CpuBackend backend(checkpoint.config);
+  cpu::FastCpuBackend backend(checkpoint.config);  // what --device cpu runs
   backend.set_state(checkpoint.state);
   for (std::int64_t i = 0; i < 3; ++i) {
     const Sample sample = data.pair(i);

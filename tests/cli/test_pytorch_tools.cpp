@@ -1,4 +1,5 @@
-// Issue #12, "Why" 9: tools/import_pytorch_checkpoint.py and export_pytorch_checkpoint.py check
+// tools/bench_pytorch.py (last two tests) and, issue #12, "Why" 9:
+// tools/import_pytorch_checkpoint.py and export_pytorch_checkpoint.py check
 // their inputs (tools/pytorch_checkpoint_checks.py): an empty, foreign, partial or missing file,
 // a config that does not match the tensors, NaN values. Each is one line on stderr and exit 3,
 // no traceback. They printed tracebacks, and a 2-tensor dict or a NaN exported with exit 0.
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -110,6 +112,37 @@ TEST_F(PytorchTools, ExportRejectsAConfigMismatchAndNaN) {
   test::set_dataset_element(checkpoint_, "/state_dict/" + first_parameter_, 3, NAN);
   expect_one_line_error(tool("export_pytorch_checkpoint.py", checkpoint_ + " " + pth_),
                         "'" + first_parameter_ + "' element 3");
+}
+
+// tools/bench_pytorch.py: the PyTorch model it builds from the project's description reproduces
+// the tiny fixture in every group, and it times it beside `oanet bench model --device cpu`.
+TEST_F(PytorchTools, BenchPytorchChecksTheFixtureAndTimesBothSides) {
+  const std::string fixture = std::string(OANET_TEST_DATA_DIR) + "/tiny_C32_K16_seed2_B2_N200.h5";
+  const ToolRun r = tool("bench_pytorch.py", "--fixture " + fixture + " --oanet " + OANET_CLI_PATH +
+                                                 " --batches 1 --points 64 --rounds 1 --repeats 1");
+  if (r.exit_code == 77) GTEST_SKIP() << "torch does not run on OpenBLAS here:\n" << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("torch's BLAS: OpenBLAS"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("BLAS/LAPACK libraries loaded by torch"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("train/grads/weights_iter.0:median"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("FAIL"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("oanet fast"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("forward + backward"), std::string::npos) << r.output;
+}
+
+// A fixture whose answer the model does not reproduce stops it before any timing (exit 1).
+TEST_F(PytorchTools, BenchPytorchRefusesAFixtureItDoesNotReproduce) {
+  const test::TempPath copy(".h5");
+  const std::string fixture = copy.str();
+  std::filesystem::copy_file(std::string(OANET_TEST_DATA_DIR) + "/tiny_C32_K16_seed2_B2_N200.h5",
+                             fixture);
+  test::set_dataset_element(fixture, "/eval/logits_1", 5, 1e3);
+  const ToolRun r = tool("bench_pytorch.py", "--fixture " + fixture + " --oanet " + OANET_CLI_PATH +
+                                                 " --batches 1 --points 64");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("eval/logits"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("does not reproduce the fixture"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("oanet fast"), std::string::npos) << r.output;
 }
 
 }  // namespace

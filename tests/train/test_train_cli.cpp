@@ -37,7 +37,7 @@ TEST(TrainCli, PrecisionTheDeviceCannotRunIsAUsageError) {
   test::TempDir dir;
   const TrainOptions o = test::small_run(dir);
   for (const std::string combination :
-       {"--device cpu --precision exact", "--device cpu --precision fast",
+       {"--device cpu --precision exact", "--device cpu --precision half",
         "--device vulkan --precision double"}) {
     const CliResult r = train_cli(combination + " --data " + o.train_sets[0].path + " --val " +
                                   o.val_path + " --out " + o.out_dir);
@@ -88,7 +88,8 @@ TEST(TrainCli, ShortRunWithCompareCpuWritesEveryFile) {
                                 " --train_iter 4 --val_intv 2 --save_intv 2"
                                 " --loss_essential_init_iter 1 --compare-cpu 2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("compare cpu vs cpu at step 0"), std::string::npos) << r.output;
+  // --device cpu: the fast CPU network, checked against the CPU reference.
+  EXPECT_NE(r.output.find("compare cpu fast vs cpu at step 0"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("validation after 4 steps"), std::string::npos) << r.output;
   for (const char* name : {"checkpoint_last.h5", "checkpoint_best.h5", "training_log.csv",
                            "training_curves.png", "compare_cpu.csv"})

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <opencv2/core/utility.hpp>
 
+#include "host/cpu/fast_cpu_backend.h"
 #include "host/parallel/data_parallel_backend.h"
 #include "host/reference/cpu_backend.h"
 #include "layers/vulkan_backend.h"
@@ -27,12 +28,22 @@ std::unique_ptr<ModelBackend> make_vulkan_backend(const ModelConfig& config,
   return std::make_unique<layers::VulkanBackend>(config, options);
 }
 
-// The CPU reference of train, eval and demo computes in float.
-void check_cpu_precision(const std::string& precision) {
-  if (!precision.empty() && precision != "float")
-    throw UsageError("--precision " + precision +
-                     " does not run on the CPU reference (--device cpu computes in float); "
-                     "fast, exact and half are the Vulkan modes");
+// --device cpu of train, eval and demo: fast (its default, the fast CPU network) or float (the
+// CPU reference); both compute in float. Returns the Vulkan mode each stands in for.
+layers::Precision cpu_precision(const std::string& precision) {
+  if (precision.empty() || precision == "fast") return layers::Precision::kFast;
+  if (precision == "float") return layers::Precision::kExact;
+  throw UsageError("--precision " + precision +
+                   " does not run on the CPU (--device cpu runs fast, its default: the fast CPU "
+                   "network, or float: the CPU reference); exact and half are Vulkan modes");
+}
+
+BackendSelection cpu_selection(const ModelConfig& config, layers::Precision precision,
+                               const std::string& why) {
+  BackendSelection selection;
+  selection.backend = make_cpu_network(config, precision);
+  selection.note = cpu_network_name(precision) + " in float (" + why + ")";
+  return selection;
 }
 
 std::string vulkan_note(const ModelBackend& backend, layers::Precision precision,
@@ -54,6 +65,16 @@ std::unique_ptr<ModelBackend> make_cpu_backend(const ModelConfig& config) {
   return std::make_unique<reference::CpuBackend>(config);
 }
 
+std::unique_ptr<ModelBackend> make_cpu_network(const ModelConfig& config,
+                                               layers::Precision precision) {
+  if (precision == layers::Precision::kExact) return make_cpu_backend(config);
+  return std::make_unique<cpu::FastCpuBackend>(config);
+}
+
+std::string cpu_network_name(layers::Precision precision) {
+  return precision == layers::Precision::kExact ? "CPU reference" : "fast CPU network";
+}
+
 layers::Precision vulkan_precision(const std::string& name) {
   if (name.empty() || name == "fast") return layers::Precision::kFast;
   if (name == "exact" || name == "float") return layers::Precision::kExact;
@@ -67,9 +88,7 @@ BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& con
   apply_thread_count(device.threads);
   BackendSelection selection;
   if (device.name == "cpu") {
-    check_cpu_precision(device.precision);
-    selection.backend = make_cpu_backend(config);
-    selection.note = "CPU reference in float (--device cpu)";
+    return cpu_selection(config, cpu_precision(device.precision), "--device cpu");
   } else if (device.name == "vulkan") {
     const layers::Precision precision = vulkan_precision(device.precision);
     selection.backend = make_vulkan_backend(config, precision);
@@ -79,17 +98,12 @@ BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& con
     try {
       AutoDecision d;
       if (!device.auto_prefers_vulkan) d = decide_auto_device(config, precision, device.auto_shape);
-      if (!d.vulkan) {
-        selection.backend = make_cpu_backend(config);
-        selection.note = "CPU reference in float (--device auto: " + d.why + ")";
-        return selection;
-      }
+      if (!d.vulkan) return cpu_selection(config, precision, "--device auto: " + d.why);
       selection.backend = d.backend ? std::move(d.backend) : make_vulkan_backend(config, precision);
       selection.note = vulkan_note(*selection.backend, precision,
                                    d.why.empty() ? "--device auto" : "--device auto: " + d.why);
     } catch (const rt::DeviceUnavailable& e) {
-      selection.backend = make_cpu_backend(config);
-      selection.note = std::string("CPU reference in float (--device auto: ") + e.what() + ")";
+      return cpu_selection(config, precision, std::string("--device auto: ") + e.what());
     }
   } else {
     throw UsageError("--device must be auto, vulkan or cpu, got '" + device.name + "'");
@@ -102,7 +116,7 @@ BackendSelection make_backend_for_ranks(const DeviceChoice& device, const ModelC
   if (ranks.size() == 1) return make_backend(device, config);
   if (device.name == "cpu")
     throw UsageError("--device cpu: data-parallel training runs on Vulkan devices; the CPU "
-                     "reference trains as one process (run it without mpirun)");
+                     "networks train as one process (run it without mpirun)");
   if (device.name != "auto" && device.name != "vulkan")
     throw UsageError("--device must be auto, vulkan or cpu, got '" + device.name + "'");
   apply_thread_count(device.threads);

@@ -32,9 +32,11 @@ struct BenchModelOptions {
   std::vector<std::int64_t> batches{1, 8};
   // The Vulkan rows' modes; empty: fast, exact, and half where the device supports it.
   std::vector<std::string> precisions;
+  // The CPU rows: fast (the fast CPU network) and float (the CPU reference), in this order.
+  std::vector<std::string> cpu_precisions{"fast", "float"};
   std::int64_t points = 2000;
   int repeats = 3;
-  int threads = 0;       // OpenMP/Eigen threads, 0: all cores
+  int threads = 0;       // OpenMP, Eigen and OpenBLAS threads (apply_thread_count), 0: all cores
   bool profile = false;  // Vulkan: per-layer and per-kernel GPU timestamps of one training step
   bool json = false;
 };

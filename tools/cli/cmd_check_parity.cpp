@@ -6,6 +6,7 @@
 #include <string>
 
 #include "host/core/json_text.h"
+#include "host/cpu/fast_cpu_backend.h"
 #include "host/reference/parity.h"
 #include "host/reference/parity_noise_floor.h"
 #include "host/reference/reference_parity.h"
@@ -103,15 +104,16 @@ void print_json(const reference::ParityFixture& f, const std::string& device,
   std::printf("\n]}\n");
 }
 
-// The precision check-parity runs |device| in: the CPU reference float or double, the Vulkan
-// network exact (its default here: parity is what it is for) or fast. Throws a UsageError naming
-// a combination the device cannot run.
+// The precision check-parity runs |device| in: the CPU reference float (its default here: parity
+// is what it is for) or double, or the fast CPU network; the Vulkan network exact (its default)
+// or fast. Throws a UsageError naming a combination the device cannot run.
 std::string effective_precision(const std::string& device, const std::string& precision) {
   if (device == "cpu") {
     if (precision.empty()) return "float";
-    if (precision != "float" && precision != "double")
+    if (precision != "float" && precision != "double" && precision != "fast")
       throw UsageError("oanet check-parity: --precision " + precision +
-                       " is a Vulkan mode; the CPU reference runs in float or double");
+                       " is a Vulkan mode; the CPU runs the reference in float or double, or "
+                       "the fast CPU network (fast)");
     return precision;
   }
   if (precision == "double")
@@ -134,9 +136,9 @@ void declare_options(CLI::App& app, CheckParityOptions& o) {
       ->required();
   add_option(app, "device", o.device, "cpu | vulkan")->check(CLI::IsMember({"cpu", "vulkan"}));
   add_option(app, "precision", o.precision,
-             "CPU reference: float (default) | double; Vulkan: exact (default; 'float' is its "
-             "old name) | fast | half (judged by the float rule x 8192, the ratio of the unit "
-             "roundoffs)")
+             "CPU: float (default: the CPU reference) | double | fast (the fast CPU network); "
+             "Vulkan: exact (default; 'float' is its old name) | fast | half (judged by the "
+             "float rule x 8192, the ratio of the unit roundoffs)")
       ->check(CLI::IsMember(kPrecisionChoices));
   add_option(app, "noise-floor", o.noise_floor_draws,
              "also run the CPU reference in double this many times with every parameter one "
@@ -159,9 +161,11 @@ int cmd_check_parity(const Args& args) {
   const std::string precision = effective_precision(device, o.precision);
 
   const reference::ParityFixture fixture = reference::ParityFixture::load(o.fixture);
+  cpu::FastCpuBackend fast(fixture.config);
   const reference::ParityRun run =
-      device == "vulkan" ? run_vulkan_parity(fixture, vulkan_precision(precision))
+      device == "vulkan"      ? run_vulkan_parity(fixture, vulkan_precision(precision))
       : precision == "double" ? reference::run_reference_parity<double>(fixture)
+      : precision == "fast"   ? reference::run_backend_parity(fast, fixture)
                               : reference::run_reference_parity<float>(fixture);
   const std::vector<ParityGroup> groups =
       reference::compare_parity(fixture, run,

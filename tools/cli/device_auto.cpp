@@ -14,10 +14,10 @@
 
 #include "base/atomic_file.h"
 #include "base/error.h"
-#include "host/reference/cpu_backend.h"
 #include "host/train/parameter_init.h"
 #include "layers/vulkan_backend.h"
 #include "runtime/matmul_tuning_cache.h"
+#include "tools/cli/backend_factory.h"
 #include "tools/cli/bench_inputs.h"
 #include "tools/cli/version.h"
 
@@ -103,7 +103,7 @@ std::string auto_timing_key(const rt::DeviceInfo& device, const ModelConfig& con
       << config.clusters << " depth " << config.net_depth << " iter " << config.iter_num
       << " sides " << config.side_channels << (config.use_fundamental ? " F" : " E") << " | B"
       << timed.batch << " N" << timed.points << (timed.training ? " train" : " eval") << " | "
-      << cpu_threads << " threads";
+      << cpu_threads << " threads on the " << cpu_network_name(precision);
   return key.str();
 }
 
@@ -161,17 +161,17 @@ AutoDecision decide_auto_device(const ModelConfig& config, layers::Precision pre
                                  (timed.training ? ", a training step" : ", an eval forward");
   if (!timings) {
     std::fprintf(stderr,
-                 "oanet: --device auto: timing %s on %s and on the CPU reference (once; "
-                 "cached in %s)\n",
-                 shape_text.c_str(), best.name.c_str(), path.empty() ? "no folder" : path.c_str());
+                 "oanet: --device auto: timing %s on %s and on the %s (once; cached in %s)\n",
+                 shape_text.c_str(), best.name.c_str(), cpu_network_name(precision).c_str(),
+                 path.empty() ? "no folder" : path.c_str());
     layers::NetworkOptions options;
     options.precision = precision;
     auto vulkan = std::make_unique<layers::VulkanBackend>(config, options);
-    reference::CpuBackend cpu(config);
+    const std::unique_ptr<ModelBackend> cpu = make_cpu_network(config, precision);
     const ModelState<float> state = initial_model_state(config, 1);
     vulkan->set_state(state);
-    cpu.set_state(state);
-    timings = time_both(*vulkan, cpu, config, timed);
+    cpu->set_state(state);
+    timings = time_both(*vulkan, *cpu, config, timed);
     if (!path.empty()) {
       try {
         write_auto_timings(path, key, *timings);
@@ -184,7 +184,7 @@ AutoDecision decide_auto_device(const ModelConfig& config, layers::Precision pre
   }
   d.vulkan = vulkan_is_faster(*timings);
   d.why = "timed at " + shape_text + ": " + seconds(timings->vulkan_s) + " on " + best.name + ", " +
-          seconds(timings->cpu_s) + " on the CPU reference";
+          seconds(timings->cpu_s) + " on the " + cpu_network_name(precision);
   if (!d.vulkan) d.backend.reset();
   return d;
 }

@@ -1,5 +1,6 @@
 // `--device auto` where the answer is in doubt: the Vulkan device OANET_DEVICE would select runs
-// on the CPU (lavapipe, SwiftShader), on the same cores as the CPU reference. Then both run the
+// on the CPU (lavapipe, SwiftShader), on the same cores as the CPU network the precision falls
+// back to (make_cpu_network: the fast CPU network, or the CPU reference for exact). Both run the
 // command's work once, timed (an eval forward, or a training step for `oanet train`, at the
 // command's shape class), and the faster one is used. The figures are cached in
 // device_choice.json, next to the matmul tuning cache (runtime/matmul_tuning_cache.h), one entry
@@ -38,13 +39,14 @@ struct AutoTimings {
   double vulkan_s = 0, cpu_s = 0;  // seconds per run of the timed shape
 };
 
-// Vulkan unless the CPU reference is strictly faster.
+// Vulkan unless the CPU network is strictly faster.
 bool vulkan_is_faster(const AutoTimings& timings);
 
 // device_choice.json in the matmul tuning cache's folder; empty where there is none.
 std::string device_choice_cache_path();
 
-// The cache key of timing |timed| with |config| on |device| in |precision| with |cpu_threads|.
+// The cache key of timing |timed| with |config| on |device| in |precision| with |cpu_threads|
+// (and so against the CPU network |precision| falls back to).
 std::string auto_timing_key(const rt::DeviceInfo& device, const ModelConfig& config,
                             layers::Precision precision, const AutoShape& timed, int cpu_threads);
 

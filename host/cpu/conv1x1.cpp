@@ -1,0 +1,56 @@
+#include "host/cpu/conv1x1.h"
+
+#include <cstdlib>
+#include <type_traits>
+#include <vector>
+
+#include "host/cpu/bias_gradient.h"
+#include "host/cpu/blas.h"
+
+namespace oanet::cpu {
+
+template <class T>
+void conv1x1_forward(T* out, const T* in, const T* weight, const T* bias,
+                     const reference::ConvShape& s) {
+  for (std::int64_t b = 0; b < s.batch; ++b) {
+    T* y = out + b * s.c_out * s.points;
+    for (std::int64_t o = 0; o < s.c_out; ++o)
+      for (std::int64_t p = 0; p < s.points; ++p) y[o * s.points + p] = bias[o];
+    static const int exp = std::getenv("OANET_EXP") ? std::atoi(std::getenv("OANET_EXP")) : 0;
+    if constexpr (std::is_same_v<T, float>) {
+      if (exp & 8) {
+        std::vector<double> wd(weight, weight + s.c_out * s.c_in), ad(in + b * s.c_in * s.points, in + (b+1) * s.c_in * s.points), yd(y, y + s.c_out * s.points);
+        gemm(Op::kNone, Op::kNone, s.c_out, s.points, s.c_in, 1.0, wd.data(), s.c_in, ad.data(), s.points, 1.0, yd.data(), s.points);
+        for (std::int64_t i = 0; i < s.c_out * s.points; ++i) y[i] = float(yd[i]);
+        continue;
+      }
+    }
+    gemm(Op::kNone, Op::kNone, s.c_out, s.points, s.c_in, T(1), weight, s.c_in,
+         in + b * s.c_in * s.points, s.points, T(1), y, s.points);
+  }
+}
+
+template <class T>
+void conv1x1_backward(T* d_in, T* d_weight, T* d_bias, const T* d_out, const T* in, const T* weight,
+                      const reference::ConvShape& s, bool add_to_d_in) {
+  add_bias_gradient(d_bias, d_out, s.batch, s.c_out, s.points);
+  for (std::int64_t b = 0; b < s.batch; ++b) {
+    const T* d_y = d_out + b * s.c_out * s.points;
+    gemm(Op::kNone, Op::kTranspose, s.c_out, s.c_in, s.points, T(1), d_y, s.points,
+         in + b * s.c_in * s.points, s.points, T(1), d_weight, s.c_in);
+    if (d_in)
+      gemm(Op::kTranspose, Op::kNone, s.c_in, s.points, s.c_out, T(1), weight, s.c_in, d_y,
+           s.points, add_to_d_in ? T(1) : T(0), d_in + b * s.c_in * s.points, s.points);
+  }
+}
+
+template void conv1x1_forward<float>(float*, const float*, const float*, const float*,
+                                     const reference::ConvShape&);
+template void conv1x1_forward<double>(double*, const double*, const double*, const double*,
+                                      const reference::ConvShape&);
+template void conv1x1_backward<float>(float*, float*, float*, const float*, const float*,
+                                      const float*, const reference::ConvShape&, bool);
+template void conv1x1_backward<double>(double*, double*, double*, const double*, const double*,
+                                       const double*, const reference::ConvShape&, bool);
+
+}  // namespace oanet::cpu
