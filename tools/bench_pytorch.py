@@ -5,10 +5,11 @@ The network is built here from this project's description of the published model
 (../shared/reference/oanet-implementation.md and docs/: PointCN, diff_pool, OAFilter,
 diff_unpool, OANBlock, the weighted eight-point step, episym and the losses), with the state-dict
 names of the published code, so a parity fixture's weights load into it as they are. Before
-timing, it runs a fixture's batch and checks every group against the fixture's float64 answers by
-the rule the project's check-parity applies to a float32 implementation (3x the published code's
-own float32 error, never below 1e-6); a failure stops the script (exit 1): a model that differs
-from the fixture's times something else.
+timing, it runs a fixture's batch in float64 and checks every group against the fixture's float64
+answers to check-parity's double tolerance (1e-7); a failure stops the script (exit 1): a model
+that differs from the fixture's times something else. The float32 model's errors are printed
+beside the rule check-parity applies to a float32 implementation (3x the published code's own
+float32 error, never below 1e-6).
 
 Timing: eval forward (no_grad) and forward + backward (training mode, the losses of every stage,
 backward) at B 1 and B 8 (--batches), N 2000, with the default fixture's weights (the published
@@ -127,7 +128,7 @@ def weighted_eight_point(xs, logits):
     xwx = torch.matmul(x.transpose(1, 2), w.unsqueeze(-1) * x)
     _, vectors = torch.linalg.eigh(xwx)
     e = vectors[:, :, 0]
-    return (e / e.norm(dim=1, keepdim=True)).float()
+    return (e / e.norm(dim=1, keepdim=True)).to(logits.dtype)
 
 
 def episym(x1, x2, e):
@@ -250,14 +251,16 @@ def structurally_zero(name):
         name.endswith(".conv.3.bias")
 
 
-def check_fixture(path):
-    """Every group against the fixture; returns [(group, error, tolerance)], exits 1 on a miss."""
+def fixture_errors(path, dtype):
+    """Every group's error against the fixture's float64 answers, with |dtype|'s tolerance
+    (check-parity's: 1e-7 in double; in float 3x the published code's float32 error, at least
+    1e-6): [(group, error, tolerance)]."""
     config, params, inputs, answers, train_attrs, published = read_fixture(path)
-    model = load_model(config, params)
-    xs = torch.from_numpy(inputs["xs"])
-    sides = torch.from_numpy(inputs["sides"]) if config["side_channels"] > 0 else None
-    ys = torch.from_numpy(inputs["ys"])[..., 0]
-    virt = torch.from_numpy(inputs["virtPts"])
+    model = load_model(config, params).to(dtype)
+    xs = torch.from_numpy(inputs["xs"]).to(dtype)
+    sides = torch.from_numpy(inputs["sides"]).to(dtype) if config["side_channels"] > 0 else None
+    ys = torch.from_numpy(inputs["ys"])[..., 0].to(dtype)
+    virt = torch.from_numpy(inputs["virtPts"]).to(dtype)
     stages = config["iter_num"] + 1
     groups = {}
     model.eval()
@@ -299,18 +302,32 @@ def check_fixture(path):
         relative_error(buffers[n], answers[f"train/running_after/{n}"])
         for n in buffers
         if f"train/running_after/{n}" in answers and not n.endswith("num_batches_tracked"))
-    rows, failed = [], False
-    for name, error in groups.items():
-        tolerance = max(3.0 * float(published[name]), 1e-6)
-        rows.append((name, error, tolerance))
-        failed |= not error <= tolerance
-    print(f"PyTorch model against {os.path.basename(path)} (the check-parity float rule):")
-    for name, error, tolerance in rows:
-        print(f"  {name:36s} {error:.3e}  tolerance {tolerance:.3e}  "
+    double = dtype == torch.float64
+    return [(name, error, 1e-7 if double else max(3.0 * float(published[name]), 1e-6))
+            for name, error in groups.items()]
+
+
+def check_fixture(path):
+    """The model in float64 must reproduce the fixture's answers to check-parity's double
+    tolerance (exit 1 otherwise: a model that differs from the fixture's times something else);
+    in float32, what it is timed in, its errors are printed beside the float rule. A float32
+    group over the rule is float32 rounding, not a different model (docs/numerics.md: the default
+    fixture's eval/e_hat sits on the noise floor, and PyTorch on OpenBLAS lands above it)."""
+    name = os.path.basename(path)
+    rows = fixture_errors(path, torch.float64)
+    failed = [group for group, error, tolerance in rows if not error <= tolerance]
+    print(f"PyTorch model in float64 against {name} (check-parity's double tolerance):")
+    for group, error, tolerance in rows:
+        print(f"  {group:36s} {error:.3e}  tolerance {tolerance:.3e}  "
               f"{'pass' if error <= tolerance else 'FAIL'}")
     if failed:
         print("bench_pytorch: the PyTorch model does not reproduce the fixture; not timing it")
         sys.exit(1)
+    print(f"PyTorch model in float32 against {name} (the check-parity float rule):")
+    for group, error, tolerance in fixture_errors(path, torch.float32):
+        print(f"  {group:36s} {error:.3e}  tolerance {tolerance:.3e}  "
+              f"{'pass' if error <= tolerance else 'over 3x'}")
+    config, params, _, _, _, _ = read_fixture(path)
     return config, params
 
 
@@ -325,13 +342,16 @@ def random_inputs(batch, points, seed):
 
 
 def median_seconds(repeats, run):
+    """(wall, process CPU) seconds, each the median of |repeats| runs after a warm-up; the CPU
+    time is every thread's, as `oanet bench model` reports it."""
     run()  # warm-up
-    times = []
+    wall, cpu = [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         run()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+        wall.append(time.perf_counter() - start)
+        cpu.append(time.process_time() - start_cpu)
+    return statistics.median(wall), statistics.median(cpu)
 
 
 def time_torch(model, config, batch, points, repeats):
@@ -358,7 +378,9 @@ def time_oanet(oanet, batches, points, repeats, threads, networks):
                "--threads", str(threads), "--cpu-precision", ",".join(networks)]
     report = json.loads(subprocess.run(command, check=True, capture_output=True,
                                        text=True).stdout)
-    return report, {(r["precision"], r["batch"]): (r["forward_s"], r["forward_backward_s"])
+    return report, {(r["precision"], r["batch"]): ((r["forward_s"], r["forward_cpu_s"]),
+                                                   (r["forward_backward_s"],
+                                                    r["forward_backward_cpu_s"]))
                     for r in report["runs"]}
 
 
@@ -394,6 +416,7 @@ def summary(values):
 
 
 def main():
+    sys.stdout.reconfigure(line_buffering=True)  # progress shows in a log as it happens
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--oanet", default=os.path.join(ROOT, "build", "oanet"))
@@ -438,36 +461,47 @@ def main():
     else:
         model = load_model(config, params)
 
-    torch_times = {(b, p): [] for b in batches for p in ("forward", "train")}
-    oanet_times = {(prec, b, p): [] for prec in networks for b in batches
-                   for p in ("forward", "train")}
+    kinds = ("wall", "cpu")
+    torch_times = {(b, p, k): [] for b in batches for p in ("forward", "train") for k in kinds}
+    oanet_times = {(prec, b, p, k): [] for prec in networks for b in batches
+                   for p in ("forward", "train") for k in kinds}
     report = {}
+    loads = []  # the 1-minute load average after each side of each round: the machine is shared
     for _ in range(args.rounds):
         for b in batches:
-            f, t = time_torch(model, config, b, args.points, args.repeats)
-            torch_times[(b, "forward")].append(f)
-            torch_times[(b, "train")].append(t)
+            for p, seconds in zip(("forward", "train"),
+                                  time_torch(model, config, b, args.points, args.repeats)):
+                for k, value in zip(kinds, seconds):
+                    torch_times[(b, p, k)].append(value)
+        loads.append(os.getloadavg()[0])
         report, runs = time_oanet(args.oanet, batches, args.points, args.repeats, args.threads,
                                   networks)
-        for (precision, b), (f, t) in runs.items():
-            oanet_times[(precision, b, "forward")].append(f)
-            oanet_times[(precision, b, "train")].append(t)
+        for (precision, b), passes in runs.items():
+            for p, seconds in zip(("forward", "train"), passes):
+                for k, value in zip(kinds, seconds):
+                    oanet_times[(precision, b, p, k)].append(value)
+        loads.append(os.getloadavg()[0])
+        print(f"round {len(loads) // 2}: load average {loads[-2]:.1f} after PyTorch, "
+              f"{loads[-1]:.1f} after oanet")
 
     print(f"\nN {args.points}, {args.threads} threads, {args.rounds} alternating rounds of "
-          f"{args.repeats} passes; ms, median over the rounds (range)")
+          f"{args.repeats} passes; ms, median over the rounds (range); load average "
+          f"{min(loads):.1f}-{max(loads):.1f}; OMP_WAIT_POLICY="
+          f"{os.environ.get('OMP_WAIT_POLICY', '(unset)')}")
     print(f"PyTorch: {blas}; {torch.get_num_threads()} threads")
     print(f"oanet: {report.get('blas', '?')}; products split over {report.get('gemm_threads', '?')}"
           " threads")
-    print(f"{'pass':24s} {'B':>3s} {'PyTorch':>20s} {'oanet fast':>20s} {'oanet reference':>20s}"
-          f" {'PyTorch/fast':>13s}")
-    for b in batches:
-        for p, label in (("forward", "eval forward"), ("train", "forward + backward")):
-            t, fast = torch_times[(b, p)], oanet_times[("fast", b, p)]
-            ref = oanet_times.get(("float", b, p))
-            print(f"{label:24s} {b:3d} {summary(t):>20s} {summary(fast):>20s} "
-                  f"{summary(ref) if ref else '-':>20s} "
-                  f"{statistics.median(t) / statistics.median(fast):12.2f}x")
-
+    for k, title in (("wall", "wall time"), ("cpu", "process CPU time, all threads")):
+        print(f"\n{title}:")
+        print(f"{'pass':24s} {'B':>3s} {'PyTorch':>20s} {'oanet fast':>20s} "
+              f"{'oanet reference':>20s} {'PyTorch/fast':>13s}")
+        for b in batches:
+            for p, label in (("forward", "eval forward"), ("train", "forward + backward")):
+                t, fast = torch_times[(b, p, k)], oanet_times[("fast", b, p, k)]
+                ref = oanet_times.get(("float", b, p, k))
+                print(f"{label:24s} {b:3d} {summary(t):>20s} {summary(fast):>20s} "
+                      f"{summary(ref) if ref else '-':>20s} "
+                      f"{statistics.median(t) / statistics.median(fast):12.2f}x")
 
 if __name__ == "__main__":
     main()

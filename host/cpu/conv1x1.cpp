@@ -1,9 +1,5 @@
 #include "host/cpu/conv1x1.h"
 
-#include <cstdlib>
-#include <type_traits>
-#include <vector>
-
 #include "host/cpu/bias_gradient.h"
 #include "host/cpu/blas.h"
 
@@ -16,15 +12,6 @@ void conv1x1_forward(T* out, const T* in, const T* weight, const T* bias,
     T* y = out + b * s.c_out * s.points;
     for (std::int64_t o = 0; o < s.c_out; ++o)
       for (std::int64_t p = 0; p < s.points; ++p) y[o * s.points + p] = bias[o];
-    static const int exp = std::getenv("OANET_EXP") ? std::atoi(std::getenv("OANET_EXP")) : 0;
-    if constexpr (std::is_same_v<T, float>) {
-      if (exp & 8) {
-        std::vector<double> wd(weight, weight + s.c_out * s.c_in), ad(in + b * s.c_in * s.points, in + (b+1) * s.c_in * s.points), yd(y, y + s.c_out * s.points);
-        gemm(Op::kNone, Op::kNone, s.c_out, s.points, s.c_in, 1.0, wd.data(), s.c_in, ad.data(), s.points, 1.0, yd.data(), s.points);
-        for (std::int64_t i = 0; i < s.c_out * s.points; ++i) y[i] = float(yd[i]);
-        continue;
-      }
-    }
     gemm(Op::kNone, Op::kNone, s.c_out, s.points, s.c_in, T(1), weight, s.c_in,
          in + b * s.c_in * s.points, s.points, T(1), y, s.points);
   }

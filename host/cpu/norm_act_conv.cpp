@@ -1,8 +1,6 @@
 #include "host/cpu/norm_act_conv.h"
 
 #include <algorithm>
-#include <cstdlib>
-#include <type_traits>
 #include <vector>
 
 #include "base/error.h"
@@ -47,18 +45,6 @@ void norm_act_conv_forward(T* out, const T* in, const reference::NormActConv& la
         T* row = y + o * points + first;
         const T* res_row = res ? res + o * points + first : nullptr;
         for (std::int64_t j = 0; j < cols; ++j) row[j] = bias[o] + (res_row ? res_row[j] : T(0));
-      }
-      static const int exp = std::getenv("OANET_EXP") ? std::atoi(std::getenv("OANET_EXP")) : 0;
-      const bool cluster = !layer.instance_norm;
-      const bool want = (exp & 1) || ((exp & 2) && !cluster) || ((exp & 4) && cluster) || ((exp & 16) && c_out > 100 && c_out < 300 && c_in < 300 && !cluster && points > 600) || ((exp & 32) && c_out > 300 && !cluster) || ((exp & 64) && points < 600 && !cluster);
-      if constexpr (std::is_same_v<T, float>) {
-        if (want) {
-          std::vector<double> wd(weight, weight + c_out * c_in), ad(a, a + c_in * cols), yd(c_out * cols);
-          for (std::int64_t o = 0; o < c_out; ++o) for (std::int64_t j = 0; j < cols; ++j) yd[o*cols+j] = y[o*points+first+j];
-          gemm(Op::kNone, Op::kNone, c_out, cols, c_in, 1.0, wd.data(), c_in, ad.data(), cols, 1.0, yd.data(), cols);
-          for (std::int64_t o = 0; o < c_out; ++o) for (std::int64_t j = 0; j < cols; ++j) y[o*points+first+j] = float(yd[o*cols+j]);
-          continue;
-        }
       }
       gemm(Op::kNone, Op::kNone, c_out, cols, c_in, T(1), weight, c_in, a, cols, T(1), y + first,
            points);
