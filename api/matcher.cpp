@@ -1,18 +1,20 @@
-// oanet::Matcher on the match pipeline of `oanet match` (host/match, tools/cli/match_model.h):
-// the public types are converted at the boundary, and every internal error becomes MatcherError.
+// oanet::Matcher on the match pipeline of `oanet match` (host/match, backends/model_loading.h):
+// the public types are converted at the boundary, and every internal error becomes MatcherError,
+// an option's named as its MatcherOptions field.
 #include "oanet/matcher.h"
 
 #include <cmath>
 #include <exception>
 #include <utility>
 
+#include "backends/model_loading.h"
 #include "base/error.h"
+#include "base/option_error.h"
 #include "host/data/dump_file.h"
 #include "host/data/sift_matching.h"
+#include "host/match/match_filters.h"
 #include "host/match/match_pipeline.h"
 #include "runtime/errors.h"
-#include "tools/cli/exit_codes.h"
-#include "tools/cli/match_model.h"
 
 namespace oanet {
 namespace {
@@ -24,13 +26,13 @@ auto translate_errors(F&& f) -> decltype(f()) {
     return f();
   } catch (const MatcherError&) {
     throw;
+  } catch (const OptionError& e) {  // an oanet::Error: first
+    throw MatcherError("MatcherOptions::" + e.field() + ": " + e.what());
   } catch (const rt::DeviceUnavailable& e) {  // an oanet::Error: first
     throw MatcherDeviceError(std::string("no usable Vulkan device: ") + e.what());
   } catch (const rt::VulkanError& e) {
     throw MatcherDeviceError(e.what());
   } catch (const Error& e) {
-    throw MatcherError(e.what());
-  } catch (const cli::UsageError& e) {
     throw MatcherError(e.what());
   }
 }
@@ -91,6 +93,7 @@ MatchOutput public_output(const MatchResult& r) {
   out.E = r.E;
   out.F = r.F;
   out.pose_ok = r.pose.ok;
+  out.pose_failure = r.pose_failure;
   out.R = r.pose.R;
   out.t = r.pose.t;
   out.timings = {r.timings.features, r.timings.matching, r.timings.network, r.timings.geometry};
@@ -99,30 +102,40 @@ MatchOutput public_output(const MatchResult& r) {
 
 }  // namespace
 
+MatcherOptions::MatcherOptions() {
+  const MatchSettings match;  // what `oanet match` binds its options to
+  device = backends::DeviceChoice{}.name;
+  features = match.sift.features;
+  max_size = match.sift.max_size;
+  use_ratio = use_mutual = kFromCheckpoint;
+  ransac = match.ransac;
+  ransac_threshold = match.ransac_options.threshold;
+  ransac_probability = match.ransac_options.probability;
+  ransac_iterations = match.ransac_options.iterations;
+}
+
 struct Matcher::Impl {
-  cli::MatchModel model;
+  backends::LoadedModel model;
   MatchSettings settings;
 };
 
 Matcher::Matcher(const MatcherOptions& o) {
   impl_ = translate_errors([&] {
     auto impl = std::make_unique<Impl>();
-    cli::DeviceChoice device;
+    backends::DeviceChoice device;
     device.name = o.device;
     device.precision = o.precision;
-    OANET_CHECK(o.device == "auto" || o.device == "vulkan" || o.device == "cpu",
-                "MatcherOptions::device must be auto, vulkan or cpu, got '", o.device, "'");
     OANET_CHECK(o.features >= 8, "MatcherOptions::features must be at least 8, got ", o.features);
-    OANET_CHECK(o.ransac_iterations >= 1, "MatcherOptions::ransac_iterations must be at least 1");
-    impl->model = cli::open_match_model(
-        o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint), device, o.use_ratio,
-        o.use_mutual);
+    const RansacOptions ransac{o.ransac_threshold, o.ransac_probability, o.ransac_iterations};
+    ransac.validate();  // before the model is read
+    impl->model =
+        backends::load_model(o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint),
+                             device, o.use_ratio, o.use_mutual);
     impl->settings.sift.features = o.features;
     impl->settings.sift.max_size = o.max_size;
     impl->settings.filters = impl->model.filters;
     impl->settings.ransac = o.ransac;
-    impl->settings.ransac_options = {o.ransac_threshold, o.ransac_probability,
-                                     o.ransac_iterations};
+    impl->settings.ransac_options = ransac;
     return impl;
   });
 }
@@ -138,8 +151,9 @@ MatchOutput Matcher::match_images(const std::string& image0, const std::string& 
                                   const std::optional<CameraIntrinsics>& K1) {
   return translate_errors([&] {
     const std::optional<CameraPair> cameras = cameras_of(K0, K1);
-    return public_output(oanet::match_images(*impl_->model.backend, load_image(image0),
-                                             load_image(image1), cameras, impl_->settings,
+    const std::uint64_t limit = impl_->settings.sift.max_pixels;
+    return public_output(oanet::match_images(*impl_->model.backend, load_image(image0, limit),
+                                             load_image(image1, limit), cameras, impl_->settings,
                                              image0, image1));
   });
 }
@@ -233,6 +247,7 @@ FilterOutput filter_output(const MatchResult& r) {
   out.E = r.E;
   out.F = r.F;
   out.pose_ok = r.pose.ok;
+  out.pose_failure = r.pose_failure;
   out.R = r.pose.R;
   out.t = r.pose.t;
   out.timings = {0, 0, r.timings.network, r.timings.geometry};

@@ -4,6 +4,13 @@
 // Every step is checked: a full disk (ENOSPC), a read-only file system (EROFS), a folder without
 // write permission (EACCES) or a path under a file (ENOTDIR) is an oanet::Error naming the target
 // and the system's reason, and leaves the target as it was.
+//
+// An output a user names (Owner::kUser): only regular files are replaced. A link is followed: the
+// file it names is replaced, the link kept. A target that exists and is not a regular file is
+// never replaced: a character device or a FIFO (/dev/stdout, /dev/full, a pipe) is written in
+// place at commit() from a temporary in the temporary folder ($TMPDIR), as `cat FILE > TARGET`
+// would; a folder, block device or socket is refused when the AtomicFile is made, before any
+// work. A file the program owns (Owner::kProgram: a cache) is always replaced, whatever is there.
 #pragma once
 #include <string>
 #include <string_view>
@@ -19,15 +26,23 @@ namespace oanet {
 // rename wins.
 enum class Writers { kOneProcess, kManyProcesses };
 
+// Whose path |target| is. kUser: an output named on the command line (see the top). kProgram: a
+// file at a path of the program's own (the matmul tuning cache), where a link, FIFO or device is
+// damage to repair: the rename replaces it with a regular file (a FIFO written in place would
+// block every run, a link to /dev/zero would never be repaired).
+enum class Owner { kUser, kProgram };
+
 class AtomicFile {
  public:
-  explicit AtomicFile(std::string target, Writers writers = Writers::kOneProcess);
+  explicit AtomicFile(std::string target, Writers writers = Writers::kOneProcess,
+                      Owner owner = Owner::kUser);
   ~AtomicFile() { abandon(); }
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
   const std::string& target() const { return target_; }
-  // Ends in ".tmp" (see Writers): readers never open it.
+  // Ends in ".tmp" (see Writers): readers never open it. For a target written in place, a fresh
+  // file in the temporary folder.
   const std::string& temporary() const { return temporary_; }
 
   // fsyncs the closed temporary, renames it over target() and fsyncs the folder. Throws
@@ -38,7 +53,9 @@ class AtomicFile {
 
  private:
   std::string target_;
+  std::string replaced_;  // the regular file a commit renames over: target_, or where it links
   std::string temporary_;
+  bool in_place_ = false;  // target_ is a device or FIFO, written through at commit()
   int slot_ = -1;  // in the table remove_pending_temporaries() clears
   bool committed_ = false;
 };
@@ -52,7 +69,7 @@ void write_new_file(const std::string& temporary, std::string_view contents,
 // |contents| (text or binary) as the whole of |path|, through an AtomicFile; every write and the
 // close are checked.
 void write_file_atomically(const std::string& path, std::string_view contents,
-                           Writers writers = Writers::kOneProcess);
+                           Writers writers = Writers::kOneProcess, Owner owner = Owner::kUser);
 
 // Removes the temporary of every AtomicFile alive, for a signal handler that ends the process
 // at once (async-signal-safe: unlink only). Targets are untouched: each is old or new.

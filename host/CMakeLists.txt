@@ -1,5 +1,6 @@
 # Host-side numerics. No Vulkan here: a machine without a device builds and runs all of it.
-oanet_folder_library(oanet_core host/core DEPS oanet_base Eigen3::Eigen HDF5::HDF5 Threads::Threads)
+oanet_folder_library(oanet_core host/core DEPS oanet_base Eigen3::Eigen HDF5::HDF5 Threads::Threads
+  ZLIB::ZLIB)  # the checksum of HDF5 files (hdf5_checksum.h)
 oanet_folder_library(oanet_geometry host/geometry DEPS oanet_core opencv_core opencv_calib3d)
 oanet_folder_library(oanet_reference host/reference DEPS oanet_geometry OpenMP::OpenMP_CXX)
 # The fast CPU network: the reference's model on layers whose products run on OpenBLAS (CBLAS).
@@ -11,7 +12,7 @@ oanet_folder_library(oanet_cpu host/cpu DEPS oanet_reference PkgConfig::OpenBLAS
 # changes no result (no reassociation, no contraction).
 target_compile_options(oanet_cpu PRIVATE -fno-trapping-math)
 oanet_folder_library(oanet_data host/data DEPS oanet_geometry
-  opencv_imgproc opencv_imgcodecs opencv_features2d)
+  opencv_imgproc opencv_imgcodecs opencv_features2d PNG::PNG JPEG::JPEG)
 # The ranks of data-parallel training as an interface (MPI itself is in tools/cli/mpi_ranks.cpp,
 # so that only the oanet tool links it) and the replica that trains one shard.
 oanet_folder_library(oanet_parallel host/parallel DEPS oanet_core)

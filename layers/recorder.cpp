@@ -41,8 +41,8 @@ KernelTuning tuning_for(const rt::DeviceInfo& device) {
 }
 
 void Recorder::matmul(const rt::MatmulOp& op, rt::BufferRange a, rt::BufferRange b,
-                      rt::BufferRange c, const rt::BufferRange* bias) const {
-  rt::record_matmul(graph_, op, a, b, c, bias,
+                      rt::BufferRange c) const {
+  rt::record_matmul(graph_, op, a, b, c,
                     tuning_.matmul ? &tuning_.matmul->config_for(op) : nullptr);
 }
 

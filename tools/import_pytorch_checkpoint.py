@@ -22,9 +22,15 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from export_pytorch_checkpoint import model_names  # noqa: E402  the layout, in one place
 from pytorch_checkpoint_checks import (CheckpointError, check_config, check_state_dict,  # noqa
-                                       check_values, run_checked)
+                                       check_values, run_checked, write_atomically)
 
 BUFFER_SUFFIXES = (".running_mean", ".running_var", ".num_batches_tracked")
+
+# The globals a checkpoint of the published train.py names besides plain data: the rebuild
+# functions of tensors, OrderedDict (state dicts), torch.Size, and (legacy, pre-1.6 files) the
+# storage classes. torch.load resolves the storages of a zip file itself.
+ALLOWED_GLOBALS = {("collections", "OrderedDict"), ("torch._utils", "_rebuild_tensor_v2"),
+                   ("torch._utils", "_rebuild_parameter"), ("torch", "Size")}
 
 
 def parse_args():
@@ -106,11 +112,7 @@ def main():
     except ImportError as error:
         sys.exit(f"{error}: this tool needs torch and h5py (Debian: python3-torch python3-h5py)")
 
-    try:
-        checkpoint = torch.load(args.pth, map_location="cpu")
-    except (pickle.UnpicklingError, EOFError, RuntimeError, ValueError) as error:
-        raise CheckpointError(f"{args.pth}: not a PyTorch checkpoint (empty, truncated or "
-                              f"another format: {error})") from None
+    checkpoint = load_restricted(torch, args.pth)
     wrapped = isinstance(checkpoint, dict) and "state_dict" in checkpoint
     state = checkpoint["state_dict"] if wrapped else checkpoint
     if not isinstance(state, dict) or not all(isinstance(k, str) for k in state):
@@ -133,37 +135,105 @@ def main():
     step, exp_avg, exp_avg_sq = adam_moments(checkpoint if wrapped else {}, parameter_names,
                                              args.pth)
 
-    tmp = args.output + ".tmp"
-    with h5py.File(tmp, "w") as out:
-        out.attrs["format"] = "oanet-vk checkpoint"
-        out.attrs["format_version"] = np.int64(1)
-        out.attrs["global_step"] = np.int64(epoch)
-        group = out.create_group("config")
-        for key, value in config.items():
-            group.attrs[key] = np.int64(value)
-        state_group = out.create_group("state_dict")
-        for name, tensor in state.items():
-            write_tensor(state_group, name, tensor, np)
-        for name in missing_counts:  # checkpoints older than PyTorch 0.4.1 lack them
-            if name not in state:
-                state_group.create_dataset(name, data=np.int64(epoch))
-        optimizer = out.create_group("optimizer")
-        optimizer.attrs["step"] = np.int64(step)
-        for group_name, moments in (("exp_avg", exp_avg), ("exp_avg_sq", exp_avg_sq)):
-            if moments:
-                moment_group = optimizer.create_group(group_name)
-                for name, tensor in moments.items():
-                    write_tensor(moment_group, name, tensor, np)
-        numbers = out.create_group("metadata/numbers")
-        if wrapped and "best_acc" in checkpoint:
-            numbers.attrs["best_acc"] = np.float64(float(checkpoint["best_acc"]))
-        out.create_group("metadata/text").attrs["source"] = os.path.basename(args.pth)
-        out.flush()
-    with open(tmp, "rb") as handle:
-        os.fsync(handle.fileno())
-    os.replace(tmp, args.output)
+    def write(tmp):
+        with h5py.File(tmp, "w") as out:
+            write_checkpoint(out, np, config, state, missing_counts, epoch, step, exp_avg,
+                             exp_avg_sq, checkpoint if wrapped else {}, args.pth)
+
+    write_atomically(args.output, write)
     print(f"{args.output}: {len(state)} tensors, config {config}, global_step {epoch}, "
           f"Adam step {step}{'' if exp_avg else ' (no optimizer state)'}")
+
+
+class RestrictedUnpickler(pickle.Unpickler):
+    """Resolves ALLOWED_GLOBALS only: a .pth is a pickle, and a full unpickle runs whatever
+    callable it names (a crafted file ran a shell command). |storage(key, dtype)| gives the
+    tensor storage the zip archive holds under |key|."""
+
+    def __init__(self, file, storage):
+        super().__init__(file)
+        self.storage = storage
+
+    def find_class(self, module, name):
+        if (module, name) in ALLOWED_GLOBALS or (module == "torch" and name.endswith("Storage")):
+            return super().find_class(module, name)
+        raise pickle.UnpicklingError(f"global '{module}.{name}' is not allowed")
+
+    def persistent_load(self, pid):
+        # torch.save's zip format: ('storage', storage class, key, location, element count).
+        if not (isinstance(pid, tuple) and len(pid) == 5 and pid[0] == "storage"):
+            raise pickle.UnpicklingError(f"unknown persistent id {pid!r}")
+        return self.storage(str(pid[2]), pid[1].dtype)
+
+
+def load_restricted(torch, path):
+    """The checkpoint at |path|, tensors and plain containers only. torch.save's zip format
+    (torch >= 1.6) is unpickled here by RestrictedUnpickler: torch.load(weights_only=True) of
+    torch 1.13 (Debian 12) refuses the floats every checkpoint holds ('Unsupported operand 71',
+    BINFLOAT), and it ignores a pickle_module. The legacy format goes to weights_only=True."""
+    import io
+    import zipfile
+    try:
+        if not zipfile.is_zipfile(path):
+            return torch.load(path, map_location="cpu", weights_only=True)
+        with zipfile.ZipFile(path) as archive:
+            pickles = [n for n in archive.namelist() if n.rsplit("/", 1)[-1] == "data.pkl"]
+            if len(pickles) != 1:
+                raise CheckpointError(f"{path}: a zip archive without one data.pkl: not a "
+                                      f"torch.save checkpoint")
+            folder = pickles[0][: -len("data.pkl")]
+
+            storages = {}  # tensors that are views of one storage share it
+
+            def storage(key, dtype):
+                if key not in storages:
+                    raw = bytearray(archive.read(f"{folder}data/{key}"))
+                    storages[key] = (torch.frombuffer(raw, dtype=dtype) if raw else
+                                     torch.tensor([], dtype=dtype)).storage()
+                return storages[key]
+
+            return RestrictedUnpickler(io.BytesIO(archive.read(pickles[0])), storage).load()
+    except TypeError as error:  # torch < 1.13 has no weights_only
+        raise CheckpointError(f"{path}: this torch {torch.__version__} cannot load a legacy-format "
+                              f"checkpoint safely ({error}); upgrade to torch 1.13 or later, or "
+                              f"save it again with torch >= 1.6") from None
+    except pickle.UnpicklingError as error:
+        raise CheckpointError(f"{path}: refused: it holds objects other than tensors and plain "
+                              f"data, which loading would run as code "
+                              f"({str(error).splitlines()[0]})") from None
+    except (EOFError, RuntimeError, ValueError, KeyError, zipfile.BadZipFile) as error:
+        raise CheckpointError(f"{path}: not a PyTorch checkpoint (empty, truncated or another "
+                              f"format: {error})") from None
+
+
+def write_checkpoint(out, np, config, state, missing_counts, epoch, step, exp_avg, exp_avg_sq,
+                     checkpoint, source):
+    """The oanet-vk layout into the open h5py file |out|; |checkpoint| is the wrapping dict ({}
+    for a bare state dict)."""
+    out.attrs["format"] = "oanet-vk checkpoint"
+    out.attrs["format_version"] = np.int64(1)
+    out.attrs["global_step"] = np.int64(epoch)
+    group = out.create_group("config")
+    for key, value in config.items():
+        group.attrs[key] = np.int64(value)
+    state_group = out.create_group("state_dict")
+    for name, tensor in state.items():
+        write_tensor(state_group, name, tensor, np)
+    for name in missing_counts:  # checkpoints older than PyTorch 0.4.1 lack them
+        if name not in state:
+            state_group.create_dataset(name, data=np.int64(epoch))
+    optimizer = out.create_group("optimizer")
+    optimizer.attrs["step"] = np.int64(step)
+    for group_name, moments in (("exp_avg", exp_avg), ("exp_avg_sq", exp_avg_sq)):
+        if moments:
+            moment_group = optimizer.create_group(group_name)
+            for name, tensor in moments.items():
+                write_tensor(moment_group, name, tensor, np)
+    numbers = out.create_group("metadata/numbers")
+    if "best_acc" in checkpoint:
+        numbers.attrs["best_acc"] = np.float64(float(checkpoint["best_acc"]))
+    out.create_group("metadata/text").attrs["source"] = os.path.basename(source)
+    out.flush()
 
 
 if __name__ == "__main__":

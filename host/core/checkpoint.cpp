@@ -3,8 +3,9 @@
 
 #include <algorithm>
 #include <array>
-#include <fstream>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <set>
@@ -12,6 +13,7 @@
 
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "host/core/hdf5_probe.h"
 
 namespace oanet {
 namespace {
@@ -200,6 +202,8 @@ CheckpointMetadata read_metadata(const Hdf5File& file) {
 // torch.save writes a zip archive (PyTorch >= 1.6) or a pickle (protocol 2: byte 0x80) — the
 // published model_best.pth is one of those; an HDF5 file starts with its own signature.
 bool looks_like_pytorch_checkpoint(const std::string& path) {
+  std::error_code error;  // a FIFO would block the read: Hdf5File refuses what is not a file
+  if (!std::filesystem::is_regular_file(path, error)) return false;
   std::ifstream in(path, std::ios::binary);
   std::array<char, 4> head{};
   if (!in.read(head.data(), head.size())) return false;
@@ -282,7 +286,11 @@ ModelState<float> read_state_dict(const Hdf5File& file, const std::string& group
              [](const TensorSpec&) { return false; });
   read_table(file, group, tables.buffers, state.buffers, is_running_variance);
   for (std::size_t i = 0; i < step_names.size(); ++i) {
-    const std::int64_t value = file.read<std::int64_t>(group + "/" + step_names[i]).data.at(0);
+    // Read as a double: HDF5's conversion to int64 would truncate 2.5 to 2.
+    const double stored = file.read<double>(group + "/" + step_names[i]).data.at(0);
+    OANET_CHECK(stored == std::trunc(stored) && std::abs(stored) < 0x1p53, file.path(), ": '",
+                group, "/", step_names[i], "' is ", stored, ", not a count");
+    const auto value = static_cast<std::int64_t>(stored);
     OANET_CHECK(value >= 0, file.path(), ": '", group, "/", step_names[i], "' is ", value,
                 ", a count must not be negative");
     if (i == 0) state.num_batches_tracked = value;
@@ -331,8 +339,9 @@ void save_checkpoint(const std::string& path, const Checkpoint& checkpoint) {
   file.commit();
 }
 
+namespace {
 
-Checkpoint load_checkpoint(const std::string& path) {
+Checkpoint read_checkpoint_file(const std::string& path) {
   OANET_CHECK(!looks_like_pytorch_checkpoint(path), path,
               " is a PyTorch checkpoint (torch.save), not an oanet-vk one: convert it first with "
               "python3 tools/import_pytorch_checkpoint.py ", path,
@@ -357,12 +366,22 @@ Checkpoint load_checkpoint(const std::string& path) {
   return checkpoint;
 }
 
-FixtureModel load_fixture_params(const std::string& path) {
+FixtureModel read_fixture_params(const std::string& path) {
   Hdf5File file(path, Hdf5File::Mode::kRead);
   FixtureModel model;
   model.config = read_model_config(file, kConfigGroup);
   model.state = read_state_dict(file, "/params", build_model_tables(model.config));
   return model;
+}
+
+}  // namespace
+
+Checkpoint load_checkpoint(const std::string& path) {
+  return read_hdf5_file(path, [&] { return read_checkpoint_file(path); });
+}
+
+FixtureModel load_fixture_params(const std::string& path) {
+  return read_hdf5_file(path, [&] { return read_fixture_params(path); });
 }
 
 }  // namespace oanet

@@ -52,6 +52,12 @@ std::vector<Dataset> open_train_sets(const TrainOptions& options) {
   return sets;
 }
 
+std::vector<std::string> paths_of(const std::vector<DataSource>& sources) {
+  std::vector<std::string> paths;
+  for (const DataSource& source : sources) paths.push_back(source.path);
+  return paths;
+}
+
 std::vector<std::int64_t> sizes_of(const std::vector<Dataset>& sets) {
   std::vector<std::int64_t> sizes;
   for (const Dataset& set : sets) sizes.push_back(set.size());
@@ -89,11 +95,17 @@ Trainer::Trainer(TrainOptions options, std::unique_ptr<ModelBackend> backend,
       ranks_(ranks ? *ranks : single_rank_),
       train_sets_(open_train_sets(options_)),
       val_data_(options_.val_path, options_.data),
-      sampler_(sizes_of(train_sets_), weights_of(options_.train_sets), options_.seed) {
+      sampler_(sizes_of(train_sets_), weights_of(options_.train_sets), options_.seed),
+      skipped_steps_(paths_of(options_.train_sets), options_.max_skipped_in_a_row) {
   OANET_CHECK(backend_, "no backend to train on");
   OANET_CHECK(options_.compare_every == 0 || reference_ || !ranks_.root(),
               "--compare-cpu needs a CPU reference backend");
   OANET_CHECK(val_data_.size() > 0, "the validation set ", options_.val_path, " has no pairs");
+  // One file's epoch sampler would cut every batch to the file (2147483647 became 16).
+  OANET_CHECK(train_sets_.size() > 1 || options_.batch_size <= train_sets_[0].size(),
+              "--train_batch_size ", options_.batch_size, " is more than the ",
+              train_sets_[0].size(), " pairs of ", options_.train_sets[0].path,
+              ": give at most that many (a batch is drawn from one epoch of the file)");
   for (const Dataset& set : train_sets_)
     OANET_CHECK(set.side_channels() == options_.model.side_channels,
                 "internal: data and model side channels differ");
@@ -103,7 +115,7 @@ void Trainer::set_observer(std::function<void(const TrainingProgress&)> observer
   observer_ = std::move(observer);
 }
 
-void Trainer::set_stop_request(std::function<bool()> stop_requested) {
+void Trainer::set_stop_request(std::function<int()> stop_requested) {
   stop_requested_ = std::move(stop_requested);
 }
 
@@ -230,7 +242,9 @@ TrainingSummary Trainer::run() {
   const Clock::time_point run_start = Clock::now();
   // Every rank takes the same decision (one collective a step when there are several).
   const auto stop = [&] {
-    return parallel::any_rank(ranks_, stop_requested_ && stop_requested_(), "stop request");
+    summary.stop_code = static_cast<int>(
+        parallel::max_over_ranks(ranks_, stop_requested_ ? stop_requested_() : 0, "stop request"));
+    return summary.stop_code != 0;
   };
   bool saved = false;  // checkpoint_last.h5 holds the current step
   while (step_ < options_.iterations && !stop()) {
@@ -248,6 +262,7 @@ TrainingSummary Trainer::run() {
     }
     const double step_seconds = seconds_since(step_start);
     ++summary.steps_run;
+    skipped_steps_.record(step_ - 1, report, batch_pairs_, options_.iterations - step_);
     saved = due(step_, options_.save_interval, options_.iterations);
     if (!root) continue;
 
@@ -300,6 +315,7 @@ TrainingSummary Trainer::run() {
     write_training_plot(log->path(), options_.model.stages(), summary.plot_path);
   summary.seconds = seconds_since(run_start);
   summary.skipped = skipped_;
+  summary.skipped_steps = skipped_steps_.summary();
   summary.best_score = best_score_;
   summary.best_step = best_step_;
   return summary;

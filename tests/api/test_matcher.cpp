@@ -6,6 +6,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "host/match/match_filters.h"
+#include "host/match/match_pipeline.h"
 #include "tests/support/synthetic_views.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/tiny_checkpoint.h"
@@ -84,7 +86,11 @@ TEST_F(MatcherApi, FeaturesAreMatchedByNearestNeighbour) {
 TEST_F(MatcherApi, ErrorsAreMatcherErrorsNamingTheInput) {
   MatcherOptions bad = options_;
   bad.precision = "double";
-  expect_matcher_error([&] { Matcher m(bad); }, "--precision double");
+  expect_matcher_error([&] { Matcher m(bad); }, "MatcherOptions::precision: double");
+  bad = options_;
+  bad.device = "gpu";
+  expect_matcher_error([&] { Matcher m(bad); },
+                       "MatcherOptions::device: must be auto, vulkan or cpu, got 'gpu'");
   Matcher matcher(options_);
   expect_matcher_error([&] { matcher.match_images("/nonexistent.png", image1_.str(), K(), K()); },
                        "/nonexistent.png");
@@ -94,6 +100,23 @@ TEST_F(MatcherApi, ErrorsAreMatcherErrorsNamingTheInput) {
   few.points0.assign(5, Point2{1, 2});
   few.points1.assign(5, Point2{3, 4});
   expect_matcher_error([&] { matcher.match_correspondences(few, K(), K()); }, "only 5");
+}
+
+// The defaults are `oanet match`'s: the definitions its options are bound to.
+TEST(MatcherOptionsDefaults, AreTheDefinitionsOanetMatchBindsItsOptionsTo) {
+  const MatcherOptions o;
+  const MatchSettings match;
+  EXPECT_EQ(o.device, "auto");
+  EXPECT_EQ(o.features, match.sift.features);
+  EXPECT_EQ(o.max_size, match.sift.max_size);
+  EXPECT_EQ(o.use_ratio, kFromCheckpoint);
+  EXPECT_EQ(o.use_mutual, kFromCheckpoint);
+  EXPECT_EQ(o.ransac, match.ransac);
+  EXPECT_EQ(o.ransac_threshold, match.ransac_options.threshold);
+  EXPECT_EQ(o.ransac_probability, match.ransac_options.probability);
+  EXPECT_EQ(o.ransac_iterations, match.ransac_options.iterations);
+  EXPECT_TRUE(o.checkpoint.empty());
+  EXPECT_TRUE(o.precision.empty());
 }
 
 }  // namespace

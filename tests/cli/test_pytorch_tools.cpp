@@ -35,7 +35,7 @@ std::string python_with_torch() {
   return "";
 }
 
-const std::string kTools = std::string(OANET_TEST_DATA_DIR) + "/../../tools/";  // tests/data
+const std::string kTools = std::string(OANET_TOOLS_DIR) + "/";
 
 class PytorchTools : public ::testing::Test {
  protected:
@@ -83,8 +83,10 @@ TEST_F(PytorchTools, ImportRejectsEmptyForeignPartialAndMissingFiles) {
   ASSERT_EQ(python("torch.save([1, 2], '" + pth_ + "')").exit_code, 0);
   expect_one_line_error(tool("import_pytorch_checkpoint.py", pth_ + " out.h5"), "a list");
   ASSERT_EQ(python("torch.save({'weights_init.conv1.weight': torch.zeros(8, 4, 1, 1), "
-                   "'weights_init.down1.conv.3.weight': torch.zeros(4, 8, 1, 1)}, '" + pth_ +
-                   "')").exit_code, 0);
+                   "'weights_init.down1.conv.3.weight': torch.zeros(4, 8, 1, 1)}, '" +
+                   pth_ + "')")
+                .exit_code,
+            0);
   expect_one_line_error(tool("import_pytorch_checkpoint.py", pth_ + " out.h5"), "net_depth");
   expect_one_line_error(tool("import_pytorch_checkpoint.py", "/nonexistent.pth out.h5"),
                         "/nonexistent.pth");
@@ -94,13 +96,13 @@ TEST_F(PytorchTools, ImportRejectsAMissingTensorAndNaN) {
   ASSERT_EQ(tool("export_pytorch_checkpoint.py", checkpoint_ + " " + pth_).exit_code, 0);
   const std::string load = "c = torch.load('" + pth_ + "')\n";
   const std::string save = "torch.save(c, '" + pth_ + "')";
-  ASSERT_EQ(python(load + "c['state_dict']['" + first_parameter_ + "'][0] = float('nan')\n" +
-                   save).exit_code, 0);
+  ASSERT_EQ(python(load + "c['state_dict']['" + first_parameter_ + "'][0] = float('nan')\n" + save)
+                .exit_code,
+            0);
   expect_one_line_error(tool("import_pytorch_checkpoint.py", pth_ + " out.h5"),
                         "'" + first_parameter_ + "' element 0");
   ASSERT_EQ(tool("export_pytorch_checkpoint.py", checkpoint_ + " " + pth_).exit_code, 0);
-  ASSERT_EQ(python(load + "del c['state_dict']['weights_init.output.bias']\n" + save).exit_code,
-            0);
+  ASSERT_EQ(python(load + "del c['state_dict']['weights_init.output.bias']\n" + save).exit_code, 0);
   expect_one_line_error(tool("import_pytorch_checkpoint.py", pth_ + " out.h5"), "1 missing");
 }
 
@@ -117,7 +119,7 @@ TEST_F(PytorchTools, ExportRejectsAConfigMismatchAndNaN) {
 // tools/bench_pytorch.py: the PyTorch model it builds from the project's description reproduces
 // the tiny fixture in every group, and it times it beside `oanet bench model --device cpu`.
 TEST_F(PytorchTools, BenchPytorchChecksTheFixtureAndTimesBothSides) {
-  const std::string fixture = std::string(OANET_TEST_DATA_DIR) + "/tiny_C32_K16_seed2_B2_N200.h5";
+  const std::string fixture = test::fixture_path("tiny_C32_K16_seed2_B2_N200.h5");
   const ToolRun r = tool("bench_pytorch.py", "--fixture " + fixture + " --oanet " + OANET_CLI_PATH +
                                                  " --batches 1 --points 64 --rounds 1 --repeats 1");
   if (r.exit_code == 77) GTEST_SKIP() << "torch does not run on OpenBLAS here:\n" << r.output;
@@ -134,8 +136,7 @@ TEST_F(PytorchTools, BenchPytorchChecksTheFixtureAndTimesBothSides) {
 TEST_F(PytorchTools, BenchPytorchRefusesAFixtureItDoesNotReproduce) {
   const test::TempPath copy(".h5");
   const std::string fixture = copy.str();
-  std::filesystem::copy_file(std::string(OANET_TEST_DATA_DIR) + "/tiny_C32_K16_seed2_B2_N200.h5",
-                             fixture);
+  std::filesystem::copy_file(test::fixture_path("tiny_C32_K16_seed2_B2_N200.h5"), fixture);
   test::set_dataset_element(fixture, "/eval/logits_1", 5, 1e3);
   const ToolRun r = tool("bench_pytorch.py", "--fixture " + fixture + " --oanet " + OANET_CLI_PATH +
                                                  " --batches 1 --points 64");
@@ -143,6 +144,68 @@ TEST_F(PytorchTools, BenchPytorchRefusesAFixtureItDoesNotReproduce) {
   EXPECT_NE(r.output.find("eval/logits"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("does not reproduce the fixture"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("oanet fast"), std::string::npos) << r.output;
+}
+
+// Issue #30: what the tools check before torch or h5py is imported, so that it runs with a bare
+// python3. A config whose net_depth is 2^40 made the export take 24 GB; --lr nan and --eps -1
+// were written with exit 0; a failed write left a stale .tmp.
+class PytorchToolChecks : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (shell("python3 -c 'pass'").exit_code != 0) GTEST_SKIP() << "no python3";
+  }
+  // python3 running |code| inside run_checked, with tools/ importable as |c|.
+  static ToolRun checked(const std::string& code) {
+    return shell("python3 -c \"import sys; sys.path.insert(0, '" + kTools +
+                 "'); import pytorch_checkpoint_checks as c\n" + code + "\"");
+  }
+  static void expect_one_line(const ToolRun& r, int code, const std::string& names) {
+    EXPECT_EQ(r.exit_code, code) << r.output;
+    EXPECT_EQ(r.output.find("Traceback"), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_NE(r.output.find(names), std::string::npos) << r.output;
+  }
+};
+
+TEST_F(PytorchToolChecks, AConfigBeyondTheBuildsLimitsIsRefusedBeforeAnyAllocation) {
+  const std::string config =
+      "{'net_channels': 8, 'clusters': 4, 'iter_num': 1, "
+      "'side_channels': 0, 'net_depth': 2 ** 40}";
+  expect_one_line(checked("c.run_checked(lambda: c.check_config(" + config + ", 'x.h5'), 't')"), 3,
+                  "x.h5: config net_depth 1099511627776 is more than 4096");
+}
+
+TEST_F(PytorchToolChecks, ExportOptionsOutOfRangeAreUsageErrors) {
+  const std::string export_tool = "python3 " + kTools + "export_pytorch_checkpoint.py a.h5 b.pth";
+  expect_one_line(shell(export_tool + " --lr nan"), 2, "--lr is nan");
+  expect_one_line(shell(export_tool + " --lr 0"), 2, "--lr is 0");
+  expect_one_line(shell(export_tool + " --eps -1"), 2, "--eps is -1");
+  expect_one_line(shell(export_tool + " --betas 0.9 1.5"), 2, "--betas");
+}
+
+TEST_F(PytorchToolChecks, AFailedWriteLeavesNoTemporaryAndSaysItIsTheOutput) {
+  const test::TempPath out(".pth");
+  expect_one_line(
+      checked("def write(tmp):\n  open(tmp, 'w').write('half')\n  raise OSError(28, 'No space "
+              "left on device')\nc.run_checked(lambda: c.write_atomically('" +
+              out.str() + "', write), 't')"),
+      3, "cannot write " + out.str());
+  EXPECT_FALSE(std::filesystem::exists(out.str() + ".tmp"));
+  EXPECT_FALSE(std::filesystem::exists(out.str()));
+}
+
+// torch.load through a restricted unpickler: a pickle that names a callable is refused, and never
+// runs.
+TEST_F(PytorchTools, ImportRefusesAPickleThatRunsCode) {
+  const test::TempPath marker(".ran");
+  ASSERT_EQ(python("import os\nclass Payload:\n  def __reduce__(self):\n    return (os.system, "
+                   "('touch " +
+                   marker.str() + "',))\ntorch.save({'state_dict': Payload()}, '" + pth_ + "')")
+                .exit_code,
+            0);
+  std::filesystem::remove(marker.str());
+  expect_one_line_error(tool("import_pytorch_checkpoint.py", pth_ + " out.h5"), "refused");
+  EXPECT_FALSE(std::filesystem::exists(marker.str())) << "the pickle's code ran";
 }
 
 }  // namespace

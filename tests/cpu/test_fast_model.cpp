@@ -162,7 +162,7 @@ void expect_fixture_passes(const std::string& path, bool strict) {
 }
 
 TEST(FastCpuBackend, TinyParityFixtureWithinTheFloatRule) {
-  expect_fixture_passes(oanet::test::test_data_path("tiny_C32_K16_seed2_B2_N200.h5"), true);
+  expect_fixture_passes(oanet::test::fixture_path("tiny_C32_K16_seed2_B2_N200.h5"), true);
 }
 
 TEST(FastCpuBackend, DefaultParityFixtureWithinTheRuleOrTheNoiseFloor) {

@@ -10,13 +10,13 @@
 #include "runtime/hazard_tracker.h"
 #include "runtime/matmul.h"
 #include "runtime/peak_fma.h"
+#include "runtime_kernels.h"
 #include "tests/support/vulkan_test_context.h"
 #include "tests/support/compare.h"
 
 namespace oanet::test {
 namespace {
 
-using rt::ShaderId;
 
 // The graph is exercised with the runtime's own kernels: shaders/runtime/peak_fma.comp (one
 // binding, an 8-byte push block) for dispatch checks, fills and copies for hazards, and the matmul.
@@ -28,7 +28,7 @@ struct PeakFmaPush {
 constexpr std::uint32_t kLocal = 64;
 
 rt::KernelSpec peak_fma_kernel(std::uint32_t local = kLocal) {
-  return {ShaderId::peak_fma, {local, 1, 1}};
+  return {rt::shader_module(oanet::shaders::runtime::peak_fma), {local, 1, 1}};
 }
 
 // Every word of the first n floats of |y| = |value|.
@@ -126,7 +126,8 @@ TEST_F(GraphTest, ReplayWithFreshInputsGivesFreshResults) {
   op.k = c_in;
   op.n = points;
   const rt::BufferRange bias_range = rt::whole(b_buf);
-  rt::record_matmul(g, op, rt::whole(w_buf), rt::whole(x_buf), rt::whole(y_buf), &bias_range);
+  op.epilogue.bias = &bias_range;
+  rt::record_matmul(g, op, rt::whole(w_buf), rt::whole(x_buf), rt::whole(y_buf));
   g.copy(rt::whole(y_buf), rt::whole(z_buf));
   for (std::uint32_t replay = 0; replay < 3; ++replay) {
     const auto x = random_vector<float>(c_in * points, 100 + replay);
@@ -213,7 +214,8 @@ TEST_F(GraphTest, TexelBindingsAreReadOnlyAndTrackedOnWholeQuads) {
     GTEST_SKIP() << ctx().device().name << " cannot read RGBA32F uniform texel buffers";
   rt::Buffer a = ctx().allocate_array<float>(8), b = ctx().allocate_array<float>(8),
              c = ctx().allocate_array<float>(8);
-  const rt::KernelSpec texel_matmul(ShaderId::matmul_texel, {1, 1, 1});
+  const rt::KernelSpec texel_matmul(
+      rt::shader_module(oanet::shaders::runtime::matmul, {rt::Feature::texel}), {1, 1, 1});
   rt::MatmulPush push{};
   rt::Graph refused(ctx());
   EXPECT_THROW(refused.dispatch(texel_matmul, {rt::writes(a), rt::reads(b), rt::writes(c)}, push,
@@ -224,7 +226,7 @@ TEST_F(GraphTest, TexelBindingsAreReadOnlyAndTrackedOnWholeQuads) {
   rt::Graph g(ctx());
   // op(A) 1×5: A's range is 5 floats, its view the 8 floats of two quads.
   rt::record_matmul(g, rt::matmul_op(1, 5, 1), rt::float_range(a, 0, 5), rt::whole(b),
-                    rt::float_range(c, 0, 1), nullptr, &texels);
+                    rt::float_range(c, 0, 1), &texels);
   g.fill(rt::float_range(a, 5, 3), 0);  // inside the view's last quad, outside the range
   g.run();
   EXPECT_EQ(g.hazard_barrier_count(), 1u);
@@ -238,12 +240,15 @@ TEST_F(GraphTest, StorageBindingsTakeTheirDeclaredElementOnly) {
   const rt::BufferRange half = rt::element_range(y, rt::Element::kFloat16, 0, 32);
   EXPECT_THROW(g.dispatch(peak_fma_kernel(), {rt::writes(half)}, PeakFmaPush{1, 0.0f}, {1}),
                oanet::Error);
-  const rt::KernelSpec half_c(ShaderId::matmul_bias_half_texel, {8, 1, 1},
+  const rt::KernelSpec half_c(
+      rt::shader_module(oanet::shaders::runtime::matmul,
+                        {rt::Feature::bias, rt::Feature::float16, rt::Feature::texel}),
+      {8, 1, 1},
                               {1, 1, 0, 0, 0, 0, 0, 0, 0});
   rt::Buffer a = ctx().allocate_array<float>(8);
   const std::vector<rt::Binding> floats_to_half = {rt::reads(a), rt::reads(a), rt::writes(y),
                                                    rt::reads(a)};
-  if (ctx().device().supports_half()) {
+  if (ctx().device().supports_float16()) {
     EXPECT_THROW(g.dispatch(half_c, floats_to_half, rt::MatmulPush{}, {1}), oanet::Error);
   }
   EXPECT_NO_THROW(g.dispatch(peak_fma_kernel(), {rt::writes(y)}, PeakFmaPush{1, 0.0f}, {1}));

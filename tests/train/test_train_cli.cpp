@@ -38,7 +38,7 @@ TEST(TrainCli, PrecisionTheDeviceCannotRunIsAUsageError) {
   const TrainOptions o = test::small_run(dir);
   for (const std::string combination :
        {"--device cpu --precision exact", "--device cpu --precision half",
-        "--device vulkan --precision double"}) {
+        "--device vulkan --precision double", "--device vulkan --precision float"}) {
     const CliResult r = train_cli(combination + " --data " + o.train_sets[0].path + " --val " +
                                   o.val_path + " --out " + o.out_dir);
     EXPECT_EQ(r.exit_code, 2) << combination << ": " << r.output;
@@ -101,8 +101,9 @@ TEST(TrainCli, SeveralWeightedDataFilesInitAndSchedule) {
   const TrainOptions o = test::small_run(dir, 16, 64);
   const std::string second = dir.file("second.h5");
   test::write_synthetic(second, 8, 64, 5);
-  const std::string model = " --net_channels 16 --clusters 8 --net_depth 4 --train_batch_size 4"
-                            " --train_iter 2 --val_intv 2 --save_intv 2 --device cpu --threads 1";
+  const std::string model =
+      " --net_channels 16 --clusters 8 --net_depth 4 --train_batch_size 4"
+      " --train_iter 2 --val_intv 2 --save_intv 2 --device cpu --threads 1";
   const std::string data = " --data " + o.train_sets[0].path + ":3 --data " + second + ":1";
   const CliResult first = train_cli(data + " --val " + o.val_path + " --out " + o.out_dir + model +
                                     " --select f1 --lr_schedule cosine --lr_min 1e-4");

@@ -9,6 +9,7 @@
 #include <omp.h>
 #include <sys/resource.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "backends/backend_factory.h"
+#include "backends/bench_inputs.h"
 #include "host/core/json_text.h"
 #include "host/cpu/blas.h"
 #include "host/cpu/fast_network.h"
@@ -23,10 +26,9 @@
 #include "host/reference/oanet_model.h"
 #include "host/reference/reference_footprint.h"
 #include "host/train/parameter_init.h"
+#include "layers/precision.h"
 #include "tools/cli/args.h"
-#include "tools/cli/backend_factory.h"
 #include "tools/cli/bench.h"
-#include "tools/cli/bench_inputs.h"
 #include "tools/cli/bench_model_vulkan.h"
 
 namespace oanet::cli {
@@ -35,11 +37,11 @@ namespace {
 struct ModelTiming {
   std::string precision;  // fast (the fast CPU network) or float (the CPU reference)
   std::int64_t batch = 0, points = 0;
-  double forward_s = 0, train_s = 0;     // medians: eval forward; train forward + losses + backward
+  double forward_s = 0, train_s = 0;  // medians: eval forward; train forward + losses + backward
   double forward_cpu_s = 0, train_cpu_s = 0;  // the same passes' process CPU time (all threads)
   reference::ModelFlops flops;
-  double peak_rss_mib = 0;               // of the process so far (getrusage ru_maxrss)
-  double need_mib = 0;                   // reference_peak_bytes of a training step
+  double peak_rss_mib = 0;  // of the process so far (getrusage ru_maxrss)
+  double need_mib = 0;      // reference_peak_bytes of a training step
 };
 
 double peak_rss_mib() {
@@ -53,15 +55,16 @@ ModelTiming time_model(const ModelConfig& config, std::int64_t b, std::int64_t n
   reference::check_reference_fits(config, b, n, true, 0, reference::available_host_memory());
   reference::OanetModel<float, Network> model(config);
   model.set_state(initial_model_state(config, 0));
-  const auto inputs = reference::ModelInputs<float>::from_batch(bench_batch(b, n, 1));
+  const auto inputs = reference::ModelInputs<float>::from_batch(backends::bench_batch(b, n, 1));
   const LossConfig loss;
   ModelTiming t;
   t.precision = std::is_same_v<Network, cpu::FastNetwork> ? "fast" : "float";
   t.batch = b;
   t.points = n;
   t.flops = reference::count_model_flops(config, b, n);
-  const Median forward = median_seconds(repeats, [&] { model.forward(inputs, false); });
-  const Median train = median_seconds(repeats, [&] {
+  const backends::Median forward =
+      backends::median_seconds(repeats, [&] { model.forward(inputs, false); });
+  const backends::Median train = backends::median_seconds(repeats, [&] {
     model.forward(inputs, true);
     model.losses(inputs, loss.loss_essential_init_iter, loss);
     model.backward(inputs);
@@ -90,41 +93,43 @@ int run_bench_model_cpu(const BenchModelOptions& o) {
   std::vector<ModelTiming> timings;  // per batch: the precisions asked for, in their order
   for (std::int64_t b : o.batches)
     for (const std::string& precision : o.cpu_precisions)
-      timings.push_back(precision == "fast"
-                            ? time_model<cpu::FastNetwork>(config, b, o.points, repeats)
-                            : time_model<reference::ReferenceNetwork>(config, b, o.points,
-                                                                      repeats));
+      timings.push_back(
+          precision == "fast"
+              ? time_model<cpu::FastNetwork>(config, b, o.points, repeats)
+              : time_model<reference::ReferenceNetwork>(config, b, o.points, repeats));
 
   if (o.json) {
-    std::printf("{\"device\": \"cpu\", \"net_channels\": %d, \"clusters\": %d, "
-                "\"net_depth\": %d, \"iter_num\": %d, \"repeats\": %d, \"threads\": %d, "
-                "\"gemm_threads\": %d, \"blas\": %s, \"runs\": [",
-                config.net_channels, config.clusters, config.net_depth, config.iter_num, repeats,
-                used_threads, cpu::gemm_threads(), json_string(cpu::blas_description()).c_str());
+    std::printf(
+        "{\"device\": \"cpu\", \"net_channels\": %d, \"clusters\": %d, "
+        "\"net_depth\": %d, \"iter_num\": %d, \"repeats\": %d, \"threads\": %d, "
+        "\"gemm_threads\": %d, \"blas\": %s, \"runs\": [",
+        config.net_channels, config.clusters, config.net_depth, config.iter_num, repeats,
+        used_threads, cpu::gemm_threads(), json_string(cpu::blas_description()).c_str());
     for (std::size_t i = 0; i < timings.size(); ++i) {
       const ModelTiming& t = timings[i];
       const double train_flops = t.flops.forward + t.flops.backward;
-      std::printf("%s\n  {\"precision\": \"%s\", \"batch\": %lld, \"points\": %lld, "
-                  "\"forward_s\": %.6f, \"forward_cpu_s\": %.6f, \"forward_gflop\": %.4f, "
-                  "\"forward_gflops\": %.3f, \"forward_backward_s\": %.6f, "
-                  "\"forward_backward_cpu_s\": %.6f, \"forward_backward_gflop\": %.4f, "
-                  "\"forward_backward_gflops\": %.3f, \"peak_rss_mib\": %.1f, "
-                  "\"activations_mib\": %.1f}",
-                  i ? "," : "", t.precision.c_str(), static_cast<long long>(t.batch),
-                  static_cast<long long>(t.points), t.forward_s, t.forward_cpu_s,
-                  t.flops.forward * 1e-9, t.flops.forward * 1e-9 / t.forward_s, t.train_s,
-                  t.train_cpu_s, train_flops * 1e-9, train_flops * 1e-9 / t.train_s,
-                  t.peak_rss_mib, t.need_mib);
+      std::printf(
+          "%s\n  {\"precision\": \"%s\", \"batch\": %lld, \"points\": %lld, "
+          "\"forward_s\": %.6f, \"forward_cpu_s\": %.6f, \"forward_gflop\": %.4f, "
+          "\"forward_gflops\": %.3f, \"forward_backward_s\": %.6f, "
+          "\"forward_backward_cpu_s\": %.6f, \"forward_backward_gflop\": %.4f, "
+          "\"forward_backward_gflops\": %.3f, \"peak_rss_mib\": %.1f, "
+          "\"activations_mib\": %.1f}",
+          i ? "," : "", t.precision.c_str(), static_cast<long long>(t.batch),
+          static_cast<long long>(t.points), t.forward_s, t.forward_cpu_s, t.flops.forward * 1e-9,
+          t.flops.forward * 1e-9 / t.forward_s, t.train_s, t.train_cpu_s, train_flops * 1e-9,
+          train_flops * 1e-9 / t.train_s, t.peak_rss_mib, t.need_mib);
     }
     std::printf("\n]}\n");
     return kExitOk;
   }
-  std::printf("CPU: fast CPU network (float, on %s; products split over %d threads) and CPU "
-              "reference (float); "
-              "default model (C %d, K %d, depth %d, iter_num %d); %d threads; median of %d after "
-              "a warm-up\n\n",
-              cpu::blas_description().c_str(), cpu::gemm_threads(), config.net_channels,
-              config.clusters, config.net_depth, config.iter_num, used_threads, repeats);
+  std::printf(
+      "CPU: fast CPU network (float, on %s; products split over %d threads) and CPU "
+      "reference (float); "
+      "default model (C %d, K %d, depth %d, iter_num %d); %d threads; median of %d after "
+      "a warm-up\n\n",
+      cpu::blas_description().c_str(), cpu::gemm_threads(), config.net_channels, config.clusters,
+      config.net_depth, config.iter_num, used_threads, repeats);
   std::printf("%-9s %5s %6s  %-17s %9s %9s %9s %9s  %14s  %16s\n", "precision", "B", "N", "pass",
               "wall (s)", "CPU (s)", "GFLOP", "GFLOP/s", "peak RSS (MiB)", "activations (MiB)");
   for (const ModelTiming& t : timings) {
@@ -144,11 +149,12 @@ int run_bench_model_cpu(const BenchModelOptions& o) {
       print_speedup(timings[i].precision == "fast" ? timings[i] : timings[i + 1],
                     timings[i].precision == "fast" ? timings[i + 1] : timings[i]);
   }
-  std::printf("\nfast: the fast CPU network (host/cpu); float: the CPU reference "
-              "(host/reference). GFLOP/s: analytic FLOPs (host/reference/flop_count.h) / median "
-              "wall time; CPU: median process CPU time of the pass (all threads); peak RSS: of the "
-              "process up to that row (getrusage); activations: what the reference's training "
-              "step keeps (host/reference/reference_footprint.h), a bound for the fast network\n");
+  std::printf(
+      "\nfast: the fast CPU network (host/cpu); float: the CPU reference "
+      "(host/reference). GFLOP/s: analytic FLOPs (host/reference/flop_count.h) / median "
+      "wall time; CPU: median process CPU time of the pass (all threads); peak RSS: of the "
+      "process up to that row (getrusage); activations: what the reference's training "
+      "step keeps (host/reference/reference_footprint.h), a bound for the fast network\n");
   return kExitOk;
 }
 
@@ -168,10 +174,10 @@ CLI::App* add_bench_model_command(CLI::App& bench, BenchModelOptions& o) {
       ->delimiter(',')
       ->check(at_least(1));
   add_option(app, "precision", o.precisions,
-             "Vulkan modes, comma-separated: fast, exact ('float' = exact), half (default: fast, "
-             "exact, and half where the device supports it); the CPU reference runs in float")
+             "Vulkan modes, comma-separated: fast, exact, half (default: fast, exact, and half "
+             "where the device supports it); the CPU reference runs in float")
       ->delimiter(',')
-      ->check(CLI::IsMember({"fast", "exact", "half", "float"}));
+      ->check(CLI::IsMember(layers::precision_choices(layers::PrecisionsOf::kVulkan)));
   add_option(app, "points", o.points, "correspondences per pair")->check(at_least(1));
   add_option(app, "repeats", o.repeats, "timed repeats per pass (median), after one warm-up")
       ->check(at_least(1));

@@ -6,16 +6,16 @@
 #include <map>
 #include <string>
 
+#include "backends/bench_inputs.h"
 #include "host/core/json_text.h"
 #include "host/reference/flop_count.h"
 #include "host/train/parameter_init.h"
+#include "layers/precision.h"
 #include "layers/vulkan_backend.h"
 #include "runtime/context.h"
 #include "runtime/device_info.h"
 #include "runtime/matmul.h"
 #include "runtime/matmul_tuning.h"
-#include "tools/cli/backend_factory.h"
-#include "tools/cli/bench_inputs.h"
 #include "tools/cli/device_ceiling.h"
 #include "tools/cli/exit_codes.h"
 
@@ -38,7 +38,7 @@ double matmul_rate(rt::Context& ctx, std::uint32_t batch, std::uint32_t points, 
   ctx.upload(b, std::vector<float>(std::size_t(batch) * 128 * points, 0.5f));
   rt::Graph g(ctx);
   rt::record_matmul(g, op, rt::whole(a), rt::whole(b), rt::whole(c));
-  const double s = median_seconds(repeats, [&] { g.run(); }).wall_s;
+  const double s = backends::median_seconds(repeats, [&] { g.run(); }).wall_s;
   return rt::matmul_flops(op) * 1e-9 / s;
 }
 
@@ -108,10 +108,11 @@ Row time_row(const BenchModelOptions& options, layers::Precision precision, std:
   r.precision = layers::precision_name(precision);
   r.batch = b;
   r.points = options.points;
-  const Batch batch = bench_batch(b, options.points, 1);
+  const Batch batch = backends::bench_batch(b, options.points, 1);
   backend.set_state(state);
-  r.forward_s = median_seconds(options.repeats, [&] { backend.forward(batch, false); }).wall_s;
-  r.train_s = median_seconds(options.repeats, [&] {
+  r.forward_s =
+      backends::median_seconds(options.repeats, [&] { backend.forward(batch, false); }).wall_s;
+  r.train_s = backends::median_seconds(options.repeats, [&] {
                 backend.train_step(batch, loss.loss_essential_init_iter, loss, adam);
               }).wall_s;
   r.flops = reference::count_model_flops(config, b, options.points);
@@ -131,13 +132,17 @@ Row time_row(const BenchModelOptions& options, layers::Precision precision, std:
 
 // --precision as given, or its default: fast, exact, and half where the device the backend's
 // context will open (OANET_DEVICE, else the type preference) supports it.
-std::vector<std::string> precisions_to_time(const BenchModelOptions& options) {
-  if (!options.precisions.empty()) return options.precisions;
+std::vector<layers::Precision> precisions_to_time(const BenchModelOptions& options) {
+  std::vector<layers::Precision> modes;
+  for (const std::string& name : options.precisions)
+    modes.push_back(layers::vulkan_precision(name));
+  if (!modes.empty()) return modes;
   const std::vector<rt::DeviceInfo> devices = rt::list_devices();
   const rt::DeviceInfo& d =
       devices[rt::select_device(devices, rt::ContextOptions::from_environment().device)];
-  if (d.supports_half()) return {"fast", "exact", "half"};
-  return {"fast", "exact"};
+  modes = {layers::Precision::kFast, layers::Precision::kExact};
+  if (d.supports_float16()) modes.push_back(layers::Precision::kHalf);
+  return modes;
 }
 
 }  // namespace
@@ -146,8 +151,7 @@ int run_bench_model_vulkan(const BenchModelOptions& options) {
   const ModelConfig config;  // the published defaults
   std::vector<Row> rows;
   RunDevice run;
-  for (const std::string& name : precisions_to_time(options)) {
-    const layers::Precision precision = vulkan_precision(name);
+  for (const layers::Precision precision : precisions_to_time(options)) {
     for (std::int64_t b : options.batches) rows.push_back(time_row(options, precision, b, run));
   }
   const double ceiling = run.ceiling;

@@ -7,7 +7,9 @@
 #include <optional>
 #include <string>
 
+#include "backends/model_loading.h"
 #include "base/error.h"
+#include "host/core/distinct_outputs.h"
 #include "host/data/dataset.h"
 #include "host/eval/eval_report.h"
 #include "host/eval/evaluator.h"
@@ -17,7 +19,6 @@
 #include "host/train/validation.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
-#include "tools/cli/match_model.h"
 #include "tools/cli/progress.h"
 #include "tools/cli/shared_options.h"
 
@@ -28,7 +29,7 @@ namespace {
 struct EvalOptions {
   std::string data, checkpoint, json, save_predictions;
   bool baseline_only = false;
-  DeviceChoice device;
+  backends::DeviceChoice device;
   int use_ratio = kFromCheckpoint, use_mutual = kFromCheckpoint;
   bool use_fundamental = false;
   LossConfig loss;  // obj_geod_th only: the ground-truth inlier threshold
@@ -79,9 +80,9 @@ std::string checkpoint_to_evaluate(const EvalOptions& o) {
 // The model to evaluate with the side channels it needs (match_filters: from its training unless
 // given); its mode applies by itself (a checkpoint records use_fundamental), so --use_fundamental
 // only has to agree with it.
-MatchModel open_model(const EvalOptions& o) {
-  MatchModel model = open_match_model(checkpoint_to_evaluate(o), o.device, o.use_ratio,
-                                      o.use_mutual);
+backends::LoadedModel open_model(const EvalOptions& o) {
+  backends::LoadedModel model =
+      backends::load_model(checkpoint_to_evaluate(o), o.device, o.use_ratio, o.use_mutual);
   const bool fundamental = model.backend->config().use_fundamental;
   OANET_CHECK(!o.use_fundamental || fundamental, model.checkpoint,
               ": --use_fundamental was given but the model is an essential-mode model "
@@ -116,8 +117,11 @@ int cmd_eval(const Args& args) {
   declare_options(app, o);
   if (!parse_command_line(app, args)) return kExitOk;
   check_usage(o);
-  std::optional<MatchModel> model;
+  std::optional<backends::LoadedModel> model;
   if (!o.baseline_only) model.emplace(open_model(o));
+  check_outputs_are_not_inputs(
+      {{"--json", o.json}, {"--save-predictions", o.save_predictions}},
+      {{"DATA", o.data}, {"the checkpoint", model ? model->checkpoint : ""}});
   const Dataset data(o.data, model ? model->filters : baseline_filters(o));
   const std::int64_t n =
       o.max_pairs > 0 ? std::min<std::int64_t>(o.max_pairs, data.size()) : data.size();

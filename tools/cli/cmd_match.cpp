@@ -8,7 +8,9 @@
 #include <optional>
 #include <string>
 
+#include "backends/model_loading.h"
 #include "base/error.h"
+#include "host/core/distinct_outputs.h"
 #include "host/data/sift_matching.h"
 #include "host/match/default_model.h"
 #include "host/match/intrinsics_sources.h"
@@ -17,7 +19,6 @@
 #include "host/match/match_report.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
-#include "tools/cli/match_model.h"
 #include "tools/cli/match_pairs.h"
 #include "tools/cli/shared_options.h"
 
@@ -29,7 +30,7 @@ struct MatchOptions {
   std::string image0, image1;
   std::string checkpoint;  // empty: the default model (host/match/default_model.h)
   std::string K0, K1, intrinsics;
-  DeviceChoice device;
+  backends::DeviceChoice device;
   MatchSettings settings;
   int use_ratio = kFromCheckpoint, use_mutual = kFromCheckpoint;
   std::string json, draw;
@@ -51,6 +52,7 @@ void declare_options(CLI::App& app, MatchOptions& o) {
       ->check(at_least(8));
   add_option(app, "max-size", o.settings.sift.max_size, "downscale images to this longer side for "
              "SIFT (0: full size); outputs stay in original pixels")->check(at_least(0));
+  add_max_pixels_option(app, o.settings.sift);
   add_side_channel_options(app, o.use_ratio, o.use_mutual);
   add_device_option(app, o.device);
   add_flag(app, "ransac", o.settings.ransac, "E by RANSAC on the network's inliers (logit >= 0) "
@@ -102,6 +104,7 @@ std::optional<CameraPair> cameras_of(const MatchOptions& o) {
 }
 
 void check_mode(const MatchOptions& o) {
+  check_options("oanet match", [&] { o.settings.ransac_options.validate(); });
   const bool single = !o.image0.empty() || !o.image1.empty();
   const int lists = !o.pairs.pairs_file.empty() + o.pairs.exhaustive + (o.pairs.sequential > 0);
   const bool many = lists > 0;
@@ -129,9 +132,14 @@ void warn_about_exif(const std::string& image, const ImageIntrinsics& k) {
 }
 
 int match_one_pair(const MatchOptions& o) {
+  check_outputs_are_not_inputs({{"--json", o.json}, {"--draw", o.draw}},
+                               {{"IMG0", o.image0},
+                                {"IMG1", o.image1},
+                                {"--checkpoint", o.checkpoint},
+                                {"--intrinsics", o.intrinsics}});
   const std::optional<CameraPair> given = cameras_of(o);
-  const cv::Mat image0 = load_image(o.image0);
-  const cv::Mat image1 = load_image(o.image1);
+  const cv::Mat image0 = load_image(o.image0, o.settings.sift.max_pixels);
+  const cv::Mat image1 = load_image(o.image1, o.settings.sift.max_pixels);
   ImageIntrinsics k0 = image_intrinsics(given ? std::optional(given->K0) : std::nullopt,
                                         o.image0, image0.size());
   ImageIntrinsics k1 = image_intrinsics(given ? std::optional(given->K1) : std::nullopt,
@@ -141,7 +149,7 @@ int match_one_pair(const MatchOptions& o) {
   const MatchModels models = match_models(checkpoint);
   const bool known = knows_both(k0, k1);
   const std::string& chosen = model_for_pair(models, known);
-  MatchModel model = open_match_model(chosen, o.device, o.use_ratio, o.use_mutual);
+  backends::LoadedModel model = backends::load_model(chosen, o.device, o.use_ratio, o.use_mutual);
   const std::optional<CameraPair> cameras = complete_cameras(
       k0, image0.size(), k1, image1.size(), model.backend->config().use_fundamental);
   warn_about_exif(o.image0, k0);
@@ -193,15 +201,18 @@ int cmd_match(const Args& args) {
   check_mode(o);
   o.device.auto_shape.points = o.settings.sift.features;
   if (!o.image0.empty()) return match_one_pair(o);
-  o.device.auto_shape.batch = o.pairs.batch > 0 ? o.pairs.batch : kAutoMaxBatch;
+  o.device.auto_shape.batch = o.pairs.batch > 0 ? o.pairs.batch : backends::kAutoMaxBatch;
   PairsRun run = o.pairs;
   run.threads = o.device.threads;
   const std::vector<PairEntry> pairs = pairs_of(run);
   const MatchModels models =
       match_models(o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint));
-  return match_pairs(run, pairs, models, [&](const std::string& checkpoint) {
-    return open_match_model(checkpoint, o.device, o.use_ratio, o.use_mutual);
-  }, o.settings);
+  return match_pairs(
+      run, pairs, models,
+      [&](const std::string& checkpoint) {
+        return backends::load_model(checkpoint, o.device, o.use_ratio, o.use_mutual);
+      },
+      o.settings);
 }
 
 }  // namespace oanet::cli

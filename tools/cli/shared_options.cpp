@@ -71,24 +71,33 @@ void add_compare_options(CLI::App& app, TrainOptions& options) {
                  json_number(TrainOptions::kHalfCompareTolerance) + " with --precision half)");
 }
 
-void apply_compare_default(const CLI::App& app, const DeviceChoice& device, TrainOptions& options) {
-  if (app.get_option("--compare-tol")->count() == 0 && device.precision == "half")
+void apply_compare_default(const CLI::App& app, const backends::DeviceChoice& device,
+                           TrainOptions& options) {
+  if (app.get_option("--compare-tol")->count() == 0 &&
+      layers::parse_precision(device.precision) == layers::Precision::kHalf)
     options.compare_tolerance = TrainOptions::kHalfCompareTolerance;
 }
 
-void add_device_option(CLI::App& app, DeviceChoice& device) {
+void add_device_option(CLI::App& app, backends::DeviceChoice& device) {
   add_option(app, "device", device.name,
              "auto | vulkan | cpu (auto: Vulkan on a GPU or the OANET_DEVICE device, else the CPU "
              "reference)")
-      ->check(CLI::IsMember(kDeviceChoices));
+      ->check(CLI::IsMember(backends::kDeviceChoices));
   add_option(app, "precision", device.precision,
              "Vulkan: fast (default: plain float32) | exact (the forward rounded as the CPU "
-             "reference's float path; 'float' is its old name) | half (fast with the stored maps "
-             "in float16, where the device supports it); CPU reference: float")
-      ->check(CLI::IsMember(kPrecisionChoices));
+             "reference's float path) | half (fast with the stored maps in float16, where the "
+             "device supports it); CPU reference: float (on Vulkan an error: use exact)")
+      ->check(CLI::IsMember(layers::precision_choices()));
   add_option(app, "threads", device.threads,
              "CPU threads of the CPU reference, SIFT and RANSAC (0: every core)")
       ->check(CLI::Range(0, 1024));
+}
+
+void add_max_pixels_option(CLI::App& app, SiftOptions& sift) {
+  add_option(app, "max-pixels", sift.max_pixels,
+             "refuse an image of more pixels than this, from its header before decoding "
+             "(PNG, JPEG)")
+      ->check(at_least(1));
 }
 
 void add_rank_options(CLI::App& app, parallel::RankOptions& options, std::string& reduction) {

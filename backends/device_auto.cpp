@@ -1,4 +1,4 @@
-#include "tools/cli/device_auto.h"
+#include "backends/device_auto.h"
 
 #include <omp.h>
 
@@ -12,16 +12,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "backends/backend_factory.h"
+#include "backends/bench_inputs.h"
 #include "base/atomic_file.h"
 #include "base/error.h"
+#include "base/version.h"
 #include "host/train/parameter_init.h"
 #include "layers/vulkan_backend.h"
 #include "runtime/matmul_tuning_cache.h"
-#include "tools/cli/backend_factory.h"
-#include "tools/cli/bench_inputs.h"
-#include "tools/cli/version.h"
 
-namespace oanet::cli {
+namespace oanet::backends {
 namespace {
 
 constexpr const char* kFormat = "oanet-vk device choice";
@@ -103,7 +103,7 @@ std::string auto_timing_key(const rt::DeviceInfo& device, const ModelConfig& con
       << config.clusters << " depth " << config.net_depth << " iter " << config.iter_num
       << " sides " << config.side_channels << (config.use_fundamental ? " F" : " E") << " | B"
       << timed.batch << " N" << timed.points << (timed.training ? " train" : " eval") << " | "
-      << cpu_threads << " threads on the " << cpu_network_name(precision);
+      << cpu_threads << " threads on the " << cpu_network_name(cpu_fallback(precision));
   return key.str();
 }
 
@@ -111,7 +111,7 @@ std::optional<AutoTimings> read_auto_timings(const std::string& path, const std:
   if (path.empty() || !std::filesystem::exists(path)) return std::nullopt;
   const nlohmann::json j = read_file(path);
   auto distrust = [&](const std::string& why) -> std::optional<AutoTimings> {
-    std::fprintf(stderr, "oanet: ignoring the --device auto timings in %s: %s; timing again\n",
+    std::fprintf(stderr, "oanet: ignoring the device auto timings in %s: %s; timing again\n",
                  path.c_str(), why.c_str());
     return std::nullopt;
   };
@@ -140,7 +140,7 @@ void write_auto_timings(const std::string& path, const std::string& key, const A
   std::error_code error;
   std::filesystem::create_directories(std::filesystem::path(path).parent_path(), error);
   OANET_CHECK(!error, "cannot create the folder of ", path, ": ", error.message());
-  write_file_atomically(path, j.dump(1) + "\n");
+  write_file_atomically(path, j.dump(1) + "\n", Writers::kOneProcess, Owner::kProgram);  // a cache
 }
 
 AutoDecision decide_auto_device(const ModelConfig& config, layers::Precision precision,
@@ -160,14 +160,14 @@ AutoDecision decide_auto_device(const ModelConfig& config, layers::Precision pre
                                  std::to_string(timed.points) +
                                  (timed.training ? ", a training step" : ", an eval forward");
   if (!timings) {
-    std::fprintf(stderr,
-                 "oanet: --device auto: timing %s on %s and on the %s (once; cached in %s)\n",
-                 shape_text.c_str(), best.name.c_str(), cpu_network_name(precision).c_str(),
+    std::fprintf(stderr, "oanet: device auto: timing %s on %s and on the %s (once; cached in %s)\n",
+                 shape_text.c_str(), best.name.c_str(),
+                 cpu_network_name(cpu_fallback(precision)).c_str(),
                  path.empty() ? "no folder" : path.c_str());
     layers::NetworkOptions options;
     options.precision = precision;
     auto vulkan = std::make_unique<layers::VulkanBackend>(config, options);
-    const std::unique_ptr<ModelBackend> cpu = make_cpu_network(config, precision);
+    const std::unique_ptr<ModelBackend> cpu = make_cpu_network(config, cpu_fallback(precision));
     const ModelState<float> state = initial_model_state(config, 1);
     vulkan->set_state(state);
     cpu->set_state(state);
@@ -176,7 +176,7 @@ AutoDecision decide_auto_device(const ModelConfig& config, layers::Precision pre
       try {
         write_auto_timings(path, key, *timings);
       } catch (const Error& e) {
-        std::fprintf(stderr, "oanet: --device auto: the timings are not cached: %s\n", e.what());
+        std::fprintf(stderr, "oanet: device auto: the timings are not cached: %s\n", e.what());
       }
     }
     // A training step moved the weights and Adam's state: the command gets a fresh backend.
@@ -184,9 +184,9 @@ AutoDecision decide_auto_device(const ModelConfig& config, layers::Precision pre
   }
   d.vulkan = vulkan_is_faster(*timings);
   d.why = "timed at " + shape_text + ": " + seconds(timings->vulkan_s) + " on " + best.name + ", " +
-          seconds(timings->cpu_s) + " on the " + cpu_network_name(precision);
+          seconds(timings->cpu_s) + " on the " + cpu_network_name(cpu_fallback(precision));
   if (!d.vulkan) d.backend.reset();
   return d;
 }
 
-}  // namespace oanet::cli
+}  // namespace oanet::backends
