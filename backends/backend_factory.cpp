@@ -9,6 +9,7 @@
 
 #include "backends/device_auto.h"
 #include "base/option_error.h"
+#include "host/cpu/fast_cpu_backend.h"
 #include "host/parallel/data_parallel_backend.h"
 #include "host/reference/cpu_backend.h"
 #include "layers/vulkan_backend.h"
@@ -28,12 +29,24 @@ std::unique_ptr<ModelBackend> make_vulkan_backend(const ModelConfig& config,
   return std::make_unique<layers::VulkanBackend>(config, options);
 }
 
-// The CPU reference as a model backend computes in float; double is the parity check's.
-void check_cpu_precision(const std::string& precision) {
-  if (layers::cpu_precision(precision) != layers::CpuPrecision::kFloat)
+// The CPU networks as model backends compute in float; double is the parity check's.
+layers::CpuPrecision cpu_model_precision(const std::string& precision) {
+  const layers::CpuPrecision p = layers::cpu_precision(precision);
+  if (p == layers::CpuPrecision::kDouble)
     throw layers::PrecisionUnsupported(
-        precision + " is the parity check's; the CPU reference as a model backend computes in " +
-        layers::precision_name(layers::CpuPrecision::kFloat));
+        precision +
+        " is the parity check's; the CPU networks as model backends compute in float (" +
+        layers::precision_name(layers::CpuPrecision::kFast) + ": the fast CPU network, " +
+        layers::precision_name(layers::CpuPrecision::kFloat) + ": the CPU reference)");
+  return p;
+}
+
+BackendSelection cpu_selection(const ModelConfig& config, layers::CpuPrecision precision,
+                               const std::string& why) {
+  BackendSelection selection;
+  selection.backend = make_cpu_network(config, precision);
+  selection.note = cpu_network_name(precision) + " in float (" + why + ")";
+  return selection;
 }
 
 void check_device_name(const std::string& name) {
@@ -52,7 +65,7 @@ std::string vulkan_note(const ModelBackend& backend, layers::Precision precision
 void check_device_choice(const DeviceChoice& device) {
   check_device_name(device.name);
   if (device.name == "cpu")
-    check_cpu_precision(device.precision);
+    cpu_model_precision(device.precision);
   else
     layers::vulkan_precision(device.precision);
 }
@@ -68,15 +81,29 @@ std::unique_ptr<ModelBackend> make_cpu_backend(const ModelConfig& config) {
   return std::make_unique<reference::CpuBackend>(config);
 }
 
+std::unique_ptr<ModelBackend> make_cpu_network(const ModelConfig& config,
+                                               layers::CpuPrecision precision) {
+  if (precision == layers::CpuPrecision::kFloat) return make_cpu_backend(config);
+  if (precision == layers::CpuPrecision::kFast)
+    return std::make_unique<cpu::FastCpuBackend>(config);
+  throw layers::PrecisionUnsupported("double is the parity check's; no CPU model backend runs it");
+}
+
+std::string cpu_network_name(layers::CpuPrecision precision) {
+  return precision == layers::CpuPrecision::kFloat ? "CPU reference" : "fast CPU network";
+}
+
+layers::CpuPrecision cpu_fallback(layers::Precision precision) {
+  return precision == layers::Precision::kExact ? layers::CpuPrecision::kFloat
+                                                : layers::CpuPrecision::kFast;
+}
+
 BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& config) {
   check_device_choice(device);
   apply_thread_count(device.threads);
+  if (device.name == "cpu")
+    return cpu_selection(config, cpu_model_precision(device.precision), "device cpu");
   BackendSelection selection;
-  if (device.name == "cpu") {
-    selection.backend = make_cpu_backend(config);
-    selection.note = "CPU reference in float (device cpu)";
-    return selection;
-  }
   const layers::Precision precision = layers::vulkan_precision(device.precision);
   if (device.name == "vulkan") {
     selection.backend = make_vulkan_backend(config, precision);
@@ -86,17 +113,12 @@ BackendSelection make_backend(const DeviceChoice& device, const ModelConfig& con
   try {  // auto
     AutoDecision d;
     if (!device.auto_prefers_vulkan) d = decide_auto_device(config, precision, device.auto_shape);
-    if (!d.vulkan) {
-      selection.backend = make_cpu_backend(config);
-      selection.note = "CPU reference in float (device auto: " + d.why + ")";
-      return selection;
-    }
+    if (!d.vulkan) return cpu_selection(config, cpu_fallback(precision), "device auto: " + d.why);
     selection.backend = d.backend ? std::move(d.backend) : make_vulkan_backend(config, precision);
     selection.note = vulkan_note(*selection.backend, precision,
                                  d.why.empty() ? "device auto" : "device auto: " + d.why);
   } catch (const rt::DeviceUnavailable& e) {
-    selection.backend = make_cpu_backend(config);
-    selection.note = std::string("CPU reference in float (device auto: ") + e.what() + ")";
+    return cpu_selection(config, cpu_fallback(precision), std::string("device auto: ") + e.what());
   }
   return selection;
 }
@@ -108,7 +130,7 @@ BackendSelection make_backend_for_ranks(const DeviceChoice& device, const ModelC
   if (device.name == "cpu")
     throw OptionError("device",
                       "cpu: data-parallel training runs on Vulkan devices; the CPU "
-                      "reference trains as one process (run it without mpirun)");
+                      "networks train as one process (run it without mpirun)");
   apply_thread_count(device.threads);
   const layers::Precision precision = layers::vulkan_precision(device.precision);
   const char* chosen = std::getenv("OANET_DEVICE");

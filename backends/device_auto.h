@@ -1,13 +1,14 @@
 // Device auto (DeviceChoice::name "auto": `--device auto`, MatcherOptions::device) where the answer
 // is in doubt: the Vulkan device OANET_DEVICE would select runs on the CPU (lavapipe, SwiftShader),
-// on the same cores as the CPU reference. Then both run the command's work once, timed (an eval
+// on the same cores as the CPU network the precision falls back to (cpu_fallback: the fast CPU
+// network, or the CPU reference for exact). Both run the command's work once, timed (an eval
 // forward, or a training step for `oanet train`, at the command's shape class), and the faster one
 // is used. The figures are cached in device_choice.json, next to the matmul tuning cache
-// (runtime/matmul_tuning_cache.h), one entry per oanet version, device and driver, precision,
-// model size, shape class, mode and CPU thread count, written atomically; an entry that cannot be
-// trusted is ignored with one line on stderr and measured again. A GPU (discrete, integrated or
-// virtual) is Vulkan without timing: it runs the network an order of magnitude faster than the CPU
-// reference (docs/PERFORMANCE.md), and so does a device the user named with OANET_DEVICE.
+// (runtime/matmul_tuning_cache.h), one entry per oanet version, device and driver, precision, model
+// size, shape class, mode and CPU thread count, written atomically; an entry that cannot be trusted
+// is ignored with one line on stderr and measured again. A GPU (discrete, integrated or virtual) is
+// Vulkan without timing: it runs the network an order of magnitude faster than the CPU reference
+// (docs/PERFORMANCE.md), and so does a device the user named with OANET_DEVICE.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -38,13 +39,14 @@ struct AutoTimings {
   double vulkan_s = 0, cpu_s = 0;  // seconds per run of the timed shape
 };
 
-// Vulkan unless the CPU reference is strictly faster.
+// Vulkan unless the CPU network is strictly faster.
 bool vulkan_is_faster(const AutoTimings& timings);
 
 // device_choice.json in the matmul tuning cache's folder; empty where there is none.
 std::string device_choice_cache_path();
 
-// The cache key of timing |timed| with |config| on |device| in |precision| with |cpu_threads|.
+// The cache key of timing |timed| with |config| on |device| in |precision| with |cpu_threads|
+// (and so against the CPU network |precision| falls back to).
 std::string auto_timing_key(const rt::DeviceInfo& device, const ModelConfig& config,
                             layers::Precision precision, const AutoShape& timed, int cpu_threads);
 

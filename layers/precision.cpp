@@ -5,14 +5,14 @@
 namespace oanet::layers {
 namespace {
 
-// The one table of precision names: each names a Vulkan mode or a CPU reference scalar.
+// The one table of precision names: each names a Vulkan mode, a CPU network's, or both.
 struct NamedPrecision {
   std::string_view name;
   std::optional<Precision> vulkan;
   std::optional<CpuPrecision> cpu;
 };
 constexpr std::array<NamedPrecision, 5> kPrecisions = {{
-    {"fast", Precision::kFast, std::nullopt},
+    {"fast", Precision::kFast, CpuPrecision::kFast},
     {"exact", Precision::kExact, std::nullopt},
     {"half", Precision::kHalf, std::nullopt},
     {"float", std::nullopt, CpuPrecision::kFloat},
@@ -75,20 +75,19 @@ Precision vulkan_precision(std::string_view name, Precision default_mode) {
                                precision_name(Precision::kFast) + " (" + modes + ")");
   if (p)
     throw PrecisionUnsupported(std::string(name) + " does not run on Vulkan (" + modes +
-                               "; it is the CPU reference's)");
+                               "; it is the CPU's)");
   throw PrecisionUnsupported("'" + std::string(name) + "' is no precision: " + modes +
-                             ", the CPU reference's " + listed(PrecisionsOf::kCpu));
+                             ", the CPU's " + listed(PrecisionsOf::kCpu));
 }
 
-CpuPrecision cpu_precision(std::string_view name) {
-  if (name.empty()) return CpuPrecision::kFloat;
+CpuPrecision cpu_precision(std::string_view name, CpuPrecision default_mode) {
+  if (name.empty()) return default_mode;
   const NamedPrecision* p = find(name);
   if (p && p->cpu) return *p->cpu;
-  const std::string scalars = "the CPU reference computes in " + listed(PrecisionsOf::kCpu);
+  const std::string scalars = "the CPU runs " + listed(PrecisionsOf::kCpu);
   if (p)
-    throw PrecisionUnsupported(std::string(name) + " does not run on the CPU reference (" +
-                               scalars + "; " + listed(PrecisionsOf::kVulkan) +
-                               " are the Vulkan modes)");
+    throw PrecisionUnsupported(std::string(name) + " does not run on the CPU (" + scalars + "; " +
+                               listed(PrecisionsOf::kVulkan) + " are the Vulkan modes)");
   throw PrecisionUnsupported("'" + std::string(name) + "' is no precision: " + scalars +
                              ", the Vulkan modes are " + listed(PrecisionsOf::kVulkan));
 }

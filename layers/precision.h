@@ -17,10 +17,11 @@
 //          and pooling sums, statistics and exponentials as float pairs): for parity checks.
 // The backward kernels, the pooling softmaxes, the eight-point kernels and the losses are the same
 // in every mode.
-// The CPU reference computes in float, or in double where a command computes in double (the
-// parity check). This file holds the one table of every precision name, both backends' (no
-// aliases: "float" names the CPU reference alone; on Vulkan it is an error that says to use
-// exact).
+// On the CPU, fast (the default) runs the fast CPU network (host/cpu: OpenBLAS products, fused
+// norm chains, float), float the CPU reference in float, and double the reference in double where
+// a command computes in double (the parity check). This file holds the one table of every
+// precision name, both backends' (no aliases: "fast" names each backend's fast path, "float" the
+// CPU reference alone; on Vulkan it is an error that says to use exact).
 #pragma once
 #include <optional>
 #include <string>
@@ -33,13 +34,13 @@
 
 namespace oanet::layers {
 
-enum class Precision { kFast, kExact, kHalf };  // the Vulkan network's modes
-enum class CpuPrecision { kFloat, kDouble };    // the CPU reference's scalar
+enum class Precision { kFast, kExact, kHalf };       // the Vulkan network's modes
+enum class CpuPrecision { kFast, kFloat, kDouble };  // the fast CPU network; the reference's scalar
 
 // Which backend's names precision_choices lists.
 enum class PrecisionsOf { kBoth, kVulkan, kCpu };
 // Every name a precision option accepts (the CLI's --precision, MatcherOptions::precision), in
-// the table's order: fast, exact, half (Vulkan), float, double (the CPU reference).
+// the table's order: fast (both), exact, half (Vulkan), float, double (the CPU reference).
 std::vector<std::string> precision_choices(PrecisionsOf of = PrecisionsOf::kBoth);
 
 std::string precision_name(Precision precision);
@@ -50,9 +51,9 @@ std::optional<Precision> parse_precision(std::string_view name);
 // PrecisionUnsupported saying what to use ("float": exact, the mode rounded as the CPU
 // reference's float path).
 Precision vulkan_precision(std::string_view name, Precision default_mode = Precision::kFast);
-// The CPU reference's precision |name| selects, float when it is empty; a Vulkan mode or an
+// The CPU precision |name| selects, |default_mode| when it is empty; a Vulkan-only mode or an
 // unknown name is a PrecisionUnsupported.
-CpuPrecision cpu_precision(std::string_view name);
+CpuPrecision cpu_precision(std::string_view name, CpuPrecision default_mode = CpuPrecision::kFast);
 // The element of the network's stored maps in |precision|: float16 in half mode, else float32.
 rt::Element map_element(Precision precision);
 // Why |device| cannot run |precision|, naming both ("" when it can): half mode needs float16

@@ -34,14 +34,15 @@ TEST(Precision, OneTableNamesBothBackends) {
   EXPECT_EQ(layers::precision_choices(), (Names{"fast", "exact", "half", "float", "double"}));
   EXPECT_EQ(layers::precision_choices(layers::PrecisionsOf::kVulkan),
             (Names{"fast", "exact", "half"}));
-  EXPECT_EQ(layers::precision_choices(layers::PrecisionsOf::kCpu), (Names{"float", "double"}));
+  EXPECT_EQ(layers::precision_choices(layers::PrecisionsOf::kCpu),
+            (Names{"fast", "float", "double"}));
   for (const std::string& name : layers::precision_choices(layers::PrecisionsOf::kVulkan))
     EXPECT_EQ(layers::precision_name(layers::vulkan_precision(name)), name);
   for (const std::string& name : layers::precision_choices(layers::PrecisionsOf::kCpu))
     EXPECT_EQ(layers::precision_name(layers::cpu_precision(name)), name);
   EXPECT_EQ(layers::vulkan_precision(""), Precision::kFast);
   EXPECT_EQ(layers::vulkan_precision("", Precision::kExact), Precision::kExact);
-  EXPECT_EQ(layers::cpu_precision(""), layers::CpuPrecision::kFloat);
+  EXPECT_EQ(layers::cpu_precision(""), layers::CpuPrecision::kFast);
 }
 
 // |f| throws PrecisionUnsupported, an OptionError on "precision", whose message has |part|.
@@ -60,7 +61,7 @@ TEST(Precision, ANameTheBackendDoesNotRunSaysWhatToUse) {
   expect_refused([] { layers::vulkan_precision("float"); }, "on Vulkan use exact");
   expect_refused([] { layers::vulkan_precision("double"); }, "fast, exact and half");
   expect_refused([] { layers::vulkan_precision("quarter"); }, "'quarter' is no precision");
-  expect_refused([] { layers::cpu_precision("fast"); }, "computes in float and double");
+  expect_refused([] { layers::cpu_precision("half"); }, "the CPU runs fast, float and double");
   expect_refused([] { layers::cpu_precision("exact"); }, "exact does not run on the CPU");
   expect_refused([] { layers::cpu_precision("quarter"); }, "'quarter' is no precision");
 }

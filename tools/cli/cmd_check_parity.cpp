@@ -8,6 +8,7 @@
 
 #include "backends/vulkan_parity.h"
 #include "host/core/json_text.h"
+#include "host/cpu/fast_cpu_backend.h"
 #include "host/reference/parity.h"
 #include "host/reference/parity_noise_floor.h"
 #include "host/reference/reference_parity.h"
@@ -33,25 +34,27 @@ double floor_of(const reference::ParityNoiseFloor& floor, const std::string& gro
   return it == floor.largest.end() ? NAN : it->second;
 }
 
-// How check-parity runs: the CPU reference in float (its default) or double, or the Vulkan network
-// in one of its modes, exact by default here (parity is what that mode is for).
+// How check-parity runs: the CPU reference in float (its default here: parity is what it is for)
+// or double, or the fast CPU network; or the Vulkan network in one of its modes, exact by default
+// here (parity is what that mode is for).
 struct ParityMode {
-  std::string name;                         // the precision, as printed
-  std::optional<layers::Precision> vulkan;  // set on Vulkan
-  reference::ParityPrecision judged;        // the rule the groups are held to
+  std::string name;                                         // the precision, as printed
+  std::optional<layers::Precision> vulkan;                  // set on Vulkan
+  layers::CpuPrecision cpu = layers::CpuPrecision::kFloat;  // on the CPU
+  reference::ParityPrecision judged;                        // the rule the groups are held to
 };
 
 // Throws layers::PrecisionUnsupported for a precision |device| does not run.
 ParityMode parity_mode(const std::string& device, const std::string& precision) {
   using reference::ParityPrecision;
   if (device == "cpu") {
-    const layers::CpuPrecision p = layers::cpu_precision(precision);
+    const layers::CpuPrecision p = layers::cpu_precision(precision, layers::CpuPrecision::kFloat);
     return {
-        layers::precision_name(p), std::nullopt,
+        layers::precision_name(p), std::nullopt, p,
         p == layers::CpuPrecision::kDouble ? ParityPrecision::kDouble : ParityPrecision::kFloat};
   }
   const layers::Precision p = layers::vulkan_precision(precision, layers::Precision::kExact);
-  return {layers::precision_name(p), p,
+  return {layers::precision_name(p), p, layers::CpuPrecision::kFloat,
           p == layers::Precision::kHalf ? ParityPrecision::kHalf : ParityPrecision::kFloat};
 }
 
@@ -72,10 +75,11 @@ void print_table(const reference::ParityFixture& f, const std::string& device,
                  const reference::ParityNoiseFloor& floor) {
   const ModelConfig& c = f.config;
   std::printf("fixture   %s\n", f.path.c_str());
-  std::printf("model     net_depth %d, iter_num %d, channels %d, clusters %d, side channels %d; "
-              "batch %lld x %lld points\n",
-              c.net_depth, c.iter_num, c.net_channels, c.clusters, c.side_channels,
-              static_cast<long long>(f.batch.batch), static_cast<long long>(f.batch.points));
+  std::printf(
+      "model     net_depth %d, iter_num %d, channels %d, clusters %d, side channels %d; "
+      "batch %lld x %lld points\n",
+      c.net_depth, c.iter_num, c.net_channels, c.clusters, c.side_channels,
+      static_cast<long long>(f.batch.batch), static_cast<long long>(f.batch.points));
   std::printf("run       device %s, precision %s; tolerance %s\n\n", device.c_str(),
               mode.name.c_str(), tolerance_rule(mode.judged).c_str());
   const bool with_floor = floor.draws > 0;
@@ -93,15 +97,17 @@ void print_table(const reference::ParityFixture& f, const std::string& device,
     within_floor += at_floor;
   }
   if (with_floor) {
-    std::printf("\n1-ulp floor: the largest error of %d runs of the CPU reference in double with "
-                "every parameter one ulp away (random direction): what one float32 rounding of "
-                "the model already costs.\n",
-                floor.draws);
+    std::printf(
+        "\n1-ulp floor: the largest error of %d runs of the CPU reference in double with "
+        "every parameter one ulp away (random direction): what one float32 rounding of "
+        "the model already costs.\n",
+        floor.draws);
   }
   if (within_floor > 0) {
-    std::printf("%d failing group%s within the floor: float32 rounding alone lands there, so the "
-                "3x rule is met or missed by the luck of the rounding.\n",
-                within_floor, within_floor == 1 ? " is" : "s are");
+    std::printf(
+        "%d failing group%s within the floor: float32 rounding alone lands there, so the "
+        "3x rule is met or missed by the luck of the rounding.\n",
+        within_floor, within_floor == 1 ? " is" : "s are");
   }
   if (failed == 0)
     std::printf("\nall %zu groups pass\n", groups.size());
@@ -117,12 +123,13 @@ void print_json(const reference::ParityFixture& f, const std::string& device,
               json_string(precision).c_str(), reference::all_passed(groups) ? "true" : "false");
   for (std::size_t i = 0; i < groups.size(); ++i) {
     const ParityGroup& g = groups[i];
-    std::printf("%s\n  {\"name\": %s, \"error\": %s, \"published_float32_error\": %s, "
-                "\"tolerance\": %s, \"one_ulp_floor\": %s, \"compared\": %s, \"passed\": %s}",
-                i ? "," : "", json_string(g.name).c_str(), scientific(g.error).c_str(),
-                scientific(g.published_float32_error).c_str(), scientific(g.tolerance).c_str(),
-                scientific(floor_of(floor, g.name)).c_str(), g.compared ? "true" : "false",
-                g.passed ? "true" : "false");
+    std::printf(
+        "%s\n  {\"name\": %s, \"error\": %s, \"published_float32_error\": %s, "
+        "\"tolerance\": %s, \"one_ulp_floor\": %s, \"compared\": %s, \"passed\": %s}",
+        i ? "," : "", json_string(g.name).c_str(), scientific(g.error).c_str(),
+        scientific(g.published_float32_error).c_str(), scientific(g.tolerance).c_str(),
+        scientific(floor_of(floor, g.name)).c_str(), g.compared ? "true" : "false",
+        g.passed ? "true" : "false");
   }
   std::printf("\n]}\n");
 }
@@ -141,9 +148,9 @@ void declare_options(CLI::App& app, CheckParityOptions& o) {
       ->required();
   add_option(app, "device", o.device, "cpu | vulkan")->check(CLI::IsMember({"cpu", "vulkan"}));
   add_option(app, "precision", o.precision,
-             "CPU reference: float (default) | double; Vulkan: exact (default; float is an error "
-             "there) | fast | half (judged by the float rule x 8192, the ratio of the unit "
-             "roundoffs)")
+             "CPU: float (default: the CPU reference) | double | fast (the fast CPU network); "
+             "Vulkan: exact (default; float is an error there) | fast | half (judged by the "
+             "float rule x 8192, the ratio of the unit roundoffs)")
       ->check(CLI::IsMember(layers::precision_choices()));
   add_option(app, "noise-floor", o.noise_floor_draws,
              "also run the CPU reference in double this many times with every parameter one "
@@ -155,9 +162,10 @@ void declare_options(CLI::App& app, CheckParityOptions& o) {
 }  // namespace
 
 int cmd_check_parity(const Args& args) {
-  CLI::App app("Run the model a parity fixture describes and compare every group with its "
-               "float64 answers.",
-               "oanet check-parity");
+  CLI::App app(
+      "Run the model a parity fixture describes and compare every group with its "
+      "float64 answers.",
+      "oanet check-parity");
   configure_command(app);
   CheckParityOptions o;
   declare_options(app, o);
@@ -166,10 +174,12 @@ int cmd_check_parity(const Args& args) {
   const ParityMode mode = parity_mode(device, o.precision);
 
   const reference::ParityFixture fixture = reference::ParityFixture::load(o.fixture);
-  const reference::ParityRun run = mode.vulkan ? backends::run_vulkan_parity(fixture, *mode.vulkan)
-                                   : mode.judged == reference::ParityPrecision::kDouble
-                                       ? reference::run_reference_parity<double>(fixture)
-                                       : reference::run_reference_parity<float>(fixture);
+  cpu::FastCpuBackend fast(fixture.config);
+  const reference::ParityRun run =
+      mode.vulkan ? backends::run_vulkan_parity(fixture, *mode.vulkan)
+      : mode.cpu == layers::CpuPrecision::kDouble ? reference::run_reference_parity<double>(fixture)
+      : mode.cpu == layers::CpuPrecision::kFast   ? reference::run_backend_parity(fast, fixture)
+                                                  : reference::run_reference_parity<float>(fixture);
   const std::vector<ParityGroup> groups = reference::compare_parity(fixture, run, mode.judged);
   const reference::ParityNoiseFloor floor =
       o.noise_floor_draws > 0 ? reference::parity_noise_floor(fixture, o.noise_floor_draws)
