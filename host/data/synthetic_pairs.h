@@ -1,13 +1,17 @@
-// Synthetic two-view matching data that resembles SIFT nearest-neighbour matches on real photos:
-// a 3-D scene (planes and clutter) in front of two cameras with realistic intrinsics and baseline,
-// true matches with pixel noise, and outliers of the kinds real matching produces — uniform
-// mismatches, locally consistent wrong matches (a patch matched to the wrong place) and repeated
-// structure (a point matched to its repetition) — with ratio and mutual values that correlate
-// with correctness. Labels are the numpy episym under the true pose, as in the published dump.
+// Synthetic two-view matching data whose statistics are those of SIFT nearest-neighbour matches
+// on real photos (measured on the Strecha training dumps: docs/data.md, "Synthetic against
+// real"): a 3-D scene in front of two cameras (host/data/synthetic_scene.h); true matches with
+// keypoint noise at the image's pixel scale; wrong matches near their epipolar lines, which the
+// labels call inliers (a third of the real labelled inliers); and wrong matches of the kinds
+// real matching produces off the lines — uniform mismatches, locally consistent wrong matches (a
+// patch matched to the wrong place) and repeated structure (a point matched to its repetition).
+// Ratio and mutual follow the laws measured for each. Labels are the numpy episym under the true
+// pose, as in the published dump.
 #pragma once
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "host/data/pair_record.h"
 
@@ -17,8 +21,17 @@ struct SynthOptions {
   std::int64_t pairs = 100;
   std::int64_t points = 2000;      // correspondences per pair (maximum)
   std::int64_t min_points = 2000;  // each pair draws N uniformly in [min_points, points]
-  double outlier_min = 0.10;       // each pair draws its outlier fraction uniformly in
-  double outlier_max = 0.95;       //   [outlier_min, outlier_max]
+  // Each pair draws its outlier fraction (the share the labels call outliers, ys >= the
+  // default obj_geod_th) uniformly in [outlier_min, outlier_max]; real pairs: 55-88 %.
+  double outlier_min = 0.50;
+  double outlier_max = 0.95;
+  // Each pair draws σ uniformly in [noise_min, noise_max]: the per-coordinate Gaussian noise, in
+  // pixels, of the finest keypoints of its true matches in both images. Each SIFT octave, at half
+  // the resolution of the one below, holds a quarter of its keypoints and localizes them half as
+  // well: 3/4 of the keypoints have σ, 3/16 2σ, 3/64 4σ and the rest 8σ, so that the median
+  // Sampson distance of a true match from its epipolar line is kMedianSampsonPerSigma σ.
+  double noise_min = 0.10;
+  double noise_max = 0.40;
   std::uint64_t seed = 0;
   // Throws oanet::Error naming the option that is out of range.
   void validate() const;
@@ -27,6 +40,17 @@ struct SynthOptions {
 // Pair |index| of the data set of |options|: a pure function of (options, index), so a pair does
 // not depend on how many pairs are generated.
 PairRecord synthesize_pair(const SynthOptions& options, std::int64_t index);
+
+// Solves Σ_o P(o) erf(m / (2^o √2)) = ½ for the octave shares above.
+inline constexpr double kMedianSampsonPerSigma = 0.8016;
+
+// What each correspondence of a synthetic pair is (what a test knows and a dump does not).
+enum class MatchKind : std::uint8_t { kTrue, kNearLine, kWrong };
+struct SyntheticPair {
+  PairRecord record;
+  std::vector<MatchKind> kinds;  // one per correspondence, in the record's order
+};
+SyntheticPair synthesize_pair_with_kinds(const SynthOptions& options, std::int64_t index);
 
 // Writes options.pairs pairs to |path| in the dump layout, replacing |path| only once every pair
 // is written; |progress| (may be empty) is called with (pairs done, total) after each pair.

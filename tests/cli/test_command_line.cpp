@@ -15,7 +15,7 @@ namespace {
 using test::run_cli;
 
 const std::vector<std::string> kCommands = {
-    "devices", "bench matmul", "bench model", "check-parity", "synth",
+    "devices", "bench matmul", "bench model", "check-parity", "synth",        "stats",
     "dump",    "eval",         "train",       "demo",         "colmap-verify"};
 
 // The names of the options of `oanet <command> --help` that take a value ("  --name TYPE…").

@@ -38,6 +38,7 @@ void check_saved_predictions(bool fundamental) {
   synth.pairs = 4;
   synth.points = 60;
   synth.min_points = 40;
+  synth.outlier_min = synth.outlier_max = 0.5;  // enough matches pass --use_ratio 1's ratio test
   write_synthetic_dataset(synth, f.data.str(), {});
   const Checkpoint checkpoint = small_model(fundamental);
   save_checkpoint(f.model.str(), checkpoint);

@@ -88,6 +88,29 @@ TEST_F(DataCommands, EvalRunsACheckpointThroughTheProtocol) {
   EXPECT_NE(r.output.find("side channel"), std::string::npos) << r.output;
 }
 
+TEST_F(DataCommands, StatsPrintsATableAndJsonOfTheRequestedOutlierRatio) {
+  test::TempPath data(".h5");
+  ASSERT_EQ(run_cli("synth " + data.str() +
+                    " --pairs 5 --points 400 --outlier-min 0.7 --outlier-max 0.7 --seed 2")
+                .exit_code,
+            0);
+  CommandResult r = run_cli("stats " + data.str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("| statistic | " + data.str() + " |"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| pairs | 5 |"), std::string::npos) << r.output;
+  r = test::run_cli_stdout("stats --json --max-pairs 3 " + data.str());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output, nullptr, false);
+  ASSERT_TRUE(j.is_array() && j.size() == 1) << r.output;
+  EXPECT_EQ(j[0]["file"], data.str());
+  EXPECT_EQ(j[0]["pairs"], 3);
+  // A few mismatches fall inside the label band by chance.
+  EXPECT_NEAR(j[0]["outlier_ratio"]["p50"].get<double>(), 0.68, 0.03) << r.output;
+  r = run_cli("stats " + data.str() + ".missing");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find(data.str() + ".missing"), std::string::npos) << r.output;
+}
+
 TEST_F(DataCommands, BadInputsGiveExitCode3WithTheFileNamedAndBadUsageExitCode2) {
   test::TempPath dir("");
   std::filesystem::create_directories(dir.str());

@@ -1,11 +1,17 @@
-// `oanet synth` data: reproducible, the requested outlier fractions, labels from the true pose,
-// and ratio/mutual values that carry information about correctness.
+// `oanet synth` data: reproducible, the outlier fractions and keypoint noise its options ask for,
+// labels from the true pose, and ratio/mutual values with the laws measured on real dumps.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
+#include "host/core/config.h"
 #include "host/data/dataset.h"
 #include "host/data/dump_file.h"
+#include "host/data/dump_statistics.h"
 #include "host/data/pose_labels.h"
 #include "host/data/synthetic_pairs.h"
 #include "tests/support/expect_error.h"
@@ -37,55 +43,147 @@ TEST(Synth, IsReproducibleAndEachPairIndependentOfThePairCount) {
   EXPECT_NE(synthesize_pair(other_seed, 2).xs, a.xs);
 }
 
-TEST(Synth, LabelFractionsFollowTheRequestedOutlierRange) {
-  for (double outliers : {0.1, 0.5, 0.95}) {
-    for (std::int64_t i = 0; i < 4; ++i) {
-      const PairRecord r = synthesize_pair(options(outliers), i);
-      ASSERT_EQ(r.points, 1000);
-      int positive = 0;
-      for (float y : r.ys) positive += y < 1e-4f;
-      const double inlier_fraction = positive / 1000.0;
-      // True matches are labelled inliers (noise ≤ 1.5 px is far below the threshold's ~7 px);
-      // a few mismatches fall near their epipolar line by chance, as in real data.
-      EXPECT_GE(inlier_fraction, 1 - outliers - 0.01) << outliers << " pair " << i;
-      EXPECT_LE(inlier_fraction, 1 - outliers + 0.08) << outliers << " pair " << i;
+// The Sampson distance, in pixels, of correspondence |k| from the epipolar line of the pair's
+// true pose (|p2ᵀFp1| over the norm of its gradient in the four pixel coordinates).
+double sampson_px(const PairRecord& r, std::int64_t k) {
+  Eigen::Matrix3d R, K1, K2, tx;
+  for (int i = 0; i < 9; ++i) R(i / 3, i % 3) = r.R[static_cast<std::size_t>(i)];
+  tx << 0, -r.t[2], r.t[1], r.t[2], 0, -r.t[0], -r.t[1], r.t[0], 0;
+  K1 << r.f1[0], 0, r.cx1, 0, r.f1[1], r.cy1, 0, 0, 1;
+  K2 << r.f2[0], 0, r.cx2, 0, r.f2[1], r.cy2, 0, 0, 1;
+  const Eigen::Matrix3d F = K2.inverse().transpose() * tx * R * K1.inverse();
+  const float* x = &r.xs[static_cast<std::size_t>(4 * k)];
+  const Eigen::Vector3d p1 = K1 * Eigen::Vector3d(x[0], x[1], 1);
+  const Eigen::Vector3d p2 = K2 * Eigen::Vector3d(x[2], x[3], 1);
+  const Eigen::Vector3d l2 = F * p1, l1 = F.transpose() * p2;
+  return std::abs(p2.dot(l2)) / std::sqrt(l1.head<2>().squaredNorm() + l2.head<2>().squaredNorm());
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// What `oanet synth --outlier-min/--outlier-max --noise-min/--noise-max` promise, measured as
+// `oanet stats` measures real dumps: the labelled outlier share of each pair, and the median
+// Sampson distance of the true matches (kMedianSampsonPerSigma σ for the octave mixture).
+// Neither setting is the default, so ignoring the options fails.
+TEST(Synth, OutlierRatioAndNoiseAreWhatTheOptionsSay) {
+  for (const auto& [outliers, sigma] : {std::pair{0.6, 0.6}, std::pair{0.9, 1.5}}) {
+    SynthOptions o = options(outliers, 2000);
+    o.noise_min = o.noise_max = sigma;
+    std::vector<double> distances;
+    DumpStatisticsAccumulator stats(LossConfig{}.obj_geod_th, DataOptions{}.ratio_threshold);
+    for (std::int64_t i = 0; i < 6; ++i) {
+      const SyntheticPair pair = synthesize_pair_with_kinds(o, i);
+      const PairRecord& r = pair.record;
+      ASSERT_EQ(r.points, 2000);
+      std::int64_t labelled_outliers = 0;
+      for (std::int64_t k = 0; k < r.points; ++k) {
+        labelled_outliers += !(r.ys[k] < 1e-4f);
+        if (pair.kinds[k] == MatchKind::kTrue) distances.push_back(sampson_px(r, k));
+      }
+      // The few true matches whose coarse keypoints leave the band are the tolerance.
+      EXPECT_NEAR(labelled_outliers / 2000.0, outliers, 0.015) << outliers << " pair " << i;
+      stats.add(r);
+    }
+    EXPECT_NEAR(stats.result().outlier_ratio.p50, outliers, 0.015);
+    EXPECT_NEAR(median(distances), kMedianSampsonPerSigma * sigma, 0.08 * sigma) << sigma;
+  }
+  SynthOptions exact = options(0.5, 500);
+  exact.noise_min = exact.noise_max = 0;
+  const SyntheticPair pair = synthesize_pair_with_kinds(exact, 0);
+  for (std::int64_t k = 0; k < pair.record.points; ++k) {
+    if (pair.kinds[k] == MatchKind::kTrue) {
+      ASSERT_LT(sampson_px(pair.record, k), 2e-3) << k;
     }
   }
+}
+
+TEST(Synth, PairsDrawTheirOutlierRatioAndNoiseWithinTheRanges) {
+  SynthOptions o = options(0, 1000);
+  o.outlier_min = 0.55;
+  o.outlier_max = 0.85;
+  o.noise_min = 0.5;
+  o.noise_max = 2.0;
+  double lowest = 1, highest = 0;
+  std::vector<double> pair_medians;
+  for (std::int64_t i = 0; i < 20; ++i) {
+    const SyntheticPair pair = synthesize_pair_with_kinds(o, i);
+    double outliers = 0;
+    std::vector<double> distances;
+    for (std::int64_t k = 0; k < pair.record.points; ++k) {
+      outliers += !(pair.record.ys[k] < 1e-4f);
+      if (pair.kinds[k] == MatchKind::kTrue) distances.push_back(sampson_px(pair.record, k));
+    }
+    lowest = std::min(lowest, outliers / 1000);
+    highest = std::max(highest, outliers / 1000);
+    pair_medians.push_back(median(distances) / kMedianSampsonPerSigma);
+  }
+  EXPECT_GT(lowest, 0.55 - 0.015);
+  EXPECT_LT(highest, 0.85 + 0.015);
+  EXPECT_GT(highest - lowest, 0.15);  // drawn per pair, not fixed
+  const auto [min_sigma, max_sigma] = std::minmax_element(pair_medians.begin(), pair_medians.end());
+  // Each pair's median from ~100-300 true matches: ±25%.
+  EXPECT_GT(*min_sigma, 0.5 * 0.75);
+  EXPECT_LT(*max_sigma, 2.0 * 1.25);
+  EXPECT_GT(*max_sigma / *min_sigma, 1.8);
 }
 
 TEST(Synth, GeometryIsConsistentAndCoordinatesAreNormalized) {
-  const PairRecord r = synthesize_pair(options(0.3), 0);
-  // R is a rotation and t a unit vector.
-  double det = r.R[0] * (r.R[4] * r.R[8] - r.R[5] * r.R[7]) -
-               r.R[1] * (r.R[3] * r.R[8] - r.R[5] * r.R[6]) +
-               r.R[2] * (r.R[3] * r.R[7] - r.R[4] * r.R[6]);
-  EXPECT_NEAR(det, 1.0, 1e-5);  // float32 storage
-  EXPECT_NEAR(std::hypot(r.t[0], r.t[1], r.t[2]), 1.0, 1e-6);
-  // Pixels = x·f + c fall inside a plausible image (at most 1920 px): |x| < 1920 / f.
-  for (std::int64_t i = 0; i < r.points; ++i) {
-    const double u1 = r.xs[4 * i] * r.f1[0] + r.cx1, v2 = r.xs[4 * i + 3] * r.f2[1] + r.cy2;
-    EXPECT_GT(u1, -1.0);
-    EXPECT_LT(u1, 1921.0);
-    EXPECT_GT(v2, -5.0);  // patch outliers near the border may carry a pixel of noise
-    EXPECT_LT(v2, 1925.0);
+  for (std::int64_t i = 0; i < 8; ++i) {
+    const PairRecord r = synthesize_pair(options(0.3), i);
+    // R is a rotation and t a unit vector.
+    double det = r.R[0] * (r.R[4] * r.R[8] - r.R[5] * r.R[7]) -
+                 r.R[1] * (r.R[3] * r.R[8] - r.R[5] * r.R[6]) +
+                 r.R[2] * (r.R[3] * r.R[7] - r.R[4] * r.R[6]);
+    EXPECT_NEAR(det, 1.0, 1e-5);  // float32 storage
+    EXPECT_NEAR(std::hypot(r.t[0], r.t[1], r.t[2]), 1.0, 1e-6);
+    // The image is about 2c wide (c within ~1% of the centre); pixels = x·f + c fall inside it
+    // (patch outliers near the border may carry a pixel of noise).
+    for (std::int64_t k = 0; k < r.points; ++k) {
+      const double u1 = r.xs[4 * k] * r.f1[0] + r.cx1, v2 = r.xs[4 * k + 3] * r.f2[1] + r.cy2;
+      EXPECT_GT(u1, -1.0);
+      EXPECT_LT(u1, 2.2 * r.cx1);
+      EXPECT_GT(v2, -5.0);
+      EXPECT_LT(v2, 2.2 * r.cy2 + 5);
+    }
+    // Focal lengths of 0.6-3 times the longer side.
+    const double longer = 2 * std::max(r.cx1, r.cy1);
+    EXPECT_GT(r.f1[0], 0.55 * longer);
+    EXPECT_LT(r.f1[0], 3.1 * longer);
   }
-  EXPECT_GT(r.f1[0], 400.0f);
-  EXPECT_LT(r.f1[0], 3100.0f);
 }
 
-TEST(Synth, RatioAndMutualCorrelateWithCorrectness) {
-  double ratio_in = 0, ratio_out = 0, mutual_in = 0, mutual_out = 0, n_in = 0, n_out = 0;
-  for (std::int64_t i = 0; i < 4; ++i) {
-    const PairRecord r = synthesize_pair(options(0.6), i);
-    for (std::int64_t k = 0; k < r.points; ++k) {
-      const bool inlier = r.ys[k] < 1e-4f;
-      (inlier ? ratio_in : ratio_out) += r.ratios[k];
-      (inlier ? mutual_in : mutual_out) += r.mutuals[k];
-      (inlier ? n_in : n_out) += 1;
+// The laws of docs/data.md, measured on the Strecha training dumps: true matches have a median
+// ratio of ~0.73 and are mutual ~73% of the time, wrong ones ~0.94 and ~21%, wrong ones near
+// their lines in between; near-line matches are about 40% of the labelled inliers.
+TEST(Synth, RatioAndMutualFollowTheMeasuredLawsOfEachKind) {
+  std::array<std::vector<double>, 3> ratios;
+  std::array<double, 3> mutual{}, count{};
+  double near_line_inliers = 0, inliers = 0;
+  for (std::int64_t i = 0; i < 10; ++i) {
+    const SyntheticPair pair = synthesize_pair_with_kinds(options(0.6), i);
+    for (std::int64_t k = 0; k < pair.record.points; ++k) {
+      const auto kind = static_cast<std::size_t>(pair.kinds[k]);
+      ratios[kind].push_back(pair.record.ratios[k]);
+      mutual[kind] += pair.record.mutuals[k];
+      count[kind] += 1;
+      const bool inlier = pair.record.ys[k] < 1e-4f;
+      inliers += inlier;
+      near_line_inliers += inlier && pair.kinds[k] == MatchKind::kNearLine;
     }
   }
-  EXPECT_LT(ratio_in / n_in + 0.2, ratio_out / n_out);
-  EXPECT_GT(mutual_in / n_in, mutual_out / n_out + 0.3);
+  const auto t = static_cast<std::size_t>(MatchKind::kTrue);
+  const auto n = static_cast<std::size_t>(MatchKind::kNearLine);
+  const auto w = static_cast<std::size_t>(MatchKind::kWrong);
+  EXPECT_NEAR(median(ratios[t]), 0.73, 0.05);
+  EXPECT_NEAR(median(ratios[n]), 0.90, 0.03);
+  EXPECT_NEAR(median(ratios[w]), 0.94, 0.02);
+  EXPECT_NEAR(mutual[t] / count[t], 0.73, 0.05);
+  EXPECT_NEAR(mutual[n] / count[n], 0.37, 0.06);
+  EXPECT_NEAR(mutual[w] / count[w], 0.21, 0.04);
+  EXPECT_NEAR(near_line_inliers / inliers, 0.4, 0.08);
 }
 
 TEST(Synth, WritesAReadableDumpAndReportsProgress) {
@@ -114,6 +212,14 @@ TEST(Synth, WritesAReadableDumpAndReportsProgress) {
         bad.validate();
       },
       {"--outlier-max"});
+  test::expect_error_naming(
+      [&] {
+        SynthOptions bad = o;
+        bad.noise_min = 0.5;
+        bad.noise_max = 0.2;
+        bad.validate();
+      },
+      {"--noise-min", "--noise-max"});
 }
 
 }  // namespace

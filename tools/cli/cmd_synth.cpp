@@ -27,17 +27,24 @@ void declare_options(CLI::App& app, SynthCommandOptions& o) {
              "each pair draws N in [min-points, points]; 0: always --points");
   add_option(app, "outlier-min", o.synth.outlier_min, "smallest outlier fraction of a pair");
   add_option(app, "outlier-max", o.synth.outlier_max, "largest outlier fraction of a pair");
+  add_option(app, "noise-min", o.synth.noise_min,
+             "smallest keypoint noise of a pair: the per-coordinate sigma, in pixels, of its "
+             "finest true-match keypoints (coarser octaves have 2, 4, 8 times it)");
+  add_option(app, "noise-max", o.synth.noise_max, "largest keypoint noise of a pair, pixels");
   add_option(app, "seed", o.synth.seed, "random seed (same seed, same file)");
 }
 
 }  // namespace
 
 int cmd_synth(const Args& args) {
-  CLI::App app("Write a synthetic data set in the published OANet HDF5 layout: random two-view "
-               "geometry (scenes in front of both cameras, realistic intrinsics and baselines, "
-               "pixel noise), outliers like real mismatches, ratio/mutual side information, "
-               "labels from the true pose. Seeded and reproducible.",
-               "oanet synth");
+  CLI::App app(
+      "Write a synthetic data set in the published OANet HDF5 layout whose statistics "
+      "are those of real SIFT matches (docs/data.md): random two-view geometry (scenes "
+      "in front of both cameras, fields of view, baselines and turns of real pairs, "
+      "keypoint noise in pixels), wrong matches near and off their epipolar lines, "
+      "ratio/mutual side information with the laws measured on real dumps, labels "
+      "from the true pose. Seeded and reproducible.",
+      "oanet synth");
   configure_command(app);
   SynthCommandOptions command;
   declare_options(app, command);
@@ -49,10 +56,12 @@ int cmd_synth(const Args& args) {
   ProgressBar bar("synth", o.pairs, "pairs");
   write_synthetic_dataset(o, output, [&](std::int64_t done, std::int64_t) { bar.update(done); });
   bar.finish();
-  std::printf("wrote %lld pairs to %s (%lld-%lld points, outliers %.0f%%-%.0f%%, seed %llu)\n",
-              static_cast<long long>(o.pairs), output.c_str(), static_cast<long long>(o.min_points),
-              static_cast<long long>(o.points), 100 * o.outlier_min, 100 * o.outlier_max,
-              static_cast<unsigned long long>(o.seed));
+  std::printf(
+      "wrote %lld pairs to %s (%lld-%lld points, outliers %.0f%%-%.0f%%, noise %.2f-%.2f px, "
+      "seed %llu)\n",
+      static_cast<long long>(o.pairs), output.c_str(), static_cast<long long>(o.min_points),
+      static_cast<long long>(o.points), 100 * o.outlier_min, 100 * o.outlier_max, o.noise_min,
+      o.noise_max, static_cast<unsigned long long>(o.seed));
   return kExitOk;
 }
 

@@ -12,6 +12,7 @@ int cmd_bench(const Args& args);         // cmd_bench.cpp: matmul | model
 int cmd_check_parity(const Args& args);  // cmd_check_parity.cpp
 int cmd_synth(const Args& args);         // cmd_synth.cpp
 int cmd_dump(const Args& args);          // cmd_dump.cpp
+int cmd_stats(const Args& args);         // cmd_stats.cpp
 int cmd_train(const Args& args);         // cmd_train.cpp
 int cmd_eval(const Args& args);          // cmd_eval.cpp
 int cmd_demo(const Args& args);          // cmd_demo.cpp

@@ -31,6 +31,7 @@ const std::vector<Command> kCommands = {
      "compare the model with a parity fixture of the published code (--precision double)"},
     {"synth", oanet::cli::cmd_synth, "write a synthetic data set in the OANet HDF5 layout"},
     {"dump", oanet::cli::cmd_dump, "SIFT matches of real image pairs with ground truth -> HDF5"},
+    {"stats", oanet::cli::cmd_stats, "statistics of dumps: outliers, ratio/mutual, noise, geometry"},
     {"eval", oanet::cli::cmd_eval, "published evaluation: mAP@5/10/20, P/R/F, RANSAC baseline"},
     {"train", oanet::cli::cmd_train, "train OANet (published defaults, --resume, --compare-cpu)"},
     {"match", oanet::cli::cmd_match,
