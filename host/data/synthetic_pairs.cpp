@@ -317,10 +317,21 @@ void SynthOptions::validate() const {
   OANET_CHECK(outlier_min >= 0 && outlier_min <= outlier_max && outlier_max < 1,
               "the outlier range must satisfy 0 <= --outlier-min <= --outlier-max < 1, got [",
               outlier_min, ", ", outlier_max, "]");
+  OANET_CHECK(near_line_min >= 0 && near_line_min <= near_line_max && near_line_max <= 0.9,
+              "the near-line range must satisfy 0 <= --near-line-min <= --near-line-max <= 0.9, "
+              "got [",
+              near_line_min, ", ", near_line_max, "]");
   // Above 10 px the finest keypoints' noise would reach the label band of a typical camera.
   OANET_CHECK(noise_min >= 0 && noise_min <= noise_max && noise_max <= 10,
               "the noise range must satisfy 0 <= --noise-min <= --noise-max <= 10 (pixels), got [",
               noise_min, ", ", noise_max, "]");
+}
+
+SynthOptions easy_synth_options() {
+  SynthOptions o;
+  o.outlier_min = 0.10;
+  o.near_line_min = o.near_line_max = 0;
+  return o;
 }
 
 SyntheticPair synthesize_pair_with_kinds(const SynthOptions& options, std::int64_t index) {
@@ -333,10 +344,10 @@ SyntheticPair synthesize_pair_with_kinds(const SynthOptions& options, std::int64
   // Keep at least 8 true matches so every pair has a defined pose.
   const std::int64_t n_out = std::min<std::int64_t>(
       n - kMinCorrespondences, std::llround(outlier_fraction * static_cast<double>(n)));
-  // Of the labelled inliers, 20-60% are wrong matches near their lines (real pairs: ~40%).
   const std::int64_t n_near = std::clamp<std::int64_t>(
-      std::llround(uniform(rng, 0.2, 0.6) * static_cast<double>(n - n_out)), 0,
-      n - n_out - kMinCorrespondences);
+      std::llround(uniform(rng, options.near_line_min, options.near_line_max) *
+                   static_cast<double>(n - n_out)),
+      0, n - n_out - kMinCorrespondences);
   const double sigma = uniform(rng, options.noise_min, options.noise_max);
   const SideChannelLaws laws = random_laws(rng);
   std::vector<Correspondence> matches(static_cast<std::size_t>(n - n_out - n_near));

@@ -32,10 +32,21 @@ struct SynthOptions {
   // Sampson distance of a true match from its epipolar line is kMedianSampsonPerSigma σ.
   double noise_min = 0.10;
   double noise_max = 0.40;
+  // Each pair draws the share of its labelled inliers that are wrong matches near their epipolar
+  // lines uniformly in [near_line_min, near_line_max]; real pairs: ~40 %. 0 gives clean labels
+  // (every labelled inlier a true match), the easy set a short run learns from.
+  double near_line_min = 0.20;
+  double near_line_max = 0.60;
   std::uint64_t seed = 0;
   // Throws oanet::Error naming the option that is out of range.
   void validate() const;
 };
+
+// The easy, learnable set of `oanet demo` and of the short training tests (the defaults above,
+// the statistics of real matches, are what pretraining needs): outlier fractions of 10-95 % and
+// clean labels, every labelled inlier a true match. The demo's model (C 32, K 16, B 8, lr 3e-3)
+// reaches 17 % network mAP@20 after 20 steps on it, 4 % on the defaults (2026-12-25, CPU).
+SynthOptions easy_synth_options();
 
 // Pair |index| of the data set of |options|: a pure function of (options, index), so a pair does
 // not depend on how many pairs are generated.

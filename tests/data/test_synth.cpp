@@ -130,6 +130,35 @@ TEST(Synth, PairsDrawTheirOutlierRatioAndNoiseWithinTheRanges) {
   EXPECT_GT(*max_sigma / *min_sigma, 1.8);
 }
 
+// --near-line-min/--near-line-max: the share of the labelled inliers that are wrong matches near
+// their lines, per pair; 0 gives labels that are all true matches.
+TEST(Synth, NearLineShareOfTheInliersIsWhatTheOptionsSay) {
+  for (const double share : {0.0, 0.5}) {
+    SynthOptions o = options(0.6, 1000);
+    o.near_line_min = o.near_line_max = share;
+    for (std::int64_t i = 0; i < 4; ++i) {
+      const SyntheticPair pair = synthesize_pair_with_kinds(o, i);
+      double inliers = 0, near = 0;
+      for (std::int64_t k = 0; k < pair.record.points; ++k) {
+        if (!(pair.record.ys[k] < 1e-4f)) continue;
+        ++inliers;
+        near += pair.kinds[k] == MatchKind::kNearLine;
+      }
+      EXPECT_NEAR(near / inliers, share, 0.02) << share << " pair " << i;
+    }
+  }
+  // The demo's easy set: no near-line matches at all.
+  SynthOptions easy = easy_synth_options();
+  easy.points = easy.min_points = 500;
+  for (std::int64_t i = 0; i < 4; ++i)
+    for (const MatchKind kind : synthesize_pair_with_kinds(easy, i).kinds)
+      ASSERT_NE(kind, MatchKind::kNearLine) << i;
+  SynthOptions bad = options(0.5);
+  bad.near_line_min = 0.5;
+  bad.near_line_max = 0.4;
+  test::expect_error_naming([&] { bad.validate(); }, {"--near-line-min"});
+}
+
 TEST(Synth, GeometryIsConsistentAndCoordinatesAreNormalized) {
   for (std::int64_t i = 0; i < 8; ++i) {
     const PairRecord r = synthesize_pair(options(0.3), i);

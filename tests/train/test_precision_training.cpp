@@ -40,9 +40,9 @@ constexpr double kTolerance = 0.02;      // 2 points of mAP@20, the issue's boun
 constexpr double kLearnedMargin = 0.05;  // "clearly beats the untrained model": 5 points
 
 // As oanet demo synthesizes its sets (tools/cli/cmd_demo.cpp): N in [96, 128], the generator's
-// default outlier range.
+// easy set (10-95 % outliers, clean labels).
 void write_demo_data(const std::string& path, std::int64_t pairs, std::uint64_t seed) {
-  SynthOptions o;
+  SynthOptions o = easy_synth_options();
   o.pairs = pairs;
   o.points = 128;
   o.min_points = 96;

@@ -32,7 +32,7 @@ std::string in_dir(const std::string& dir, const std::string& name) {
 
 void synthesize(const std::string& path, std::int64_t pairs, std::int64_t points,
                 std::uint64_t seed) {
-  SynthOptions o;
+  SynthOptions o = easy_synth_options();  // a quick showcase: a set a few minutes learn
   o.pairs = pairs;
   o.points = points;
   o.min_points = points * 3 / 4;  // varying N, so batches are cropped as in real training
@@ -112,10 +112,11 @@ void declare_options(CLI::App& app, DemoOptions& o) {
 }  // namespace
 
 int cmd_demo(const Args& args) {
-  CLI::App app("The whole job on built-in defaults: synthesize train/val/test sets, train a small "
-               "OANet on the best available device with --compare-cpu, evaluate it and the "
-               "untrained model against the RANSAC-only baseline, print the table, write plots.",
-               "oanet demo");
+  CLI::App app(
+      "The whole job on built-in defaults: synthesize train/val/test sets, train a small "
+      "OANet on the best available device with --compare-cpu, evaluate it and the "
+      "untrained model against the RANSAC-only baseline, print the table, write plots.",
+      "oanet demo");
   configure_command(app);
   DemoOptions demo;
   declare_options(app, demo);
@@ -157,15 +158,16 @@ int cmd_demo(const Args& args) {
                   o.compare_every > 0 ? make_cpu_backend(o.model) : nullptr);
   TrainingSummary summary;
   const std::string restart = "oanet demo with the same options (it trains afresh; the run in " +
-                              o.out_dir + " continues with oanet train --resume and the demo's "
+                              o.out_dir +
+                              " continues with oanet train --resume and the demo's "
                               "data and model options)";
   if (const int rc = run_training(trainer, summary, restart); rc != kExitOk) return rc;
 
   trainer.backend().set_state(load_checkpoint(summary.best_checkpoint).state);
   const EvalReport trained = evaluate(trainer.backend(), test, geod_th, "trained");
 
-  std::printf("\n%s", format_comparison_table({{"untrained", &untrained},
-                                               {"trained", &trained}}).c_str());
+  std::printf("\n%s",
+              format_comparison_table({{"untrained", &untrained}, {"trained", &trained}}).c_str());
   write_eval_report_json(untrained, in_dir(out, "eval_untrained.json"));
   write_eval_report_json(trained, in_dir(out, "eval_trained.json"));
 

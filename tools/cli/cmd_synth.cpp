@@ -31,6 +31,11 @@ void declare_options(CLI::App& app, SynthCommandOptions& o) {
              "smallest keypoint noise of a pair: the per-coordinate sigma, in pixels, of its "
              "finest true-match keypoints (coarser octaves have 2, 4, 8 times it)");
   add_option(app, "noise-max", o.synth.noise_max, "largest keypoint noise of a pair, pixels");
+  add_option(app, "near-line-min", o.synth.near_line_min,
+             "smallest share of a pair's labelled inliers that are wrong matches near their "
+             "epipolar lines (0 with --near-line-max 0: clean labels)");
+  add_option(app, "near-line-max", o.synth.near_line_max,
+             "largest share of a pair's labelled inliers that are wrong matches near their lines");
   add_option(app, "seed", o.synth.seed, "random seed (same seed, same file)");
 }
 
