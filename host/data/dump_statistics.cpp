@@ -96,6 +96,7 @@ void DumpStatisticsAccumulator::add(const PairRecord& pair) {
     const double n1 = l1.head<2>().squaredNorm(), n2 = l2.head<2>().squaredNorm();
     epipolar_px_.push_back(e * std::sqrt(1 / n1 + 1 / n2));
     sampson_px_.push_back(e / std::sqrt(n1 + n2));
+    if (passes) sampson_test_px_.push_back(sampson_px_.back());
     depths.push_back(triangulated_depth(R, t, d1, d2));
   }
   const double n = static_cast<double>(pair.points);
@@ -129,6 +130,7 @@ DumpStatistics DumpStatisticsAccumulator::result() const {
   s.mutual_outliers = share(mutual_out_, n_out);
   s.inlier_epipolar_px = quantiles_of(epipolar_px_);
   s.inlier_sampson_px = quantiles_of(sampson_px_);
+  s.inlier_sampson_px_ratio_test = quantiles_of(sampson_test_px_);
   s.rotation_deg = quantiles_of(rotation_);
   s.forward_motion = quantiles_of(forward_);
   s.fov_deg = quantiles_of(fov_);

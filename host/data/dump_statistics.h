@@ -29,6 +29,11 @@ struct DumpStatistics {
   // true F (the dump's episym, in pixels), and the Sampson distance, |p2ᵀFp1| over the gradient's
   // norm, whose RMS is the per-coordinate keypoint noise for true matches.
   Quantiles inlier_epipolar_px, inlier_sampson_px;
+  // The Sampson distance of the inliers that pass the ratio test: mostly true matches, so that
+  // it measures the GT and not the label band, whose width in pixels grows with the focal length
+  // (33 px of symmetric distance at f = 3,300: wrong matches inside it make inlier_sampson_px's
+  // median 2.3 px on the Middlebury dino, whose GT is good to 0.3 px). The pose check of data.
+  Quantiles inlier_sampson_px_ratio_test;
   Quantiles rotation_deg;    // per pair: the angle of R
   Quantiles forward_motion;  // per pair: |z| of camera 2's unit centre in camera 1's frame
   Quantiles fov_deg;         // per image: 2 atan(max(cx, cy) + 0.5) / f), the longer side
@@ -49,7 +54,7 @@ class DumpStatisticsAccumulator {
  private:
   float inlier_threshold_, ratio_threshold_;
   std::vector<double> points_, outlier_ratio_, outlier_ratio_after_test_;
-  std::vector<double> ratio_in_, ratio_out_, epipolar_px_, sampson_px_;
+  std::vector<double> ratio_in_, ratio_out_, epipolar_px_, sampson_px_, sampson_test_px_;
   std::vector<double> rotation_, forward_, fov_, depth_, spread_;
   double mutual_in_ = 0, mutual_out_ = 0, passing_in_ = 0, passing_out_ = 0;
 };

@@ -81,6 +81,20 @@ TEST(DumpStatistics, MeasuresLabelsSideChannelsNoiseAndGeometryOfKnownPairs) {
   EXPECT_NEAR(s.depth_spread.p50, 12.1 / 4.9, 0.01);  // p90 / p10 of 4..13
 }
 
+// The pose check's statistic: the inliers that pass the ratio test alone (6 true matches 0.2 px
+// off), not the 4 wrong ones 3 px off inside the label band that fail it.
+TEST(DumpStatistics, SampsonAfterTheRatioTestLeavesOutTheInliersThatFailIt) {
+  std::vector<Match> matches;
+  for (int i = 0; i < 6; ++i) matches.push_back({100.0 + 70 * i, 200.0 + 50 * i, 5, 0.2, 0.5f});
+  for (int i = 0; i < 4; ++i) matches.push_back({130.0 + 60 * i, 260.0 + 40 * i, 5, 3, 0.9f});
+  DumpStatisticsAccumulator accumulator(1e-4, 0.8);
+  accumulator.add(sideways_pair(matches));
+  const DumpStatistics s = accumulator.result();
+  ASSERT_DOUBLE_EQ(s.outlier_ratio.p50, 0);
+  EXPECT_NEAR(s.inlier_sampson_px_ratio_test.p90, 0.2 / std::sqrt(2.0), 1e-3);
+  EXPECT_GT(s.inlier_sampson_px.p90, 2);
+}
+
 TEST(DumpStatistics, RotationAndForwardMotionArePerPair) {
   const double a = 30 * std::numbers::pi / 180;
   const std::array<double, 9> R = {std::cos(a),  0, std::sin(a), 0, 1, 0,
