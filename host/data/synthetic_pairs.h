@@ -44,8 +44,9 @@ struct SynthOptions {
 
 // The easy, learnable set of `oanet demo` and of the short training tests (the defaults above,
 // the statistics of real matches, are what pretraining needs): outlier fractions of 10-95 % and
-// clean labels, every labelled inlier a true match. The demo's model (C 32, K 16, B 8, lr 3e-3)
-// reaches 17 % network mAP@20 after 20 steps on it, 4 % on the defaults (2026-12-25, CPU).
+// clean labels, every labelled inlier a true match. The demo's model (C 32, K 16, B 8, lr 3e-3,
+// 400 pairs of 96-128 points) reaches 21-26 % network mAP@20 over steps 60-120 on it, against
+// 4 % at steps 20 and 40 on the defaults (CPU reference, 2026-12-25).
 SynthOptions easy_synth_options();
 
 // Pair |index| of the data set of |options|: a pure function of (options, index), so a pair does
