@@ -10,8 +10,9 @@
 #   per photo scene, RECON/<scene>/model the text model   OANET [<repo>/build/oanet]
 #   RECONSTRUCT [1]: reconstruct the scenes RECON lacks; 0: use only finished reconstructions
 #   STOP_AFTER [none]: "data" stops after the dumps and the manifest
-#   DEVICE [cpu] PRECISION [fast; Vulkan only] BATCH [8] THREADS [1: on this shared 2-core
-#   machine 2 OpenMP threads made a step 5x slower than 1 (docs/models.md, "Model v2")]
+#   DEVICE [cpu: at a load average of 10-12 the CPU reference trained 1.3x faster than Vulkan
+#   fast on lavapipe (docs/models.md, "Model v2")] PRECISION [fast; Vulkan only] BATCH [8]
+#   THREADS [1: the 2 cores are shared with other work]
 #   SYNTH_PAIRS [8000] A_ITER [1000] B_ITER [3000] A_LR [1e-3] B_LR [5e-4] VAL_INTV [250]
 #   SAVE_INTV [50] B_SYNTH_SHARE [0: stage B on real data alone; e.g. 0.2 mixes synthetic in]
 #   MODES ["essential fundamental"]

@@ -11,7 +11,8 @@
 // 5 points between validations 10 steps apart within one run, so the test compares the means of
 // four validations over each run's second half, on 200 pairs. Measured over four seeds on lavapipe
 // (fast − exact): these means differed by −0.4 … +1.0 points (rms 0.7); single validations at the
-// end by up to 4.2; means of seven validations on 100 pairs by up to 1.4.
+// end by up to 4.2; means of seven validations on 100 pairs by up to 1.4. On the easy set
+// (2026-12-25, lavapipe): untrained 1.50, fast 21.44, exact 20.78, half 20.19.
 #include <gtest/gtest.h>
 
 #include <cmath>
