@@ -15,7 +15,7 @@
 namespace oanet {
 namespace {
 
-const std::string kTool = std::string(OANET_TEST_DATA_DIR) + "/../../tools/poses_to_pairs.py";
+const std::string kTool = std::string(OANET_TEST_FIXTURES_DIR) + "/../../tools/poses_to_pairs.py";
 
 struct Pose {
   Eigen::Quaterniond q;

@@ -195,7 +195,7 @@ CLI::App* add_bench_model_command(CLI::App& bench, BenchModelOptions& o) {
 }
 
 int run_bench_model(const BenchModelOptions& o) {
-  apply_thread_count(o.threads);
+  backends::apply_thread_count(o.threads);
   if (o.device == "vulkan") return run_bench_model_vulkan(o);
   const int rc = run_bench_model_cpu(o);
   if (o.device == "cpu" || rc != kExitOk) return rc;

@@ -1,4 +1,4 @@
-// --threads (apply_thread_count, tools/cli/backend_factory.h) sets every pool the CPU networks
+// --threads (apply_thread_count, backends/backend_factory.h) sets every pool the CPU networks
 // run on: OpenMP's (the reference's loops, the fast network's loops and the parts its products
 // split into: host/cpu/blas.h) and Eigen's; 0 leaves them.
 #include <gtest/gtest.h>
@@ -7,9 +7,9 @@
 #include <Eigen/Core>
 
 #include "host/cpu/blas.h"
-#include "tools/cli/backend_factory.h"
+#include "backends/backend_factory.h"
 
-namespace oanet::cli {
+namespace oanet::backends {
 namespace {
 
 TEST(ThreadCount, SetsOpenMpEigenAndTheProductSplit) {
@@ -26,4 +26,4 @@ TEST(ThreadCount, SetsOpenMpEigenAndTheProductSplit) {
 }
 
 }  // namespace
-}  // namespace oanet::cli
+}  // namespace oanet::backends
