@@ -17,6 +17,9 @@ def test_the_sift_example_runs(pair):
     assert done.returncode == 0, done.stdout + done.stderr
     lines = done.stdout.splitlines()
     assert "SIFT matches, OANet on" in lines[0], done.stdout
-    for line, name in zip(lines[1:], ["ratio test", "OANet (logit > 0), then RANSAC",
-                                      "OANet alone"]):
+    for line, name in zip(lines[1:3], ["ratio test", "OANet (logit > 0), then RANSAC"]):
         assert line.startswith(name) and "rotation" in line, done.stdout
+    # The pair is a pure image shift, which no relative pose explains: the network's own E may
+    # give none (pose_ok false, host/match/pose_check.h), and the example says so.
+    assert lines[3].startswith("OANet alone") and ("rotation" in lines[3] or
+                                                   lines[3].endswith("no pose")), done.stdout
