@@ -6,6 +6,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "base/error.h"
+#include "base/option_error.h"
 
 namespace oanet {
 namespace {
@@ -67,16 +68,22 @@ PoseEstimate pose_from_network_essential(const std::vector<double>& xs,
 }
 
 void RansacOptions::validate() const {
-  OANET_CHECK(std::isfinite(threshold) && threshold > 0,
-              "the RANSAC threshold (--ransac-threshold)", " is ", threshold,
-              ": it must be positive and finite (normalized image units; the ", "published ",
-              kRansacThreshold, ")");
-  OANET_CHECK(probability > 0 && probability < 1, "the RANSAC probability (--ransac-prob) is ",
-              probability, ": it must lie strictly between 0 and 1 (the published ",
-              kRansacProbability, ")");
-  OANET_CHECK(iterations >= 1 && iterations <= kMaxRansacIterations,
-              "the RANSAC iterations (--ransac-iterations) are ", iterations, ": give 1 to ",
-              kMaxRansacIterations, " (the published ", kRansacIterations, ")");
+  if (!(std::isfinite(threshold) && threshold > 0))
+    throw OptionError("ransac_threshold",
+                      detail::concat("the RANSAC threshold is ", threshold,
+                                     ": it must be positive and finite (normalized image units; "
+                                     "the published ",
+                                     kRansacThreshold, ")"));
+  if (!(probability > 0 && probability < 1))
+    throw OptionError("ransac_probability",
+                      detail::concat("the RANSAC probability is ", probability,
+                                     ": it must lie strictly between 0 and 1 (the published ",
+                                     kRansacProbability, ")"));
+  if (!(iterations >= 1 && iterations <= kMaxRansacIterations))
+    throw OptionError(
+        "ransac_iterations",
+        detail::concat("the RANSAC iterations are ", iterations, ": give 1 to ",
+                       kMaxRansacIterations, " (the published ", kRansacIterations, ")"));
 }
 
 RansacPose ransac_pose(const std::vector<double>& xs, const std::vector<bool>& mask,

@@ -18,9 +18,10 @@ struct RansacOptions {
   double threshold = kRansacThreshold;  // normalized-image units
   double probability = kRansacProbability;
   int iterations = kRansacIterations;
-  // Throws oanet::Error naming the setting (and its option of `oanet match`): the threshold must be
-  // positive and finite, the probability strictly between 0 and 1, the iterations in
-  // [1, kMaxRansacIterations]; OpenCV would assert, or take them as given.
+  // Throws an OptionError on the field ransac_threshold, ransac_probability or ransac_iterations
+  // (MatcherOptions' names; the CLI prints its flag): the threshold must be positive and finite,
+  // the probability strictly between 0 and 1, the iterations in [1, kMaxRansacIterations]; OpenCV
+  // would assert, or take them as given.
   void validate() const;
 };
 

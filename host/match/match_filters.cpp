@@ -20,7 +20,7 @@ void check_trained_value(const Checkpoint& checkpoint, const char* key, const st
   const double v = it->second;
   OANET_CHECK(v == 0 || v == 1 || v == 2, path, ": the metadata's ", key, " is ", v,
               ": it must be 0 (ignore), 1 (filter) or 2 (side channel); the file is damaged or "
-              "was not written by oanet train: write it again, or pass --",
+              "was not written by oanet train: write it again, or set ",
               key, " to override it");
 }
 
@@ -29,12 +29,15 @@ std::string advice(const Checkpoint& checkpoint) {
   const int mutual = trained_value(checkpoint, "use_mutual");
   if (ratio >= 0 && mutual >= 0)
     return "it was trained with use_ratio " + std::to_string(ratio) + ", use_mutual " +
-           std::to_string(mutual) + ": pass --use_ratio " + std::to_string(ratio) +
-           " --use_mutual " + std::to_string(mutual);
+           std::to_string(mutual) + ": set use_ratio " + std::to_string(ratio) +
+           " and use_mutual " + std::to_string(mutual);
   switch (checkpoint.config.side_channels) {
-    case 0: return "pass --use_ratio 0|1 --use_mutual 0|1 (no side channel)";
-    case 1: return "pass --use_ratio 2 or --use_mutual 2 (the one it was trained with)";
-    default: return "pass --use_ratio 2 --use_mutual 2";
+    case 0:
+      return "set use_ratio 0|1 and use_mutual 0|1 (no side channel)";
+    case 1:
+      return "set use_ratio 2 or use_mutual 2 (the one it was trained with)";
+    default:
+      return "set use_ratio 2 and use_mutual 2";
   }
 }
 

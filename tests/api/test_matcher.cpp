@@ -91,6 +91,10 @@ TEST_F(MatcherApi, ErrorsAreMatcherErrorsNamingTheInput) {
   bad.device = "gpu";
   expect_matcher_error([&] { Matcher m(bad); },
                        "MatcherOptions::device: must be auto, vulkan or cpu, got 'gpu'");
+  bad = options_;
+  bad.ransac_probability = 1;
+  expect_matcher_error([&] { Matcher m(bad); },
+                       "MatcherOptions::ransac_probability: the RANSAC probability is 1");
   Matcher matcher(options_);
   expect_matcher_error([&] { matcher.match_images("/nonexistent.png", image1_.str(), K(), K()); },
                        "/nonexistent.png");

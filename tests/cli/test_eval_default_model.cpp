@@ -107,14 +107,14 @@ TEST_F(EvalDefaultModel, SideChannelsComeFromTheCheckpointUnlessGivenAndMustAgre
   // --use_ratio 1 would feed one side channel: the error names the model and what to pass.
   const CliResult r = eval(kShippedModel, "--max-pairs 1 --use_ratio 1");
   EXPECT_EQ(r.exit_code, 3) << r.output;
-  expect_output_has(r, {kShippedModel, "2 side channel(s)", "pass --use_ratio 2 --use_mutual 2"});
+  expect_output_has(r, {kShippedModel, "2 side channel(s)", "set use_ratio 2 and use_mutual 2"});
   // A model trained with use_mutual 2 alone: that is what runs without the flags.
   write_tiny_checkpoint(path("mutual.h5"), 1, 0, 2);
   const CliResult mutual = eval("", "--checkpoint " + path("mutual.h5"));
   EXPECT_EQ(mutual.exit_code, 0) << mutual.output;
   const CliResult refused = eval("", "--checkpoint " + path("mutual.h5") + " --use_mutual 1");
   EXPECT_EQ(refused.exit_code, 3) << refused.output;
-  expect_output_has(refused, {"mutual.h5", "pass --use_ratio 0 --use_mutual 2"});
+  expect_output_has(refused, {"mutual.h5", "set use_ratio 0 and use_mutual 2"});
 }
 
 TEST_F(EvalDefaultModel, AnOanetModelNamingNoFileIsTheResolutionError) {

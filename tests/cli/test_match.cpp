@@ -242,7 +242,7 @@ TEST_F(MatchCli, CheckpointChoiceAndSideChannelsSayWhatToPass) {
                                   " --features 300 --device cpu --K0 " + K() + " --checkpoint " +
                                   path("ratio.h5");
   expect_bad_input(run_cli(ratio_model + " --use_ratio 0"),
-                   {"ratio.h5", "1 side channel", "pass --use_ratio 2 --use_mutual 0"});
+                   {"ratio.h5", "1 side channel", "set use_ratio 2 and use_mutual 0"});
   // Without the options it uses what the checkpoint was trained with.
   EXPECT_EQ(run_cli(ratio_model).exit_code, 0);
 }

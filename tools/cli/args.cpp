@@ -2,12 +2,14 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
 
 #include "base/error.h"
+#include "base/option_error.h"
 #include "base/version.h"
 
 namespace oanet::cli {
@@ -108,9 +110,26 @@ CLI::Validator integer_in(long long minimum, long long maximum, const std::strin
       "", "integer in range");
 }
 
+std::string flag_of(const std::string& field) {
+  static const std::map<std::string, std::string> kFlags = {
+      {"device", "--device"},
+      {"precision", "--precision"},
+      {"threads", "--threads"},
+      {"checkpoint", "--checkpoint"},
+      {"use_ratio", "--use_ratio"},
+      {"use_mutual", "--use_mutual"},
+      {"ransac_threshold", "--ransac-threshold"},
+      {"ransac_probability", "--ransac-prob"},
+      {"ransac_iterations", "--ransac-iterations"}};
+  const auto it = kFlags.find(field);
+  return it == kFlags.end() ? field : it->second;
+}
+
 void check_options(const std::string& command, const std::function<void()>& check) {
   try {
     check();
+  } catch (const OptionError& e) {
+    throw UsageError(command + ": " + flag_of(e.field()) + ": " + e.what() + " (see --help)");
   } catch (const Error& e) {
     throw UsageError(command + ": " + e.what() + " (see --help)");
   }

@@ -40,6 +40,10 @@ CLI::Validator integer_in(long long minimum, long long maximum, const std::strin
 // |command|: a value out of range is a bad command line, exit 2.
 void check_options(const std::string& command, const std::function<void()>& check);
 
+// The flag of an option-struct field an OptionError names (base/option_error.h): "precision" is
+// --precision, "ransac_probability" --ransac-prob; a field without a flag is its own name.
+std::string flag_of(const std::string& field);
+
 // What every command and `bench` subcommand has alike: -h/--help (one spelling per option, with
 // its default), --version, and the last of a repeated option winning.
 void configure_command(CLI::App& app);

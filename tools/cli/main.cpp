@@ -3,7 +3,6 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -12,6 +11,7 @@
 #include "base/version.h"
 #include "host/parallel/communicator.h"
 #include "runtime/errors.h"
+#include "tools/cli/args.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/exit_codes.h"
 #include "tools/cli/mpi_ranks.h"
@@ -27,12 +27,14 @@ struct Command {
 const std::vector<Command> kCommands = {
     {"devices", oanet::cli::cmd_devices, "list Vulkan devices with their limits (--json)"},
     {"tune", oanet::cli::cmd_tune, "measure and cache the matmul configuration of the device"},
-    {"bench", oanet::cli::cmd_bench, "benchmarks: matmul (Vulkan vs Eigen, device ceiling), model (--device cpu|vulkan|all)"},
+    {"bench", oanet::cli::cmd_bench,
+     "benchmarks: matmul (Vulkan vs Eigen, device ceiling), model (--device cpu|vulkan|all)"},
     {"check-parity", oanet::cli::cmd_check_parity,
      "compare the model with a parity fixture of the published code (--precision double)"},
     {"synth", oanet::cli::cmd_synth, "write a synthetic data set in the OANet HDF5 layout"},
     {"dump", oanet::cli::cmd_dump, "SIFT matches of real image pairs with ground truth -> HDF5"},
-    {"stats", oanet::cli::cmd_stats, "statistics of dumps: outliers, ratio/mutual, noise, geometry"},
+    {"stats", oanet::cli::cmd_stats,
+     "statistics of dumps: outliers, ratio/mutual, noise, geometry"},
     {"eval", oanet::cli::cmd_eval, "published evaluation: mAP@5/10/20, P/R/F, RANSAC baseline"},
     {"train", oanet::cli::cmd_train, "train OANet (published defaults, --resume, --compare-cpu)"},
     {"match", oanet::cli::cmd_match,
@@ -54,14 +56,6 @@ void print_usage(std::FILE* out) {
 }
 
 // The flag of an option-struct field a library error names (base/option_error.h).
-std::string flag_of(const std::string& field) {
-  static const std::map<std::string, std::string> kFlags = {
-      {"device", "--device"},         {"precision", "--precision"}, {"threads", "--threads"},
-      {"checkpoint", "--checkpoint"}, {"use_ratio", "--use_ratio"}, {"use_mutual", "--use_mutual"}};
-  const auto it = kFlags.find(field);
-  return it == kFlags.end() ? field : it->second;
-}
-
 // The commands that run as ranks under mpirun (docs/parallel.md); any other would run R times.
 bool runs_as_ranks(const char* command, const oanet::cli::Args& args) {
   return !std::strcmp(command, "train") ||
