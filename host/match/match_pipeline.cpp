@@ -40,7 +40,7 @@ std::vector<int> filter_matches(const PutativeMatches& m, const DataOptions& o,
         where, ": only ", used.size(), " of ", m.size(), " putative matches",
         (o.use_ratio == 1 || o.use_mutual == 1) ? " pass the ratio/mutual filter" : "",
         ", at least ", kMinCorrespondences,
-        " are needed (are the images of the same scene? more --features may help)"));
+        " are needed (are the images of the same scene? more SIFT features may help)"));
   return used;
 }
 
@@ -138,10 +138,10 @@ void check_mode(const ModelConfig& config, const std::optional<CameraPair>& came
                 const MatchSettings& settings, const std::string& where) {
   OANET_CHECK(cameras || config.use_fundamental, where,
               ": no intrinsics, and the model is an essential-mode model, which needs them: give "
-              "--K0/--K1 or --intrinsics (or a pairs line with K0, K1), or use a fundamental-mode "
-              "model (trained with --use_fundamental 1)");
+              "both images' K (K0 and K1, an intrinsics file or a pairs line with them), or use a "
+              "fundamental-mode model (one trained with use_fundamental 1)");
   OANET_CHECK(cameras || !settings.ransac, where,
-              ": --ransac estimates E and needs the intrinsics (--K0/--K1 or --intrinsics)");
+              ": RANSAC (ransac) estimates E and needs the intrinsics of both images (K0 and K1)");
 }
 
 void calibrated_geometry(MatchResult& r, const CameraPair& cameras, const MatchSettings& settings) {

@@ -265,7 +265,7 @@ TEST_F(MatchCli, WithoutIntrinsicsAFundamentalModelGivesFInPixels) {
   cv::Matx33d F;
   for (int i = 0; i < 9; ++i) F.val[i] = j["F"][i];
   EXPECT_NEAR(cv::norm(F), 1, 1e-9);
-  expect_bad_input(run_cli(fundamental + " --ransac"), {"--ransac", "intrinsics"});
+  expect_bad_input(run_cli(fundamental + " --ransac"), {"RANSAC (ransac)", "intrinsics"});
 
   // With the intrinsics as well: E = Kᵀ F K (up to scale and sign) and a pose.
   r = run_cli(fundamental + " --K0 " + K() + " --json " + path("fk.json"));
