@@ -12,6 +12,7 @@
 #include "base/option_error.h"
 #include "host/data/dump_file.h"
 #include "host/data/sift_matching.h"
+#include "host/match/intrinsics_sources.h"
 #include "host/match/match_filters.h"
 #include "host/match/match_pipeline.h"
 #include "runtime/errors.h"
@@ -46,6 +47,39 @@ std::optional<CameraPair> cameras_of(const std::optional<CameraIntrinsics>& K0,
                     make_intrinsics(K1->fx, K1->fy, K1->cx, K1->cy, "K1")};
 }
 
+std::optional<Intrinsics> intrinsics_of(const std::optional<CameraIntrinsics>& K,
+                                        const char* name) {
+  if (!K) return std::nullopt;
+  return make_intrinsics(K->fx, K->fy, K->cx, K->cy, name);
+}
+
+// The K of each image as `oanet match` finds them (host/match/intrinsics_sources.h): given, from
+// |path|'s EXIF (none for an in-memory image), the prior or none; |out|'s k_source0/1 say which.
+struct ImagePairCameras {
+  std::optional<CameraPair> cameras;
+  std::string source0, source1;
+};
+
+ImagePairCameras image_cameras(const std::optional<CameraIntrinsics>& K0,
+                               const std::optional<CameraIntrinsics>& K1, const cv::Mat& image0,
+                               const cv::Mat& image1, const std::string& path0,
+                               const std::string& path1, bool fundamental) {
+  const auto known = [](const std::optional<Intrinsics>& given, const std::string& path,
+                        const cv::Size& size) {
+    if (!path.empty()) return image_intrinsics(given, path, size);
+    ImageIntrinsics k;
+    if (given) k.K = given, k.source = KSource::kGiven;
+    return k;
+  };
+  ImageIntrinsics k0 = known(intrinsics_of(K0, "K0"), path0, image0.size());
+  ImageIntrinsics k1 = known(intrinsics_of(K1, "K1"), path1, image1.size());
+  ImagePairCameras out;
+  out.cameras = complete_cameras(k0, image0.size(), k1, image1.size(), fundamental);
+  out.source0 = k_source_name(k0.source);
+  out.source1 = k_source_name(k1.source);
+  return out;
+}
+
 std::vector<cv::Point2f> cv_points(const std::vector<Point2>& points) {
   std::vector<cv::Point2f> out;
   out.reserve(points.size());
@@ -63,8 +97,8 @@ std::vector<Point2> public_points(const std::vector<cv::Point2f>& points) {
 ImageFeatures image_features(const Features& f, const char* name) {
   const std::size_t expected = f.keypoints.size() * static_cast<std::size_t>(f.descriptor_size);
   OANET_CHECK(f.descriptor_size > 0 && f.descriptors.size() == expected, name, ": ",
-              f.descriptors.size(), " descriptor values for ", f.keypoints.size(),
-              " keypoints of ", f.descriptor_size);
+              f.descriptors.size(), " descriptor values for ", f.keypoints.size(), " keypoints of ",
+              f.descriptor_size);
   ImageFeatures out;
   out.points = cv_points(f.keypoints);
   out.descriptors = cv::Mat(static_cast<int>(f.keypoints.size()), f.descriptor_size, CV_32F,
@@ -90,6 +124,8 @@ MatchOutput public_output(const MatchResult& r) {
   }
   out.inliers = static_cast<std::size_t>(r.inliers());
   out.calibrated = r.calibrated;
+  // Given K or none; match_images says where its K came from instead.
+  out.k_source0 = out.k_source1 = k_source_name(r.calibrated ? KSource::kGiven : KSource::kNone);
   out.E = r.E;
   out.F = r.F;
   out.pose_ok = r.pose.ok;
@@ -150,11 +186,14 @@ MatchOutput Matcher::match_images(const std::string& image0, const std::string& 
                                   const std::optional<CameraIntrinsics>& K0,
                                   const std::optional<CameraIntrinsics>& K1) {
   return translate_errors([&] {
-    const std::optional<CameraPair> cameras = cameras_of(K0, K1);
     const std::uint64_t limit = impl_->settings.sift.max_pixels;
-    return public_output(oanet::match_images(*impl_->model.backend, load_image(image0, limit),
-                                             load_image(image1, limit), cameras, impl_->settings,
-                                             image0, image1));
+    const cv::Mat pixels0 = load_image(image0, limit), pixels1 = load_image(image1, limit);
+    const ImagePairCameras k = image_cameras(K0, K1, pixels0, pixels1, image0, image1,
+                                             impl_->model.backend->config().use_fundamental);
+    MatchOutput out = public_output(oanet::match_images(
+        *impl_->model.backend, pixels0, pixels1, k.cameras, impl_->settings, image0, image1));
+    out.k_source0 = k.source0, out.k_source1 = k.source1;
+    return out;
   });
 }
 
@@ -177,8 +216,8 @@ MatchOutput Matcher::match_correspondences(const Correspondences& c,
                                            const std::optional<CameraIntrinsics>& K1) {
   return translate_errors([&] {
     const std::optional<CameraPair> cameras = cameras_of(K0, K1);
-    OANET_CHECK(c.points0.size() == c.points1.size(), "match_correspondences: ",
-                c.points0.size(), " points0 but ", c.points1.size(), " points1");
+    OANET_CHECK(c.points0.size() == c.points1.size(), "match_correspondences: ", c.points0.size(),
+                " points0 but ", c.points1.size(), " points1");
     PutativeMatches m;
     m.keypoints0 = cv_points(c.points0);
     m.keypoints1 = cv_points(c.points1);
@@ -260,10 +299,13 @@ MatchOutput Matcher::match_images(const ImageView& image0, const ImageView& imag
                                   const std::optional<CameraIntrinsics>& K0,
                                   const std::optional<CameraIntrinsics>& K1) {
   return translate_errors([&] {
-    const std::optional<CameraPair> cameras = cameras_of(K0, K1);
-    return public_output(oanet::match_images(*impl_->model.backend, image_of(image0, "image0"),
-                                             image_of(image1, "image1"), cameras, impl_->settings,
-                                             "image0", "image1"));
+    const cv::Mat pixels0 = image_of(image0, "image0"), pixels1 = image_of(image1, "image1");
+    const ImagePairCameras k = image_cameras(K0, K1, pixels0, pixels1, "", "",
+                                             impl_->model.backend->config().use_fundamental);
+    MatchOutput out = public_output(oanet::match_images(
+        *impl_->model.backend, pixels0, pixels1, k.cameras, impl_->settings, "image0", "image1"));
+    out.k_source0 = k.source0, out.k_source1 = k.source1;
+    return out;
   });
 }
 

@@ -232,7 +232,8 @@ PYBIND11_MODULE(oanet_vk, m) {
            py::arg("K1") = py::none(),
            "SIFT, nearest neighbours, the network, E/F and the pose of two images: paths, or "
            "H×W×3 uint8 BGR (as cv2.imread) or H×W uint8 arrays. K0, K1: (fx, fy, cx, cy) or "
-           "3×3, both or neither (then a fundamental-mode model gives F). -> MatchResult")
+           "3×3; an image without one takes its EXIF focal, else the prior f = 1.2·max(w, h) (a "
+           "fundamental-mode model: F alone), as oanet match does. -> MatchResult")
       .def("filter", &filter, py::arg("correspondences"), py::arg("K0") = py::none(),
            py::arg("K1") = py::none(), py::arg("side") = py::none(),
            "The network on your own matches: correspondences N×4 float (x0, y0, x1, y1 in "

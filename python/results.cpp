@@ -93,6 +93,8 @@ py::dict MatchResult::to_dict() const {
   d["keypoints0"] = keypoints0;
   d["keypoints1"] = keypoints1;
   d["matches"] = matches;
+  d["k_source0"] = k_source0;
+  d["k_source1"] = k_source1;
   return d;
 }
 
@@ -129,6 +131,8 @@ MatchResult match_result(const MatchOutput& out, bool ransac) {
   r.keypoints0 = points(out.keypoints0);
   r.keypoints1 = points(out.keypoints1);
   r.matches = std::move(pairs);
+  r.k_source0 = out.k_source0;
+  r.k_source1 = out.k_source1;
   set_geometry(r, out);
   return r;
 }
@@ -166,6 +170,10 @@ void bind_results(py::module_& module) {
       .def_readonly("keypoints1", &MatchResult::keypoints1, "K1×2 float32, pixels of image1")
       .def_readonly("matches", &MatchResult::matches,
                     "M×2 int32: each match's indices into keypoints0 and keypoints1")
+      .def_readonly("k_source0", &MatchResult::k_source0,
+                    "where image0's K came from: given, exif, prior (f = 1.2·max(w, h)) or none "
+                    "(a fundamental-mode model: F alone)")
+      .def_readonly("k_source1", &MatchResult::k_source1, "the same for image1")
       .def("to_dict", &MatchResult::to_dict, "every attribute in a dict")
       .def("__repr__", [](const MatchResult& r) { return describe("MatchResult", r); });
 }

@@ -71,7 +71,8 @@ if(TARGET test_parallel)
 endif()
 # oanet::Matcher through the shared library, and the installed package built against by
 # examples/ (the install test runs cmake --install on this build tree).
-oanet_test_suite(api       LABEL cpu    LIBS oanet_api oanet_train nlohmann_json::nlohmann_json)
+oanet_test_suite(api       LABEL cpu    LIBS oanet_api oanet_train nlohmann_json::nlohmann_json
+  PkgConfig::LIBEXIF)  # tests/support/exif_jpeg.h writes EXIF with libexif
 if(TARGET test_api)
   add_dependencies(test_api oanet oanet_api)
   target_compile_definitions(test_api PRIVATE OANET_BUILD_DIR="${CMAKE_BINARY_DIR}"

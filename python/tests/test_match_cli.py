@@ -72,3 +72,16 @@ def test_match_on_a_shared_pair_equals_oanet_match_json(tmp_path):
                                                      [0, 0, 1]]), K1)
     expect_same_as_cli(result, read_json(tmp_path / "r.json"), matcher)
     assert result.pose_ok and result.inliers > 50
+
+
+def test_match_without_k_takes_it_as_oanet_match_does(pair, tmp_path):
+    run_cli("match", pair.path0, pair.path1, "--device", "cpu", "--features", 500,
+            "--json", tmp_path / "r.json")
+    report = read_json(tmp_path / "r.json")
+    matcher = oanet_vk.Matcher(device="cpu", features=500)
+    result = matcher.match(pair.path0, pair.path1)
+    assert [result.k_source0, result.k_source1] == [i["K_source"] for i in report["images"]]
+    expect_same_as_cli(result, report, matcher)
+    one = matcher.match(pair.path0, pair.path1, K0=pair.K)
+    assert (one.k_source0, one.k_source1) == ("given", "prior")
+    assert one.to_dict()["k_source1"] == "prior"

@@ -8,6 +8,7 @@
 
 #include "host/match/match_filters.h"
 #include "host/match/match_pipeline.h"
+#include "tests/support/exif_jpeg.h"
 #include "tests/support/synthetic_views.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/tiny_checkpoint.h"
@@ -83,6 +84,45 @@ TEST_F(MatcherApi, FeaturesAreMatchedByNearestNeighbour) {
   for (const Match& m : out.matches) EXPECT_EQ(m.index1, 11 - m.index0);
 }
 
+// match_images finds a K as `oanet match` does: given, else the photo's EXIF, else (an
+// essential-mode model) the prior; a fundamental-mode model runs a pair without one on F alone.
+TEST_F(MatcherApi, ImagesWithoutKTakeItFromExifOrThePrior) {
+  Matcher essential(options_);
+  MatchOutput out = essential.match_images(image0_.str(), image1_.str(), K());
+  EXPECT_EQ(out.k_source0, "given");
+  EXPECT_EQ(out.k_source1, "prior");  // a PNG: no EXIF
+  EXPECT_TRUE(out.calibrated);
+  out = essential.match_images(image0_.str(), image1_.str());
+  EXPECT_EQ(out.k_source0, "prior");
+  EXPECT_EQ(out.k_source1, "prior");
+  ExifTags tags;
+  tags.focal35 = 36;  // f = max(w, h)
+  TempPath jpeg0(".jpg"), jpeg1(".jpg");
+  write_jpeg_with_exif(jpeg0.str(), views_.image0, tags);
+  write_jpeg_with_exif(jpeg1.str(), views_.image1, tags);
+  out = essential.match_images(jpeg0.str(), jpeg1.str());
+  EXPECT_EQ(out.k_source0, "exif");
+  EXPECT_EQ(out.k_source1, "exif");
+  EXPECT_TRUE(out.calibrated);
+  ImageView view0{views_.image0.data, views_.image0.cols, views_.image0.rows,
+                  views_.image0.channels()};
+  ImageView view1{views_.image1.data, views_.image1.cols, views_.image1.rows,
+                  views_.image1.channels()};
+  out = essential.match_images(view0, view1);
+  EXPECT_EQ(out.k_source0, "prior");  // in memory: no EXIF
+  EXPECT_EQ(out.k_source1, "prior");
+
+  TempPath fundamental_checkpoint(".h5");
+  write_tiny_checkpoint(fundamental_checkpoint.str(), 0, -1, -1, /*fundamental=*/true);
+  MatcherOptions o = options_;
+  o.checkpoint = fundamental_checkpoint.str();
+  Matcher fundamental(o);
+  out = fundamental.match_images(image0_.str(), image1_.str());
+  EXPECT_EQ(out.k_source0, "none");
+  EXPECT_EQ(out.k_source1, "none");
+  EXPECT_FALSE(out.calibrated);
+}
+
 TEST_F(MatcherApi, ErrorsAreMatcherErrorsNamingTheInput) {
   MatcherOptions bad = options_;
   bad.precision = "double";
@@ -98,8 +138,6 @@ TEST_F(MatcherApi, ErrorsAreMatcherErrorsNamingTheInput) {
   Matcher matcher(options_);
   expect_matcher_error([&] { matcher.match_images("/nonexistent.png", image1_.str(), K(), K()); },
                        "/nonexistent.png");
-  expect_matcher_error([&] { matcher.match_images(image0_.str(), image1_.str(), K()); },
-                       "both images or of neither");
   Correspondences few;
   few.points0.assign(5, Point2{1, 2});
   few.points1.assign(5, Point2{3, 4});

@@ -128,15 +128,19 @@ struct Match {
 
 struct MatchOutput {
   std::vector<Point2> keypoints0, keypoints1;
-  std::vector<Match> matches;     // those the network saw (after a use_ratio/use_mutual filter)
+  std::vector<Match> matches;  // those the network saw (after a use_ratio/use_mutual filter)
   std::size_t inliers = 0;
-  bool calibrated = false;        // intrinsics given: E, R, t are set
-  std::array<double, 9> E{};      // row-major, normalized coordinates, unit norm
-  std::array<double, 9> F{};      // row-major, pixels: p1ᵀ F p0 = 0, unit norm
-  bool pose_ok = false;           // R, t recovered
-  std::string pose_failure;       // why not (no motion, too few points in front of the cameras)
-  std::array<double, 9> R{};      // X1 = R X0 + t, row-major
-  std::array<double, 3> t{};      // unit
+  bool calibrated = false;  // intrinsics known: E, R, t are set
+  // Where each image's K came from: "given", "exif" (match_images on a file with a usable EXIF
+  // focal), "prior" (f = 1.2·max(w, h) at the centre, as COLMAP's; an essential-mode model
+  // without a K) or "none" (a fundamental-mode model without a K: F alone).
+  std::string k_source0, k_source1;
+  std::array<double, 9> E{};  // row-major, normalized coordinates, unit norm
+  std::array<double, 9> F{};  // row-major, pixels: p1ᵀ F p0 = 0, unit norm
+  bool pose_ok = false;       // R, t recovered
+  std::string pose_failure;   // why not (no motion, too few points in front of the cameras)
+  std::array<double, 9> R{};  // X1 = R X0 + t, row-major
+  std::array<double, 3> t{};  // unit
   MatcherTimings timings;
 };
 
@@ -153,13 +157,15 @@ class Matcher {
   // What runs the network (device and precision).
   const std::string& device() const;
 
-  // |K0|, |K1|: both or neither (fundamental mode). Throws MatcherError (a bad image, fewer than
-  // 8 matches, …).
+  // An image without its K (|K0|, |K1|) takes it from its EXIF, else, with an essential-mode model,
+  // from the prior f = 1.2·max(w, h); a fundamental-mode model runs a pair that lacks one on F
+  // alone (MatchOutput::k_source0/1 say which). Throws MatcherError (a bad image, fewer than 8
+  // matches, …).
   MatchOutput match_images(const std::string& image0, const std::string& image1,
                            const std::optional<CameraIntrinsics>& K0 = std::nullopt,
                            const std::optional<CameraIntrinsics>& K1 = std::nullopt);
-  // |image0|, |image1| in memory, as match_images on files that decode to these pixels; errors
-  // name them image0 and image1.
+  // |image0|, |image1| in memory, as match_images on files that decode to these pixels (without
+  // EXIF); errors name them image0 and image1.
   MatchOutput match_images(const ImageView& image0, const ImageView& image1,
                            const std::optional<CameraIntrinsics>& K0 = std::nullopt,
                            const std::optional<CameraIntrinsics>& K1 = std::nullopt);
