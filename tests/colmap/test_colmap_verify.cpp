@@ -275,8 +275,9 @@ TEST_F(ColmapVerify, AFailureMidwayLeavesTheDatabaseAsItWas) {
   const std::string bytes = file_bytes(db()), rows = database_rows(db());
   const CliResult r = verify("");
   EXPECT_EQ(r.exit_code, 3) << r.output;
+  // The trigger raises only once 3 rows are in the table: rows were written before the failure.
+  // (The progress bar is throttled by time, so its "3/10" may never be printed.)
   EXPECT_NE(r.output.find("injected failure"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("3/10"), std::string::npos) << r.output;  // rows were written
   EXPECT_FALSE(fs::exists(db() + "-wal"));
   EXPECT_TRUE(file_bytes(db()) == bytes);
   EXPECT_TRUE(database_rows(db()) == rows);
