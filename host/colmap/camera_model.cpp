@@ -1,10 +1,12 @@
 #include "host/colmap/camera_model.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "base/error.h"
+#include "host/match/intrinsics.h"
 
 namespace oanet {
 namespace {
@@ -147,6 +149,18 @@ std::string why_not_a_camera(const Camera& c) {
   if (c.width <= 0 || c.height <= 0)
     return detail::concat("has the size ", c.width, "x", c.height,
                           ", not a positive width and height");
+  // The bounds oanet match holds any K to (host/match/intrinsics.h).
+  const double side = std::max(c.width, c.height);
+  for (int i = 0; i < (two_focals ? 2 : 1); ++i)
+    if (c.params[static_cast<std::size_t>(i)] > kMaxFocalSides * side)
+      return detail::concat("has a focal length over ", kMaxFocalSides,
+                            " times its longer side: ", describe(c));
+  const std::size_t cx = two_focals ? 2 : 1;
+  for (const auto& [value, size] :
+       {std::pair{c.params[cx], double(c.width)}, std::pair{c.params[cx + 1], double(c.height)}})
+    if (value < -kPrincipalPointSides * size || value > (1 + kPrincipalPointSides) * size)
+      return detail::concat("has a principal point more than ", kPrincipalPointSides,
+                            " image sizes outside the image: ", describe(c));
   return "";
 }
 
