@@ -120,12 +120,12 @@ foreach(subgroup IN ITEMS 16 32)
                          ENVIRONMENT "${environment}")
   endif()
   if(TARGET test_backends)
-    # Not the fast mode: its train/grads/weights_iter.0 misses the strict 3x rule at subgroups 16
-    # and 32 (7.82e-2 against 6.94e-2; 3.19e-2 at 8, 6.64e-2 at 4; measured 2026-12-24), which
-    # wants judging against the group's noise floor first (DEVELOPERS.md).
+    # The fast mode to its noise floor: its train/grads/weights_iter.0 misses the strict 3x rule
+    # at subgroup 32 (7.82e-2 against 6.94e-2, inside the one-ulp floor of 7.84e-2; 3.19e-2 at
+    # 16 and 8, 6.64e-2 at 4; measured 2026-12-24/25).
     add_test(NAME parity_tiny_subgroup_${subgroup}
              COMMAND test_backends
-                     --gtest_filter=VulkanTest.ParityTinyFixture:VulkanTest.ParityTinyFixtureHalf*)
+                     --gtest_filter=VulkanTest.ParityTinyFixture:VulkanTest.ParityTinyFixtureHalf*:VulkanTest.ParityTinyFixtureFastWithinTheNoiseFloor)
     set_tests_properties(parity_tiny_subgroup_${subgroup} PROPERTIES LABELS vulkan
                          ENVIRONMENT "${environment}")
   endif()
