@@ -9,6 +9,7 @@
 #include "backends/backend_factory.h"
 #include "host/core/config.h"
 #include "host/parallel/communicator.h"
+#include "layers/precision.h"
 
 namespace CLI {
 class App;
@@ -33,7 +34,8 @@ struct BenchModelOptions {
   // The Vulkan rows' modes; empty: fast, exact, and half where the device supports it.
   std::vector<std::string> precisions;
   // The CPU rows: fast (the fast CPU network) and float (the CPU reference), in this order.
-  std::vector<std::string> cpu_precisions{"fast", "float"};
+  std::vector<std::string> cpu_precisions{layers::precision_name(layers::CpuPrecision::kFast),
+                                          layers::precision_name(layers::CpuPrecision::kFloat)};
   std::int64_t points = 2000;
   int repeats = 3;
   int threads = 0;       // OpenMP, Eigen and OpenBLAS threads (apply_thread_count), 0: all cores

@@ -44,6 +44,12 @@ struct ModelTiming {
   double need_mib = 0;      // reference_peak_bytes of a training step
 };
 
+// The CPU networks' precision names (layers/precision.h): fast, float; double is check-parity's.
+std::vector<std::string> cpu_model_precisions() {
+  return {layers::precision_name(layers::CpuPrecision::kFast),
+          layers::precision_name(layers::CpuPrecision::kFloat)};
+}
+
 double peak_rss_mib() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -58,7 +64,9 @@ ModelTiming time_model(const ModelConfig& config, std::int64_t b, std::int64_t n
   const auto inputs = reference::ModelInputs<float>::from_batch(backends::bench_batch(b, n, 1));
   const LossConfig loss;
   ModelTiming t;
-  t.precision = std::is_same_v<Network, cpu::FastNetwork> ? "fast" : "float";
+  t.precision = layers::precision_name(std::is_same_v<Network, cpu::FastNetwork>
+                                           ? layers::CpuPrecision::kFast
+                                           : layers::CpuPrecision::kFloat);
   t.batch = b;
   t.points = n;
   t.flops = reference::count_model_flops(config, b, n);
@@ -94,7 +102,7 @@ int run_bench_model_cpu(const BenchModelOptions& o) {
   for (std::int64_t b : o.batches)
     for (const std::string& precision : o.cpu_precisions)
       timings.push_back(
-          precision == "fast"
+          layers::cpu_precision(precision) == layers::CpuPrecision::kFast
               ? time_model<cpu::FastNetwork>(config, b, o.points, repeats)
               : time_model<reference::ReferenceNetwork>(config, b, o.points, repeats));
 
@@ -145,9 +153,12 @@ int run_bench_model_cpu(const BenchModelOptions& o) {
   const std::size_t per_batch = o.cpu_precisions.size();
   if (per_batch == 2) {
     std::printf("\n");
-    for (std::size_t i = 0; i + 1 < timings.size(); i += 2)
-      print_speedup(timings[i].precision == "fast" ? timings[i] : timings[i + 1],
-                    timings[i].precision == "fast" ? timings[i + 1] : timings[i]);
+    for (std::size_t i = 0; i + 1 < timings.size(); i += 2) {
+      const bool fast_first =
+          layers::cpu_precision(timings[i].precision) == layers::CpuPrecision::kFast;
+      print_speedup(fast_first ? timings[i] : timings[i + 1],
+                    fast_first ? timings[i + 1] : timings[i]);
+    }
   }
   std::printf(
       "\nfast: the fast CPU network (host/cpu); float: the CPU reference "
@@ -184,7 +195,7 @@ CLI::App* add_bench_model_command(CLI::App& bench, BenchModelOptions& o) {
   add_option(app, "cpu-precision", o.cpu_precisions,
              "CPU rows, comma-separated: fast (the fast CPU network), float (the CPU reference)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"fast", "float"}));
+      ->check(CLI::IsMember(cpu_model_precisions()));
   add_option(app, "threads", o.threads, "OpenMP, Eigen and OpenBLAS threads (0: all cores)")
       ->check(at_least(0));
   add_flag(app, "json", o.json, "print the figures as JSON");
