@@ -85,7 +85,7 @@ const std::string& model_for_pair(const MatchModels& models, bool knows_both) {
 
 std::string model_choice_reason(const MatchModels& models, const std::string& chosen,
                                 bool knows_both) {
-  if (models.given) return "--checkpoint";
+  if (models.given) return "the checkpoint given";
   if (models.fundamental && chosen == *models.fundamental)
     return "the fundamental-mode model shipped next to the default one: an image has no K";
   if (knows_both || models.fundamental) return "the default model";

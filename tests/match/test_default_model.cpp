@@ -57,7 +57,7 @@ TEST_F(DefaultModel, AFundamentalModelNextToTheDefaultRunsThePairsWithoutK) {
   EXPECT_TRUE(given.given);
   EXPECT_FALSE(given.fundamental.has_value());
   EXPECT_EQ(model_for_pair(given, false), path("essential.h5"));
-  EXPECT_EQ(model_choice_reason(given, given.primary, false), "--checkpoint");
+  EXPECT_EQ(model_choice_reason(given, given.primary, false), "the checkpoint given");
 }
 
 // Sets OANET_MODEL for one test, restoring what was there.
