@@ -80,16 +80,18 @@ void apply_compare_default(const CLI::App& app, const backends::DeviceChoice& de
 
 void add_device_option(CLI::App& app, backends::DeviceChoice& device) {
   add_option(app, "device", device.name,
-             "auto | vulkan | cpu (auto: Vulkan on a GPU or the OANET_DEVICE device, else the CPU "
-             "reference)")
+             "auto | vulkan | cpu (auto: Vulkan on a GPU or the OANET_DEVICE device; on a CPU "
+             "Vulkan device whichever of it and the CPU network measures faster; else the CPU "
+             "network)")
       ->check(CLI::IsMember(backends::kDeviceChoices));
   add_option(app, "precision", device.precision,
              "Vulkan: fast (default: plain float32) | exact (the forward rounded as the CPU "
              "reference's float path) | half (fast with the stored maps in float16, where the "
-             "device supports it); CPU reference: float (on Vulkan an error: use exact)")
+             "device supports it); CPU: fast (default: the fast CPU network) | float (the CPU "
+             "reference; on Vulkan an error: use exact)")
       ->check(CLI::IsMember(layers::precision_choices()));
   add_option(app, "threads", device.threads,
-             "CPU threads of the CPU reference, SIFT and RANSAC (0: every core)")
+             "CPU threads of the CPU networks, SIFT and RANSAC (0: every core)")
       ->check(CLI::Range(0, 1024));
 }
 
