@@ -14,6 +14,7 @@
 #include <string>
 
 #include "tests/support/cli_run.h"
+#include "tests/support/file_bytes.h"
 #include "tests/support/synthetic_views.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/tiny_checkpoint.h"
@@ -22,17 +23,6 @@ namespace oanet::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string bytes_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
-}
 
 std::string big_endian(std::uint32_t v) {
   return {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),
@@ -81,7 +71,7 @@ class MatchInputs : public ::testing::Test {
 };
 
 TEST_F(MatchInputs, TruncatedImagesAreErrorsNamingThem) {
-  const std::string jpg = bytes_of(path("a.jpg")), png = bytes_of(path("a.png"));
+  const std::string jpg = file_bytes(path("a.jpg")), png = file_bytes(path("a.png"));
   write_bytes(path("cut.jpg"), jpg.substr(0, jpg.size() / 2));
   write_bytes(path("cut.png"), png.substr(0, png.size() / 2));
   expect_exit(run_cli(match(path("cut.jpg"), path("b.png")) + " --K0 " + K()), 3,
@@ -91,7 +81,7 @@ TEST_F(MatchInputs, TruncatedImagesAreErrorsNamingThem) {
 }
 
 TEST_F(MatchInputs, AChangedByteOfAPngIsAnError) {
-  std::string png = bytes_of(path("a.png"));
+  std::string png = file_bytes(path("a.png"));
   png[png.find("IDAT") + 40] ^= 0x55;  // inside the compressed pixels: the chunk's CRC fails
   write_bytes(path("bad.png"), png);
   expect_exit(run_cli(match(path("bad.png"), path("b.png")) + " --K0 " + K()), 3,

@@ -7,10 +7,10 @@
 
 #include <cstdint>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
+
+#include "tests/support/file_bytes.h"
 
 namespace oanet::test {
 
@@ -131,11 +131,6 @@ inline std::string database_rows(const std::string& path) {
   }
   sqlite3_close(db);
   return out;
-}
-
-inline std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 }  // namespace oanet::test

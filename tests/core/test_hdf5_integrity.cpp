@@ -27,6 +27,7 @@
 #include "host/core/parameters.h"
 #include "tests/support/compare.h"
 #include "tests/support/expect_error.h"
+#include "tests/support/file_bytes.h"
 #include "tests/support/temp_path.h"
 
 namespace oanet {
@@ -37,17 +38,6 @@ using test::expect_error_naming;
 
 const fs::path kCrash =
     fs::path(OANET_FUZZ_REGRESSIONS_DIR) / "fuzz_checkpoint_reader" / "attribute_name_crash.h5";
-
-std::string bytes_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
-}
 
 // A small checkpoint with a metadata number (use_ratio 1).
 void write_small_checkpoint(const std::string& path) {
@@ -72,7 +62,7 @@ class Hdf5Integrity : public ::testing::Test {
 };
 
 TEST_F(Hdf5Integrity, WrittenFilesCarryAChecksumAndStillOpenAsHdf5) {
-  const std::string bytes = bytes_of(path_);
+  const std::string bytes = test::file_bytes(path_);
   ASSERT_GT(bytes.size(), kChecksumBlockBytes);
   EXPECT_EQ(bytes.rfind("oanet-vk checksum 1\ncrc32 ", 0), 0u) << bytes.substr(0, 64);
   EXPECT_GT(H5Fis_hdf5(path_.c_str()), 0);  // what h5py and the published code open
@@ -82,27 +72,27 @@ TEST_F(Hdf5Integrity, WrittenFilesCarryAChecksumAndStillOpenAsHdf5) {
 
 // Bytes in the superblock, the metadata and the weights: each a named error before parsing.
 TEST_F(Hdf5Integrity, AChangedByteIsNamedBeforeTheLibraryParses) {
-  const std::string good = bytes_of(path_);
+  const std::string good = test::file_bytes(path_);
   for (const std::size_t at : {kChecksumBlockBytes + 9, good.size() / 2, good.size() - 3}) {
     std::string bad = good;
     bad[at] = static_cast<char>(bad[at] ^ 0x20);
-    write_bytes(path_, bad);
+    test::write_bytes(path_, bad);
     expect_error_naming([&] { load_checkpoint(path_); },
                         {path_, "differs from the checksum", "a byte changed", "restore it"});
   }
 }
 
 TEST_F(Hdf5Integrity, ATruncatedFileIsNamedBeforeTheLibraryParses) {
-  const std::string good = bytes_of(path_);
-  write_bytes(path_, good.substr(0, good.size() - 100));
+  const std::string good = test::file_bytes(path_);
+  test::write_bytes(path_, good.substr(0, good.size() - 100));
   expect_error_naming([&] { load_checkpoint(path_); }, {path_, "truncated or extended"});
 }
 
 // The library's own errors on a foreign file stay the readers' precise messages.
 TEST_F(Hdf5Integrity, FilesWithoutAChecksumAreStillRead) {
-  std::string bytes = bytes_of(path_);
+  std::string bytes = test::file_bytes(path_);
   std::fill(bytes.begin(), bytes.begin() + kChecksumBlockBytes, '\0');  // as another tool writes
-  write_bytes(path_, bytes);
+  test::write_bytes(path_, bytes);
   EXPECT_FALSE(verify_checksum(path_));
   EXPECT_EQ(load_checkpoint(path_).metadata.numbers.at("use_ratio"), 1);
   const Hdf5File parity(std::string(OANET_TEST_FIXTURES_DIR) + "/tiny_C32_K16_seed2_B2_N200.h5",

@@ -16,6 +16,7 @@
 #include "host/data/pairs_file.h"
 #include "tests/data/small_pair.h"
 #include "tests/support/expect_error.h"
+#include "tests/support/file_bytes.h"
 #include "tests/support/hdf5_craft.h"
 #include "tests/support/temp_path.h"
 
@@ -31,13 +32,6 @@ void write_dump(const std::string& path, int pairs, std::int64_t points) {
   w.commit();
 }
 
-std::string bytes_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Opens |path| as a data set and reads every pair, as train and eval do.
 void read_everything(const std::string& path) {
   const Dataset data(path);
@@ -51,7 +45,7 @@ void read_everything(const std::string& path) {
 TEST(UntrustedDump, MutatedFilesGiveOanetErrorsOnly) {
   TempPath good(".h5"), bad(".h5");
   write_dump(good.str(), 2, 8);
-  const std::string original = bytes_of(good.str());
+  const std::string original = test::file_bytes(good.str());
   ASSERT_GT(original.size(), 1000u);
   int rejected = 0, tried = 0;
   const std::size_t positions = 240, stride = original.size() / positions;

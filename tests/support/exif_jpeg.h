@@ -7,13 +7,14 @@
 
 #include <cstdint>
 #include <cstdlib>
-#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "tests/support/file_bytes.h"
 
 namespace oanet::test {
 
@@ -106,10 +107,6 @@ inline std::string jpeg_with_app1(const cv::Mat& image, const std::string& app1)
   out += app1;
   out.append(reinterpret_cast<const char*>(jpeg.data()) + 2, jpeg.size() - 2);
   return out;
-}
-
-inline void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary) << bytes;
 }
 
 inline void write_jpeg_with_exif(const std::string& path, const cv::Mat& image,
