@@ -217,16 +217,21 @@ device=(--device "${DEVICE:-cpu}" --threads "${THREADS:-1}")
 common=("${device[@]}" --val "$val" --net_channels 64 --clusters 64 --net_depth 12 --iter_num 1
   --use_ratio 2 --use_mutual 2 --train_batch_size "${BATCH:-8}" --lr_schedule cosine
   --lr_min 1e-5 --val_intv "${VAL_INTV:-250}" --save_intv "${SAVE_INTV:-50}" --select map20)
-# run_stage OUT ARGS...: trains into OUT, resuming where a checkpoint_last.h5 is; OUT/.done once
-# finished, so a rerun skips it.
+# run_stage OUT INIT ARGS...: trains into OUT from the weights INIT ("" for fresh ones), resuming
+# where a checkpoint_last.h5 is (then without INIT: the checkpoint holds the weights, the Adam
+# state and the data order); OUT/.done once finished, so a rerun skips it.
 run_stage() {
-  local out=$1
-  shift
+  local out=$1 init=$2
+  shift 2
   [ -f "$out/.done" ] && { log "$out already done (skipped)"; return; }
-  local resume=()
-  [ -f "$out/checkpoint_last.h5" ] && resume=(--resume)
-  log "training $out ${resume[*]}"
-  "$oanet" train "${common[@]}" --out "$out" "$@" "${resume[@]}" >> "$out.log" 2>&1 ||
+  local start=()
+  if [ -f "$out/checkpoint_last.h5" ]; then
+    start=(--resume)
+  elif [ -n "$init" ]; then
+    start=(--init "$init")
+  fi
+  log "training $out ${start[*]}"
+  "$oanet" train "${common[@]}" --out "$out" "$@" "${start[@]}" >> "$out.log" 2>&1 ||
     { log "$out failed or stopped; rerun to resume (log: $out.log)" >&2; exit 5; }
   touch "$out/.done"
 }
@@ -246,13 +251,13 @@ for mode in ${MODES:-essential fundamental}; do
   mkdir -p "$work/$mode"
   # Stage A: synthetic pairs alone; the geometry loss from a quarter of the steps (the shipped
   # recipe's 150 of 600).
-  run_stage "$work/$mode/stage_a" "${fundamental[@]}" --data "$work/synth.h5" \
+  run_stage "$work/$mode/stage_a" "" "${fundamental[@]}" --data "$work/synth.h5" \
     --train_iter "$a_iter" --train_lr "${A_LR:-1e-3}" --loss_essential_init_iter $(( a_iter / 4 )) \
     --seed 1
   # Stage B: the real dumps, each pair equally likely (weights = pair counts), from stage A's
   # last weights (--init: fresh Adam and data order), the geometry loss on from the start.
-  run_stage "$work/$mode/stage_b" "${fundamental[@]}" "${real_args[@]}" "${b_synth[@]}" \
-    --init "$work/$mode/stage_a/checkpoint_last.h5" --train_iter "${B_ITER:-3000}" \
+  run_stage "$work/$mode/stage_b" "$work/$mode/stage_a/checkpoint_last.h5" "${fundamental[@]}" \
+    "${real_args[@]}" "${b_synth[@]}" --train_iter "${B_ITER:-3000}" \
     --train_lr "${B_LR:-5e-4}" --loss_essential_init_iter 0 --seed 2
   # The evaluation tables: the model, and the RANSAC baselines on every 1-NN match and on the
   # ratio-test matches, on the same dumps. A "network ∩ ratio test + RANSAC" row needs an eval
