@@ -16,6 +16,8 @@
 #   SYNTH_PAIRS [8000] A_ITER [1000] B_ITER [3000] A_LR [1e-3] B_LR [5e-4] VAL_INTV [250]
 #   SAVE_INTV [50] B_SYNTH_SHARE [0: stage B on real data alone; e.g. 0.2 mixes synthetic in]
 #   MODES ["essential fundamental"]
+#   STAGES ["a b": synthetic pretraining, then the real dumps; "r" trains the ablation
+#   WORK/<mode>/real_only: stage B's data, steps and schedule from fresh weights, and evaluates it]
 # Every step is skipped when done; every training stage resumes from its checkpoint_last.h5
 # (--resume), so an interrupted run continues exactly where it stopped. The data step is frozen
 # once done (WORK_DIR/train_data.txt): delete it, and the stages, to rebuild the data.
@@ -249,16 +251,28 @@ for mode in ${MODES:-essential fundamental}; do
   fundamental=()
   [ "$mode" = fundamental ] && fundamental=(--use_fundamental)
   mkdir -p "$work/$mode"
+  stages=${STAGES:-a b}
   # Stage A: synthetic pairs alone; the geometry loss from a quarter of the steps (the shipped
   # recipe's 150 of 600).
-  run_stage "$work/$mode/stage_a" "" "${fundamental[@]}" --data "$work/synth.h5" \
-    --train_iter "$a_iter" --train_lr "${A_LR:-1e-3}" --loss_essential_init_iter $(( a_iter / 4 )) \
-    --seed 1
+  [[ $stages == *a* ]] && run_stage "$work/$mode/stage_a" "" "${fundamental[@]}" \
+    --data "$work/synth.h5" --train_iter "$a_iter" --train_lr "${A_LR:-1e-3}" \
+    --loss_essential_init_iter $(( a_iter / 4 )) --seed 1
   # Stage B: the real dumps, each pair equally likely (weights = pair counts), from stage A's
   # last weights (--init: fresh Adam and data order), the geometry loss on from the start.
-  run_stage "$work/$mode/stage_b" "$work/$mode/stage_a/checkpoint_last.h5" "${fundamental[@]}" \
-    "${real_args[@]}" "${b_synth[@]}" --train_iter "${B_ITER:-3000}" \
-    --train_lr "${B_LR:-5e-4}" --loss_essential_init_iter 0 --seed 2
+  stage_b=("${fundamental[@]}" "${real_args[@]}" "${b_synth[@]}" --train_iter "${B_ITER:-3000}"
+    --train_lr "${B_LR:-5e-4}" --loss_essential_init_iter 0 --seed 2)
+  [[ $stages == *b* ]] &&
+    run_stage "$work/$mode/stage_b" "$work/$mode/stage_a/checkpoint_last.h5" "${stage_b[@]}"
+  # The ablation: what synthetic pretraining gives over real data alone (issue #27, item 2).
+  if [[ $stages == *r* ]]; then
+    run_stage "$work/$mode/real_only" "" "${stage_b[@]}"
+    for scene in "${eval_scenes[@]}"; do
+      "$oanet" eval "$dumps/$scene.h5" "${device[@]}" \
+        --checkpoint "$work/$mode/real_only/checkpoint_best.h5" \
+        --json "$work/$mode/real_only_eval_$scene.json" > "$work/$mode/real_only_eval_$scene.txt"
+    done
+  fi
+  [[ $stages == *b* ]] || continue
   # The evaluation tables: the model, and the RANSAC baselines on every 1-NN match and on the
   # ratio-test matches, on the same dumps. A "network ∩ ratio test + RANSAC" row needs an eval
   # option that RANSACs the matches with logit >= 0 and ratio < 0.8 while the network sees all
