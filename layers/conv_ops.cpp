@@ -8,10 +8,13 @@ namespace oanet::layers {
 
 namespace {
 
-rt::MatmulOp conv_forward_op(const ConvViews& conv, const FeatureMap& x, const FeatureMap& y,
+// Every column of a 1×1 convolution is its own: the product runs over the padding columns too
+// (FeatureMap::padded), so that it reads and writes quads whatever N.
+rt::MatmulOp conv_forward_op(const ConvViews& conv, const FeatureMap& in, const FeatureMap& out,
                              Store store) {
+  const FeatureMap x = in.padded(), y = out.padded();
   OANET_CHECK(x.channels == conv.c_in && y.channels == conv.c_out && x.length == y.length &&
-                  x.batch == y.batch,
+                  x.batch == y.batch && in.length == out.length,
               "conv ", conv.c_in, "→", conv.c_out, ": input has ", x.channels, " channels, output ",
               y.channels);
   rt::MatmulOp op;
@@ -43,7 +46,7 @@ void record_conv_forward_affine_relu(const Recorder& rec, const ConvViews& conv,
                                      const FeatureMap& y, const FeatureMap* residual) {
   OANET_CHECK(rec.fast(), "conv: the fused norm operand is a fast-mode kernel");
   OANET_CHECK(!residual || (residual->batch == y.batch && residual->channels == y.channels &&
-                            residual->length == y.length),
+                            residual->length == y.length && residual->row_pitch() == y.row_pitch()),
               "conv: a residual of ", residual ? residual->channels : 0,
               " channels for an output of ", y.channels);
   rt::MatmulOp op = conv_forward_op(conv, x, y, Store::kOverwrite);
@@ -56,6 +59,8 @@ void record_conv_backward(const Recorder& rec, const ConvViews& conv, const Feat
                           const FeatureMap& dy, const FeatureMap* dx, Store store_dx,
                           Workspace& workspace, const rt::BufferRange* x_affine) {
   OANET_CHECK(!x_affine || rec.fast(), "conv: the fused norm operand is a fast-mode kernel");
+  OANET_CHECK(x.packed() && dy.packed() && (!dx || dx->packed()),
+              "conv backward: a training step's maps are packed (rows as long as L)");
   // dW_b = dY_b (C_out×L) · X_bᵀ (L×C_in).
   rt::MatmulOp w;
   w.m = conv.c_out;

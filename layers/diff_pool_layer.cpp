@@ -13,6 +13,10 @@ struct LengthPush {
   std::uint32_t length;
 };
 
+struct RowsPush {
+  std::uint32_t length, pitch;
+};
+
 }  // namespace
 
 void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap* s,
@@ -27,11 +31,14 @@ void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const Fe
   rec.graph().dispatch({shader, {wg, 1, 1}, {quads ? 1u : 0u, s ? 1u : 0u}},
                        {rt::reads(z.range), s ? rt::writes(s->range) : rec.unused(),
                         rt::writes(normalizer), rt::writes(e_lo.range), rt::read_writes(z.range)},
-                       LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "diff_pool_softmax");
+                       RowsPush{z.length, z.row_pitch()}, {z.batch * z.channels, 1, 1},
+                       "diff_pool_softmax");
 }
 
 void record_diff_pool_softmax_backward(const Recorder& rec, const FeatureMap& s,
                                        const FeatureMap& ds, const FeatureMap& dz) {
+  OANET_CHECK(s.packed() && ds.packed() && dz.packed(),
+              "diff_pool_softmax_backward: a training step's maps are packed");
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const bool quads = s.rows_in_quads() && ds.rows_in_quads() && dz.rows_in_quads();
   const rt::ShaderModule& shader = rt::shader_module(
@@ -51,11 +58,11 @@ DiffPoolLayer::DiffPoolLayer(rt::Context& context, const ModelArenas& arenas,
 void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,
                             const FeatureMap& out) {
   const std::uint32_t k = clusters();
-  const FeatureMap embed = ws.pool_logits(x.batch, k, x.length);
+  const FeatureMap embed = ws.pool_logits(x.batch, k, x.length, x.row_pitch());
   embed_.forward(rec, ws, x, training, embed);
   // embed becomes E = exp(z − max) as hi, its lo in pool_exp_lo, and the
   // normalizer Σ_n E.
-  const FeatureMap e_lo = ws.pool_exp_lo(x.batch, k, x.length);
+  const FeatureMap e_lo = ws.pool_exp_lo(x.batch, k, x.length, x.row_pitch());
   const rt::BufferRange normalizer =
       rt::float_range(ws.normalizer, 0, 2 * std::uint64_t(x.batch) * k);
   const FeatureMap assignment = assignment_.map();  // S, for the backward only
@@ -63,15 +70,18 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   // out_b (C×K) = x_b (C×N) · E_bᵀ (N×K) / normalizer: the same as x_b · S_bᵀ, but from E in
   // twice float's precision, divided once after a compensated sum (exact mode) or a sum compensated
   // between chunks of points (fast mode): rounding S, or E, first costs the accuracy later stages
-  // need.
+  // need. A sum over the N points of rows |pitch| apart: the padding is never read.
+  const std::uint32_t pitch = x.row_pitch();
   rt::MatmulOp op;
   op.m = x.channels;
   op.n = k;
   op.k = x.length;
   op.batch = x.batch;
   op.transpose_b = true;  // S_b stored K×N
-  op.batch_stride_a = x.channels * x.length;
-  op.batch_stride_b = k * x.length;
+  op.lda = pitch;
+  op.ldb = pitch;
+  op.batch_stride_a = x.channels * pitch;
+  op.batch_stride_b = k * pitch;
   op.compensated = !rec.fast();
   op.pair = {&e_lo.range, &normalizer};
   rec.matmul(op, x.range, embed.range, out.range);

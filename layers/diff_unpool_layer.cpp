@@ -15,8 +15,14 @@ struct ColumnsPush {
 
 }  // namespace
 
-void record_diff_unpool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap* s,
-                                const rt::BufferRange& normalizer, const FeatureMap& e_lo) {
+void record_diff_unpool_softmax(const Recorder& rec, const FeatureMap& z_map,
+                                const FeatureMap* s_map, const rt::BufferRange& normalizer,
+                                const FeatureMap& e_lo_map) {
+  // A softmax of each column alone: over the padding columns too (normalizers B×pitch), so that
+  // the maps are read as quads.
+  const FeatureMap z = z_map.padded(), e_lo = e_lo_map.padded();
+  const FeatureMap s_padded = s_map ? s_map->padded() : FeatureMap{};
+  const FeatureMap* s = s_map ? &s_padded : nullptr;
   const std::uint32_t wg = rec.tuning().reduce_wg;
   OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.length * sizeof(float),
               "diff_unpool_softmax: the normalizer range is shorter than B·N float pairs");
@@ -35,6 +41,8 @@ void record_diff_unpool_softmax(const Recorder& rec, const FeatureMap& z, const 
 
 void record_diff_unpool_softmax_backward(const Recorder& rec, const FeatureMap& s,
                                          const FeatureMap& ds, const FeatureMap& dz) {
+  OANET_CHECK(s.packed() && ds.packed() && dz.packed(),
+              "diff_unpool_softmax_backward: a training step's maps are packed");
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const bool quads = s.rows_in_quads() && ds.rows_in_quads() && dz.rows_in_quads();
   const rt::ShaderModule& shader = rt::shader_module(
@@ -56,14 +64,18 @@ DiffUnpoolLayer::DiffUnpoolLayer(rt::Context& context, const ModelArenas& arenas
 void DiffUnpoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& x_up,
                               const FeatureMap& x_down, bool training, const FeatureMap& out,
                               std::uint32_t out_offset) {
-  const std::uint32_t k = clusters(), c = x_down.channels, n = x_up.length;
-  const FeatureMap embed = ws.pool_logits(x_up.batch, k, n);
+  // Every column alone (the softmax over the clusters of each point, the product's columns): over
+  // the padding columns too, n = the row pitch.
+  const std::uint32_t k = clusters(), c = x_down.channels, n = x_up.row_pitch();
+  const FeatureMap embed = ws.pool_logits(x_up.batch, k, x_up.length, n);
   embed_.forward(rec, ws, x_up, training, embed);
   // embed becomes E = exp(z − max) as hi, its lo in pool_exp_lo, and the
   // normalizer Σ_k E.
-  const FeatureMap e_lo = ws.pool_exp_lo(x_up.batch, k, n);
+  const FeatureMap e_lo = ws.pool_exp_lo(x_up.batch, k, x_up.length, n);
   const rt::BufferRange normalizer =
       rt::float_range(ws.normalizer, 0, 2 * std::uint64_t(x_up.batch) * n);
+  OANET_CHECK(out.row_pitch() == n, "diff_unpool: an output with rows ", out.row_pitch(),
+              " apart for an input's ", n);
   const FeatureMap assignment = assignment_.map();  // S, for the backward only
   record_diff_unpool_softmax(rec, embed, training ? &assignment : nullptr, normalizer, e_lo);
   // out_b[offset:offset+C] (C×N) = x_down_b (C×K) · E_b (K×N) / normalizer, divided once after a
@@ -86,6 +98,8 @@ void DiffUnpoolLayer::backward(const Recorder& rec, Workspace& ws, const Feature
                                const FeatureMap& x_down, const FeatureMap& d_out,
                                std::uint32_t offset, const FeatureMap& d_up,
                                const FeatureMap& d_down) {
+  OANET_CHECK(x_up.packed() && d_out.packed(),
+              "diff_unpool backward: a training step's maps are packed");
   const std::uint32_t k = clusters(), c = x_down.channels, n = x_up.length;
   // d_down_b (C×K) = d_out_b (C×N) · S_bᵀ (N×K).
   rt::MatmulOp dd;

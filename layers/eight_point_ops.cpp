@@ -22,10 +22,14 @@ void record_weights(const Recorder& rec, rt::BufferRange logits, std::uint64_t c
 }
 
 void record_gram(const Recorder& rec, rt::BufferRange xs, rt::BufferRange weights,
-                 std::uint32_t batch, std::uint32_t points, rt::BufferRange gram) {
+                 std::uint32_t batch, std::uint32_t points, std::uint32_t pitch,
+                 rt::BufferRange gram) {
+  struct Push {
+    std::uint32_t points, pitch;
+  };
   const std::uint32_t wg = rec.tuning().gram_wg;
   rec.graph().dispatch({rt::shader_module(net::gram_forward), {wg, 1, 1}, {}},
-                       {rt::reads(xs), rt::reads(weights), rt::writes(gram)}, points,
+                       {rt::reads(xs), rt::reads(weights), rt::writes(gram)}, Push{points, pitch},
                        {batch, 1, 1}, "gram");
 }
 
@@ -40,17 +44,18 @@ void record_gram_backward(const Recorder& rec, rt::BufferRange xs, rt::BufferRan
                        "gram_backward");
 }
 
-void record_episym(const Recorder& rec, rt::BufferRange xs, rt::BufferRange e,
-                   std::uint32_t batch, std::uint32_t points, rt::BufferRange residual) {
+void record_episym(const Recorder& rec, rt::BufferRange xs, rt::BufferRange e, std::uint32_t batch,
+                   std::uint32_t points, std::uint32_t pitch, rt::BufferRange residual) {
   struct Push {
     std::uint32_t batch, points;
     float eps, eps_lo;  // ε as a float pair
+    std::uint32_t pitch;
   };
   const FloatPair eps = float_pair(kEpisymEpsilon);
   const std::uint32_t wg = rec.tuning().elementwise_wg;
   rec.graph().dispatch({rt::shader_module(net::episym_forward), {wg, 1, 1}, {}},
                        {rt::reads(xs), rt::reads(e), rt::writes(residual)},
-                       Push{batch, points, eps.hi, eps.lo},
+                       Push{batch, points, eps.hi, eps.lo, pitch},
                        {rt::groups_for(std::uint64_t(batch) * points, wg), 1, 1}, "episym");
 }
 

@@ -11,20 +11,21 @@ namespace oanet::layers {
 // Per sample: the 81 entries of XwX as float pairs (81 hi, then 81 lo) + the non-zero weight count.
 inline constexpr std::uint32_t kGramValues = 163;
 
-// |logits|, |weights|: B×N.
+// w = relu(tanh z) elementwise over |count| values (B×N, or B×pitch with the padding).
 void record_weights(const Recorder& rec, rt::BufferRange logits, std::uint64_t count,
                     rt::BufferRange weights);
-// |gram|: B×kGramValues floats, |xs|: B×N×4.
+// |gram|: B×kGramValues floats, |xs|: B×N×4, |weights|: B×N, samples |pitch| apart.
 void record_gram(const Recorder& rec, rt::BufferRange xs, rt::BufferRange weights,
-                 std::uint32_t batch, std::uint32_t points, rt::BufferRange gram);
+                 std::uint32_t batch, std::uint32_t points, std::uint32_t pitch,
+                 rt::BufferRange gram);
 // dz = (X_i G X_iᵀ) · d relu(tanh(z))/dz with G = dL/dXwX = sym(u eᵀ) given as |d_gram| B×18
 // floats (u, e) per sample (overwrites dz).
 void record_gram_backward(const Recorder& rec, rt::BufferRange xs, rt::BufferRange logits,
                           rt::BufferRange d_gram, std::uint32_t batch, std::uint32_t points,
                           rt::BufferRange dz);
-// residual (B×N) = episym(xs, e) with ε = 1e-15, |e| B×9.
-void record_episym(const Recorder& rec, rt::BufferRange xs, rt::BufferRange e,
-                   std::uint32_t batch, std::uint32_t points, rt::BufferRange residual);
+// residual (B×N, samples |pitch| apart) = episym(xs, e) with ε = 1e-15, |e| B×9.
+void record_episym(const Recorder& rec, rt::BufferRange xs, rt::BufferRange e, std::uint32_t batch,
+                   std::uint32_t points, std::uint32_t pitch, rt::BufferRange residual);
 
 // stats (B×8): per-sample sums of the balanced classification loss (classification_loss_forward).
 void record_classification_loss(const Recorder& rec, rt::BufferRange logits, rt::BufferRange ys,

@@ -4,13 +4,18 @@
 
 namespace oanet::layers {
 
-void FeatureBuffer::reshape(std::uint32_t new_batch, std::uint32_t new_length) {
-  const std::uint64_t count = std::uint64_t(new_batch) * channels * new_length;
-  OANET_CHECK(count * rt::element_bytes(element) <= buffer.size_bytes(), "feature map: a ",
-              new_batch, "×", channels, "×", new_length, " map does not fit its buffer of ",
-              buffer.size_bytes(), " bytes; build the network for the larger shape");
+void FeatureBuffer::reshape(std::uint32_t new_batch, std::uint32_t new_length,
+                            std::uint32_t new_pitch) {
+  OANET_CHECK(new_pitch == 0 || new_pitch >= new_length, "feature map: rows of ", new_length,
+              " elements cannot be ", new_pitch, " apart");
+  const FeatureMap shape{{}, new_batch, channels, new_length, new_pitch};
+  OANET_CHECK(shape.count() * rt::element_bytes(element) <= buffer.size_bytes(), "feature map: a ",
+              new_batch, "×", channels, "×", new_length, " map (rows ", shape.row_pitch(),
+              " apart) does not fit its buffer of ", buffer.size_bytes(),
+              " bytes; build the network for the larger shape");
   batch = new_batch;
   length = new_length;
+  pitch = new_pitch;
 }
 
 FeatureBuffer allocate_feature(rt::Context& context, std::uint32_t batch, std::uint32_t channels,

@@ -63,10 +63,12 @@ NetworkFootprint network_footprint(const ModelConfig& config, std::uint32_t batc
                                    std::uint32_t points, Precision precision) {
   NetworkFootprint f;
   Tally t(&f);
-  const std::uint64_t b = batch, n = points, c = config.net_channels, k = config.clusters;
+  // VulkanNetwork's per-point buffers hold the capacity's rows padded to quads.
+  const std::uint32_t slots = quad_pitch(points);
+  const std::uint64_t b = batch, n = slots, c = config.net_channels, k = config.clusters;
   t.add(4, "placeholder");
   // Workspace: the buffers of its constructor, in its sizes.
-  const WorkspaceSizes w = workspace_sizes(config, batch, points, precision);
+  const WorkspaceSizes w = workspace_sizes(config, batch, slots, precision);
   t.add(w.activated, "the norm-chain scratch (B·2C·N floats)");
   t.add(w.activation, "the norm-chain gradient scratch (B·2C·N floats)");
   t.add(w.weight_grad, "the weight-gradient scratch");

@@ -19,7 +19,8 @@ void NormActConvLayer::forward(const Recorder& rec, Workspace& ws, const Feature
     record_conv_forward_affine_relu(rec, conv_, x, rt::whole(stats_.affine), y, residual);
     return;
   }
-  const FeatureMap act = Workspace::view(ws.activated, x.batch, x.channels, x.length);
+  const FeatureMap act =
+      Workspace::view(ws.activated, x.batch, x.channels, x.length, rt::Element::kFloat32, x.pitch);
   record_norm_relu_forward(rec, chain_, x, stats_, training, act);
   record_conv_forward(rec, conv_, act, y, Store::kOverwrite);
   if (residual) record_channel_copy(rec, *residual, 0, y, 0, y.channels, Store::kAdd);

@@ -13,6 +13,7 @@ namespace net = shaders::net;
 struct StatsPush {
   std::uint32_t batch, channels, length;
   float pre_eps, pre_eps_lo, momentum;
+  std::uint32_t pitch;
 };
 
 // The forward kernels take each ε as a float pair, the backward kernels its hi part.
@@ -74,11 +75,12 @@ void record_statistics(const Recorder& rec, const NormChain& chain, const Featur
                        NormStats& stats, bool training) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
   if (chain.instance_norm()) {
-    rec.graph().dispatch({rt::shader_module(net::channel_stats_forward), {wg, 1, 1}, {1, 0, 0}},
-                         {rt::reads(x.range), rec.unused(), rec.unused(), rt::writes(stats.in_mean),
-                          rt::writes(stats.in_var), rec.unused(), rec.unused()},
-                         StatsPush{x.batch, x.channels, x.length, kInEps.hi, kInEps.lo, 0.0f},
-                         {x.batch * x.channels, 1, 1}, "instance_norm_stats");
+    rec.graph().dispatch(
+        {rt::shader_module(net::channel_stats_forward), {wg, 1, 1}, {1, 0, 0}},
+        {rt::reads(x.range), rec.unused(), rec.unused(), rt::writes(stats.in_mean),
+         rt::writes(stats.in_var), rec.unused(), rec.unused()},
+        StatsPush{x.batch, x.channels, x.length, kInEps.hi, kInEps.lo, 0.0f, x.row_pitch()},
+        {x.batch * x.channels, 1, 1}, "instance_norm_stats");
   }
   if (!training) return;
   const std::uint32_t pre = chain.instance_norm() ? 1 : 0;
@@ -89,7 +91,8 @@ void record_statistics(const Recorder& rec, const NormChain& chain, const Featur
        pre ? rt::reads(stats.in_var) : rec.unused(), rt::writes(stats.bn_mean),
        rt::writes(stats.bn_var), rt::read_writes(chain.bn.running_mean),
        rt::read_writes(chain.bn.running_var)},
-      StatsPush{x.batch, x.channels, x.length, kInEps.hi, kInEps.lo, kBatchNormMomentum},
+      StatsPush{x.batch, x.channels, x.length, kInEps.hi, kInEps.lo, kBatchNormMomentum,
+                x.row_pitch()},
       {x.channels, 1, 1}, "batch_norm_stats");
   if (rec.synced()) record_rank_finish(rec, chain, x, stats, /*affine=*/false);
 }
@@ -112,14 +115,14 @@ rt::Binding in_stats(const Recorder& rec, bool in, bool from_rows, const rt::Buf
 void record_instance_norm_moments(const Recorder& rec, const FeatureMap& x, NormStats& stats,
                                   bool texels) {
   struct Push {
-    std::uint32_t rows, length;
+    std::uint32_t rows, length, pitch;
   };
   const std::uint32_t rows = x.batch * x.channels;
   rec.graph().dispatch({rt::shader_module(net::instance_norm_moments_forward, texels_if(texels)),
                         {rec.tuning().reduce_wg, 1, 1},
                         {x.rows_in_quads() ? 1u : 0u}},
                        {rt::reads(x.range), rt::writes(stats.in_mean), rt::writes(stats.in_var)},
-                       Push{rows, x.length}, {rows, 1, 1}, "instance_norm_moments");
+                       Push{rows, x.length, x.row_pitch()}, {rows, 1, 1}, "instance_norm_moments");
 }
 
 }  // namespace
@@ -150,6 +153,7 @@ void record_norm_affine(const Recorder& rec, const NormChain& chain, const Featu
   struct Push {
     std::uint32_t batch, channels, length;
     float in_eps, bn_eps, momentum;
+    std::uint32_t pitch;
   };
   OANET_CHECK(stats.affine.size_bytes() >= 2 * x.batch * std::uint64_t(x.channels) * sizeof(float),
               "norm_affine: statistics allocated for a smaller batch than ", x.batch);
@@ -177,14 +181,18 @@ void record_norm_affine(const Recorder& rec, const NormChain& chain, const Featu
        training ? rt::read_writes(chain.bn.running_var) : rt::reads(chain.bn.running_var),
        rt::reads(chain.bn.gamma), rt::reads(chain.bn.beta), rt::writes(stats.affine)},
       Push{x.batch, x.channels, x.length, float(kInstanceNormEpsilon), float(kBatchNormEpsilon),
-           kBatchNormMomentum},
+           kBatchNormMomentum, x.row_pitch()},
       {x.channels, 1, 1}, "norm_affine");
   if (synced) record_rank_finish(rec, chain, x, stats, /*affine=*/true);
 }
 
-void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
-                            const NormStats& stats, bool training, const FeatureMap& y) {
+void record_norm_relu_apply(const Recorder& rec, const NormChain& chain, const FeatureMap& in,
+                            const NormStats& stats, bool training, const FeatureMap& out) {
   OANET_CHECK(!rec.fast(), "norm_relu: the fast mode applies the chain in the convolutions");
+  OANET_CHECK(in.row_pitch() == out.row_pitch(), "norm_relu: rows ", out.row_pitch(),
+              " apart for an input's ", in.row_pitch());
+  // Elementwise: the padding columns too (per row, from the row's statistics).
+  const FeatureMap x = in.padded(), y = out.padded();
   const std::uint32_t wg = rec.tuning().elementwise_wg;
   rec.graph().dispatch(
       {rt::shader_module(net::norm_relu_forward),
@@ -202,6 +210,8 @@ void record_norm_relu_backward(const Recorder& rec, const NormChain& chain, cons
                                Store store, const FeatureMap* residual) {
   OANET_CHECK(!residual || residual->count() == dx.count(), "norm_relu_backward: a residual of ",
               residual ? residual->count() : 0, " values for a gradient of ", dx.count());
+  OANET_CHECK(x.packed() && dy.packed() && dx.packed() && (!residual || residual->packed()),
+              "norm_relu_backward: a training step's maps are packed (rows as long as L)");
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const std::uint32_t has_in = chain.instance_norm() ? 1 : 0;
   const bool texels = rec.texels_for({x.range, dy.range});

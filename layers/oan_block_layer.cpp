@@ -1,5 +1,6 @@
 #include "layers/oan_block_layer.h"
 
+#include "base/error.h"
 #include "layers/conv_ops.h"
 #include "layers/pointwise_ops.h"
 
@@ -45,21 +46,22 @@ OanBlockLayer::OanBlockLayer(rt::Context& context, const ModelArenas& arenas, in
   logits_ = allocate_feature(context, batch, 1, points);
 }
 
-void OanBlockLayer::set_shape(std::uint32_t batch, std::uint32_t points) {
+void OanBlockLayer::set_shape(std::uint32_t batch, std::uint32_t points, std::uint32_t pitch) {
   batch_ = batch;
   points_ = points;
-  for (FeatureBuffer* f : {&conv1_out_, &concat_, &logits_}) f->reshape(batch, points);
+  pitch_ = pitch;
+  for (FeatureBuffer* f : {&conv1_out_, &concat_, &logits_}) f->reshape(batch, points, pitch);
   down_out_.reshape(batch, clusters_);
-  for (auto& l : l1_1_) l->set_shape(batch, points);
-  for (auto& l : l1_2_) l->set_shape(batch, points);
+  for (auto& l : l1_1_) l->set_shape(batch, points, pitch);
+  for (auto& l : l1_2_) l->set_shape(batch, points, pitch);
   for (auto& l : l2_) l->set_batch(batch);
   for (std::size_t i = 0; i < l1_1_out_.size(); ++i) {
-    l1_1_out_[i].reshape(batch, points);
+    l1_1_out_[i].reshape(batch, points, pitch);
     l2_out_[i].reshape(batch, clusters_);
-    l1_2_out_[i].reshape(batch, points);
+    l1_2_out_[i].reshape(batch, points, pitch);
   }
-  down1_->set_shape(batch, points);
-  up1_->set_shape(batch, points);
+  down1_->set_shape(batch, points, pitch);
+  up1_->set_shape(batch, points, pitch);
 }
 
 void OanBlockLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& input,
@@ -97,6 +99,8 @@ void OanBlockLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
 
 void OanBlockLayer::backward(const Recorder& rec, Workspace& ws, const FeatureMap& input,
                              rt::BufferRange d_logits, BlockGradients& grads) {
+  OANET_CHECK(pitch_ == 0 || pitch_ == points_,
+              "an OANet block's backward is recorded over packed maps (a training step's)");
   const std::uint32_t b = batch_, n = points_, c = channels_, k = clusters_;
   auto points_view = [&](const rt::Buffer& buf, std::uint32_t channels) {
     return Workspace::view(buf, b, channels, n);

@@ -32,8 +32,9 @@ class OanBlockLayer {
                 std::uint32_t points, rt::Element maps);
 
   // Record at (batch, points) from now on, at most the capacity it was built for: every map it
-  // keeps becomes the packed map of that shape at the start of its buffer.
-  void set_shape(std::uint32_t batch, std::uint32_t points);
+  // keeps becomes the map of that shape at the start of its buffer, its point maps' rows |pitch|
+  // apart (0: packed; the cluster maps always packed).
+  void set_shape(std::uint32_t batch, std::uint32_t points, std::uint32_t pitch = 0);
 
   void forward(const Recorder& rec, Workspace& ws, const FeatureMap& input, bool training);
   // Parameter gradients of this stage from d_logits (B×N); the input gets none (data/detached).
@@ -52,6 +53,7 @@ class OanBlockLayer {
  private:
   std::string name_;  // "stage<i>", for the profile's layer marks
   std::uint32_t batch_, points_, channels_, clusters_;  // the shape set last
+  std::uint32_t pitch_ = 0;                             // its point maps' row pitch (0: packed)
   ConvViews conv1_, output_;
   std::vector<std::unique_ptr<PointCnLayer>> l1_1_, l1_2_;
   std::unique_ptr<DiffPoolLayer> down1_;

@@ -15,8 +15,11 @@ class PointCnLayer {
 
   std::uint32_t c_in() const { return first_.c_in(); }
   std::uint32_t c_out() const { return second_.c_out(); }
-  // Record at B×·×|length| from now on (at most the shape it was built for).
-  void set_shape(std::uint32_t batch, std::uint32_t length) { hidden_.reshape(batch, length); }
+  // Record at B×·×|length|, rows |pitch| apart (0: packed), from now on (at most the shape it was
+  // built for).
+  void set_shape(std::uint32_t batch, std::uint32_t length, std::uint32_t pitch = 0) {
+    hidden_.reshape(batch, length, pitch);
+  }
   void forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,
                const FeatureMap& out);
   // dx overwritten.

@@ -21,9 +21,10 @@ bool same_element(const FeatureMap& from, const FeatureMap& to, const char* what
 }  // namespace
 
 void record_transpose(const Recorder& rec, const FeatureMap& x, const FeatureMap& y, Store store) {
-  OANET_CHECK(y.channels == x.length && y.length == x.channels && y.batch == x.batch,
+  OANET_CHECK(y.channels == x.length && y.length == x.channels && y.batch == x.batch &&
+                  x.packed() && y.packed(),
               "transpose: output ", y.channels, "×", y.length, " for an input ", x.channels, "×",
-              x.length);
+              x.length, " (both packed)");
   const bool add = store == Store::kAdd;
   const bool half = same_element(x, y, "transpose");
   if (rec.tuning().transpose_blocks && x.channels % 4 == 0 && x.rows_in_quads() &&
@@ -56,10 +57,12 @@ void record_transpose(const Recorder& rec, const FeatureMap& x, const FeatureMap
                        add ? "transpose_add" : "transpose");
 }
 
-void record_channel_copy(const Recorder& rec, const FeatureMap& src, std::uint32_t src_offset,
-                         const FeatureMap& dst, std::uint32_t dst_offset, std::uint32_t channels,
+void record_channel_copy(const Recorder& rec, const FeatureMap& from, std::uint32_t src_offset,
+                         const FeatureMap& to, std::uint32_t dst_offset, std::uint32_t channels,
                          Store store) {
-  OANET_CHECK(src.batch == dst.batch && src.length == dst.length &&
+  // Elementwise: the padding columns too, so that both maps are read as quads.
+  const FeatureMap src = from.padded(), dst = to.padded();
+  OANET_CHECK(src.batch == dst.batch && src.length == dst.length && from.length == to.length &&
                   src_offset + channels <= src.channels && dst_offset + channels <= dst.channels,
               "channel copy: channels [", src_offset, ", ", src_offset + channels, ") of a ",
               src.channels, "-channel map into [", dst_offset, ", ", dst_offset + channels,
@@ -87,7 +90,7 @@ void record_stage_input(const Recorder& rec, rt::BufferRange xs, rt::BufferRange
   OANET_CHECK(out.channels == 4 + side_channels + (has_prev ? 2u : 0u),
               "stage input: ", out.channels, " channels for ", side_channels, " side channels");
   struct Push {
-    std::uint32_t batch, points, sides;
+    std::uint32_t batch, points, sides, pitch;
   };
   const std::uint32_t wg = rec.tuning().elementwise_wg;
   rec.graph().dispatch(
@@ -95,12 +98,13 @@ void record_stage_input(const Recorder& rec, rt::BufferRange xs, rt::BufferRange
       {rt::reads(xs), side_channels > 0 ? rt::reads(sides) : rec.unused(),
        has_prev ? rt::reads(residual) : rec.unused(), has_prev ? rt::reads(weights) : rec.unused(),
        rt::writes(out.range)},
-      Push{out.batch, out.length, side_channels}, Recorder::fold_groups(out.count(), wg),
-      "stage_input");
+      Push{out.batch, out.length, side_channels, out.row_pitch()},
+      Recorder::fold_groups(out.count(), wg), "stage_input");
 }
 
 void record_conv_bias_gradient(const Recorder& rec, const FeatureMap& d_out,
                                rt::BufferRange d_bias) {
+  OANET_CHECK(d_out.packed(), "conv bias gradient: a training step's maps are packed");
   struct Push {
     std::uint32_t batch, channels, length;
   };

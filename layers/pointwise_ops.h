@@ -16,7 +16,8 @@ void record_channel_copy(const Recorder& rec, const FeatureMap& src, std::uint32
                          Store store);
 
 // The stage input B×(4+s[+2])×N from xs (B×N×4), sides (B×N×s, may be empty when s = 0) and,
-// for later stages, the previous stage's residual and weights (B×N each; |has_prev|).
+// for later stages, the previous stage's residual and weights (B×N each, samples |out|'s row
+// pitch apart; |has_prev|); |out|'s padding gets 0.
 void record_stage_input(const Recorder& rec, rt::BufferRange xs, rt::BufferRange sides,
                         std::uint32_t side_channels, rt::BufferRange residual,
                         rt::BufferRange weights, bool has_prev, const FeatureMap& out);

@@ -44,19 +44,21 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
   OANET_CHECK(batch > 0 && points > 0, "a Vulkan network needs at least one pair and one point");
   placeholder_ = allocate_floats(context, 4);
   const rt::Element maps = map_element(options.precision);
+  // Every per-point buffer holds the capacity's padded rows (network_footprint counts the same).
+  const std::uint32_t slots = quad_pitch(points);
   workspace_ = std::make_unique<Workspace>(
-      context, workspace_sizes(config, batch, points, options.precision), maps);
-  gradients_ = std::make_unique<BlockGradients>(context, config, batch, points);
-  const std::uint64_t bn = std::uint64_t(batch) * points;
+      context, workspace_sizes(config, batch, slots, options.precision), maps);
+  gradients_ = std::make_unique<BlockGradients>(context, config, batch, slots);
+  const std::uint64_t bn = std::uint64_t(batch) * slots;
   xs_ = allocate_floats(context, bn * 4);
   ys_ = allocate_floats(context, bn);
   sides_ = allocate_floats(context, std::max<std::uint64_t>(bn * config.side_channels, 1));
   const std::uint64_t gram_bytes = std::uint64_t(batch) * kGramValues * 4;
   for (int s = 0; s < config.stages(); ++s) {
     auto st = std::make_unique<Stage>();
-    st->block = std::make_unique<OanBlockLayer>(context, arenas, s, batch, points, maps);
-    st->input = allocate_feature(
-        context, batch, static_cast<std::uint32_t>(config.stage_input_channels(s)), points);
+    st->block = std::make_unique<OanBlockLayer>(context, arenas, s, batch, slots, maps);
+    st->input = allocate_feature(context, batch,
+                                 static_cast<std::uint32_t>(config.stage_input_channels(s)), slots);
     st->weights = allocate_floats(context, bn);
     st->gram = context.allocate(gram_bytes, rt::BufferUsage::HostShared);
     st->e = allocate_floats(context, std::uint64_t(batch) * 9, rt::BufferUsage::HostShared);
@@ -81,6 +83,8 @@ VulkanNetwork::VulkanNetwork(rt::Context& context, ModelArenas& arenas,
         rt::BufferUsage::HostShared);
   }
   device_bytes_ = context.memory_stats().allocated_bytes - before;
+  lay_out(points);
+  ran_pitch_ = points;
   current_ = &graphs_.at(batch, points);
 }
 
@@ -94,12 +98,21 @@ void VulkanNetwork::use_shape(std::uint32_t batch, std::uint32_t points) {
   if (batch == batch_ && points == points_) return;
   batch_ = batch;
   points_ = points;
-  for (auto& st : stages_) {
-    st->input.reshape(batch, points);
-    st->block->set_shape(batch, points);
-    st->solutions.resize(batch);
-  }
+  for (auto& st : stages_) st->solutions.resize(batch);
   current_ = &graphs_.at(batch, points);
+}
+
+std::uint32_t VulkanNetwork::forward_pitch() const {
+  return options_.pad_rows ? quad_pitch(points_) : points_;
+}
+
+void VulkanNetwork::lay_out(std::uint32_t pitch) {
+  if (laid_out_ == Layout{batch_, points_, pitch}) return;
+  laid_out_ = {batch_, points_, pitch};
+  for (auto& st : stages_) {
+    st->input.reshape(batch_, points_, pitch);
+    st->block->set_shape(batch_, points_, pitch);
+  }
 }
 
 rt::BufferRange VulkanNetwork::packed(const rt::Buffer& buffer, std::uint64_t per_sample) const {
@@ -135,7 +148,8 @@ void VulkanNetwork::upload_inputs(const Batch& batch) {
 
 void VulkanNetwork::record_forward(const Recorder& rec, bool training, LastSolve last_solve) {
   const int stages = static_cast<int>(stages_.size());
-  const std::uint64_t bn = std::uint64_t(batch_) * points_, n = points_;
+  const std::uint32_t pitch = laid_out_.pitch;
+  const std::uint64_t n = points_;
   const std::uint32_t side_channels = static_cast<std::uint32_t>(arenas_.config().side_channels);
   const rt::BufferRange xs = packed(xs_, n * 4);
   const rt::BufferRange sides = side_channels > 0 ? packed(sides_, n * side_channels)
@@ -143,22 +157,24 @@ void VulkanNetwork::record_forward(const Recorder& rec, bool training, LastSolve
   for (int s = 0; s < stages; ++s) {
     Stage& st = *stages_[s];
     const Stage* prev = s > 0 ? stages_[s - 1].get() : nullptr;
-    const rt::BufferRange weights = packed(st.weights, n), gram = packed(st.gram, kGramValues),
+    // The per-point vectors (logits, weights, residual) have samples |pitch| apart, as the maps.
+    const rt::BufferRange weights = packed(st.weights, pitch), gram = packed(st.gram, kGramValues),
                           e = packed(st.e, 9);
     rec.mark("stage" + std::to_string(s) + " input");
     record_stage_input(rec, xs, sides, side_channels,
-                       prev ? packed(prev->residual, n) : rt::whole(placeholder_),
-                       prev ? packed(prev->weights, n) : rt::whole(placeholder_), prev != nullptr,
-                       st.input.map());
+                       prev ? packed(prev->residual, pitch) : rt::whole(placeholder_),
+                       prev ? packed(prev->weights, pitch) : rt::whole(placeholder_),
+                       prev != nullptr, st.input.map());
     st.block->forward(rec, *workspace_, st.input.map(), training);
     rec.mark("stage" + std::to_string(s) + " eight-point (weights, Gram, residual)");
-    record_weights(rec, st.block->logits().map().range, bn, weights);
-    record_gram(rec, xs, weights, batch_, points_, gram);
-    rec.graph().copy(st.block->logits().map().range, packed(st.logits_host, n), "logits_to_host");
+    record_weights(rec, st.block->logits().map().range, std::uint64_t(batch_) * pitch, weights);
+    record_gram(rec, xs, weights, batch_, points_, pitch, gram);
+    rec.graph().copy(st.block->logits().map().range, packed(st.logits_host, pitch),
+                     "logits_to_host");
     if (s + 1 < stages) {
       rec.host_step([this, s] { solve_stage(s); }, {rt::reads(gram), rt::writes(e)},
                     "eight_point_solve");
-      record_episym(rec, xs, e, batch_, points_, packed(st.residual, n));
+      record_episym(rec, xs, e, batch_, points_, pitch, packed(st.residual, pitch));
     } else if (last_solve == LastSolve::kWithLosses) {
       std::vector<rt::Binding> access{rt::reads(gram), rt::writes(e)};
       for (const auto& other : stages_) access.push_back(rt::writes(packed(other->d_gram, 18)));
@@ -244,7 +260,10 @@ ForwardResult VulkanNetwork::collect_forward() {
   for (auto& st : stages_) {
     StageOutput out;
     const float* logits = static_cast<const float*>(st->logits_host.mapped());
-    out.logits.assign(logits, logits + std::size_t(batch_) * points_);
+    for (std::uint32_t b = 0; b < batch_; ++b) {
+      const float* row = logits + std::size_t(b) * ran_pitch_;
+      out.logits.insert(out.logits.end(), row, row + points_);
+    }
     for (const EightPointSolution& sol : st->solutions) {
       for (int k = 0; k < 9; ++k) out.e_hat.push_back(sol.e[k]);
       result.degenerate_samples += sol.status != EightPointStatus::kOk;
@@ -273,6 +292,7 @@ ForwardResult VulkanNetwork::forward(const Batch& batch, bool training) {
   upload_inputs(batch);
   std::unique_ptr<rt::Graph>& graph = training ? current_->train_forward : current_->eval;
   if (!graph) {
+    lay_out(forward_pitch());
     graph = new_graph();
     const Recorder rec(*graph, tuning_, placeholder_, options_.precision, nullptr, rank_sync());
     record_forward(rec, training, LastSolve::kAfterGraph);
@@ -280,6 +300,7 @@ ForwardResult VulkanNetwork::forward(const Batch& batch, bool training) {
   }
   graph->run();
   current_->last = graph.get();
+  ran_pitch_ = forward_pitch();
   solve_stage(static_cast<int>(stages_.size()) - 1);
   ForwardResult result = collect_forward();
   for (std::size_t s = 0; s < result.stages.size(); ++s) check_finite(result.stages[s].logits, s);
@@ -310,6 +331,7 @@ StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,
   ShapeGraphs& g = *current_;
   if (!g.train || g.train_loss.obj_geod_th != loss.obj_geod_th ||
       g.train_loss.loss_classif != loss.loss_classif) {
+    lay_out(points_);  // a training step's maps are packed: its backward kernels read them so
     g.train = new_graph();
     g.train_marks = LayerMarks{};
     const Recorder rec(*g.train, tuning_, placeholder_, options_.precision, &g.train_marks,
@@ -321,6 +343,7 @@ StepReport VulkanNetwork::train_step(const Batch& batch, std::int64_t step,
   }
   g.train->run();
   g.last = g.train.get();
+  ran_pitch_ = points_;
 
   StepReport report;
   const ForwardResult fwd = collect_forward();
@@ -373,26 +396,35 @@ std::vector<rt::NodeTiming> VulkanNetwork::last_timings() const {
 
 std::vector<float> VulkanNetwork::activation(int stage, const std::string& module) const {
   const OanBlockLayer& block = *stages_.at(static_cast<std::size_t>(stage))->block;
-  auto get = [&](const FeatureBuffer& f) {  // the current shape's map, not the whole capacity
-    std::vector<float> values(f.map().count());
-    if (!f.map().half()) {
-      context_.download(f.buffer, values.data(), values.size() * sizeof(float));
-      return values;
+  // The current shape's map as the last run left it, its padding dropped (cluster maps are
+  // packed): not the whole capacity.
+  auto get = [&](const FeatureBuffer& f, bool points) {
+    const std::uint32_t length = points ? points_ : f.length,
+                        pitch = points ? ran_pitch_ : f.length;
+    const std::size_t rows = std::size_t(batch_) * f.channels;
+    std::vector<float> stored(rows * pitch);
+    if (f.element == rt::Element::kFloat32) {
+      context_.download(f.buffer, stored.data(), stored.size() * sizeof(float));
+    } else {
+      std::vector<std::uint16_t> bits(stored.size());
+      context_.download(f.buffer, bits.data(), bits.size() * sizeof(std::uint16_t));
+      std::transform(bits.begin(), bits.end(), stored.begin(), float16_to_float);
     }
-    std::vector<std::uint16_t> bits(values.size());
-    context_.download(f.buffer, bits.data(), bits.size() * sizeof(std::uint16_t));
-    std::transform(bits.begin(), bits.end(), values.begin(), float16_to_float);
+    std::vector<float> values;
+    values.reserve(rows * length);
+    for (std::size_t r = 0; r < rows; ++r)
+      values.insert(values.end(), stored.begin() + r * pitch, stored.begin() + r * pitch + length);
     return values;
   };
-  if (module == "conv1") return get(block.conv1());
-  if (module == "l1_1") return get(block.x1_1());
-  if (module == "down1") return get(block.down1());
-  if (module == "l2") return get(block.l2());
-  if (module == "l1_2") return get(block.l1_2());
-  if (module == "output") return get(block.logits());
+  if (module == "conv1") return get(block.conv1(), true);
+  if (module == "l1_1") return get(block.x1_1(), true);
+  if (module == "down1") return get(block.down1(), false);
+  if (module == "l2") return get(block.l2(), false);
+  if (module == "l1_2") return get(block.l1_2(), true);
+  if (module == "output") return get(block.logits(), true);
   OANET_CHECK(module == "up1", "no module named '", module,
               "' (conv1, l1_1, down1, l2, up1, l1_2, output)");
-  const std::vector<float> concat = get(block.concat());
+  const std::vector<float> concat = get(block.concat(), true);
   const std::size_t half = concat.size() / (2 * batch_);
   std::vector<float> up;
   for (std::uint32_t b = 0; b < batch_; ++b)

@@ -1,10 +1,13 @@
 // The whole OANet on the device for every batch shape up to a capacity (B_cap, N_cap): the
 // stages, their inputs and the host-step buffers are allocated once for the capacity, and every
-// map of a shape (B, N) is laid out packed for that shape at the start of its buffer (a B×C×N map
-// occupies the first B·C·N floats), so kernels, push constants and offsets are those of a network
-// built for (B, N) alone. The command graphs are recorded once per shape over those buffers and
-// kept for the most recently used shapes (layers/shape_graphs.h): a shape seen again replays its
-// graphs; a new one records graphs but allocates nothing.
+// map of a shape (B, N) is laid out for that shape at the start of its buffer, so kernels, push
+// constants and offsets are those of a network built for (B, N) alone. A forward graph's point
+// maps (and its per-point logits, weights and residuals) have rows padded to whole quads
+// (quad_pitch(N), layers/feature_map.h), so that every N runs the kernels that read quads and no
+// N needs pipelines of its own; a training step's are packed (a B×C×N map is the first B·C·N
+// floats), as its backward kernels read them. The command graphs are recorded once per shape over
+// those buffers and kept for the most recently used shapes (layers/shape_graphs.h): a shape seen
+// again replays its graphs; a new one records graphs but allocates nothing.
 //
 // Per stage the graph ends a segment after the Gram matrix: the host downloads B×163 values (XwX
 // as 81 float pairs, then the non-zero weight count: kGramValues; mapped memory, no copy on UMA
@@ -36,6 +39,9 @@ struct NetworkOptions {
   // Data-parallel training: the training graphs make the BatchNorm statistics and the gradients
   // those of the global batch over these ranks (docs/parallel.md). Null: one process.
   parallel::Communicator* ranks = nullptr;
+  // Forward graphs with the point maps' rows padded to quads (the default); false: packed, as a
+  // training step's, which the tests compare them with.
+  bool pad_rows = true;
 };
 
 class VulkanNetwork {
@@ -91,6 +97,11 @@ class VulkanNetwork {
 
   // The first B·|per_sample| floats of |buffer|: a per-sample buffer packed for the current B.
   rt::BufferRange packed(const rt::Buffer& buffer, std::uint64_t per_sample) const;
+  // The row pitch of a forward graph's point maps at the current shape.
+  std::uint32_t forward_pitch() const;
+  // Reshapes every map to the current shape with rows |pitch| apart, for the graph about to be
+  // recorded.
+  void lay_out(std::uint32_t pitch);
   void upload_inputs(const Batch& batch);
   // Where the last stage's eight-point solve runs: after the graph (forward only: the backend reads
   // the Gram matrix), or as its final host step followed by the host losses (a training step).
@@ -112,6 +123,12 @@ class VulkanNetwork {
   const KernelTuning& tuning_;
   std::uint32_t batch_capacity_, points_capacity_;
   std::uint32_t batch_, points_;  // the current shape
+  struct Layout {
+    std::uint32_t batch = 0, points = 0, pitch = 0;
+    bool operator==(const Layout&) const = default;
+  };
+  Layout laid_out_;              // what the maps are reshaped to (the last recording's)
+  std::uint32_t ran_pitch_ = 0;  // the row pitch of the graph that ran last (its maps' layout)
   NetworkOptions options_;
   rt::Buffer placeholder_;
   std::unique_ptr<Workspace> workspace_;

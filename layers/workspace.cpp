@@ -36,19 +36,25 @@ Workspace::Workspace(rt::Context& context, const WorkspaceSizes& sizes, rt::Elem
 }
 
 FeatureMap Workspace::view(const rt::Buffer& buffer, std::uint32_t batch, std::uint32_t channels,
-                           std::uint32_t length, rt::Element element) {
-  const std::uint64_t n = std::uint64_t(batch) * channels * length;
+                           std::uint32_t length, rt::Element element, std::uint32_t pitch) {
+  const FeatureMap shape{{}, batch, channels, length, pitch};
+  const std::uint64_t n = shape.count();
+  OANET_CHECK(pitch == 0 || pitch >= length, "workspace: rows of ", length, " elements cannot be ",
+              pitch, " apart");
   OANET_CHECK(n * rt::element_bytes(element) <= buffer.size_bytes(), "workspace: a ", batch, "×",
-              channels, "×", length, " map does not fit its scratch buffer of ",
-              buffer.size_bytes(), " bytes (workspace_sizes is too small for this layer)");
-  return {rt::element_range(buffer, element, 0, n), batch, channels, length};
+              channels, "×", length, " map (rows ", shape.row_pitch(),
+              " apart) does not fit its scratch buffer of ", buffer.size_bytes(),
+              " bytes (workspace_sizes is too small for this layer)");
+  return {rt::element_range(buffer, element, 0, n), batch, channels, length, pitch};
 }
 
-FeatureMap Workspace::pool_logits(std::uint32_t b, std::uint32_t k, std::uint32_t n) const {
-  return view(pool_first_, b, k, n);
+FeatureMap Workspace::pool_logits(std::uint32_t b, std::uint32_t k, std::uint32_t n,
+                                  std::uint32_t pitch) const {
+  return view(pool_first_, b, k, n, rt::Element::kFloat32, pitch);
 }
-FeatureMap Workspace::pool_exp_lo(std::uint32_t b, std::uint32_t k, std::uint32_t n) const {
-  return view(pool_second_, b, k, n);
+FeatureMap Workspace::pool_exp_lo(std::uint32_t b, std::uint32_t k, std::uint32_t n,
+                                  std::uint32_t pitch) const {
+  return view(pool_second_, b, k, n, rt::Element::kFloat32, pitch);
 }
 FeatureMap Workspace::pool_d_assignment(std::uint32_t b, std::uint32_t k, std::uint32_t n) const {
   return view(pool_second_, b, k, n);

@@ -31,9 +31,11 @@ struct Workspace {
   // mixed map t2 takes.
   Workspace(rt::Context& context, const WorkspaceSizes& sizes,
             rt::Element maps = rt::Element::kFloat32);
-  // A B×C×L view of the start of |buffer| (checked against its size).
+  // A B×C×L view of the start of |buffer|, rows |pitch| apart (0: packed), checked against its
+  // size.
   static FeatureMap view(const rt::Buffer& buffer, std::uint32_t batch, std::uint32_t channels,
-                         std::uint32_t length, rt::Element element = rt::Element::kFloat32);
+                         std::uint32_t length, rt::Element element = rt::Element::kFloat32,
+                         std::uint32_t pitch = 0);
 
   // The norm-chain output = conv input (exact mode only), and its gradient.
   rt::Buffer activated, d_activated;
@@ -43,9 +45,12 @@ struct Workspace {
 
   // The pooling layers' maps, B×K×N, by role. Two buffers serve forward (the logits z, overwritten
   // by the hi half of exp(z − max), and that exponential's lo half) and then backward (dS and the
-  // logits' gradient dz): the roles of one buffer never overlap in time.
-  FeatureMap pool_logits(std::uint32_t b, std::uint32_t k, std::uint32_t n) const;
-  FeatureMap pool_exp_lo(std::uint32_t b, std::uint32_t k, std::uint32_t n) const;
+  // logits' gradient dz): the roles of one buffer never overlap in time. The forward's rows are
+  // |pitch| apart, as the points' maps they come from (0: packed).
+  FeatureMap pool_logits(std::uint32_t b, std::uint32_t k, std::uint32_t n,
+                         std::uint32_t pitch = 0) const;
+  FeatureMap pool_exp_lo(std::uint32_t b, std::uint32_t k, std::uint32_t n,
+                         std::uint32_t pitch = 0) const;
   FeatureMap pool_d_assignment(std::uint32_t b, std::uint32_t k, std::uint32_t n) const;
   FeatureMap pool_d_logits(std::uint32_t b, std::uint32_t k, std::uint32_t n) const;
   // OAFilter's maps, B×C×K or B×K×C, by role: forward the mixed map t2 = t + unit2(t) (B×K×C);

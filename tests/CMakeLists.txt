@@ -107,8 +107,9 @@ endif()
 # The layer kernels and the tiny parity fixture once more with lavapipe's 512- and 1024-bit vectors,
 # i.e. subgroups 16 and 32, nearer the sizes GPUs run (32, 64). They share the suite's tuning cache
 # (the device's key does not change with the width, and a cached choice the width cannot run is
-# re-tuned), so no run times the matmul again.
-set(layer_kernel_tests "*Kernels.*:*LayerTest.*:ChannelCopyElements.*")
+# re-tuned), so no run times the matmul again. With them the forward over rows padded to quads
+# against packed rows (test_padded_rows.cpp), which holds only while the kernels' splits agree.
+set(layer_kernel_tests "*Kernels.*:*LayerTest.*:ChannelCopyElements.*:*PaddedRows*")
 foreach(subgroup IN ITEMS 16 32)
   math(EXPR vector_bits "${subgroup} * 32")
   set(environment

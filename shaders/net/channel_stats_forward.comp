@@ -18,7 +18,7 @@
 // One workgroup per group; the pair of group g is stored as hi at [g], lo at [groups + g], so the
 // backward kernels read the hi parts as plain float statistics.
 // Bindings:
-//   0 x            B×G×L   input feature map
+//   0 x            B×G×L   input feature map, rows pc.pitch apart
 //   1 pre_mean     2×B×G   InstanceNorm statistics, hi then lo (read when PRE_NORM)
 //   2 pre_var      2×B×G
 //   3 mean         2×B×G (PER_SAMPLE) or 2×G     output, hi then lo
@@ -46,6 +46,7 @@ layout(push_constant) uniform Push {
   float pre_eps;    // ε of the InstanceNorm applied first (PRE_NORM), as a pair
   float pre_eps_lo;
   float momentum;   // running-statistics momentum (UPDATE_RUNNING)
+  uint pitch;       // elements from one row of x to the next (≥ L)
 } pc;
 
 #include "net/float_pair.glsl"
@@ -53,11 +54,11 @@ layout(push_constant) uniform Push {
 
 // Element j of group |g|: j in [0, count()).
 float value(uint g, uint j) {
-  if (PER_SAMPLE == 1u) return x[g * pc.len + j];
+  if (PER_SAMPLE == 1u) return x[g * pc.pitch + j];
   const uint b = j / pc.len;
   const uint i = j - b * pc.len;
   const uint row = b * pc.channels + g;
-  const float v = x[row * pc.len + i];
+  const float v = x[row * pc.pitch + i];
   if (PRE_NORM == 0u) return v;
   const uint rows = pc.batch * pc.channels;
   return pair_normalized(v, vec2(pre_mean[row], pre_mean[rows + row]),

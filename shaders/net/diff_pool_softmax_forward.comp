@@ -17,13 +17,13 @@
 // workgroup's barrier), so the two views never disagree about a value that is read.
 // STORE_S = 0 (an eval forward, whose backward never runs): s is not computed, and binding 1 is
 // unused.
-// QUADS = 1: every invocation takes quads (L a multiple of 4, every map 16-byte aligned; the host
-// checks), a quarter of the load and store loops on CPU devices.
+// QUADS = 1: every invocation takes quads (the row pitch a multiple of 4, every map 16-byte
+// aligned; the host checks), a quarter of the load and store loops on CPU devices.
 // Bindings:
-//   0 z     R×L (R = B·K rows, contiguous), read
-//   1 s     R×L   output
-//   2 norm  R×2   output, Σ_i e[r, i] as hi, lo
-//   3 e_lo  R×L   output, lo of e
+//   0 z     R×L (R = B·K rows, pc.pitch apart), read
+//   1 s     like z  output
+//   2 norm  R×2     output, Σ_i e[r, i] as hi, lo
+//   3 e_lo  like z  output, lo of e
 //   4 e_hi  the range of z: hi of e on return
 layout(constant_id = 0) const uint WG = 64;
 layout(constant_id = 3) const uint QUADS = 0;
@@ -45,19 +45,23 @@ layout(set = 0, binding = 3) writeonly buffer ELow4 { vec4 e_lo4[]; };
 
 layout(push_constant) uniform Push {
   uint len;     // L
+  uint pitch;   // elements from one row to the next (≥ L)
 } pc;
 
 #include "net/workgroup_sum.glsl"
 
 void main() {
   const uint lid = gl_LocalInvocationID.x;
-  const uint len = QUADS == 1u ? pc.len / 4u : pc.len;  // in elements or quads
-  const uint base = gl_WorkGroupID.x * len;
+  // In elements or quads; the last quad of a row is masked to its L elements (the padding up to
+  // the pitch is neither read into a value nor summed; e and s get 0 there).
+  const uint len = QUADS == 1u ? (pc.len + 3u) / 4u : pc.len;
+  const uint base = gl_WorkGroupID.x * (QUADS == 1u ? pc.pitch / 4u : pc.pitch);
   float m = -3.402823466e38;
   for (uint i = lid; i < len; i += WG) {
     if (QUADS == 1u) {
       const vec4 v = QUAD(z, base + i);
-      m = max(m, max(max(v.x, v.y), max(v.z, v.w)));
+      for (uint q = 0u; q < 4u; ++q)
+        if (4u * i + q < pc.len) m = max(m, v[q]);
     } else {
       m = max(m, ELEMENT(z, base + i));
     }
@@ -69,8 +73,9 @@ void main() {
   for (uint i = lid; i < len; i += WG) {
     if (QUADS == 1u) {
       const vec4 v = QUAD(z, base + i);
-      vec4 hi, lo;
+      vec4 hi = vec4(0.0), lo = vec4(0.0);
       for (uint q = 0u; q < 4u; ++q) {
+        if (4u * i + q >= pc.len) continue;
         const vec2 e = exp_of_difference(v[q], m);
         sum = dot2_add(sum, e);
         hi[q] = e.x;

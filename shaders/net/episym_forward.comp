@@ -14,7 +14,7 @@
 // Bindings:
 //   0 xs  B×N×4
 //   1 e   B×9
-//   2 d   B×N   output
+//   2 d   B×N   output, samples pc.pitch apart
 layout(constant_id = 0) const uint WG = 256;
 layout(local_size_x_id = 0) in;
 
@@ -26,6 +26,7 @@ layout(push_constant) uniform Push {
   uint batch;   // B
   uint points;  // N
   float eps, eps_lo;  // ε as a float pair
+  uint pitch;   // elements of d from one sample to the next (≥ N)
 } pc;
 
 #include "net/float_pair.glsl"
@@ -48,5 +49,5 @@ void main() {
   const vec2 c = pair_add(pair_add(pair_mul(k0, k0), pair_mul(k1, k1)), eps);
   const vec2 v = pair_mul(pair_mul(r, r), pair_add(pair_reciprocal(a), pair_reciprocal(c)));
   precise float rounded = v.x + v.y;
-  d[i] = rounded;
+  d[b * pc.pitch + (i - b * pc.points)] = rounded;
 }

@@ -13,7 +13,7 @@
 // the points; WG × (45 · 8 + 4) bytes of shared memory, the host picks WG to fit the device.
 // Bindings:
 //   0 xs    B×N×4
-//   1 w     B×N
+//   1 w     B×N, samples pc.pitch apart
 //   2 gram  B×163 float: the 81 entries of XwX row-major as hi, then their 81 lo parts, then the
 //           non-zero count   output
 layout(constant_id = 0) const uint WG = 64;
@@ -25,6 +25,7 @@ layout(set = 0, binding = 2) writeonly buffer Gram { float gram[]; };
 
 layout(push_constant) uniform Push {
   uint points;  // N
+  uint pitch;   // elements of w from one sample to the next (≥ N)
 } pc;
 
 #include "net/float_pair.glsl"
@@ -42,7 +43,7 @@ void main() {
   uint nonzero = 0u;
   for (uint n = lid; n < pc.points; n += WG) {
     const uint p = b * pc.points + n;
-    const float wi = w[p];
+    const float wi = w[b * pc.pitch + n];
     if (wi > 0.0) ++nonzero;
     const float x1 = xs[4u * p], y1 = xs[4u * p + 1u];
     const float x2 = xs[4u * p + 2u], y2 = xs[4u * p + 3u];

@@ -6,10 +6,11 @@
 // r = b·G + g of x, two passes with compensated sums (net/group_moments.glsl), stored as float
 // statistics in the pair layout of channel_stats_forward.comp (hi at [r], lo = 0 at [B·G + r]) for
 // norm_affine_forward.comp and the backward kernels. One workgroup per row.
-// QUADS = 1 (L a multiple of 4, x 16-byte aligned; the host checks): x is read as quads.
+// QUADS = 1 (the row pitch a multiple of 4, x 16-byte aligned; the host checks): x is read as
+// quads, the last of a row masked to its L elements.
 // The _texel twin reads x as a texel buffer (common/read_only_map.glsl).
 // Bindings:
-//   0 x        B×G×L
+//   0 x        B×G×L, rows pc.pitch apart
 //   1 in_mean  2×B×G   output
 //   2 in_var   2×B×G   output
 layout(constant_id = 0) const uint WG = 64;
@@ -23,15 +24,16 @@ layout(set = 0, binding = 1) writeonly buffer InMean { float in_mean[]; };
 layout(set = 0, binding = 2) writeonly buffer InVar { float in_var[]; };
 
 layout(push_constant) uniform Push {
-  uint rows;  // B·G
-  uint len;   // L
+  uint rows;   // B·G
+  uint len;    // L
+  uint pitch;  // elements from one row to the next (≥ L)
 } pc;
 
 #include "net/group_moments.glsl"
 
 void main() {
   const uint r = gl_WorkGroupID.x;
-  const vec2 m = moments(r * pc.len, 1u, 0u);
+  const vec2 m = moments(r * pc.pitch, 1u, 0u);
   if (gl_LocalInvocationID.x != 0u) return;
   in_mean[r] = m.x;
   in_mean[pc.rows + r] = 0.0;

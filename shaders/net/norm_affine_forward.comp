@@ -24,11 +24,11 @@
 // RANK_SYNC (with TRAINING, data-parallel training): only the statistics of this rank's shard are
 // written; a host step makes them the global batch's, and batch_norm_rank_finish.comp updates the
 // running statistics and writes the affine map from those.
-// One workgroup per channel g. QUADS = 1 (L a multiple of 4, x 16-byte aligned; the host checks):
-// x is read as quads.
+// One workgroup per channel g. QUADS = 1 (the row pitch a multiple of 4, x 16-byte aligned; the
+// host checks): x is read as quads, the last of a row masked to its L elements.
 // The _texel twin reads x as a texel buffer (common/read_only_map.glsl).
 // Bindings:
-//   0 x            B×G×L
+//   0 x            B×G×L, rows pc.pitch apart
 //   1 in_mean      2×B×G   when HAS_IN: the InstanceNorm statistics, hi then lo = 0: output, or
 //   2 in_var       2×B×G   read with IN_FROM_ROWS
 //   3 bn_mean      2×G     output when TRAINING
@@ -64,6 +64,7 @@ layout(push_constant) uniform Push {
   uint channels;  // G
   uint len;       // L
   float in_eps, bn_eps, momentum;
+  uint pitch;     // elements from one row to the next (≥ L)
 } pc;
 
 #include "net/group_moments.glsl"
@@ -80,7 +81,7 @@ void main() {
         if (IN_FROM_ROWS == 1u) {
           v = in_var[b * G + g];
         } else {
-          const vec2 m = moments((b * G + g) * pc.len, 1u, 0u);
+          const vec2 m = moments((b * G + g) * pc.pitch, 1u, 0u);
           v = m.y;
           if (leader) {
             in_mean[b * G + g] = m.x;
@@ -94,7 +95,7 @@ void main() {
     }
     if (TRAINING == 1u) {
       const vec2 m = HAS_IN == 1u ? vec2(0.0, normalized_var_sum / float(B))
-                                  : moments(g * pc.len, B, G * pc.len);
+                                  : moments(g * pc.pitch, B, G * pc.pitch);
       mu_bn = m.x;
       var_bn = m.y;
       if (leader) {

@@ -66,7 +66,7 @@ TEST_P(EightPointKernels, WeightsGramAndBackward) {
   rt::Buffer gram_d = zeros(std::size_t(B) * layers::kGramValues), dg_d = device(d_gram);
   rt::Buffer dz_d = zeros(logits.size());
   layers::record_weights(rec(), rt::whole(z_d), logits.size(), rt::whole(w_d));
-  layers::record_gram(rec(), rt::whole(xs_d), rt::whole(w_d), B, N, rt::whole(gram_d));
+  layers::record_gram(rec(), rt::whole(xs_d), rt::whole(w_d), B, N, N, rt::whole(gram_d));
   layers::record_gram_backward(rec(), rt::whole(xs_d), rt::whole(z_d), rt::whole(dg_d), B, N,
                                rt::whole(dz_d));
   run();
@@ -111,7 +111,7 @@ TEST_P(EightPointKernels, EpisymResidual) {
     for (int k = 0; k < 9; ++k) e[9 * b + k] = m[k] / std::sqrt(2.0f);
   }
   rt::Buffer xs_d = device(xs), e_d = device(e), d_d = zeros(std::size_t(B) * N);
-  layers::record_episym(rec(), rt::whole(xs_d), rt::whole(e_d), B, N, rt::whole(d_d));
+  layers::record_episym(rec(), rt::whole(xs_d), rt::whole(e_d), B, N, N, rt::whole(d_d));
   run();
   std::vector<double> ref(std::size_t(B) * N);
   const std::vector<double> xs64(xs.begin(), xs.end()), e64(e.begin(), e.end());
