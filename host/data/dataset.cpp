@@ -37,6 +37,7 @@ Sample make_sample(const PairRecord& r, const DataOptions& o, std::int64_t index
     s.xs.insert(s.xs.end(), r.xs.begin() + 4 * i, r.xs.begin() + 4 * i + 4);
     s.ys.push_back(r.ys[i]);
     s.source_rows.push_back(i);
+    s.ratios.push_back(r.ratios[i]);
     if (o.use_ratio == 2) s.sides.push_back(r.ratios[i]);
     if (o.use_mutual == 2) s.sides.push_back(r.mutuals[i]);
   }

@@ -13,6 +13,9 @@
 
 namespace oanet {
 
+// The ratio test of the published loader: a match passes when its ratio is below this.
+inline constexpr double kRatioTestThreshold = 0.8;
+
 // use_ratio / use_mutual: 0 = ignore, 1 = keep only ratio < ratio_threshold / mutual matches,
 // 2 = feed as a side channel. Side channels are ordered [ratio, mutual]. The published loader
 // supports (0,0) (1,0) (0,1) (0,2) (2,0) (2,2); the other three combinations are well defined
@@ -20,7 +23,7 @@ namespace oanet {
 struct DataOptions {
   int use_ratio = 0;
   int use_mutual = 0;
-  double ratio_threshold = 0.8;  // published: ratio < 0.8
+  double ratio_threshold = kRatioTestThreshold;
   // Fundamental mode (host/data/fundamental_sample.h): xs in the Hartley frames, virtual points
   // on the F of those frames, the frames kept with the sample.
   bool use_fundamental = false;
@@ -37,6 +40,7 @@ struct Sample {
   std::vector<float> xs;           // N×4
   std::vector<float> ys;           // N
   std::vector<float> sides;        // N×s
+  std::vector<float> ratios;       // N: the dump's ratio of each correspondence, whatever use_ratio
   std::array<float, 9> R{};        // row-major
   std::array<float, 3> t{};        // unit
   std::vector<float> virt;         // kVirtualPoints×4, on the true E

@@ -18,6 +18,13 @@ std::string fixed(double v, int decimals) {
 
 double degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
 
+// |text| left-aligned in |width| columns: printf's %-Ns counts bytes, and "∩" takes three.
+std::string padded(const std::string& text, std::size_t width) {
+  std::size_t columns = 0;
+  for (const char c : text) columns += (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  return text + std::string(width > columns ? width - columns : 0, ' ');
+}
+
 std::string error_json(const PoseError& e) {
   return "{\"rotation_deg\": " + json_number(degrees(e.rotation)) +
          ", \"translation_deg\": " + json_number(degrees(e.translation)) + "}";
@@ -44,13 +51,16 @@ std::string pair_json(const PairResult& r) {
     << ", \"ransac\": " << error_json(r.ransac);
   if (r.has_network) {
     o << ", \"network\": " << error_json(r.network)
-      << ", \"network_ransac\": " << error_json(r.network_ransac)
-      << ", \"precision\": " << json_number(r.classification.precision)
+      << ", \"network_ransac\": " << error_json(r.network_ransac);
+    if (r.has_ratio_test) o << ", \"network_ratio_ransac\": " << error_json(r.network_ratio_ransac);
+    o << ", \"precision\": " << json_number(r.classification.precision)
       << ", \"recall\": " << json_number(r.classification.recall)
       << ", \"f_score\": " << json_number(r.classification.f_score);
   }
   return o.str() + "}";
 }
+
+constexpr std::size_t kNameColumns = 23;
 
 }  // namespace
 
@@ -59,17 +69,22 @@ std::string format_eval_table(const EvalReport& rep) {
   char line[256];
   o << "Pose estimation on " << rep.data_path << " (" << rep.pairs << " pairs)\n";
   if (!rep.checkpoint.empty()) o << "Model: " << rep.checkpoint << "\n";
-  std::snprintf(line, sizeof line, "%-16s %8s %8s %8s %10s %10s\n", "method", "mAP@5", "mAP@10",
-                "mAP@20", "med.R(°)", "med.t(°)");
-  o << line;
+  std::snprintf(line, sizeof line, "%8s %8s %8s %10s %10s\n", "mAP@5", "mAP@10", "mAP@20",
+                "med.R(°)", "med.t(°)");
+  o << padded("method", kNameColumns) << line;
   for (const MethodSummary& m : rep.methods) {
-    std::snprintf(line, sizeof line, "%-16s %8s %8s %8s %10s %10s\n", m.name.c_str(),
+    std::snprintf(line, sizeof line, "%8s %8s %8s %10s %10s\n",
                   fixed(100 * m.accuracy.map5, 2).c_str(), fixed(100 * m.accuracy.map10, 2).c_str(),
                   fixed(100 * m.accuracy.map20, 2).c_str(), fixed(m.median_rotation_deg, 2).c_str(),
                   fixed(m.median_translation_deg, 2).c_str());
-    o << line;
+    o << padded(m.name, kNameColumns) << line;
   }
   if (rep.has_network) {
+    o << "RANSAC on the network's matches with logit >= " << rep.protocol.logit_threshold;
+    if (rep.has_ratio_test)
+      o << "; \"∩ ratio\": those of them with ratio < " << rep.protocol.ratio_threshold
+        << " (the network sees every match)";
+    o << "\n";
     o << "Inlier classification (logit > 0): precision " << fixed(100 * rep.precision, 2)
       << "%, recall " << fixed(100 * rep.recall, 2) << "%, F " << fixed(100 * rep.f_score, 2)
       << "%\n";
@@ -86,7 +101,10 @@ std::string eval_report_json(const EvalReport& rep) {
   if (!rep.checkpoint.empty()) o << ",\n  \"checkpoint\": " << json_string(rep.checkpoint);
   o << ",\n  \"pairs\": " << rep.pairs
     << ",\n  \"protocol\": {\"ransac_threshold\": 0.001, \"ransac_probability\": 0.999, "
-       "\"top_fraction_without_ransac\": 0.1, \"inlier_threshold_episym\": 1e-4},\n"
+       "\"top_fraction_without_ransac\": 0.1, \"inlier_threshold_episym\": "
+    << json_number(rep.protocol.geod_th)
+    << ", \"ransac_logit_threshold\": " << json_number(rep.protocol.logit_threshold)
+    << ", \"ratio_test_threshold\": " << json_number(rep.protocol.ratio_threshold) << "},\n"
     << "  \"methods\": [";
   for (std::size_t i = 0; i < rep.methods.size(); ++i)
     o << (i ? ",\n    " : "\n    ") << method_json(rep.methods[i]);

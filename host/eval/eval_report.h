@@ -8,8 +8,9 @@
 namespace oanet {
 
 // The data set and the checkpoint (when the report names one); columns: method, mAP@5°, mAP@10°,
-// mAP@20° (percent), median rotation and translation error (degrees); then precision/recall/F of
-// the network's inlier classification when evaluated.
+// mAP@20° (percent), median rotation and translation error (degrees); then, when the network was
+// evaluated, the logit threshold of its RANSAC rows and precision/recall/F of its inlier
+// classification.
 std::string format_eval_table(const EvalReport& report);
 
 // "checkpoint" only when the report names one.

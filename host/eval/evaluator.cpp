@@ -39,42 +39,73 @@ MethodSummary summarize(const std::string& name, const std::vector<PairResult>& 
   return s;
 }
 
+// RANSAC on the network's matches with logit ≥ |threshold|, and on those that also pass the
+// ratio test, with the classification of logit > |threshold|: one point of the curve.
+PairThresholdResult at_threshold(const Sample& pair, const std::vector<double>& xs,
+                                 const std::vector<double>& logits, double threshold,
+                                 const EvalProtocol& protocol) {
+  PairThresholdResult r;
+  std::vector<bool> selection = ransac_selection(logits, threshold);
+  r.ransac_matches = std::count(selection.begin(), selection.end(), true);
+  r.ransac = error_of(pose_from_ransac(xs, selection), pair);
+  apply_ratio_test(selection, pair.ratios, protocol.ratio_threshold);
+  r.ratio_ransac_matches = std::count(selection.begin(), selection.end(), true);
+  r.ratio_ransac = error_of(pose_from_ransac(xs, selection), pair);
+  r.classification = classify_pair(logits, pair.ys, protocol.geod_th, threshold);
+  return r;
+}
+
 }  // namespace
 
-PairResult evaluate_pair(const Sample& pair, const PairPrediction* prediction, double geod_th) {
+PairResult evaluate_pair(const Sample& pair, const PairPrediction* prediction,
+                         const EvalProtocol& protocol) {
   const std::vector<double> xs = calibrated_points(pair);
   PairResult r;
   r.index = pair.index;
   r.points = pair.points;
   r.ransac = error_of(pose_from_ransac(xs, {}), pair);
   if (!prediction) return r;
-  OANET_CHECK(prediction->logits.size() == static_cast<std::size_t>(pair.points), "pair ",
-              pair.index, ": the model returned ", prediction->logits.size(), " logits for ",
-              pair.points, " correspondences");
+  const std::vector<double>& logits = prediction->logits;
+  OANET_CHECK(logits.size() == static_cast<std::size_t>(pair.points), "pair ", pair.index,
+              ": the model returned ", logits.size(), " logits for ", pair.points,
+              " correspondences");
   r.has_network = true;
   const std::array<double, 9> E = calibrated_essential(pair, prediction->e);
-  r.network = error_of(pose_from_network_essential(xs, prediction->logits, E), pair);
-  r.network_ransac = error_of(pose_from_ransac_on_inliers(xs, prediction->logits), pair);
-  r.classification = classify_pair(prediction->logits, pair.ys, geod_th);
+  r.network = error_of(pose_from_network_essential(xs, logits, E), pair);
+  r.network_ransac =
+      error_of(pose_from_ransac_on_inliers(xs, logits, protocol.logit_threshold), pair);
+  r.classification = classify_pair(logits, pair.ys, protocol.geod_th);
+  r.has_ratio_test = !pair.ratios.empty();
+  OANET_CHECK(r.has_ratio_test || !protocol.threshold_curve, "pair ", pair.index,
+              ": the threshold curve needs each match's ratio, and this pair has none");
+  if (r.has_ratio_test) {
+    std::vector<bool> selection = ransac_selection(logits, protocol.logit_threshold);
+    apply_ratio_test(selection, pair.ratios, protocol.ratio_threshold);
+    r.network_ratio_ransac = error_of(pose_from_ransac(xs, selection), pair);
+  }
+  if (protocol.threshold_curve)
+    for (double t : curve_thresholds(protocol.logit_threshold))
+      r.curve.push_back(at_threshold(pair, xs, logits, t, protocol));
   return r;
 }
 
-Evaluator::Evaluator(std::string data_path, double geod_th)
-    : data_path_(std::move(data_path)), geod_th_(geod_th) {}
+Evaluator::Evaluator(std::string data_path, EvalProtocol protocol)
+    : data_path_(std::move(data_path)), protocol_(protocol) {}
 
 const PairResult& Evaluator::add(const Sample& pair, const PairPrediction& prediction) {
-  results_.push_back(evaluate_pair(pair, &prediction, geod_th_));
+  results_.push_back(evaluate_pair(pair, &prediction, protocol_));
   return results_.back();
 }
 
 const PairResult& Evaluator::add_baseline(const Sample& pair) {
-  results_.push_back(evaluate_pair(pair, nullptr, geod_th_));
+  results_.push_back(evaluate_pair(pair, nullptr, protocol_));
   return results_.back();
 }
 
 EvalReport Evaluator::report() const {
   EvalReport rep;
   rep.data_path = data_path_;
+  rep.protocol = protocol_;
   rep.pairs = static_cast<std::int64_t>(results_.size());
   rep.per_pair = results_;
   const auto with_network = std::count_if(results_.begin(), results_.end(),
@@ -86,6 +117,15 @@ EvalReport Evaluator::report() const {
   if (rep.has_network) {
     rep.methods.push_back(summarize(kMethodNetwork, results_, &PairResult::network));
     rep.methods.push_back(summarize(kMethodNetworkRansac, results_, &PairResult::network_ransac));
+    const auto with_ratios = std::count_if(results_.begin(), results_.end(),
+                                           [](const PairResult& r) { return r.has_ratio_test; });
+    OANET_CHECK(with_ratios == 0 || with_ratios == rep.pairs,
+                "evaluation mixes pairs with and without ratios (", with_ratios, " of ", rep.pairs,
+                ")");
+    rep.has_ratio_test = with_ratios == rep.pairs;
+    if (rep.has_ratio_test)
+      rep.methods.push_back(
+          summarize(kMethodNetworkRatioRansac, results_, &PairResult::network_ratio_ransac));
     for (const PairResult& r : results_) {
       rep.precision += r.classification.precision / static_cast<double>(rep.pairs);
       rep.recall += r.classification.recall / static_cast<double>(rep.pairs);
@@ -95,6 +135,14 @@ EvalReport Evaluator::report() const {
     }
   }
   rep.methods.push_back(summarize(kMethodRansac, results_, &PairResult::ransac));
+  if (rep.has_network && protocol_.threshold_curve) {
+    const std::vector<double> thresholds = curve_thresholds(protocol_.logit_threshold);
+    for (std::size_t k = 0; k < thresholds.size(); ++k) {
+      std::vector<PairThresholdResult> at;
+      for (const PairResult& r : results_) at.push_back(r.curve.at(k));
+      rep.curve.push_back(summarize_threshold(thresholds[k], at));
+    }
+  }
   return rep;
 }
 

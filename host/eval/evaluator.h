@@ -1,6 +1,8 @@
 // The published test protocol (§4) over a data set, independent of the model: it takes each
 // pair's last-stage logits and E (from any backend) and accumulates pose errors without RANSAC,
-// with RANSAC and for the RANSAC-only baseline on the same pairs, plus precision/recall/F.
+// with RANSAC, with RANSAC on the network's matches that also pass the ratio test, and for the
+// RANSAC-only baseline on the same pairs, plus precision/recall/F and, when asked for, the
+// logit-threshold curve (threshold_curve.h).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -8,8 +10,10 @@
 #include <vector>
 
 #include "host/data/dataset.h"
+#include "host/eval/match_selection.h"
 #include "host/eval/metrics.h"
 #include "host/eval/pose_error.h"
+#include "host/eval/threshold_curve.h"
 
 namespace oanet {
 
@@ -19,14 +23,26 @@ struct PairPrediction {
   std::array<double, 9> e{};   // row-major E, any scale and sign
 };
 
+// What an evaluation may set apart from the published protocol; the initializers are the
+// published values.
+struct EvalProtocol {
+  double geod_th = 1e-4;                              // ground-truth inlier: episym < geod_th
+  double logit_threshold = kPublishedLogitThreshold;  // the RANSAC rows: logit ≥ it
+  double ratio_threshold = kRatioTestThreshold;       // the ratio-test row: also ratio < it
+  bool threshold_curve = false;  // also the curve at curve_thresholds(logit_threshold)
+};
+
 struct PairResult {
   std::int64_t index = 0;   // pair index in the data file
   std::int64_t points = 0;  // N
   bool has_network = false;
+  bool has_ratio_test = false;    // with has_network, when the pair has its ratios
   PoseError network;              // network E, top 10% by logit, recoverPose
-  PoseError network_ransac;       // logit ≥ 0, findEssentialMat RANSAC, recoverPose
+  PoseError network_ransac;       // logit ≥ T, findEssentialMat RANSAC, recoverPose
+  PoseError network_ratio_ransac;  // logit ≥ T and ratio < the ratio test, RANSAC, recoverPose
   PoseError ransac;               // all correspondences, RANSAC (the baseline)
   Classification classification;  // only with has_network
+  std::vector<PairThresholdResult> curve;  // with EvalProtocol::threshold_curve: per threshold
 };
 
 struct MethodSummary {
@@ -39,38 +55,46 @@ struct MethodSummary {
 struct EvalReport {
   std::string data_path;
   std::string checkpoint;  // the model evaluated, set by the caller; empty: none named
+  EvalProtocol protocol;
   std::int64_t pairs = 0;
   std::vector<MethodSummary> methods;  // network methods first (when evaluated), then RANSAC
   bool has_network = false;
+  bool has_ratio_test = false;  // the ratio-test row is among the methods
   double precision = 0, recall = 0, f_score = 0;  // means over pairs
   std::int64_t pairs_without_predictions = 0;     // precision defined as 0 there
   std::int64_t pairs_without_inliers = 0;         // recall defined as 0 there
   std::vector<PairResult> per_pair;
+  std::vector<ThresholdPoint> curve;  // with protocol.threshold_curve, ascending thresholds
 };
 
 inline constexpr const char* kMethodNetwork = "OANet";
 inline constexpr const char* kMethodNetworkRansac = "OANet + RANSAC";
+inline constexpr const char* kMethodNetworkRatioRansac = "OANet ∩ ratio + RANSAC";
 inline constexpr const char* kMethodRansac = "RANSAC";
 
 class Evaluator {
  public:
-  explicit Evaluator(std::string data_path, double geod_th = 1e-4);
+  explicit Evaluator(std::string data_path, EvalProtocol protocol = {});
 
-  // Evaluates |pair| with the network's output, and the RANSAC baseline on the same pair.
+  // Evaluates |pair| with the network's output, and the RANSAC baseline on the same pair; the
+  // ratio-test row where |pair| has its ratios (a dump's always has; the threshold curve needs
+  // them).
   const PairResult& add(const Sample& pair, const PairPrediction& prediction);
   // Evaluates only the RANSAC baseline (no model).
   const PairResult& add_baseline(const Sample& pair);
 
-  // Throws oanet::Error if pairs were added both with and without a network output.
+  // Throws oanet::Error if pairs were added both with and without a network output, or with and
+  // without ratios.
   EvalReport report() const;
 
  private:
   std::string data_path_;
-  double geod_th_;
+  EvalProtocol protocol_;
   std::vector<PairResult> results_;
 };
 
 // Evaluation of one pair (what Evaluator::add stores). |prediction| may be null (baseline only).
-PairResult evaluate_pair(const Sample& pair, const PairPrediction* prediction, double geod_th);
+PairResult evaluate_pair(const Sample& pair, const PairPrediction* prediction,
+                         const EvalProtocol& protocol);
 
 }  // namespace oanet

@@ -49,13 +49,13 @@ PoseAccuracy pose_accuracy(const std::vector<double>& errors_deg) {
 }
 
 Classification classify_pair(const std::vector<double>& logits, const std::vector<float>& ys,
-                             double geod_th) {
+                             double geod_th, double logit_threshold) {
   OANET_CHECK(logits.size() == ys.size(), "classification: ", logits.size(), " logits but ",
               ys.size(), " labels");
   double tp = 0, predicted = 0, actual = 0;
   for (std::size_t i = 0; i < logits.size(); ++i) {
     // The published labels are float32 tensors compared with the threshold cast to float32.
-    const bool pred = logits[i] > 0, gt = ys[i] < static_cast<float>(geod_th);
+    const bool pred = logits[i] > logit_threshold, gt = ys[i] < static_cast<float>(geod_th);
     tp += pred && gt;
     predicted += pred;
     actual += gt;

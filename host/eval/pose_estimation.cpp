@@ -122,13 +122,11 @@ PoseEstimate pose_from_ransac(const std::vector<double>& xs, const std::vector<b
 }
 
 PoseEstimate pose_from_ransac_on_inliers(const std::vector<double>& xs,
-                                         const std::vector<double>& logits) {
+                                         const std::vector<double>& logits,
+                                         double logit_threshold) {
   check_sizes(xs, logits.size());
   if (logits.empty()) return PoseEstimate{};
-  const double threshold = std::max(0.0, *std::min_element(logits.begin(), logits.end()));
-  std::vector<bool> mask(logits.size());
-  for (std::size_t i = 0; i < logits.size(); ++i) mask[i] = logits[i] >= threshold;
-  return pose_from_ransac(xs, mask);
+  return pose_from_ransac(xs, ransac_selection(logits, logit_threshold));
 }
 
 }  // namespace oanet

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "host/eval/match_selection.h"
+
 namespace oanet {
 
 inline constexpr double kRansacThreshold = 0.001;  // normalized-image units
@@ -42,14 +44,16 @@ PoseEstimate pose_from_network_essential(const std::vector<double>& xs,
                                          const std::array<double, 9>& E);
 
 // With RANSAC (eval_decompose): points with logit ≥ max(0, min logit) — logit ≥ 0, or all when
-// every logit is positive — then findEssentialMat (RANSAC, threshold 0.001, prob 0.999), every
-// stacked 3×3 candidate through recoverPose with the RANSAC inlier mask, keeping the candidate
-// with strictly more cheirality inliers than the best so far (starting from 0).
+// every logit is positive; at another |logit_threshold|, logit ≥ it (match_selection.h) — then
+// pose_from_ransac on them.
 PoseEstimate pose_from_ransac_on_inliers(const std::vector<double>& xs,
-                                         const std::vector<double>& logits);
+                                         const std::vector<double>& logits,
+                                         double logit_threshold = kPublishedLogitThreshold);
 
-// The RANSAC-only baseline: the same estimator on all correspondences, no network.
-// |mask| (N, may be empty = all) selects the correspondences.
+// RANSAC on the correspondences |mask| selects (N, may be empty = all; all is the RANSAC-only
+// baseline): findEssentialMat (RANSAC, threshold 0.001, prob 0.999), every stacked 3×3 candidate
+// through recoverPose with the RANSAC inlier mask, keeping the candidate with strictly more
+// cheirality inliers than the best so far (starting from 0).
 PoseEstimate pose_from_ransac(const std::vector<double>& xs, const std::vector<bool>& mask);
 
 // What pose_from_ransac computes, with the E it chose and RANSAC's inliers: what `oanet match

@@ -28,7 +28,9 @@ const MethodSummary& method(const EvalReport& report, const std::string& name) {
 
 EvalReport evaluate_model(ModelBackend& backend, const Dataset& data, double geod_th,
                           const std::function<void(std::int64_t, std::int64_t)>& progress) {
-  Evaluator evaluator(data.path(), geod_th);
+  EvalProtocol protocol;
+  protocol.geod_th = geod_th;
+  Evaluator evaluator(data.path(), protocol);
   for (std::int64_t i = 0; i < data.size(); ++i) {
     const Sample pair = data.pair(i);
     evaluator.add(pair, predict_pair(backend, pair));

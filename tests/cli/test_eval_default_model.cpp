@@ -71,7 +71,8 @@ TEST_F(EvalDefaultModel, WithoutCheckpointRunsTheModelOanetModelNamesAndRecordsI
   expect_output_has(r, {"Model: " + path("chosen.h5") + "\n", "OANet + RANSAC", "precision"});
   const nlohmann::json report = read_json(path("r.json"));
   EXPECT_EQ(report.at("checkpoint"), path("chosen.h5"));
-  EXPECT_EQ(method_names(report), (std::vector<std::string>{"OANet", "OANet + RANSAC", "RANSAC"}));
+  EXPECT_EQ(method_names(report), (std::vector<std::string>{"OANet", "OANet + RANSAC",
+                                                             "OANet ∩ ratio + RANSAC", "RANSAC"}));
   EXPECT_TRUE(report.at("classification").at("precision").is_number()) << report.dump();
 }
 

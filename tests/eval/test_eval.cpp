@@ -136,7 +136,7 @@ double max_error_deg(const PoseError& e) { return std::max(e.rotation, e.transla
 
 TEST(Evaluator, TrueEssentialAsNetworkOutputRecoversThePose) {
   const OraclePair p = oracle_pair(0.5, 0);
-  const PairResult r = evaluate_pair(p.sample, &p.prediction, 1e-4);
+  const PairResult r = evaluate_pair(p.sample, &p.prediction, {});
   // Pixel noise of ≤ 1.5 px with f ≥ 500 px: the decomposed pose is within a degree or two.
   EXPECT_LT(max_error_deg(r.network), 2.0);
   EXPECT_LT(max_error_deg(r.network_ransac), 3.0);
@@ -179,19 +179,24 @@ TEST(Evaluator, ReportSummarizesEveryMethodAndWritesJson) {
   }
   EvalReport rep = ev.report();
   rep.checkpoint = "model \"a\".h5";  // the caller names the model it evaluated
-  ASSERT_EQ(rep.methods.size(), 3u);
+  ASSERT_EQ(rep.methods.size(), 4u);
   EXPECT_EQ(rep.methods[0].name, kMethodNetwork);
-  EXPECT_EQ(rep.methods[2].name, kMethodRansac);
+  EXPECT_EQ(rep.methods[1].name, kMethodNetworkRansac);
+  EXPECT_EQ(rep.methods[2].name, kMethodNetworkRatioRansac);  // a dump's pairs have ratios
+  EXPECT_EQ(rep.methods[3].name, kMethodRansac);
   EXPECT_DOUBLE_EQ(rep.methods[0].accuracy.map5, 1.0);  // the oracle is within 5° on every pair
   EXPECT_DOUBLE_EQ(rep.precision, 1.0);
   const std::string table = format_eval_table(rep);
   EXPECT_NE(table.find("mAP@5"), std::string::npos);
   EXPECT_NE(table.find("100.00"), std::string::npos);
   EXPECT_NE(table.find("Model: model \"a\".h5\n"), std::string::npos) << table;
+  // The name column is counted in characters, not bytes ("∩" is three): the rows line up.
+  EXPECT_NE(table.find("\nOANet ∩ ratio + RANSAC   100.00"), std::string::npos) << table;
+  EXPECT_NE(table.find("\nRANSAC                 "), std::string::npos) << table;
   const nlohmann::json json = nlohmann::json::parse(eval_report_json(rep), nullptr, false);
   ASSERT_TRUE(json.is_object()) << eval_report_json(rep);
   EXPECT_EQ(json.at("checkpoint"), rep.checkpoint);
-  ASSERT_EQ(json.at("methods").size(), 3u);
+  ASSERT_EQ(json.at("methods").size(), 4u);
   for (const nlohmann::json& method : json.at("methods"))
     EXPECT_TRUE(method.at("map20").is_number()) << method.dump();
   EXPECT_EQ(json.at("per_pair").size(), 3u);

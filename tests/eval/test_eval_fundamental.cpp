@@ -76,8 +76,8 @@ TEST(EvaluatorFundamental, OracleFGivesTheSamePosesAsTheOracleE) {
     PairPrediction pe{oracle_logits(essential), true_essential(essential)};
     PairPrediction pf{oracle_logits(fundamental),
                       network_fundamental_from_essential(pe.e, *fundamental.frames)};
-    const PairResult a = evaluate_pair(essential, &pe, 1e-4);
-    const PairResult b = evaluate_pair(fundamental, &pf, 1e-4);
+    const PairResult a = evaluate_pair(essential, &pe, {});
+    const PairResult b = evaluate_pair(fundamental, &pf, {});
     EXPECT_LT(max_deg(b.network), 2.0) << "pair " << index;
     EXPECT_NEAR(max_deg(b.network), max_deg(a.network), 0.05) << "pair " << index;
     EXPECT_LT(max_deg(b.network_ransac), 3.0) << "pair " << index;

@@ -79,6 +79,7 @@ CLI::Validator at_least(double minimum) {
 CLI::Validator finite_number(double minimum, bool exclusive) {
   return CLI::Validator(
       [minimum, exclusive](std::string& text) -> std::string {
+        if (text.empty()) return "expects a number, got ''";  // CLI11 would read it as 0
         char* end = nullptr;
         const double value = std::strtod(text.c_str(), &end);
         if (end == text.c_str() || *end != '\0') return {};  // CLI11's conversion rejects it

@@ -30,7 +30,7 @@ CLI::Validator decimal_integer();
 CLI::Validator at_least(double minimum);
 
 // A finite number at least |minimum|, or above it when |exclusive| ("must be positive, got 0"):
-// "inf" and "nan" convert to doubles and would otherwise be taken.
+// "inf" and "nan" convert to doubles and would otherwise be taken, and "" as 0.
 CLI::Validator finite_number(double minimum, bool exclusive);
 
 // An integer in [minimum, maximum]; |why| says where the limit comes from.

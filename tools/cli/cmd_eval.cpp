@@ -1,8 +1,12 @@
 // oanet eval DATA.h5 [--checkpoint CKPT.h5 | --baseline-only]: the published test protocol — the
-// network without and with RANSAC, and the RANSAC-only baseline on the same pairs — as a table and
-// a JSON report. Without --checkpoint the shipped model runs (host/match/default_model.h).
+// network without and with RANSAC (also on its matches that pass the ratio test), and the
+// RANSAC-only baseline on the same pairs — as a table and a JSON report, and on request the
+// logit-threshold curve (host/eval/threshold_curve.h). Without --checkpoint the shipped model runs
+// (host/match/default_model.h).
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -14,8 +18,10 @@
 #include "host/eval/eval_report.h"
 #include "host/eval/evaluator.h"
 #include "host/eval/prediction_file.h"
+#include "host/eval/threshold_curve.h"
 #include "host/match/default_model.h"
 #include "host/match/match_filters.h"
+#include "host/train/threshold_curve_plot.h"
 #include "host/train/validation.h"
 #include "tools/cli/args.h"
 #include "tools/cli/commands.h"
@@ -27,8 +33,9 @@ namespace {
 
 // What `oanet eval` is configured by; the initializers are the defaults.
 struct EvalOptions {
-  std::string data, checkpoint, json, save_predictions;
+  std::string data, checkpoint, json, save_predictions, pr_curve, pr_curve_png;
   bool baseline_only = false;
+  double logit_threshold = kPublishedLogitThreshold;
   backends::DeviceChoice device;
   int use_ratio = kFromCheckpoint, use_mutual = kFromCheckpoint;
   bool use_fundamental = false;
@@ -52,11 +59,25 @@ void declare_options(CLI::App& app, EvalOptions& o) {
   add_side_channel_options(app, o.use_ratio, o.use_mutual);
   add_fundamental_option(app, o.use_fundamental);
   add_option(app, "max-pairs", o.max_pairs, "evaluate only the first N pairs (0: all)");
+  add_option(app, "logit-threshold", o.logit_threshold,
+             "the RANSAC rows take the matches with logit >= T (published: 0); pick T on a "
+             "validation dump (--pr-curve), never on the evaluation data")
+      ->check(finite_number(-std::numeric_limits<double>::infinity(), false));
+  add_option(app, "pr-curve", o.pr_curve,
+             "also write the logit-threshold curve as CSV to this path: per threshold t (-4 to 4 "
+             "by 0.5, and T) the inliers' precision/recall/F at logit > t and RANSAC's mAP on "
+             "logit >= t, alone and with the ratio test");
+  add_option(app, "pr-curve-png", o.pr_curve_png, "also draw that curve into this PNG");
   add_inlier_threshold_option(app, o.loss);
 }
 
 void check_usage(const EvalOptions& o) {
   if (!o.baseline_only) return;
+  if (!o.pr_curve.empty() || !o.pr_curve_png.empty() ||
+      o.logit_threshold != kPublishedLogitThreshold)
+    throw UsageError("oanet eval: --logit-threshold, --pr-curve and --pr-curve-png select the "
+                     "network's matches by their logits and --baseline-only runs no network: "
+                     "drop one of them");
   if (!o.checkpoint.empty())
     throw UsageError("oanet eval: --baseline-only runs no model, --checkpoint names one: drop "
                      "one of them");
@@ -108,7 +129,8 @@ DataOptions baseline_filters(const EvalOptions& o) {
 int cmd_eval(const Args& args) {
   CLI::App app("Evaluate on DATA (published OANet HDF5 layout) with the published protocol: "
                "without RANSAC (network E, top 10% by logit, recoverPose), with RANSAC (logit >= "
-               "0, findEssentialMat threshold 0.001, prob 0.999) and the RANSAC-only baseline; "
+               "0, findEssentialMat threshold 0.001, prob 0.999), with RANSAC on those of them "
+               "with ratio < 0.8 (the network sees every match) and the RANSAC-only baseline; "
                "mAP@5/10/20 and precision/recall/F. Without --checkpoint: $OANET_MODEL, else the "
                "shipped model; --baseline-only runs the baseline alone.",
                "oanet eval");
@@ -120,7 +142,10 @@ int cmd_eval(const Args& args) {
   std::optional<backends::LoadedModel> model;
   if (!o.baseline_only) model.emplace(open_model(o));
   check_outputs_are_not_inputs(
-      {{"--json", o.json}, {"--save-predictions", o.save_predictions}},
+      {{"--json", o.json},
+       {"--save-predictions", o.save_predictions},
+       {"--pr-curve", o.pr_curve},
+       {"--pr-curve-png", o.pr_curve_png}},
       {{"DATA", o.data}, {"the checkpoint", model ? model->checkpoint : ""}});
   const Dataset data(o.data, model ? model->filters : baseline_filters(o));
   const std::int64_t n =
@@ -132,7 +157,12 @@ int cmd_eval(const Args& args) {
                    PredictionFileInfo{data.path(), model->checkpoint,
                                       model->filters.use_fundamental,
                                       model->backend->config().stages()});
-  Evaluator evaluator(data.path(), o.loss.obj_geod_th);
+  EvalProtocol protocol;
+  protocol.geod_th = o.loss.obj_geod_th;
+  protocol.logit_threshold = o.logit_threshold;
+  protocol.ratio_threshold = data.options().ratio_threshold;  // --use_ratio 1's ratio test
+  protocol.threshold_curve = !o.pr_curve.empty() || !o.pr_curve_png.empty();
+  Evaluator evaluator(data.path(), protocol);
   ProgressBar bar("eval", n, "pairs");
   for (std::int64_t i = 0; i < n; ++i) {
     const Sample sample = data.pair(i);
@@ -155,11 +185,21 @@ int cmd_eval(const Args& args) {
   if (model) report.checkpoint = model->checkpoint;
   std::fputs(format_eval_table(report).c_str(), stdout);
   if (!model) std::puts("(RANSAC baseline only: --baseline-only)");
+  if (!report.curve.empty()) std::fputs(format_threshold_curve(report.curve).c_str(), stdout);
   if (!o.json.empty()) {
     write_eval_report_json(report, o.json);
     std::printf("wrote %s\n", o.json.c_str());
   }
   if (writer) std::printf("wrote %s\n", o.save_predictions.c_str());
+  if (!o.pr_curve.empty()) {
+    write_threshold_curve_csv(report.curve, o.pr_curve);
+    std::printf("wrote %s\n", o.pr_curve.c_str());
+  }
+  if (!o.pr_curve_png.empty()) {
+    write_threshold_curve_plot(report.curve, std::filesystem::path(data.path()).filename(),
+                               o.pr_curve_png);
+    std::printf("wrote %s\n", o.pr_curve_png.c_str());
+  }
   return kExitOk;
 }
 
