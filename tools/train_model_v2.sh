@@ -259,14 +259,26 @@ for mode in ${MODES:-essential fundamental}; do
   run_stage "$work/$mode/stage_b" "$work/$mode/stage_a/checkpoint_last.h5" "${fundamental[@]}" \
     "${real_args[@]}" "${b_synth[@]}" --train_iter "${B_ITER:-3000}" \
     --train_lr "${B_LR:-5e-4}" --loss_essential_init_iter 0 --seed 2
-  # The evaluation tables: the model, and the RANSAC baselines on every 1-NN match and on the
-  # ratio-test matches, on the same dumps. A "network ∩ ratio test + RANSAC" row needs an eval
-  # option that RANSACs the matches with logit >= 0 and ratio < 0.8 while the network sees all
-  # of them (oanet eval has none: --use_ratio 1 would filter the network's input instead).
+  # The evaluation tables: the model (alone, + RANSAC, and "∩ ratio + RANSAC": RANSAC on its
+  # matches that also pass the ratio test, the network seeing all of them), and the RANSAC
+  # baselines on every 1-NN match and on the ratio-test matches, on the same dumps. The RANSAC
+  # rows at the published logit threshold 0, and at the T whose RANSAC mAP@20 is best on the
+  # validation dump's logit-threshold curve (ties: the T nearest 0), chosen there and never on
+  # the evaluation scenes.
   model=$work/$mode/stage_b/checkpoint_best.h5
+  "$oanet" eval "$val" "${device[@]}" --checkpoint "$model" --pr-curve "$work/$mode/val_curve.csv" \
+    --pr-curve-png "$work/$mode/val_curve.png" > "$work/$mode/val_curve.txt"
+  threshold=$(python3 -c "import csv, sys; rows = list(csv.DictReader(open(sys.argv[1]))); \
+print(max(rows, key=lambda r: (float(r['ransac_map20']), -abs(float(r['threshold']))))['threshold'])" \
+    "$work/$mode/val_curve.csv")
+  echo "$threshold" > "$work/$mode/logit_threshold.txt"
+  log "$mode: logit threshold $threshold (best RANSAC mAP@20 on $val_scene)"
   for scene in "${eval_scenes[@]}"; do
     "$oanet" eval "$dumps/$scene.h5" "${device[@]}" --checkpoint "$model" \
       --json "$work/$mode/eval_$scene.json" > "$work/$mode/eval_$scene.txt"
+    "$oanet" eval "$dumps/$scene.h5" "${device[@]}" --checkpoint "$model" \
+      --logit-threshold "$threshold" --json "$work/$mode/eval_${scene}_threshold.json" \
+      > "$work/$mode/eval_${scene}_threshold.txt"
   done
   mkdir -p "$work/models"
   cp "$model" "$work/models/$mode.h5.tmp" && mv "$work/models/$mode.h5.tmp" "$work/models/$mode.h5"
@@ -277,4 +289,5 @@ for scene in "${eval_scenes[@]}"; do
   "$oanet" eval "$dumps/$scene.h5" --baseline-only --use_ratio 1 \
     --json "$work/baseline_ratio_$scene.json" > "$work/baseline_ratio_$scene.txt"
 done
-log "models in $work/models; tables in $work/*/eval_*.txt and $work/baseline*_*.txt"
+log "models in $work/models; tables in $work/*/eval_*.txt (*_threshold: at the T of" \
+  "$work/*/logit_threshold.txt) and $work/baseline*_*.txt"
