@@ -64,15 +64,17 @@ void put_vertical_text(cv::Mat& canvas, const std::string& text, cv::Point cente
       .copyTo(canvas(clipped));
 }
 
-void draw_legend(cv::Mat& canvas, const cv::Rect& plot, const std::vector<ChartSeries>& series) {
+void draw_legend(cv::Mat& canvas, const cv::Rect& plot, const std::vector<ChartSeries>& series,
+                 bool low) {
   int width = 0;
   for (const ChartSeries& s : series) {
     int baseline = 0;
     width = std::max(width, cv::getTextSize(s.name, kFont, kTickScale, 1, &baseline).width);
   }
   const int row = 20;
-  const cv::Rect box(plot.x + plot.width - width - 52, plot.y + 8, width + 44,
-                     row * static_cast<int>(series.size()) + 8);
+  const int height = row * static_cast<int>(series.size()) + 8;
+  const cv::Rect box(plot.x + plot.width - width - 52,
+                     low ? plot.y + plot.height - height - 8 : plot.y + 8, width + 44, height);
   cv::rectangle(canvas, box, cv::Scalar(255, 255, 255), cv::FILLED);
   cv::rectangle(canvas, box, cv::Scalar(160, 160, 160), 1);
   for (std::size_t i = 0; i < series.size(); ++i) {
@@ -158,7 +160,7 @@ void draw_line_chart(cv::Mat& canvas, const cv::Rect& area, const LineChart& cha
   put_text(canvas, chart.x_label, {plot.x + plot.width / 2, plot.y + plot.height + 34},
            kLabelScale, 0.5, 1.0);
   put_vertical_text(canvas, chart.y_label, {area.x + 16, plot.y + plot.height / 2}, kLabelScale);
-  if (!chart.series.empty()) draw_legend(canvas, plot, chart.series);
+  if (!chart.series.empty()) draw_legend(canvas, plot, chart.series, chart.legend_low);
 }
 
 }  // namespace oanet

@@ -23,6 +23,7 @@ struct LineChart {
   std::string y_label;
   std::vector<ChartSeries> series;
   bool y_from_zero = false;  // include 0 in the y range (fractions, losses)
+  bool legend_low = false;   // the legend in the lower right corner, not the upper
 };
 
 // Draws |chart| into |area| of |canvas| (CV_8UC3, white background expected).

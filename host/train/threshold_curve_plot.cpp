@@ -43,6 +43,7 @@ LineChart threshold_chart(const std::vector<ThresholdPoint>& curve) {
   chart.x_label = "logit threshold t";
   chart.y_label = "percent";
   chart.y_from_zero = true;
+  chart.legend_low = true;  // the mAPs run near the top
   chart.series.push_back({"mAP@20", t,
                           percent(curve, [](const ThresholdPoint& p) { return p.ransac.map20; }),
                           cv::Scalar(40, 160, 40), 2, true});
