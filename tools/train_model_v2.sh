@@ -263,8 +263,8 @@ for mode in ${MODES:-essential fundamental}; do
   # matches that also pass the ratio test, the network seeing all of them), and the RANSAC
   # baselines on every 1-NN match and on the ratio-test matches, on the same dumps. The RANSAC
   # rows at the published logit threshold 0, and at the T whose RANSAC mAP@20 is best on the
-  # validation dump's logit-threshold curve (ties: the T nearest 0), chosen there and never on
-  # the evaluation scenes.
+  # validation dump's logit-threshold curve (ties: the T nearest 0, then the lower), chosen
+  # there and never on the evaluation scenes.
   model=$work/$mode/stage_b/checkpoint_best.h5
   "$oanet" eval "$val" "${device[@]}" --checkpoint "$model" --pr-curve "$work/$mode/val_curve.csv" \
     --pr-curve-png "$work/$mode/val_curve.png" > "$work/$mode/val_curve.txt"
