@@ -9,6 +9,11 @@ namespace oanet {
 
 using Matrix3x3 = std::array<double, 9>;  // row-major 3×3
 
+// The pixel intrinsics alone: what measuring in pixels needs, in either mode.
+struct PairIntrinsics {
+  Matrix3x3 K1{}, K2{};
+};
+
 struct PairFrames {
   Matrix3x3 K1{}, K2{};  // pixel intrinsics [[fx, 0, cx], [0, fy, cy], [0, 0, 1]] of each image
   Matrix3x3 T1{}, T2{};  // Hartley normalisation of each image's pixel points

@@ -58,6 +58,10 @@ Sample make_sample(const PairRecord& r, const DataOptions& o, std::int64_t index
   } catch (const Error& e) {
     throw Error(where + ", field 'ts': " + e.what());
   }
+  if (has_intrinsics(r)) {
+    const PairFrames k = pair_intrinsics(r, where);
+    s.intrinsics = PairIntrinsics{k.K1, k.K2};
+  }
   if (o.use_fundamental) {
     // The published loader normalises over the points that pass the filter (§5.3).
     PairFrames frames = pair_intrinsics(r, where);

@@ -48,6 +48,9 @@ struct Sample {
   // Fundamental mode only: K and T of both images; xs are then in the Hartley frames and virt
   // on the F of those frames.
   std::optional<PairFrames> frames;
+  // K of both images where the dump's intrinsics are valid (has_intrinsics), in either mode: the
+  // evaluation in pixels (host/eval/fundamental_error.h) needs them.
+  std::optional<PairIntrinsics> intrinsics;
 };
 
 class Dataset {

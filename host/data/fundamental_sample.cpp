@@ -9,9 +9,11 @@
 namespace oanet {
 namespace {
 
+bool valid_focal(float f) { return std::isfinite(f) && f > 0.0f; }
+
 void check_focal(const std::array<float, 2>& f, const char* field, const std::string& where) {
   for (int k = 0; k < 2; ++k)
-    OANET_CHECK(std::isfinite(f[k]) && f[k] > 0.0f, where, ", field '", field,
+    OANET_CHECK(valid_focal(f[k]), where, ", field '", field,
                 "': ", k == 0 ? "fx" : "fy", " is ", f[k],
                 "; fundamental mode needs the focal lengths (a positive number of pixels) to "
                 "rebuild pixel coordinates: use a dump with intrinsics, or drop --use_fundamental");
@@ -44,6 +46,12 @@ Matrix3x3 hartley_of(const std::vector<double>& pixels, const char* image,
 }
 
 }  // namespace
+
+bool has_intrinsics(const PairRecord& r) {
+  return valid_focal(r.f1[0]) && valid_focal(r.f1[1]) && valid_focal(r.f2[0]) &&
+         valid_focal(r.f2[1]) && std::isfinite(r.cx1) && std::isfinite(r.cy1) &&
+         std::isfinite(r.cx2) && std::isfinite(r.cy2);
+}
 
 PairFrames pair_intrinsics(const PairRecord& r, const std::string& where) {
   check_focal(r.f1, "f1s", where);

@@ -10,6 +10,10 @@
 
 namespace oanet {
 
+// Whether |record|'s focal lengths are finite and positive and its principal points finite: what
+// pair_intrinsics accepts.
+bool has_intrinsics(const PairRecord& record);
+
 // K1, K2 from |record|'s f1s/cx1s/cy1s and f2s/cx2s/cy2s. Throws oanet::Error naming |where| and
 // the field when a focal length is not finite and positive or a principal point is not finite
 // (a dump written without intrinsics cannot be used in fundamental mode).

@@ -45,6 +45,29 @@ TEST(FundamentalSample, IntrinsicsComeFromTheDumpsFocalLengthsAndPrincipalPoints
   EXPECT_EQ(f.K2, K2);
 }
 
+TEST(FundamentalSample, EverySampleCarriesTheIntrinsicsWhereTheDumpHasThem) {
+  PairRecord r = small_pair();
+  r.f1 = {800, 810};
+  r.cx1 = 320.5f;
+  ASSERT_TRUE(has_intrinsics(r));
+  for (const DataOptions& mode : {DataOptions{}, fundamental()}) {
+    const Sample s = make_sample(r, mode, 0, "p");
+    ASSERT_TRUE(s.intrinsics.has_value());
+    EXPECT_EQ(s.intrinsics->K1, pair_intrinsics(r, "p").K1);
+    EXPECT_EQ(s.intrinsics->K2, pair_intrinsics(r, "p").K2);
+  }
+  // Without them the essential mode still loads the pair, with none.
+  for (float bad : {0.0f, -1.0f, NAN}) {
+    PairRecord without = r;
+    without.f2[1] = bad;
+    EXPECT_FALSE(has_intrinsics(without));
+    EXPECT_FALSE(make_sample(without, {}, 0, "p").intrinsics.has_value());
+  }
+  PairRecord no_centre = r;
+  no_centre.cy2 = INFINITY;
+  EXPECT_FALSE(has_intrinsics(no_centre));
+}
+
 TEST(FundamentalSample, PointsAreHartleyNormalisedPixelsPerImage) {
   const PairRecord r = small_pair(80);
   const Sample s = make_sample(r, fundamental(), 0, "p");
