@@ -45,6 +45,42 @@ std::string method_json(const MethodSummary& m) {
   return o.str();
 }
 
+// A pair's median in pixels, or null where the method gave no F or the pair has no inlier.
+std::string pixels_json(const EpipolarError& e, const PairFundamental& f) {
+  return e.has_f && f.inliers > 0 ? json_number(e.median_px) : "null";
+}
+
+std::string pair_fundamental_json(const PairResult& r) {
+  const PairFundamental& f = *r.fundamental;
+  std::ostringstream o;
+  o << "{\"inliers\": " << f.inliers;
+  if (r.has_network)
+    o << ", \"network_px\": " << pixels_json(f.network, f)
+      << ", \"network_ransac_px\": " << pixels_json(f.network_ransac, f);
+  o << ", \"ratio_ransac_px\": " << pixels_json(f.ratio_ransac, f)
+    << ", \"ransac_px\": " << pixels_json(f.ransac, f)
+    << ", \"ground_truth_px\": " << pixels_json(f.ground_truth, f) << "}";
+  return o.str();
+}
+
+std::string fundamental_json(const EvalReport& rep) {
+  std::ostringstream o;
+  o << "{\"pairs\": " << rep.fundamental_pairs
+    << ", \"pairs_without_inliers\": " << rep.fundamental_pairs_without_inliers
+    << ", \"ransac_threshold_px\": " << json_number(kFundamentalRansacThreshold)
+    << ", \"ransac_confidence\": " << json_number(kFundamentalRansacConfidence)
+    << ", \"methods\": [";
+  for (std::size_t i = 0; i < rep.fundamental.size(); ++i) {
+    const FundamentalSummary& m = rep.fundamental[i];
+    o << (i ? ",\n    " : "\n    ") << "{\"name\": " << json_string(m.name)
+      << ", \"pairs\": " << m.pairs << ", \"pairs_without_f\": " << m.pairs_without_f
+      << ", \"median_px\": " << (m.pairs ? json_number(m.median_px) : "null")
+      << ", \"mean_px\": " << (m.pairs ? json_number(m.mean_px) : "null") << "}";
+  }
+  o << "\n  ]}";
+  return o.str();
+}
+
 std::string pair_json(const PairResult& r) {
   std::ostringstream o;
   o << "{\"index\": " << r.index << ", \"points\": " << r.points
@@ -57,10 +93,34 @@ std::string pair_json(const PairResult& r) {
       << ", \"recall\": " << json_number(r.classification.recall)
       << ", \"f_score\": " << json_number(r.classification.f_score);
   }
+  if (r.fundamental) o << ", \"fundamental\": " << pair_fundamental_json(r);
   return o.str() + "}";
 }
 
 constexpr std::size_t kNameColumns = 23;
+
+std::string fundamental_table(const EvalReport& rep) {
+  std::ostringstream o;
+  char line[256];
+  o << "F against the ground truth (" << rep.fundamental_pairs
+    << " pairs): each pair's median symmetric epipolar distance of its true inliers, pixels\n";
+  std::snprintf(line, sizeof line, "%10s %10s %8s\n", "median", "mean", "no F");
+  o << padded("method", kNameColumns) << line;
+  for (const FundamentalSummary& m : rep.fundamental) {
+    std::snprintf(
+        line, sizeof line, "%10s %10s %8lld\n", m.pairs ? fixed(m.median_px, 3).c_str() : "-",
+        m.pairs ? fixed(m.mean_px, 3).c_str() : "-", static_cast<long long>(m.pairs_without_f));
+    o << padded(m.name, kNameColumns) << line;
+  }
+  o << "F-RANSAC: findFundamentalMat, " << kFundamentalRansacThreshold << " px, confidence "
+    << kFundamentalRansacConfidence;
+  if (rep.has_network) o << "; OANet's on logit >= " << rep.protocol.logit_threshold;
+  o << "; ratio's on ratio < " << rep.protocol.ratio_threshold << "\n";
+  if (rep.fundamental_pairs_without_inliers)
+    o << "  (" << rep.fundamental_pairs_without_inliers
+      << " pairs with no true inlier are in no row)\n";
+  return o.str();
+}
 
 }  // namespace
 
@@ -92,6 +152,7 @@ std::string format_eval_table(const EvalReport& rep) {
       o << "  (" << rep.pairs_without_predictions << " pairs with no predicted inlier and "
         << rep.pairs_without_inliers << " with no true inlier count as precision/recall 0)\n";
   }
+  if (!rep.fundamental.empty()) o << "\n" << fundamental_table(rep);
   return o.str();
 }
 
@@ -116,6 +177,7 @@ std::string eval_report_json(const EvalReport& rep) {
       << ", \"pairs_without_predictions\": " << rep.pairs_without_predictions
       << ", \"pairs_without_inliers\": " << rep.pairs_without_inliers << "}";
   }
+  if (!rep.fundamental.empty()) o << ",\n  \"fundamental\": " << fundamental_json(rep);
   o << ",\n  \"per_pair\": [";
   for (std::size_t i = 0; i < rep.per_pair.size(); ++i)
     o << (i ? ",\n    " : "\n    ") << pair_json(rep.per_pair[i]);

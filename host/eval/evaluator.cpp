@@ -55,20 +55,64 @@ PairThresholdResult at_threshold(const Sample& pair, const std::vector<double>& 
   return r;
 }
 
+FundamentalSummary summarize_fundamental(const std::string& name,
+                                         const std::vector<PairResult>& results,
+                                         EpipolarError PairFundamental::*which) {
+  FundamentalSummary s;
+  s.name = name;
+  std::vector<double> medians;
+  for (const PairResult& r : results) {
+    if (!r.fundamental) continue;
+    const EpipolarError& e = (*r.fundamental).*which;
+    if (!e.has_f)
+      ++s.pairs_without_f;
+    else if (r.fundamental->inliers > 0)
+      medians.push_back(e.median_px);
+  }
+  s.pairs = static_cast<std::int64_t>(medians.size());
+  for (double m : medians) s.mean_px += m / static_cast<double>(s.pairs);
+  s.median_px = median_value(medians);
+  return s;
+}
+
+void summarize_fundamental(EvalReport& rep, const std::vector<PairResult>& results) {
+  for (const PairResult& r : results) {
+    if (!r.fundamental) continue;
+    ++rep.fundamental_pairs;
+    rep.fundamental_pairs_without_inliers += r.fundamental->inliers == 0;
+  }
+  if (rep.fundamental_pairs == 0) return;
+  auto& rows = rep.fundamental;
+  if (rep.has_network) {
+    rows.push_back(summarize_fundamental(kMethodNetwork, results, &PairFundamental::network));
+    rows.push_back(
+        summarize_fundamental(kMethodNetworkFRansac, results, &PairFundamental::network_ransac));
+  }
+  rows.push_back(
+      summarize_fundamental(kMethodRatioFRansac, results, &PairFundamental::ratio_ransac));
+  rows.push_back(summarize_fundamental(kMethodFRansac, results, &PairFundamental::ransac));
+  rows.push_back(
+      summarize_fundamental(kMethodGroundTruthF, results, &PairFundamental::ground_truth));
+}
+
 }  // namespace
 
 PairResult evaluate_pair(const Sample& pair, const PairPrediction* prediction,
                          const EvalProtocol& protocol) {
+  OANET_CHECK(!prediction || prediction->logits.size() == static_cast<std::size_t>(pair.points),
+              "pair ", pair.index, ": the model returned ", prediction->logits.size(),
+              " logits for ", pair.points, " correspondences");
   const std::vector<double> xs = calibrated_points(pair);
   PairResult r;
   r.index = pair.index;
   r.points = pair.points;
   r.ransac = error_of(pose_from_ransac(xs, {}), pair);
+  if (pair.intrinsics && !pair.ratios.empty())
+    r.fundamental = evaluate_fundamental(pair, prediction ? &prediction->logits : nullptr,
+                                         prediction ? &prediction->e : nullptr, protocol.geod_th,
+                                         protocol.logit_threshold, protocol.ratio_threshold);
   if (!prediction) return r;
   const std::vector<double>& logits = prediction->logits;
-  OANET_CHECK(logits.size() == static_cast<std::size_t>(pair.points), "pair ", pair.index,
-              ": the model returned ", logits.size(), " logits for ", pair.points,
-              " correspondences");
   r.has_network = true;
   const std::array<double, 9> E = calibrated_essential(pair, prediction->e);
   r.network = error_of(pose_from_network_essential(xs, logits, E), pair);
@@ -143,6 +187,7 @@ EvalReport Evaluator::report() const {
       rep.curve.push_back(summarize_threshold(thresholds[k], at));
     }
   }
+  summarize_fundamental(rep, results_);
   return rep;
 }
 

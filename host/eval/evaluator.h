@@ -2,14 +2,17 @@
 // pair's last-stage logits and E (from any backend) and accumulates pose errors without RANSAC,
 // with RANSAC, with RANSAC on the network's matches that also pass the ratio test, and for the
 // RANSAC-only baseline on the same pairs, plus precision/recall/F and, when asked for, the
-// logit-threshold curve (threshold_curve.h).
+// logit-threshold curve (threshold_curve.h); and, where the pairs have intrinsics, each method's
+// F against the ground truth in pixels (fundamental_error.h).
 #pragma once
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "host/data/dataset.h"
+#include "host/eval/fundamental_error.h"
 #include "host/eval/match_selection.h"
 #include "host/eval/metrics.h"
 #include "host/eval/pose_error.h"
@@ -43,6 +46,7 @@ struct PairResult {
   PoseError ransac;               // all correspondences, RANSAC (the baseline)
   Classification classification;  // only with has_network
   std::vector<PairThresholdResult> curve;  // with EvalProtocol::threshold_curve: per threshold
+  std::optional<PairFundamental> fundamental;  // where the pair has intrinsics and ratios
 };
 
 struct MethodSummary {
@@ -50,6 +54,14 @@ struct MethodSummary {
   PoseAccuracy accuracy;  // over max(err_R, err_t) in degrees
   double median_rotation_deg = 0;
   double median_translation_deg = 0;
+};
+
+// One method's F over the pairs: the per-pair medians (fundamental_error.h) summarised.
+struct FundamentalSummary {
+  std::string name;
+  std::int64_t pairs = 0;             // pairs with an F and at least one ground-truth inlier
+  std::int64_t pairs_without_f = 0;   // pairs where the method gave no F
+  double median_px = 0, mean_px = 0;  // of those pairs' medians; 0 when there are none
 };
 
 struct EvalReport {
@@ -65,12 +77,21 @@ struct EvalReport {
   std::int64_t pairs_without_inliers = 0;         // recall defined as 0 there
   std::vector<PairResult> per_pair;
   std::vector<ThresholdPoint> curve;  // with protocol.threshold_curve, ascending thresholds
+  // The F against the ground truth: network rows first (when evaluated), then the F-RANSAC
+  // baselines, then the ground truth's F; empty when no pair has intrinsics.
+  std::vector<FundamentalSummary> fundamental;
+  std::int64_t fundamental_pairs = 0;                  // pairs measured
+  std::int64_t fundamental_pairs_without_inliers = 0;  // of them; in no row
 };
 
 inline constexpr const char* kMethodNetwork = "OANet";
 inline constexpr const char* kMethodNetworkRansac = "OANet + RANSAC";
 inline constexpr const char* kMethodNetworkRatioRansac = "OANet ∩ ratio + RANSAC";
 inline constexpr const char* kMethodRansac = "RANSAC";
+inline constexpr const char* kMethodNetworkFRansac = "OANet + F-RANSAC";
+inline constexpr const char* kMethodRatioFRansac = "ratio + F-RANSAC";
+inline constexpr const char* kMethodFRansac = "F-RANSAC";
+inline constexpr const char* kMethodGroundTruthF = "ground truth F";
 
 class Evaluator {
  public:

@@ -54,8 +54,7 @@ Classification classify_pair(const std::vector<double>& logits, const std::vecto
               ys.size(), " labels");
   double tp = 0, predicted = 0, actual = 0;
   for (std::size_t i = 0; i < logits.size(); ++i) {
-    // The published labels are float32 tensors compared with the threshold cast to float32.
-    const bool pred = logits[i] > logit_threshold, gt = ys[i] < static_cast<float>(geod_th);
+    const bool pred = logits[i] > logit_threshold, gt = is_ground_truth_inlier(ys[i], geod_th);
     tp += pred && gt;
     predicted += pred;
     actual += gt;

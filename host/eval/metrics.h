@@ -37,9 +37,14 @@ struct Classification {
   bool no_inliers = false;    // Σ gt = 0: recall defined as 0 (published: NaN)
 };
 
+// ys < |geod_th|, compared in float32 as torch compares a float32 tensor with a Python scalar
+// (1e-4f is not < 1e-4).
+inline bool is_ground_truth_inlier(float y, double geod_th) {
+  return y < static_cast<float>(geod_th);
+}
+
 // One pair: predicted inlier = logit > |logit_threshold| (published: 0), ground-truth inlier =
-// ys < |geod_th| (compared in float32, as torch compares a float32 tensor with a Python scalar:
-// 1e-4f is not < 1e-4); F = 2PR / (P + R + 1e-15). The published code has no guard for an empty
+// is_ground_truth_inlier; F = 2PR / (P + R + 1e-15). The published code has no guard for an empty
 // denominator and would give NaN (and NaN means over the whole set); we define P or R = 0 there
 // and flag it.
 Classification classify_pair(const std::vector<double>& logits, const std::vector<float>& ys,
