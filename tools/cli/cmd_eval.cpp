@@ -1,6 +1,7 @@
 // oanet eval DATA.h5 [--checkpoint CKPT.h5 | --baseline-only]: the published test protocol — the
 // network without and with RANSAC (also on its matches that pass the ratio test), and the
-// RANSAC-only baseline on the same pairs — as a table and a JSON report, and on request the
+// RANSAC-only baseline on the same pairs — and each method's F against the ground truth in pixels
+// (host/eval/fundamental_error.h), as tables and a JSON report, and on request the
 // logit-threshold curve (host/eval/threshold_curve.h). Without --checkpoint the shipped model runs
 // (host/match/default_model.h).
 #include <algorithm>
@@ -131,8 +132,11 @@ int cmd_eval(const Args& args) {
                "without RANSAC (network E, top 10% by logit, recoverPose), with RANSAC (logit >= "
                "0, findEssentialMat threshold 0.001, prob 0.999), with RANSAC on those of them "
                "with ratio < 0.8 (the network sees every match) and the RANSAC-only baseline; "
-               "mAP@5/10/20 and precision/recall/F. Without --checkpoint: $OANET_MODEL, else the "
-               "shipped model; --baseline-only runs the baseline alone.",
+               "mAP@5/10/20 and precision/recall/F; and each method's F against the ground truth "
+               "(the network's, F-RANSAC on its matches, on the ratio-test matches and on all): "
+               "the median symmetric epipolar distance of the true inliers in pixels. Without "
+               "--checkpoint: $OANET_MODEL, else the shipped model; --baseline-only runs the "
+               "baseline alone.",
                "oanet eval");
   configure_command(app);
   EvalOptions o;
