@@ -62,6 +62,7 @@ endif()
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 include(cmake/shaders.cmake)
+include(cmake/models.cmake)  # OANET_DEFAULT_MODEL, OANET_SHIPPED_MODELS
 
 # One library per folder; dependencies run one way (see docs/architecture.md).
 add_subdirectory(base)

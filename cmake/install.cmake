@@ -9,9 +9,11 @@ install(TARGETS oanet_api EXPORT oanet_vkTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/api/include/oanet DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-# The shipped model (docs/models.md), the default of `oanet match` and oanet::Matcher.
-install(FILES ${CMAKE_SOURCE_DIR}/models/oanet_strecha_small.h5
-  DESTINATION ${CMAKE_INSTALL_DATADIR}/oanet-vk/models)
+# The shipped models (cmake/models.cmake, docs/models.md) in one folder: the default of `oanet
+# match` and oanet::Matcher, and the fundamental-mode one `oanet match` looks for beside it.
+list(TRANSFORM OANET_SHIPPED_MODELS PREPEND ${CMAKE_SOURCE_DIR}/models/
+  OUTPUT_VARIABLE shipped_models)
+install(FILES ${shipped_models} DESTINATION ${CMAKE_INSTALL_DATADIR}/oanet-vk/models)
 
 set(OANET_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/oanet_vk)
 install(EXPORT oanet_vkTargets NAMESPACE oanet_vk:: DESTINATION ${OANET_PACKAGE_DIR})

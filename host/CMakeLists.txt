@@ -26,8 +26,9 @@ oanet_folder_library(oanet_colmap host/colmap DEPS oanet_data oanet_geometry oan
 # per-match scores, E/F and the pose out. It drives any ModelBackend, so it has no Vulkan either.
 oanet_folder_library(oanet_match host/match DEPS oanet_data oanet_eval nlohmann_json::nlohmann_json
   PkgConfig::LIBEXIF)
-# Where resolve_checkpoint looks for the shipped model: installed, then this source tree's.
+# Where resolve_checkpoint looks for the default model (cmake/models.cmake): installed, then this
+# source tree's.
 include(GNUInstallDirs)
 target_compile_definitions(oanet_match PRIVATE
-  OANET_INSTALLED_MODEL="${CMAKE_INSTALL_FULL_DATADIR}/oanet-vk/models/oanet_strecha_small.h5"
-  OANET_SOURCE_MODEL="${CMAKE_SOURCE_DIR}/models/oanet_strecha_small.h5")
+  OANET_INSTALLED_MODEL="${CMAKE_INSTALL_FULL_DATADIR}/oanet-vk/models/${OANET_DEFAULT_MODEL}"
+  OANET_SOURCE_MODEL="${CMAKE_SOURCE_DIR}/models/${OANET_DEFAULT_MODEL}")

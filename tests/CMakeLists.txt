@@ -3,12 +3,15 @@ include(GoogleTest)
 # Shared test helpers (seeded random data, relative-error comparison, fixture paths).
 file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(oanet_test_support STATIC ${support_sources})
+list(JOIN OANET_SHIPPED_MODELS "," shipped_model_names)  # a ';' would split the definition
 target_include_directories(oanet_test_support PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(oanet_test_support PUBLIC oanet_core GTest::gtest)
 target_compile_definitions(oanet_test_support PUBLIC
   OANET_TEST_FIXTURES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   OANET_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
   OANET_MODELS_DIR="${CMAKE_SOURCE_DIR}/models"
+  OANET_DEFAULT_MODEL="${OANET_DEFAULT_MODEL}"  # names in OANET_MODELS_DIR (cmake/models.cmake)
+  OANET_SHIPPED_MODELS="${shipped_model_names}"
   OANET_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools"
   OANET_FUZZ_REGRESSIONS_DIR="${CMAKE_SOURCE_DIR}/fuzz/regressions"
   OANET_CLI_PATH="$<TARGET_FILE:oanet>")

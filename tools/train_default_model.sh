@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The recipe of the shipped model (models/oanet_strecha_small.h5, docs/models.md): dumps the three
-# Strecha training scenes of ../shared/data with the published SIFT settings, trains on castle-P19
-# and castle-P30, validates on entry-P10 (held out, so that the best checkpoint is picked on data
-# it never trained on), and evaluates on the two evaluation scenes, which are never trained on.
+# The recipe of model v1 (models/training/v1/oanet_strecha_small.h5, the default model until
+# 2026-12-25; docs/models.md): dumps the three Strecha training scenes of ../shared/data with the
+# published SIFT settings, trains on castle-P19 and castle-P30, validates on entry-P10 (held out,
+# so that the best checkpoint is picked on data it never trained on), and evaluates on the two
+# evaluation scenes, which are never trained on.
 #   tools/train_default_model.sh [WORK_DIR] [OANET_BINARY]
 # Environment: SHARED (default: <repo>/../shared), STAGE1_ITER (600), STAGE2_ITER (1500), THREADS
 # (default 0: every core). Resumes an interrupted run.
@@ -52,7 +53,8 @@ for scene in herzjesu_p8 temple_sparse_ring; do
     --json "$work/baseline_ratio_$scene.json" \
     > "$work/baseline_ratio_$scene.txt"
 done
-mkdir -p "$repo/models"
-cp "$model" "$repo/models/oanet_strecha_small.h5.tmp"
-mv "$repo/models/oanet_strecha_small.h5.tmp" "$repo/models/oanet_strecha_small.h5"
-echo "train_default_model: wrote $repo/models/oanet_strecha_small.h5; tables in $work/eval_*.txt"
+out=$repo/models/training/v1
+mkdir -p "$out"
+cp "$model" "$out/oanet_strecha_small.h5.tmp"
+mv "$out/oanet_strecha_small.h5.tmp" "$out/oanet_strecha_small.h5"
+echo "train_default_model: wrote $out/oanet_strecha_small.h5; tables in $work/eval_*.txt"

@@ -7,10 +7,11 @@
 namespace oanet {
 
 // |given| when set (a .h5 checkpoint of this project); a PyTorch file (.pth, .pt, .tar) is an
-// oanet::Error saying how to convert it. Without |given|, the shipped model (docs/models.md), the
-// first that exists of: $OANET_MODEL, the installed <prefix>/share/oanet-vk/models/
-// oanet_strecha_small.h5, and this source tree's models/oanet_strecha_small.h5 (a build that was
-// not installed). None: an OptionError on the field "checkpoint" (base/option_error.h).
+// oanet::Error saying how to convert it. Without |given|, the default model (docs/models.md;
+// its file name is OANET_DEFAULT_MODEL of cmake/models.cmake), the first that exists of:
+// $OANET_MODEL, the installed <prefix>/share/oanet-vk/models/<name>, and this source tree's
+// models/<name> (a build that was not installed). None: an OptionError on the field "checkpoint"
+// (base/option_error.h).
 std::string resolve_checkpoint(const std::optional<std::string>& given);
 
 // The checkpoints `oanet match` chooses from. |primary|: resolve_checkpoint(given). |fundamental|:

@@ -75,12 +75,16 @@ def test_match_on_a_shared_pair_equals_oanet_match_json(tmp_path):
 
 
 def test_match_without_k_takes_it_as_oanet_match_does(pair, tmp_path):
-    run_cli("match", pair.path0, pair.path1, "--device", "cpu", "--features", 500,
-            "--json", tmp_path / "r.json")
-    report = read_json(tmp_path / "r.json")
+    # The Matcher runs the default model alone; `oanet match` runs a pair without K with the
+    # fundamental-mode model shipped beside it unless given a checkpoint (docs/matching.md, "The
+    # model"), so the command is given the default: the same essential model, K from the prior.
     matcher = oanet_vk.Matcher(device="cpu", features=500)
+    run_cli("match", pair.path0, pair.path1, "--checkpoint", matcher.checkpoint, "--device", "cpu",
+            "--features", 500, "--json", tmp_path / "r.json")
+    report = read_json(tmp_path / "r.json")
     result = matcher.match(pair.path0, pair.path1)
     assert [result.k_source0, result.k_source1] == [i["K_source"] for i in report["images"]]
+    assert (result.k_source0, result.k_source1) == ("prior", "prior")
     expect_same_as_cli(result, report, matcher)
     one = matcher.match(pair.path0, pair.path1, K0=pair.K)
     assert (one.k_source0, one.k_source1) == ("given", "prior")

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "tests/support/cli_run.h"
+#include "tests/support/shipped_models.h"
 #include "tests/support/synthetic_views.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/tiny_checkpoint.h"
@@ -39,6 +40,11 @@ TEST(InstalledLibrary, TheExampleBuildsAgainstAnInstalledPrefixAndMatches) {
   EXPECT_TRUE(fs::exists(prefix.str() + "/bin/oanet"));
   EXPECT_TRUE(fs::exists(prefix.str() + "/include/oanet/matcher.h"));
   EXPECT_FALSE(fs::exists(prefix.str() + "/include/host"));  // internal headers stay private
+  // Every shipped model in one folder: `oanet match` finds the fundamental one in the default's.
+  for (const std::string& model : shipped_model_paths())
+    EXPECT_TRUE(fs::is_regular_file(prefix.str() + "/share/oanet-vk/models/" +
+                                    fs::path(model).filename().string()))
+        << model;
   r = shell(prefix.str() + "/bin/oanet --version");
   EXPECT_EQ(r.exit_code, 0) << r.output;
 

@@ -13,6 +13,7 @@
 
 #include "host/data/synthetic_pairs.h"
 #include "tests/support/cli_run.h"
+#include "tests/support/shipped_models.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/tiny_checkpoint.h"
 
@@ -21,7 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kShippedModel = std::string(OANET_MODELS_DIR) + "/oanet_strecha_small.h5";
+const std::string kShippedModel = default_model_path();
 
 // A folder with data.h5 (3 synthetic pairs of 150–200 matches).
 class EvalDefaultModel : public ::testing::Test {
@@ -81,7 +82,7 @@ TEST_F(EvalDefaultModel, WithoutOanetModelRunsTheShippedModel) {
   const CliResult r = eval("", "--max-pairs 1 --json " + path("r.json"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string used = read_json(path("r.json")).at("checkpoint");
-  EXPECT_EQ(fs::path(used).filename(), "oanet_strecha_small.h5") << used;
+  EXPECT_EQ(fs::path(used).filename(), OANET_DEFAULT_MODEL) << used;
   expect_output_has(r, {"Model: " + used + "\n", "OANet + RANSAC"});
 }
 

@@ -21,6 +21,7 @@
 #include "host/eval/prediction_file.h"
 #include "tests/support/cli_run.h"
 #include "tests/support/file_bytes.h"
+#include "tests/support/shipped_models.h"
 #include "tests/support/temp_path.h"
 
 namespace oanet {
@@ -28,7 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kShippedModel = std::string(OANET_MODELS_DIR) + "/oanet_strecha_small.h5";
+const std::string kShippedModel = test::default_model_path();
 constexpr std::int64_t kPairs = 4;
 
 // One evaluated pair as this test sees it: the dump's pair and the network's last-stage logits.

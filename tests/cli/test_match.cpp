@@ -233,7 +233,7 @@ TEST_F(MatchCli, CheckpointChoiceAndSideChannelsSayWhatToPass) {
   ASSERT_EQ(shipped.exit_code, 0) << shipped.output;
   std::ifstream report(path("shipped.json"));
   EXPECT_NE(nlohmann::json::parse(report).at("checkpoint").get<std::string>().find(
-                "models/oanet_strecha_small.h5"),
+                std::string("models/") + OANET_DEFAULT_MODEL),
             std::string::npos);
   expect_bad_input(run_cli(match_ab() + " --K0 " + K() + " --checkpoint model.pth"),
                    {"tools/import_pytorch_checkpoint.py"});

@@ -20,6 +20,7 @@
 #include "tests/colmap/colmap_scene.h"
 #include "tests/colmap/colmap_test_database.h"
 #include "tests/support/cli_run.h"
+#include "tests/support/shipped_models.h"
 #include "tests/support/temp_path.h"
 #include "tests/support/tiny_checkpoint.h"
 
@@ -29,7 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kViews = 5;
-const std::string kShippedModel = std::string(OANET_MODELS_DIR) + "/oanet_strecha_small.h5";
+const std::string kShippedModel = default_model_path();
 
 // Sampson distance (COLMAP pixels) of x2ᵀ F x1.
 double sampson(const Matrix3x3& F, cv::Point2f a, cv::Point2f b) {

@@ -19,6 +19,7 @@
 
 #include "tests/support/cli_run.h"
 #include "tests/support/compare.h"
+#include "tests/support/shipped_models.h"
 #include "tests/support/temp_path.h"
 
 namespace oanet {
@@ -120,7 +121,7 @@ TEST(EvalPrecisionModesShared, HerzJesuMapAgreesWithinOnePair) {
   // Half mode against fast with the shipped model, the one users run: the synthetic checkpoint's
   // logits crowd around 0, where float16 maps flip which points RANSAC sees (2 pairs differ at
   // 20–30° there; docs/numerics.md).
-  const std::string shipped = std::string(OANET_MODELS_DIR) + "/oanet_strecha_small.h5";
+  const std::string shipped = test::default_model_path();
   const nlohmann::json half = eval_report(data, shipped, "half", dir.str() + "/half.json");
   if (half.is_null()) {
     std::printf("[ herzjesu ] half: not run, the device lacks float16 maps\n");

@@ -1,8 +1,9 @@
 // host/match/default_model.h: a given .h5 checkpoint as given, a PyTorch file refused with the
 // command that converts it, and without one the shipped model: $OANET_MODEL first (which must be
-// a file), else the installed or this source tree's models/oanet_strecha_small.h5. Which checkpoint
-// a pair runs: the default model, or, where an image has no K, a fundamental-mode model shipped
-// next to it (tiny checkpoints written in the test, in a folder $OANET_MODEL points into).
+// a file), else the installed or this source tree's default model (OANET_DEFAULT_MODEL,
+// cmake/models.cmake). Which checkpoint a pair runs: the default model, or, where an image has no
+// K, a fundamental-mode model shipped next to it (tiny checkpoints written in the test, in a
+// folder $OANET_MODEL points into).
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
@@ -105,7 +106,7 @@ TEST(ResolveCheckpoint, WithoutOanetModelTheShippedModelIsAFileThatExists) {
   const ModelVariable unset("");
   const std::string path = resolve_checkpoint(std::nullopt);
   EXPECT_TRUE(std::filesystem::is_regular_file(path)) << path;
-  EXPECT_EQ(std::filesystem::path(path).filename(), "oanet_strecha_small.h5");
+  EXPECT_EQ(std::filesystem::path(path).filename(), OANET_DEFAULT_MODEL);
 }
 
 }  // namespace
