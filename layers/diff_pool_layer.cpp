@@ -16,18 +16,20 @@ struct LengthPush {
 }  // namespace
 
 void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap* s,
-                              const rt::BufferRange& normalizer, const FeatureMap& e_lo) {
+                              const rt::BufferRange& normalizer, const FeatureMap* e_lo) {
   const std::uint32_t wg = rec.tuning().reduce_wg;
   OANET_CHECK(normalizer.size >= 2 * std::uint64_t(z.batch) * z.channels * sizeof(float),
               "diff_pool_softmax: the normalizer range is shorter than B·K float pairs");
-  const bool quads = z.rows_in_quads() && (!s || s->rows_in_quads()) && e_lo.rows_in_quads();
+  const bool quads =
+      z.rows_in_quads() && (!s || s->rows_in_quads()) && (!e_lo || e_lo->rows_in_quads());
   const rt::ShaderModule& shader =
       rt::shader_module(net::diff_pool_softmax_forward, texels_if(rec.texels_for({z.range})));
   // z twice: read (binding 0), and overwritten by e's high half (binding 4).
-  rec.graph().dispatch({shader, {wg, 1, 1}, {quads ? 1u : 0u, s ? 1u : 0u}},
-                       {rt::reads(z.range), s ? rt::writes(s->range) : rec.unused(),
-                        rt::writes(normalizer), rt::writes(e_lo.range), rt::read_writes(z.range)},
-                       LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "diff_pool_softmax");
+  rec.graph().dispatch(
+      {shader, {wg, 1, 1}, {quads ? 1u : 0u, s ? 1u : 0u, e_lo ? 1u : 0u}},
+      {rt::reads(z.range), s ? rt::writes(s->range) : rec.unused(), rt::writes(normalizer),
+       e_lo ? rt::writes(e_lo->range) : rec.unused(), rt::read_writes(z.range)},
+      LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "diff_pool_softmax");
 }
 
 void record_diff_pool_softmax_backward(const Recorder& rec, const FeatureMap& s,
@@ -53,17 +55,20 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   const std::uint32_t k = clusters();
   const FeatureMap embed = ws.pool_logits(x.batch, k, x.length);
   embed_.forward(rec, ws, x, training, embed);
-  // embed becomes E = exp(z − max) as hi, its lo in pool_exp_lo, and the
-  // normalizer Σ_n E.
+  // embed becomes E = exp(z − max) as hi, its lo in pool_exp_lo (where the product takes it), and
+  // the normalizer Σ_n E.
+  const bool pair = rec.precision() != Precision::kFast;
   const FeatureMap e_lo = ws.pool_exp_lo(x.batch, k, x.length);
   const rt::BufferRange normalizer =
       rt::float_range(ws.normalizer, 0, 2 * std::uint64_t(x.batch) * k);
   const FeatureMap assignment = assignment_.map();  // S, for the backward only
-  record_diff_pool_softmax(rec, embed, training ? &assignment : nullptr, normalizer, e_lo);
-  // out_b (C×K) = x_b (C×N) · E_bᵀ (N×K) / normalizer: the same as x_b · S_bᵀ, but from E in
-  // twice float's precision, divided once after a compensated sum (exact mode) or a sum compensated
-  // between chunks of points (fast mode): rounding S, or E, first costs the accuracy later stages
-  // need.
+  record_diff_pool_softmax(rec, embed, training ? &assignment : nullptr, normalizer,
+                           pair ? &e_lo : nullptr);
+  // out_b (C×K) = x_b (C×N) · E_bᵀ (N×K) / normalizer: the same as x_b · S_bᵀ, but divided once,
+  // after a compensated sum of E in twice float's precision (exact mode), or a sum compensated
+  // between chunks of points: of that E in half mode, of E's float in fast mode (whose parity
+  // holds with it, where half mode's errors grew: docs/numerics.md). Rounding S first costs the
+  // accuracy later stages need.
   rt::MatmulOp op;
   op.m = x.channels;
   op.n = k;
@@ -73,7 +78,7 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   op.batch_stride_a = x.channels * x.length;
   op.batch_stride_b = k * x.length;
   op.compensated = !rec.fast();
-  op.pair = {&e_lo.range, &normalizer};
+  op.pair = {pair ? &e_lo.range : nullptr, &normalizer};
   rec.matmul(op, x.range, embed.range, out.range);
 }
 

@@ -10,10 +10,11 @@ namespace oanet::layers {
 // S = softmax over the points (N) of each row of z (B×K×N), and its backward (shaders
 // diff_pool_softmax_forward, diff_pool_softmax_backward_input). z is also overwritten with
 // e = exp(z − row max) as a float pair, hi in z and lo in |e_lo| (like z), and |normalizer| (B·K
-// float pairs) gets each row's Σ e, for a product that takes e in twice float's precision and
-// divides once (rt::MatmulOp::pair). |s| null: S is not stored (an eval forward).
+// float pairs) gets each row's Σ e (of the pairs), for a product that takes e and divides once
+// (rt::MatmulOp::pair). |s| null: S is not stored (an eval forward); |e_lo| null: lo is not
+// stored (the fast mode's product takes e's float alone).
 void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap* s,
-                              const rt::BufferRange& normalizer, const FeatureMap& e_lo);
+                              const rt::BufferRange& normalizer, const FeatureMap* e_lo);
 void record_diff_pool_softmax_backward(const Recorder& rec, const FeatureMap& s,
                                        const FeatureMap& ds, const FeatureMap& dz);
 

@@ -4,10 +4,13 @@
 //          norm chain applied as the operand is loaded, the norm statistics in one dispatch
 //          (compensated sums, float results), the pooling products summed by fma in chunks of k
 //          with the chunks compensated. The default.
-//          The pooling softmaxes and the products' pair operand and single division stay as in
-//          exact mode: rounding the assignment S to float before its product over the points
-//          tripled the default parity fixture's later-stage errors (docs/numerics.md).
-//   half:  the fast mode with the stored maps (every convolution's and pooling product's output,
+//          The pooling softmaxes and the products' single division stay as in exact mode, and
+//          DiffUnpool's pair operand: rounding the assignment S to float before its product over
+//          the points tripled the default parity fixture's later-stage errors, and e's float
+//          alone in DiffUnpool's product took its eval/e_hat past the rule; DiffPool's product
+//          takes e's float (within the rule, half the terms; docs/numerics.md).
+//   half:  the fast mode (but with DiffPool's pair operand: with e's float alone, its default
+//          parity fixture's errors grew up to 3.4×) with the stored maps (every convolution's and pooling product's output,
 //          the transposes and the concatenation: what docs/architecture.md calls the network's
 //          maps) in float16, rounded once as they are stored and read back as float through
 //          RGBA16F texel views; weights, statistics, logits, softmaxes, gradients and every sum

@@ -95,7 +95,8 @@ Features matmul_features(const MatmulOp& op) {
       .with(Feature::affine_relu, op.prologue.affine_relu != nullptr)
       .with(Feature::addend, op.epilogue.addend != nullptr)
       .with(Feature::compensated, op.compensated)
-      .with(Feature::pair, op.pair.divisor != nullptr);
+      .with(Feature::pair, op.pair.divisor && op.pair.lo)
+      .with(Feature::divisor, op.pair.divisor && !op.pair.lo);
 }
 
 const char* cooperative_name(Cooperative kind) {
@@ -153,11 +154,14 @@ MatmulConfig fitted(MatmulConfig c, const DeviceInfo& d) {
 // the chunked one gained under 10% from 16x8 or 16x16, docs/performance-history.md). The chunked
 // one (the pair variant) runs 8x4: in A/B runs on lavapipe (2026-12-22) it took
 // 38 ms of a B 1 eval forward against 42 at 8x8 and 46–51 at 16x8 (per-output arithmetic, and so
-// every result, is the same whatever the tile).
+// every result, is the same whatever the tile). The chunked product of a float B (matmul_divisor,
+// no low half) runs 16x8: its GPU time in a B 8 eval forward was 87–94 ms against 88–93 at 8x8 and
+// 93–99 at 8x4 (2026-12-25, docs/performance-history.md).
 MatmulConfig for_accumulation(MatmulConfig c, const MatmulOp& op) {
   if ((op.compensated || op.pair.divisor) && c.bk == 0) {
-    c.tm = std::min(c.tm, 8u);
-    c.tn = std::min(c.tn, op.compensated ? 8u : 4u);
+    const bool float_b = op.pair.divisor && !op.pair.lo;
+    c.tm = std::min(c.tm, float_b ? 16u : 8u);
+    c.tn = std::min(c.tn, op.compensated || float_b ? 8u : 4u);
   }
   return c;
 }
@@ -221,10 +225,13 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   const MatmulPush push{op.m,       op.n,       op.k,        lda,         ldb,
                         ldc,        op.batch_stride_a, op.batch_stride_b, stride_c,
                         op.offset_a, op.offset_b, op.offset_c, op.offset_bias, op.beta};
-  OANET_CHECK(!op.pair.divisor == !op.pair.lo && (!op.pair.divisor || !bias),
-              "matmul: a pair operand has both its low half and its divisor, and no bias");
-  if (op.pair.divisor) {
+  OANET_CHECK((!op.pair.lo || op.pair.divisor) && (!op.pair.divisor || !bias) &&
+                  (op.pair.lo || !op.pair.divisor || !op.compensated),
+              "matmul: B's low half comes with a divisor, a divisor with no bias, and a divisor "
+              "of a float B with chunked (not compensated) sums");
+  if (op.pair.divisor)
     check_fits("column divisor", 0, 2 * op.n, op.batch, 2 * op.n, *op.pair.divisor);
+  if (op.pair.lo) {
     check_fits("B low half", op.offset_b, op.batch_stride_b, op.batch, extent(b_rows, b_cols, ldb),
                *op.pair.lo);
     OANET_CHECK(shared_bytes(cfg, true) <= graph.context().device().max_shared_memory_bytes,
@@ -262,10 +269,8 @@ void record_matmul(Graph& graph, const MatmulOp& op, BufferRange a, BufferRange 
   if (bias) bindings.push_back(reads(*bias));
   if (affine) bindings.push_back(reads(*affine));
   if (addend) bindings.push_back(reads(*addend));
-  if (op.pair.divisor) {
-    bindings.push_back(reads(*op.pair.divisor));
-    bindings.push_back(reads(*op.pair.lo));
-  }
+  if (op.pair.divisor) bindings.push_back(reads(*op.pair.divisor));
+  if (op.pair.lo) bindings.push_back(reads(*op.pair.lo));
   if (cfg.cooperative != Cooperative::kNone && bindable &&
       cooperative_serves(op, b.element, c.element)) {
     const OperandQuads quads{quad_aligned(lda, op.offset_a, op.batch_stride_a, a),

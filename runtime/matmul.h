@@ -31,12 +31,12 @@ struct MatmulEpilogue {
   const BufferRange* addend = nullptr;
 };
 
-// A ratio of float pairs, both or neither (no bias): B given as an unevaluated pair B + lo (lo laid
-// out like B), and batch × N float pairs d (hi, lo) dividing column n of entry b after the
-// accumulation: C = op(A)·op(B + lo) / d, rounded once. For operands carried in twice float's
-// precision whose normalizer is applied after the product. With MatmulOp::compensated every term
-// is compensated; without, terms are summed by fma in chunks of at most a subgroup's size and the
-// chunks by TwoSum (about 3 flops per term).
+// A ratio (no bias): batch × N float pairs d (hi, lo) dividing column n of entry b after the
+// accumulation, C = op(A)·op(B + lo) / d, rounded once, with B given as an unevaluated pair
+// B + lo (lo laid out like B), or as a float where lo is null: for operands whose normalizer is
+// applied after the product. With MatmulOp::compensated (and a pair) every term is compensated;
+// without, terms are summed by fma in chunks of at most a subgroup's size and the chunks by
+// TwoSum (about 3 flops per term; the float B takes half the terms).
 struct MatmulPair {
   const BufferRange* lo = nullptr;
   const BufferRange* divisor = nullptr;
@@ -85,8 +85,9 @@ const char* cooperative_name(Cooperative kind);  // "none", "nvidia", "emulated"
 // The tile configuration; see shaders/runtime/matmul.comp. bk = 0 is register-blocked: where the
 // device has subgroup ballot, vote and shuffle and wg_x is a multiple of its subgroup size (4 to
 // 16), A is shared across each subgroup (the subgroup variants); compensated accumulation caps its
-// tile at 8x8 per invocation and the chunked pair variant at 8x4 (compute- or
-// load-bound, and larger tiles only lengthen the compile; measured, runtime/matmul.cpp).
+// tile at 8x8 per invocation, the chunked pair variant at 8x4 and the chunked product of a float B
+// at 16x8 (compute- or load-bound, and larger tiles only lengthen the compile; measured,
+// runtime/matmul.cpp).
 // Operands are read as quads wherever their alignment allows; record_matmul decides per op.
 struct MatmulConfig {
   std::uint32_t wg_x = 16, wg_y = 8;  // invocations per workgroup

@@ -120,9 +120,10 @@ foreach(subgroup IN ITEMS 16 32)
                          ENVIRONMENT "${environment}")
   endif()
   if(TARGET test_backends)
-    # The fast mode to its noise floor: its train/grads/weights_iter.0 misses the strict 3x rule
-    # at subgroup 32 (7.82e-2 against 6.94e-2, inside the one-ulp floor of 7.84e-2; 3.19e-2 at
-    # 16 and 8, 6.64e-2 at 4; measured 2026-12-24/25).
+    # The fast mode to its noise floor: its train/grads/weights_iter.0 missed the strict 3x rule
+    # at subgroup 32 (7.82e-2 against 6.94e-2, inside the one-ulp floor of 7.84e-2; measured
+    # 2026-12-24/25); with DiffPool's product on e's float, 3.19e-2 at 8, 16 and 32 and 2.49e-3
+    # at 4 (2026-12-25): inside the rule, which another rounding order can still cross.
     add_test(NAME parity_tiny_subgroup_${subgroup}
              COMMAND test_backends
                      --gtest_filter=VulkanTest.ParityTinyFixture:VulkanTest.ParityTinyFixtureHalf*:VulkanTest.ParityTinyFixtureFastWithinTheNoiseFloor)

@@ -16,18 +16,20 @@
 // before it is written, and only by the invocation that writes it (the max pass ends at the
 // workgroup's barrier), so the two views never disagree about a value that is read.
 // STORE_S = 0 (an eval forward, whose backward never runs): s is not computed, and binding 1 is
-// unused.
+// unused. STORE_LO = 0 (the fast mode, whose product takes e's float hi alone): e_lo is not
+// written, and binding 3 is unused; the normalizer is still the compensated sum of the pairs.
 // QUADS = 1: every invocation takes quads (L a multiple of 4, every map 16-byte aligned; the host
 // checks), a quarter of the load and store loops on CPU devices.
 // Bindings:
 //   0 z     R×L (R = B·K rows, contiguous), read
 //   1 s     R×L   output
 //   2 norm  R×2   output, Σ_i e[r, i] as hi, lo
-//   3 e_lo  R×L   output, lo of e
+//   3 e_lo  R×L   output, lo of e (STORE_LO)
 //   4 e_hi  the range of z: hi of e on return
 layout(constant_id = 0) const uint WG = 64;
 layout(constant_id = 3) const uint QUADS = 0;
 layout(constant_id = 4) const uint STORE_S = 1;
+layout(constant_id = 5) const uint STORE_LO = 1;
 layout(local_size_x_id = 0) in;
 
 #include "common/read_only_map.glsl"
@@ -77,12 +79,12 @@ void main() {
         lo[q] = e.y;
       }
       e_hi4[base + i] = hi;
-      e_lo4[base + i] = lo;
+      if (STORE_LO == 1u) e_lo4[base + i] = lo;
     } else {
       const vec2 e = exp_of_difference(ELEMENT(z, base + i), m);
       sum = dot2_add(sum, e);
       e_hi[base + i] = e.x;
-      e_lo[base + i] = e.y;
+      if (STORE_LO == 1u) e_lo[base + i] = e.y;
     }
   }
   const vec2 total = workgroup_sum_pair(sum);

@@ -17,12 +17,12 @@
 // sum's (TwoSum) are carried in a second float, the bias starts the sum and beta·C joins it, and the
 // output is rounded once, so the dot products are nearly as accurate as in double (about 17
 // flops per term instead of 1 fma), for products whose rounding later computations amplify.
-// COL_DIVISOR (matmul_compensated_pair, matmul_pair): B is a float pair, B + B_lo, and the
-// result's column n of batch entry b is divided by the float pair divisor[2(b·N + n)] +
-// divisor[2(b·N + n) + 1]: a ratio of float pairs, rounded once. Without COMPENSATED (matmul_pair,
-// CHUNKED_SUMS) the terms are summed by fma within each chunk of k (a subgroup's chunk in the
-// register family, a single k elsewhere) and each chunk's sum joins the running sum by TwoSum:
-// the error is that of a sum of at most SG terms, not of K (about 3 flops per term instead of 17).
+// COL_DIVISOR (matmul_compensated_pair, matmul_pair, matmul_divisor): column n of entry b is
+// divided by the float pair divisor[2(b·N + n)] + divisor[2(b·N + n) + 1], rounded once; B_LO (the
+// pair variants): B is the float pair B + B_lo. Without COMPENSATED (CHUNKED_SUMS) the terms are
+// summed by fma within each chunk of k (a subgroup's chunk in the register family, a single k
+// elsewhere) and each chunk's sum joins the running sum by TwoSum: the error of a sum of at most
+// SG terms, not of K (about 3 flops per term instead of 17; matmul_divisor: half the terms).
 // B_AFFINE_RELU (matmul_affine_relu, matmul_bias_affine_relu): B is read as relu(scale·B + shift),
 // with a scale and a shift per (batch entry b, stored row of B: row k of op(B), or column n with
 // TRANS_B): a normalization and activation applied as the operand is loaded, so its result is
@@ -43,8 +43,8 @@
 //   1 b     op(B) storage, batch × (K×N or N×K)
 //   2 c     batch × M×N   output (overwritten, or beta-accumulated)
 //   3 bias  M             (the bias variants)
-//   3 divisor batch × N × 2 (the divided variants only)
-//   4 b_lo  like b        (the divided variants only)
+//   3 divisor batch × N × 2 (the pair and divisor variants only)
+//   4 b_lo  like b        (the pair variants only)
 //   4 b_affine  2 × batch × (K, or N with TRANS_B): the scales, then the shifts (the affine_relu
 //               variants only; binding 3 in matmul_affine_relu, which has no bias)
 //   5 addend  like c (matmul_bias_affine_relu_addend only)
@@ -116,6 +116,8 @@ READ_ONLY_MAP(addend, 5)
 #endif
 #ifdef COL_DIVISOR
 layout(set = 0, binding = 3) readonly buffer Divisor { float divisor[]; };
+#endif
+#ifdef B_LO
 READ_ONLY_MAP(b_lo, 4)
 #endif
 
@@ -134,7 +136,7 @@ const uint BN = WG_X * TN;
 const uint A_ROW = BM + 1, B_ROW = BN + 1;
 shared float a_tile[BK * A_ROW + 1];  // [k][m], BK×BM
 shared float b_tile[BK * B_ROW + 1];  // [k][n], BK×BN
-#ifdef COL_DIVISOR
+#ifdef B_LO
 shared float b_lo_tile[BK * B_ROW + 1];  // [k][n], BK×BN
 #endif
 
@@ -241,7 +243,7 @@ void multiply_step(uint base_a, uint base_b, uint rows[TM], uint cols[TN], uint 
   for (uint i = 0; i < TM; ++i) av[i] = ELEMENT(a, a_index(base_a, rows[i], k, pc.lda));
   for (uint j = 0; j < TN; ++j) bv[j] = load_b(base_b, k, cols[j]);
   accumulate_tile(av, bv);
-#ifdef COL_DIVISOR
+#ifdef B_LO
   for (uint j = 0; j < TN; ++j) bv[j] = ELEMENT(b_lo, b_index(base_b, k, cols[j], pc.ldb));
   for (uint i = 0; i < TM; ++i)
     for (uint j = 0; j < TN; ++j) acc_err[i][j] = fma(av[i], bv[j], acc_err[i][j]);
@@ -337,7 +339,7 @@ LOAD_B_CHUNK(load_b_chunk, b, AFFINE_RELU_MAP)
 #else
 LOAD_B_CHUNK(load_b_chunk, b, IDENTITY_MAP)
 #endif
-#ifdef COL_DIVISOR
+#ifdef B_LO
 LOAD_B_CHUNK(load_b_lo_chunk, b_lo, IDENTITY_MAP)
 #endif
 
@@ -365,7 +367,7 @@ void multiply_chunk(uint base_a, uint base_b, uint m0, uint rows[TM], uint cols[
 #endif
     }
 #endif
-#ifdef COL_DIVISOR
+#ifdef B_LO
   load_b_lo_chunk(base_b, cols, k0, affine, affine_cols, bv);
   for (uint kk = 0; kk < KC; ++kk)
     for (uint i = 0; i < TM; ++i)
@@ -454,7 +456,7 @@ void stage_a(uint base_a, uint m0, uint k0) {
   }
 #define IDENTITY_AT(k, n, v) (v)
 STAGE_B(stage_b, b_tile, b, affine_relu)
-#ifdef COL_DIVISOR
+#ifdef B_LO
 STAGE_B(stage_b_lo, b_lo_tile, b_lo, IDENTITY_AT)
 #endif
 
@@ -463,7 +465,7 @@ void multiply_through_shared(uint base_a, uint base_b, uint m0, uint n0) {
   for (uint k0 = 0; k0 < pc.K; k0 += BK) {
     stage_a(base_a, m0, k0);
     stage_b(base_b, n0, k0);
-#ifdef COL_DIVISOR
+#ifdef B_LO
     stage_b_lo(base_b, n0, k0);
 #endif
     barrier();
@@ -472,7 +474,7 @@ void multiply_through_shared(uint base_a, uint base_b, uint m0, uint n0) {
       for (uint i = 0; i < TM; ++i) av[i] = a_tile[kk * A_ROW + ty + i * WG_Y];
       for (uint j = 0; j < TN; ++j) bv[j] = b_tile[kk * B_ROW + tx + j * WG_X];
       accumulate_tile(av, bv);
-#ifdef COL_DIVISOR
+#ifdef B_LO
       for (uint j = 0; j < TN; ++j) bv[j] = b_lo_tile[kk * B_ROW + tx + j * WG_X];
       for (uint i = 0; i < TM; ++i)
         for (uint j = 0; j < TN; ++j) acc_err[i][j] = fma(av[i], bv[j], acc_err[i][j]);

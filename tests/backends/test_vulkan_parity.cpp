@@ -16,7 +16,8 @@
 // `oanet check-parity` reports the strict 3× verdict for every group.
 // The fast precision mode (plain float32 convolutions and statistics, layers/precision.h) is held
 // to the same bounds: the tiny fixture's strict rule in every group, the default fixture's rule or
-// noise floor (eval/e_hat lands at 3.3e-5, 1.4× the rule, inside the floor; docs/numerics.md).
+// noise floor (eval/e_hat has landed between 2.3e-5, 0.97–0.99× the rule, and 3.3e-5, 1.4×, inside
+// the floor; docs/numerics.md).
 // The half mode (float16 maps) is held to the float rule scaled by 2⁻¹¹ / 2⁻²⁴ = 8192
 // (host/reference/parity.h), strictly, on both fixtures: its largest error is 0.24× that rule
 // (default fixture, eval/e_hat 4.5e-2; docs/numerics.md). So is the half mode whose forward
@@ -99,9 +100,10 @@ TEST_F(VulkanTest, ParityTinyFixtureFast) {
 
 // The fast mode on the tiny fixture, its groups held to the rule or the one-ulp noise floor: what
 // the subgroup 16 and 32 runs check (tests/CMakeLists.txt). At subgroup 32 lavapipe's reduction
-// order puts train/grads/weights_iter.0 at 7.82e-2, over the 3× rule (6.94e-2) and inside the
+// order put train/grads/weights_iter.0 at 7.82e-2, over the 3× rule (6.94e-2) and inside the
 // floor (7.84e-2 over 10 to 40 draws; 7.55e-2 over 3, so this test draws 20; measured
-// 2026-12-25). The tiny fixture's double runs are cheap: 20 draws take about a second.
+// 2026-12-25, before DiffPool's product took e's float: 3.19e-2 since). The tiny fixture's double
+// runs are cheap: 20 draws take about a second.
 TEST_F(VulkanTest, ParityTinyFixtureFastWithinTheNoiseFloor) {
   check_fixture(ctx(), fixture_path("tiny_C32_K16_seed2_B2_N200.h5"), 20, layers::Precision::kFast);
 }

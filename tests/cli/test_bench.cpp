@@ -145,7 +145,8 @@ TEST(Bench, MatmulAgainstItsCeiling) {
   }
   for (const char* name : {"matmul_bias_affine_relu", "matmul_bias_affine_relu_residual",
                            "matmul_affine_relu A*Bt (dW)", "matmul_divided",
-                           "matmul_compensated_divided", "matmul_compensated_bias"})
+                           "matmul_compensated_divided", "matmul_compensated_bias",
+                           "matmul_divisor (float B)"})
     EXPECT_TRUE(names.count(name)) << name << " in " << r.output;
   // --precision half's float16 variants, where the selected device runs it.
   const auto devices = run_cli_stdout("devices --json");

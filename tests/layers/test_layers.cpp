@@ -294,8 +294,8 @@ TEST_P(LayerTest, PointCnIdentityAndConvShortcut) {
   }
 }
 
-// Kernels: diff_pool_softmax_forward, diff_pool_softmax_backward_input, matmul_compensated_divided
-// (exact), matmul_divided (fast).
+// Kernels: diff_pool_softmax_forward, diff_pool_softmax_backward_input, matmul_compensated_pair
+// (exact), matmul_divisor (fast: e's float alone), matmul_pair (half).
 TEST_P(LayerTest, DiffPool) {
   const std::uint32_t B = shape_.batch, N = shape_.points, C = 12, K = 7;
   const std::string name = "weights_init.down1";
@@ -320,7 +320,7 @@ TEST_P(LayerTest, DiffPool) {
 // The unpool writes into, and reads its gradient from, the second half of a 2C-channel map (the
 // l1_2 concatenation), so the strided matmul views are exercised too.
 // Kernels: diff_unpool_softmax_forward, diff_unpool_softmax_backward_input,
-// matmul_compensated_divided (exact), matmul_divided (fast).
+// matmul_compensated_pair (exact), matmul_pair (fast, half).
 TEST_P(LayerTest, DiffUnpoolIntoConcatenation) {
   const std::uint32_t B = shape_.batch, N = shape_.points, C = 12, K = 7;
   const std::string name = "weights_init.up1";

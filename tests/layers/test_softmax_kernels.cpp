@@ -7,9 +7,11 @@
 // Tolerances (relative, per element): e = hi + lo 2e-9 (exp_of_difference: ~2⁻²⁹, where plain
 // float e^(z − m) errs by up to |z − m|·2⁻²⁴ ≈ 4e-6 here); normalizer 1e-9; s 2.5e-7 (hi·(1/Σ),
 // two roundings). Where the exact e is below 1e-30 only |hi + lo| ≤ 1e-30 is asked (the float
-// range ends there). Without S (an eval forward), e and the normalizers are the same bits.
+// range ends there). Without S (an eval forward), e and the normalizers are the same bits; so are
+// hi and the normalizers without lo stored (the fast mode's pooling over the points).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "layers/diff_pool_layer.h"
@@ -85,11 +87,51 @@ class SoftmaxKernels : public GpuLayerTest, public ::testing::WithParamInterface
   }
 };
 
+// record_diff_pool_softmax with e's low half stored, as record_diff_unpool_softmax stores it.
+void record_pool_softmax(const layers::Recorder& rec, const layers::FeatureMap& z,
+                         const layers::FeatureMap* s, const rt::BufferRange& normalizer,
+                         const layers::FeatureMap& e_lo) {
+  layers::record_diff_pool_softmax(rec, z, s, normalizer, &e_lo);
+}
+
 // Kernels: diff_pool_softmax_forward. groups = K rows per sample, length = L points per row.
 TEST_P(SoftmaxKernels, OverThePoints) {
   const Layout l = GetParam();
-  check(layers::record_diff_pool_softmax, std::size_t(l.batch) * l.groups, l.length,
+  check(record_pool_softmax, std::size_t(l.batch) * l.groups, l.length,
         [&](std::size_t r, std::size_t j) { return r * l.length + j; }, 3);
+}
+
+// Kernels: diff_pool_softmax_forward without e's low half (STORE_LO = 0), in a training forward
+// and an eval one: hi, S and the normalizers are the bits of the run that stores lo, and the low
+// half's map is not touched.
+TEST_P(SoftmaxKernels, OverThePointsWithoutTheLowHalf) {
+  const Layout l = GetParam();
+  if (l.reduce_wg != 0) tuning_.reduce_wg = l.reduce_wg;
+  if (l.storage) tuning_.texels = false;
+  use_precision(layers::Precision::kFast);
+  const std::size_t n = std::size_t(l.batch) * l.groups * l.length, rows = l.batch * l.groups;
+  const std::vector<float> z = spread_logits(n, 5);
+  const auto m = [&](const rt::Buffer& b) { return map(b, l.batch, l.groups, l.length); };
+  rt::Buffer z_d = device(z), s_d = zeros(n), lo_d = zeros(n), norm_d = zeros(2 * rows);
+  const layers::FeatureMap s_map = m(s_d), lo_map = m(lo_d);
+  layers::record_diff_pool_softmax(rec(), m(z_d), &s_map, rt::whole(norm_d), &lo_map);
+  rt::Buffer z2_d = device(z), s2_d = zeros(n), norm2_d = zeros(2 * rows);
+  const layers::FeatureMap s2_map = m(s2_d);
+  layers::record_diff_pool_softmax(rec(), m(z2_d), &s2_map, rt::whole(norm2_d), nullptr);
+  rt::Buffer z3_d = device(z), norm3_d = zeros(2 * rows);
+  layers::record_diff_pool_softmax(rec(), m(z3_d), nullptr, rt::whole(norm3_d), nullptr);
+  // Where lo is not stored its binding is the recorder's placeholder, which must keep its bits.
+  const std::vector<float> placeholder = host(placeholder_);
+  run();
+  const std::vector<float> lo = host(lo_d);
+  EXPECT_TRUE(std::any_of(lo.begin(), lo.end(), [](float v) { return v != 0.0f; }))
+      << "the run that stores lo wrote none";
+  EXPECT_EQ(host(placeholder_), placeholder);
+  EXPECT_EQ(host(z2_d), host(z_d));
+  EXPECT_EQ(host(s2_d), host(s_d));
+  EXPECT_EQ(host(norm2_d), host(norm_d));
+  EXPECT_EQ(host(z3_d), host(z_d));
+  EXPECT_EQ(host(norm3_d), host(norm_d));
 }
 
 // Kernels: diff_unpool_softmax_forward. groups = K clusters (the softmax axis), length = N points.

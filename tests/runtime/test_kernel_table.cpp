@@ -29,9 +29,9 @@ TEST(KernelTable, EveryModuleIsNamedByItsFeatures) {
       EXPECT_TRUE(names.insert(v.module->name).second) << v.module->name << " twice";
     }
   }
-  // 9 accumulation variants, each with its subgroup and texel twins, and 4 writers of a float16 C
+  // 10 accumulation variants, each with its subgroup and texel twins, and 4 writers of a float16 C
   // (texel operands, with and without the subgroup twin).
-  EXPECT_EQ(kernels::matmul.variants.size(), 9u * 4 + 4 * 2);
+  EXPECT_EQ(kernels::matmul.variants.size(), 10u * 4 + 4 * 2);
   EXPECT_EQ(rt::shader_module(kernels::peak_fma).name, std::string("peak_fma"));
 }
 

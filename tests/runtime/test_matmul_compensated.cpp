@@ -1,18 +1,18 @@
-// The compensated matmul variants (matmul_compensated, _bias, _divided) and the chunked one
-// (matmul_divided) against an exact reference: every output must be the float nearest to the exact
-// result, up to a small excess, where plain float32 accumulation is several ulp off. On odd shapes
-// (nothing a multiple of any tile), batched, with a bias and beta accumulation, with B as a float
-// pair and a pair divisor, in every tile family.
+// The compensated matmul variants (matmul_compensated, _bias, _pair) and the chunked ones
+// (matmul_pair, matmul_divisor) against an exact reference: every output must be the float
+// nearest to the exact result, up to a small excess, where plain float32 accumulation is several
+// ulp off. On odd shapes (nothing a multiple of any tile), batched, with a bias and beta
+// accumulation, with B as a float pair (or a float) and a pair divisor, in every tile family.
 //
 // Tolerance: 0.55 ulp of each output (correct rounding is 0.5). Dot2-style accumulation rounds
 // once plus an error of about (K·2⁻²⁴)²·Σ|terms|, which for these random products is < 0.01 ulp
 // except for outputs that cancel to almost nothing; the division's correction step adds < 0.01
 // ulp. Measured on lavapipe: 0.4998 at worst. The plain kernel on the same data is ~10³ ulp off
 // (an output near zero), and must exceed 1 ulp, so the bound tells compensated from plain.
-// Chunked sums (matmul_divided) are held on positive terms, the pooling's regime (the exponentials
-// are positive): a sum of at most 16 terms per chunk errs by about 16·2⁻²⁴ of its own size, a
-// few hundredths of an ulp of a total over K = 2000, so 0.6 ulp; plain float32 accumulation over
-// the same K drifts by several ulp and must exceed 2.
+// Chunked sums (matmul_pair, and matmul_divisor of a float B) are held on positive terms, the
+// pooling's regime (the exponentials are positive): a sum of at most 16 terms per chunk errs by
+// about 16·2⁻²⁴ of its own size, a few hundredths of an ulp of a total over K = 2000, so 0.6 ulp;
+// plain float32 accumulation over the same K drifts by several ulp and must exceed 2.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -37,9 +37,14 @@ double ulp_error(float value, long double exact) {
   return static_cast<double>(std::abs(static_cast<long double>(value) - exact)) / ulp;
 }
 
+// How a divided product takes B: as a float pair, as a pair whose low half is zero, or as a float
+// (no low half bound: matmul_divisor).
+enum class LowHalf { kPair, kZero, kNone };
+
 struct Problem {
   std::uint32_t m = 13, n = 37, k = 129, batch = 2;
   bool bias = false, beta = false, divided = false;
+  LowHalf low_half = LowHalf::kPair;  // where divided
   bool positive = false;     // A and B in [1/64, 1] instead of [-1, 1]
   bool transpose_b = false;  // B stored N×K, as the pooling's assignment is
 };
@@ -57,7 +62,8 @@ Operands draw(const Problem& p, std::uint32_t seed) {
   o.bias = random_vector<float>(p.m, seed + 3, -1.0, 1.0);
   // B's low half below half an ulp of B, the divisor's likewise: what a float pair looks like.
   const auto frac = random_vector<float>(o.b.size(), seed + 4, -0.5, 0.5);
-  for (std::size_t i = 0; i < o.b.size(); ++i) o.b_lo.push_back(o.b[i] * frac[i] * 0x1p-24f);
+  const float lo_scale = p.low_half == LowHalf::kPair ? 0x1p-24f : 0.0f;
+  for (std::size_t i = 0; i < o.b.size(); ++i) o.b_lo.push_back(o.b[i] * frac[i] * lo_scale);
   const auto d = random_vector<float>(std::size_t(p.batch) * p.n, seed + 5, 0.5, 4.0);
   for (float v : d) {
     o.divisor.push_back(v);
@@ -112,10 +118,10 @@ struct Errors {
   double ulp = 0, of_terms = 0;
 };
 
-// The errors of the device's result for |p| with |compensated| accumulation (chunked where |p| is
-// divided and not compensated).
-Errors run_errors(rt::Context& ctx, const Problem& p, bool compensated,
-                  const rt::MatmulConfig* config, std::uint32_t seed) {
+// The device's result for |p| with |compensated| accumulation (chunked where |p| is divided and
+// not compensated).
+std::vector<float> run_product(rt::Context& ctx, const Problem& p, bool compensated,
+                               const rt::MatmulConfig* config, std::uint32_t seed) {
   const Operands o = draw(p, seed);
   rt::Buffer a = ctx.allocate_array<float>(o.a.size()), b = ctx.allocate_array<float>(o.b.size());
   rt::Buffer b_lo = ctx.allocate_array<float>(o.b_lo.size());
@@ -140,13 +146,20 @@ Errors run_errors(rt::Context& ctx, const Problem& p, bool compensated,
   op.compensated = compensated;
   const rt::BufferRange bias_range = rt::whole(bias), b_lo_range = rt::whole(b_lo);
   const rt::BufferRange divisor_range = rt::whole(divisor);
-  if (p.divided) op.pair = {&b_lo_range, &divisor_range};
+  if (p.divided)
+    op.pair = {p.low_half == LowHalf::kNone ? nullptr : &b_lo_range, &divisor_range};
   if (p.bias) op.epilogue.bias = &bias_range;
   rt::Graph g(ctx);
   rt::record_matmul(g, op, rt::whole(a), rt::whole(b), rt::whole(c), config);
   g.run();
-  const auto out = ctx.download<float>(c);
-  const Exact ref = exact(p, o);
+  return ctx.download<float>(c);
+}
+
+// The errors of the device's result for |p| (run_product).
+Errors run_errors(rt::Context& ctx, const Problem& p, bool compensated,
+                  const rt::MatmulConfig* config, std::uint32_t seed) {
+  const auto out = run_product(ctx, p, compensated, config, seed);
+  const Exact ref = exact(p, draw(p, seed));
   Errors worst;
   for (std::size_t i = 0; i < ref.value.size(); ++i) {
     worst.ulp = std::max(worst.ulp, ulp_error(out[i], ref.value[i]));
@@ -182,7 +195,7 @@ TEST_P(CompensatedMatmul, BiasAndResidualJoinTheSum) {
   EXPECT_LE(run_errors(ctx(), p, true, GetParam(), 2).ulp, kUlpTolerance);
 }
 
-// Kernels: matmul_compensated_divided (the pooling products).
+// Kernels: matmul_compensated_pair (the pooling products).
 TEST_P(CompensatedMatmul, PairOperandAndPairDivisor) {
   Problem p;
   p.divided = true;
@@ -190,7 +203,7 @@ TEST_P(CompensatedMatmul, PairOperandAndPairDivisor) {
   EXPECT_LE(run_errors(ctx(), p, true, GetParam(), 3).ulp, kUlpTolerance);
 }
 
-// Kernels: matmul_divided (the fast mode's pooling products), matmul (the plain contrast).
+// Kernels: matmul_pair (the pooling products of the fast kernels), matmul (the plain contrast).
 TEST_P(CompensatedMatmul, ChunkedPairProductOfPositiveTerms) {
   Problem p;
   p.divided = p.positive = true;
@@ -201,7 +214,7 @@ TEST_P(CompensatedMatmul, ChunkedPairProductOfPositiveTerms) {
       << "plain float32 accumulation is this accurate: the data no longer tests chunking";
 }
 
-// Kernels: matmul_divided on mixed signs, in the shapes of the pooling products: DiffPool's x·Eᵀ
+// Kernels: matmul_pair on mixed signs, in the shapes of the pooling products: DiffPool's x·Eᵀ
 // (B transposed, a sum over N = 83 points) and DiffUnpool's x·E (a sum over K = 9 clusters). A
 // chunk of c terms rounds by at most about c·2⁻²⁴ of its terms' size and the result once more, so
 // with c ≤ 16 every output is within 17·2⁻²⁴ Σ|terms| / d (measured 2.2); a misplaced operand or
@@ -219,6 +232,30 @@ TEST_P(CompensatedMatmul, ChunkedPairProductWithinItsTermsOnPoolingShapes) {
   unpool.n = 83;
   unpool.k = 9;
   EXPECT_LE(run_errors(ctx(), unpool, false, GetParam(), 6).of_terms, kChunkedTermsTolerance);
+}
+
+// Kernels: matmul_divisor (a float B: the fast mode's DiffPool product) against matmul_pair with a
+// zero low half, bit for bit (the same chunks, sums and division), and within its terms on the
+// pooling shapes like the pair product above, on K = 2000 positive terms within 0.6 ulp.
+TEST_P(CompensatedMatmul, ChunkedQuotientOfAFloatOperand) {
+  for (const bool transpose_b : {true, false}) {
+    Problem p;
+    p.divided = true;
+    p.transpose_b = transpose_b;
+    p.m = 16;
+    p.n = transpose_b ? 9 : 83;
+    p.k = transpose_b ? 83 : 9;
+    p.low_half = LowHalf::kZero;
+    const std::vector<float> zero_low_half = run_product(ctx(), p, false, GetParam(), 7);
+    p.low_half = LowHalf::kNone;
+    EXPECT_EQ(run_product(ctx(), p, false, GetParam(), 7), zero_low_half);
+    EXPECT_LE(run_errors(ctx(), p, false, GetParam(), 8).of_terms, kChunkedTermsTolerance);
+  }
+  Problem positive;
+  positive.divided = positive.positive = true;
+  positive.low_half = LowHalf::kNone;
+  positive.k = 2000;
+  EXPECT_LE(run_errors(ctx(), positive, false, GetParam(), 9).ulp, kChunkedUlpTolerance);
 }
 
 INSTANTIATE_TEST_SUITE_P(Tiles, CompensatedMatmul,

@@ -103,6 +103,7 @@ struct VariantRow {
   // stored as float16 (rows shown only where the device supports it).
   bool half = false;
   bool cooperative = false;  // on the VK_NV cooperative-matrix kernel (half rows only)
+  bool float_b = false;      // the divided product of a float B (no low half: matmul_divisor)
   double default_gflops = 0.0, tuned_gflops = 0.0;
 };
 
@@ -119,6 +120,8 @@ std::vector<VariantRow> variant_rows(const rt::DeviceInfo& device) {
       {"matmul_compensated_bias", compensated, true},
       {"matmul_divided", rt::matmul_op(128, 128, 2000), false, false, true},
       {"matmul_compensated_divided", compensated, false, false, true},
+      {"matmul_divisor (float B)", rt::matmul_op(128, 128, 2000), false, false, true, false, false,
+       false, true},
       {"matmul At*B (dX = Wt*dY)", rt::matmul_op(128, 128, 2000, true, false)},
       {"matmul A*Bt (dW = dY*Xt)", rt::matmul_op(128, 2000, 128, false, true)},
       {"matmul_affine_relu A*Bt (dW)", rt::matmul_op(128, 2000, 128, false, true), false, true},
@@ -182,7 +185,7 @@ double variant_gflops(rt::Context& ctx, const VariantRow& row, const rt::MatmulC
   if (row.affine) op.prologue.affine_relu = &affine_range;
   if (row.residual) op.epilogue.addend = &addend_range;
   if (row.bias) op.epilogue.bias = &bias_range;
-  if (row.divided) op.pair = {&b_lo_range, &divisor_range};
+  if (row.divided) op.pair = {row.float_b ? nullptr : &b_lo_range, &divisor_range};
   rt::MatmulConfig used = config;
   if (row.cooperative) used.cooperative = rt::Cooperative::kNvidia;
   rt::Graph g(ctx);
