@@ -1,5 +1,8 @@
 #include "layers/norm_ops.h"
 
+#include <utility>
+#include <vector>
+
 #include "base/error.h"
 #include "layers/float_pair.h"
 #include "layers/rank_sync_ops.h"
@@ -108,18 +111,32 @@ rt::Binding in_stats(const Recorder& rec, bool in, bool from_rows, const rt::Buf
   return from_rows ? rt::reads(statistic) : rt::read_writes(statistic);
 }
 
-// The fast mode's InstanceNorm statistics of x into |stats|, one workgroup per (b, g) row.
+// The fast mode's InstanceNorm statistics of x into |stats|, one workgroup per (b, g) row; with
+// |eval_chain| (an eval forward) each row's affine map of that chain too.
 void record_instance_norm_moments(const Recorder& rec, const FeatureMap& x, NormStats& stats,
-                                  bool texels) {
+                                  bool texels, const NormChain* eval_chain) {
   struct Push {
-    std::uint32_t rows, length;
+    std::uint32_t rows, length, channels;
+    float in_eps, bn_eps;
   };
   const std::uint32_t rows = x.batch * x.channels;
-  rec.graph().dispatch({rt::shader_module(net::instance_norm_moments_forward, texels_if(texels)),
-                        {rec.tuning().reduce_wg, 1, 1},
-                        {x.rows_in_quads() ? 1u : 0u}},
-                       {rt::reads(x.range), rt::writes(stats.in_mean), rt::writes(stats.in_var)},
-                       Push{rows, x.length}, {rows, 1, 1}, "instance_norm_moments");
+  std::vector<rt::Binding> bindings = {rt::reads(x.range), rt::writes(stats.in_mean),
+                                       rt::writes(stats.in_var)};
+  if (eval_chain) {
+    const BatchNormViews& bn = eval_chain->bn;
+    bindings.insert(bindings.end(), {rt::reads(bn.running_mean), rt::reads(bn.running_var),
+                                     rt::reads(bn.gamma), rt::reads(bn.beta),
+                                     rt::writes(stats.affine)});
+  } else {
+    bindings.insert(bindings.end(), 5, rec.unused());
+  }
+  rec.graph().dispatch(
+      {rt::shader_module(net::instance_norm_moments_forward, texels_if(texels)),
+       {rec.tuning().reduce_wg, 1, 1},
+       {x.rows_in_quads() ? 1u : 0u, eval_chain ? 1u : 0u}},
+      std::move(bindings),
+      Push{rows, x.length, x.channels, float(kInstanceNormEpsilon), float(kBatchNormEpsilon)},
+      {rows, 1, 1}, "instance_norm_moments");
 }
 
 }  // namespace
@@ -163,7 +180,10 @@ void record_norm_affine(const Recorder& rec, const NormChain& chain, const Featu
   const bool in_from_rows =
       in && x.batch > 1 &&
       std::uint64_t(x.batch) * x.channels <= rec.graph().context().device().max_workgroup_count[0];
-  if (in_from_rows) record_instance_norm_moments(rec, x, stats, texels);
+  if (in_from_rows) {
+    record_instance_norm_moments(rec, x, stats, texels, training ? nullptr : &chain);
+    if (!training) return;  // the affine map came with the rows' statistics
+  }
   rec.graph().dispatch(
       {rt::shader_module(net::norm_affine_forward, texels_if(texels)),
        {wg, 1, 1},

@@ -50,7 +50,8 @@ void record_norm_relu_forward(const Recorder& rec, const NormChain& chain, const
                               NormStats& stats, bool training, const FeatureMap& y);
 // Fast mode: the statistics (plain float: instance_norm_moments_forward over the B·G rows where
 // the chain has an InstanceNorm and B > 1, then norm_affine_forward over the G channels) and
-// |stats|.affine, without applying them.
+// |stats|.affine, without applying them. In an eval forward the rows' kernel writes the affine
+// map itself (its BatchNorm takes the running statistics), one dispatch instead of two.
 void record_norm_affine(const Recorder& rec, const NormChain& chain, const FeatureMap& x,
                         NormStats& stats, bool training);
 // Exact mode, only the elementwise apply (the statistics of an earlier forward are reused):

@@ -14,6 +14,8 @@
 // loop over b, the batch of 1 where one workgroup per channel is one per row) or read from
 // instance_norm_moments_forward.comp (IN_FROM_ROWS = 1), which spreads a larger batch over B·G
 // workgroups dispatched before this kernel instead of that loop. Both compute the same floats.
+// In an eval forward with IN_FROM_ROWS that kernel writes the affine map too (net/chain_affine.glsl,
+// the same floats), and this one is not dispatched.
 // With the InstanceNorm first, the BatchNorm statistics of t follow from the per-sample ones:
 // every row of t has mean 0 and variance σ²_b/(σ²_b + ε_in), so μ_bn = 0 and
 // σ²_bn = mean_b σ²_b/(σ²_b + ε_in), exactly what the batch statistics of t are in exact arithmetic.
@@ -66,6 +68,7 @@ layout(push_constant) uniform Push {
   float in_eps, bn_eps, momentum;
 } pc;
 
+#include "net/chain_affine.glsl"
 #include "net/group_moments.glsl"
 
 void main() {
@@ -113,15 +116,12 @@ void main() {
     }
   }
   if (!leader) return;
-  const float scale_bn = gamma[g] * inversesqrt(var_bn + pc.bn_eps);
   for (uint b = 0u; b < B; ++b) {
-    float a = scale_bn, s = beta[g] - scale_bn * mu_bn;
-    if (HAS_IN == 1u) {
-      const float r = inversesqrt(in_var[b * G + g] + pc.in_eps);
-      a = scale_bn * r;
-      s -= a * in_mean[b * G + g];
-    }
-    affine[b * G + g] = a;
-    affine[B * G + b * G + g] = s;
+    const uint r = b * G + g;
+    const vec2 as = chain_affine(gamma[g], beta[g], mu_bn, var_bn, pc.bn_eps, HAS_IN == 1u,
+                                 HAS_IN == 1u ? in_mean[r] : 0.0, HAS_IN == 1u ? in_var[r] : 0.0,
+                                 pc.in_eps);
+    affine[r] = as.x;
+    affine[B * G + r] = as.y;
   }
 }

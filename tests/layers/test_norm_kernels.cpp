@@ -358,9 +358,11 @@ TEST_P(NormKernels, RankSyncedChainIsTheChainOfTheGlobalBatch) {
   }
 }
 
-// The InstanceNorm statistics are the same floats whether norm_affine_forward computes them (a
-// batch of 1) or instance_norm_moments_forward does (a larger batch): sample 0 of a batch of 2
-// against that sample alone, rows that are and are not quads, storage and texel modules.
+// The InstanceNorm statistics, and an eval forward's affine map, are the same floats whether
+// norm_affine_forward computes them (a batch of 1) or instance_norm_moments_forward does (a larger
+// batch: the statistics, and in eval the affine map too): each sample of a batch of 2 against that
+// sample alone (sample 1 where its rows start on a quad), rows that are and are not quads, storage
+// and texel modules.
 TEST_F(GpuLayerTest, InstanceNormStatisticsAreTheSameFloatsFromEitherKernel) {
   const std::uint32_t C = 5;
   for (const bool texels : {false, true})
@@ -368,28 +370,48 @@ TEST_F(GpuLayerTest, InstanceNormStatisticsAreTheSameFloatsFromEitherKernel) {
       SCOPED_TRACE(detail::concat("L ", L, texels ? ", texels" : ", storage"));
       tuning_.texels = texels;
       rt::Buffer x_d = device(random_vector<double>(2 * C * L, 61, -2.0, 3.0));
-      rt::Buffer g_d = device(std::vector<float>(C, 1.0f)), b_d = zeros(C);
-      rt::Buffer rm_d = zeros(C), rv_d = device(std::vector<float>(C, 1.0f));
+      rt::Buffer g_d = device(random_vector<double>(C, 62, 0.5, 1.5));
+      rt::Buffer b_d = device(random_vector<double>(C, 63, -0.5, 0.5));
+      rt::Buffer rm_d = device(random_vector<double>(C, 64, -0.2, 0.2));
+      rt::Buffer rv_d = device(random_vector<double>(C, 65, 0.5, 2.0));
       const layers::NormChain chain{
           layers::Norms::kInstanceAndBatch,
           {rt::whole(g_d), rt::whole(b_d), {}, {}, rt::whole(rm_d), rt::whole(rv_d)}};
-      std::vector<std::vector<float>> means, variances;
-      for (const std::uint32_t batch : {2u, 1u}) {
+      // Per sample: the mean, variance, a and s of its C rows.
+      struct Rows {
+        std::vector<float> mean, var, a, s;
+      };
+      const auto rows_of = [&](const layers::NormStats& stats, std::uint32_t batch,
+                               std::uint32_t b) {
+        const auto part = [&](const rt::Buffer& buffer, std::uint32_t first) {
+          const std::vector<float> v = host(buffer);
+          return std::vector<float>(v.begin() + first, v.begin() + first + C);
+        };
+        return Rows{part(stats.in_mean, b * C), part(stats.in_var, b * C),
+                    part(stats.affine, b * C), part(stats.affine, (batch + b) * C)};
+      };
+      const bool sample1 = L % 4 == 0;
+      const auto run_batch = [&](std::uint32_t batch, std::uint32_t first_sample) {
         use_precision(layers::Precision::kFast);
         layers::NormStats stats =
             layers::allocate_norm_stats(ctx(), batch, C, layers::Norms::kInstanceAndBatch);
-        const layers::FeatureMap x{rt::float_range(x_d, 0, batch * C * L), batch, C, L};
+        const layers::FeatureMap x{rt::float_range(x_d, first_sample * C * L, batch * C * L),
+                                   batch, C, L};
         layers::record_norm_affine(rec(), chain, x, stats, /*training=*/false);
         run();
-        const auto sample0 = [&](const rt::Buffer& b) {
-          const std::vector<float> v = host(b);
-          return std::vector<float>(v.begin(), v.begin() + C);
-        };
-        means.push_back(sample0(stats.in_mean));
-        variances.push_back(sample0(stats.in_var));
+        std::vector<Rows> samples;
+        for (std::uint32_t b = 0; b < batch; ++b) samples.push_back(rows_of(stats, batch, b));
+        return samples;
+      };
+      const std::vector<Rows> pair = run_batch(2, 0);
+      for (std::uint32_t b = 0; b < (sample1 ? 2u : 1u); ++b) {
+        SCOPED_TRACE(detail::concat("sample ", b));
+        const Rows alone = run_batch(1, b)[0];
+        EXPECT_EQ(pair[b].mean, alone.mean);
+        EXPECT_EQ(pair[b].var, alone.var);
+        EXPECT_EQ(pair[b].a, alone.a);
+        EXPECT_EQ(pair[b].s, alone.s);
       }
-      EXPECT_EQ(means[0], means[1]);
-      EXPECT_EQ(variances[0], variances[1]);
     }
 }
 
