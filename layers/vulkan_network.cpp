@@ -362,8 +362,9 @@ std::size_t VulkanNetwork::train_step_submits() const {
   return current_->train ? current_->train->segment_count() : 0;
 }
 
-std::vector<std::pair<std::string, double>> VulkanNetwork::train_step_layer_times() const {
-  return current_->train ? current_->train_marks.sum(current_->train->timings())
+std::vector<std::pair<std::string, double>> VulkanNetwork::train_step_layer_times(
+    const std::vector<rt::NodeTiming>& timings) const {
+  return current_->train ? current_->train_marks.sum(timings)
                          : std::vector<std::pair<std::string, double>>{};
 }
 

@@ -70,9 +70,11 @@ class VulkanNetwork {
   // first step).
   std::size_t train_step_submits() const;
   // GPU milliseconds per layer (module of each stage, forward and backward, the eight-point
-  // kernels, losses, optimizer) of the last training step at the current shape (empty unless
+  // kernels, losses, optimizer) in |timings| of the current shape's training step (its
+  // last_timings() after a step, or their rt::median_timings over several; empty unless
   // profiling).
-  std::vector<std::pair<std::string, double>> train_step_layer_times() const;
+  std::vector<std::pair<std::string, double>> train_step_layer_times(
+      const std::vector<rt::NodeTiming>& timings) const;
   // GPU timings of the last run of the current shape's graph that ran last (empty unless
   // profiling).
   std::vector<rt::NodeTiming> last_timings() const;

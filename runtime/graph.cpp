@@ -1,5 +1,6 @@
 #include "runtime/graph.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "runtime/errors.h"
@@ -325,6 +326,26 @@ void Graph::run() {
     context_.submit_and_wait(s.cmd);
     if (s.host_step) s.host_step();
   }
+}
+
+std::vector<NodeTiming> median_timings(const std::vector<std::vector<NodeTiming>>& runs) {
+  if (runs.empty()) return {};
+  const std::vector<NodeTiming>& first = runs[0];
+  for (const std::vector<NodeTiming>& run : runs)
+    OANET_CHECK(run.size() == first.size(), "median_timings: a run of ", run.size(),
+                " nodes against one of ", first.size());
+  std::vector<NodeTiming> medians;
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    std::vector<double> ms;
+    for (const std::vector<NodeTiming>& run : runs) {
+      OANET_CHECK(run[i].label == first[i].label, "median_timings: node ", i, " is ",
+                  run[i].label, " in one run and ", first[i].label, " in another");
+      ms.push_back(run[i].milliseconds);
+    }
+    std::nth_element(ms.begin(), ms.begin() + std::ptrdiff_t(ms.size() / 2), ms.end());
+    medians.push_back({first[i].label, ms[ms.size() / 2]});
+  }
+  return medians;
 }
 
 std::vector<NodeTiming> Graph::timings() const {

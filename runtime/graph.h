@@ -75,6 +75,11 @@ struct NodeTiming {
   double milliseconds = 0.0;
 };
 
+// Each node's median over several runs of one graph (Graph::timings() after each): a profile
+// that one descheduled dispatch on a loaded machine does not move. Throws unless every run lists
+// the same nodes.
+std::vector<NodeTiming> median_timings(const std::vector<std::vector<NodeTiming>>& runs);
+
 class Graph {
  public:
   explicit Graph(Context& context, GraphOptions options = {});

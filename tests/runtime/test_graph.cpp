@@ -294,6 +294,25 @@ TEST_F(GraphTest, ProfileGivesOneTimingPerNode) {
   for (const auto& t : timings) EXPECT_GE(t.milliseconds, 0.0);
 }
 
+// A profile over several runs: each node's median (the upper one of an even count), whatever
+// the order of the runs; runs of different graphs are refused.
+TEST(MedianTimingsTest, EachNodesMedianOverTheRuns) {
+  using T = std::vector<rt::NodeTiming>;
+  const std::vector<T> runs = {{{"a", 1.0}, {"b", 9.0}},
+                               {{"a", 7.0}, {"b", 2.0}},
+                               {{"a", 3.0}, {"b", 4.0}}};
+  const T medians = rt::median_timings(runs);
+  ASSERT_EQ(medians.size(), 2u);
+  EXPECT_EQ(medians[0].label, "a");
+  EXPECT_EQ(medians[0].milliseconds, 3.0);
+  EXPECT_EQ(medians[1].label, "b");
+  EXPECT_EQ(medians[1].milliseconds, 4.0);
+  EXPECT_EQ(rt::median_timings({runs[0], runs[1]})[0].milliseconds, 7.0);
+  EXPECT_TRUE(rt::median_timings({}).empty());
+  EXPECT_THROW(rt::median_timings({runs[0], T{{"a", 1.0}}}), oanet::Error);
+  EXPECT_THROW(rt::median_timings({runs[0], T{{"a", 1.0}, {"c", 1.0}}}), oanet::Error);
+}
+
 // Pooled descriptor sets instead of push descriptors, with more dispatches than one pool holds.
 TEST(GraphFallbackTest, PooledDescriptorSetsWhenPushDescriptorsAreOff) {
   rt::ContextOptions options = rt::ContextOptions::from_environment();

@@ -200,8 +200,8 @@ CLI::App* add_bench_model_command(CLI::App& bench, BenchModelOptions& o) {
       ->check(at_least(0));
   add_flag(app, "json", o.json, "print the figures as JSON");
   add_flag(app, "profile", o.profile,
-           "Vulkan: GPU time per layer and per kernel of one training step, and per kernel of "
-           "one eval forward (timestamps)");
+           "Vulkan: GPU time per layer and per kernel of a training step, and per kernel of an "
+           "eval forward (timestamps; each node's median over the repeats)");
   return &app;
 }
 

@@ -49,17 +49,20 @@ struct Row {
   reference::ModelFlops flops;
   double matmul_gflops = 0;
   double device_mib = 0;
-  std::map<std::string, double> kernel_ms;  // --profile: GPU time per kernel label, one step
-  std::vector<std::pair<std::string, double>> layer_ms;  // --profile: per layer, one step
+  // --profile, from each node's median over the timed repeats: GPU time per kernel label and per
+  // layer of a step, and per kernel label of an eval forward, with their totals.
+  std::map<std::string, double> kernel_ms;
+  std::vector<std::pair<std::string, double>> layer_ms;
   double profiled_ms = 0;
-  std::map<std::string, double> forward_kernel_ms;  // --profile: the same, one eval forward
+  std::map<std::string, double> forward_kernel_ms;
   double forward_profiled_ms = 0;
 };
 
-// GPU time per kernel label of the graph |net| ran last, and their total.
-double sum_kernel_times(const layers::VulkanNetwork& net, std::map<std::string, double>& ms) {
+// GPU time per kernel label of |timings|, and their total.
+double sum_kernel_times(const std::vector<rt::NodeTiming>& timings,
+                        std::map<std::string, double>& ms) {
   double total = 0;
-  for (const rt::NodeTiming& t : net.last_timings()) {
+  for (const rt::NodeTiming& t : timings) {
     ms[t.label] += t.milliseconds;
     total += t.milliseconds;
   }
@@ -110,20 +113,33 @@ Row time_row(const BenchModelOptions& options, layers::Precision precision, std:
   r.points = options.points;
   const Batch batch = backends::bench_batch(b, options.points, 1);
   backend.set_state(state);
-  r.forward_s =
-      backends::median_seconds(options.repeats, [&] { backend.forward(batch, false); }).wall_s;
+  // --profile: every run's node timings (the warm-up's too, dropped below).
+  std::vector<std::vector<rt::NodeTiming>> forward_runs, step_runs;
+  const auto profiled = [&](std::vector<std::vector<rt::NodeTiming>>& runs) {
+    if (options.profile)
+      runs.push_back(
+          backend.network(std::uint32_t(b), std::uint32_t(options.points)).last_timings());
+  };
+  r.forward_s = backends::median_seconds(options.repeats, [&] {
+                  backend.forward(batch, false);
+                  profiled(forward_runs);
+                }).wall_s;
   r.train_s = backends::median_seconds(options.repeats, [&] {
                 backend.train_step(batch, loss.loss_essential_init_iter, loss, adam);
+                profiled(step_runs);
               }).wall_s;
   r.flops = reference::count_model_flops(config, b, options.points);
   r.device_mib = double(backend.device_bytes()) / (1 << 20);
   if (options.profile) {
-    const layers::VulkanNetwork& net =
-        backend.network(std::uint32_t(b), std::uint32_t(options.points));
-    r.layer_ms = net.train_step_layer_times();
-    r.profiled_ms = sum_kernel_times(net, r.kernel_ms);
-    backend.forward(batch, false);
-    r.forward_profiled_ms = sum_kernel_times(net, r.forward_kernel_ms);
+    const auto timed = [](std::vector<std::vector<rt::NodeTiming>> runs) {
+      runs.erase(runs.begin());  // the warm-up
+      return rt::median_timings(runs);
+    };
+    const std::vector<rt::NodeTiming> step = timed(step_runs);
+    r.layer_ms = backend.network(std::uint32_t(b), std::uint32_t(options.points))
+                     .train_step_layer_times(step);
+    r.profiled_ms = sum_kernel_times(step, r.kernel_ms);
+    r.forward_profiled_ms = sum_kernel_times(timed(forward_runs), r.forward_kernel_ms);
   }
   r.matmul_gflops = matmul_rate(backend.context(), std::uint32_t(b), std::uint32_t(options.points),
                                 options.repeats);
@@ -202,9 +218,11 @@ int run_bench_model_vulkan(const BenchModelOptions& options) {
       rows.empty() ? "" : (std::to_string(rows.back().matmul_gflops) + " GFLOP/s").c_str());
   if (options.profile) {
     for (const Row& r : rows) {
-      std::printf("\nGPU time per layer, one train step, %s, B %lld N %lld (%.1f ms on the GPU):\n",
-                  r.precision.c_str(), static_cast<long long>(r.batch),
-                  static_cast<long long>(r.points), r.profiled_ms);
+      std::printf(
+          "\nGPU time per layer, one train step (each node's median over the %d repeats), %s, B "
+          "%lld N %lld (%.1f ms on the GPU):\n",
+          options.repeats, r.precision.c_str(), static_cast<long long>(r.batch),
+          static_cast<long long>(r.points), r.profiled_ms);
       for (const auto& [label, ms] : r.layer_ms)
         std::printf("  %-44s %10.2f ms %6.1f%%\n", label.c_str(), ms, 100.0 * ms / r.profiled_ms);
       std::printf(
