@@ -13,6 +13,10 @@ struct LengthPush {
   std::uint32_t length;
 };
 
+struct RowsPush {
+  std::uint32_t length, pitch;
+};
+
 }  // namespace
 
 void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const FeatureMap* s,
@@ -29,11 +33,13 @@ void record_diff_pool_softmax(const Recorder& rec, const FeatureMap& z, const Fe
       {shader, {wg, 1, 1}, {quads ? 1u : 0u, s ? 1u : 0u, e_lo ? 1u : 0u}},
       {rt::reads(z.range), s ? rt::writes(s->range) : rec.unused(), rt::writes(normalizer),
        e_lo ? rt::writes(e_lo->range) : rec.unused(), rt::read_writes(z.range)},
-      LengthPush{z.length}, {z.batch * z.channels, 1, 1}, "diff_pool_softmax");
+      RowsPush{z.length, z.row_pitch()}, {z.batch * z.channels, 1, 1}, "diff_pool_softmax");
 }
 
 void record_diff_pool_softmax_backward(const Recorder& rec, const FeatureMap& s,
                                        const FeatureMap& ds, const FeatureMap& dz) {
+  OANET_CHECK(s.packed() && ds.packed() && dz.packed(),
+              "diff_pool_softmax_backward: a training step's maps are packed");
   const std::uint32_t wg = rec.tuning().reduce_wg;
   const bool quads = s.rows_in_quads() && ds.rows_in_quads() && dz.rows_in_quads();
   const rt::ShaderModule& shader = rt::shader_module(
@@ -53,12 +59,12 @@ DiffPoolLayer::DiffPoolLayer(rt::Context& context, const ModelArenas& arenas,
 void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap& x, bool training,
                             const FeatureMap& out) {
   const std::uint32_t k = clusters();
-  const FeatureMap embed = ws.pool_logits(x.batch, k, x.length);
+  const FeatureMap embed = ws.pool_logits(x.batch, k, x.length, x.row_pitch());
   embed_.forward(rec, ws, x, training, embed);
   // embed becomes E = exp(z − max) as hi, its lo in pool_exp_lo (where the product takes it), and
   // the normalizer Σ_n E.
   const bool pair = rec.precision() != Precision::kFast;
-  const FeatureMap e_lo = ws.pool_exp_lo(x.batch, k, x.length);
+  const FeatureMap e_lo = ws.pool_exp_lo(x.batch, k, x.length, x.row_pitch());
   const rt::BufferRange normalizer =
       rt::float_range(ws.normalizer, 0, 2 * std::uint64_t(x.batch) * k);
   const FeatureMap assignment = assignment_.map();  // S, for the backward only
@@ -68,15 +74,19 @@ void DiffPoolLayer::forward(const Recorder& rec, Workspace& ws, const FeatureMap
   // after a compensated sum of E in twice float's precision (exact mode), or a sum compensated
   // between chunks of points: of that E in half mode, of E's float in fast mode (whose parity
   // holds with it, where half mode's errors grew: docs/numerics.md). Rounding S first costs the
-  // accuracy later stages need.
+  // accuracy later stages need. A sum over the N points of rows |pitch| apart: the padding is
+  // never read.
+  const std::uint32_t pitch = x.row_pitch();
   rt::MatmulOp op;
   op.m = x.channels;
   op.n = k;
   op.k = x.length;
   op.batch = x.batch;
   op.transpose_b = true;  // S_b stored K×N
-  op.batch_stride_a = x.channels * x.length;
-  op.batch_stride_b = k * x.length;
+  op.lda = pitch;
+  op.ldb = pitch;
+  op.batch_stride_a = x.channels * pitch;
+  op.batch_stride_b = k * pitch;
   op.compensated = !rec.fast();
   op.pair = {pair ? &e_lo.range : nullptr, &normalizer};
   rec.matmul(op, x.range, embed.range, out.range);

@@ -37,6 +37,7 @@ Sample make_sample(const PairRecord& r, const DataOptions& o, std::int64_t index
     s.xs.insert(s.xs.end(), r.xs.begin() + 4 * i, r.xs.begin() + 4 * i + 4);
     s.ys.push_back(r.ys[i]);
     s.source_rows.push_back(i);
+    s.ratios.push_back(r.ratios[i]);
     if (o.use_ratio == 2) s.sides.push_back(r.ratios[i]);
     if (o.use_mutual == 2) s.sides.push_back(r.mutuals[i]);
   }
@@ -56,6 +57,10 @@ Sample make_sample(const PairRecord& r, const DataOptions& o, std::int64_t index
     E = unit_essential(R, t);
   } catch (const Error& e) {
     throw Error(where + ", field 'ts': " + e.what());
+  }
+  if (has_intrinsics(r)) {
+    const PairFrames k = pair_intrinsics(r, where);
+    s.intrinsics = PairIntrinsics{k.K1, k.K2};
   }
   if (o.use_fundamental) {
     // The published loader normalises over the points that pass the filter (§5.3).

@@ -9,10 +9,11 @@
 // AFFINE = 1 (an eval forward, whose BatchNorm takes the running statistics): the row's affine map
 // of the chain as well, the floats norm_affine_forward.comp would write (net/chain_affine.glsl),
 // which then is not dispatched; else bindings 3 to 7 are unused.
-// QUADS = 1 (L a multiple of 4, x 16-byte aligned; the host checks): x is read as quads.
+// QUADS = 1 (the row pitch a multiple of 4, x 16-byte aligned; the host checks): x is read as
+// quads, the last of a row masked to its L elements.
 // The _texel twin reads x as a texel buffer (common/read_only_map.glsl).
 // Bindings:
-//   0 x             B×G×L
+//   0 x             B×G×L, rows pc.pitch apart
 //   1 in_mean       2×B×G   output
 //   2 in_var        2×B×G   output
 //   3 running_mean  G       (AFFINE)
@@ -39,6 +40,7 @@ layout(set = 0, binding = 7) writeonly buffer Affine { float affine[]; };
 layout(push_constant) uniform Push {
   uint rows;      // B·G
   uint len;       // L
+  uint pitch;     // elements from one row to the next (≥ L)
   uint channels;  // G
   float in_eps, bn_eps;
 } pc;
@@ -48,7 +50,7 @@ layout(push_constant) uniform Push {
 
 void main() {
   const uint r = gl_WorkGroupID.x;
-  const vec2 m = moments(r * pc.len, 1u, 0u);
+  const vec2 m = moments(r * pc.pitch, 1u, 0u);
   if (gl_LocalInvocationID.x != 0u) return;
   in_mean[r] = m.x;
   in_mean[pc.rows + r] = 0.0;
