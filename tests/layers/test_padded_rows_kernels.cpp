@@ -144,10 +144,12 @@ TEST_P(PaddedRowsKernels, PoolSoftmaxIgnoresThePadding) {
   rt::Buffer norm_packed = zeros(2 * rows()), norm_padded = zeros(2 * rows());
   const layers::FeatureMap s_packed_map = packed_map(s_packed, K),
                            s_padded_map = padded_map(s_padded, K);
+  const layers::FeatureMap lo_packed_map = packed_map(lo_packed, K),
+                           lo_padded_map = padded_map(lo_padded, K);
   layers::record_diff_pool_softmax(rec(), packed_map(z_packed, K), &s_packed_map,
-                                   rt::whole(norm_packed), packed_map(lo_packed, K));
+                                   rt::whole(norm_packed), &lo_packed_map);
   layers::record_diff_pool_softmax(rec(), padded_map(z_padded, K), &s_padded_map,
-                                   rt::whole(norm_padded), padded_map(lo_padded, K));
+                                   rt::whole(norm_padded), &lo_padded_map);
   run();
   // The normalizer pair: the same high half; the low one is a float sum of the L terms' rounding
   // errors (each below 2⁻²⁴ of its term), which the other split rounds otherwise: within
