@@ -12,6 +12,7 @@
 #include "base/option_error.h"
 #include "host/data/dump_file.h"
 #include "host/data/sift_matching.h"
+#include "host/match/default_model.h"
 #include "host/match/intrinsics_sources.h"
 #include "host/match/match_filters.h"
 #include "host/match/match_pipeline.h"
@@ -53,31 +54,15 @@ std::optional<Intrinsics> intrinsics_of(const std::optional<CameraIntrinsics>& K
   return make_intrinsics(K->fx, K->fy, K->cx, K->cy, name);
 }
 
-// The K of each image as `oanet match` finds them (host/match/intrinsics_sources.h): given, from
-// |path|'s EXIF (none for an in-memory image), the prior or none; |out|'s k_source0/1 say which.
-struct ImagePairCameras {
-  std::optional<CameraPair> cameras;
-  std::string source0, source1;
-};
-
-ImagePairCameras image_cameras(const std::optional<CameraIntrinsics>& K0,
-                               const std::optional<CameraIntrinsics>& K1, const cv::Mat& image0,
-                               const cv::Mat& image1, const std::string& path0,
-                               const std::string& path1, bool fundamental) {
-  const auto known = [](const std::optional<Intrinsics>& given, const std::string& path,
-                        const cv::Size& size) {
-    if (!path.empty()) return image_intrinsics(given, path, size);
-    ImageIntrinsics k;
-    if (given) k.K = given, k.source = KSource::kGiven;
-    return k;
-  };
-  ImageIntrinsics k0 = known(intrinsics_of(K0, "K0"), path0, image0.size());
-  ImageIntrinsics k1 = known(intrinsics_of(K1, "K1"), path1, image1.size());
-  ImagePairCameras out;
-  out.cameras = complete_cameras(k0, image0.size(), k1, image1.size(), fundamental);
-  out.source0 = k_source_name(k0.source);
-  out.source1 = k_source_name(k1.source);
-  return out;
+// One image's K before the pair is completed: given, else from |path|'s EXIF (none for an image
+// in memory, |path| empty), else not yet known.
+ImageIntrinsics known_intrinsics(const std::optional<CameraIntrinsics>& K, const char* name,
+                                 const std::string& path, const cv::Size& size) {
+  const std::optional<Intrinsics> given = intrinsics_of(K, name);
+  if (!path.empty()) return image_intrinsics(given, path, size);
+  ImageIntrinsics k;
+  if (given) k.K = given, k.source = KSource::kGiven;
+  return k;
 }
 
 std::vector<cv::Point2f> cv_points(const std::vector<Point2>& points) {
@@ -150,28 +135,79 @@ MatcherOptions::MatcherOptions() {
   ransac_iterations = match.ransac_options.iterations;
 }
 
-struct Matcher::Impl {
-  backends::LoadedModel model;
+// A loaded model with the settings it matches with (its side channels).
+struct RunningModel {
+  backends::LoadedModel loaded;
   MatchSettings settings;
+};
+
+// The models `oanet match` chooses from (host/match/default_model.h): the primary, loaded by the
+// constructor, and the fundamental-mode one shipped beside the default, loaded on the first pair
+// without K.
+struct Matcher::Impl {
+  MatchModels models;
+  backends::DeviceChoice device;
+  int use_ratio = kFromCheckpoint, use_mutual = kFromCheckpoint;
+  MatchSettings settings;  // without the filters, which are each model's
+  RunningModel model;
+  std::optional<RunningModel> fundamental;
+
+  RunningModel load(const std::string& checkpoint) const {
+    RunningModel m{backends::load_model(checkpoint, device, use_ratio, use_mutual), settings};
+    m.settings.filters = m.loaded.filters;
+    return m;
+  }
+  // The model of a pair, as model_for_pair chooses it for `oanet match`.
+  const RunningModel& model_for(bool knows_both) {
+    const std::string& chosen = model_for_pair(models, knows_both);
+    if (chosen == models.primary) return model;
+    if (!fundamental) fundamental = load(chosen);
+    return *fundamental;
+  }
+  MatchOutput run_putative(const PutativeMatches& m, const std::optional<CameraPair>& cameras,
+                           const std::string& where) {
+    const RunningModel& chosen = model_for(cameras.has_value());
+    MatchOutput out =
+        public_output(match_putative(*chosen.loaded.backend, m, cameras, chosen.settings, where));
+    out.checkpoint = chosen.loaded.checkpoint;
+    return out;
+  }
+  // Both match_images: |path0|, |path1| empty for images in memory (no EXIF).
+  MatchOutput run_images(const cv::Mat& pixels0, const cv::Mat& pixels1,
+                         const std::optional<CameraIntrinsics>& K0,
+                         const std::optional<CameraIntrinsics>& K1, const std::string& path0,
+                         const std::string& path1, const std::string& name0,
+                         const std::string& name1) {
+    ImageIntrinsics k0 = known_intrinsics(K0, "K0", path0, pixels0.size());
+    ImageIntrinsics k1 = known_intrinsics(K1, "K1", path1, pixels1.size());
+    const RunningModel& chosen = model_for(knows_both(k0, k1));
+    const std::optional<CameraPair> cameras = complete_cameras(
+        k0, pixels0.size(), k1, pixels1.size(), chosen.loaded.backend->config().use_fundamental);
+    MatchOutput out = public_output(oanet::match_images(*chosen.loaded.backend, pixels0, pixels1,
+                                                        cameras, chosen.settings, name0, name1));
+    out.k_source0 = k_source_name(k0.source);
+    out.k_source1 = k_source_name(k1.source);
+    out.checkpoint = chosen.loaded.checkpoint;
+    return out;
+  }
 };
 
 Matcher::Matcher(const MatcherOptions& o) {
   impl_ = translate_errors([&] {
     auto impl = std::make_unique<Impl>();
-    backends::DeviceChoice device;
-    device.name = o.device;
-    device.precision = o.precision;
+    impl->device.name = o.device;
+    impl->device.precision = o.precision;
+    impl->use_ratio = o.use_ratio;
+    impl->use_mutual = o.use_mutual;
     OANET_CHECK(o.features >= 8, "MatcherOptions::features must be at least 8, got ", o.features);
     const RansacOptions ransac{o.ransac_threshold, o.ransac_probability, o.ransac_iterations};
     ransac.validate();  // before the model is read
-    impl->model =
-        backends::load_model(o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint),
-                             device, o.use_ratio, o.use_mutual);
     impl->settings.sift.features = o.features;
     impl->settings.sift.max_size = o.max_size;
-    impl->settings.filters = impl->model.filters;
     impl->settings.ransac = o.ransac;
     impl->settings.ransac_options = ransac;
+    impl->models = match_models(o.checkpoint.empty() ? std::nullopt : std::optional(o.checkpoint));
+    impl->model = impl->load(impl->models.primary);
     return impl;
   });
 }
@@ -180,7 +216,7 @@ Matcher::~Matcher() = default;
 Matcher::Matcher(Matcher&&) noexcept = default;
 Matcher& Matcher::operator=(Matcher&&) noexcept = default;
 
-const std::string& Matcher::device() const { return impl_->model.device; }
+const std::string& Matcher::device() const { return impl_->model.loaded.device; }
 
 MatchOutput Matcher::match_images(const std::string& image0, const std::string& image1,
                                   const std::optional<CameraIntrinsics>& K0,
@@ -188,12 +224,7 @@ MatchOutput Matcher::match_images(const std::string& image0, const std::string& 
   return translate_errors([&] {
     const std::uint64_t limit = impl_->settings.sift.max_pixels;
     const cv::Mat pixels0 = load_image(image0, limit), pixels1 = load_image(image1, limit);
-    const ImagePairCameras k = image_cameras(K0, K1, pixels0, pixels1, image0, image1,
-                                             impl_->model.backend->config().use_fundamental);
-    MatchOutput out = public_output(oanet::match_images(
-        *impl_->model.backend, pixels0, pixels1, k.cameras, impl_->settings, image0, image1));
-    out.k_source0 = k.source0, out.k_source1 = k.source1;
-    return out;
+    return impl_->run_images(pixels0, pixels1, K0, K1, image0, image1, image0, image1);
   });
 }
 
@@ -206,8 +237,7 @@ MatchOutput Matcher::match_features(const Features& features0, const Features& f
     const ImageFeatures f1 = image_features(features1, "features1");
     OANET_CHECK(f1.points.size() >= 2, "features1: ", f1.points.size(),
                 " keypoints, at least 2 are needed to match");
-    return public_output(match_putative(*impl_->model.backend, nearest_neighbour_matches(f0, f1),
-                                        cameras, impl_->settings, "match_features"));
+    return impl_->run_putative(nearest_neighbour_matches(f0, f1), cameras, "match_features");
   });
 }
 
@@ -226,8 +256,7 @@ MatchOutput Matcher::match_correspondences(const Correspondences& c,
     m.index1 = m.index0;
     m.ratio = c.ratio;
     m.mutual = c.mutual;
-    return public_output(match_putative(*impl_->model.backend, m, cameras, impl_->settings,
-                                        "match_correspondences"));
+    return impl_->run_putative(m, cameras, "match_correspondences");
   });
 }
 
@@ -300,12 +329,7 @@ MatchOutput Matcher::match_images(const ImageView& image0, const ImageView& imag
                                   const std::optional<CameraIntrinsics>& K1) {
   return translate_errors([&] {
     const cv::Mat pixels0 = image_of(image0, "image0"), pixels1 = image_of(image1, "image1");
-    const ImagePairCameras k = image_cameras(K0, K1, pixels0, pixels1, "", "",
-                                             impl_->model.backend->config().use_fundamental);
-    MatchOutput out = public_output(oanet::match_images(
-        *impl_->model.backend, pixels0, pixels1, k.cameras, impl_->settings, "image0", "image1"));
-    out.k_source0 = k.source0, out.k_source1 = k.source1;
-    return out;
+    return impl_->run_images(pixels0, pixels1, K0, K1, "", "", "image0", "image1");
   });
 }
 
@@ -317,7 +341,7 @@ std::vector<FilterOutput> Matcher::filter(const std::vector<FilterInput>& pairs)
   return translate_errors([&] {
     OANET_CHECK(!pairs.empty(), "filter: no pairs given");
     // Every row goes to the network: the side channels stay, the 1 (filter) flags go.
-    MatchSettings settings = impl_->settings;
+    MatchSettings settings = impl_->model.settings;
     if (settings.filters.use_ratio == 1) settings.filters.use_ratio = 0;
     if (settings.filters.use_mutual == 1) settings.filters.use_mutual = 0;
     std::vector<PutativePair> putative;
@@ -334,7 +358,8 @@ std::vector<FilterOutput> Matcher::filter(const std::vector<FilterInput>& pairs)
       putative.push_back({putative_rows(pairs[i], settings.filters, where), cameras, where});
     }
     std::vector<FilterOutput> out;
-    for (const MatchResult& r : match_putative_batch(*impl_->model.backend, putative, settings))
+    for (const MatchResult& r :
+         match_putative_batch(*impl_->model.loaded.backend, putative, settings))
       out.push_back(filter_output(r));
     return out;
   });
@@ -342,11 +367,11 @@ std::vector<FilterOutput> Matcher::filter(const std::vector<FilterInput>& pairs)
 
 std::vector<std::string> Matcher::side_channels() const {
   std::vector<std::string> names;
-  if (impl_->model.filters.use_ratio == 2) names.emplace_back("ratio");
-  if (impl_->model.filters.use_mutual == 2) names.emplace_back("mutual");
+  if (impl_->model.loaded.filters.use_ratio == 2) names.emplace_back("ratio");
+  if (impl_->model.loaded.filters.use_mutual == 2) names.emplace_back("mutual");
   return names;
 }
 
-const std::string& Matcher::checkpoint() const { return impl_->model.checkpoint; }
+const std::string& Matcher::checkpoint() const { return impl_->model.loaded.checkpoint; }
 
 }  // namespace oanet

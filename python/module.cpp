@@ -208,8 +208,9 @@ PYBIND11_MODULE(oanet_vk, m) {
   const MatcherOptions d;  // the defaults
   py::class_<PyMatcher>(m, "Matcher",
                         "An OANet model on a device: Matcher(checkpoint=None, device='auto', ...) "
-                        "loads the checkpoint (None: the default model, as `oanet match`) and "
-                        "opens the device. Defaults are those of `oanet match`; None keeps the "
+                        "loads the checkpoint (None: the default model, and for a pair without K "
+                        "the fundamental-mode model beside it, as `oanet match`) and opens the "
+                        "device. Defaults are those of `oanet match`; None keeps the "
                         "default (precision: the device's, max_size: full size, use_ratio/"
                         "use_mutual: as trained). Calls on one Matcher run one at a time.")
       .def(py::init(&make_matcher), py::arg("checkpoint") = py::none(), py::kw_only(),
@@ -224,7 +225,7 @@ PYBIND11_MODULE(oanet_vk, m) {
           "what runs the network (device and precision)")
       .def_property_readonly(
           "checkpoint", [](const PyMatcher& s) { return s.matcher().checkpoint(); },
-          "the checkpoint loaded")
+          "the checkpoint loaded first (filter runs it; MatchResult.checkpoint: what ran)")
       .def_property_readonly(
           "side_channels", [](const PyMatcher& s) { return s.matcher().side_channels(); },
           "the side channels the model takes, in filter's side order")

@@ -95,6 +95,7 @@ py::dict MatchResult::to_dict() const {
   d["matches"] = matches;
   d["k_source0"] = k_source0;
   d["k_source1"] = k_source1;
+  d["checkpoint"] = checkpoint;
   return d;
 }
 
@@ -133,6 +134,7 @@ MatchResult match_result(const MatchOutput& out, bool ransac) {
   r.matches = std::move(pairs);
   r.k_source0 = out.k_source0;
   r.k_source1 = out.k_source1;
+  r.checkpoint = out.checkpoint;
   set_geometry(r, out);
   return r;
 }
@@ -174,6 +176,10 @@ void bind_results(py::module_& module) {
                     "where image0's K came from: given, exif, prior (f = 1.2·max(w, h)) or none "
                     "(a fundamental-mode model: F alone)")
       .def_readonly("k_source1", &MatchResult::k_source1, "the same for image1")
+      .def_readonly("checkpoint", &MatchResult::checkpoint,
+                    "the checkpoint that ran: Matcher.checkpoint, or without a checkpoint given, "
+                    "for a pair without both K, the fundamental-mode model shipped beside the "
+                    "default (as `oanet match`)")
       .def("to_dict", &MatchResult::to_dict, "every attribute in a dict")
       .def("__repr__", [](const MatchResult& r) { return describe("MatchResult", r); });
 }

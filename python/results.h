@@ -31,6 +31,7 @@ struct MatchResult : FilterResult {
   py::array keypoints0, keypoints1;  // K0×2, K1×2 float32, pixels
   py::array matches;                 // M×2 int32: indices into keypoints0, keypoints1
   std::string k_source0, k_source1;  // MatchOutput's: given, exif, prior or none
+  std::string checkpoint;            // MatchOutput's: the model that ran
   py::dict to_dict() const;
 };
 

@@ -8,7 +8,7 @@ from conftest import read_json, run_cli, shared_pair
 
 
 def expect_same_as_cli(result, report, matcher):
-    assert report["checkpoint"] == matcher.checkpoint
+    assert report["checkpoint"] == result.checkpoint
     assert report["device"] == matcher.device
     np.testing.assert_array_equal(result.keypoints0, np.float32(report["keypoints0"]))
     np.testing.assert_array_equal(result.keypoints1, np.float32(report["keypoints1"]))
@@ -75,17 +75,20 @@ def test_match_on_a_shared_pair_equals_oanet_match_json(tmp_path):
 
 
 def test_match_without_k_takes_it_as_oanet_match_does(pair, tmp_path):
-    # The Matcher runs the default model alone; `oanet match` runs a pair without K with the
-    # fundamental-mode model shipped beside it unless given a checkpoint (docs/matching.md, "The
-    # model"), so the command is given the default: the same essential model, K from the prior.
-    matcher = oanet_vk.Matcher(device="cpu", features=500)
-    run_cli("match", pair.path0, pair.path1, "--checkpoint", matcher.checkpoint, "--device", "cpu",
-            "--features", 500, "--json", tmp_path / "r.json")
+    # Neither is given a checkpoint: both run a pair without K on the fundamental-mode model shipped
+    # beside the default (docs/matching.md, "The model"), F alone.
+    run_cli("match", pair.path0, pair.path1, "--device", "cpu", "--features", 500,
+            "--json", tmp_path / "r.json")
     report = read_json(tmp_path / "r.json")
+    matcher = oanet_vk.Matcher(device="cpu", features=500)
     result = matcher.match(pair.path0, pair.path1)
     assert [result.k_source0, result.k_source1] == [i["K_source"] for i in report["images"]]
-    assert (result.k_source0, result.k_source1) == ("prior", "prior")
+    assert (result.k_source0, result.k_source1) == ("none", "none")
+    assert result.checkpoint == report["checkpoint"] != matcher.checkpoint
+    assert not result.calibrated and result.E is None
     expect_same_as_cli(result, report, matcher)
     one = matcher.match(pair.path0, pair.path1, K0=pair.K)
-    assert (one.k_source0, one.k_source1) == ("given", "prior")
-    assert one.to_dict()["k_source1"] == "prior"
+    assert (one.k_source0, one.k_source1) == ("none", "none")  # F alone: one K is not used
+    assert one.to_dict()["checkpoint"] == result.checkpoint
+    both = matcher.match(pair.path0, pair.path1, K0=pair.K, K1=pair.K)
+    assert both.checkpoint == matcher.checkpoint and both.calibrated

@@ -141,6 +141,9 @@ struct MatchOutput {
   std::string pose_failure;   // why not (no motion, too few points in front of the cameras)
   std::array<double, 9> R{};  // X1 = R X0 + t, row-major
   std::array<double, 3> t{};  // unit
+  // The checkpoint that ran: Matcher::checkpoint(), or, without MatcherOptions::checkpoint, for a
+  // pair without both K, the fundamental-mode model shipped beside the default (as oanet match)
+  std::string checkpoint;
   MatcherTimings timings;
 };
 
@@ -148,7 +151,11 @@ struct MatchOutput {
 // device buffers while it runs); different Matchers may run on different threads at once.
 class Matcher {
  public:
-  // Loads the checkpoint and opens the device. Throws MatcherError.
+  // Loads the checkpoint and opens the device. Throws MatcherError. Without
+  // MatcherOptions::checkpoint, the match_* calls choose the model as `oanet match` does: a pair
+  // where an image has no K (neither given nor from EXIF) runs on the fundamental-mode model
+  // shipped beside the default, when one is installed (loaded on the first such pair), every
+  // other pair on the default; MatchOutput::checkpoint says which ran.
   explicit Matcher(const MatcherOptions& options);
   ~Matcher();
   Matcher(Matcher&&) noexcept;
@@ -177,9 +184,9 @@ class Matcher {
                                     const std::optional<CameraIntrinsics>& K0 = std::nullopt,
                                     const std::optional<CameraIntrinsics>& K1 = std::nullopt);
 
-  // The network alone on every row of |input| (a use_ratio/use_mutual 1 filter of the model is
-  // not applied: filter the rows first), then E/F and the pose as match_correspondences. At least
-  // 8 rows.
+  // The network of checkpoint() alone on every row of |input| (a use_ratio/use_mutual 1 filter of
+  // the model is not applied: filter the rows first), then E/F and the pose as
+  // match_correspondences. At least 8 rows.
   FilterOutput filter(const FilterInput& input);
   // filter on each pair, in order, the pairs with the same N through one forward as one batch
   // (one device submission for all of them; the results are those of filter on each).
@@ -187,7 +194,8 @@ class Matcher {
 
   // The side channels the model takes, in FilterInput::side's order: "ratio", "mutual".
   std::vector<std::string> side_channels() const;
-  // The checkpoint it runs (MatcherOptions::checkpoint, or the default model it resolved to).
+  // The checkpoint loaded first (MatcherOptions::checkpoint, or the default model it resolved to);
+  // filter and side_channels run on it.
   const std::string& checkpoint() const;
 
  private:
