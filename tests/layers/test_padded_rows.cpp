@@ -12,6 +12,7 @@
 
 #include "layers/vulkan_backend.h"
 #include "tests/layers/random_model.h"
+#include "tests/layers/same_forward.h"
 #include "tests/support/random_batch.h"
 #include "tests/support/vulkan_test_context.h"
 
@@ -25,15 +26,6 @@ layers::NetworkOptions options(layers::Precision precision, bool pad_rows) {
   o.precision = precision;
   o.pad_rows = pad_rows;
   return o;
-}
-
-void expect_same_forward(const ForwardResult& a, const ForwardResult& b, const std::string& what) {
-  ASSERT_EQ(a.stages.size(), b.stages.size()) << what;
-  for (std::size_t s = 0; s < a.stages.size(); ++s) {
-    EXPECT_EQ(a.stages[s].logits, b.stages[s].logits) << what << ", stage " << s;
-    EXPECT_EQ(a.stages[s].e_hat, b.stages[s].e_hat) << what << ", stage " << s;
-  }
-  EXPECT_EQ(a.degenerate_samples, b.degenerate_samples) << what;
 }
 
 TEST_F(VulkanTest, PaddedRowsForwardEqualsPackedRows) {

@@ -15,6 +15,7 @@
 
 #include "layers/vulkan_backend.h"
 #include "tests/layers/random_model.h"
+#include "tests/layers/same_forward.h"
 #include "tests/support/random_batch.h"
 #include "tests/support/vulkan_test_context.h"
 
@@ -35,15 +36,6 @@ struct Op {
   bool train;
   std::int64_t batch, points;
 };
-
-void expect_same_forward(const ForwardResult& a, const ForwardResult& b, const std::string& what) {
-  ASSERT_EQ(a.stages.size(), b.stages.size()) << what;
-  for (std::size_t s = 0; s < a.stages.size(); ++s) {
-    EXPECT_EQ(a.stages[s].logits, b.stages[s].logits) << what << ", stage " << s;
-    EXPECT_EQ(a.stages[s].e_hat, b.stages[s].e_hat) << what << ", stage " << s;
-  }
-  EXPECT_EQ(a.degenerate_samples, b.degenerate_samples) << what;
-}
 
 void expect_same_step(const StepReport& a, const StepReport& b, const std::string& what) {
   EXPECT_EQ(a.loss_total, b.loss_total) << what;
