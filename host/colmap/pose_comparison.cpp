@@ -1,6 +1,7 @@
 #include "host/colmap/pose_comparison.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -64,14 +65,32 @@ std::map<std::string, Pose> chain_ground_truth(const std::vector<PairEntry>& gt)
   return poses;
 }
 
-void align_centres(const std::map<std::string, const ColmapImage*>& by_name,
+// The rotation Q of the gauge (X_gt = s·Q·X_model + d, so a camera's world-to-camera rotation
+// in the GT frame is R·Qᵀ) that best aligns the orientations: Q maximizes Σ tr(Q·R_iᵀ·G_i)
+// (least squares in the Frobenius norm), the SO(3) projection of Σ R_iᵀ G_i transposed. Not the
+// centres' similarity: that leaves the rotation about the path free where the centres are
+// nearly collinear (a sweep along a facade).
+Eigen::Matrix3d orientation_alignment(const std::vector<Eigen::Matrix3d>& model,
+                                      const std::vector<Eigen::Matrix3d>& truth) {
+  Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < model.size(); ++i) N += model[i].transpose() * truth[i];
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(N, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+  return svd.matrixV() * D * svd.matrixU().transpose();
+}
+
+void align_cameras(const std::map<std::string, const ColmapImage*>& by_name,
                    const std::vector<PairEntry>& gt, PoseComparison& c) {
   std::vector<Eigen::Vector3d> model, truth;
+  std::vector<Eigen::Matrix3d> model_R, truth_R;
   for (const auto& [name, pose] : chain_ground_truth(gt)) {
     const auto it = by_name.find(name);
     if (it == by_name.end()) continue;
     model.push_back(-it->second->R.transpose() * it->second->t);
     truth.push_back(-pose.R.transpose() * pose.t);
+    model_R.push_back(it->second->R);
+    truth_R.push_back(pose.R);
   }
   if (model.size() < 3) return;
   Eigen::Matrix3Xd src(3, model.size()), dst(3, truth.size());
@@ -80,12 +99,16 @@ void align_centres(const std::map<std::string, const ColmapImage*>& by_name,
     dst.col(static_cast<Eigen::Index>(i)) = truth[i];
   }
   const Eigen::Matrix4d S = Eigen::umeyama(src, dst, true);
-  std::vector<double> errors;
+  std::vector<double> errors, orientation;
   for (std::size_t i = 0; i < model.size(); ++i)
     errors.push_back(
         (S.topLeftCorner<3, 3>() * model[i] + S.topRightCorner<3, 1>() - truth[i]).norm());
+  const Eigen::Matrix3d Q = orientation_alignment(model_R, truth_R);
+  for (std::size_t i = 0; i < model.size(); ++i)
+    orientation.push_back(rotation_angle_deg(model_R[i] * Q.transpose() * truth_R[i].transpose()));
   c.aligned_cameras = static_cast<std::int64_t>(model.size());
   c.centre_error = summarize(errors);
+  c.orientation_deg = summarize(orientation);
   c.scale = std::cbrt(S.topLeftCorner<3, 3>().determinant());
 }
 
@@ -121,7 +144,7 @@ PoseComparison compare_with_ground_truth(const Reconstruction& model,
               " (are the image names the same, relative to the same folder?)");
   c.rotation_deg = summarize(rotation);
   c.translation_deg = summarize(translation);
-  align_centres(by_name, gt, c);
+  align_cameras(by_name, gt, c);
   return c;
 }
 
@@ -143,6 +166,8 @@ std::string pose_comparison_json(const PoseComparison& c, const std::string& mod
   summary("translation_deg", c.translation_deg);
   o << ", \"aligned_cameras\": " << c.aligned_cameras << ", ";
   summary("centre_error", c.centre_error);
+  o << ", ";
+  summary("orientation_deg", c.orientation_deg);
   o << ", \"scale\": " << json_number(c.scale) << ", \"pairs\": [";
   for (std::size_t i = 0; i < c.pairs.size(); ++i) {
     const PairPoseError& p = c.pairs[i];

@@ -3,7 +3,8 @@
 // between the translation directions of its relative pose and the ground truth's. Relative poses
 // do not depend on the reconstruction's gauge (its similarity to the GT frame), so these need no
 // alignment. The camera centres are also compared after a similarity (Umeyama) alignment to the
-// GT centres, which are chained from the GT pairs.
+// GT centres, which are chained from the GT pairs, and the cameras' orientations after the
+// rotation that best aligns them to the GT's (each image's absolute error; a pair's mixes two).
 #pragma once
 #include <cstdint>
 #include <string>
@@ -29,10 +30,11 @@ struct PoseComparison {
   std::vector<PairPoseError> pairs;            // both images registered, in the GT file's order
   std::vector<std::string> unregistered;       // GT images the model lacks, sorted
   ErrorSummary rotation_deg, translation_deg;  // over |pairs|
-  // Camera centres after the similarity alignment, in GT units; cameras = how many were aligned
-  // (those the GT pairs chain to the first one; 0 when fewer than 3).
+  // Camera centres after the similarity alignment, in GT units, and the orientations' errors
+  // (angle of R_model · Qᵀ · R_gtᵀ, Q the least-squares rotation of the orientations); cameras =
+  // how many were aligned (those the GT pairs chain to the first one; 0 when fewer than 3).
   std::int64_t aligned_cameras = 0;
-  ErrorSummary centre_error;
+  ErrorSummary centre_error, orientation_deg;
   double scale = 0;  // model units → GT units
 };
 

@@ -1,7 +1,8 @@
 // A reconstruction against ground truth: exact under any similarity of the model, a known
-// rotation error where one camera is turned, unregistered images left out and listed, the JSON
-// report, and `oanet colmap-compare`. With ../shared, the committed castle-P19 reconstruction
-// (tests/fixtures/colmap_castle_p19, made by tools/reconstruct_colmap.sh) against the scene's GT.
+// rotation error where one camera is turned (in its pairs and in its aligned orientation),
+// unregistered images left out and listed, the JSON report, and `oanet colmap-compare`. With
+// ../shared, the committed castle-P19 reconstruction (tests/fixtures/colmap_castle_p19, made by
+// tools/reconstruct_colmap.sh) against the scene's GT.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -41,6 +42,15 @@ Reconstruction moved(Reconstruction m, double s, const Eigen::Matrix3d& Q,
   return m;
 }
 
+// One of the six cameras turned by |deg| in its own frame: the least-squares alignment of the
+// orientations turns the model by phi = atan2(sin deg, 5 + cos deg) about the same axis, so the
+// five others are off by phi and the turned one by deg - phi.
+void expect_one_turned_orientation(const PoseComparison& c, double deg) {
+  const double phi = std::atan2(std::sin(deg * M_PI / 180), 5 + std::cos(deg * M_PI / 180));
+  EXPECT_NEAR(c.orientation_deg.median, phi * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(c.orientation_deg.worst, deg - phi * 180 / M_PI, 1e-9);
+}
+
 TEST(PoseComparison, AnySimilarityOfTheModelGivesNoError) {
   const Reconstruction m = scene();
   const std::vector<PairEntry> gt = ground_truth(m);
@@ -55,6 +65,7 @@ TEST(PoseComparison, AnySimilarityOfTheModelGivesNoError) {
   EXPECT_LT(c.translation_deg.worst, 1e-6);
   EXPECT_EQ(c.aligned_cameras, 6);
   EXPECT_LT(c.centre_error.worst, 1e-9);
+  EXPECT_LT(c.orientation_deg.worst, 1e-6);
   EXPECT_NEAR(c.scale, 4.0, 1e-9);  // model units are a quarter of the GT's
 }
 
@@ -75,6 +86,27 @@ TEST(PoseComparison, ATurnedCameraShowsItsAngleInItsPairsOnly) {
   }
   EXPECT_NEAR(c.rotation_deg.worst, 1.5, 1e-9);
   EXPECT_LT(c.centre_error.worst, 1e-9);  // centres unchanged
+  expect_one_turned_orientation(c, 1.5);
+}
+
+TEST(PoseComparison, OrientationsAreComparedInTheAlignedFrame) {
+  // The model in another frame, one camera turned there: the alignment undoes the frame, on
+  // cameras along a line, where the centres alone leave the rotation about it free.
+  Reconstruction m = scene();
+  const std::vector<PairEntry> gt = ground_truth(m);
+  const Eigen::Matrix3d Q =
+      Eigen::AngleAxisd(-1.1, Eigen::Vector3d(0, 1, 2).normalized()).toRotationMatrix();
+  m = moved(m, 3.0, Q, {-2, 5, 1});
+  ColmapImage& turned = m.images.at(4);
+  const Eigen::Vector3d centre = -turned.R.transpose() * turned.t;
+  turned.R = Eigen::AngleAxisd(2.5 * M_PI / 180, Eigen::Vector3d::UnitY()) * turned.R;
+  turned.t = -turned.R * centre;
+  const PoseComparison c = compare_with_ground_truth(m, gt, "gt.txt");
+  EXPECT_EQ(c.aligned_cameras, 6);
+  EXPECT_LT(c.centre_error.worst, 1e-9);
+  expect_one_turned_orientation(c, 2.5);
+  const nlohmann::json j = nlohmann::json::parse(pose_comparison_json(c, "m", "gt.txt"));
+  EXPECT_NEAR(j["orientation_deg"]["worst"].get<double>(), c.orientation_deg.worst, 1e-9);
 }
 
 TEST(PoseComparison, UnregisteredImagesAreLeftOutAndListed) {
@@ -108,6 +140,8 @@ TEST(PoseComparisonCommand, PrintsTheFiguresAndJson) {
       test::run_cli("colmap-compare " + dir.str() + "/model " + dir.str() + "/gt.txt");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("rotation error:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("camera orientations after rotation alignment"), std::string::npos)
+      << r.output;
   r = test::run_cli_stdout("colmap-compare " + dir.str() + "/model " + dir.str() +
                            "/gt.txt --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -119,7 +153,8 @@ TEST(PoseComparisonCommand, PrintsTheFiguresAndJson) {
 // The pseudo-GT target: COLMAP's castle-P19 (19 images, focal prior from the GT K,
 // tools/reconstruct_colmap.sh; poses only, docs/colmap.md) within 0.5° median rotation error of
 // the GT over its 51 pairs. Measured 2026-12-25: rotation 0.28° median, 0.99° worst; translation
-// direction 0.60° median, 2.9° worst; centres 0.15 m median after alignment.
+// direction 0.60° median, 2.9° worst; centres 0.15 m median after alignment; orientations 0.39°
+// median, 0.74° worst.
 TEST(PoseComparisonShared, CastleP19ReconstructionMatchesTheGroundTruth) {
   const std::string gt = test::shared_path("data/strecha_castle_p19/pairs_with_gt.txt");
   if (gt.empty()) GTEST_SKIP() << "../shared/data not present";
@@ -132,6 +167,8 @@ TEST(PoseComparisonShared, CastleP19ReconstructionMatchesTheGroundTruth) {
   EXPECT_LT(c.translation_deg.worst, 4.0);
   EXPECT_EQ(c.aligned_cameras, 19);
   EXPECT_LT(c.centre_error.median, 0.3);  // metres, in a courtyard about 40 m across
+  EXPECT_LT(c.orientation_deg.median, 0.5);
+  EXPECT_LT(c.orientation_deg.worst, 1.5);
 }
 
 }  // namespace

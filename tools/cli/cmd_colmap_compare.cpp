@@ -15,8 +15,8 @@ int cmd_colmap_compare(const Args& args) {
       "Compare a COLMAP sparse model's relative poses with ground truth: for every pair "
       "of GT_PAIRS (the 38-token pairs format with T_0to1) whose two images the model "
       "registered, the rotation error and the angle between the translation "
-      "directions, median and worst; and the camera centres after a similarity "
-      "alignment to the GT.",
+      "directions, median and worst; the camera centres after a similarity alignment to "
+      "the GT, and the orientations after the rotation that best aligns them.",
       "oanet colmap-compare");
   configure_command(app);
   std::string model_dir, gt_path;
@@ -48,6 +48,9 @@ int cmd_colmap_compare(const Args& args) {
         "%.4g, worst %.4g GT units\n",
         static_cast<long long>(c.aligned_cameras), c.scale, c.centre_error.median,
         c.centre_error.worst);
+  if (c.aligned_cameras > 0)
+    std::printf("camera orientations after rotation alignment: median %.3f deg, worst %.3f deg\n",
+                c.orientation_deg.median, c.orientation_deg.worst);
   return kExitOk;
 }
 
