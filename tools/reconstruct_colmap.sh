@@ -3,27 +3,34 @@
 # SIFT extraction with a focal prior, matching (exhaustive below 60 images, sequential with
 # quadratic overlap otherwise: no vocabulary tree is shipped), the mapper, and the largest model
 # exported as text.
-#   tools/reconstruct_colmap.sh [--prior FILE] [--max-size PX] PHOTOS_DIR WORK_DIR
+#   tools/reconstruct_colmap.sh [--prior FILE] [--max-size PX] [--max-features N] [--until STEP]
+#                               PHOTOS_DIR WORK_DIR
 # The focal prior is FILE, else PHOTOS_DIR/camera_prior.txt, else PHOTOS_DIR/../camera_prior.txt
 # (one line per image: `name width height focal_px`, focal in pixels of the stored image, or
 # `unknown`; ../shared/data/photos/README.md). Images with the same size and prior share one
 # SIMPLE_RADIAL camera; the others get a camera each, with the EXIF focal where the file has one
 # (COLMAP's 1.2·max(w, h) guess otherwise, on which the 3.8 mapper often finds no initial pair).
+# --max-features caps SIFT's features an image (default: COLMAP's, 8192); --until extract|match|
+# map|export stops after that step (tools/colmap_end_to_end.sh takes the matched database).
 # Re-runnable: a finished step is skipped (WORK_DIR/.done_<step>); an interrupted one restarts.
 # Output: WORK_DIR/model/{cameras,images,points3D}.txt. Environment: COLMAP (default: colmap).
 set -euo pipefail
-usage="usage: tools/reconstruct_colmap.sh [--prior FILE] [--max-size PX] PHOTOS_DIR WORK_DIR"
-prior="" max_size=1600
+usage="usage: tools/reconstruct_colmap.sh [--prior FILE] [--max-size PX] [--max-features N] \
+[--until extract|match|map|export] PHOTOS_DIR WORK_DIR"
+prior="" max_size=1600 max_features=8192 until=export
 while [ $# -gt 0 ]; do
   case $1 in
     --prior) prior=$2; shift 2 ;;
     --max-size) max_size=$2; shift 2 ;;
+    --max-features) max_features=$2; shift 2 ;;
+    --until) until=$2; shift 2 ;;
     -h|--help) echo "$usage"; exit 0 ;;
     --*) echo "reconstruct_colmap: unknown option $1; $usage" >&2; exit 2 ;;
     *) break ;;
   esac
 done
 [ $# -eq 2 ] || { echo "$usage" >&2; exit 2; }
+case $until in extract|match|map|export) ;; *) echo "reconstruct_colmap: --until $until; $usage" >&2; exit 2 ;; esac
 photos=$(cd "$1" && pwd)
 mkdir -p "$2"
 work=$(cd "$2" && pwd)
@@ -44,6 +51,7 @@ finish() {
   echo "reconstruct_colmap: $1 took $(( $(date +%s) - step_start )) s"
 }
 done_step() { [ -f "$work/.done_$1" ] && echo "reconstruct_colmap: $1 already done (skipped)"; }
+stop_after() { [ "$until" = "$1" ] && exit 0; true; }
 
 mapfile -t images < <(cd "$photos" && find . -maxdepth 1 -type f \
   \( -iname '*.jpg' -o -iname '*.jpeg' -o -iname '*.png' -o -iname '*.tif' -o -iname '*.tiff' \) \
@@ -63,7 +71,7 @@ if ! done_step extract; then
     group=$(basename "$list" .txt)
     args=(--database_path "$db" --image_path "$photos" --image_list_path "$list"
           --ImageReader.camera_model SIMPLE_RADIAL --SiftExtraction.use_gpu 0
-          --SiftExtraction.max_image_size "$max_size")
+          --SiftExtraction.max_image_size "$max_size" --SiftExtraction.max_num_features "$max_features")
     if [ "$group" = unknown ]; then
       args+=(--ImageReader.single_camera 0)
     else
@@ -76,6 +84,7 @@ if ! done_step extract; then
   done
   finish extract
 fi
+stop_after extract
 
 if ! done_step match; then
   if [ ${#images[@]} -lt 60 ]; then
@@ -88,6 +97,7 @@ if ! done_step match; then
   fi
   finish match
 fi
+stop_after match
 
 if ! done_step map; then
   begin "map"
@@ -95,6 +105,7 @@ if ! done_step map; then
   run_colmap mapper --database_path "$db" --image_path "$photos" --output_path "$work/sparse"
   finish map
 fi
+stop_after map
 
 if ! done_step export; then
   begin "export"
