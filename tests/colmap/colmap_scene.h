@@ -117,9 +117,11 @@ inline RenderedScene render_scene(const std::string& folder, int count, int widt
 
 // COLMAP's feature extraction (at most |features| per image) and exhaustive matching into a new
 // |database|; with |known_focal| one PINHOLE camera of the scene's intrinsics (a focal prior),
-// without it COLMAP's own guess per image (no prior). Logs next to the database.
+// without it SIMPLE_RADIAL cameras, COLMAP's own guess per image unless |extraction_options|
+// (more feature_extractor options) set them. Logs next to the database.
 inline bool colmap_features_and_matches(const std::string& database, const std::string& images,
-                                        const RenderedScene* known_focal, int features) {
+                                        const RenderedScene* known_focal, int features,
+                                        const std::string& extraction_options = "") {
   std::string camera = "--ImageReader.camera_model SIMPLE_RADIAL";
   if (known_focal) {
     // COLMAP's principal point is half a pixel larger (camera_model.h).
@@ -134,7 +136,7 @@ inline bool colmap_features_and_matches(const std::string& database, const std::
                         "' " + camera +
                         " --SiftExtraction.use_gpu 0 --SiftExtraction.num_threads 2 "
                         "--SiftExtraction.max_num_features " +
-                        std::to_string(features),
+                        std::to_string(features) + " " + extraction_options,
                     database + ".features.log") &&
          run_colmap("exhaustive_matcher --database_path '" + database +
                         "' --SiftMatching.use_gpu 0 --SiftMatching.num_threads 2",
