@@ -3,12 +3,13 @@
 # (docs/colmap.md, "End to end"): COLMAP's SIFT and exhaustive matching once
 # (tools/reconstruct_colmap.sh, focal prior from the GT K), then per variant a copy of the
 # database verified by (a) COLMAP itself, (b) `oanet colmap-verify --overwrite`, (c) (b) with
-# --ransac, `colmap mapper` on it, and the largest model against the GT (`oanet colmap-compare`).
+# --ransac, or (n) not at all (every match an inlier: what the mapper's own robustness achieves
+# alone), `colmap mapper` on it, and the largest model against the GT (`oanet colmap-compare`).
 #   tools/colmap_end_to_end.sh [options] SCENE_DIR WORK_DIR
 # SCENE_DIR holds images/ and pairs_with_gt.txt (../shared/data's layout). Options [defaults]:
 #   --max-size PX [1024]: SIFT on the images shrunk to this (COLMAP's max_image_size; keypoints,
 #     cameras and the mapper stay in the stored images' pixels, where the GT K holds)
-#   --features N [2000]: SIFT features an image   --variants LIST [a,b,c]   --repeat K [1]
+#   --features N [2000]: SIFT features an image   --variants LIST [a,b,c; n too]   --repeat K [1]
 #   --checkpoint FILE [the shipped model] --label NAME [shipped]: the model of (b) and (c); each
 #     label has its own variant folders, WORK_DIR/<variant>.<label>
 #   --device D [cpu] --threads T [2]: of colmap-verify
@@ -90,6 +91,14 @@ verify() {
     a) sqlite3 "$db" "DELETE FROM two_view_geometries;"
        run_low "$colmap" exhaustive_matcher --database_path "$db" --SiftMatching.use_gpu 0 \
          > "$dir/verify.log" 2>&1 ;;
+    # COLMAP's rows (one per matched pair) with every match as an inlier; a pair it left
+    # unverified becomes UNCALIBRATED (the mapper reads the inliers and the config alone).
+    n) sqlite3 "$db" "UPDATE two_view_geometries SET
+         rows = (SELECT m.rows FROM matches m WHERE m.pair_id = two_view_geometries.pair_id),
+         cols = 2,
+         data = (SELECT m.data FROM matches m WHERE m.pair_id = two_view_geometries.pair_id),
+         config = CASE config WHEN 0 THEN 3 ELSE config END
+         WHERE pair_id IN (SELECT pair_id FROM matches WHERE rows > 0);" ;;
     b|c) local flags=(--overwrite --device "$device" --threads "$threads")
        [ "$variant" = c ] && flags+=(--ransac)
        [ -z "$checkpoint" ] || flags+=(--checkpoint "$checkpoint")
@@ -103,7 +112,8 @@ one_run() {
   rm -rf "$dir" && mkdir -p "$dir"
   local db=$dir/database.db first=$dir/../run1 t0 verify_s
   t0=$(now)
-  if [ "$variant" != a ] && [ "$(basename "$dir")" != run1 ] && [ -f "$first/result.tsv" ]; then
+  if [ "$variant" != a ] && [ "$variant" != n ] && [ "$(basename "$dir")" != run1 ] &&
+     [ -f "$first/result.tsv" ]; then
     # colmap-verify is deterministic (the same rows on a re-run): later runs map run1's rows.
     sqlite3 "$first/database.db" ".backup '$db'"
     verify_s="($(cut -f10 "$first/result.tsv") in run1)"
@@ -144,10 +154,11 @@ one_run() {
 
 IFS=, read -r -a variant_list <<< "$variants"
 for variant in "${variant_list[@]}"; do
-  case $variant in a|b|c) ;; *) fail "--variants: $variant is not a, b or c" ;; esac
-  # COLMAP's own verification takes no model: one folder whatever the label.
+  case $variant in a|b|c|n) ;; *) fail "--variants: $variant is not a, b, c or n" ;; esac
+  # (a) and (n) take no model: one folder whatever the label.
   model_label=$label
   [ "$variant" = a ] && model_label=colmap
+  [ "$variant" = n ] && model_label=none
   for k in $(seq 1 "$repeat"); do
     dir=$work/$variant.$model_label/run$k
     if [ -f "$dir/result.tsv" ]; then log "$variant.$model_label run$k already done (skipped)"; continue; fi
