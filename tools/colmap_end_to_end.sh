@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# COLMAP's mapper after three verifications of the same matches, on a scene with ground truth
-# (docs/colmap.md, "End to end"): COLMAP's SIFT and exhaustive matching once
-# (tools/reconstruct_colmap.sh, focal prior from the GT K), then per variant a copy of the
+# COLMAP's mapper after verifications of the same matches, on a scene with ground truth
+# (docs/colmap.md, "End to end on the Strecha scenes"): COLMAP's SIFT and exhaustive matching
+# once (tools/reconstruct_colmap.sh, focal prior from the GT K), then per variant a copy of the
 # database verified by (a) COLMAP itself, (b) `oanet colmap-verify --overwrite`, (c) (b) with
 # --ransac, or (n) not at all (every match an inlier: what the mapper's own robustness achieves
 # alone), `colmap mapper` on it, and the largest model against the GT (`oanet colmap-compare`).
@@ -14,16 +14,18 @@
 #     label has its own variant folders, WORK_DIR/<variant>.<label>
 #   --device D [cpu] --threads T [2]: of colmap-verify
 # (a) re-verifies its copy in every run: it deletes COLMAP's two_view_geometries and runs
-# exhaustive_matcher again, which verifies the stored matches without matching again. (b) and
-# (c) verify in run1 (colmap-verify writes the same rows every time) and later runs map a copy
-# of run1's. COLMAP's RANSAC and the mapper's threads make runs differ: --repeat K gives the
-# spread. Re-runnable:
-# a finished run (WORK_DIR/<variant>.<label>/run<k>/result.tsv) is skipped, an interrupted one
-# starts again. Prints each step's time and, last, the table of every finished run in WORK_DIR.
+# exhaustive_matcher again, which verifies the stored matches without matching again; its RANSAC
+# makes runs differ, and --repeat K gives the spread. colmap-verify writes the same rows every
+# time and the mapper made the same model from the same database in every repeat (2026-12-25),
+# so later runs of (b) and (c) map a copy of run1's rows. Re-runnable: a finished run
+# (WORK_DIR/<variant>.<label>/run<k>/result.tsv) is skipped, an interrupted one starts again.
+# Prints each step's time and, last, the table of every finished run in WORK_DIR, with the wall
+# and CPU seconds (user + system) of verification and mapping: on shared cores the wall time is
+# mostly the other work's.
 # Environment: COLMAP [colmap], OANET [<repo>/build/oanet].
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
-usage="usage: tools/colmap_end_to_end.sh [--max-size PX] [--features N] [--variants a,b,c] \
+usage="usage: tools/colmap_end_to_end.sh [--max-size PX] [--features N] [--variants a,b,c,n] \
 [--repeat K] [--checkpoint FILE --label NAME] [--device D] [--threads T] SCENE_DIR WORK_DIR"
 max_size=1024 features=2000 variants=a,b,c repeat=1 checkpoint="" label=shipped device=cpu
 threads=2
@@ -50,13 +52,27 @@ images=$scene/images gt=$scene/pairs_with_gt.txt
 [[ $repeat =~ ^[1-9][0-9]*$ ]] || fail "--repeat $repeat: a count from 1"
 [[ $label =~ ^[A-Za-z0-9_-]+$ ]] || fail "--label '$label': letters, digits, _ and - only"
 [ -z "$checkpoint" ] || [ -f "$checkpoint" ] || fail "--checkpoint '$checkpoint' not found"
+IFS=, read -r -a variant_list <<< "$variants"
+for variant in "${variant_list[@]}"; do
+  case $variant in a|b|c|n) ;; *) fail "--variants: $variant is not a, b, c or n" ;; esac
+done
 mkdir -p "$2"
 work=$(cd "$2" && pwd)
 colmap=${COLMAP:-colmap} oanet=${OANET:-$repo/build/oanet}
 [ -x "$oanet" ] || fail "$oanet is not built (cmake --build build --target oanet)"
 command -v sqlite3 >/dev/null || fail "sqlite3 not found: apt-get install sqlite3"
+[ -x /usr/bin/time ] || fail "/usr/bin/time not found: apt-get install time"
 # The cores are shared: COLMAP and the network alike run at a lower priority.
 run_low() { nice -n 10 "$@"; }
+# run_low that writes the command's CPU seconds (user + system, children included) to $cpu_log.
+timed_low() {
+  local rc=0
+  /usr/bin/time -f '%U %S' -o "$cpu_log.one" nice -n 10 "$@" || rc=$?
+  # The last line: GNU time puts a note of a non-zero exit first.
+  tail -1 "$cpu_log.one" | awk '{ printf "%.1f\n", $1 + $2 }' > "$cpu_log"
+  rm -f "$cpu_log.one"
+  return $rc
+}
 now() { date +%s.%N; }
 since() { awk -v a="$1" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }'; }
 log() { echo "colmap_end_to_end: $*"; }
@@ -89,7 +105,7 @@ verify() {
   local variant=$1 db=$2 dir=$3
   case $variant in
     a) sqlite3 "$db" "DELETE FROM two_view_geometries;"
-       run_low "$colmap" exhaustive_matcher --database_path "$db" --SiftMatching.use_gpu 0 \
+       timed_low "$colmap" exhaustive_matcher --database_path "$db" --SiftMatching.use_gpu 0 \
          > "$dir/verify.log" 2>&1 ;;
     # COLMAP's rows (one per matched pair) with every match as an inlier; a pair it left
     # unverified becomes UNCALIBRATED (the mapper reads the inliers and the config alone).
@@ -102,7 +118,7 @@ verify() {
     b|c) local flags=(--overwrite --device "$device" --threads "$threads")
        [ "$variant" = c ] && flags+=(--ransac)
        [ -z "$checkpoint" ] || flags+=(--checkpoint "$checkpoint")
-       run_low "$oanet" colmap-verify --database "$db" --image_path "$images" "${flags[@]}" \
+       timed_low "$oanet" colmap-verify --database "$db" --image_path "$images" "${flags[@]}" \
          > "$dir/verify.log" 2>&1 ||
          { tail -5 "$dir/verify.log" >&2; fail "colmap-verify failed ($dir/verify.log)"; } ;;
   esac
@@ -110,23 +126,27 @@ verify() {
 one_run() {
   local variant=$1 model_label=$2 dir=$3
   rm -rf "$dir" && mkdir -p "$dir"
-  local db=$dir/database.db first=$dir/../run1 t0 verify_s
+  local db=$dir/database.db first=$dir/../run1 t0 verify_s verify_cpu=0
   t0=$(now)
   if [ "$variant" != a ] && [ "$variant" != n ] && [ "$(basename "$dir")" != run1 ] &&
      [ -f "$first/result.tsv" ]; then
     # colmap-verify is deterministic (the same rows on a re-run): later runs map run1's rows.
     sqlite3 "$first/database.db" ".backup '$db'"
-    verify_s="($(cut -f10 "$first/result.tsv") in run1)"
+    verify_s="($(cut -f10 "$first/result.tsv") in run1)" verify_cpu=$(cut -f12 "$first/result.tsv")
   else
     sqlite3 "$matched" ".backup '$db'"
+    cpu_log=$dir/verify.cpu
+    echo 0 > "$cpu_log"
     verify "$variant" "$db" "$dir"
-    verify_s=$(since "$t0")
+    verify_s=$(since "$t0") verify_cpu=$(cat "$cpu_log")
   fi
   log "$variant.$model_label $(basename "$dir"): verification $verify_s s"
   t0=$(now)
   mkdir -p "$dir/sparse"
   # A mapper that finds no initial pair exits non-zero: that run registers nothing.
-  run_low "$colmap" mapper --database_path "$db" --image_path "$images" \
+  cpu_log=$dir/mapper.cpu
+  echo 0 > "$cpu_log"
+  timed_low "$colmap" mapper --database_path "$db" --image_path "$images" \
     --output_path "$dir/sparse" > "$dir/mapper.log" 2>&1 || true
   local map_s best="" registered=0 error="-"
   map_s=$(since "$t0")
@@ -146,15 +166,13 @@ one_run() {
     rot=$(pick "rotation error" "$c") tra=$(pick "translation direction" "$c")
     ori=$(pick "camera orientations" "$c") cen=$(pick "camera centres" "$c")
   fi
-  printf '%s\t%s\t%s\t%s/%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$variant" "$model_label" "$(basename "$dir")" \
-    "$registered" "$total" "$error" "$rot" "$tra" "$ori" "$cen" "$verify_s" "$map_s" \
-    > "$dir/result.tsv.tmp"
+  printf '%s\t%s\t%s\t%s/%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$variant" "$model_label" \
+    "$(basename "$dir")" "$registered" "$total" "$error" "$rot" "$tra" "$ori" "$cen" "$verify_s" \
+    "$map_s" "$verify_cpu" "$(cat "$cpu_log")" > "$dir/result.tsv.tmp"
   mv "$dir/result.tsv.tmp" "$dir/result.tsv"
 }
 
-IFS=, read -r -a variant_list <<< "$variants"
 for variant in "${variant_list[@]}"; do
-  case $variant in a|b|c|n) ;; *) fail "--variants: $variant is not a, b, c or n" ;; esac
   # (a) and (n) take no model: one folder whatever the label.
   model_label=$label
   [ "$variant" = a ] && model_label=colmap
@@ -169,7 +187,9 @@ done
 echo
 echo "| variant | model | run | registered | reprojection (px) | rotation median / worst (deg)" \
   "| translation direction median / worst (deg) | orientation median / worst (deg)" \
-  "| centre median / worst (GT units) | verification (s) | mapper (s) |"
+  "| centre median / worst (GT units) | verification, wall / CPU (s) | mapper, wall / CPU (s) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 cat "$work"/*/run*/result.tsv 2>/dev/null | LC_ALL=C sort -k1,1 -k2,2 -k3,3V |
-  awk -F'\t' -v OFS=' | ' '{ $1 = $1; for (i = 6; i <= 9; ++i) sub(/ /, " / ", $i); print "| " $0 " |" }'
+  awk -F'\t' -v OFS=' | ' '{ for (i = 6; i <= 9; ++i) sub(/ /, " / ", $i)
+    $10 = $10 " / " ($12 == "" ? "-" : $12); $11 = $11 " / " ($13 == "" ? "-" : $13); NF = 11
+    print "| " $0 " |" }'
