@@ -221,11 +221,12 @@ GtOutliers gt_outliers_kept(const std::string& database, const std::vector<PairE
 // `oanet colmap-compare`'s over the scene's 35 GT pairs. COLMAP's mapper filters outliers well
 // by itself (with every match an inlier it is as accurate here: docs/colmap.md), so the test
 // also checks the verification directly: of the matches farther than kOutlierPx from the GT's
-// epipolar lines, (b) and (c) may keep at most kKeptOutliers. Measured 2026-12-25 in six runs:
-// (a) registered 10 / 10, median rotation error 0.18 deg, translation 0.33-0.36 deg, and kept
-// 55% of about 980 GT outliers (of 10,700 matches); (c) 10 / 10, 0.17-0.19 deg, 0.34-0.43 deg,
-// 6-7%; (b) 10 / 10, 0.26-0.31 deg (worse than (a), so not checked), 0.48-0.57 deg, 12%.
-// 20 s of CPU; 2-5 min of wall time at a load average of 10-15 on the 2 cores.
+// epipolar lines, (b) and (c) may keep at most kKeptOutliers: a colmap-verify that kept every
+// match passed every other check here (2026-12-25). Measured 2026-12-25 in ten runs ((b) in
+// nine): (a) registered 10 / 10, median rotation error 0.18 deg, translation 0.33-0.36 deg, and
+// kept 55-57% of about 980 GT outliers (of 10,700 matches; the last four runs); (c) 10 / 10,
+// 0.15-0.19 deg, 0.34-0.43 deg, 5-10%; (b) 10 / 10, 0.22-0.31 deg (worse than (a), so not
+// checked), 0.36-0.60 deg, 12-13%. 10 s at a load average of 4, 2-6 min at 8-15 on the 2 cores.
 TEST(ColmapEndToEnd, EntryP10WithRansacRegistersAsManyImagesAsColmapsVerification) {
   constexpr int kMaxSize = 640, kFeatures = 1000;
   constexpr double kRotationSpread = 0.1, kTranslationSpread = 0.25;  // degrees
